@@ -1,0 +1,11 @@
+// The shared vocabulary of stylespheres: include this to use ss::core.
+#pragma once
+
+#include "ss/core/atlas.hpp"
+#include "ss/core/cancel.hpp"
+#include "ss/core/check.hpp"
+#include "ss/core/file_io.hpp"
+#include "ss/core/gbuffer.hpp"
+#include "ss/core/image.hpp"
+#include "ss/core/image_io.hpp"
+#include "ss/core/rng.hpp"

@@ -1,0 +1,168 @@
+#include "ss/core/gbuffer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "ss/core/check.hpp"
+#include "ss/core/image.hpp"
+#include "ss/core/image_io.hpp"
+
+namespace ss {
+
+namespace {
+
+std::string pixel_name(int x, int y) { return "(" + std::to_string(x) + ", " + std::to_string(y) + ")"; }
+
+struct Offset {
+  int dx, dy;
+  float dist;
+};
+
+// Offsets within a disc of radius band, nearest first (stable order for equal distances).
+std::vector<Offset> offsets_by_distance(int band) {
+  std::vector<Offset> off;
+  for (int dy = -band; dy <= band; ++dy) {
+    for (int dx = -band; dx <= band; ++dx) {
+      const float d = std::sqrt(static_cast<float>(dx * dx + dy * dy));
+      if (d <= band + 1e-4f && (dx != 0 || dy != 0)) off.push_back({dx, dy, d});
+    }
+  }
+  std::stable_sort(off.begin(), off.end(), [](const Offset& a, const Offset& b) { return a.dist < b.dist; });
+  return off;
+}
+
+}  // namespace
+
+void GBuffer::check() const {
+  check_image(mask, "gbuffer.mask", CV_8UC1);
+  check_image(normals, "gbuffer.normals", CV_32FC3);
+  check_arg(normals.size() == mask.size(), "gbuffer.normals size", normals.size(), "the mask's size");
+  if (!depth.empty()) check_arg(depth.size() == mask.size() && depth.type() == CV_32FC1, "gbuffer.depth", depth.size(), "CV_32FC1 of the mask's size");
+  check_arg(cv::countNonZero(mask) > 0, "gbuffer.mask", "empty", "at least one object pixel");
+  if (!nearest.empty()) {
+    check_arg(nearest.size() == mask.size() && nearest.type() == CV_32SC2, "gbuffer.nearest", nearest.size(), "CV_32SC2 of the mask's size");
+    check_arg(band_distance.size() == mask.size() && band_distance.type() == CV_32FC1, "gbuffer.band_distance", band_distance.size(), "CV_32FC1 of the mask's size");
+  }
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* m = mask.ptr<std::uint8_t>(y);
+    const auto* n = normals.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (!m[x]) continue;
+      const double len = cv::norm(cv::Vec3d(n[x]));
+      if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-3) {
+        fail_arg("gbuffer.normals at " + pixel_name(x, y), std::to_string(len) + " long", "a finite unit normal inside the mask");
+      }
+    }
+  }
+}
+
+void compute_silhouette_band(GBuffer& gb, int band) {
+  check_image(gb.mask, "gbuffer.mask", CV_8UC1);
+  check_arg(band >= 0 && band <= 256, "band", band, "0 to 256 px");
+  const int W = gb.mask.cols, H = gb.mask.rows;
+  gb.band = band;
+  gb.nearest = cv::Mat(H, W, CV_32SC2, cv::Scalar(-1, -1));
+  gb.band_distance = cv::Mat(H, W, CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+  const std::vector<Offset> off = offsets_by_distance(band);
+  for (int y = 0; y < H; ++y) {
+    const auto* m = gb.mask.ptr<std::uint8_t>(y);
+    auto* near = gb.nearest.ptr<cv::Vec2i>(y);
+    auto* dist = gb.band_distance.ptr<float>(y);
+    for (int x = 0; x < W; ++x) {
+      if (m[x]) {
+        dist[x] = 0.f;
+        continue;
+      }
+      for (const Offset& o : off) {  // nearest first: the first object pixel found is the nearest
+        const int sx = x + o.dx, sy = y + o.dy;
+        if (sx < 0 || sy < 0 || sx >= W || sy >= H) continue;
+        if (gb.mask.at<std::uint8_t>(sy, sx)) {
+          near[x] = {sx, sy};
+          dist[x] = o.dist;
+          break;
+        }
+      }
+    }
+  }
+}
+
+GBuffer gbuffer_from_normals(const cv::Mat& normals, const cv::Mat& mask, int band) {
+  check_image(normals, "normals", CV_32FC3);
+  check_image(mask, "mask", CV_8UC1);
+  check_arg(mask.size() == normals.size(), "mask size", mask.size(), "the normal map's size " + to_display(normals.size()));
+  GBuffer gb;
+  gb.mask = cv::Mat(mask.size(), CV_8UC1);
+  gb.normals = cv::Mat(normals.size(), CV_32FC3, cv::Scalar(0, 0, 0));
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 0; x < mask.cols; ++x) {
+      const bool in = mask.at<std::uint8_t>(y, x) != 0;
+      gb.mask.at<std::uint8_t>(y, x) = in ? 255 : 0;
+      if (!in) continue;
+      const cv::Vec3f n = normals.at<cv::Vec3f>(y, x);
+      const float len = std::sqrt(n.dot(n));
+      if (!std::isfinite(len)) fail_arg("normal at " + pixel_name(x, y), "not finite", "finite values");
+      if (len < 0.8f || len > 1.2f) {
+        fail_arg("normal at " + pixel_name(x, y), std::to_string(len) + " long", "a unit normal (length 0.8 to 1.2 is renormalised)");
+      }
+      gb.normals.at<cv::Vec3f>(y, x) = n / len;
+    }
+  }
+  check_arg(cv::countNonZero(gb.mask) > 0, "mask", "empty", "at least one object pixel");
+  compute_silhouette_band(gb, band);
+  return gb;
+}
+
+GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path, int band) {
+  cv::Mat alpha;
+  cv::Mat stored = load_rgb32f(normals_path, &alpha);  // [0,1] for PNG, raw for EXR
+  const bool is_float_file = [&] {
+    const std::string ext = normals_path.substr(normals_path.find_last_of('.') + 1);
+    return ext == "exr" || ext == "EXR";
+  }();
+  cv::Mat mask;
+  if (!mask_path.empty()) {
+    mask = load_gray8(mask_path);
+    if (mask.size() != stored.size()) {
+      fail_input("mask", mask_path, "is " + to_display(mask.size()) + " but the normal map is " + to_display(stored.size()));
+    }
+  } else if (!alpha.empty()) {
+    mask = alpha;
+  } else {
+    mask = cv::Mat(stored.size(), CV_8UC1);
+    for (int y = 0; y < stored.rows; ++y) {
+      for (int x = 0; x < stored.cols; ++x) {
+        const cv::Vec3f v = stored.at<cv::Vec3f>(y, x);
+        mask.at<std::uint8_t>(y, x) = (v[0] != 0.f || v[1] != 0.f || v[2] != 0.f) ? 255 : 0;
+      }
+    }
+  }
+  cv::Mat n = is_float_file ? stored : stored * 2.0 - 1.0;
+  n.convertTo(n, CV_32FC3);
+  try {
+    return gbuffer_from_normals(n, mask, band);
+  } catch (const std::invalid_argument& e) {
+    fail_input("normal map", normals_path, e.what());
+  }
+}
+
+cv::Mat encode_normals(const GBuffer& gb, int depth) {
+  check_arg(depth == CV_8U || depth == CV_16U, "depth", depth, "CV_8U or CV_16U");
+  const double scale = depth == CV_8U ? 255.0 : 65535.0;
+  cv::Mat out(gb.normals.size(), CV_MAKETYPE(depth, 3), cv::Scalar(0, 0, 0));
+  for (int y = 0; y < out.rows; ++y) {
+    for (int x = 0; x < out.cols; ++x) {
+      if (!gb.mask.at<std::uint8_t>(y, x)) continue;
+      const cv::Vec3f n = gb.normals.at<cv::Vec3f>(y, x);
+      for (int c = 0; c < 3; ++c) {
+        const double v = std::clamp(std::round((n[c] * 0.5 + 0.5) * scale), 0.0, scale);
+        if (depth == CV_8U) out.at<cv::Vec3b>(y, x)[c] = static_cast<std::uint8_t>(v);
+        else out.at<cv::Vec3w>(y, x)[c] = static_cast<std::uint16_t>(v);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace ss
