@@ -8,4 +8,5 @@
 #include "ss/core/gbuffer.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/image_io.hpp"
+#include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"

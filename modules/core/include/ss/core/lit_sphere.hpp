@@ -1,0 +1,18 @@
+// The Lit Sphere (environment-map) image: every object pixel takes the atlas colour at its
+// normal, bilinearly interpolated (Sloan et al. 2001; the paper's initialisation, section 3.2).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "ss/core/atlas.hpp"
+#include "ss/core/gbuffer.hpp"
+
+namespace ss {
+
+// Bilinear sample of an RGB8 image at a sub-pixel position, clamped to the image.
+cv::Vec3b sample_bilinear(const cv::Mat& rgb8, cv::Point2d p);
+
+// CV_8UC3: object pixels from the atlas at normal_to_pixel(n, inset), others `background`.
+cv::Mat lit_sphere(const StyleAtlas& atlas, const GBuffer& gb, double inset, cv::Vec3b background);
+
+}  // namespace ss

@@ -1,0 +1,51 @@
+#include "ss/core/lit_sphere.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ss {
+namespace {
+
+TEST(LitSphere, BilinearInterpolatesAndClamps) {
+  cv::Mat img(2, 2, CV_8UC3);
+  img.at<cv::Vec3b>(0, 0) = {0, 0, 0};
+  img.at<cv::Vec3b>(0, 1) = {100, 0, 0};
+  img.at<cv::Vec3b>(1, 0) = {0, 100, 0};
+  img.at<cv::Vec3b>(1, 1) = {100, 100, 200};
+  EXPECT_EQ(sample_bilinear(img, {0.5, 0.5}), cv::Vec3b(50, 50, 50));
+  EXPECT_EQ(sample_bilinear(img, {1.0, 0.0}), cv::Vec3b(100, 0, 0));
+  EXPECT_EQ(sample_bilinear(img, {-5, 9}), cv::Vec3b(0, 100, 0));
+}
+
+TEST(LitSphere, SphereTargetReproducesTheAtlasAtIntegerPositions) {
+  // An atlas whose disc has radius 20; a target sphere of the same radius at inset 1 maps each
+  // target pixel exactly onto an atlas pixel, so the lit sphere is a copy of the disc.
+  cv::Mat img(61, 61, CV_8UC3);
+  cv::randu(img, 0, 256);
+  const StyleAtlas atlas = StyleAtlas::from_image(img, 30, 30, 20, 10, cv::Vec3b(1, 2, 3));
+  cv::Mat normals(41, 41, CV_32FC3, cv::Scalar(0, 0, 0)), mask(41, 41, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < 41; ++y)
+    for (int x = 0; x < 41; ++x) {
+      const double nx = (x - 20) / 20.0, ny = -(y - 20) / 20.0, rr = nx * nx + ny * ny;
+      if (rr >= 1) continue;
+      normals.at<cv::Vec3f>(y, x) = cv::Vec3f(float(nx), float(ny), float(std::sqrt(1 - rr)));
+      mask.at<uchar>(y, x) = 255;
+    }
+  const GBuffer gb = gbuffer_from_normals(normals, mask, 0);
+  const cv::Mat lit = lit_sphere(atlas, gb, 1.0, cv::Vec3b(9, 9, 9));
+  int mismatches = 0;
+  for (int y = 0; y < 41; ++y)
+    for (int x = 0; x < 41; ++x) {
+      if (!mask.at<uchar>(y, x)) {
+        EXPECT_EQ(lit.at<cv::Vec3b>(y, x), cv::Vec3b(9, 9, 9));
+        continue;
+      }
+      mismatches += lit.at<cv::Vec3b>(y, x) != atlas.rgb.at<cv::Vec3b>(y + 10, x + 10);
+    }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_THROW(lit_sphere(atlas, gb, 0.0, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ss
