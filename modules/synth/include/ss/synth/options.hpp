@@ -1,0 +1,76 @@
+// Options and result of the Style Spheres synthesis (Roy & Humphreys, sections 3.2 to 3.4).
+// Defaults reproduce the paper. The CLI flags of analogy_render and the Python attributes of
+// stylespheres.SynthOptions carry the same names as these fields.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include <opencv2/core.hpp>
+
+namespace ss::synth {
+
+// The initial output image: the lit-sphere (environment-map) image as in the paper, or seeded
+// noise as in Wei and Levoy.
+enum class Init { Envmap, Noise };
+
+// targeted: the paper's search, a small window around the atlas pixel at each pixel's normal.
+// envmap:   no synthesis; the output is the lit-sphere image (Lit Sphere / MatCap).
+// full-flann, full-exact: full-image Image Analogies (ss::analogy), for comparison.
+enum class Search { Targeted, Envmap, FullFlann, FullExact };
+
+enum class Weighting { Gaussian, Uniform };
+enum class Feature { Luminance, Rgb };
+// scanline: row by row; random: a seeded permutation; interval: every `interval`-th pixel of
+// every `interval`-th row, then the next offsets, until all are visited.
+enum class Order { Scanline, Random, Interval };
+
+struct Options {
+  Init init = Init::Envmap;
+  Search search = Search::Targeted;
+  int window = 5;           // search window in atlas pixels (odd, >= 1)
+  int patch = 5;            // neighbourhood compared, output pixels (odd, >= 1)
+  Weighting weighting = Weighting::Gaussian;
+  double sigma = 1.0;       // Gaussian sigma in px for the neighbourhood weights (see synth README)
+  Feature feature = Feature::Luminance;
+  Order order = Order::Scanline;
+  int interval = 4;         // step of the interval order
+  int passes = 1;           // sweeps over the object
+  bool silhouette = true;   // the separate silhouette pass over the band
+  int band = 10;            // silhouette band, px outside the object
+  double inset = 0.97;      // normal-to-atlas scale so that silhouettes land just inside the rim
+  std::uint64_t seed = 0;   // for noise init and random order
+  int threads = 1;          // 0 = all cores; the output is the same at any count
+
+  // Throws std::invalid_argument naming the field, its value and what was expected.
+  void check() const;
+};
+
+// What a run produced, for the output file, --dump and --stats.
+struct Result {
+  cv::Mat rgb;       // CV_8UC3 output; background pixels hold the atlas's paper colour
+  cv::Mat initial;   // CV_8UC3 the initial image the search started from
+  cv::Mat source;    // CV_32SC2 atlas pixel (x, y) each output pixel was copied from; (-1, -1) where none
+  cv::Mat coverage;  // CV_8UC1 255 where the output was drawn (object and, with silhouette on, band)
+  double init_ms = 0;
+  double synthesis_ms = 0;
+  double silhouette_ms = 0;
+  std::int64_t object_pixels = 0;
+  std::int64_t band_pixels = 0;
+};
+
+// Names used by the CLI, JSON stats and Python ("envmap", "full-flann", ...).
+std::string_view to_string(Init v);
+std::string_view to_string(Search v);
+std::string_view to_string(Weighting v);
+std::string_view to_string(Feature v);
+std::string_view to_string(Order v);
+// Parse a name; throw std::invalid_argument naming `field` and listing the accepted names.
+Init parse_init(std::string_view s, std::string_view field = "init");
+Search parse_search(std::string_view s, std::string_view field = "search");
+Weighting parse_weighting(std::string_view s, std::string_view field = "weighting");
+Feature parse_feature(std::string_view s, std::string_view field = "feature");
+Order parse_order(std::string_view s, std::string_view field = "order");
+
+}  // namespace ss::synth
