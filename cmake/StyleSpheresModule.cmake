@@ -20,6 +20,12 @@ if(SS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(SS_FUZZ)
+  # Coverage instrumentation for everything the fuzz targets link (libFuzzer's main only in fuzz/).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 function(ss_add_module)
   cmake_parse_arguments(M "" "NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(ss_${M_NAME} STATIC ${M_SOURCES})

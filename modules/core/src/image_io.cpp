@@ -282,8 +282,8 @@ void write_image(const std::string& path, const cv::Mat& img) {
   if (img.empty()) throw std::invalid_argument("write_image: empty image for '" + path + "'");
   std::string ext = std::filesystem::path(path).extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".exr") {
-    throw std::invalid_argument("output '" + path + "': extension '" + ext + "': expected .png, .jpg or .exr");
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".exr" && ext != ".bmp") {
+    throw std::invalid_argument("output '" + path + "': extension '" + ext + "': expected .png, .jpg, .bmp or .exr");
   }
   cv::Mat bgr;
   switch (img.channels()) {

@@ -43,7 +43,7 @@ cv::Mat load_rgb32f(const std::string& path, cv::Mat* alpha = nullptr);
 cv::Mat load_gray8(const std::string& path);
 
 // Writes an RGB (CV_8UC3, CV_16UC3), RGBA (CV_8UC4), gray (CV_8UC1, CV_16UC1) image, or float
-// RGB (CV_32FC3) as EXR, atomically. The format follows the extension (.png, .jpg, .exr).
+// RGB (CV_32FC3) as EXR, atomically. The format follows the extension (.png, .jpg, .bmp, .exr).
 void write_image(const std::string& path, const cv::Mat& img);
 
 }  // namespace ss

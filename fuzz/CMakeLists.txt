@@ -1,0 +1,35 @@
+# libFuzzer targets (clang only): cmake -DSS_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
+# scripts/fuzz.sh builds them and runs each for a bounded time. What they find is fixed and kept in
+# fuzz/regressions/<target>/, which the regression test below replays in every normal build.
+
+set(SS_FUZZ_TARGETS image_loader atlas_reader)
+if(TARGET ss_mesh)
+  list(APPEND SS_FUZZ_TARGETS mesh_loader)
+endif()
+
+if(SS_FUZZ)
+  add_executable(fuzz_make_seeds make_seeds.cpp)
+  target_link_libraries(fuzz_make_seeds PRIVATE ss::core)
+endif()
+
+foreach(t ${SS_FUZZ_TARGETS})
+  set(deps ss::core)
+  if(t STREQUAL "mesh_loader")
+    set(deps ss::mesh)
+  endif()
+  if(SS_FUZZ)
+    add_executable(fuzz_${t} targets/${t}.cpp)
+    target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(fuzz_${t} PRIVATE ${deps})
+  endif()
+  if(SS_BUILD_TESTS)
+    # The same entry point driven by a plain main() over the saved inputs: every normal build
+    # (and the sanitizer build) replays what the fuzzers found.
+    add_executable(replay_${t} targets/${t}.cpp replay_main.cpp)
+    target_link_libraries(replay_${t} PRIVATE ${deps})
+    ss_warnings(replay_${t})
+    add_test(NAME fuzz.replay.${t}
+      COMMAND replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
+  endif()
+endforeach()
