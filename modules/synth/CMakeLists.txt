@@ -1,0 +1,11 @@
+find_package(Threads REQUIRED)
+
+ss_add_module(NAME synth
+  SOURCES src/options.cpp src/synth.cpp
+  DEPS ss::core Threads::Threads)
+
+ss_add_test(synth
+  SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp
+  DEPS ss::synth)
+
+ss_add_benchmark(synth synth_bench SOURCES perf/synth_bench.cpp DEPS ss::synth)

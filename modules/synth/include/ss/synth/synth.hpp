@@ -1,0 +1,51 @@
+// Style Spheres synthesis (Roy & Humphreys, sections 3.2 to 3.4): the output starts as the
+// lit-sphere image; each object pixel, in the chosen order, is replaced by a copy of the atlas
+// pixel whose neighbourhood best matches the pixel's current neighbourhood, searched only in a
+// small window around the atlas pixel at the pixel's normal (BESTMATCH); then the silhouette band
+// is drawn in a separate pass, nearest the edge first, each band pixel searched around the atlas
+// rim point of its nearest silhouette pixel's normal, offset by its screen vector from it.
+//
+// Exact definitions (the tests hold the code to them):
+//  * Window centre of object pixel q: the atlas pixel nearest (std::lround) normal_to_pixel(n_q,
+//    inset), moved inward just enough that the whole window lies inside the atlas image.
+//  * Silhouette start of band pixel q with nearest object pixel s (screen direction d = unit
+//    (n_s.x, -n_s.y)): center + (radius - 0.5) d + (q - s). The object's last pixel s sits half a
+//    pixel inside the silhouette, so the silhouette itself lands on the drawn rim (radius): an
+//    outline drawn just outside the rim comes out just outside the model's outline.
+//  * Distance of atlas pixel k to output pixel q: D = sum over the patch offsets o in row-major
+//    order of w(o) * sum_c (S_c(k+o) - O_c(q+o))^2, accumulated in float, features in 0..255
+//    (luminance y = 0.299 r + 0.587 g + 0.114 b, or r, g, b). w is exp(-|o|^2 / (2 sigma^2))
+//    (gaussian) or 1 (uniform). The window centre is the first best; another candidate (window
+//    row-major) replaces it only when strictly closer.
+//  * What neighbourhoods read outside the object: the output image as it currently is. Beyond the
+//    object that is the band's initial image (the atlas sampled at each band pixel's silhouette
+//    start, when the silhouette pass is on), then what the silhouette pass drew, and the paper
+//    colour elsewhere; beyond the image edge, the paper colour. The atlas likewise holds what is
+//    drawn there, and the paper colour beyond its image edge.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ss/core/atlas.hpp"
+#include "ss/core/gbuffer.hpp"
+#include "ss/synth/options.hpp"
+
+namespace ss::synth {
+
+// Runs Style Spheres. Search::Envmap returns the initial image of the object unchanged (no
+// synthesis, no band). Search::FullFlann / FullExact are refused here (std::invalid_argument):
+// they live in ss::analogy::synthesize. The G-buffer's band is recomputed when it differs from
+// options.band. Throws std::invalid_argument for bad options, an unusable atlas or G-buffer, or a
+// window larger than the atlas; ss::Cancelled when cancellation is requested.
+Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& options);
+
+// Sub-pixel atlas point where the silhouette pass starts for band pixel (x, y) (see above).
+cv::Point2d silhouette_start(const StyleAtlas& atlas, const GBuffer& gb, int x, int y);
+
+// Band pixels in the silhouette pass's order: increasing distance from the object, ties in
+// scan-line order.
+std::vector<cv::Point> band_order(const GBuffer& gb);
+
+}  // namespace ss::synth

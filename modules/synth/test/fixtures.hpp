@@ -1,0 +1,58 @@
+// Synthetic inputs for the synth tests: analytic shapes as G-buffers and atlases from images.
+#pragma once
+
+#include <cmath>
+#include <functional>
+
+#include <opencv2/core.hpp>
+
+#include "ss/core/atlas.hpp"
+#include "ss/core/gbuffer.hpp"
+
+namespace ss::synth::testing {
+
+// Normals of an ellipsoid with semi-axes (a, b, c) (screen x, screen y, depth) centred at (cx, cy)
+// in a W x H image; the mask is the ellipse's pixel centres inside.
+inline GBuffer ellipsoid(int W, int H, double cx, double cy, double a, double b, double c, int band = 10) {
+  cv::Mat normals(H, W, CV_32FC3, cv::Scalar(0, 0, 0)), mask(H, W, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const double X = (x - cx) / a, Y = -(y - cy) / b, rr = X * X + Y * Y;
+      if (rr >= 1.0) continue;
+      const double Z = std::sqrt(1.0 - rr);
+      cv::Vec3d n(X / a, Y / b, Z / c);
+      n /= cv::norm(n);
+      normals.at<cv::Vec3f>(y, x) = cv::Vec3f(n);
+      mask.at<uchar>(y, x) = 255;
+    }
+  }
+  return gbuffer_from_normals(normals, mask, band);
+}
+
+inline GBuffer sphere(int W, int H, double cx, double cy, double r, int band = 10) {
+  return ellipsoid(W, H, cx, cy, r, r, r, band);
+}
+
+// An atlas of size (2 (r + margin) + 1)^2 whose every pixel is colour_at(x, y, normal, inside):
+// the normal is the sphere's at that pixel (the rim normal beyond the disc).
+inline StyleAtlas atlas_from(int r, int margin, cv::Vec3b background,
+                             const std::function<cv::Vec3b(int, int, cv::Vec3d, bool)>& colour_at) {
+  const int S = 2 * (r + margin) + 1;
+  StyleAtlas a;
+  a.rgb = cv::Mat(S, S, CV_8UC3);
+  a.center = {double(r + margin), double(r + margin)};
+  a.radius = r;
+  a.margin = margin;
+  a.background = background;
+  for (int y = 0; y < S; ++y) {
+    for (int x = 0; x < S; ++x) {
+      const cv::Vec3d n = a.pixel_to_normal({double(x), double(y)});
+      const bool inside = std::hypot(x - a.center.x, y - a.center.y) < r;
+      a.rgb.at<cv::Vec3b>(y, x) = colour_at(x, y, n, inside);
+    }
+  }
+  a.check();
+  return a;
+}
+
+}  // namespace ss::synth::testing

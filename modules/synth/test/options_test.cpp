@@ -1,0 +1,78 @@
+#include "ss/synth/options.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace ss::synth {
+namespace {
+
+std::string message_of(const Options& o) {
+  try {
+    o.check();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Options, DefaultsAreThePapersAndValid) {
+  const Options o;
+  EXPECT_NO_THROW(o.check());
+  EXPECT_EQ(o.init, Init::Envmap);
+  EXPECT_EQ(o.search, Search::Targeted);
+  EXPECT_EQ(o.window, 5);
+  EXPECT_EQ(o.patch, 5);
+  EXPECT_EQ(o.weighting, Weighting::Gaussian);
+  EXPECT_EQ(o.feature, Feature::Luminance);
+  EXPECT_EQ(o.order, Order::Scanline);
+  EXPECT_EQ(o.passes, 1);
+  EXPECT_TRUE(o.silhouette);
+  EXPECT_EQ(o.band, 10);
+}
+
+TEST(Options, RefusesNonsenseNamingTheField) {
+  Options o;
+  o.window = 4;
+  EXPECT_EQ(message_of(o), "window = 4: expected an odd number from 1 to 31");
+  o = {};
+  o.patch = 0;
+  EXPECT_NE(message_of(o).find("patch = 0"), std::string::npos);
+  o = {};
+  o.band = -1;
+  EXPECT_NE(message_of(o).find("band = -1"), std::string::npos);
+  o = {};
+  o.sigma = 0;
+  EXPECT_NE(message_of(o).find("sigma"), std::string::npos);
+  o = {};
+  o.inset = 1.5;
+  EXPECT_NE(message_of(o).find("inset"), std::string::npos);
+  o = {};
+  o.passes = 0;
+  EXPECT_NE(message_of(o).find("passes"), std::string::npos);
+  o = {};
+  o.threads = -2;
+  EXPECT_NE(message_of(o).find("threads"), std::string::npos);
+  o = {};
+  o.interval = 0;
+  EXPECT_NE(message_of(o).find("interval"), std::string::npos);
+}
+
+TEST(Options, NamesRoundTripAndUnknownNamesAreRefused) {
+  for (auto v : {Init::Envmap, Init::Noise}) EXPECT_EQ(parse_init(to_string(v)), v);
+  for (auto v : {Search::Targeted, Search::Envmap, Search::FullFlann, Search::FullExact}) EXPECT_EQ(parse_search(to_string(v)), v);
+  for (auto v : {Weighting::Gaussian, Weighting::Uniform}) EXPECT_EQ(parse_weighting(to_string(v)), v);
+  for (auto v : {Feature::Luminance, Feature::Rgb}) EXPECT_EQ(parse_feature(to_string(v)), v);
+  for (auto v : {Order::Scanline, Order::Random, Order::Interval}) EXPECT_EQ(parse_order(to_string(v)), v);
+  EXPECT_EQ(to_string(Search::FullFlann), "full-flann");
+  try {
+    parse_search("flann");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "search = 'flann': expected one of targeted | envmap | full-flann | full-exact");
+  }
+  EXPECT_THROW(parse_order("Scanline", "--order"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ss::synth

@@ -1,0 +1,158 @@
+// Quality: a procedural style (toon shading, screen-space hatching in the shadows, paper grain, and
+// a variant with a red outline drawn just outside the rim) drawn on a sphere makes the atlas and
+// drawn on an ellipsoid makes the ground truth. Style Spheres, rendering the ellipsoid from the
+// sphere, must come closer to the ground truth's fine texture than the lit-sphere image does, and
+// must put the outline just outside the ellipsoid's silhouette.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+#include "fixtures.hpp"
+#include "ss/core/image.hpp"
+#include "ss/core/image_io.hpp"
+#include "ss/core/lit_sphere.hpp"
+#include "ss/synth/synth.hpp"
+
+namespace ss::synth {
+namespace {
+
+constexpr int kOutline = 3;                       // outline width, px beyond the rim / silhouette
+const cv::Vec3b kRed(200, 30, 30);
+
+double grain(int x, int y) {  // screen-space paper grain in [-18, 18], a fixed hash of the pixel
+  std::uint32_t h = static_cast<std::uint32_t>(x) * 73856093u ^ static_cast<std::uint32_t>(y) * 19349663u;
+  h ^= h >> 13;
+  h *= 0x5bd1e995u;
+  h ^= h >> 15;
+  return (h % 1000) / 999.0 * 36.0 - 18.0;
+}
+
+cv::Vec3b style(int x, int y, const cv::Vec3d& n, bool inside) {
+  double v;
+  if (inside) {
+    const cv::Vec3d L = cv::normalize(cv::Vec3d(-0.4, 0.5, 0.77));
+    const double t = n.dot(L);
+    v = t > 0.7 ? 235 : t > 0.3 ? 160 : 95;
+    if (v < 200 && (x + y) % 6 < 2) v *= 0.5;  // diagonal hatching in the darker tones
+  } else {
+    v = 240;
+  }
+  const auto g = static_cast<uchar>(std::clamp(std::lround(v + grain(x, y)), 0l, 255l));
+  return {g, g, g};
+}
+
+bool is_red(const cv::Vec3b& p) { return p[0] > p[1] + 100; }
+
+StyleAtlas make_atlas(bool outline) {
+  const int r = 64;
+  StyleAtlas a = testing::atlas_from(r, 16, {240, 240, 240}, [&](int x, int y, cv::Vec3d n, bool inside) {
+    return style(x, y, n, inside);
+  });
+  if (outline) {
+    for (int y = 0; y < a.rgb.rows; ++y)
+      for (int x = 0; x < a.rgb.cols; ++x) {
+        const double d = std::hypot(x - a.center.x, y - a.center.y);
+        if (d >= r && d < r + kOutline) a.rgb.at<cv::Vec3b>(y, x) = kRed;
+      }
+  }
+  return a;
+}
+
+GBuffer shape() { return testing::ellipsoid(260, 200, 130, 100, 105, 75, 60); }
+
+cv::Mat ground_truth(const GBuffer& gb, bool outline) {
+  cv::Mat img(gb.size(), CV_8UC3);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const bool in = gb.mask.at<uchar>(y, x) != 0;
+      img.at<cv::Vec3b>(y, x) = style(x, y, cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), in);
+      if (outline && !in && gb.band_distance.at<float>(y, x) <= kOutline) img.at<cv::Vec3b>(y, x) = kRed;
+    }
+  return img;
+}
+
+// Mean square of the luminance's band-pass (scales of about 1 to 4 px: the image minus its
+// Gaussian blur at sigma 2) over the object shrunk by 8 px.
+double band_energy(const cv::Mat& rgb, const cv::Mat& mask) {
+  const cv::Mat y = luminance(rgb);
+  cv::Mat blur, inner;
+  cv::GaussianBlur(y, blur, cv::Size(0, 0), 2.0);
+  cv::erode(mask, inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(17, 17)));
+  const cv::Mat d = y - blur;
+  double sum = 0;
+  int n = 0;
+  for (int r = 0; r < y.rows; ++r)
+    for (int c = 0; c < y.cols; ++c)
+      if (inner.at<uchar>(r, c)) {
+        sum += d.at<float>(r, c) * d.at<float>(r, c);
+        ++n;
+      }
+  return sum / n;
+}
+
+void maybe_dump(const std::string& name, const cv::Mat& img) {
+  if (const char* dir = std::getenv("SS_TEST_DUMP")) write_image(std::string(dir) + "/" + name + ".png", img);
+}
+
+TEST(Quality, FineTextureComesCloserToTheGroundTruthThanTheLitSphere) {
+  const StyleAtlas atlas = make_atlas(false);
+  const GBuffer gb = shape();
+  const cv::Mat truth = ground_truth(gb, false);
+  const Result res = synthesize(atlas, gb, Options{});
+  const double e_truth = band_energy(truth, gb.mask);
+  const double e_synth = band_energy(res.rgb, gb.mask);
+  const double e_lit = band_energy(res.initial, gb.mask);
+  maybe_dump("quality_truth", truth);
+  maybe_dump("quality_synth", res.rgb);
+  maybe_dump("quality_lit", res.initial);
+  RecordProperty("energy_truth", std::to_string(e_truth));
+  RecordProperty("energy_synth", std::to_string(e_synth));
+  RecordProperty("energy_lit", std::to_string(e_lit));
+  std::printf("band-pass energy: truth %.1f  synth %.1f  lit sphere %.1f\n", e_truth, e_synth, e_lit);
+  EXPECT_LT(std::abs(e_synth - e_truth), 0.5 * std::abs(e_lit - e_truth));
+  EXPECT_LT(std::abs(e_synth - e_truth), 0.25 * e_truth);
+}
+
+TEST(Quality, OutlineDrawnJustOutsideTheRimComesOutJustOutsideTheSilhouette) {
+  const StyleAtlas atlas = make_atlas(true);
+  const GBuffer gb = shape();
+  maybe_dump("outline_truth", ground_truth(gb, true));
+  Options o;
+  const Result res = synthesize(atlas, gb, o);
+  maybe_dump("outline_synth", res.rgb);
+  int near = 0, near_red = 0, far = 0, far_red = 0, object = 0, object_red = 0;
+  for (int y = 0; y < gb.mask.rows; ++y)
+    for (int x = 0; x < gb.mask.cols; ++x) {
+      const bool red = is_red(res.rgb.at<cv::Vec3b>(y, x));
+      const float d = gb.band_distance.at<float>(y, x);
+      if (gb.mask.at<uchar>(y, x)) {
+        ++object;
+        object_red += red;
+      } else if (d <= kOutline - 0.5f) {
+        ++near;
+        near_red += red;
+      } else if (d >= kOutline + 2 && d <= o.band) {
+        ++far;
+        far_red += red;
+      }
+    }
+  std::printf("outline: red in band d<=2.5 %d/%d, d>=5 %d/%d, inside %d/%d\n", near_red, near, far_red, far,
+              object_red, object);
+  EXPECT_GT(near_red, 0.9 * near);    // the outline is there, just outside the silhouette
+  EXPECT_LT(far_red, 0.02 * far);     // and not beyond it
+  EXPECT_LT(object_red, 0.002 * object);  // nor inside the object
+  // Without the silhouette pass, the band stays paper.
+  o.silhouette = false;
+  const Result off = synthesize(atlas, gb, o);
+  int off_red = 0;
+  for (int y = 0; y < gb.mask.rows; ++y)
+    for (int x = 0; x < gb.mask.cols; ++x) off_red += is_red(off.rgb.at<cv::Vec3b>(y, x));
+  EXPECT_LT(off_red, 0.002 * object);
+}
+
+}  // namespace
+}  // namespace ss::synth

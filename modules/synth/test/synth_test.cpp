@@ -1,0 +1,311 @@
+#include "ss/synth/synth.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "fixtures.hpp"
+#include "ss/core/image.hpp"
+#include "ss/core/lit_sphere.hpp"
+#include "ss/core/rng.hpp"
+
+namespace ss::synth {
+namespace {
+
+using testing::atlas_from;
+using testing::ellipsoid;
+
+// ---- A plain, slow reference of the whole algorithm, written from the paper and synth.hpp ----
+
+cv::Vec3b pixel_or(const cv::Mat& img, int x, int y, cv::Vec3b outside) {
+  if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) return outside;
+  return img.at<cv::Vec3b>(y, x);
+}
+
+cv::Point2d reference_start(const StyleAtlas& A, const GBuffer& gb, int x, int y) {
+  const cv::Vec2i s = gb.nearest.at<cv::Vec2i>(y, x);
+  const cv::Vec3f n = gb.normals.at<cv::Vec3f>(s[1], s[0]);
+  double dx = n[0], dy = -n[1];
+  if (std::hypot(dx, dy) < 1e-6) {
+    dx = x - s[0];
+    dy = y - s[1];
+  }
+  const double len = std::hypot(dx, dy);
+  return {A.center.x + (A.radius - 0.5) * dx / len + (x - s[0]),
+          A.center.y + (A.radius - 0.5) * dy / len + (y - s[1])};
+}
+
+float reference_distance(const StyleAtlas& A, const cv::Mat& out, cv::Point k, cv::Point q, const Options& o) {
+  const int h = o.patch / 2;
+  float sum = 0.f;
+  for (int dy = -h; dy <= h; ++dy) {
+    for (int dx = -h; dx <= h; ++dx) {
+      const float w = o.weighting == Weighting::Uniform
+                          ? 1.f
+                          : static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma)));
+      const cv::Vec3b s = pixel_or(A.rgb, k.x + dx, k.y + dy, A.background);
+      const cv::Vec3b t = pixel_or(out, q.x + dx, q.y + dy, A.background);
+      if (o.feature == Feature::Luminance) {
+        const float d = luminance(s) - luminance(t);
+        sum += w * (d * d);
+      } else {
+        const float d0 = float(s[0]) - float(t[0]), d1 = float(s[1]) - float(t[1]), d2 = float(s[2]) - float(t[2]);
+        sum += w * (d0 * d0 + d1 * d1 + d2 * d2);
+      }
+    }
+  }
+  return sum;
+}
+
+cv::Point reference_bestmatch(const StyleAtlas& A, const cv::Mat& out, cv::Point q, cv::Point2d p, const Options& o) {
+  const int wh = o.window / 2;
+  const cv::Point c(std::clamp<int>(int(std::lround(p.x)), wh, A.rgb.cols - 1 - wh),
+                    std::clamp<int>(int(std::lround(p.y)), wh, A.rgb.rows - 1 - wh));
+  cv::Point b = c;
+  float best = reference_distance(A, out, c, q, o);
+  for (int dy = -wh; dy <= wh; ++dy) {
+    for (int dx = -wh; dx <= wh; ++dx) {
+      const float d = reference_distance(A, out, c + cv::Point(dx, dy), q, o);
+      if (d < best) {
+        best = d;
+        b = c + cv::Point(dx, dy);
+      }
+    }
+  }
+  return b;
+}
+
+cv::Mat reference_synthesize(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
+  cv::Mat out = lit_sphere(A, gb, o.inset, A.background);
+  std::vector<cv::Point> band;
+  for (int y = 0; y < gb.mask.rows; ++y)
+    for (int x = 0; x < gb.mask.cols; ++x)
+      if (o.silhouette && gb.in_band(x, y)) band.emplace_back(x, y);
+  std::stable_sort(band.begin(), band.end(), [&](cv::Point a, cv::Point b) {
+    return gb.band_distance.at<float>(a) < gb.band_distance.at<float>(b);
+  });
+  for (cv::Point q : band) out.at<cv::Vec3b>(q) = sample_bilinear(A.rgb, reference_start(A, gb, q.x, q.y));
+  for (int pass = 0; pass < o.passes; ++pass) {
+    for (int y = 0; y < out.rows; ++y) {
+      for (int x = 0; x < out.cols; ++x) {
+        if (!gb.mask.at<uchar>(y, x)) continue;
+        const cv::Point2d p = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset);
+        out.at<cv::Vec3b>(y, x) = A.rgb.at<cv::Vec3b>(reference_bestmatch(A, out, {x, y}, p, o));
+      }
+    }
+    for (cv::Point q : band) {
+      out.at<cv::Vec3b>(q) = A.rgb.at<cv::Vec3b>(reference_bestmatch(A, out, q, reference_start(A, gb, q.x, q.y), o));
+    }
+  }
+  return out;
+}
+
+// ---- Random small inputs ----
+
+StyleAtlas random_atlas(std::uint64_t seed, int r, int margin, int levels) {
+  Rng rng(seed);
+  return atlas_from(r, margin, {240, 235, 220}, [&](int, int, cv::Vec3d, bool) {
+    cv::Vec3b p;
+    for (int c = 0; c < 3; ++c) p[c] = static_cast<uchar>(rng.below(levels) * (255 / (levels - 1)));
+    return p;
+  });
+}
+
+GBuffer random_shape(std::uint64_t seed, int W, int H) {
+  Rng rng(seed);
+  const double a = rng.uniform(6, W / 2.0 - 3), b = rng.uniform(6, H / 2.0 - 3);
+  GBuffer gb = ellipsoid(W, H, rng.uniform(W / 2.0 - 3, W / 2.0 + 3), rng.uniform(H / 2.0 - 3, H / 2.0 + 3), a, b,
+                         rng.uniform(5, 20), 4);
+  // Jitter the normals so that the mapping to the atlas is irregular.
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (!gb.mask.at<uchar>(y, x)) continue;
+      cv::Vec3f& n = gb.normals.at<cv::Vec3f>(y, x);
+      n += cv::Vec3f(float(rng.uniform(-0.15, 0.15)), float(rng.uniform(-0.15, 0.15)), 0.f);
+      if (n[2] < 0.05f) n[2] = 0.05f;
+      n /= float(cv::norm(n));
+    }
+  return gb;
+}
+
+TEST(Synth, FastMatcherEqualsBruteForceReferencePixelForPixel) {
+  int cases = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const StyleAtlas A = random_atlas(seed, 12, 4, seed % 2 ? 256 : 3);  // 3 levels: many ties
+    const GBuffer gb = random_shape(seed + 100, 34, 28);
+    for (int variant = 0; variant < 6; ++variant) {
+      Options o;
+      o.band = 4;
+      o.window = std::array{5, 3, 1, 5, 7, 5}[variant];
+      o.patch = std::array{5, 3, 5, 1, 5, 7}[variant];
+      o.weighting = variant == 1 ? Weighting::Uniform : Weighting::Gaussian;
+      o.feature = variant == 3 || variant == 4 ? Feature::Rgb : Feature::Luminance;
+      o.silhouette = variant != 2;
+      o.sigma = variant == 4 ? 2.5 : 1.0;
+      o.passes = variant == 5 ? 2 : 1;
+      o.inset = variant == 5 ? 0.9 : 0.97;
+      const Result res = synthesize(A, gb, o);
+      const cv::Mat ref = reference_synthesize(A, gb, o);
+      ASSERT_EQ(cv::norm(res.rgb, ref, cv::NORM_INF), 0.0) << "seed " << seed << " variant " << variant;
+      ++cases;
+    }
+  }
+  EXPECT_EQ(cases, 36);
+}
+
+TEST(Synth, OneByOneWindowWithoutSilhouetteIsNearestPixelLitSphere) {
+  const StyleAtlas A = random_atlas(7, 20, 6, 256);
+  const GBuffer gb = random_shape(8, 60, 50);
+  Options o;
+  o.window = 1;
+  o.silhouette = false;
+  const Result res = synthesize(A, gb, o);
+  int mismatches = 0, object = 0;
+  for (int y = 0; y < gb.mask.rows; ++y)
+    for (int x = 0; x < gb.mask.cols; ++x) {
+      const cv::Vec3b got = res.rgb.at<cv::Vec3b>(y, x);
+      if (!gb.mask.at<uchar>(y, x)) {
+        mismatches += got != A.background;
+        continue;
+      }
+      ++object;
+      const cv::Point2d p = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset);
+      mismatches += got != A.rgb.at<cv::Vec3b>(int(std::lround(p.y)), int(std::lround(p.x)));
+    }
+  EXPECT_GT(object, 500);
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST(Synth, EveryDrawnPixelIsAnExactCopyOfTheAtlasPixelInTheSourceMap) {
+  const StyleAtlas A = random_atlas(9, 24, 12, 256);
+  const GBuffer gb = random_shape(10, 80, 64);
+  for (Feature f : {Feature::Luminance, Feature::Rgb}) {
+    Options o;
+    o.band = gb.band;
+    o.feature = f;
+    const Result res = synthesize(A, gb, o);
+    std::int64_t drawn = 0, bad = 0, band = 0;
+    for (int y = 0; y < gb.mask.rows; ++y)
+      for (int x = 0; x < gb.mask.cols; ++x) {
+        const bool in_object = gb.mask.at<uchar>(y, x) != 0, in_band = gb.in_band(x, y);
+        const cv::Vec2i s = res.source.at<cv::Vec2i>(y, x);
+        EXPECT_EQ(res.coverage.at<uchar>(y, x) != 0, in_object || in_band);
+        if (!in_object && !in_band) {
+          bad += s[0] != -1 || res.rgb.at<cv::Vec3b>(y, x) != A.background;
+          continue;
+        }
+        ++drawn;
+        band += in_band;
+        bad += s[0] < 0 || s[1] < 0 || s[0] >= A.rgb.cols || s[1] >= A.rgb.rows ||
+               res.rgb.at<cv::Vec3b>(y, x) != A.rgb.at<cv::Vec3b>(s[1], s[0]);
+      }
+    EXPECT_EQ(bad, 0);
+    EXPECT_EQ(drawn, res.object_pixels + res.band_pixels);
+    EXPECT_EQ(band, res.band_pixels);
+    EXPECT_GT(res.band_pixels, 100);
+  }
+}
+
+TEST(Synth, SameSeedSameBytesAtAnyThreadCount) {
+  const StyleAtlas A = random_atlas(11, 30, 12, 256);
+  const GBuffer gb = random_shape(12, 120, 90);
+  for (Order order : {Order::Scanline, Order::Random, Order::Interval}) {
+    for (Init init : {Init::Envmap, Init::Noise}) {
+      Options o;
+      o.order = order;
+      o.init = init;
+      o.seed = 42;
+      o.passes = 2;
+      o.threads = 1;
+      const Result one = synthesize(A, gb, o);
+      for (int t : {2, 3, 8, 0}) {
+        o.threads = t;
+        const Result many = synthesize(A, gb, o);
+        EXPECT_EQ(cv::norm(one.rgb, many.rgb, cv::NORM_INF), 0.0) << to_string(order) << " threads " << t;
+        EXPECT_EQ(cv::norm(one.source, many.source, cv::NORM_INF), 0.0);
+      }
+    }
+  }
+}
+
+TEST(Synth, EveryFlagThatChangesTheMethodChangesTheOutput) {
+  const StyleAtlas A = random_atlas(13, 30, 14, 256);
+  const GBuffer gb = random_shape(14, 100, 80);
+  const Options base;
+  const cv::Mat ref = synthesize(A, gb, base).rgb;
+  auto differs = [&](auto&& tweak) {
+    Options o = base;
+    tweak(o);
+    return cv::norm(ref, synthesize(A, gb, o).rgb, cv::NORM_L1) > 0;
+  };
+  EXPECT_TRUE(differs([](Options& o) { o.init = Init::Noise; }));
+  EXPECT_TRUE(differs([](Options& o) { o.search = Search::Envmap; }));
+  EXPECT_TRUE(differs([](Options& o) { o.window = 3; }));
+  EXPECT_TRUE(differs([](Options& o) { o.patch = 3; }));
+  EXPECT_TRUE(differs([](Options& o) { o.weighting = Weighting::Uniform; }));
+  EXPECT_TRUE(differs([](Options& o) { o.sigma = 3.0; }));
+  EXPECT_TRUE(differs([](Options& o) { o.feature = Feature::Rgb; }));
+  EXPECT_TRUE(differs([](Options& o) { o.order = Order::Random; }));
+  EXPECT_TRUE(differs([](Options& o) { o.order = Order::Interval; }));
+  EXPECT_TRUE(differs([](Options& o) { o.order = Order::Interval; o.interval = 2; }) );
+  EXPECT_TRUE(differs([](Options& o) { o.passes = 2; }));
+  EXPECT_TRUE(differs([](Options& o) { o.silhouette = false; }));
+  EXPECT_TRUE(differs([](Options& o) { o.band = 5; }));
+  EXPECT_TRUE(differs([](Options& o) { o.inset = 0.9; }));
+  // The seed matters where randomness is used, and only there.
+  Options r = base;
+  r.order = Order::Random;
+  r.seed = 1;
+  const cv::Mat r1 = synthesize(A, gb, r).rgb;
+  r.seed = 2;
+  EXPECT_GT(cv::norm(r1, synthesize(A, gb, r).rgb, cv::NORM_L1), 0);
+  Options s = base;
+  s.seed = 99;
+  EXPECT_EQ(cv::norm(ref, synthesize(A, gb, s).rgb, cv::NORM_INF), 0);
+}
+
+TEST(Synth, EnvmapSearchIsTheLitSphereImage) {
+  const StyleAtlas A = random_atlas(15, 20, 8, 256);
+  const GBuffer gb = random_shape(16, 60, 50);
+  Options o;
+  o.search = Search::Envmap;
+  const Result res = synthesize(A, gb, o);
+  EXPECT_EQ(cv::norm(res.rgb, lit_sphere(A, gb, o.inset, A.background), cv::NORM_INF), 0);
+  EXPECT_EQ(res.band_pixels, 0);
+}
+
+TEST(Synth, RefusesWhatItCannotDo) {
+  const StyleAtlas A = random_atlas(17, 6, 1, 256);  // 15 x 15 atlas
+  const GBuffer gb = random_shape(18, 30, 30);
+  Options o;
+  o.window = 17;
+  try {
+    synthesize(A, gb, o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "window = 17: expected at most the atlas's smaller side, 15 px");
+  }
+  o = {};
+  o.search = Search::FullFlann;
+  EXPECT_THROW(synthesize(A, gb, o), std::invalid_argument);
+  o = {};
+  o.patch = 2;
+  EXPECT_THROW(synthesize(A, gb, o), std::invalid_argument);
+  GBuffer empty = gb;
+  empty.mask.setTo(0);
+  EXPECT_THROW(synthesize(A, empty, Options{}), std::invalid_argument);
+}
+
+TEST(Synth, SilhouettePassRunsNearestTheEdgeFirst) {
+  const GBuffer gb = random_shape(19, 40, 40);
+  const auto order = band_order(gb);
+  ASSERT_FALSE(order.empty());
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    EXPECT_LE(gb.band_distance.at<float>(order[i - 1]), gb.band_distance.at<float>(order[i]));
+  }
+}
+
+}  // namespace
+}  // namespace ss::synth
