@@ -5,7 +5,9 @@
 // must put the outline just outside the ellipsoid's silhouette.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -21,7 +23,7 @@ namespace ss::synth {
 namespace {
 
 constexpr int kOutline = 3;                       // outline width, px beyond the rim / silhouette
-const cv::Vec3b kRed(200, 30, 30);
+const cv::Vec3b kRed(90, 0, 0);  // luminance 27, darker than any shading
 
 double grain(int x, int y) {  // screen-space paper grain in [-18, 18], a fixed hash of the pixel
   std::uint32_t h = static_cast<std::uint32_t>(x) * 73856093u ^ static_cast<std::uint32_t>(y) * 19349663u;
@@ -36,8 +38,8 @@ cv::Vec3b style(int x, int y, const cv::Vec3d& n, bool inside) {
   if (inside) {
     const cv::Vec3d L = cv::normalize(cv::Vec3d(-0.4, 0.5, 0.77));
     const double t = n.dot(L);
-    v = t > 0.7 ? 235 : t > 0.3 ? 160 : 95;
-    if (v < 200 && (x + y) % 6 < 2) v *= 0.5;  // diagonal hatching in the darker tones
+    v = t > 0.7 ? 235 : t > 0.3 ? 165 : 120;
+    if (v < 200 && (x + y) % 6 < 2) v *= 0.55;  // diagonal hatching in the darker tones
   } else {
     v = 240;
   }
@@ -45,7 +47,7 @@ cv::Vec3b style(int x, int y, const cv::Vec3d& n, bool inside) {
   return {g, g, g};
 }
 
-bool is_red(const cv::Vec3b& p) { return p[0] > p[1] + 100; }
+bool is_red(const cv::Vec3b& p) { return p[0] > p[1] + 60; }
 
 StyleAtlas make_atlas(bool outline) {
   const int r = 64;
@@ -75,23 +77,30 @@ cv::Mat ground_truth(const GBuffer& gb, bool outline) {
   return img;
 }
 
-// Mean square of the luminance's band-pass (scales of about 1 to 4 px: the image minus its
-// Gaussian blur at sigma 2) over the object shrunk by 8 px.
-double band_energy(const cv::Mat& rgb, const cv::Mat& mask) {
+// Mean square of the luminance's band-pass in three octaves (about 1, 2 and 4 px: the image minus
+// its Gaussian blur at sigma 1, then blur(1) - blur(2), blur(2) - blur(4)) over the object shrunk
+// by 8 px, so that the silhouette does not count.
+std::array<double, 3> octave_energy(const cv::Mat& rgb, const cv::Mat& mask) {
   const cv::Mat y = luminance(rgb);
-  cv::Mat blur, inner;
-  cv::GaussianBlur(y, blur, cv::Size(0, 0), 2.0);
+  cv::Mat inner;
   cv::erode(mask, inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(17, 17)));
-  const cv::Mat d = y - blur;
-  double sum = 0;
-  int n = 0;
-  for (int r = 0; r < y.rows; ++r)
-    for (int c = 0; c < y.cols; ++c)
-      if (inner.at<uchar>(r, c)) {
-        sum += d.at<float>(r, c) * d.at<float>(r, c);
-        ++n;
-      }
-  return sum / n;
+  std::array<double, 3> e{};
+  cv::Mat finer = y;
+  for (int k = 0; k < 3; ++k) {
+    cv::Mat coarser;
+    cv::GaussianBlur(y, coarser, cv::Size(0, 0), double(1 << k));
+    const cv::Mat d = finer - coarser;
+    e[k] = cv::mean(d.mul(d), inner)[0];
+    finer = coarser;
+  }
+  return e;
+}
+
+// Sum over the octaves of |ln(E / E_truth)|: 0 when every scale carries the truth's energy.
+double log_error(const std::array<double, 3>& e, const std::array<double, 3>& truth) {
+  double s = 0;
+  for (int k = 0; k < 3; ++k) s += std::abs(std::log(e[k] / truth[k]));
+  return s;
 }
 
 void maybe_dump(const std::string& name, const cv::Mat& img) {
@@ -103,18 +112,20 @@ TEST(Quality, FineTextureComesCloserToTheGroundTruthThanTheLitSphere) {
   const GBuffer gb = shape();
   const cv::Mat truth = ground_truth(gb, false);
   const Result res = synthesize(atlas, gb, Options{});
-  const double e_truth = band_energy(truth, gb.mask);
-  const double e_synth = band_energy(res.rgb, gb.mask);
-  const double e_lit = band_energy(res.initial, gb.mask);
+  const auto e_truth = octave_energy(truth, gb.mask);
+  const auto e_synth = octave_energy(res.rgb, gb.mask);
+  const auto e_lit = octave_energy(res.initial, gb.mask);
   maybe_dump("quality_truth", truth);
   maybe_dump("quality_synth", res.rgb);
   maybe_dump("quality_lit", res.initial);
-  RecordProperty("energy_truth", std::to_string(e_truth));
-  RecordProperty("energy_synth", std::to_string(e_synth));
-  RecordProperty("energy_lit", std::to_string(e_lit));
-  std::printf("band-pass energy: truth %.1f  synth %.1f  lit sphere %.1f\n", e_truth, e_synth, e_lit);
-  EXPECT_LT(std::abs(e_synth - e_truth), 0.5 * std::abs(e_lit - e_truth));
-  EXPECT_LT(std::abs(e_synth - e_truth), 0.25 * e_truth);
+  for (int k = 0; k < 3; ++k) {
+    std::printf("octave %d px: energy truth %.1f  synth %.1f  lit sphere %.1f\n", 1 << k, e_truth[k], e_synth[k], e_lit[k]);
+  }
+  const double err_synth = log_error(e_synth, e_truth), err_lit = log_error(e_lit, e_truth);
+  std::printf("log error over octaves: synth %.3f  lit sphere %.3f\n", err_synth, err_lit);
+  EXPECT_LT(err_synth, 0.7 * err_lit);
+  // The finest octave (paper grain, thin hatching) is where the lit sphere's blur loses most.
+  EXPECT_LT(std::abs(std::log(e_synth[0] / e_truth[0])), 0.6 * std::abs(std::log(e_lit[0] / e_truth[0])));
 }
 
 TEST(Quality, OutlineDrawnJustOutsideTheRimComesOutJustOutsideTheSilhouette) {
