@@ -1,0 +1,99 @@
+#include "search.hpp"
+
+#include <limits>
+
+#include <flann/flann.hpp>
+
+#include "third_party/seeded_kdtree_index.h"
+
+namespace ss::analogy::detail {
+
+float distance2(const float* a, const float* b, int dims, float bound) {
+  float d = 0.f;
+  int i = 0;
+  // Blocks of 8 so the compiler vectorises; check the bound once per block.
+  for (; i + 8 <= dims; i += 8) {
+    float s = 0.f;
+    for (int k = 0; k < 8; ++k) {
+      const float t = a[i + k] - b[i + k];
+      s += t * t;
+    }
+    d += s;
+    if (d > bound) return d;
+  }
+  for (; i < dims; ++i) {
+    const float t = a[i] - b[i];
+    d += t * t;
+  }
+  return d;
+}
+
+namespace {
+
+class ExactSearch final : public NearestSearch {
+ public:
+  explicit ExactSearch(const FeatureTable& t) : t_(t) {}
+  int nearest(const float* q, float& dist2) const override {
+    int best = -1;
+    float bd = std::numeric_limits<float>::infinity();
+    for (int i = 0; i < t_.rows; ++i) {
+      const float d = distance2(t_.row(i), q, t_.dims, bd);
+      if (d < bd) {
+        bd = d;
+        best = i;
+      }
+    }
+    dist2 = bd;
+    return best;
+  }
+
+ private:
+  FeatureTable t_;
+};
+
+class FlannSearch final : public NearestSearch {
+ public:
+  FlannSearch(const FeatureTable& t, int trees, int checks, std::uint32_t seed)
+      : t_(t),
+        index_(flann::Matrix<float>(const_cast<float*>(t.data), static_cast<size_t>(t.rows),
+                                    static_cast<size_t>(t.dims)),
+               params(trees, seed)),
+        search_(checks) {
+    search_.cores = 1;
+    index_.buildIndex();
+  }
+
+  int nearest(const float* q, float& dist2) const override {
+    std::size_t idx = 0;
+    float d = 0.f;
+    flann::Matrix<float> query(const_cast<float*>(q), 1, static_cast<size_t>(t_.dims));
+    flann::Matrix<std::size_t> indices(&idx, 1, 1);
+    flann::Matrix<float> dists(&d, 1, 1);
+    index_.knnSearch(query, indices, dists, 1, search_);
+    dist2 = d;
+    return static_cast<int>(idx);
+  }
+
+ private:
+  static flann::IndexParams params(int trees, std::uint32_t seed) {
+    flann::KDTreeIndexParams p(trees);
+    p["seed"] = static_cast<int>(seed & 0x7fffffffu);
+    return p;
+  }
+  FeatureTable t_;
+  mutable flann::SeededKDTreeIndex<flann::L2<float>> index_;
+  flann::SearchParams search_;
+};
+
+}  // namespace
+
+std::unique_ptr<NearestSearch> make_exact_search(const FeatureTable& table) {
+  return std::make_unique<ExactSearch>(table);
+}
+
+std::unique_ptr<NearestSearch> make_flann_search(const FeatureTable& table, int trees, int checks,
+                                                 std::uint32_t seed) {
+  return std::make_unique<FlannSearch>(table, trees, checks, seed);
+}
+
+}  // namespace ss::analogy::detail
