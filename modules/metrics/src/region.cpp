@@ -28,6 +28,15 @@ cv::Mat band_region(const GBuffer& gb) {
   return r;
 }
 
+GBuffer gbuffer_from_mask(const cv::Mat& mask, int band) {
+  check_image(mask, "mask", CV_8UC1);
+  GBuffer gb;
+  cv::compare(mask, 0, gb.mask, cv::CMP_NE);
+  gb.normals = cv::Mat(mask.size(), CV_32FC3, cv::Scalar(0, 0, 0));
+  compute_silhouette_band(gb, band);
+  return gb;
+}
+
 void check_region(const cv::Mat& region, const char* name, cv::Size size) {
   check_image(region, name, CV_8UC1);
   if (region.size() != size) {

@@ -89,6 +89,15 @@ TEST(Compare, WithASourceMapAndJson) {
   EXPECT_DOUBLE_EQ(j["object"]["source"]["mean_run_length"].get<double>(), s.object.source->mean_run_length);
 }
 
+TEST(Compare, AMaskAloneGivesTheSameRegions) {
+  const GBuffer gb = sphere_gbuffer(48, 18, 5);
+  const GBuffer from_mask = gbuffer_from_mask(gb.mask, 5);
+  EXPECT_EQ(cv::norm(object_region(gb), object_region(from_mask), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(band_region(gb), band_region(from_mask), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::countNonZero(band_region(from_mask)), 0);
+  EXPECT_THROW(gbuffer_from_mask(cv::Mat(4, 4, CV_8UC3, cv::Scalar(0)), 5), std::invalid_argument);
+}
+
 TEST(Compare, RefusesMismatches) {
   const GBuffer gb = sphere_gbuffer(32, 10);
   const cv::Mat a = noise_image(32, 32, 10, 4), small = noise_image(31, 32, 10, 4);

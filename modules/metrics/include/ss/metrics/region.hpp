@@ -16,6 +16,10 @@ cv::Mat object_region(const GBuffer& gb);
 // std::invalid_argument when the band has not been computed (see ss::compute_silhouette_band).
 cv::Mat band_region(const GBuffer& gb);
 
+// A G-buffer with only a mask (non-zero = inside, CV_8UC1) and its silhouette band, for measuring
+// images that come without normals (ss_imgdiff, Python's metrics.compare with a mask).
+GBuffer gbuffer_from_mask(const cv::Mat& mask, int band = kDefaultBand);
+
 // Throws naming `name` unless `region` is a CV_8UC1 mask of the given size.
 void check_region(const cv::Mat& region, const char* name, cv::Size size);
 
