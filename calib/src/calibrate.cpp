@@ -1,0 +1,425 @@
+#include "ss/calib/calibrate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "internal.hpp"
+#include "ss/core/image.hpp"
+
+namespace ss::calib {
+
+using detail::Candidate;
+using detail::RayEdge;
+using detail::WorkImage;
+
+std::string_view to_string(Shape s) {
+  switch (s) {
+    case Shape::Auto: return "auto";
+    case Shape::Circle: return "circle";
+    case Shape::Ellipse: return "ellipse";
+  }
+  return "auto";
+}
+
+Shape parse_shape(std::string_view s, std::string_view field) {
+  if (s == "auto") return Shape::Auto;
+  if (s == "circle") return Shape::Circle;
+  if (s == "ellipse") return Shape::Ellipse;
+  fail_arg(field, to_display(s), "one of 'auto', 'circle', 'ellipse'");
+}
+
+void CalibOptions::check() const {
+  check_arg(size >= 16 && size <= 8192, "size", size, "an atlas disc diameter from 16 to 8192 px");
+  check_arg(margin >= kMinAtlasMargin && margin <= 1024, "margin", margin,
+            "14 to 1024 px (the silhouette pass needs band 10 + window half 2 + patch half 2)");
+  check_arg(rays >= 32 && rays <= 16384, "rays", rays, "32 to 16384");
+  check_arg(std::isfinite(huber_px) && huber_px > 0 && huber_px <= 100, "huber_px", huber_px, "a scale in (0, 100] px");
+  check_arg(std::isfinite(inlier_px) && inlier_px > 0 && inlier_px <= 100, "inlier_px", inlier_px, "(0, 100] px");
+  check_arg(min_support > 0 && min_support <= 1, "min_support", min_support, "a fraction in (0, 1]");
+  check_arg(ambiguity > 0 && ambiguity <= 1, "ambiguity", ambiguity, "a fraction in (0, 1]");
+  check_arg(min_radius_frac > 0 && min_radius_frac < 0.5, "min_radius_frac", min_radius_frac, "a fraction in (0, 0.5)");
+  check_arg(max_iterations >= 1 && max_iterations <= 10000, "max_iterations", max_iterations, "1 to 10000");
+  if (hint) {
+    check_arg(std::isfinite(hint->cx) && std::isfinite(hint->cy) && std::isfinite(hint->r) && hint->r >= 4,
+              "hint", cv::Vec3d(hint->cx, hint->cy, hint->r), "finite cx,cy,r with r >= 4 px");
+  }
+}
+
+namespace {
+
+struct Tracked {
+  bool ok = false;
+  WorkImage w;
+  Ellipse e;                          // tracking fit, work px
+  std::vector<RayEdge> edges;         // last pass: the points the fits use
+  std::vector<cv::Point2d> dropped;   // first-pass points off the consensus circle, work px
+  double support = 0;                 // fraction of rays with an inlier
+  double score = 0;                   // inlier edge strength per ray x sqrt(radius)
+};
+
+std::vector<cv::Point2d> points_of(const std::vector<RayEdge>& edges) {
+  std::vector<cv::Point2d> p;
+  p.reserve(edges.size());
+  for (const auto& e : edges) p.push_back(e.p);
+  return p;
+}
+
+// An ellipse fit that falls back to a circle when the arc is too short for an ellipse to be sane.
+Ellipse tracking_fit(const std::vector<cv::Point2d>& pts, bool circle, const Ellipse& prev) {
+  const Ellipse c = detail::fit_circle_lsq(pts);
+  if (circle || pts.size() < 12) return c;
+  const Ellipse e = detail::fit_ellipse_ams(pts);
+  const double r = prev.mean_radius();
+  if (!(e.b > 0.6 * e.a) || !std::isfinite(e.cx) || cv::norm(e.center() - prev.center()) > 0.3 * r ||
+      std::abs(e.mean_radius() - r) > 0.3 * r) {
+    return c;
+  }
+  return e;
+}
+
+std::vector<cv::Point2d> near(const std::vector<cv::Point2d>& pts, const Ellipse& e, double thr) {
+  std::vector<cv::Point2d> out;
+  for (const auto& p : pts) {
+    if (e.distance(p) < thr) out.push_back(p);
+  }
+  return out;
+}
+
+Tracked track(const cv::Mat& rgb8, const Candidate& cand, const CalibOptions& opt) {
+  Tracked t;
+  t.w = detail::make_work_image(rgb8, cand.center, cand.radius);
+  const Ellipse start = t.w.to_work(Ellipse::circle(cand.center.x, cand.center.y, cand.radius));
+  const bool circle = opt.shape == Shape::Circle;
+  const double r = start.a;
+  // Pass 1: a wide window; a consensus circle drops shadow edges, table edges and clutter.
+  auto edges = detail::gather_edges(t.w, start, opt.rays, 0.2 * r);
+  auto pts = points_of(edges);
+  const auto in = detail::ransac_circle(pts, std::max(2.0, 0.05 * r), 400);
+  if (in.size() < 12) return t;
+  std::vector<cv::Point2d> sub;
+  std::vector<char> keep(pts.size(), 0);
+  for (int i : in) {
+    sub.push_back(pts[i]);
+    keep[i] = 1;
+  }
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!keep[i]) t.dropped.push_back(pts[i]);
+  }
+  Ellipse e = tracking_fit(sub, circle, start);
+  for (double thr : {0.03 * r + 1.5, 0.015 * r + 1.5}) {
+    auto s = near(pts, e, thr);
+    if (s.size() < 12) return t;
+    e = tracking_fit(s, circle, e);
+  }
+  // Pass 2: around the tracked curve.
+  pts = points_of(detail::gather_edges(t.w, e, opt.rays, 0.05 * r + 3));
+  {
+    auto s = near(pts, e, 0.015 * r + 1.5);
+    if (s.size() < 12) return t;
+    e = tracking_fit(s, circle, e);
+  }
+  // Pass 3: a narrow window; these are the points the fits use.
+  t.edges = detail::gather_edges(t.w, e, opt.rays, 0.02 * r + 3);
+  int support = 0;
+  double strength = 0;
+  for (const auto& ed : t.edges) {
+    if (e.distance(ed.p) < opt.inlier_px) {
+      ++support;
+      strength += ed.strength;
+    }
+  }
+  t.e = e;
+  // Mean contrast per ray, times sqrt(radius): a highlight or a shading band inside the sphere can
+  // be as crisp as the rim, but the rim is the larger circle.
+  t.score = strength / opt.rays * std::sqrt(std::max(1.0, t.w.to_scan(e).mean_radius()));
+  t.support = static_cast<double>(support) / opt.rays;
+  t.ok = t.edges.size() >= 12;
+  return t;
+}
+
+double sum_sq_within(const std::vector<cv::Point2d>& pts, const Ellipse& e, double cap) {
+  double s = 0;
+  for (const auto& p : pts) s += std::pow(std::min(e.distance(p), cap), 2);
+  return s;
+}
+
+// An ellipse only when it clearly explains the points better than a circle: a visible
+// elongation and a BIC gain for its two extra parameters on the ellipse's inliers.
+bool ellipse_needed(const std::vector<cv::Point2d>& pts, const Ellipse& circle, const Ellipse& ellipse, double cap) {
+  if (1.0 - ellipse.b / ellipse.a < 0.002) return false;
+  const auto in = near(pts, ellipse, cap);
+  const double n = static_cast<double>(in.size());
+  if (n < 12) return false;
+  const double rss_c = sum_sq_within(in, circle, cap) + 1e-12, rss_e = sum_sq_within(in, ellipse, cap) + 1e-12;
+  return n * std::log(rss_c / rss_e) > 2 * 2 * std::log(n);
+}
+
+std::string describe(const Tracked& t) {
+  const Ellipse s = t.w.to_scan(t.e);
+  std::ostringstream os;
+  os.precision(0);
+  os << std::fixed << "(" << s.cx << ", " << s.cy << ", r " << s.mean_radius() << ")";
+  return os.str();
+}
+
+}  // namespace
+
+CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
+  opt.check();
+  check_image(rgb8, "image", CV_8UC3);
+  check_arg(rgb8.cols >= 32 && rgb8.rows >= 32, "image size", cv::Size(rgb8.cols, rgb8.rows), "at least 32x32 px");
+
+  std::vector<Candidate> cands;
+  if (opt.hint) {
+    const Hint& h = *opt.hint;
+    cands.push_back({{h.cx, h.cy}, h.r, 1.0});
+    for (const auto& c : detail::find_candidates(rgb8, opt.min_radius_frac, 8)) {
+      if (cv::norm(c.center - cv::Point2d(h.cx, h.cy)) < 0.4 * h.r && c.radius > 0.7 * h.r && c.radius < 1.4 * h.r) {
+        cands.push_back(c);
+      }
+    }
+    if (cands.size() > 3) cands.resize(3);
+  } else {
+    cands = detail::find_candidates(rgb8, opt.min_radius_frac, 8);
+  }
+  if (cands.empty()) throw NoSphereError("no sphere found: no round outline in the image");
+
+  std::vector<Tracked> tracked;
+  for (const auto& c : cands) {
+    Tracked t = track(rgb8, c, opt);
+    if (t.ok) tracked.push_back(std::move(t));
+  }
+  std::stable_sort(tracked.begin(), tracked.end(), [](const Tracked& a, const Tracked& b) { return a.score > b.score; });
+  // Overlapping discs are rival readings of one object (a sphere and its highlight, shading band or
+  // shadow): the best scoring one stands for them. Only separate discs can make it ambiguous.
+  std::vector<Tracked> distinct;
+  for (auto& t : tracked) {
+    const Ellipse s = t.w.to_scan(t.e);
+    bool dup = false;
+    for (const auto& d : distinct) {
+      const Ellipse ds = d.w.to_scan(d.e);
+      const double r = std::max(s.mean_radius(), ds.mean_radius());
+      (void)r;
+      if (cv::norm(s.center() - ds.center()) < 0.9 * (s.mean_radius() + ds.mean_radius())) dup = true;
+    }
+    if (!dup) distinct.push_back(std::move(t));
+  }
+  if (distinct.empty() || distinct[0].support < opt.min_support) {
+    std::ostringstream os;
+    os << "no sphere found: the best round outline";
+    if (!distinct.empty()) os << " " << describe(distinct[0]) << " has edges on only " << std::lround(100 * distinct[0].support) << "% of its rim";
+    else os << " could not be traced";
+    os << " (at least " << std::lround(100 * opt.min_support) << "% needed)";
+    throw NoSphereError(os.str());
+  }
+  const Tracked& best = distinct[0];
+  if (!opt.hint) {
+    const double rb = best.w.to_scan(best.e).mean_radius();
+    for (std::size_t i = 1; i < distinct.size(); ++i) {
+      const Tracked& o = distinct[i];
+      if (o.score >= opt.ambiguity * best.score && o.w.to_scan(o.e).mean_radius() >= 0.5 * rb) {
+        throw NoSphereError("ambiguous: several candidate spheres are about equally good, " + describe(best) +
+                            " and " + describe(o) + "; pass a hint (cx,cy,r) to choose");
+      }
+    }
+  }
+
+  // The fits, in work px.
+  const WorkImage& w = best.w;
+  const auto pts = points_of(best.edges);
+  const double inl = opt.inlier_px;  // work px (scan px unless the sphere's radius exceeds 640 px)
+  const Ellipse init_circle = detail::fit_circle_lsq(pts);
+  const Ellipse init_ellipse = detail::fit_ellipse_ams(pts);
+  bool use_circle = opt.shape == Shape::Circle;
+  Ellipse initial = use_circle ? init_circle : init_ellipse;
+  Ellipse final_e = initial;
+  FitReport rep;
+  if (opt.refine) {
+    detail::Refined rc, re;
+    if (opt.shape != Shape::Ellipse) rc = detail::refine_ceres(pts, init_circle, true, opt.huber_px, opt.max_iterations);
+    if (opt.shape != Shape::Circle) re = detail::refine_ceres(pts, init_ellipse, false, opt.huber_px, opt.max_iterations);
+    if (opt.shape == Shape::Auto) use_circle = !ellipse_needed(pts, rc.e, re.e, inl);
+    const detail::Refined& r = use_circle ? rc : re;
+    initial = use_circle ? init_circle : init_ellipse;
+    final_e = r.e;
+    rep.refined = true;
+    rep.iterations = r.iterations;
+    rep.initial_cost = r.initial_cost;
+    rep.final_cost = r.final_cost;
+    rep.solver_report = r.report;
+  } else {
+    if (opt.shape == Shape::Auto) use_circle = !ellipse_needed(pts, init_circle, init_ellipse, inl);
+    initial = use_circle ? init_circle : init_ellipse;
+    final_e = initial;
+  }
+  rep.shape = use_circle ? "circle" : "ellipse";
+
+  CalibResult res;
+  res.image_size = rgb8.size();
+  res.candidates = static_cast<int>(distinct.size());
+  double ss_fin = 0, ss_init = 0;
+  int n_init = 0;
+  for (const auto& ed : best.edges) {
+    const double d = final_e.distance(ed.p), di = initial.distance(ed.p);
+    const BoundaryPoint bp{w.to_scan(ed.p), ed.strength, ed.outline};
+    if (d < inl) {
+      ss_fin += d * d;
+      res.used.push_back(bp);
+    } else {
+      res.rejected.push_back(bp);
+    }
+    if (di < inl) {
+      ss_init += di * di;
+      ++n_init;
+    }
+  }
+  for (const auto& p : best.dropped) res.rejected.push_back({w.to_scan(p), 0, false});
+  rep.points = static_cast<int>(pts.size());
+  rep.inliers = static_cast<int>(res.used.size());
+  rep.rms_px = rep.inliers > 0 ? w.factor * std::sqrt(ss_fin / rep.inliers) : 0;
+  rep.initial_rms_px = n_init > 0 ? w.factor * std::sqrt(ss_init / n_init) : 0;
+  res.fit = rep;
+  res.support = static_cast<double>(rep.inliers) / opt.rays;
+  res.ellipse = w.to_scan(final_e).normalised();
+  res.initial = w.to_scan(initial).normalised();
+  if (use_circle) {
+    res.ellipse.angle_deg = 0;
+    res.initial.angle_deg = 0;
+  }
+  if (!(res.ellipse.b >= 2) || !std::isfinite(res.ellipse.cx) || !std::isfinite(res.ellipse.cy)) {
+    throw NoSphereError("no sphere found: the outline fit degenerated");
+  }
+  res.atlas = rectify(rgb8, res.ellipse, opt.size, opt.margin);
+  return res;
+}
+
+cv::Vec3b estimate_paper(const cv::Mat& rgb8, const Ellipse& e) {
+  check_image(rgb8, "image", CV_8UC3);
+  const double th = e.angle_deg * std::numbers::pi / 180, c = std::cos(th), s = std::sin(th);
+  const double reach = 1.3 * e.a;
+  const int x0 = std::max(0, static_cast<int>(e.cx - reach)), x1 = std::min(rgb8.cols - 1, static_cast<int>(e.cx + reach));
+  const int y0 = std::max(0, static_cast<int>(e.cy - reach)), y1 = std::min(rgb8.rows - 1, static_cast<int>(e.cy + reach));
+  const int step = std::max(1, static_cast<int>(e.a / 100));
+  std::vector<std::uint8_t> ch[3];
+  for (int y = y0; y <= y1; y += step) {
+    for (int x = x0; x <= x1; x += step) {
+      const double dx = x - e.cx, dy = y - e.cy;
+      const double u = (c * dx + s * dy) / e.a, v = (-s * dx + c * dy) / e.b;
+      const double q = std::sqrt(u * u + v * v);
+      if (q < 1.08 || q > 1.3) continue;
+      const cv::Vec3b p = rgb8.at<cv::Vec3b>(y, x);
+      for (int k = 0; k < 3; ++k) ch[k].push_back(p[k]);
+    }
+  }
+  if (ch[0].size() < 16) return estimate_background(rgb8, e.center(), e.mean_radius());
+  cv::Vec3b out;
+  for (int k = 0; k < 3; ++k) {
+    auto mid = ch[k].begin() + static_cast<std::ptrdiff_t>(ch[k].size() / 2);
+    std::nth_element(ch[k].begin(), mid, ch[k].end());
+    out[k] = *mid;
+  }
+  return out;
+}
+
+StyleAtlas rectify(const cv::Mat& rgb8, const Ellipse& ein, int size, int margin) {
+  check_image(rgb8, "image", CV_8UC3);
+  check_arg(size >= 16 && size <= 8192, "size", size, "16 to 8192 px");
+  check_arg(margin >= 0 && margin <= 1024, "margin", margin, "0 to 1024 px");
+  const Ellipse e = ein.normalised();
+  check_arg(e.b >= 2 && std::isfinite(e.cx) && std::isfinite(e.cy), "ellipse", e.b, "semi-axes >= 2 px");
+  StyleAtlas atlas;
+  atlas.background = estimate_paper(rgb8, e);
+  const double R = 0.5 * size;
+  const int S = size + 2 * margin + 1;  // odd: the disc's centre on a pixel centre
+  const double ca = 0.5 * (S - 1);
+  // Downscale first (area average) when the ellipse is much larger than the atlas disc, so the
+  // resampling does not alias; then the scan-to-atlas affine map in the downscaled frame.
+  const double reach = e.a * (1.0 + (margin + 2.0) / R) + 4;
+  cv::Rect roi(static_cast<int>(std::floor(e.cx - reach)), static_cast<int>(std::floor(e.cy - reach)),
+               static_cast<int>(2 * reach) + 2, static_cast<int>(2 * reach) + 2);
+  roi &= cv::Rect(0, 0, rgb8.cols, rgb8.rows);
+  check_arg(roi.area() > 0, "ellipse", cv::Point2d(e.cx, e.cy), "an ellipse overlapping the image");
+  cv::Mat src = rgb8(roi);
+  double sx = 1, sy = 1;
+  if (e.b > 1.5 * R) {
+    const double f = 1.2 * R / e.b;
+    cv::Mat small;
+    cv::resize(src, small, cv::Size(std::max(1, static_cast<int>(std::lround(src.cols * f))),
+                                    std::max(1, static_cast<int>(std::lround(src.rows * f)))),
+               0, 0, cv::INTER_AREA);
+    sx = static_cast<double>(small.cols) / src.cols;
+    sy = static_cast<double>(small.rows) / src.rows;
+    src = small;
+  }
+  // Atlas q -> scan p = centre + R(th) diag(a, b)/R R(th)^T (q - ca): the symmetric affine map.
+  const double th = e.angle_deg * std::numbers::pi / 180, c = std::cos(th), s = std::sin(th);
+  const cv::Matx22d Rot(c, -s, s, c);
+  const cv::Matx22d M = Rot * cv::Matx22d(e.a / R, 0, 0, e.b / R) * Rot.t();
+  cv::Mat mapx(S, S, CV_32F), mapy(S, S, CV_32F);
+  for (int y = 0; y < S; ++y) {
+    for (int x = 0; x < S; ++x) {
+      const cv::Vec2d d = M * cv::Vec2d(x - ca, y - ca);
+      const double px = e.cx + d[0] - roi.x, py = e.cy + d[1] - roi.y;
+      mapx.at<float>(y, x) = static_cast<float>((px + 0.5) * sx - 0.5);
+      mapy.at<float>(y, x) = static_cast<float>((py + 0.5) * sy - 0.5);
+    }
+  }
+  const cv::Scalar bg(atlas.background[0], atlas.background[1], atlas.background[2]);
+  cv::remap(src, atlas.rgb, mapx, mapy, cv::INTER_CUBIC, cv::BORDER_CONSTANT, bg);
+  atlas.center = {ca, ca};
+  atlas.radius = R;
+  atlas.margin = margin;
+  atlas.check();
+  return atlas;
+}
+
+nlohmann::json calibration_json(const CalibResult& r, const CalibOptions& opt, const std::string& source_path) {
+  nlohmann::json j;
+  j["ellipse"] = r.ellipse.to_json();
+  j["initial"] = r.initial.to_json();
+  j["fit"] = {{"rms_px", r.fit.rms_px},
+              {"initial_rms_px", r.fit.initial_rms_px},
+              {"inliers", r.fit.inliers},
+              {"points", r.fit.points},
+              {"iterations", r.fit.iterations},
+              {"initial_cost", r.fit.initial_cost},
+              {"final_cost", r.fit.final_cost},
+              {"refined", r.fit.refined},
+              {"shape", r.fit.shape},
+              {"loss", "huber"},
+              {"loss_scale_px", opt.huber_px},
+              {"support", r.support},
+              {"solver_report", r.fit.solver_report}};
+  j["calibration"] = {{"size", opt.size},   {"shape", std::string(to_string(opt.shape))}, {"refine", opt.refine},
+                      {"margin", opt.margin}, {"rays", opt.rays},  {"candidates", r.candidates}};
+  if (opt.hint) j["calibration"]["hint"] = {opt.hint->cx, opt.hint->cy, opt.hint->r};
+  j["source"] = {{"size", {r.image_size.width, r.image_size.height}}};
+  if (!source_path.empty()) j["source"]["image"] = source_path;
+  return j;
+}
+
+cv::Mat draw_overlay(const cv::Mat& rgb8, const CalibResult& r) {
+  check_image(rgb8, "image", CV_8UC3);
+  cv::Mat out = rgb8.clone();
+  const int t = std::max(1, static_cast<int>(std::lround(std::min(out.cols, out.rows) / 500.0)));
+  auto draw = [&](const Ellipse& e, cv::Scalar col, int thick) {
+    constexpr int kShift = 4;
+    const double k = 1 << kShift;
+    cv::ellipse(out, cv::Point(static_cast<int>(std::lround(e.cx * k)), static_cast<int>(std::lround(e.cy * k))),
+                cv::Size(static_cast<int>(std::lround(e.a * k)), static_cast<int>(std::lround(e.b * k))), e.angle_deg, 0,
+                360, col, thick, cv::LINE_AA, kShift);
+  };
+  draw(r.initial, cv::Scalar(40, 90, 255), t);
+  for (const auto& p : r.rejected) cv::circle(out, cv::Point(static_cast<int>(std::lround(p.p.x)), static_cast<int>(std::lround(p.p.y))), t + 1, cv::Scalar(255, 0, 0), cv::FILLED, cv::LINE_AA);
+  for (const auto& p : r.used) cv::circle(out, cv::Point(static_cast<int>(std::lround(p.p.x)), static_cast<int>(std::lround(p.p.y))), t, cv::Scalar(255, 230, 0), cv::FILLED, cv::LINE_AA);
+  draw(r.ellipse, cv::Scalar(0, 220, 0), t);
+  const cv::Point c(static_cast<int>(std::lround(r.ellipse.cx)), static_cast<int>(std::lround(r.ellipse.cy)));
+  cv::drawMarker(out, c, cv::Scalar(0, 220, 0), cv::MARKER_CROSS, 6 * t + 6, t);
+  return out;
+}
+
+}  // namespace ss::calib
