@@ -110,4 +110,63 @@ nlohmann::json to_json(const StyleOptions& o) {
           {"outline_px", o.outline_px}};
 }
 
+StyleOptions style_options_from_json(const nlohmann::json& j) {
+  check_arg(j.is_object(), "style options", j.dump().substr(0, 40), "a JSON object");
+  StyleOptions o = default_options(j.contains("kind") && j["kind"].is_string()
+                                       ? parse_style_kind(j["kind"].get<std::string>())
+                                       : StyleKind::Hatching);
+  const auto number = [&](const std::string& key, double& out) {
+    check_arg(j[key].is_number(), key, j[key].dump(), "a number");
+    out = j[key].get<double>();
+  };
+  const auto colour = [&](const std::string& key, cv::Vec3b& out) {
+    const auto& v = j[key];
+    check_arg(v.is_array() && v.size() == 3, key, v.dump(), "[r, g, b]");
+    for (int c = 0; c < 3; ++c) {
+      check_arg(v[c].is_number_integer() && v[c].get<int>() >= 0 && v[c].get<int>() <= 255, key, v.dump(), "integers 0 to 255");
+      out[c] = static_cast<std::uint8_t>(v[c].get<int>());
+    }
+  };
+  for (const auto& [key, v] : j.items()) {
+    if (key == "kind") {
+      check_arg(v.is_string(), key, v.dump(), "a kind name");
+    } else if (key == "seed") {
+      check_arg(v.is_number_unsigned() || (v.is_number_integer() && v.get<std::int64_t>() >= 0), key, v.dump(), "a non-negative integer");
+      o.seed = v.get<std::uint64_t>();
+    } else if (key == "light") {
+      check_arg(v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() && v[2].is_number(), key, v.dump(), "[x, y, z]");
+      o.light = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+    } else if (key == "shading") {
+      check_arg(v.is_string(), key, v.dump(), "smooth or toon");
+      o.shading = parse_shading(v.get<std::string>());
+    } else if (key == "toon_levels") {
+      check_arg(v.is_number_integer(), key, v.dump(), "an integer");
+      o.toon_levels = v.get<int>();
+    } else if (key == "cross_hatch" || key == "outline") {
+      check_arg(v.is_boolean(), key, v.dump(), "true or false");
+      (key == "outline" ? o.outline : o.cross_hatch) = v.get<bool>();
+    } else if (key == "paper") {
+      colour(key, o.paper);
+    } else if (key == "ink") {
+      colour(key, o.ink);
+    } else if (key == "ambient") number(key, o.ambient);
+    else if (key == "scale") number(key, o.scale);
+    else if (key == "grain_strength") number(key, o.grain_strength);
+    else if (key == "hatch_spacing") number(key, o.hatch_spacing);
+    else if (key == "hatch_angle") number(key, o.hatch_angle);
+    else if (key == "hatch_width") number(key, o.hatch_width);
+    else if (key == "hatch_length") number(key, o.hatch_length);
+    else if (key == "hatch_jitter") number(key, o.hatch_jitter);
+    else if (key == "cross_threshold") number(key, o.cross_threshold);
+    else if (key == "stipple_cell") number(key, o.stipple_cell);
+    else if (key == "dot_radius") number(key, o.dot_radius);
+    else if (key == "wash_edge_px") number(key, o.wash_edge_px);
+    else if (key == "granulation") number(key, o.granulation);
+    else if (key == "outline_px") number(key, o.outline_px);
+    else fail_arg(key, v.dump(), "a StyleOptions field (unknown field)");
+  }
+  o.check();
+  return o;
+}
+
 }  // namespace ss::procedural

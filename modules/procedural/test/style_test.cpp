@@ -296,3 +296,42 @@ TEST(ProceduralStyle, AtlasIsTheStyleOnTheExactSphere) {
 
 }  // namespace
 }  // namespace ss::procedural
+
+namespace ss::procedural {
+namespace {
+
+TEST(ProceduralStyle, OptionsSurviveJsonAndBadJsonIsRefused) {
+  StyleOptions o = default_options(StyleKind::Stipple);
+  o.seed = 12345678901234ull;
+  o.light = {0.1, -0.2, 0.9};
+  o.shading = Shading::Toon;
+  o.paper = {1, 2, 3};
+  o.dot_radius = 1.7;
+  o.outline = true;
+  const StyleOptions back = style_options_from_json(to_json(o));
+  EXPECT_EQ(to_json(back), to_json(o));
+  EXPECT_EQ(back.seed, o.seed);
+  EXPECT_THROW(style_options_from_json({{"kind", "stipple"}, {"dot_radius", "big"}}), std::invalid_argument);
+  EXPECT_THROW(style_options_from_json({{"kind", "stipple"}, {"dot_size", 1}}), std::invalid_argument);
+  EXPECT_THROW(style_options_from_json({{"ink", {0, 0, 300}}}), std::invalid_argument);
+  EXPECT_THROW(style_options_from_json({{"scale", 100}}), std::invalid_argument);
+}
+
+// The bundled styles are what scripts/make_data.sh says: redrawing them from the options stored in
+// their JSON gives the same pixels.
+TEST(ProceduralStyle, BundledStylesAreReproducibleFromTheirJson) {
+  int checked = 0;
+  for (const char* name : {"pencil_hatching", "watercolor_wash", "ink_stipple", "toon_grain_outlined"}) {
+    const std::string path = std::string(SS_SOURCE_DIR) + "/data/styles/" + name + ".json";
+    const StyleAtlas stored = load_atlas(path);
+    const StyleOptions o = style_options_from_json(load_atlas_json(path)["procedural"]);
+    const StyleAtlas again = make_atlas(o, stored.rgb.cols, stored.margin);
+    EXPECT_EQ(cv::norm(stored.rgb, again.rgb, cv::NORM_INF), 0.0) << name;
+    EXPECT_DOUBLE_EQ(stored.radius, again.radius) << name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+}
+
+}  // namespace
+}  // namespace ss::procedural

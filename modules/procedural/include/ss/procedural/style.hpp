@@ -89,6 +89,11 @@ Shading parse_shading(std::string_view s, std::string_view field = "shading");
 
 // Every field, for provenance in atlas JSON files and experiment tables.
 nlohmann::json to_json(const StyleOptions& o);
+// The inverse (for example the "procedural" field that make_style writes into an atlas JSON, so
+// that the ground truth of a bundled style can be drawn on any target). Missing fields keep the
+// kind's defaults; unknown fields, wrong types and invalid values throw std::invalid_argument
+// naming the field.
+StyleOptions style_options_from_json(const nlohmann::json& j);
 
 // Tone per pixel, CV_32FC1 in [0, 1] (1 = paper white) inside the mask, 1 outside.
 cv::Mat tone(const GBuffer& gb, const StyleOptions& o);
