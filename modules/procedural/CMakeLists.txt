@@ -5,3 +5,5 @@ ss_add_module(NAME procedural
 ss_add_test(procedural
   SOURCES test/style_test.cpp test/target_test.cpp
   DEPS ss::procedural)
+
+ss_add_benchmark(procedural procedural_bench SOURCES perf/draw_bench.cpp DEPS ss::procedural)
