@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include "ss/core/core.hpp"
 #include "ss/synth/synth.hpp"
@@ -322,6 +323,8 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenCV's own warnings would break the one-line-on-stderr promise; our errors say what matters.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   try {
     return run(argc, argv);
   } catch (const UsageError& e) {

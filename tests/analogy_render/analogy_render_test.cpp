@@ -1,0 +1,196 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "ss/core/core.hpp"
+#include "ss/synth/synth.hpp"
+#include "ss_testing/temp_dir.hpp"
+
+namespace {
+
+using ss::testing::TempDir;
+
+struct Outcome {
+  int code;
+  std::string err;
+};
+
+Outcome run(const TempDir& dir, const std::string& args) {
+  const std::string err = dir.file("stderr.txt");
+  const std::string cmd = std::string(ANALOGY_RENDER) + " " + args + " 2>" + err + " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+// A noisy shaded sphere as a plain image (disc at 40, 40 radius 30 in an 81 x 81 image) and as an
+// atlas JSON; an ellipsoid normal map and mask.
+struct Inputs {
+  std::string image, atlas, normals, mask;
+  ss::StyleAtlas style;
+  ss::GBuffer gb;
+};
+
+Inputs make_inputs(const TempDir& dir) {
+  Inputs in;
+  cv::Mat img(81, 81, CV_8UC3);
+  ss::Rng rng(3);
+  for (int y = 0; y < 81; ++y)
+    for (int x = 0; x < 81; ++x) {
+      const double nx = (x - 40) / 30.0, ny = -(y - 40) / 30.0, rr = nx * nx + ny * ny;
+      const double shade = rr < 1 ? 60 + 160 * std::max(0.0, -0.4 * nx + 0.5 * ny + 0.77 * std::sqrt(1 - rr)) : 235;
+      const auto v = static_cast<uchar>(std::clamp(shade + rng.uniform(-30, 30), 0.0, 255.0));
+      img.at<cv::Vec3b>(y, x) = {v, static_cast<uchar>(v * 0.9), static_cast<uchar>(v * 0.8)};
+    }
+  in.image = dir.file("sphere.png");
+  ss::write_image(in.image, img);
+  in.style = ss::StyleAtlas::from_image(img, 40, 40, 30, 16, cv::Vec3b(235, 211, 188));
+  in.atlas = dir.file("sphere.json");
+  ss::save_atlas(in.atlas, in.style);
+  cv::Mat normals(70, 90, CV_32FC3, cv::Scalar(0, 0, 0)), mask(70, 90, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < 70; ++y)
+    for (int x = 0; x < 90; ++x) {
+      const double X = (x - 45) / 32.0, Y = -(y - 35) / 22.0, rr = X * X + Y * Y;
+      if (rr >= 1) continue;
+      cv::Vec3d n(X / 32.0, Y / 22.0, std::sqrt(1 - rr) / 20.0);
+      n /= cv::norm(n);
+      normals.at<cv::Vec3f>(y, x) = cv::Vec3f(n);
+      mask.at<uchar>(y, x) = 255;
+    }
+  ss::GBuffer gb = ss::gbuffer_from_normals(normals, mask, 10);
+  in.normals = dir.file("normals.png");
+  in.mask = dir.file("mask.png");
+  ss::write_image(in.normals, ss::encode_normals(gb, CV_16U));
+  ss::write_image(in.mask, mask);
+  in.gb = ss::load_gbuffer(in.normals, in.mask, 10);  // what the app will see, after quantisation
+  return in;
+}
+
+TEST(AnalogyRender, RendersNormalsLikeTheLibraryAndWritesStatsAndDump) {
+  TempDir dir;
+  const Inputs in = make_inputs(dir);
+  const Outcome r = run(dir, "--style " + in.atlas + " --normals " + in.normals + " --mask " + in.mask + " --out " +
+                             dir.file("out.png") + " --stats " + dir.file("stats.json") + " --dump " + dir.file("dump"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat out = ss::load_rgb8(dir.file("out.png"));
+  const ss::synth::Result lib = ss::synth::synthesize(ss::load_atlas(in.atlas), in.gb, ss::synth::Options{});
+  EXPECT_EQ(cv::norm(out, lib.rgb, cv::NORM_INF), 0);
+
+  std::ifstream sf(dir.file("stats.json"));
+  const nlohmann::json s = nlohmann::json::parse(sf);
+  for (const char* k : {"load", "render", "init", "synthesis", "silhouette", "write", "total"}) {
+    ASSERT_TRUE(s["timings_ms"].contains(k)) << k;
+    EXPECT_GE(s["timings_ms"][k].get<double>(), 0.0) << k;
+  }
+  EXPECT_EQ(s["pixels"]["object"].get<std::int64_t>(), lib.object_pixels);
+  EXPECT_EQ(s["pixels"]["band"].get<std::int64_t>(), lib.band_pixels);
+  EXPECT_EQ(s["parameters"]["window"], 5);
+  EXPECT_EQ(s["parameters"]["search"], "targeted");
+  EXPECT_EQ(s["seed"], 0);
+
+  const cv::Mat src = cv::imread(dir.file("dump/source.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(src.type(), CV_16UC3);  // BGR as OpenCV reads it: [0] = valid flag, [1] = y, [2] = x
+  int mismatches = 0;
+  for (int y = 0; y < src.rows; ++y)
+    for (int x = 0; x < src.cols; ++x) {
+      const cv::Vec3w v = src.at<cv::Vec3w>(y, x);
+      const cv::Vec2i s2 = lib.source.at<cv::Vec2i>(y, x);
+      mismatches += s2[0] < 0 ? v != cv::Vec3w(0, 0, 0) : v != cv::Vec3w(65535, ushort(s2[1]), ushort(s2[0]));
+    }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("dump/envmap.png")), lib.initial, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(ss::load_gray8(dir.file("dump/mask.png")), in.gb.mask, cv::NORM_INF), 0);
+  const ss::GBuffer again = ss::load_gbuffer(dir.file("dump/normals.png"), dir.file("dump/mask.png"));
+  EXPECT_LT(cv::norm(again.normals, in.gb.normals, cv::NORM_INF), 1e-4);
+  EXPECT_EQ(ss::testing::count_temporaries(dir.path()), 0);
+}
+
+TEST(AnalogyRender, SameBytesAtAnyThreadCountAndFlagsChangeTheOutput) {
+  TempDir dir;
+  const Inputs in = make_inputs(dir);
+  const std::string base = "--style " + in.atlas + " --normals " + in.normals + " --mask " + in.mask;
+  ASSERT_EQ(run(dir, base + " --out " + dir.file("t1.png") + " --threads 1").code, 0);
+  ASSERT_EQ(run(dir, base + " --out " + dir.file("t2.png") + " --threads 2").code, 0);
+  const cv::Mat t1 = ss::load_rgb8(dir.file("t1.png"));
+  EXPECT_EQ(cv::norm(t1, ss::load_rgb8(dir.file("t2.png")), cv::NORM_INF), 0);
+  for (const char* flag : {"--search envmap", "--window 3", "--patch 3", "--weighting uniform", "--sigma 2",
+                           "--feature rgb", "--order random", "--order interval", "--passes 2", "--silhouette off",
+                           "--band 4", "--inset 0.9", "--init noise"}) {
+    const Outcome r = run(dir, base + " --out " + dir.file("f.png") + " " + flag);
+    ASSERT_EQ(r.code, 0) << flag << ": " << r.err;
+    EXPECT_GT(cv::norm(t1, ss::load_rgb8(dir.file("f.png")), cv::NORM_L1), 0) << flag;
+  }
+}
+
+TEST(AnalogyRender, PlainImageStyleWithDiscAndBackgrounds) {
+  TempDir dir;
+  const Inputs in = make_inputs(dir);
+  const std::string base = "--style " + in.image + " --disc 40,40,30 --normals " + in.normals + " --mask " + in.mask;
+  ASSERT_EQ(run(dir, base + " --out " + dir.file("a.png")).code, 0);
+  const ss::synth::Result lib = ss::synth::synthesize(ss::StyleAtlas::from_image(ss::load_rgb8(in.image), 40, 40, 30, 16),
+                                                      in.gb, ss::synth::Options{});
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("a.png")), lib.rgb, cv::NORM_INF), 0);
+
+  ASSERT_EQ(run(dir, base + " --out " + dir.file("t.png") + " --background transparent").code, 0);
+  cv::Mat alpha;
+  const cv::Mat rgb = ss::load_rgb8(dir.file("t.png"), &alpha);
+  ASSERT_FALSE(alpha.empty());
+  EXPECT_EQ(cv::norm(alpha, lib.coverage, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(rgb, lib.rgb, cv::NORM_INF), 0);
+
+  ASSERT_EQ(run(dir, base + " --out " + dir.file("c.png") + " --background 10,20,30").code, 0);
+  const cv::Mat c = ss::load_rgb8(dir.file("c.png"));
+  EXPECT_EQ(c.at<cv::Vec3b>(0, 0), cv::Vec3b(10, 20, 30));
+  EXPECT_EQ(c.at<cv::Vec3b>(35, 45), lib.rgb.at<cv::Vec3b>(35, 45));
+  ASSERT_EQ(run(dir, base + " --out " + dir.file("h.png") + " --background '#0a141e'").code, 0);
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("h.png")), c, cv::NORM_INF), 0);
+}
+
+TEST(AnalogyRender, ExitCodesAndOneLineErrors) {
+  TempDir dir;
+  const Inputs in = make_inputs(dir);
+  const std::string base = "--style " + in.atlas + " --normals " + in.normals + " --mask " + in.mask;
+  const std::string out = " --out " + dir.file("x.png");
+  struct Case {
+    std::string args;
+    int code;
+    std::string says;
+  };
+  const Case cases[] = {
+      {base + out + " --window 4", 2, "window = 4"},
+      {base + out + " --silhouette maybe", 2, "--silhouette"},
+      {base + out + " --search flann", 2, "--search = 'flann'"},
+      {base + out + " --band -1", 2, "band = -1"},
+      {base + out + " --window 999", 2, "window"},
+      {base + out + " --background purple", 2, "--background"},
+      {base + " --nonsense 1" + out, 2, ""},
+      {base, 2, "--out"},
+      {"--style " + in.atlas + out, 2, "--mesh or --normals"},
+      {"--style " + dir.file("missing.json") + " --normals " + in.normals + out, 3, "missing.json"},
+      {"--style " + in.atlas + " --normals " + dir.write("bad.png", "\x89PNG\r\n\x1a\nxx") + out, 3, "bad.png"},
+      {"--style " + in.atlas + " --normals " + in.normals + " --mask " + dir.file("nomask.png") + out, 3, "nomask.png"},
+      {"--style " + in.atlas + " --disc 1,2,3 --normals " + in.normals + out, 2, "--disc"},
+      {"--style " + in.image + " --disc 1,2 --normals " + in.normals + out, 2, "--disc"},
+  };
+  for (const Case& c : cases) {
+    const Outcome r = run(dir, c.args);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("analogy_render: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
+  EXPECT_EQ(ss::testing::count_temporaries(dir.path()), 0);
+}
+
+}  // namespace
