@@ -227,8 +227,19 @@ TEST(ProceduralTarget, OptionsRefuseNonsense) {
   EXPECT_THROW(parse_shape("cube"), std::invalid_argument);
 }
 
-TEST(ProceduralTarget, TheExperimentsSceneIsLargeAndItsBandIsComputed) {
-  TargetOptions o;  // defaults: 800 x 800
+TEST(ProceduralTarget, DefaultScenesAreLargeInsideTheImageAndHaveTheirBand) {
+  for (Shape shape : {Shape::Sphere, Shape::Ellipsoid, Shape::Capsule, Shape::Blob}) {
+    TargetOptions o;  // defaults: 800 x 800, for the experiments
+    o.shape = shape;
+    o.rotation = {60, 0, 20};
+    const cv::Rect box = cv::boundingRect(analytic_target(o).mask);
+    EXPECT_GE(std::min(box.width, box.height), 300) << to_string(shape);
+    EXPECT_GT(box.x, kDefaultBand) << to_string(shape);
+    EXPECT_GT(box.y, kDefaultBand) << to_string(shape);
+    EXPECT_LT(box.br().x, 800 - kDefaultBand) << to_string(shape);
+    EXPECT_LT(box.br().y, 800 - kDefaultBand) << to_string(shape);
+  }
+  TargetOptions o;
   o.shape = Shape::Torus;
   o.rotation = {60, 0, 20};
   const GBuffer gb = analytic_target(o);

@@ -29,10 +29,10 @@ struct TargetOptions {
   int width = 800;                       // image size, 1..8192
   int height = 800;
   double cx = -1, cy = -1;               // object centre in pixels; < 0 means the image centre (size-1)/2
-  double radius = 300;                   // sphere / capsule radius, torus ring radius, px
-  double minor_radius = 110;             // torus tube radius, px (< radius)
+  double radius = 250;                   // sphere / capsule radius, torus ring radius, px
+  double minor_radius = 100;             // torus tube radius, px (< radius)
   cv::Vec3d axes{340, 220, 180};         // ellipsoid semi-axes, px
-  double half_length = 160;              // capsule half segment length, px
+  double half_length = 120;              // capsule half segment length, px
   std::vector<cv::Vec4d> spheres{{-130, -60, 0, 170}, {150, -40, 20, 150}, {10, 150, -30, 130}};  // blob
   double smoothness = 60;                // blob smooth-min radius k, px (0 = hard union)
   cv::Vec3d rotation{0, 0, 0};           // degrees about object x, then y, then z
