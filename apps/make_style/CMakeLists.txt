@@ -1,3 +1,15 @@
 add_executable(make_style make_style.cpp)
 target_link_libraries(make_style PRIVATE ss::procedural CLI11::CLI11)
 ss_warnings(make_style)
+
+if(SS_BUILD_TESTS)
+  # End-to-end: the app writes a loadable atlas and a ground truth; bad flags fail with exit code 1.
+  add_test(NAME procedural.make_style.WritesAtlasAndTruth
+    COMMAND make_style --kind stipple --outline --seed 5 --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_stipple.json
+            --shape torus --width 200 --height 160 --radius 60 --minor_radius 25 --rotation 50,0,0
+            --truth ${CMAKE_CURRENT_BINARY_DIR}/e2e_torus.png --target_normals ${CMAKE_CURRENT_BINARY_DIR}/e2e_torus_normals.png)
+  add_test(NAME procedural.make_style.RefusesBadKind COMMAND make_style --kind crayon --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_x.json)
+  add_test(NAME procedural.make_style.RefusesBadValue COMMAND make_style --hatch_spacing 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_x.json)
+  set_tests_properties(procedural.make_style.RefusesBadKind PROPERTIES PASS_REGULAR_EXPRESSION "kind = 'crayon'")
+  set_tests_properties(procedural.make_style.RefusesBadValue PROPERTIES PASS_REGULAR_EXPRESSION "hatch_spacing = 0.5")
+endif()
