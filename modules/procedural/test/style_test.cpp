@@ -214,6 +214,22 @@ TEST(ProceduralStyle, HatchSpacingKeepsItsPixelSizeOnALargerTarget) {
   EXPECT_GT(std::abs(lit6 - l6), 0.3) << "lit " << lit6 << " truth " << l6;
 }
 
+TEST(ProceduralStyle, ScaleMultipliesTheStrokeSpacing) {
+  StyleOptions o = default_options(StyleKind::Hatching);
+  o.hatch_angle = 0;
+  o.hatch_spacing = 6;
+  o.cross_hatch = false;
+  o.light = {1, 0, 0.25};
+  const GBuffer gb = sphere_gbuffer(600, 280, 10);
+  const cv::Mat region = tone_region(gb, o, -0.7, -0.1);
+  const cv::Mat one = high_pass(draw(gb, o));
+  o.scale = 2;
+  const cv::Mat two = high_pass(draw(gb, o));
+  const double c1 = vertical_autocorrelation(one, region, 6);
+  EXPECT_NEAR(vertical_autocorrelation(two, region, 12), c1, 0.12);
+  EXPECT_LT(vertical_autocorrelation(two, region, 6), c1 - 0.4);  // half a period at scale 2
+}
+
 TEST(ProceduralStyle, TextureBandEnergyKeepsItsPixelScaleOnALargerTarget) {
   for (StyleKind k : {StyleKind::Grain, StyleKind::Stipple, StyleKind::Watercolor, StyleKind::Hatching}) {
     StyleOptions o = default_options(k);
