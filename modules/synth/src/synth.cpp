@@ -34,7 +34,9 @@ struct Plane {
 
   Plane(int w_, int h_, int pad_, int C_, const float* fill)
       : w(w_), h(h_), pad(pad_), C(C_), row(static_cast<std::size_t>(w_ + 2 * pad_) * C_) {
-    data.resize(row * static_cast<std::size_t>(h + 2 * pad));
+    // Slack at the end: the luminance matcher reads up to 7 floats past a window row (lanes it
+    // then ignores), which at the last row would leave the array.
+    data.resize(row * static_cast<std::size_t>(h + 2 * pad) + 8);
     for (std::size_t i = 0; i < data.size(); ++i) data[i] = fill[i % C];
   }
   float* at(int x, int y) {
@@ -73,29 +75,73 @@ class Matcher {
       : atlas_(atlas), out_(out), P_(patch), ph_(patch / 2), wh_(window / 2), w_(std::move(weights)) {}
 
   // Best atlas pixel for output pixel (qx, qy), window centred at atlas pixel (cx, cy) (already
-  // clamped so that the window lies inside the atlas). `nb` is scratch of P*P*C floats.
+  // clamped so that the window lies inside the atlas). `nb` is scratch of scratch_size() floats.
   cv::Point best(int qx, int qy, int cx, int cy, float* nb) const {
     const std::size_t prow = static_cast<std::size_t>(P_) * C;
     for (int r = 0; r < P_; ++r) {
       const float* src = out_.at(qx - ph_, qy - ph_ + r);
       std::copy(src, src + prow, nb + r * prow);
     }
-    float best = distance(cx, cy, nb, std::numeric_limits<float>::infinity());
-    cv::Point b(cx, cy);
-    for (int dy = -wh_; dy <= wh_; ++dy) {
-      for (int dx = -wh_; dx <= wh_; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const float d = distance(cx + dx, cy + dy, nb, best);
-        if (d < best) {
-          best = d;
-          b = {cx + dx, cy + dy};
+    if constexpr (C == 1) {
+      return best_by_lanes(cx, cy, nb);
+    } else {
+      float best = distance(cx, cy, nb, std::numeric_limits<float>::infinity());
+      cv::Point b(cx, cy);
+      for (int dy = -wh_; dy <= wh_; ++dy) {
+        for (int dx = -wh_; dx <= wh_; ++dx) {
+          if (dx == 0 && dy == 0) continue;
+          const float d = distance(cx + dx, cy + dy, nb, best);
+          if (d < best) {
+            best = d;
+            b = {cx + dx, cy + dy};
+          }
         }
+      }
+      return b;
+    }
+  }
+
+  static constexpr int kLanes = 8;  // candidates of one window row evaluated together
+  std::size_t scratch_size() const { return static_cast<std::size_t>(P_ * P_ * C + (2 * wh_ + 1) * (2 * wh_ + 1)); }
+
+ private:
+  // Luminance: the distances of all window candidates, kLanes neighbouring candidates of a window
+  // row at a time (each lane accumulates its own sum in the same order as distance(), so the
+  // result is bit-identical; the compiler vectorises across lanes), then the same selection as
+  // the scalar path: the centre first, then strictly smaller distances in row-major order.
+  cv::Point best_by_lanes(int cx, int cy, float* nb) const {
+    const int win = 2 * wh_ + 1;
+    float* dist = nb + P_ * P_;  // the rest of the caller's scratch
+    for (int dy = -wh_; dy <= wh_; ++dy) {
+      for (int x0 = 0; x0 < win; x0 += kLanes) {
+        float acc[kLanes] = {};
+        const float* w = w_.data();
+        const float* v = nb;
+        for (int r = 0; r < P_; ++r) {
+          const float* a = atlas_.at(cx - wh_ + x0 - ph_, cy + dy - ph_ + r);
+          for (int i = 0; i < P_; ++i, ++w, ++v) {
+            const float wi = *w, vi = *v;
+            for (int j = 0; j < kLanes; ++j) {
+              const float d = a[i + j] - vi;
+              acc[j] += wi * (d * d);
+            }
+          }
+        }
+        const int n = std::min(kLanes, win - x0);
+        for (int j = 0; j < n; ++j) dist[(dy + wh_) * win + x0 + j] = acc[j];
+      }
+    }
+    float best = dist[wh_ * win + wh_];
+    cv::Point b(cx, cy);
+    for (int k = 0; k < win * win; ++k) {
+      if (dist[k] < best) {
+        best = dist[k];
+        b = {cx - wh_ + k % win, cy - wh_ + k / win};
       }
     }
     return b;
   }
 
- private:
   // The weighted distance, or a partial sum already above `limit` (then the candidate cannot win:
   // float sums of non-negative terms never decrease).
   float distance(int kx, int ky, const float* nb, float limit) const {
@@ -186,7 +232,7 @@ struct Run {
   // One sweep over the object in the chosen order.
   void sweep(int pass, int threads) {
     const int W = gb.mask.cols, H = gb.mask.rows;
-    std::vector<float> nb(static_cast<std::size_t>(o.patch * o.patch * C));
+    std::vector<float> nb(matcher.scratch_size());
     if (o.order == Order::Scanline && threads > 1 && H > 1) {
       sweep_wavefront(std::min(threads, H));
       return;
@@ -238,7 +284,7 @@ struct Run {
     for (auto& d : done) d.store(0, std::memory_order_relaxed);
     std::atomic<bool> stop{false};
     auto worker = [&](int t) {
-      std::vector<float> nb(static_cast<std::size_t>(o.patch * o.patch * C));
+      std::vector<float> nb(matcher.scratch_size());
       for (int y = t; y < H; y += T) {
         if (cancelled()) stop.store(true);
         const auto* m = gb.mask.ptr<std::uint8_t>(y);
@@ -265,7 +311,7 @@ struct Run {
   }
 
   std::int64_t silhouette(const std::vector<cv::Point>& band) {
-    std::vector<float> nb(static_cast<std::size_t>(o.patch * o.patch * C));
+    std::vector<float> nb(matcher.scratch_size());
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
