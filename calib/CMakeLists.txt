@@ -2,3 +2,19 @@ ss_add_module(NAME calib
   SOURCES src/calibrate.cpp src/detect.cpp src/boundary.cpp src/fit.cpp src/ellipse.cpp
   DEPS ss::core opencv_core opencv_imgproc nlohmann_json::nlohmann_json
   PRIVATE_DEPS Ceres::ceres)
+
+# The seeded generator of synthetic scans and photographs with known ellipses (tests, benchmark).
+add_library(ss_calib_sets STATIC sets/synthetic.cpp)
+add_library(ss::calib_sets ALIAS ss_calib_sets)
+target_include_directories(ss_calib_sets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sets)
+target_link_libraries(ss_calib_sets PUBLIC ss::calib ss::core opencv_imgproc opencv_imgcodecs)
+ss_warnings(ss_calib_sets)
+
+add_executable(calib_make_set tools/make_set.cpp)
+target_link_libraries(calib_make_set PRIVATE ss::calib_sets)
+ss_warnings(calib_make_set)
+
+ss_add_test(calib
+  SOURCES test/synthetic_set_test.cpp
+  DEPS ss::calib ss::calib_sets)
+target_include_directories(calib_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -40,6 +40,7 @@ WorkImage make_work_image(const cv::Mat& rgb8, cv::Point2d center, double radius
     small = crop;
   }
   small.convertTo(w.rgb, CV_32FC3);
+  cv::GaussianBlur(w.rgb, w.coarse, cv::Size(0, 0), std::clamp(radius / k / 60.0, 1.5, 4.0));
   cv::GaussianBlur(w.rgb, w.rgb, cv::Size(0, 0), 0.8);
   return w;
 }
@@ -143,7 +144,7 @@ Found edge_on_ray(const cv::Mat& img, cv::Point2d c, double phi, double rho0, do
 
 }  // namespace
 
-std::vector<RayEdge> gather_edges(const WorkImage& w, const Ellipse& model, int rays, double window_px) {
+std::vector<RayEdge> gather_edges(const cv::Mat& image, const Ellipse& model, int rays, double window_px) {
   std::vector<Found> found(rays);
   std::vector<double> widths;
   int n_ok = 0;
@@ -151,7 +152,7 @@ std::vector<RayEdge> gather_edges(const WorkImage& w, const Ellipse& model, int 
     const double phi = 2 * std::numbers::pi * i / rays;
     const double rm = model.radius_along(phi);
     const double r0 = std::max(0.3 * rm, rm - window_px), r1 = rm + window_px;
-    found[i] = edge_on_ray(w.rgb, model.center(), phi, r0, r1, rm);
+    found[i] = edge_on_ray(image, model.center(), phi, r0, r1, rm);
     if (found[i].ok) {
       ++n_ok;
       if (found[i].outline) widths.push_back(found[i].width);

@@ -25,6 +25,14 @@ std::string_view to_string(Shape s) {
   return "auto";
 }
 
+std::string_view to_string(Loss l) { return l == Loss::Huber ? "huber" : "cauchy"; }
+
+Loss parse_loss(std::string_view s, std::string_view field) {
+  if (s == "huber") return Loss::Huber;
+  if (s == "cauchy") return Loss::Cauchy;
+  fail_arg(field, to_display(s), "one of 'huber', 'cauchy'");
+}
+
 Shape parse_shape(std::string_view s, std::string_view field) {
   if (s == "auto") return Shape::Auto;
   if (s == "circle") return Shape::Circle;
@@ -37,7 +45,8 @@ void CalibOptions::check() const {
   check_arg(margin >= kMinAtlasMargin && margin <= 1024, "margin", margin,
             "14 to 1024 px (the silhouette pass needs band 10 + window half 2 + patch half 2)");
   check_arg(rays >= 32 && rays <= 16384, "rays", rays, "32 to 16384");
-  check_arg(std::isfinite(huber_px) && huber_px > 0 && huber_px <= 100, "huber_px", huber_px, "a scale in (0, 100] px");
+  check_arg(std::isfinite(loss_px) && loss_px > 0 && loss_px <= 100, "loss_px", loss_px, "a scale in (0, 100] px");
+  check_arg(final_window_frac >= 0 && final_window_frac <= 0.2, "final_window_frac", final_window_frac, "0 to 0.2");
   check_arg(std::isfinite(inlier_px) && inlier_px > 0 && inlier_px <= 100, "inlier_px", inlier_px, "(0, 100] px");
   check_arg(min_support > 0 && min_support <= 1, "min_support", min_support, "a fraction in (0, 1]");
   check_arg(ambiguity > 0 && ambiguity <= 1, "ambiguity", ambiguity, "a fraction in (0, 1]");
@@ -96,7 +105,7 @@ Tracked track(const cv::Mat& rgb8, const Candidate& cand, const CalibOptions& op
   const bool circle = opt.shape == Shape::Circle;
   const double r = start.a;
   // Pass 1: a wide window; a consensus circle drops shadow edges, table edges and clutter.
-  auto edges = detail::gather_edges(t.w, start, opt.rays, 0.2 * r);
+  auto edges = detail::gather_edges(t.w.coarse, start, opt.rays, 0.2 * r);
   auto pts = points_of(edges);
   const auto in = detail::ransac_circle(pts, std::max(2.0, 0.05 * r), 400);
   if (in.size() < 12) return t;
@@ -115,27 +124,28 @@ Tracked track(const cv::Mat& rgb8, const Candidate& cand, const CalibOptions& op
     if (s.size() < 12) return t;
     e = tracking_fit(s, circle, e);
   }
-  // Pass 2: around the tracked curve.
-  pts = points_of(detail::gather_edges(t.w, e, opt.rays, 0.05 * r + 3));
+  // Pass 2: around the tracked curve, still on the coarse image; it scores the candidate.
+  const auto edges2 = detail::gather_edges(t.w.coarse, e, opt.rays, 0.05 * r + 3);
+  pts = points_of(edges2);
   {
     auto s = near(pts, e, 0.015 * r + 1.5);
     if (s.size() < 12) return t;
     e = tracking_fit(s, circle, e);
   }
-  // Pass 3: a narrow window; these are the points the fits use.
-  t.edges = detail::gather_edges(t.w, e, opt.rays, 0.02 * r + 3);
   int support = 0;
   double strength = 0;
-  for (const auto& ed : t.edges) {
-    if (e.distance(ed.p) < opt.inlier_px) {
+  for (const auto& ed : edges2) {
+    if (e.distance(ed.p) < 0.015 * r + 1.5) {
       ++support;
       strength += ed.strength;
     }
   }
-  t.e = e;
   // Mean contrast per ray, times sqrt(radius): a highlight or a shading band inside the sphere can
   // be as crisp as the rim, but the rim is the larger circle.
   t.score = strength / opt.rays * std::sqrt(std::max(1.0, t.w.to_scan(e).mean_radius()));
+  // Pass 3: a narrow window; these are the points the fits use.
+  t.edges = detail::gather_edges(t.w.rgb, e, opt.rays, opt.final_window_frac * r + 3);
+  t.e = e;
   t.support = static_cast<double>(support) / opt.rays;
   t.ok = t.edges.size() >= 12;
   return t;
@@ -240,8 +250,8 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
   FitReport rep;
   if (opt.refine) {
     detail::Refined rc, re;
-    if (opt.shape != Shape::Ellipse) rc = detail::refine_ceres(pts, init_circle, true, opt.huber_px, opt.max_iterations);
-    if (opt.shape != Shape::Circle) re = detail::refine_ceres(pts, init_ellipse, false, opt.huber_px, opt.max_iterations);
+    if (opt.shape != Shape::Ellipse) rc = detail::refine_ceres(pts, init_circle, true, opt.loss == Loss::Cauchy, opt.loss_px, opt.max_iterations);
+    if (opt.shape != Shape::Circle) re = detail::refine_ceres(pts, init_ellipse, false, opt.loss == Loss::Cauchy, opt.loss_px, opt.max_iterations);
     if (opt.shape == Shape::Auto) use_circle = !ellipse_needed(pts, rc.e, re.e, inl);
     const detail::Refined& r = use_circle ? rc : re;
     initial = use_circle ? init_circle : init_ellipse;
@@ -390,8 +400,8 @@ nlohmann::json calibration_json(const CalibResult& r, const CalibOptions& opt, c
               {"final_cost", r.fit.final_cost},
               {"refined", r.fit.refined},
               {"shape", r.fit.shape},
-              {"loss", "huber"},
-              {"loss_scale_px", opt.huber_px},
+              {"loss", std::string(to_string(opt.loss))},
+              {"loss_scale_px", opt.loss_px},
               {"support", r.support},
               {"solver_report", r.fit.solver_report}};
   j["calibration"] = {{"size", opt.size},   {"shape", std::string(to_string(opt.shape))}, {"refine", opt.refine},

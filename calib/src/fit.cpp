@@ -1,5 +1,5 @@
 // Curve fits: the OpenCV initial fits, a seeded RANSAC circle for gross outliers, and the Ceres
-// refinement (geometric distance, Huber loss, positive axes by construction).
+// refinement (geometric distance, Cauchy or Huber loss, positive axes by construction).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -133,19 +133,21 @@ std::vector<int> ransac_circle(const std::vector<cv::Point2d>& pts, double thres
   return best;
 }
 
-Refined refine_ceres(const std::vector<cv::Point2d>& pts, const Ellipse& init, bool circle, double huber_px,
-                     int max_iterations) {
+Refined refine_ceres(const std::vector<cv::Point2d>& pts, const Ellipse& init, bool circle, bool cauchy,
+                     double loss_px, int max_iterations) {
   Refined out;
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  ceres::HuberLoss loss(huber_px);
+  ceres::HuberLoss huber(loss_px);
+  ceres::CauchyLoss cauchy_loss(loss_px);
+  ceres::LossFunction* loss = cauchy ? static_cast<ceres::LossFunction*>(&cauchy_loss) : &huber;
   ceres::Solver::Summary summary;
   if (circle) {
     double c[3] = {init.cx, init.cy, std::log(std::max(1e-6, init.mean_radius()))};
     for (const auto& p : pts) {
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CircleResidual, 1, 3>(new CircleResidual(p.x, p.y)),
-                               &loss, c);
+                               loss, c);
     }
     ceres::Solve(solver_options(max_iterations), &problem, &summary);
     out.e = Ellipse::circle(c[0], c[1], std::exp(c[2]));
@@ -158,7 +160,7 @@ Refined refine_ceres(const std::vector<cv::Point2d>& pts, const Ellipse& init, b
       const double dx = pts[i].x - e0.cx, dy = pts[i].y - e0.cy;
       t[i] = std::atan2((-s * dx + c * dy) / e0.b, (c * dx + s * dy) / e0.a);
       problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<EllipseResidual, 2, 5, 1>(new EllipseResidual(pts[i].x, pts[i].y)), &loss,
+          new ceres::AutoDiffCostFunction<EllipseResidual, 2, 5, 1>(new EllipseResidual(pts[i].x, pts[i].y)), loss,
           e, &t[i]);
     }
     ceres::Solve(solver_options(max_iterations), &problem, &summary);

@@ -26,7 +26,8 @@ std::vector<Candidate> find_candidates(const cv::Mat& rgb8, double min_radius_fr
 // The scan cropped around a candidate, downscaled by an integer factor so that the sphere's
 // radius is at most ~320 px, lightly blurred, as float RGB 0..255.
 struct WorkImage {
-  cv::Mat rgb;            // CV_32FC3
+  cv::Mat rgb;            // CV_32FC3, blurred a little (sigma 0.8 px): where the rim points come from
+  cv::Mat coarse;         // CV_32FC3, blurred at ~1/60 of the radius: hatching and grain average out
   int factor = 1;         // scan px per work px
   cv::Point2i offset;     // crop origin in work px (the crop starts at factor*offset in scan px)
   cv::Point2d to_scan(cv::Point2d w) const {
@@ -48,7 +49,7 @@ struct RayEdge {
   double strength = 0;
   bool outline = false;
 };
-std::vector<RayEdge> gather_edges(const WorkImage& w, const Ellipse& model, int rays, double window_px);
+std::vector<RayEdge> gather_edges(const cv::Mat& image, const Ellipse& model, int rays, double window_px);
 
 // Fits. Points in any frame; the result in the same frame.
 Ellipse fit_circle_lsq(const std::vector<cv::Point2d>& pts);  // algebraic (Kasa) circle
@@ -63,9 +64,9 @@ struct Refined {
   double final_cost = 0;
   std::string report;
 };
-// Ceres: geometric distance of every point to the curve, Huber loss with scale huber_px; axes
-// as exp(log a) so that they stay positive. circle = one radius, no angle.
-Refined refine_ceres(const std::vector<cv::Point2d>& pts, const Ellipse& init, bool circle,
-                     double huber_px, int max_iterations);
+// Ceres: geometric distance of every point to the curve, Huber (or Cauchy) loss with scale
+// loss_px; axes as exp(log a) so that they stay positive. circle = one radius, no angle.
+Refined refine_ceres(const std::vector<cv::Point2d>& pts, const Ellipse& init, bool circle, bool cauchy,
+                     double loss_px, int max_iterations);
 
 }  // namespace ss::calib::detail

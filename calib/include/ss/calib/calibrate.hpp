@@ -12,7 +12,7 @@
 //     profile (for an ink outline, the middle of the line); points off the tracked curve (cast
 //     shadows, clutter, table edges) are rejected;
 //  3. initial fit: cv::fitEllipseAMS (or a least-squares circle) on the gathered points;
-//  4. refinement: Ceres, geometric point-to-curve distance with a Huber loss;
+//  4. refinement: Ceres, geometric point-to-curve distance with a robust (Cauchy or Huber) loss;
 //  5. rectification: the affine map taking the ellipse to a circle, resampled into the atlas.
 #pragma once
 
@@ -42,6 +42,13 @@ enum class Shape { Auto, Circle, Ellipse };
 std::string_view to_string(Shape s);
 Shape parse_shape(std::string_view s, std::string_view field = "shape");
 
+// Robust loss of the Ceres refinement on each point's distance d to the curve, with scale s:
+// huber: d^2 up to s, then linear (outliers keep a bounded pull); cauchy: s^2 log(1 + d^2/s^2)
+// (outliers' pull fades to nothing: a cast shadow's edge next to the rim stops mattering).
+enum class Loss { Huber, Cauchy };
+std::string_view to_string(Loss l);
+Loss parse_loss(std::string_view s, std::string_view field = "loss");
+
 // Where the sphere roughly is, in scan pixels; resolves ambiguity and skips the search.
 struct Hint {
   double cx = 0, cy = 0, r = 0;
@@ -56,7 +63,9 @@ struct CalibOptions {
   int rays = 720;               // boundary rays around the centre (one point per ray at most)
   // Distances below are in px of the working image: the scan itself, or the scan downscaled by the
   // integer factor that brings a sphere of radius over 640 px back to at most 320 px.
-  double huber_px = 1.0;        // Huber loss scale: residuals beyond it count linearly, not squared
+  Loss loss = Loss::Cauchy;     // robust loss of the refinement (see Loss)
+  double loss_px = 1.0;         // its scale
+  double final_window_frac = 0.05;  // final point search: +- this fraction of the radius (+3 px) around the tracked curve
   double inlier_px = 2.5;       // a point within this distance of the final curve is an inlier
   double min_support = 0.35;    // fewer inlier rays than this fraction: no sphere
   double ambiguity = 0.85;      // a distinct candidate scoring above this fraction of the best: ambiguous

@@ -1,0 +1,52 @@
+// Seeded synthetic scans and photographs of drawn spheres with known outlines, for testing the
+// calibration against the truth it must recover. Our own code; every number comes from the seed.
+//
+// A case is a sheet of paper (tinted, grainy, lit unevenly) with a sphere drawn in one of four
+// styles, a cast shadow touching it, often a horizon or table line behind it, pencil marks and
+// colour swatches elsewhere, then, for a "photo", the sheet seen through a homography (a tilt of
+// the sheet), and finally sensor noise and JPEG compression.
+//
+// The truth is exact: the rim circle drawn on the sheet (for an outline, the middle of the line),
+// mapped through the homography as a conic (Ellipse::transformed).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "ss/calib/ellipse.hpp"
+
+namespace ss::calib::sets {
+
+enum class Style {
+  Shaded,       // coloured, smooth shading and a highlight, no outline
+  InkOutline,   // flat toon tones with an ink outline centred on the rim
+  Hatched,      // pencil hatching on paper: the lit side is almost the paper's colour
+  Pale,         // soft tone whose lit side is within a few levels of the paper
+};
+const char* to_string(Style s);
+
+struct SynthCase {
+  cv::Mat rgb;               // CV_8UC3 RGB, as a scanner or phone would deliver it
+  Ellipse truth;             // the rim in image px (normalised)
+  Style style = Style::Shaded;
+  bool photo = false;        // sheet seen through a homography
+  cv::Matx33d homography = cv::Matx33d::eye();  // sheet px -> image px
+  int jpeg_quality = 0;      // 0: not compressed
+  std::string describe() const;
+};
+
+struct SynthOptions {
+  int width = 720;           // image size, px
+  int height = 540;
+  bool clutter = true;       // pencil marks and colour swatches away from the sphere
+  bool shadow = true;        // a cast shadow touching the sphere
+  bool jpeg = true;          // compress most cases (quality 60 to 92)
+};
+
+// Case number `seed`: the style cycles with seed % 4, photos are the cases with (seed / 4) odd, the
+// rest (position, size, colours, light, tilt, clutter, noise, JPEG quality) is drawn from the seed.
+SynthCase make_case(std::uint64_t seed, const SynthOptions& options = {});
+
+}  // namespace ss::calib::sets
