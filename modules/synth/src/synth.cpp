@@ -287,6 +287,7 @@ struct Run {
       std::vector<float> nb(matcher.scratch_size());
       for (int y = t; y < H; y += T) {
         if (cancelled()) stop.store(true);
+        if (stop.load(std::memory_order_relaxed)) return;
         const auto* m = gb.mask.ptr<std::uint8_t>(y);
         int above = y == 0 ? W : 0;
         for (int x = 0; x < W; ++x) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fixtures.hpp"
+#include "ss/core/cancel.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
@@ -296,6 +297,19 @@ TEST(Synth, RefusesWhatItCannotDo) {
   GBuffer empty = gb;
   empty.mask.setTo(0);
   EXPECT_THROW(synthesize(A, empty, Options{}), std::invalid_argument);
+}
+
+TEST(Synth, StopsWhenCancelled) {
+  const StyleAtlas A = random_atlas(21, 20, 8, 256);
+  const GBuffer gb = random_shape(22, 60, 50);
+  for (int threads : {1, 2}) {
+    Options o;
+    o.threads = threads;
+    ss::request_cancel();
+    EXPECT_THROW(synthesize(A, gb, o), ss::Cancelled) << threads;
+    ss::cancel_flag().store(false);
+    EXPECT_NO_THROW(synthesize(A, gb, o));
+  }
 }
 
 TEST(Synth, SilhouettePassRunsNearestTheEdgeFirst) {
