@@ -138,15 +138,14 @@ TEST(SphereAnalogy, FlannAgreesWithExactOnMostPixels) {
   ao.levels = 2;
   ao.kappa = 0;  // no coherence: a disagreement does not drag its neighbours along as much
   const synth::Result ex = synthesize(atlas, gb, so, ao);
-  so.search = synth::Search::FullFlann;
-  ao.flann_checks = 256;
+  so.search = synth::Search::FullFlann;  // default trees and checks
   const synth::Result fl = synthesize(atlas, gb, so, ao);
   const double same = share_equal_sources(ex.source, fl.source, ex.coverage);
   const double psnr = psnr8(ex.rgb, fl.rgb);
   std::printf("FLANN picks the exact source at %.1f%% of %lld pixels; PSNR between them %.2f dB\n", 100 * same,
               static_cast<long long>(cv::countNonZero(ex.coverage)), psnr);
-  EXPECT_GE(same, 0.6);
-  EXPECT_GT(psnr, 20.0);
+  EXPECT_GE(same, 0.9);  // measured 99.9% with 4 trees and 64 checks
+  EXPECT_GT(psnr, 30.0);
 }
 
 // --- coherence -----------------------------------------------------------------------------

@@ -37,7 +37,7 @@ inline StyleAtlas drawn_sphere(int r, int margin, std::uint64_t seed) {
                                  static_cast<std::uint8_t>(std::clamp(lum * 0.9, 0.0, 255.0))};
     }
   }
-  return StyleAtlas::from_image(img, c, c, r, margin, cv::Vec3b(255, 255, 255));
+  return StyleAtlas::from_image(img, c, c, r, margin, cv::Vec3b(250, 240, 225));  // the paper
 }
 
 // An ellipsoid (semi-axes ax, ay and depth az, in px) centred in a w x h image.
