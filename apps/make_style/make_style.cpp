@@ -4,6 +4,8 @@
 //
 //   make_style --kind hatching --outline --seed 1 --out data/styles/pencil_hatching.json
 //   make_style --kind stipple --out s.json --shape torus --rotation 60,0,20 --truth torus_truth.png
+//   make_style --from data/styles/pencil_hatching.json --shape blob --truth blob_truth.png
+//   make_style --from data/styles/pencil_hatching.json --seed 2 --shape blob --truth blob_floor.png
 //
 // Exit codes: 0 ok, 1 bad arguments, 2 bad input or output, 3 interrupted/other.
 #include <csignal>
@@ -61,7 +63,9 @@ int main(int argc, char** argv) {
   bool outline = false, no_cross_hatch = false;
   sp::TargetOptions target;
 
-  app.add_option("--out", out, "atlas JSON to write (the PNG is written beside it)")->required();
+  std::string from;
+  app.add_option("--out", out, "atlas JSON to write (the PNG is written beside it)");
+  app.add_option("--from", from, "start from the options stored in this atlas JSON (its \"procedural\" field); flags override");
   app.add_option("--kind", kind, "grain, hatching, stipple, watercolor or outlined")->capture_default_str();
   app.add_option("--seed", seed, "random seed")->capture_default_str();
   app.add_option("--size", size, "atlas image size, px")->capture_default_str();
@@ -109,9 +113,22 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (out.empty() && truth.empty() && target_normals.empty() && target_mask.empty()) {
+      ss::fail_arg("--out", "''", "an atlas JSON to write (or --truth / --target_normals / --target_mask)");
+    }
     sp::StyleOptions o = sp::default_options(sp::parse_style_kind(kind));
-    o.seed = seed;
-    o.shading = sp::parse_shading(shading);
+    if (!from.empty()) {
+      const nlohmann::json j = ss::load_atlas_json(from);
+      if (!j.contains("procedural")) ss::fail_input("atlas", from, "has no \"procedural\" field (not written by make_style)");
+      try {
+        o = sp::style_options_from_json(j["procedural"]);
+      } catch (const std::invalid_argument& e) {
+        ss::fail_input("atlas", from, e.what());
+      }
+    }
+    if (!from.empty() && app.count("--kind")) o.kind = sp::parse_style_kind(kind);
+    if (from.empty() || app.count("--seed")) o.seed = seed;
+    if (from.empty() || app.count("--shading")) o.shading = sp::parse_shading(shading);
     if (!light.empty()) o.light = to_vec3(light, "light");
     if (!paper.empty()) o.paper = to_rgb(paper, "paper");
     if (!ink.empty()) o.ink = to_rgb(ink, "ink");
@@ -130,18 +147,20 @@ int main(int argc, char** argv) {
     if (*o_we) o.wash_edge_px = wash_edge_px;
     if (*o_gr) o.granulation = granulation;
     if (*o_op) o.outline_px = outline_px;
-    o.cross_hatch = !no_cross_hatch;
-    o.outline = outline;
+    if (no_cross_hatch) o.cross_hatch = false;
+    if (outline) o.outline = true;
     o.check();
     target.shape = sp::parse_shape(shape);
     if (!axes.empty()) target.axes = to_vec3(axes, "axes");
     if (!rotation.empty()) target.rotation = to_vec3(rotation, "rotation");
 
-    const ss::StyleAtlas atlas = sp::make_atlas(o, size, margin);
-    nlohmann::json extra;
-    extra["procedural"] = sp::to_json(o);
-    extra["generator"] = "make_style (modules/procedural)";
-    ss::save_atlas(out, atlas, extra);
+    if (!out.empty()) {
+      const ss::StyleAtlas atlas = sp::make_atlas(o, size, margin);
+      nlohmann::json extra;
+      extra["procedural"] = sp::to_json(o);
+      extra["generator"] = "make_style (modules/procedural)";
+      ss::save_atlas(out, atlas, extra);
+    }
 
     if (!truth.empty() || !target_normals.empty() || !target_mask.empty()) {
       const ss::GBuffer gb = sp::analytic_target(target);
