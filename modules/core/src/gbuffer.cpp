@@ -5,6 +5,8 @@
 #include <limits>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/image_io.hpp"
@@ -35,6 +37,14 @@ std::vector<Offset> offsets_by_distance(int band) {
 
 }  // namespace
 
+void ensure_exclusive(cv::Mat& m, int rows, int cols, int type) {
+  // A buffer nobody else holds (refcount 1, our own allocation, whole and continuous) is reused:
+  // writing into it cannot change anything another Mat sees, and fresh pages cost time.
+  const bool reusable = !m.empty() && m.rows == rows && m.cols == cols && m.type() == type && m.u != nullptr &&
+                        m.u->refcount == 1 && m.isContinuous() && m.data == m.datastart;
+  if (!reusable) m = cv::Mat(rows, cols, type);
+}
+
 void GBuffer::check() const {
   check_image(mask, "gbuffer.mask", CV_8UC1);
   check_image(normals, "gbuffer.normals", CV_32FC3);
@@ -63,11 +73,28 @@ void compute_silhouette_band(GBuffer& gb, int band) {
   check_arg(band >= 0 && band <= 256, "band", band, "0 to 256 px");
   const int W = gb.mask.cols, H = gb.mask.rows;
   gb.band = band;
-  gb.nearest = cv::Mat(H, W, CV_32SC2, cv::Scalar(-1, -1));
-  gb.band_distance = cv::Mat(H, W, CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+  ensure_exclusive(gb.nearest, H, W, CV_32SC2);
+  ensure_exclusive(gb.band_distance, H, W, CV_32FC1);
+  gb.nearest.setTo(cv::Scalar(-1, -1));
+  gb.band_distance.setTo(std::numeric_limits<float>::infinity());
+  // The exact Euclidean distance transform (Felzenszwalb's algorithm with DIST_MASK_PRECISE) says
+  // how far each background pixel is from the object. Pixels beyond the band are skipped, and the
+  // search over offsets, nearest first, starts just short of that distance; the first object pixel
+  // it meets is the same one a search from the first offset would meet, so the result is identical
+  // to the plain search (the core tests compare them), only without scanning the empty disc.
+  if (band == 0 || cv::countNonZero(gb.mask) == 0) {
+    gb.band_distance.setTo(0.f, gb.mask);
+    return;
+  }
+  cv::Mat background = gb.mask == 0, object_distance;
+  cv::distanceTransform(background, object_distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
   const std::vector<Offset> off = offsets_by_distance(band);
+  const float slack = 0.5f;  // far more than the float rounding of either distance
+  const std::uint8_t* mask = gb.mask.data;
+  const std::size_t step = gb.mask.step[0];
   for (int y = 0; y < H; ++y) {
     const auto* m = gb.mask.ptr<std::uint8_t>(y);
+    const float* od = object_distance.ptr<float>(y);
     auto* near = gb.nearest.ptr<cv::Vec2i>(y);
     auto* dist = gb.band_distance.ptr<float>(y);
     for (int x = 0; x < W; ++x) {
@@ -75,12 +102,15 @@ void compute_silhouette_band(GBuffer& gb, int band) {
         dist[x] = 0.f;
         continue;
       }
-      for (const Offset& o : off) {  // nearest first: the first object pixel found is the nearest
-        const int sx = x + o.dx, sy = y + o.dy;
+      if (od[x] > band + slack) continue;
+      const float from = od[x] - slack;
+      auto o = std::lower_bound(off.begin(), off.end(), from, [](const Offset& a, float d) { return a.dist < d; });
+      for (; o != off.end(); ++o) {
+        const int sx = x + o->dx, sy = y + o->dy;
         if (sx < 0 || sy < 0 || sx >= W || sy >= H) continue;
-        if (gb.mask.at<std::uint8_t>(sy, sx)) {
+        if (mask[std::size_t(sy) * step + std::size_t(sx)]) {
           near[x] = {sx, sy};
-          dist[x] = o.dist;
+          dist[x] = o->dist;
           break;
         }
       }

@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
 
 #include "ss/core/check.hpp"
 #include "ss/core/image_io.hpp"
@@ -57,6 +60,57 @@ TEST(GBuffer, BandMatchesBruteForceNearestObjectPixel) {
       }
     }
   }
+}
+
+// The plain search the fast one must match pixel for pixel: every offset of the disc, nearest
+// first in a stable order, for every background pixel.
+void reference_band(const cv::Mat& mask, int band, cv::Mat& nearest, cv::Mat& distance) {
+  struct Off { int dx, dy; float d; };
+  std::vector<Off> off;
+  for (int dy = -band; dy <= band; ++dy)
+    for (int dx = -band; dx <= band; ++dx) {
+      const float d = std::sqrt(float(dx * dx + dy * dy));
+      if (d <= band + 1e-4f && (dx || dy)) off.push_back({dx, dy, d});
+    }
+  std::stable_sort(off.begin(), off.end(), [](const Off& a, const Off& b) { return a.d < b.d; });
+  nearest = cv::Mat(mask.size(), CV_32SC2, cv::Scalar(-1, -1));
+  distance = cv::Mat(mask.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) {
+      if (mask.at<uchar>(y, x)) { distance.at<float>(y, x) = 0; continue; }
+      for (const Off& o : off) {
+        const int sx = x + o.dx, sy = y + o.dy;
+        if (sx < 0 || sy < 0 || sx >= mask.cols || sy >= mask.rows || !mask.at<uchar>(sy, sx)) continue;
+        nearest.at<cv::Vec2i>(y, x) = {sx, sy};
+        distance.at<float>(y, x) = o.d;
+        break;
+      }
+    }
+}
+
+TEST(GBuffer, BandIsIdenticalToThePlainSearchOnShapesAndEdges) {
+  // Discs, a thin line and a shape touching the image border, at the default band and a wide one.
+  cv::Mat mask(90, 120, CV_8UC1, cv::Scalar(0));
+  cv::circle(mask, {40, 45}, 20, cv::Scalar(255), cv::FILLED);
+  cv::circle(mask, {100, 20}, 6, cv::Scalar(255), cv::FILLED);
+  cv::line(mask, {60, 80}, {118, 60}, cv::Scalar(255), 1);
+  cv::rectangle(mask, {0, 0}, {8, 4}, cv::Scalar(255), cv::FILLED);
+  for (int band : {0, 1, 10, 37}) {
+    GBuffer gb;
+    gb.mask = mask;
+    compute_silhouette_band(gb, band);
+    cv::Mat want_nearest, want_distance;
+    reference_band(mask, band, want_nearest, want_distance);
+    cv::Mat diff;
+    cv::compare(gb.nearest.reshape(1), want_nearest.reshape(1), diff, cv::CMP_NE);
+    EXPECT_EQ(cv::countNonZero(diff), 0) << "band " << band;
+    cv::compare(gb.band_distance, want_distance, diff, cv::CMP_NE);
+    EXPECT_EQ(cv::countNonZero(diff), 0) << "band " << band;
+  }
+  GBuffer empty;
+  empty.mask = cv::Mat(8, 8, CV_8UC1, cv::Scalar(0));
+  compute_silhouette_band(empty, 10);
+  EXPECT_EQ(cv::countNonZero(empty.nearest.reshape(1) >= 0), 0);
 }
 
 TEST(GBuffer, FromNormalsRenormalisesAndRefuses) {

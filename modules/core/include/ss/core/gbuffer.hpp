@@ -35,8 +35,13 @@ struct GBuffer {
   void check() const;
 };
 
-// Fills band_distance and nearest for the current mask. Exact Euclidean nearest object pixel
-// (ties broken by a fixed offset order, so results are deterministic). band in [0, 256].
+// Makes `m` a rows x cols matrix of `type` that no other cv::Mat shares: keeps its buffer when it
+// already is one (so repeated renders reuse memory), else allocates. Contents are unspecified.
+void ensure_exclusive(cv::Mat& m, int rows, int cols, int type);
+
+// Fills band_distance and nearest for the current mask (reusing their buffers when exclusive).
+// Exact Euclidean nearest object pixel (ties broken by a fixed offset order, so results are
+// deterministic). band in [0, 256].
 void compute_silhouette_band(GBuffer& gb, int band = kDefaultBand);
 
 // A G-buffer from arrays: CV_32FC3 normals and a CV_8UC1 mask (non-zero = inside). Normals inside

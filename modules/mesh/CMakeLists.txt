@@ -1,0 +1,13 @@
+ss_add_module(NAME mesh
+  SOURCES src/build.cpp src/generate.cpp src/load.cpp src/save.cpp
+  DEPS ss::core Eigen3::Eigen
+  PRIVATE_DEPS OpenMeshCore)
+
+ss_add_test(mesh
+  SOURCES test/build_test.cpp test/generate_test.cpp test/load_test.cpp
+  DEPS ss::mesh OpenMeshCore)
+
+# Writes the meshes our own code generates (data/scripts/make_meshes.sh runs it).
+add_executable(mesh_generate tools/mesh_generate.cpp)
+target_link_libraries(mesh_generate PRIVATE ss::mesh)
+ss_warnings(mesh_generate)

@@ -1,0 +1,45 @@
+// Off-screen G-buffer rendering with OSMesa (Mesa's llvmpipe: OpenGL 4.5 core on the CPU).
+//
+// One Renderer owns one OSMesa context, created in the constructor and destroyed with it; render()
+// can be called any number of times, at any size. A Renderer is not thread-safe: use one per
+// thread (each render makes its context current on the calling thread).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "ss/core/gbuffer.hpp"
+#include "ss/mesh/mesh.hpp"
+#include "ss/render/camera.hpp"
+
+namespace ss::render {
+
+class Renderer {
+ public:
+  // Creates the OSMesa context (OpenGL 4.5 core profile) and compiles the shaders.
+  // Throws std::runtime_error if OSMesa cannot provide such a context.
+  Renderer();
+  ~Renderer();
+  Renderer(Renderer&&) noexcept;
+  Renderer& operator=(Renderer&&) noexcept;
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // The G-buffer of `mesh` seen by a camera framing its bounding sphere: camera-space unit normals
+  // (interpolated vertex normals, renormalised per pixel; back faces show their reverse side),
+  // eye-space depth, a mask exact against the normals (one sample per pixel, no multisampling),
+  // and the silhouette band of `band` px. Throws std::invalid_argument for a bad mesh, options or
+  // band, std::runtime_error if OpenGL fails.
+  GBuffer render(const mesh::Mesh& mesh, const CameraOptions& options = {}, int band = kDefaultBand);
+  // The same with a camera placed by the caller (see frame()).
+  GBuffer render(const mesh::Mesh& mesh, const Camera& camera, int band = kDefaultBand);
+
+  // GL_RENDERER and GL_VERSION of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits); 4.5 (Core Profile) Mesa 22.3.6".
+  std::string description() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ss::render
