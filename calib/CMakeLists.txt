@@ -18,3 +18,9 @@ ss_add_test(calib
   SOURCES test/synthetic_set_test.cpp
   DEPS ss::calib ss::calib_sets)
 target_include_directories(calib_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+# Real drawings vs OpenCV's HoughCircles, against our own annotations (calib/sets/drawn_annotations.json).
+add_executable(calib_measure_drawn tools/measure_drawn.cpp)
+target_link_libraries(calib_measure_drawn PRIVATE ss::calib ss::core opencv_imgproc)
+target_compile_definitions(calib_measure_drawn PRIVATE SS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ss_warnings(calib_measure_drawn)
