@@ -366,8 +366,8 @@ Output image_analogy(const Problem& problem, const synth::Options& so, const Opt
 
   out.rgb = lv[0].b_rgb;
   out.source = lv[0].source;
-  cv::resize(lv[L - 1].b_rgb, out.coarsest, problem.b.size(), 0, 0, cv::INTER_NEAREST);
-  out.coarsest.setTo(cv::Scalar(problem.fill[0], problem.fill[1], problem.fill[2]), lv[0].b_mask == 0);
+  cv::resize(lv[L - 1].b_rgb, out.stats.coarsest, problem.b.size(), 0, 0, cv::INTER_NEAREST);
+  out.stats.coarsest.setTo(cv::Scalar(problem.fill[0], problem.fill[1], problem.fill[2]), lv[0].b_mask == 0);
   return out;
 }
 

@@ -58,16 +58,14 @@ synth::Result synthesize(const StyleAtlas& atlas, const GBuffer& gbuffer, const 
   gb.normals.copyTo(p.b, gb.mask);  // the background is (0, 0, 0) in both normal maps
   p.b_mask = coverage;
   p.fill = atlas.background;
-  if (ao.remap_luminance) {
-    const cv::Mat lit = lit_sphere(atlas, gb, so.inset, atlas.background);
-    luminance(lit).convertTo(p.b_luminance, CV_32FC1, 1.0 / 255);
-  }
+  const cv::Mat lit = lit_sphere(atlas, gb, so.inset, atlas.background);
+  if (ao.remap_luminance) luminance(lit).convertTo(p.b_luminance, CV_32FC1, 1.0 / 255);
 
   Output o = image_analogy(p, so, ao, progress);
 
   synth::Result r;
   r.rgb = o.rgb;
-  r.initial = o.coarsest;
+  r.initial = lit;
   r.source = o.source;
   r.coverage = coverage;
   r.init_ms = o.index_ms;

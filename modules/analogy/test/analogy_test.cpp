@@ -10,6 +10,7 @@
 
 #include "fixtures.hpp"
 #include "search.hpp"
+#include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
 
 namespace ss::analogy {
@@ -187,6 +188,8 @@ TEST(SphereAnalogy, FillsObjectAndBandFromTheAtlasAndIsDeterministic) {
   EXPECT_EQ(r1.object_pixels, cv::countNonZero(gb.mask));
   EXPECT_GT(r1.band_pixels, 0);
   EXPECT_EQ(cv::countNonZero(r1.coverage), r1.object_pixels + r1.band_pixels);
+  // `initial` is the lit-sphere image, as for the targeted search (--dump's envmap.png).
+  EXPECT_EQ(cv::norm(r1.initial, lit_sphere(atlas, gb, so.inset, atlas.background), cv::NORM_INF), 0.0);
   // Every covered pixel is a copy of its atlas source; the rest is paper.
   for (int y = 0; y < gb.mask.rows; ++y)
     for (int x = 0; x < gb.mask.cols; ++x) {

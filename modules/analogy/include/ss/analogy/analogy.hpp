@@ -40,6 +40,7 @@ struct LevelStats {
 struct Stats {
   std::vector<LevelStats> levels;  // [0] = finest
   int feature_dims = 0;            // length of the finest level's feature vector
+  cv::Mat coarsest;                // CV_8UC3: the coarsest level's B' scaled up to B's size (nearest)
 };
 
 // The generic analogy A : A' :: B : B'. Guides are float images with the same 1 to 4 channels
@@ -61,7 +62,6 @@ struct Problem {
 struct Output {
   cv::Mat rgb;       // CV_8UC3, B's size: A' colours at `source`, `fill` outside b_mask
   cv::Mat source;    // CV_32SC2 A pixel copied; (-1, -1) outside b_mask
-  cv::Mat coarsest;  // CV_8UC3, the coarsest level's B' scaled up to B's size (nearest)
   double index_ms = 0, search_ms = 0;
   Stats stats;
 };
@@ -81,7 +81,8 @@ cv::Mat sphere_normal_map(const StyleAtlas& atlas, double inset);
 // Style Spheres' comparison run: the analogy of the atlas's normal map to the target's. Covers the
 // object and, with so.silhouette, the background pixels within so.band px of it. init_ms holds
 // the features and indices, synthesis_ms the search, silhouette_ms 0 (the band is part of the
-// search); `initial` is the coarsest level's result scaled up (what the finest levels refine).
+// search). The analogy starts from nothing, so `initial` holds the lit-sphere image, as for the
+// targeted search (--dump writes it as envmap.png); the coarsest level's result is in Stats.
 // so.threads is not used: each pixel's neighbourhood depends on the pixels before it.
 synth::Result synthesize(const StyleAtlas& atlas, const GBuffer& gbuffer, const synth::Options& so,
                          const Options& ao, const ProgressFn& progress = {}, Stats* stats = nullptr);
