@@ -1,0 +1,37 @@
+# The stylespheres Python module for Debian's /usr/bin/python3 (cmake/StyleSpheresDependencies.cmake
+# finds it and pybind11). The module lands in <build>/python/, so
+#   PYTHONPATH=<build>/python /usr/bin/python3 -c "import stylespheres"
+# works straight after the build. One binding file per C++ module; a module's file joins when its
+# library target exists.
+if(NOT SS_BUILD_PYTHON)
+  return()
+endif()
+
+set(ss_py_sources src/module.cpp src/ndarray.cpp src/options.cpp src/core.cpp src/metrics.cpp)
+set(ss_py_libs ss::core ss::metrics)
+set(ss_py_defs "")
+if(TARGET ss_synth)
+  list(APPEND ss_py_sources src/synth.cpp)
+  list(APPEND ss_py_libs ss::synth)
+  list(APPEND ss_py_defs SS_HAVE_SYNTH)
+endif()
+
+pybind11_add_module(stylespheres_python MODULE ${ss_py_sources})
+target_link_libraries(stylespheres_python PRIVATE ${ss_py_libs})
+target_compile_definitions(stylespheres_python PRIVATE ${ss_py_defs})
+set_target_properties(stylespheres_python PROPERTIES
+  OUTPUT_NAME stylespheres
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+ss_warnings(stylespheres_python)
+
+if(SS_BUILD_TESTS)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set(ss_py_expect "")
+  if(TARGET ss_synth)
+    set(ss_py_expect "synth")
+  endif()
+  set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SS_EXPECT_BINDINGS=${ss_py_expect};PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 600)
+endif()

@@ -1,0 +1,16 @@
+// One binding file per C++ module; module.cpp calls each.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace ss::py_bind {
+
+namespace py = pybind11;
+
+void bind_core(py::module_& m);
+void bind_metrics(py::module_& m);  // as the submodule stylespheres.metrics
+#ifdef SS_HAVE_SYNTH
+void bind_synth(py::module_& m);
+#endif
+
+}  // namespace ss::py_bind

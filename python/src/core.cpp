@@ -1,0 +1,187 @@
+// Bindings of ss::core: Atlas (StyleAtlas), GBuffer, lit_sphere, image files.
+#include <optional>
+#include <string>
+#include <tuple>
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "ndarray.hpp"
+#include "ss/core/core.hpp"
+
+namespace ss::py_bind {
+
+namespace {
+
+std::tuple<int, int, int> rgb_tuple(const cv::Vec3b& c) { return {c[0], c[1], c[2]}; }
+cv::Vec3b to_vec3b(const std::tuple<int, int, int>& t, const char* name) {
+  for (int v : {std::get<0>(t), std::get<1>(t), std::get<2>(t)}) check_arg(v >= 0 && v <= 255, name, v, "0 to 255 per channel");
+  return {std::uint8_t(std::get<0>(t)), std::uint8_t(std::get<1>(t)), std::uint8_t(std::get<2>(t))};
+}
+
+}  // namespace
+
+void bind_core(py::module_& m) {
+  py::class_<StyleAtlas>(m, "Atlas", "A rectified image of a drawn sphere, indexed by camera-space normal (ss::StyleAtlas).")
+      .def(py::init<>())
+      .def_static(
+          "from_image",
+          [](const py::object& rgb, std::tuple<double, double, double> disc, int margin,
+             std::optional<std::tuple<int, int, int>> background) {
+            py::object keep;
+            const cv::Mat img = rgb8_in(rgb, "rgb", keep);
+            std::optional<cv::Vec3b> bg;
+            if (background) bg = to_vec3b(*background, "background");
+            py::gil_scoped_release release;
+            return StyleAtlas::from_image(img, std::get<0>(disc), std::get<1>(disc), std::get<2>(disc), margin, bg);
+          },
+          py::arg("rgb"), py::arg("disc"), py::arg("margin") = 16, py::arg("background") = py::none(),
+          "An atlas from an HxWx3 uint8 RGB image of a sphere whose disc is disc=(cx, cy, r) in image pixels; "
+          "cropped to the disc plus `margin`, background estimated outside the disc unless given.")
+      .def_static(
+          "load",
+          [](const std::string& path, bool allow_image_outside_folder) {
+            py::gil_scoped_release release;
+            AtlasLoadOptions o;
+            o.allow_image_outside_folder = allow_image_outside_folder;
+            return load_atlas(path, o);
+          },
+          py::arg("path"), py::arg("allow_image_outside_folder") = false, "Reads an atlas JSON and its PNG.")
+      .def(
+          "save",
+          [](const StyleAtlas& a, const std::string& json_path, const py::object& extra, const std::string& image_name) {
+            nlohmann::json j = nlohmann::json::object();
+            if (!extra.is_none()) {
+              const std::string text = py::cast<std::string>(py::module_::import("json").attr("dumps")(extra));
+              j = nlohmann::json::parse(text);
+              check_arg(j.is_object(), "extra", text.substr(0, 40), "a dict");
+            }
+            py::gil_scoped_release release;
+            save_atlas(json_path, a, j, image_name);
+          },
+          py::arg("json_path"), py::arg("extra") = py::none(), py::arg("image_name") = "",
+          "Writes the JSON and the PNG beside it, atomically; `extra` (a dict) is merged into the JSON.")
+      .def("check", &StyleAtlas::check)
+      .def_property(
+          "rgb", [](const StyleAtlas& a) { return to_array(a.rgb); },
+          [](StyleAtlas& a, const py::object& v) {
+            py::object keep;
+            a.rgb = rgb8_in(v, "rgb", keep).clone();
+          },
+          "HxWx3 uint8 RGB (a view of the atlas's pixels).")
+      .def_property(
+          "center", [](const StyleAtlas& a) { return std::make_tuple(a.center.x, a.center.y); },
+          [](StyleAtlas& a, std::tuple<double, double> c) { a.center = {std::get<0>(c), std::get<1>(c)}; })
+      .def_readwrite("radius", &StyleAtlas::radius)
+      .def_readwrite("margin", &StyleAtlas::margin)
+      .def_property(
+          "background", [](const StyleAtlas& a) { return rgb_tuple(a.background); },
+          [](StyleAtlas& a, std::tuple<int, int, int> c) { a.background = to_vec3b(c, "background"); })
+      .def(
+          "normal_to_pixel",
+          [](const StyleAtlas& a, std::tuple<double, double, double> n, double inset) {
+            const cv::Point2d p = a.normal_to_pixel({std::get<0>(n), std::get<1>(n), std::get<2>(n)}, inset);
+            return std::make_tuple(p.x, p.y);
+          },
+          py::arg("n"), py::arg("inset") = 1.0)
+      .def(
+          "pixel_to_normal",
+          [](const StyleAtlas& a, std::tuple<double, double> p, double inset) {
+            const cv::Vec3d n = a.pixel_to_normal({std::get<0>(p), std::get<1>(p)}, inset);
+            return std::make_tuple(n[0], n[1], n[2]);
+          },
+          py::arg("p"), py::arg("inset") = 1.0)
+      .def("__repr__", [](const StyleAtlas& a) {
+        return "Atlas(size=" + std::to_string(a.rgb.cols) + "x" + std::to_string(a.rgb.rows) + ", center=(" +
+               std::to_string(a.center.x) + ", " + std::to_string(a.center.y) + "), radius=" + std::to_string(a.radius) +
+               ", margin=" + std::to_string(a.margin) + ")";
+      });
+
+  py::class_<GBuffer>(m, "GBuffer", "Per-pixel normals, mask and silhouette band of a target (ss::GBuffer).")
+      .def_static(
+          "from_normals",
+          [](const py::object& normals, const py::object& mask, int band) {
+            py::object kn, km;
+            const cv::Mat n = f32c3_in(normals, "normals", kn), mk = mask_in(mask, "mask", km);
+            py::gil_scoped_release release;
+            return gbuffer_from_normals(n, mk, band);
+          },
+          py::arg("normals"), py::arg("mask"), py::arg("band") = kDefaultBand,
+          "From HxWx3 float32 camera-space unit normals (x right, y up, z toward the viewer) and an HxW "
+          "bool/uint8 mask; computes the silhouette band.")
+      .def_static(
+          "load",
+          [](const std::string& normals_path, const std::string& mask_path, int band) {
+            py::gil_scoped_release release;
+            return load_gbuffer(normals_path, mask_path, band);
+          },
+          py::arg("normals_path"), py::arg("mask_path") = "", py::arg("band") = kDefaultBand)
+      .def("check", &GBuffer::check)
+      .def_property_readonly("normals", [](const GBuffer& g) { return to_array(g.normals); }, "HxWx3 float32 (a view)")
+      .def_property_readonly("mask", [](const GBuffer& g) { return mask_to_bool(g.mask); }, "HxW bool (a copy)")
+      .def_property_readonly("depth", [](const GBuffer& g) { return to_array(g.depth); }, "HxW float32, empty when from files")
+      .def_property_readonly("band_distance", [](const GBuffer& g) { return to_array(g.band_distance); })
+      .def_property_readonly("nearest", [](const GBuffer& g) { return to_array(g.nearest); }, "HxWx2 int32 (x, y)")
+      .def_readonly("band", &GBuffer::band)
+      .def_property_readonly("shape", [](const GBuffer& g) { return std::make_tuple(g.mask.rows, g.mask.cols); })
+      .def("__repr__", [](const GBuffer& g) {
+        return "GBuffer(" + std::to_string(g.mask.cols) + "x" + std::to_string(g.mask.rows) + ", band=" + std::to_string(g.band) + ")";
+      });
+
+  m.def(
+      "lit_sphere",
+      [](const StyleAtlas& atlas, const GBuffer& gb, double inset, std::optional<std::tuple<int, int, int>> background) {
+        const cv::Vec3b bg = background ? to_vec3b(*background, "background") : atlas.background;
+        cv::Mat out;
+        {
+          py::gil_scoped_release release;
+          out = lit_sphere(atlas, gb, inset, bg);
+        }
+        return to_array(out);
+      },
+      py::arg("atlas"), py::arg("gb"), py::arg("inset") = 0.97, py::arg("background") = py::none(),
+      "The Lit Sphere image: every object pixel takes the atlas colour at its normal (HxWx3 uint8).");
+
+  m.def(
+      "load_image",
+      [](const std::string& path, const std::string& dtype) {
+        check_arg(dtype == "uint8" || dtype == "float32", "dtype", dtype, "'uint8' or 'float32'");
+        cv::Mat img;
+        {
+          py::gil_scoped_release release;
+          img = dtype == "uint8" ? load_rgb8(path) : load_rgb32f(path);
+        }
+        return to_array(img);
+      },
+      py::arg("path"), py::arg("dtype") = "uint8", "An image file as HxWx3 RGB (uint8, or float32 in [0, 1]).");
+  m.def(
+      "load_mask",
+      [](const std::string& path) {
+        cv::Mat img;
+        {
+          py::gil_scoped_release release;
+          img = load_gray8(path);
+        }
+        return mask_to_bool(img);
+      },
+      py::arg("path"), "A mask image as HxW bool (non-zero = inside).");
+  m.def(
+      "write_image",
+      [](const std::string& path, const py::object& img) {
+        py::object keep;
+        cv::Mat mat;
+        if (py::isinstance<py::array>(img) && py::reinterpret_borrow<py::array>(img).ndim() == 2) {
+          mat = mask_in(img, "img", keep);
+          if (py::reinterpret_borrow<py::array>(img).dtype().is(py::dtype::of<bool>())) mat = mat * 255;
+        } else {
+          mat = rgb_in(img, "img", keep);
+        }
+        py::gil_scoped_release release;
+        write_image(path, mat);
+      },
+      py::arg("path"), py::arg("img"),
+      "Writes HxWx3 RGB (uint8 as PNG/JPEG, float32 as EXR) or an HxW mask, atomically.");
+  m.attr("DEFAULT_BAND") = kDefaultBand;
+}
+
+}  // namespace ss::py_bind

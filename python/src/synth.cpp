@@ -1,0 +1,78 @@
+// Bindings of ss::synth: SynthOptions (enums as their string names), synthesize, SynthResult.
+#include <string>
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "ndarray.hpp"
+#include "options.hpp"
+#include "ss/synth/synth.hpp"
+
+namespace ss::py_bind {
+
+namespace {
+using ss::synth::Options;
+using ss::synth::Result;
+
+template <class E, E Options::*Field>
+void def_enum_field(py::class_<Options>& cls, const char* name, E (*parse)(std::string_view, std::string_view)) {
+  cls.def_property(
+      name, [](const Options& o) { return std::string(ss::synth::to_string(o.*Field)); },
+      [name, parse](Options& o, const std::string& v) { o.*Field = parse(v, name); });
+}
+}  // namespace
+
+void bind_synth(py::module_& m) {
+  auto opts = py::class_<Options>(m, "SynthOptions",
+                                  "ss::synth::Options: the same field names, defaults and validation; enums as "
+                                  "their names ('targeted', 'envmap', 'full-flann', 'full-exact', ...).");
+  def_enum_field<ss::synth::Init, &Options::init>(opts, "init", &ss::synth::parse_init);
+  def_enum_field<ss::synth::Search, &Options::search>(opts, "search", &ss::synth::parse_search);
+  opts.def_readwrite("window", &Options::window).def_readwrite("patch", &Options::patch);
+  def_enum_field<ss::synth::Weighting, &Options::weighting>(opts, "weighting", &ss::synth::parse_weighting);
+  opts.def_readwrite("sigma", &Options::sigma);
+  def_enum_field<ss::synth::Feature, &Options::feature>(opts, "feature", &ss::synth::parse_feature);
+  def_enum_field<ss::synth::Order, &Options::order>(opts, "order", &ss::synth::parse_order);
+  opts.def_readwrite("interval", &Options::interval)
+      .def_readwrite("passes", &Options::passes)
+      .def_readwrite("silhouette", &Options::silhouette)
+      .def_readwrite("band", &Options::band)
+      .def_readwrite("inset", &Options::inset)
+      .def_readwrite("seed", &Options::seed)
+      .def_readwrite("threads", &Options::threads);
+  def_options(opts, "SynthOptions",
+              {"init", "search", "window", "patch", "weighting", "sigma", "feature", "order", "interval", "passes",
+               "silhouette", "band", "inset", "seed", "threads"});
+
+  py::class_<Result>(m, "SynthResult", "ss::synth::Result; np.asarray(result) is its rgb image.")
+      .def_property_readonly("rgb", [](const Result& r) { return to_array(r.rgb); }, "HxWx3 uint8 output")
+      .def_property_readonly("initial", [](const Result& r) { return to_array(r.initial); }, "HxWx3 uint8 initial image")
+      .def_property_readonly("source", [](const Result& r) { return to_array(r.source); },
+                             "HxWx2 int32 atlas (x, y) per pixel, (-1, -1) where none")
+      .def_property_readonly("coverage", [](const Result& r) { return mask_to_bool(r.coverage); }, "HxW bool")
+      .def_readonly("init_ms", &Result::init_ms)
+      .def_readonly("synthesis_ms", &Result::synthesis_ms)
+      .def_readonly("silhouette_ms", &Result::silhouette_ms)
+      .def_readonly("object_pixels", &Result::object_pixels)
+      .def_readonly("band_pixels", &Result::band_pixels)
+      .def(
+          "__array__",
+          [](const Result& r, const py::object& dtype) {
+            py::array a = to_array(r.rgb);
+            return dtype.is_none() ? a : a.attr("astype")(dtype).cast<py::array>();
+          },
+          py::arg("dtype") = py::none());
+
+  m.def(
+      "synthesize",
+      [](const StyleAtlas& atlas, const GBuffer& gb, const std::optional<Options>& options) {
+        const Options o = options.value_or(Options{});
+        py::gil_scoped_release release;
+        return ss::synth::synthesize(atlas, gb, o);
+      },
+      py::arg("atlas"), py::arg("gb"), py::arg("options") = py::none(),
+      "Style Spheres synthesis (search 'targeted' or 'envmap'; the full-image searches are ss::analogy's). "
+      "Returns a SynthResult; ss.metrics.compare accepts it as `out`.");
+}
+
+}  // namespace ss::py_bind

@@ -1,0 +1,51 @@
+import numpy as np
+import pytest
+
+import stylespheres as ss
+from conftest import requires
+
+pytestmark = requires("synth", "synthesize")
+
+
+def test_options_mirror_the_cpp_struct():
+    o = ss.SynthOptions()
+    assert (o.init, o.search, o.window, o.patch, o.weighting, o.sigma, o.feature, o.order) == (
+        "envmap", "targeted", 5, 5, "gaussian", 1.0, "luminance", "scanline")
+    assert (o.interval, o.passes, o.silhouette, o.band, o.inset, o.seed, o.threads) == (4, 1, True, 10, 0.97, 0, 1)
+    assert "window" in ss.SynthOptions.fields
+    o = ss.SynthOptions(search="envmap", order="random", seed=3)
+    assert o.search == "envmap" and o.order == "random" and o.seed == 3
+    with pytest.raises(ValueError, match="window = 4"):
+        ss.SynthOptions(window=4)
+    with pytest.raises(ValueError, match="search = 'bogus': expected one of targeted"):
+        ss.SynthOptions(search="bogus")
+    with pytest.raises(TypeError):
+        ss.SynthOptions(windw=5)
+
+
+def test_synthesize_is_deterministic_and_measurable(atlas, gbuffer):
+    opts = ss.SynthOptions(search="targeted", seed=0, band=6)
+    r1 = ss.synthesize(atlas, gbuffer, opts)
+    r2 = ss.synthesize(atlas, gbuffer, ss.SynthOptions(search="targeted", seed=0, band=6, threads=2))
+    assert r1.rgb.shape == (64, 64, 3) and r1.rgb.dtype == np.uint8
+    np.testing.assert_array_equal(r1.rgb, r2.rgb)
+    np.testing.assert_array_equal(np.asarray(r1), r1.rgb)
+    assert r1.source.shape == (64, 64, 2) and r1.source.dtype == np.int32
+    mask = gbuffer.mask
+    assert (r1.source[mask] >= 0).all()
+    assert r1.object_pixels == mask.sum()
+    # compare() takes the result itself and its source map.
+    s = ss.metrics.compare(r1, r1.initial, gbuffer, atlas=atlas)
+    assert s.object.source is not None and 0 < s.object.source.atlas_share < 1
+    assert s.object.source.mean_run_length >= 1
+
+
+def test_envmap_search_is_the_lit_sphere(atlas, gbuffer):
+    r = ss.synthesize(atlas, gbuffer, ss.SynthOptions(search="envmap"))
+    lit = ss.lit_sphere(atlas, gbuffer, inset=0.97)
+    np.testing.assert_array_equal(r.rgb[gbuffer.mask], lit[gbuffer.mask])
+
+
+def test_full_image_searches_are_refused_here(atlas, gbuffer):
+    with pytest.raises(ValueError):
+        ss.synthesize(atlas, gbuffer, ss.SynthOptions(search="full-flann"))
