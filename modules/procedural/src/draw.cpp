@@ -90,7 +90,8 @@ double hatch_layer(const StyleOptions& o, std::uint64_t key, double angle_deg, d
                           jitter * (2.0 * value_noise_1d(key, k, v / (0.6 * len)) - 1.0);  // wobble
     const double dist = (u - centre) / width;
     const double profile = std::exp(-dist * dist);
-    const double pressure = 0.7 + 0.3 * hash_unit(key, k, j, 8);
+    // Lighter pressure in the lights, as a hand does.
+    const double pressure = (0.7 + 0.3 * hash_unit(key, k, j, 8)) * (0.5 + 0.5 * smoothstep(0.0, 0.6, darkness));
     const double c = std::clamp(profile * taper * pressure * active * (0.45 + 1.1 * grain), 0.0, 1.0);
     white *= 1.0 - 0.92 * c;
   }
