@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
@@ -192,5 +194,52 @@ TEST(AnalogyRender, ExitCodesAndOneLineErrors) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
   EXPECT_EQ(ss::testing::count_temporaries(dir.path()), 0);
 }
+
+#if SS_APP_HAS_MESH
+// An octahedron refined twice onto the unit sphere, as OBJ text.
+std::string icosphere_obj() {
+  std::vector<cv::Vec3d> v{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<cv::Vec3i> f{{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int level = 0; level < 3; ++level) {
+    std::vector<cv::Vec3i> g;
+    for (const cv::Vec3i& t : f) {
+      int m[3];
+      for (int e = 0; e < 3; ++e) {
+        v.push_back(cv::normalize(v[t[e]] + v[t[(e + 1) % 3]]));
+        m[e] = int(v.size()) - 1;
+      }
+      g.push_back({t[0], m[0], m[2]});
+      g.push_back({m[0], t[1], m[1]});
+      g.push_back({m[2], m[1], t[2]});
+      g.push_back({m[0], m[1], m[2]});
+    }
+    f = g;
+  }
+  std::ostringstream os;
+  for (const auto& p : v) os << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
+  for (const auto& t : f) os << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+  return os.str();
+}
+
+TEST(AnalogyRender, RendersAMesh) {
+  TempDir dir;
+  const Inputs in = make_inputs(dir);
+  const std::string obj = dir.write("ball.obj", icosphere_obj());
+  const Outcome r = run(dir, "--style " + in.atlas + " --mesh " + obj + " --width 96 --height 64 --out " +
+                                 dir.file("m.png") + " --stats " + dir.file("m.json") + " --dump " + dir.file("d"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat out = ss::load_rgb8(dir.file("m.png"));
+  EXPECT_EQ(out.size(), cv::Size(96, 64));
+  std::ifstream sf(dir.file("m.json"));
+  const nlohmann::json s = nlohmann::json::parse(sf);
+  EXPECT_GT(s["pixels"]["object"].get<int>(), 1000);  // a ball filling 90% of the short side
+  EXPECT_GT(s["pixels"]["band"].get<int>(), 100);
+  EXPECT_GT(s["timings_ms"]["render"].get<double>(), 0.0);
+  // The dumped G-buffer rendered through --normals gives the same picture.
+  ASSERT_EQ(run(dir, "--style " + in.atlas + " --normals " + dir.file("d/normals.png") + " --mask " +
+                         dir.file("d/mask.png") + " --out " + dir.file("n.png")).code, 0);
+  EXPECT_LT(cv::norm(out, ss::load_rgb8(dir.file("n.png")), cv::NORM_L1) / (96.0 * 64 * 3), 8.0);
+}
+#endif
 
 }  // namespace
