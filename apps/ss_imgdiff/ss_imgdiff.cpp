@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   app.add_option("B", b_path, "reference image (RGB), the same size")->required();
   app.add_option("--mask", mask_path, "object mask (non-zero = inside)")->required();
   app.add_option("--band", band, "silhouette band, px outside the object")->capture_default_str();
-  app.add_option("--source", source_path, "A's source map (16-bit PNG, R = x + 1, G = y + 1; see ss/metrics/source_map.hpp)");
+  app.add_option("--source", source_path, "A's source map (16-bit PNG as analogy_render --dump writes: R = x, G = y, B = 65535)");
   app.add_option("--atlas", atlas_path, "the style atlas JSON the source map points into (for atlas_share)");
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_option("--tone_sigma", o.tone.sigma, "tone blur sigma, px")->capture_default_str();

@@ -223,7 +223,7 @@ void bind_metrics(py::module_& m) {
   m.def("band_region", [](const GBuffer& gb) { return mask_to_bool(band_region(gb)); }, py::arg("gb"));
   m.def(
       "load_source_map", [](const std::string& path) { return to_array(load_source_map(path)); }, py::arg("path"),
-      "HxWx2 int32 (x, y), (-1, -1) where none, from the 16-bit PNG form (R = x + 1, G = y + 1).");
+      "HxWx2 int32 (x, y), (-1, -1) where none, from the 16-bit PNG form of analogy_render --dump (R = x, G = y, B = 65535).");
   m.def(
       "save_source_map",
       [](const std::string& path, const py::object& source) {

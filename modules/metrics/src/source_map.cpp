@@ -96,20 +96,17 @@ cv::Mat atlas_domain(const StyleAtlas& atlas) {
 
 cv::Mat encode_source_map(const cv::Mat& source) {
   check_image(source, "source", CV_32SC2);
-  cv::Mat out(source.size(), CV_16UC3);
+  cv::Mat out(source.size(), CV_16UC3, cv::Scalar(0, 0, 0));
   for (int y = 0; y < source.rows; ++y) {
     const auto* s = source.ptr<cv::Vec2i>(y);
     auto* o = out.ptr<cv::Vec3w>(y);
     for (int x = 0; x < source.cols; ++x) {
-      if (!valid(s[x])) {
-        o[x] = {0, 0, 0};
-        continue;
-      }
-      if (s[x][0] > 65534 || s[x][1] > 65534) {
+      if (!valid(s[x])) continue;
+      if (s[x][0] > 65535 || s[x][1] > 65535) {
         fail_arg("source at (" + std::to_string(x) + ", " + std::to_string(y) + ")",
-                 to_display(s[x]), "atlas coordinates up to 65534");
+                 to_display(s[x]), "atlas coordinates up to 65535");
       }
-      o[x] = {std::uint16_t(s[x][0] + 1), std::uint16_t(s[x][1] + 1), 0};
+      o[x] = {std::uint16_t(s[x][0]), std::uint16_t(s[x][1]), 65535};
     }
   }
   return out;
@@ -122,8 +119,14 @@ cv::Mat decode_source_map(const cv::Mat& rgb16) {
     const auto* s = rgb16.ptr<cv::Vec3w>(y);
     auto* o = out.ptr<cv::Vec2i>(y);
     for (int x = 0; x < rgb16.cols; ++x) {
-      if (s[x][0] == 0 || s[x][1] == 0) o[x] = {-1, -1};
-      else o[x] = {int(s[x][0]) - 1, int(s[x][1]) - 1};
+      if (s[x][2] == 65535) {
+        o[x] = {int(s[x][0]), int(s[x][1])};
+      } else if (s[x] == cv::Vec3w(0, 0, 0)) {
+        o[x] = {-1, -1};
+      } else {
+        fail_arg("source map at (" + std::to_string(x) + ", " + std::to_string(y) + ")", to_display(s[x]),
+                 "(x, y, 65535) for a copied pixel or (0, 0, 0) for none");
+      }
     }
   }
   return out;
@@ -136,7 +139,7 @@ void save_source_map(const std::string& path, const cv::Mat& source) {
 cv::Mat load_source_map(const std::string& path) {
   cv::Mat alpha;
   const cv::Mat f = load_rgb32f(path, &alpha);  // 16-bit PNG values v come back as v / 65535 exactly enough to round
-  if (!alpha.empty()) fail_input("source map", path, "has an alpha channel; expected 16-bit RGB (R = x + 1, G = y + 1)");
+  if (!alpha.empty()) fail_input("source map", path, "has an alpha channel; expected 16-bit RGB (R = x, G = y, B = 65535)");
   cv::Mat w(f.size(), CV_16UC3);
   for (int y = 0; y < f.rows; ++y) {
     const auto* p = f.ptr<cv::Vec3f>(y);
@@ -145,7 +148,11 @@ cv::Mat load_source_map(const std::string& path) {
       for (int c = 0; c < 3; ++c) o[x][c] = std::uint16_t(std::lround(double(p[x][c]) * 65535.0));
     }
   }
-  return decode_source_map(w);
+  try {
+    return decode_source_map(w);
+  } catch (const std::invalid_argument& e) {
+    fail_input("source map", path, e.what());
+  }
 }
 
 }  // namespace ss::metrics

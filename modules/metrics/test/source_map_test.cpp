@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ss/core/check.hpp"
+#include "ss/core/image_io.hpp"
 #include "ss_testing/temp_dir.hpp"
 #include "test_images.hpp"
 
@@ -74,14 +75,24 @@ TEST(SourceStats, FileRoundTripAndRefusals) {
   const Constructed c;
   cv::Mat src = c.source.clone();
   src.at<cv::Vec2i>(3, 4) = {-1, -1};
-  src.at<cv::Vec2i>(0, 0) = {65534, 0};
+  src.at<cv::Vec2i>(0, 0) = {65535, 0};
+  src.at<cv::Vec2i>(0, 1) = {0, 0};  // a real pixel, distinct from "none"
   const std::string path = dir.file("source.png");
   save_source_map(path, src);
   const cv::Mat back = load_source_map(path);
   ASSERT_EQ(back.type(), CV_32SC2);
   EXPECT_EQ(cv::norm(back.reshape(1), src.reshape(1), cv::NORM_INF), 0.0);
-  src.at<cv::Vec2i>(0, 0) = {65535, 0};
+  // analogy_render --dump's source.png convention.
+  const cv::Mat enc = encode_source_map(src);
+  EXPECT_EQ(enc.at<cv::Vec3w>(0, 1), cv::Vec3w(0, 0, 65535));
+  EXPECT_EQ(enc.at<cv::Vec3w>(3, 4), cv::Vec3w(0, 0, 0));
+  EXPECT_EQ(enc.at<cv::Vec3w>(2, 2), cv::Vec3w(7, 7, 65535));
+  src.at<cv::Vec2i>(0, 0) = {65536, 0};
   EXPECT_THROW(encode_source_map(src), std::invalid_argument);
+  cv::Mat odd = enc.clone();
+  odd.at<cv::Vec3w>(0, 0) = {3, 4, 0};
+  write_image(dir.file("odd.png"), odd);
+  EXPECT_THROW(load_source_map(dir.file("odd.png")), ss::InputError);
   EXPECT_THROW(decode_source_map(c.out), std::invalid_argument);
   EXPECT_THROW(source_stats(c.out, c.out, full_region(c.out.size())), std::invalid_argument);
 }

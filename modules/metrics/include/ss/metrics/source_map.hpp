@@ -42,12 +42,14 @@ SourceStats source_stats(const cv::Mat& source, const cv::Mat& rgb, const cv::Ma
 // the centre), clipped to the image. CV_8UC1 of the atlas's size.
 cv::Mat atlas_domain(const StyleAtlas& atlas);
 
-// The file form of a source map: a 16-bit RGB PNG with R = x + 1, G = y + 1, B = 0, so that
-// (0, 0, 0) means "no source". Coordinates up to 65534.
+// The file form of a source map, as analogy_render --dump writes source.png: a 16-bit RGB PNG with
+// R = atlas x, G = atlas y, B = 65535 where the pixel was copied, and (0, 0, 0) where it was not.
+// Coordinates up to 65535.
 cv::Mat encode_source_map(const cv::Mat& source);  // CV_32SC2 -> CV_16UC3
 cv::Mat decode_source_map(const cv::Mat& rgb16);   // CV_16UC3 -> CV_32SC2
 void save_source_map(const std::string& path, const cv::Mat& source);
-// Refuses (InputError naming the file) images that are not 16-bit RGB.
+// Refuses (InputError naming the file) images that are not 16-bit RGB or whose B channel is
+// neither 0 nor 65535.
 cv::Mat load_source_map(const std::string& path);
 
 }  // namespace ss::metrics
