@@ -119,7 +119,7 @@ PolygonSoup torus_knot(const TorusKnotOptions& o) {
   o.check();
   auto curve = [&](double t) {
     const double r = o.major + o.minor * std::cos(o.q * t);
-    return Eigen::Vector3d(r * std::cos(o.p * t), o.minor * std::sin(o.q * t), r * std::sin(o.p * t));
+    return Eigen::Vector3d(r * std::cos(o.p * t), r * std::sin(o.p * t), o.minor * std::sin(o.q * t));
   };
   PolygonSoup s;
   s.points.reserve(std::size_t(o.segments) * o.sides);

@@ -58,7 +58,7 @@ void save(const PolygonSoup& soup, const std::string& path, bool binary) {
     }
     OpenMesh::IO::Options opt;
     if (binary || ext == ".om") opt += OpenMesh::IO::Options::Binary;
-    ok = OpenMesh::IO::write_mesh(pm, out, ext, opt, 9);
+    ok = OpenMesh::IO::write_mesh(pm, out, ext, opt, 7);  // 7 significant digits: float positions, small files
     log = capture.text();
   }
   if (!ok) throw std::runtime_error("save: OpenMesh cannot write '" + path + "' (" + log + ")");

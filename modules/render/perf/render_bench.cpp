@@ -5,6 +5,7 @@
 //   build/modules/render/render_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <filesystem>
 #include <map>
 
@@ -37,27 +38,39 @@ const ss::mesh::Mesh* bunny() {
   return m;
 }
 
-void report(benchmark::State& state, const ss::mesh::Mesh& m) {
+// CPU time of the whole process (main thread and llvmpipe's rasteriser threads), in ms.
+double process_cpu_ms() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+// all_threads_ms: CPU per iteration summed over every thread. On a busy machine the wall time
+// ("Time") waits for CPU; on an idle one it lies between all_threads_ms / cores and all_threads_ms.
+void report(benchmark::State& state, const ss::mesh::Mesh& m, double cpu_ms) {
   state.counters["triangles"] = double(m.triangles.size());
+  state.counters["all_threads_ms"] = cpu_ms / double(state.iterations());
 }
 
 void render_kept(benchmark::State& state, const ss::mesh::Mesh& m) {
   ss::render::Renderer r;
   (void)r.render(m);  // first render: shader compilation and buffer allocation
+  const double cpu0 = process_cpu_ms();
   for (auto _ : state) {
     ss::GBuffer gb = r.render(m);
     benchmark::DoNotOptimize(gb.mask.data);
   }
-  report(state, m);
+  report(state, m, process_cpu_ms() - cpu0);
 }
 
 void render_new_context(benchmark::State& state, const ss::mesh::Mesh& m) {
+  const double cpu0 = process_cpu_ms();
   for (auto _ : state) {
     ss::render::Renderer r;
     ss::GBuffer gb = r.render(m);
     benchmark::DoNotOptimize(gb.mask.data);
   }
-  report(state, m);
+  report(state, m, process_cpu_ms() - cpu0);
 }
 
 void BM_Render70k(benchmark::State& s) { render_kept(s, knot(1100, 32, false)); }

@@ -21,7 +21,8 @@ PolygonSoup box(const Eigen::Vector3d& half_extent = Eigen::Vector3d::Ones());
 
 // A (p, q) torus knot swept by a circular tube: `segments` steps along the curve and `sides`
 // around the tube, 2 * segments * sides triangles, closed and manifold. The curve lies on a torus
-// of radii `major` and `minor` about the y axis; gcd(p, q) must be 1.
+// of radii `major` and `minor` about the z axis (so the default camera sees the knot face on);
+// gcd(p, q) must be 1.
 struct TorusKnotOptions {
   int p = 2, q = 3;
   int segments = 512;
