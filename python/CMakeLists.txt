@@ -16,6 +16,12 @@ if(TARGET ss_synth)
   list(APPEND ss_py_defs SS_HAVE_SYNTH)
 endif()
 
+if(TARGET ss_synth AND TARGET ss_analogy)
+  list(APPEND ss_py_sources src/analogy.cpp)
+  list(APPEND ss_py_libs ss::analogy)
+  list(APPEND ss_py_defs SS_HAVE_ANALOGY)
+endif()
+
 pybind11_add_module(stylespheres_python MODULE ${ss_py_sources})
 target_link_libraries(stylespheres_python PRIVATE ${ss_py_libs})
 target_compile_definitions(stylespheres_python PRIVATE ${ss_py_defs})
@@ -27,11 +33,18 @@ ss_warnings(stylespheres_python)
 if(SS_BUILD_TESTS)
   add_test(NAME python.pytest
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  # Which optional bindings the tests must find (a missing one fails rather than skips), and the
+  # app the parity test runs.
   set(ss_py_expect "")
-  if(TARGET ss_synth)
-    set(ss_py_expect "synth")
+  set(ss_py_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "PYTHONDONTWRITEBYTECODE=1")
+  foreach(dep synth analogy)
+    if(TARGET ss_${dep})
+      string(APPEND ss_py_expect "${dep},")
+    endif()
+  endforeach()
+  list(APPEND ss_py_env "SS_EXPECT_BINDINGS=${ss_py_expect}")
+  if(TARGET analogy_render)
+    list(APPEND ss_py_env "SS_ANALOGY_RENDER=$<TARGET_FILE:analogy_render>")
   endif()
-  set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SS_EXPECT_BINDINGS=${ss_py_expect};PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 600)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${ss_py_env}" TIMEOUT 600)
 endif()

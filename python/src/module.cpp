@@ -24,6 +24,9 @@ PYBIND11_MODULE(stylespheres, m) {
   ss::py_bind::bind_metrics(metrics);
   // `import stylespheres.metrics` works too.
   py::module_::import("sys").attr("modules")["stylespheres.metrics"] = metrics;
+#ifdef SS_HAVE_ANALOGY
+  ss::py_bind::bind_analogy(m);
+#endif
 #ifdef SS_HAVE_SYNTH
   ss::py_bind::bind_synth(m);
 #endif

@@ -7,6 +7,9 @@
 #include "ndarray.hpp"
 #include "options.hpp"
 #include "ss/synth/synth.hpp"
+#ifdef SS_HAVE_ANALOGY
+#include "ss/analogy/analogy.hpp"
+#endif
 
 namespace ss::py_bind {
 
@@ -63,6 +66,27 @@ void bind_synth(py::module_& m) {
           },
           py::arg("dtype") = py::none());
 
+#ifdef SS_HAVE_ANALOGY
+  m.def(
+      "synthesize",
+      [](const StyleAtlas& atlas, const GBuffer& gb, const std::optional<Options>& options,
+         const std::optional<ss::analogy::Options>& analogy) {
+        const Options o = options.value_or(Options{});
+        const ss::analogy::Options ao = analogy.value_or(ss::analogy::Options{});
+        o.check();
+        ao.check();
+        py::gil_scoped_release release;
+        // As analogy_render: the full-image searches are Image Analogies, the others Style Spheres.
+        if (o.search == ss::synth::Search::FullFlann || o.search == ss::synth::Search::FullExact) {
+          return ss::analogy::synthesize(atlas, gb, o, ao);
+        }
+        return ss::synth::synthesize(atlas, gb, o);
+      },
+      py::arg("atlas"), py::arg("gb"), py::arg("options") = py::none(), py::arg("analogy") = py::none(),
+      "Style Spheres synthesis (search 'targeted' or 'envmap'), or full-image Image Analogies for 'full-flann' "
+      "and 'full-exact' (with `analogy`, AnalogyOptions). Returns a SynthResult; ss.metrics.compare accepts it "
+      "as `out`. The same inputs and seed give the same pixels as analogy_render.");
+#else
   m.def(
       "synthesize",
       [](const StyleAtlas& atlas, const GBuffer& gb, const std::optional<Options>& options) {
@@ -71,8 +95,9 @@ void bind_synth(py::module_& m) {
         return ss::synth::synthesize(atlas, gb, o);
       },
       py::arg("atlas"), py::arg("gb"), py::arg("options") = py::none(),
-      "Style Spheres synthesis (search 'targeted' or 'envmap'; the full-image searches are ss::analogy's). "
+      "Style Spheres synthesis (search 'targeted' or 'envmap'; this build has no full-image analogies). "
       "Returns a SynthResult; ss.metrics.compare accepts it as `out`.");
+#endif
 }
 
 }  // namespace ss::py_bind

@@ -6,9 +6,9 @@ import pytest
 
 import stylespheres as ss
 
-# CMake says which optional bindings it compiled in (SS_EXPECT_BINDINGS="synth;..."), so that a
+# CMake says which optional bindings it compiled in (SS_EXPECT_BINDINGS="synth,analogy,"), so that a
 # binding that should be there and is missing fails instead of being skipped.
-EXPECTED = set(filter(None, os.environ.get("SS_EXPECT_BINDINGS", "").split(";")))
+EXPECTED = set(filter(None, os.environ.get("SS_EXPECT_BINDINGS", "").split(",")))
 
 
 def requires(binding, attr):

@@ -1,3 +1,6 @@
+import os
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -46,6 +49,48 @@ def test_envmap_search_is_the_lit_sphere(atlas, gbuffer):
     np.testing.assert_array_equal(r.rgb[gbuffer.mask], lit[gbuffer.mask])
 
 
-def test_full_image_searches_are_refused_here(atlas, gbuffer):
+@pytest.mark.skipif(hasattr(ss, "AnalogyOptions"), reason="this build has the analogy bindings")
+def test_full_image_searches_are_refused_without_analogy(atlas, gbuffer):
     with pytest.raises(ValueError):
         ss.synthesize(atlas, gbuffer, ss.SynthOptions(search="full-flann"))
+
+
+@requires("analogy", "AnalogyOptions")
+def test_full_image_analogies_through_synthesize(atlas, gbuffer):
+    ao = ss.AnalogyOptions(levels=2)
+    assert ss.AnalogyOptions().levels == 4 and ss.AnalogyOptions().kappa == 5.0
+    with pytest.raises(ValueError, match="levels"):
+        ss.AnalogyOptions(levels=0)
+    o = ss.SynthOptions(search="full-flann", band=6, seed=1)
+    r1 = ss.synthesize(atlas, gbuffer, o, analogy=ao)
+    r2 = ss.synthesize(atlas, gbuffer, o, analogy=ao)
+    np.testing.assert_array_equal(r1.rgb, r2.rgb)
+    assert (r1.source[gbuffer.mask] >= 0).all()
+
+
+def _run_app(tmp_path, atlas, gbuffer, args):
+    app = os.environ.get("SS_ANALOGY_RENDER")
+    if not app:
+        pytest.skip("analogy_render is not in this build")
+    ss.write_image(str(tmp_path / "n.exr"), np.ascontiguousarray(gbuffer.normals))
+    ss.write_image(str(tmp_path / "m.png"), gbuffer.mask)
+    atlas.save(str(tmp_path / "a.json"))
+    out = tmp_path / "out.png"
+    subprocess.run([app, "--style", str(tmp_path / "a.json"), "--normals", str(tmp_path / "n.exr"), "--mask",
+                    str(tmp_path / "m.png"), "--out", str(out)] + args, check=True, capture_output=True)
+    gb = ss.GBuffer.load(str(tmp_path / "n.exr"), str(tmp_path / "m.png"), band=6)
+    return ss.load_image(str(out)), gb, ss.Atlas.load(str(tmp_path / "a.json"))
+
+
+@pytest.mark.parametrize("search", ["targeted", "full-flann"])
+def test_same_pixels_as_analogy_render(tmp_path, atlas, gbuffer, search):
+    if search.startswith("full") and not hasattr(ss, "AnalogyOptions"):
+        pytest.skip("no analogy bindings")
+    app_rgb, gb, loaded = _run_app(tmp_path, atlas, gbuffer,
+                                   ["--search", search, "--band", "6", "--seed", "3", "--order", "random"]
+                                   if search == "targeted" else ["--search", search, "--band", "6", "--seed", "3", "--levels", "2"])
+    if search == "targeted":
+        r = ss.synthesize(loaded, gb, ss.SynthOptions(search=search, band=6, seed=3, order="random"))
+    else:
+        r = ss.synthesize(loaded, gb, ss.SynthOptions(search=search, band=6, seed=3), analogy=ss.AnalogyOptions(levels=2))
+    np.testing.assert_array_equal(r.rgb, app_rgb)
