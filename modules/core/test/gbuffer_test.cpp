@@ -166,6 +166,24 @@ TEST(GBuffer, MaskFileAndExr) {
   EXPECT_THROW(load_gbuffer(dir.file("n.exr"), dir.file("small.png")), InputError);
 }
 
+TEST(GBuffer, AlphaChannelIsTheMaskWhenNoMaskFileIsGiven) {
+  // RGBA normal map: alpha marks the object; outside it the stored colour is junk, not zero.
+  testing::TempDir dir;
+  cv::Mat n, m;
+  analytic_sphere(40, 15, n, m);
+  const GBuffer gb = gbuffer_from_normals(n, m);
+  for (int depth : {CV_8U, CV_16U}) {
+    cv::Mat rgb = encode_normals(gb, depth), rgba;
+    rgb.setTo(cv::Scalar::all(depth == CV_8U ? 200 : 50000), m == 0);
+    cv::Mat alpha;
+    m.convertTo(alpha, depth, depth == CV_8U ? 1.0 : 257.0);
+    cv::merge(std::vector<cv::Mat>{rgb, alpha}, rgba);  // 3 + 1 channels
+    write_image(dir.file("n.png"), rgba);
+    const GBuffer back = load_gbuffer(dir.file("n.png"));
+    EXPECT_EQ(cv::norm(back.mask, gb.mask, cv::NORM_INF), 0) << depth;
+  }
+}
+
 TEST(GBuffer, EmptyMaskFileIsRefused) {
   testing::TempDir dir;
   write_image(dir.file("z.png"), cv::Mat(8, 8, CV_8UC3, cv::Scalar(0, 0, 0)));
