@@ -189,6 +189,13 @@ int run(int argc, char** argv) {
   ss::analogy::Options ao;
   app.add_option("--levels", ao.levels, "full-*: pyramid levels")->capture_default_str();
   app.add_option("--kappa", ao.kappa, "full-*: coherence parameter")->capture_default_str();
+  app.add_option("--coarse_patch", ao.coarse_patch, "full-*: coarser level's neighbourhood, px (odd)")->capture_default_str();
+  app.add_option("--flann_trees", ao.flann_trees, "full-flann: randomized kd-trees")->capture_default_str();
+  app.add_option("--flann_checks", ao.flann_checks, "full-flann: leaves checked per query")->capture_default_str();
+  app.add_option("--guide_weight", ao.guide_weight, "full-*: weight of the normals against luminance")->capture_default_str();
+  app.add_flag("--remap_luminance", ao.remap_luminance, "full-*: Hertzmann's luminance remapping of the atlas");
+  bool quiet = false;
+  app.add_flag("--quiet", quiet, "full-*: no progress bar (none either when stderr is not a terminal)");
 #endif
   try {
     app.parse(argc, argv);
@@ -256,7 +263,8 @@ int run(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
-    res = ss::analogy::synthesize(atlas, gb, o, ao);
+    ss::analogy::TerminalProgressBar bar(quiet);  // ends its line when it goes out of scope
+    res = ss::analogy::synthesize(atlas, gb, o, ao, bar.callback());
 #endif
   } else {
     res = ss::synth::synthesize(atlas, gb, o);
@@ -303,7 +311,11 @@ int run(int argc, char** argv) {
     }
 #endif
 #if SS_HAVE_ANALOGY
-    if (full) p["analogy"] = {{"levels", ao.levels}, {"kappa", ao.kappa}};
+    if (full) {
+      p["analogy"] = {{"levels", ao.levels}, {"kappa", ao.kappa}, {"coarse_patch", ao.coarse_patch},
+                      {"flann_trees", ao.flann_trees}, {"flann_checks", ao.flann_checks},
+                      {"guide_weight", ao.guide_weight}, {"remap_luminance", ao.remap_luminance}};
+    }
 #endif
     nlohmann::json j = {
         {"parameters", p},
