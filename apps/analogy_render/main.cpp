@@ -2,7 +2,9 @@
 //
 //   analogy_render --style STYLE (--mesh MESH | --normals N.png [--mask M.png]) --out OUT.png [flags]
 //
-// Exit codes: 0 ok, 1 other failure, 2 usage or bad flag values, 3 a bad input file, 130 interrupted.
+// Exit codes: 0 ok, 1 other failure, 2 usage or bad flag values, 3 a bad input file, 5 interrupted
+// (SIGINT or SIGTERM: the run stops at the next row, removes its temporaries and writes nothing; a
+// second signal exits at once, still without leaving a temporary behind).
 // Errors are one line on stderr, "analogy_render: <message>".
 #include <chrono>
 #include <csignal>
@@ -12,6 +14,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -139,9 +143,19 @@ cv::Mat encode_source(const cv::Mat& source) {
   return out;
 }
 
+constexpr int kExitInterrupted = 5;
+
 extern "C" void on_signal(int) {
-  ss::request_cancel();
+  // Async-signal-safe only: an atomic flag, unlink() over a fixed table, write() and _exit().
+  static volatile std::sig_atomic_t seen = 0;
   ss::remove_pending_temporaries_from_signal_handler();
+  if (seen) {
+    static const char msg[] = "analogy_render: interrupted\n";
+    [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
+    ::_exit(kExitInterrupted);
+  }
+  seen = 1;
+  ss::request_cancel();
 }
 
 int run(int argc, char** argv) {
@@ -347,7 +361,7 @@ int main(int argc, char** argv) {
     return 3;
   } catch (const ss::Cancelled&) {
     std::cerr << "analogy_render: interrupted\n";
-    return 130;
+    return kExitInterrupted;
   } catch (const std::exception& e) {
     std::cerr << "analogy_render: " << e.what() << "\n";
     return 1;

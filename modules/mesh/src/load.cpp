@@ -100,7 +100,14 @@ void check_binary_stl(const std::vector<unsigned char>& bytes, const std::string
   if (bytes.size() < 84) return;  // OpenMesh will refuse it
   std::uint32_t count;
   std::memcpy(&count, &bytes[80], 4);
-  if (bytes.size() < 84 + std::uint64_t(count) * 50) return;
+  if (count > kMaxMeshFaces) {
+    fail_input("mesh", path, "declares " + std::to_string(count) + " triangles; the limit is " + std::to_string(kMaxMeshFaces));
+  }
+  if (bytes.size() < 84 + std::uint64_t(count) * 50) {
+    fail_input("mesh", path, "binary STL declares " + std::to_string(count) + " triangles (" +
+                                 std::to_string(84 + std::uint64_t(count) * 50) + " bytes) but the file has only " +
+                                 std::to_string(bytes.size()) + " bytes");
+  }
   for (std::uint32_t t = 0; t < count; ++t) {
     for (int k = 0; k < 9; ++k) {
       float v;
@@ -108,6 +115,84 @@ void check_binary_stl(const std::vector<unsigned char>& bytes, const std::string
       if (!std::isfinite(v)) {
         fail_input("mesh", path, "triangle " + std::to_string(t) + " has a non-finite coordinate (" + std::to_string(v) + ")");
       }
+    }
+  }
+}
+
+void check_count(std::uint64_t n, std::size_t limit, const char* what, const std::string& path) {
+  if (n > limit) {
+    fail_input("mesh", path, "declares " + std::to_string(n) + " " + what + "; the limit is " + std::to_string(limit));
+  }
+}
+
+// The counts a header declares (PLY "element vertex N", text OFF "nv nf ne", OM's header), refused
+// over the limits before OpenMesh reserves memory for them.
+// Every vertex and face takes more than one byte in any format, so a count above the file's size is a lie.
+void check_declared_counts(const std::vector<unsigned char>& bytes, const std::string& ext, const std::string& path) {
+  const std::string_view all(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const auto declared = [&](std::uint64_t n, std::size_t limit, const char* what, const std::string& p) {
+    check_count(n, limit, what, p);
+    if (n > bytes.size()) {
+      fail_input("mesh", p, "declares " + std::to_string(n) + " " + what + " but the file has only " +
+                                std::to_string(bytes.size()) + " bytes");
+    }
+  };
+  if (ext == "ply") {
+    const std::size_t hdr = all.find("end_header");
+    std::istringstream in{std::string(all.substr(0, hdr == std::string_view::npos ? std::min<std::size_t>(all.size(), 65536) : hdr))};
+    std::string line;
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::string kw, name;
+      std::uint64_t n = 0;
+      if (ls >> kw >> name >> n && kw == "element") {
+        if (name == "vertex") declared(n, kMaxMeshVertices, "vertices", path);
+        else if (name == "face") declared(n, kMaxMeshFaces, "faces", path);
+      }
+    }
+  } else if (ext == "off") {
+    const std::size_t eol = std::min(all.find('\n'), all.size());
+    if (all.substr(0, eol).find("BINARY") != std::string_view::npos) {
+      if (bytes.size() >= eol + 1 + 8) {
+        std::uint32_t nv, nf;
+        std::memcpy(&nv, &bytes[eol + 1], 4);
+        std::memcpy(&nf, &bytes[eol + 5], 4);
+        declared(nv, kMaxMeshVertices, "vertices", path);
+        declared(nf, kMaxMeshFaces, "faces", path);
+      }
+      return;
+    }
+    // The first line with numbers after the keyword (it may also follow the keyword on its line).
+    std::istringstream in{std::string(all.substr(0, std::min<std::size_t>(all.size(), 65536)))};
+    std::string line;
+    bool first = true;
+    while (std::getline(in, line)) {
+      if (const std::size_t hash = line.find('#'); hash != std::string::npos) line = line.substr(0, hash);
+      if (first) {
+        first = false;
+        const std::size_t k = line.find("OFF");
+        if (k == std::string::npos) return;
+        line = line.substr(k + 3);
+      }
+      std::istringstream ls(line);
+      double nv = 0, nf = 0;
+      if (!(ls >> nv)) continue;
+      if (ls >> nf) {
+        if (nv > 0) declared(std::uint64_t(std::min(nv, 1e18)), kMaxMeshVertices, "vertices", path);
+        if (nf > 0) declared(std::uint64_t(std::min(nf, 1e18)), kMaxMeshFaces, "faces", path);
+      }
+      return;
+    }
+  } else if (ext == "om") {
+    // Header: magic "OM", mesh type, version, then n_vertices, n_faces, n_edges (uint32 each).
+    if (bytes.size() >= 16 && bytes[0] == 'O' && bytes[1] == 'M') {
+      std::uint32_t nv, nf, ne;
+      std::memcpy(&nv, &bytes[4], 4);
+      std::memcpy(&nf, &bytes[8], 4);
+      std::memcpy(&ne, &bytes[12], 4);
+      declared(nv, kMaxMeshVertices, "vertices", path);
+      declared(nf, kMaxMeshFaces, "faces", path);
+      check_count(ne, 3 * kMaxMeshFaces, "edges", path);
     }
   }
 }
@@ -202,7 +287,10 @@ PolygonSoup read_soup(const std::string& path) {
   }
   if (std::filesystem::is_directory(path)) fail_input("mesh", path, "is a directory, not a file");
   const std::vector<unsigned char> bytes = read_file(path, "mesh");  // missing, unreadable, empty
+  check_declared_counts(bytes, ext, path);
   const TextCounts counts = scan_text(bytes, ext, path);
+  check_count(counts.vertex_lines, kMaxMeshVertices, "vertices", path);
+  check_count(counts.face_lines, kMaxMeshFaces, "faces", path);
 
   PolygonSoup soup;
   PolyMesh pm;

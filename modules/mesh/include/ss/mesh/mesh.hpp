@@ -91,6 +91,12 @@ struct PolygonSoup {
   std::size_t face_count() const { return face_sizes.size(); }
 };
 
+// The largest mesh load() accepts: files up to ss::kMaxInputFileBytes (1 GiB), and at most this many
+// vertices and faces as the file declares or holds them (OBJ lines, the PLY/OFF/OM header counts,
+// the binary STL triangle count). Both are checked before OpenMesh parses (and allocates) anything.
+inline constexpr std::size_t kMaxMeshVertices = 20'000'000;
+inline constexpr std::size_t kMaxMeshFaces = 20'000'000;
+
 // Extensions load() reads: obj, off, ply, stl, om (any case).
 const std::vector<std::string>& supported_extensions();
 
