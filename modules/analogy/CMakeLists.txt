@@ -1,7 +1,14 @@
 # Full-image Image Analogies (FLANN and exact search), the comparison the Style Spheres paper makes.
 ss_add_module(NAME analogy
   SOURCES src/analogy.cpp src/sphere.cpp src/search.cpp src/progress.cpp
+          src/deterministic_random_device.cpp
   DEPS ss::core)
+
+# FLANN's KDTreeIndex seeds its point shuffle from std::random_device. Every program that links
+# ss_analogy (apps, tests, benchmarks, the Python module) routes libstdc++'s out-of-line
+# std::random_device::_M_getval() to src/deterministic_random_device.cpp, which answers from our
+# seed while an index is being built and forwards to the real one otherwise.
+target_link_options(ss_analogy INTERFACE "LINKER:--wrap=_ZNSt13random_device9_M_getvalEv")
 
 # ss::synth owns the Options/Result types we take and return. Until its library exists, its
 # header alone (the types are plain structs; without the library, Options::check() is not called
@@ -28,6 +35,11 @@ ss_add_test(analogy
 if(TARGET analogy_test)
   # The search test reaches the private search header; the fixtures are shared with perf/.
   target_include_directories(analogy_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  # The control test builds a stock FLANN index outside our seeded scope.
+  if(_flann_inc)
+    target_include_directories(analogy_test SYSTEM PRIVATE ${_flann_inc})
+  endif()
+  target_link_libraries(analogy_test PRIVATE PkgConfig::FLANN)
 endif()
 
 ss_add_benchmark(analogy analogy_bench SOURCES perf/analogy_bench.cpp DEPS ss::analogy)

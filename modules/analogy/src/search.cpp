@@ -1,10 +1,11 @@
 #include "search.hpp"
 
 #include <limits>
+#include <mutex>
 
 #include <flann/flann.hpp>
 
-#include "third_party/seeded_kdtree_index.h"
+#include "deterministic_random_device.hpp"
 
 namespace ss::analogy::detail {
 
@@ -57,10 +58,10 @@ class FlannSearch final : public NearestSearch {
       : t_(t),
         index_(flann::Matrix<float>(const_cast<float*>(t.data), static_cast<size_t>(t.rows),
                                     static_cast<size_t>(t.dims)),
-               params(trees, seed)),
+               flann::KDTreeIndexParams(trees)),
         search_(checks) {
     search_.cores = 1;
-    index_.buildIndex();
+    build(seed);
   }
 
   int nearest(const float* q, float& dist2) const override {
@@ -75,13 +76,23 @@ class FlannSearch final : public NearestSearch {
   }
 
  private:
-  static flann::IndexParams params(int trees, std::uint32_t seed) {
-    flann::KDTreeIndexParams p(trees);
-    p["seed"] = static_cast<int>(seed & 0x7fffffffu);
-    return p;
+  // The stock FLANN KDTreeIndex draws from two sources while it builds its trees: std::rand()
+  // (flann::rand_int, the split dimension among the most variable ones), which we seed with
+  // flann::seed_random, and std::random_device (the point shuffle before each tree), which the
+  // --wrap'ed random_device answers from `seed` while the SeededRandomDevice scope is active (see
+  // deterministic_random_device.hpp). std::rand() is process-wide state: the mutex keeps two of
+  // our builds from interleaving, but anything else in the process calling std::rand() on another
+  // thread during a build would change the trees, and the build leaves std::rand() reseeded.
+  void build(std::uint32_t seed) {
+    static std::mutex m;
+    const std::lock_guard<std::mutex> lock(m);
+    const SeededRandomDevice device(seed);
+    flann::seed_random(seed);
+    index_.buildIndex();
   }
+
   FeatureTable t_;
-  mutable flann::SeededKDTreeIndex<flann::L2<float>> index_;
+  mutable flann::KDTreeIndex<flann::L2<float>> index_;
   flann::SearchParams search_;
 };
 

@@ -4,10 +4,17 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <random>
 #include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <flann/flann.hpp>
 
 #include <opencv2/imgproc.hpp>
 
+#include "deterministic_random_device.hpp"
 #include "fixtures.hpp"
 #include "search.hpp"
 #include "ss/core/lit_sphere.hpp"
@@ -41,6 +48,118 @@ double share_equal_sources(const cv::Mat& s1, const cv::Mat& s2, const cv::Mat& 
 }
 
 // --- the search itself ---------------------------------------------------------------------
+
+// Clustered data, like image features: 30 centres plus noise; `rows` table rows, `queries` queries.
+void clustered(int rows, int queries, int dims, std::vector<float>& table, std::vector<float>& q) {
+  Rng rng(7);
+  table.assign(std::size_t(rows) * dims, 0.f);
+  q.assign(std::size_t(queries) * dims, 0.f);
+  std::vector<float> centres(30 * dims);
+  for (auto& c : centres) c = float(rng.uniform());
+  for (int i = 0; i < rows; ++i)
+    for (int d = 0; d < dims; ++d) table[i * dims + d] = centres[(i % 30) * dims + d] + float(0.1 * rng.normal());
+  for (int i = 0; i < queries; ++i)
+    for (int d = 0; d < dims; ++d) q[i * dims + d] = centres[(i % 30) * dims + d] + float(0.1 * rng.normal());
+}
+
+// Nearest row and squared distance for every query, from one search.
+std::vector<std::pair<int, float>> answers(const detail::NearestSearch& s, const std::vector<float>& q, int dims) {
+  std::vector<std::pair<int, float>> out;
+  for (std::size_t k = 0; k * dims < q.size(); ++k) {
+    float d = 0;
+    const int i = s.nearest(&q[k * dims], d);
+    out.emplace_back(i, d);
+  }
+  return out;
+}
+
+int count_differences(const std::vector<std::pair<int, float>>& a, const std::vector<std::pair<int, float>>& b) {
+  int n = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) n += a[k] != b[k];
+  return n;
+}
+
+// The stock FLANN KDTreeIndex made repeatable: same seed, same trees (so the same approximate
+// answers at few checks, where they depend on the trees); another seed, other trees.
+TEST(Search, FlannTreesFollowTheSeed) {
+  const int rows = 3000, dims = 40, queries = 300;
+  std::vector<float> table, q;
+  clustered(rows, queries, dims, table, q);
+  const detail::FeatureTable ft{table.data(), rows, dims};
+  const auto a = answers(*detail::make_flann_search(ft, 4, 8, 11), q, dims);
+  std::srand(12345);  // whatever std::rand() was doing before must not matter
+  const auto b = answers(*detail::make_flann_search(ft, 4, 8, 11), q, dims);
+  const auto c = answers(*detail::make_flann_search(ft, 4, 8, 12), q, dims);
+  EXPECT_EQ(count_differences(a, b), 0);
+  const int differ = count_differences(a, c);
+  std::printf("seeds 11 and 12 (4 trees, 8 checks): %d of %d answers differ\n", differ, queries);
+  EXPECT_GE(differ, queries / 10);
+}
+
+// The wrapped std::random_device: inside a scope it is our generator, nested scopes restore the
+// outer one, and outside any scope it is the real device again.
+TEST(Search, RandomDeviceIsSeededOnlyInsideTheScope) {
+  std::vector<unsigned> inner, again;
+  {
+    const detail::SeededRandomDevice scope(99);
+    std::random_device rd;
+    Rng ref(99);
+    for (int i = 0; i < 4; ++i) {
+      inner.push_back(rd());
+      EXPECT_EQ(inner.back(), unsigned(ref.next_u64() >> 32));
+    }
+    {
+      const detail::SeededRandomDevice nested(5);
+      EXPECT_EQ(rd(), unsigned(Rng(5).next_u64() >> 32));
+    }
+    EXPECT_EQ(rd(), unsigned(ref.next_u64() >> 32));
+  }
+  {
+    const detail::SeededRandomDevice scope(99);
+    std::random_device rd;
+    for (int i = 0; i < 4; ++i) again.push_back(rd());
+  }
+  EXPECT_EQ(inner, again);
+  // Outside: 8 draws of the real device, not our sequence (equal by chance with probability 2^-256).
+  std::random_device rd;
+  std::vector<unsigned> real;
+  for (int i = 0; i < 8; ++i) real.push_back(rd());
+  Rng ref(99);
+  std::vector<unsigned> ours;
+  for (int i = 0; i < 8; ++i) ours.push_back(unsigned(ref.next_u64() >> 32));
+  EXPECT_NE(real, ours);
+}
+
+// The control that makes FlannTreesFollowTheSeed meaningful: the stock index built twice with
+// std::rand() seeded alike but without our scope (the real random_device) gives other trees.
+TEST(Search, StockFlannWithoutTheScopeIsNotRepeatable) {
+  const int rows = 3000, dims = 40, queries = 300;
+  std::vector<float> table, q;
+  clustered(rows, queries, dims, table, q);
+  auto run = [&] {
+    flann::Matrix<float> data(table.data(), rows, dims);
+    flann::KDTreeIndex<flann::L2<float>> index(data, flann::KDTreeIndexParams(4));
+    flann::seed_random(11);
+    index.buildIndex();
+    flann::SearchParams sp(8);
+    sp.cores = 1;
+    std::vector<std::pair<int, float>> out;
+    for (int k = 0; k < queries; ++k) {
+      std::size_t idx = 0;
+      float d = 0;
+      flann::Matrix<float> query(&q[std::size_t(k) * dims], 1, dims);
+      flann::Matrix<std::size_t> indices(&idx, 1, 1);
+      flann::Matrix<float> dists(&d, 1, 1);
+      index.knnSearch(query, indices, dists, 1, sp);
+      out.emplace_back(int(idx), d);
+    }
+    return out;
+  };
+  const int differ = count_differences(run(), run());
+  std::printf("stock FLANN, same std::rand() seed, real random_device: %d of %d answers differ\n", differ, queries);
+  EXPECT_GE(differ, queries / 10);
+}
+
 
 TEST(Search, ExactMatchesAPlainLoopAndFlannMostlyAgrees) {
   const int rows = 3000, dims = 40, queries = 300;

@@ -69,7 +69,7 @@ struct Output {
 // Uses from `so`: search (FullFlann or FullExact), patch, weighting, sigma, feature, seed; order
 // must be scanline and passes 1 (the coarser-to-finer scanline pass is the algorithm).
 // Deterministic: the same inputs and seed give the same bytes (the kd-trees are built from a
-// generator seeded from `seed` and the level, see src/third_party/seeded_kdtree_index.h).
+// generator seeded from `seed` and the level, see src/deterministic_random_device.hpp).
 // Throws std::invalid_argument for bad inputs or options, ss::Cancelled when cancelled.
 Output image_analogy(const Problem& problem, const synth::Options& so, const Options& ao,
                      const ProgressFn& progress = {});
