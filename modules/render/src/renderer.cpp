@@ -255,16 +255,20 @@ std::string Renderer::description() const { return impl_->description; }
 
 GBuffer Renderer::render(const mesh::Mesh& mesh, const CameraOptions& options, int band) {
   options.check();
-  mesh.check();
-  return render(mesh, frame(mesh.bounding_sphere(), options), band);
+  check_arg(band >= 0 && band <= 256, "band", band, "0 to 256 px");
+  mesh.check();  // indices in range: OpenGL would read past the arrays otherwise
+  return draw_checked(mesh, frame(mesh.bounding_sphere(), options), band);
 }
 
 GBuffer Renderer::render(const mesh::Mesh& mesh, const Camera& cam, int band) {
   check_arg(band >= 0 && band <= 256, "band", band, "0 to 256 px");
   check_arg(cam.width >= 1 && cam.width <= 8192 && cam.height >= 1 && cam.height <= 8192, "camera size",
             std::to_string(cam.width) + "x" + std::to_string(cam.height), "1 to 8192 px each way");
-  check_arg(mesh.positions.size() == mesh.normals.size() && !mesh.triangles.empty(), "mesh", "inconsistent or empty",
-            "a mesh from ss::mesh::load or build");
+  mesh.check();
+  return draw_checked(mesh, cam, band);
+}
+
+GBuffer Renderer::draw_checked(const mesh::Mesh& mesh, const Camera& cam, int band) {
   impl_->draw(mesh, cam);
 
   const int W = cam.width, H = cam.height;

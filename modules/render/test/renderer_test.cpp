@@ -305,6 +305,12 @@ TEST(Renderer, RefusesBadInputs) {
   m.normals.pop_back();
   EXPECT_THROW(r.render(m, CameraOptions{}), std::invalid_argument);
   EXPECT_THROW(r.render(mesh::Mesh{}, CameraOptions{}), std::invalid_argument);
+  // An index past the arrays is refused before OpenGL would read there, with either camera.
+  mesh::Mesh bad = mesh::build(mesh::icosphere(1));
+  const Camera cam = frame(bad.bounding_sphere(), CameraOptions{});
+  bad.triangles[3][1] = 100000;
+  EXPECT_THROW(r.render(bad, cam), std::invalid_argument);
+  EXPECT_THROW(r.render(bad, CameraOptions{}), std::invalid_argument);
 }
 
 }  // namespace

@@ -38,6 +38,7 @@ class Renderer {
   std::string description() const;
 
  private:
+  GBuffer draw_checked(const mesh::Mesh& mesh, const Camera& camera, int band);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
