@@ -24,3 +24,5 @@ add_executable(calib_measure_drawn tools/measure_drawn.cpp)
 target_link_libraries(calib_measure_drawn PRIVATE ss::calib ss::core opencv_imgproc)
 target_compile_definitions(calib_measure_drawn PRIVATE SS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ss_warnings(calib_measure_drawn)
+
+ss_add_benchmark(calib calib_bench SOURCES perf/calibrate_bench.cpp DEPS ss::calib ss::calib_sets)
