@@ -11,3 +11,9 @@ ss_add_test(mesh
 add_executable(mesh_generate tools/mesh_generate.cpp)
 target_link_libraries(mesh_generate PRIVATE ss::mesh)
 ss_warnings(mesh_generate)
+
+# GCC 12 with the sanitizers reports a false -Wmaybe-uninitialized inside OpenMesh's property
+# containers (header templates instantiated in our files); it is not our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(ss_mesh PRIVATE -Wno-maybe-uninitialized)
+endif()
