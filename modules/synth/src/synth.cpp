@@ -1,6 +1,8 @@
 #include "ss/synth/synth.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <string_view>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -9,6 +11,10 @@
 #include <span>
 #include <thread>
 #include <utility>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
@@ -67,16 +73,111 @@ void fill_plane(Plane& plane, const cv::Mat& rgb) {
   }
 }
 
+
+// ---- Vectorised luminance distances (x86: AVX-512F or AVX2, chosen at run time) ----
+//
+// Lanes are window candidates: one window row of up to 8 candidates per 8 lanes. Every lane
+// accumulates its candidate's sum in exactly the order of the definition (patch offsets
+// row-major, sum += w * (d * d), separate roundings: the module is built with
+// -ffp-contract=off so that no multiply-add is fused), so the distances are bit-identical to the
+// scalar ones and so is the choice. `a0` is the atlas at the window's top-left candidate minus the
+// patch half-size, `row` the plane's row stride, `nb` the output neighbourhood (P * P), `w` the
+// weights; `dist` receives window row dy's candidates at dist[8 * dy + dx].
+#if defined(__x86_64__) || defined(__i386__)
+#define SS_SYNTH_X86 1
+// Returns the chosen candidate as 8 * dy + dx (window row-major). `a0` is the atlas at the
+// window's top-left candidate minus the patch half-size, `o0` the output at the pixel minus the
+// patch half-size, `arow` / `orow` their row strides, `w` the P * P weights. The choice is the
+// definition's (the centre first, then strictly smaller distances in row-major order), which with
+// no NaN among the distances is: the minimum m; the centre if it scores m, else the first
+// candidate that scores m.
+template <int WIN>  // window rows, one 8-lane vector each (lanes dx >= WIN are ignored)
+__attribute__((target("avx2"))) int lum_best_avx2(const float* a0, std::size_t arow, const float* o0,
+                                                 std::size_t orow, const float* w, int P) {
+  __m256 acc[WIN];
+  for (int j = 0; j < WIN; ++j) acc[j] = _mm256_setzero_ps();
+  for (int r = 0; r < P; ++r) {
+    const float* ar = a0 + static_cast<std::size_t>(r) * arow;
+    const float* orr = o0 + static_cast<std::size_t>(r) * orow;
+    for (int i = 0; i < P; ++i, ++w) {
+      const __m256 wv = _mm256_broadcast_ss(w), vv = _mm256_broadcast_ss(orr + i);
+      for (int j = 0; j < WIN; ++j) {
+        const __m256 d = _mm256_sub_ps(_mm256_loadu_ps(ar + static_cast<std::size_t>(j) * arow + i), vv);
+        acc[j] = _mm256_add_ps(acc[j], _mm256_mul_ps(wv, _mm256_mul_ps(d, d)));
+      }
+    }
+  }
+  const __m256 inf = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+  const __m256 valid = _mm256_castsi256_ps(
+      _mm256_cmpgt_epi32(_mm256_set1_epi32(WIN), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+  __m256 m = inf;
+  for (int j = 0; j < WIN; ++j) {
+    acc[j] = _mm256_blendv_ps(inf, acc[j], valid);
+    m = _mm256_min_ps(m, acc[j]);
+  }
+  m = _mm256_min_ps(m, _mm256_permute2f128_ps(m, m, 1));
+  m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, 0x4E));
+  m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, 0xB1));
+  constexpr int h = WIN / 2;
+  if (_mm256_movemask_ps(_mm256_cmp_ps(acc[h], m, _CMP_EQ_OQ)) & (1 << h)) return 8 * h + h;
+  for (int j = 0; j < WIN; ++j) {
+    const int eq = _mm256_movemask_ps(_mm256_cmp_ps(acc[j], m, _CMP_EQ_OQ));
+    if (eq) return 8 * j + __builtin_ctz(static_cast<unsigned>(eq));
+  }
+  return 8 * h + h;  // not reached: some candidate scores the minimum
+}
+#endif
+
+using LumBestFn = int (*)(const float*, std::size_t, const float*, std::size_t, const float*, int);
+
+// The vectorised luminance matcher for a window of `win` (odd) candidates per side when this CPU
+// has AVX2, else nullptr (then the portable lane code runs, with the same result).
+// SS_SYNTH_SIMD=scalar in the environment forces the portable code (to benchmark and test it).
+LumBestFn pick_lum_kernel(int win) {
+#ifdef SS_SYNTH_X86
+  const char* force = std::getenv("SS_SYNTH_SIMD");
+  if (win > 7 || (force && std::string_view(force) == "scalar")) return nullptr;
+  if (__builtin_cpu_supports("avx2")) {
+    switch (win) {
+      case 1: return &lum_best_avx2<1>;
+      case 3: return &lum_best_avx2<3>;
+      case 5: return &lum_best_avx2<5>;
+      default: return &lum_best_avx2<7>;
+    }
+  }
+#else
+  (void)win;
+#endif
+  return nullptr;
+}
+
+// std::lround (half away from zero) without the library call: the fraction v - trunc(v) is exact.
+inline long round_half_away(double v) {
+  if (!(std::fabs(v) < 1e15)) return std::lround(v);
+  long i = static_cast<long>(v);
+  const double f = v - static_cast<double>(i);
+  if (f >= 0.5) {
+    ++i;
+  } else if (f <= -0.5) {
+    --i;
+  }
+  return i;
+}
+
 // BESTMATCH over a padded atlas plane, against the current output plane.
 template <int C>
 class Matcher {
  public:
   Matcher(const Plane& atlas, const Plane& out, int patch, int window, std::vector<float> weights)
-      : atlas_(atlas), out_(out), P_(patch), ph_(patch / 2), wh_(window / 2), w_(std::move(weights)) {}
+      : atlas_(atlas), out_(out), P_(patch), ph_(patch / 2), wh_(window / 2), w_(std::move(weights)),
+        lum_kernel_(C == 1 ? pick_lum_kernel(window) : nullptr) {}
 
   // Best atlas pixel for output pixel (qx, qy), window centred at atlas pixel (cx, cy) (already
   // clamped so that the window lies inside the atlas). `nb` is scratch of scratch_size() floats.
   cv::Point best(int qx, int qy, int cx, int cy, float* nb) const {
+    if constexpr (C == 1) {
+      if (lum_kernel_) return best_by_kernel(qx, qy, cx, cy);
+    }
     const std::size_t prow = static_cast<std::size_t>(P_) * C;
     for (int r = 0; r < P_; ++r) {
       const float* src = out_.at(qx - ph_, qy - ph_ + r);
@@ -102,9 +203,18 @@ class Matcher {
   }
 
   static constexpr int kLanes = 8;  // candidates of one window row evaluated together
-  std::size_t scratch_size() const { return static_cast<std::size_t>(P_ * P_ * C + (2 * wh_ + 1) * (2 * wh_ + 1)); }
+  std::size_t scratch_size() const {
+    return static_cast<std::size_t>(P_ * P_ * C + (2 * wh_ + 1) * (2 * wh_ + 1));
+  }
 
  private:
+  // The run-time chosen kernel reads the atlas and output planes in place.
+  cv::Point best_by_kernel(int qx, int qy, int cx, int cy) const {
+    const int k = lum_kernel_(atlas_.at(cx - wh_ - ph_, cy - wh_ - ph_), atlas_.row, out_.at(qx - ph_, qy - ph_),
+                              out_.row, w_.data(), P_);
+    return {cx - wh_ + k % 8, cy - wh_ + k / 8};
+  }
+
   // Luminance: the distances of all window candidates, kLanes neighbouring candidates of a window
   // row at a time (each lane accumulates its own sum in the same order as distance(), so the
   // result is bit-identical; the compiler vectorises across lanes), then the same selection as
@@ -167,6 +277,7 @@ class Matcher {
   const Plane& out_;
   int P_, ph_, wh_;
   std::vector<float> w_;  // patch weights, row-major
+  LumBestFn lum_kernel_;  // vectorised luminance matcher, or nullptr
 };
 
 std::vector<float> patch_weights(const Options& o) {
@@ -199,19 +310,21 @@ struct Run {
   cv::Mat& rgb;
   cv::Mat& source;
   int wh;
+  double scale;  // inset * radius, as in StyleAtlas::normal_to_pixel
 
   Run(const StyleAtlas& a, const GBuffer& g, const Options& opt, const std::vector<float>& weights,
       const float* bg, cv::Mat& out_rgb, cv::Mat& src)
       : atlas(a), gb(g), o(opt),
         apl(a.rgb.cols, a.rgb.rows, opt.patch / 2, C, bg),
         opl(g.size().width, g.size().height, opt.patch / 2, C, bg),
-        matcher(apl, opl, opt.patch, opt.window, weights), rgb(out_rgb), source(src), wh(opt.window / 2) {
+        matcher(apl, opl, opt.patch, opt.window, weights), rgb(out_rgb), source(src), wh(opt.window / 2),
+        scale(opt.inset * a.radius) {
     fill_plane<C>(apl, a.rgb);
     fill_plane<C>(opl, rgb);
   }
 
   cv::Point clamp_centre(cv::Point2d p) const {
-    const long x = std::lround(p.x), y = std::lround(p.y);
+    const long x = round_half_away(p.x), y = round_half_away(p.y);
     return {static_cast<int>(std::clamp<long>(x, wh, atlas.rgb.cols - 1 - wh)),
             static_cast<int>(std::clamp<long>(y, wh, atlas.rgb.rows - 1 - wh))};
   }
@@ -225,8 +338,10 @@ struct Run {
     feature_of<C>(p, opl.at(x, y));
   }
 
+  // atlas.normal_to_pixel(n, inset), inlined: the same double arithmetic.
   void draw_object(int x, int y, float* nb) {
-    draw(x, y, atlas.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset), nb);
+    const cv::Vec3f& n = gb.normals.at<cv::Vec3f>(y, x);
+    draw(x, y, {atlas.center.x + scale * double(n[0]), atlas.center.y - scale * double(n[1])}, nb);
   }
 
   // One sweep over the object in the chosen order.
@@ -311,12 +426,12 @@ struct Run {
     if (stop.load()) throw Cancelled();
   }
 
-  std::int64_t silhouette(const std::vector<cv::Point>& band) {
+  std::int64_t silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
     std::vector<float> nb(matcher.scratch_size());
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
-      draw(q.x, q.y, silhouette_start(atlas, gb, q.x, q.y), nb.data());
+      draw(q.x, q.y, starts[i], nb.data());
     }
     return static_cast<std::int64_t>(band.size());
   }
@@ -324,7 +439,7 @@ struct Run {
 
 template <int C>
 void run_synthesis(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res,
-                   const std::vector<cv::Point>& band) {
+                   const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
   float bg[3];
   feature_of<C>(atlas.background, bg);
   Run<C> run(atlas, gb, o, patch_weights(o), bg, res.rgb, res.source);
@@ -335,7 +450,7 @@ void run_synthesis(const StyleAtlas& atlas, const GBuffer& gb, const Options& o,
     res.synthesis_ms += ms_since(t0);
     if (o.silhouette) {
       t0 = Clock::now();
-      res.band_pixels = run.silhouette(band);
+      res.band_pixels = run.silhouette(band, starts);
       res.silhouette_ms += ms_since(t0);
     }
   }
@@ -399,6 +514,8 @@ Result synthesize(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& 
   Result res;
   res.object_pixels = cv::countNonZero(gb.mask);
   const std::vector<cv::Point> band = draw_band ? band_order(gb) : std::vector<cv::Point>{};
+  std::vector<cv::Point2d> starts(band.size());  // silhouette starts, computed once
+  for (std::size_t i = 0; i < band.size(); ++i) starts[i] = silhouette_start(atlas, gb, band[i].x, band[i].y);
 
   // The initial image: lit sphere (or noise) on the object, the atlas at the silhouette start on
   // the band, the paper colour elsewhere.
@@ -406,7 +523,7 @@ Result synthesize(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& 
   if (o.init == Init::Envmap) {
     res.initial = lit_sphere(atlas, gb, o.inset, bg);
     for (const cv::Point& q : band) {
-      res.initial.at<cv::Vec3b>(q) = sample_bilinear(atlas.rgb, silhouette_start(atlas, gb, q.x, q.y));
+      res.initial.at<cv::Vec3b>(q) = sample_bilinear(atlas.rgb, starts[&q - band.data()]);
     }
   } else {
     // Wei and Levoy's start: every pixel to be drawn holds a random atlas pixel.
@@ -437,9 +554,9 @@ Result synthesize(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& 
     return res;
   }
   if (o.feature == Feature::Luminance) {
-    run_synthesis<1>(atlas, gb, o, res, band);
+    run_synthesis<1>(atlas, gb, o, res, band, starts);
   } else {
-    run_synthesis<3>(atlas, gb, o, res, band);
+    run_synthesis<3>(atlas, gb, o, res, band, starts);
   }
   return res;
 }
