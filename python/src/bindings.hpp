@@ -12,6 +12,12 @@ void bind_metrics(py::module_& m);  // as the submodule stylespheres.metrics
 #ifdef SS_HAVE_SYNTH
 void bind_synth(py::module_& m);
 #endif
+#ifdef SS_HAVE_PROCEDURAL
+void bind_procedural(py::module_& m);  // as the submodule stylespheres.procedural
+#endif
+#ifdef SS_HAVE_RENDER
+void bind_render(py::module_& m);
+#endif
 #ifdef SS_HAVE_ANALOGY
 void bind_analogy(py::module_& m);  // before bind_synth: synthesize takes AnalogyOptions
 #endif

@@ -24,6 +24,14 @@ PYBIND11_MODULE(stylespheres, m) {
   ss::py_bind::bind_metrics(metrics);
   // `import stylespheres.metrics` works too.
   py::module_::import("sys").attr("modules")["stylespheres.metrics"] = metrics;
+#ifdef SS_HAVE_PROCEDURAL
+  py::module_ procedural = m.def_submodule("procedural", "Styles with ground truth and analytic targets (ss::procedural).");
+  ss::py_bind::bind_procedural(procedural);
+  py::module_::import("sys").attr("modules")["stylespheres.procedural"] = procedural;
+#endif
+#ifdef SS_HAVE_RENDER
+  ss::py_bind::bind_render(m);
+#endif
 #ifdef SS_HAVE_ANALOGY
   ss::py_bind::bind_analogy(m);
 #endif
