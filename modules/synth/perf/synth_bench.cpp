@@ -1,9 +1,11 @@
-// Speed of Style Spheres at the paper's setting: an 800 x 800 output from a 256 x 256 atlas,
-// single-threaded, synthesis plus silhouette pass (the paper reports 11 s).
+// Speed of Style Spheres at the paper's setting: 400, 800 (the paper's 11 s case) and 1600 px
+// square outputs from a 256 x 256 atlas, synthesis plus silhouette pass, on one thread and all
+// cores. SS_SYNTH_SIMD=scalar in the environment times the portable (non-AVX2) matcher.
 //   build-synth/modules/synth/synth_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "ss/core/rng.hpp"
 #include "ss/synth/synth.hpp"
@@ -44,29 +46,55 @@ ss::GBuffer make_target(int size) {
   return ss::gbuffer_from_normals(normals, mask, 10);
 }
 
+// Whole synthesize() call (init, synthesis, silhouette pass). Time column: wall; CPU column: the
+// whole process (all threads). Counters: the stages' wall times of the last run as in --stats, and
+// items/s = drawn pixels (object + band) per second of wall time: constant over sizes when the
+// time is linear in the output pixels.
 void BM_Synthesize(benchmark::State& state) {
   const ss::StyleAtlas atlas = make_atlas();
   const ss::GBuffer gb = make_target(static_cast<int>(state.range(0)));
   ss::synth::Options o;
   o.threads = static_cast<int>(state.range(1));
   o.feature = state.range(2) ? ss::synth::Feature::Rgb : ss::synth::Feature::Luminance;
-  double synth_ms = 0, sil_ms = 0;
+  double init_ms = 0, synth_ms = 0, sil_ms = 0;
+  std::int64_t drawn = 0;
   for (auto _ : state) {
     const ss::synth::Result r = ss::synth::synthesize(atlas, gb, o);
     benchmark::DoNotOptimize(r.rgb.data);
+    init_ms = r.init_ms;
     synth_ms = r.synthesis_ms;
     sil_ms = r.silhouette_ms;
+    drawn = r.object_pixels + r.band_pixels;
   }
+  state.SetItemsProcessed(state.iterations() * drawn);
+  state.counters["init_ms"] = init_ms;
   state.counters["synthesis_ms"] = synth_ms;
   state.counters["silhouette_ms"] = sil_ms;
+  state.counters["synth+sil_ms"] = synth_ms + sil_ms;
 }
+// 400, 800, 1600 px squares from the 256 px atlas, one thread and all cores (threads = 0); RGB
+// features at 800 on one thread.
 BENCHMARK(BM_Synthesize)
     ->ArgNames({"size", "threads", "rgb"})
-    ->Args({800, 1, 0})
-    ->Args({800, 2, 0})
+    ->ArgsProduct({{400, 800, 1600}, {1, 0}, {0}})
     ->Args({800, 1, 1})
-    ->Args({400, 1, 0})
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// The same call with search = envmap: only the initial image (lit sphere, band starts, planes),
+// so that BM_Synthesize minus BM_Init is the CPU of the synthesis and silhouette pass.
+void BM_Init(benchmark::State& state) {
+  const ss::StyleAtlas atlas = make_atlas();
+  const ss::GBuffer gb = make_target(static_cast<int>(state.range(0)));
+  ss::synth::Options o;
+  o.search = ss::synth::Search::Envmap;
+  for (auto _ : state) {
+    const ss::synth::Result r = ss::synth::synthesize(atlas, gb, o);
+    benchmark::DoNotOptimize(r.rgb.data);
+  }
+}
+BENCHMARK(BM_Init)->ArgNames({"size"})->Arg(400)->Arg(800)->Arg(1600)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

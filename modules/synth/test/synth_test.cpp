@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include "fixtures.hpp"
@@ -154,6 +155,28 @@ TEST(Synth, FastMatcherEqualsBruteForceReferencePixelForPixel) {
     }
   }
   EXPECT_EQ(cases, 36);
+}
+
+// The luminance matcher picks AVX2 at run time when the CPU has it; SS_SYNTH_SIMD=scalar forces the
+// portable lane code. Both must give the brute-force reference's bytes (above: the default path).
+TEST(Synth, PortableFallbackEqualsBruteForceReferenceToo) {
+  ASSERT_EQ(setenv("SS_SYNTH_SIMD", "scalar", 1), 0);
+  int cases = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const StyleAtlas A = random_atlas(seed, 12, 4, seed % 2 ? 256 : 3);
+    const GBuffer gb = random_shape(seed + 200, 30, 26);
+    for (int window : {1, 3, 5, 7}) {
+      Options o;
+      o.band = 4;
+      o.window = window;
+      o.patch = window == 3 ? 7 : 5;
+      const cv::Mat fallback = synthesize(A, gb, o).rgb;
+      EXPECT_EQ(cv::norm(fallback, reference_synthesize(A, gb, o), cv::NORM_INF), 0.0) << seed << " " << window;
+      ++cases;
+    }
+  }
+  ASSERT_EQ(unsetenv("SS_SYNTH_SIMD"), 0);
+  EXPECT_EQ(cases, 16);
 }
 
 TEST(Synth, OneByOneWindowWithoutSilhouetteIsNearestPixelLitSphere) {
