@@ -19,6 +19,14 @@ ss_add_test(calib
   DEPS ss::calib ss::calib_sets)
 target_include_directories(calib_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
+# Unit tests: ellipse maths vs plain formulas, the Ceres fit vs the OpenCV fit, refusals, JSON fields.
+ss_add_test(calib NAME calib_unit_test
+  SOURCES test/calib_unit_test.cpp
+  DEPS ss::calib ss::calib_sets Ceres::ceres nlohmann_json::nlohmann_json)
+if(TARGET calib_unit_test)
+  target_include_directories(calib_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endif()
+
 # Real drawings vs OpenCV's HoughCircles, against our own annotations (calib/sets/drawn_annotations.json).
 add_executable(calib_measure_drawn tools/measure_drawn.cpp)
 target_link_libraries(calib_measure_drawn PRIVATE ss::calib ss::core opencv_imgproc)

@@ -1,0 +1,204 @@
+// End-to-end tests of sphere_calibrate: the files it writes, its summary line, --overlay, --hint,
+// and its exit codes (2 usage, 3 bad input, 4 no sphere / ambiguous) with nothing written on failure.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ss_testing/temp_dir.hpp"
+#include "synthetic.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ss::testing::TempDir;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+Outcome run(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string(SPHERE_CALIBRATE) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+// A synthetic scan (seeded, known ellipse) written as PNG (BGR on disk).
+std::string write_case(const TempDir& dir, std::uint64_t seed, ss::calib::Ellipse* truth = nullptr) {
+  const auto c = ss::calib::sets::make_case(seed);
+  cv::Mat bgr;
+  cv::cvtColor(c.rgb, bgr, cv::COLOR_RGB2BGR);
+  const std::string path = dir.file("scan" + std::to_string(seed) + ".png");
+  cv::imwrite(path, bgr);
+  if (truth) *truth = c.truth;
+  return path;
+}
+
+// Plain paper, with or without two equal shaded discs (BGR).
+std::string write_paper(const TempDir& dir, const std::string& name, bool two_spheres) {
+  cv::Mat img(300, 440, CV_8UC3, cv::Scalar(225, 236, 242));
+  if (two_spheres) {
+    for (int cx : {110, 330}) {
+      for (int r = 70; r > 0; --r) {  // concentric shading, darker outside
+        const double s = 0.45 + 0.55 * (1.0 - double(r) / 70);
+        cv::circle(img, {cx - (70 - r) / 4, 150 - (70 - r) / 4}, r, cv::Scalar(60 * s, 70 * s, 210 * s), cv::FILLED,
+                   cv::LINE_AA);
+      }
+    }
+  }
+  const std::string path = dir.file(name);
+  cv::imwrite(path, img);
+  return path;
+}
+
+int count_files(const TempDir& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir.path())) n += e.path().filename() != "stdout.txt" &&
+                                                                e.path().filename() != "stderr.txt";
+  return n;
+}
+
+TEST(SphereCalibrate, WritesAtlasJsonAndPngAndOneLineSummary) {
+  TempDir dir;
+  ss::calib::Ellipse truth;
+  const std::string scan = write_case(dir, 1, &truth);  // an ink outline
+  const std::string atlas = dir.file("out/atlas.json");
+  fs::create_directories(dir.file("out"));
+  const Outcome r = run(dir, scan + " --out " + atlas + " --size 128 --overlay " + dir.file("overlay.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  // One line.
+  ASSERT_FALSE(r.out.empty());
+  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << r.out;
+  EXPECT_NE(r.out.find("centre"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("inliers"), std::string::npos) << r.out;
+
+  const auto j = nlohmann::json::parse(slurp(atlas));
+  EXPECT_EQ(j["atlas"]["image"].get<std::string>(), "atlas.png");
+  EXPECT_NEAR(j["ellipse"]["cx"].get<double>(), truth.cx, 1.0);
+  EXPECT_NEAR(j["ellipse"]["cy"].get<double>(), truth.cy, 1.0);
+  EXPECT_NEAR(j["ellipse"]["a"].get<double>(), truth.a, 0.01 * truth.a);
+  EXPECT_EQ(j["source"]["image"].get<std::string>(), scan);
+  for (const char* k : {"rms_px", "inliers", "points", "iterations"}) EXPECT_TRUE(j["fit"][k].is_number()) << k;
+  const cv::Mat png = cv::imread(dir.file("out/atlas.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(png.empty());
+  EXPECT_EQ(png.cols, 128 + 2 * 16 + 1);
+  EXPECT_EQ(png.rows, png.cols);
+  EXPECT_EQ(png.channels(), 3);
+
+  // The overlay: the scan's size, with the fitted outline drawn in green on the rim.
+  const cv::Mat ov = cv::imread(dir.file("overlay.png"), cv::IMREAD_COLOR);
+  const cv::Mat sc = cv::imread(scan, cv::IMREAD_COLOR);
+  ASSERT_FALSE(ov.empty());
+  EXPECT_EQ(ov.size(), sc.size());
+  cv::Mat diff;
+  cv::absdiff(ov, sc, diff);
+  EXPECT_GT(cv::countNonZero(diff.reshape(1)), 500);  // something drawn
+  const ss::calib::Ellipse fitted{j["ellipse"]["cx"].get<double>(), j["ellipse"]["cy"].get<double>(),
+                                  j["ellipse"]["a"].get<double>(), j["ellipse"]["b"].get<double>(),
+                                  j["ellipse"]["angle_deg"].get<double>()};
+  int green = 0;
+  for (int k = 0; k < 360; ++k) {
+    const cv::Point2d p = fitted.point(k * M_PI / 180);
+    const cv::Vec3b bgr = ov.at<cv::Vec3b>(int(std::lround(p.y)), int(std::lround(p.x)));
+    green += bgr[1] > 150 && bgr[1] > bgr[2] + 60 && bgr[1] > bgr[0] + 60;
+  }
+  EXPECT_GT(green, 300) << "fitted outline not drawn where the JSON says";
+}
+
+TEST(SphereCalibrate, NoRefineAndShapeFlags) {
+  TempDir dir;
+  const std::string scan = write_case(dir, 0);
+  Outcome r = run(dir, scan + " --out " + dir.file("a.json") + " --no-refine --shape circle");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(slurp(dir.file("a.json")));
+  EXPECT_EQ(j["fit"]["iterations"].get<int>(), 0);
+  EXPECT_EQ(j["fit"]["shape"].get<std::string>(), "circle");
+  EXPECT_DOUBLE_EQ(j["ellipse"]["a"].get<double>(), j["ellipse"]["b"].get<double>());
+  EXPECT_EQ(j["ellipse"], j["initial"]);
+  r = run(dir, scan + " --out " + dir.file("b.json") + " --shape ellipse");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(slurp(dir.file("b.json")));
+  EXPECT_EQ(j["fit"]["shape"].get<std::string>(), "ellipse");
+  EXPECT_GT(j["fit"]["iterations"].get<int>(), 0);
+}
+
+TEST(SphereCalibrate, SameInputSameBytes) {
+  TempDir dir;
+  const std::string scan = write_case(dir, 7);
+  ASSERT_EQ(run(dir, scan + " --out " + dir.file("a.json")).code, 0);
+  ASSERT_EQ(run(dir, scan + " --out " + dir.file("b.json")).code, 0);
+  EXPECT_EQ(slurp(dir.file("a.png")), slurp(dir.file("b.png")));
+  auto ja = nlohmann::json::parse(slurp(dir.file("a.json"))), jb = nlohmann::json::parse(slurp(dir.file("b.json")));
+  ja["atlas"].erase("image");
+  jb["atlas"].erase("image");
+  EXPECT_EQ(ja.dump(), jb.dump());
+}
+
+TEST(SphereCalibrate, UsageErrorsExit2AndWriteNothing) {
+  TempDir dir;
+  const std::string scan = write_case(dir, 1);
+  const std::string out = " --out " + dir.file("atlas.json");
+  for (const std::string& args : {std::string(""), scan + out + " --size 3", scan + out + " --shape oval",
+                                 scan + out + " --hint 1,2", scan + out + " --hint a,b,c", scan + out + " --margin 5",
+                                 scan + out + " --bogus"}) {
+    const Outcome r = run(dir, args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("sphere_calibrate"), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("atlas.json"))) << args;
+  }
+  EXPECT_EQ(count_files(dir), 1);  // just the scan
+}
+
+TEST(SphereCalibrate, BadInputExit3AndWriteNothing) {
+  TempDir dir;
+  const std::string junk = dir.write("junk.png", "this is not a PNG");
+  for (const std::string& in : {dir.file("missing.png"), junk}) {
+    const Outcome r = run(dir, in + " --out " + dir.file("atlas.json") + " --overlay " + dir.file("ov.png"));
+    EXPECT_EQ(r.code, 3) << in << ": " << r.err;
+    EXPECT_FALSE(r.err.empty());
+    EXPECT_FALSE(fs::exists(dir.file("atlas.json")));
+    EXPECT_FALSE(fs::exists(dir.file("ov.png")));
+  }
+}
+
+TEST(SphereCalibrate, NoSphereAndAmbiguousExit4AndHintResolves) {
+  TempDir dir;
+  const std::string blank = write_paper(dir, "blank.png", false);
+  const std::string two = write_paper(dir, "two.png", true);
+  const std::string out = " --out " + dir.file("atlas.json") + " --overlay " + dir.file("ov.png");
+  Outcome r = run(dir, blank + out);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("no sphere"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  r = run(dir, two + out);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("ambiguous"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.file("atlas.json")));
+  EXPECT_FALSE(fs::exists(dir.file("ov.png")));
+  EXPECT_FALSE(fs::exists(dir.file("atlas.png")));
+
+  r = run(dir, two + out + " --hint 335,150,65");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir.file("atlas.json")));
+  EXPECT_NEAR(j["ellipse"]["cx"].get<double>(), 330, 1.0);
+  EXPECT_NEAR(j["ellipse"]["cy"].get<double>(), 150, 1.0);
+  EXPECT_NEAR(j["ellipse"]["a"].get<double>(), 70, 1.5);
+}
+
+}  // namespace
