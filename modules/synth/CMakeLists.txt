@@ -1,7 +1,7 @@
 find_package(Threads REQUIRED)
 
 ss_add_module(NAME synth
-  SOURCES src/options.cpp src/synth.cpp
+  SOURCES src/options.cpp src/synth.cpp src/coherent.cpp
   DEPS ss::core Threads::Threads)
 # The vectorised distances must round exactly as the scalar definition: no fused multiply-adds.
 target_compile_options(ss_synth PRIVATE -ffp-contract=off)
@@ -11,3 +11,15 @@ ss_add_test(synth
   DEPS ss::synth)
 
 ss_add_benchmark(synth synth_bench SOURCES perf/synth_bench.cpp DEPS ss::synth)
+
+# Beyond the paper: the coherent mode against the lit sphere, the paper preset and the floor on the
+# procedural styles (a plain program that prints a table; see the README).
+if(SS_BUILD_BENCHMARKS AND TARGET ss_procedural AND TARGET ss_metrics)
+  add_executable(beyond_eval perf/beyond_eval.cpp)
+  target_link_libraries(beyond_eval PRIVATE ss::synth ss::procedural ss::metrics)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/modules/analogy/CMakeLists.txt)
+    target_link_libraries(beyond_eval PRIVATE ss::analogy)
+    target_compile_definitions(beyond_eval PRIVATE SS_EVAL_ANALOGY=1)
+  endif()
+  ss_warnings(beyond_eval)
+endif()

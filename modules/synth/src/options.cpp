@@ -16,10 +16,11 @@ template <class E, std::size_t N>
 using Names = std::array<std::pair<E, std::string_view>, N>;
 
 constexpr Names<Init, 2> kInit{{{Init::Envmap, "envmap"}, {Init::Noise, "noise"}}};
-constexpr Names<Search, 4> kSearch{{{Search::Targeted, "targeted"},
+constexpr Names<Search, 5> kSearch{{{Search::Targeted, "targeted"},
                                     {Search::Envmap, "envmap"},
                                     {Search::FullFlann, "full-flann"},
-                                    {Search::FullExact, "full-exact"}}};
+                                    {Search::FullExact, "full-exact"},
+                                    {Search::Coherent, "coherent"}}};
 constexpr Names<Weighting, 2> kWeighting{{{Weighting::Gaussian, "gaussian"}, {Weighting::Uniform, "uniform"}}};
 constexpr Names<Feature, 2> kFeature{{{Feature::Luminance, "luminance"}, {Feature::Rgb, "rgb"}}};
 constexpr Names<Order, 3> kOrder{{{Order::Scanline, "scanline"}, {Order::Random, "random"}, {Order::Interval, "interval"}}};
@@ -68,7 +69,11 @@ void Options::check() const {
   check_arg(std::isfinite(inset) && inset > 0.0 && inset <= 1.0, "inset", inset, "a factor in (0, 1]");
   check_arg(threads >= 0 && threads <= 1024, "threads", threads, "0 (all cores) to 1024");
   check_arg(name_of(kInit, init) != "unknown", "init", static_cast<int>(init), "envmap | noise");
-  check_arg(name_of(kSearch, search) != "unknown", "search", static_cast<int>(search), "targeted | envmap | full-flann | full-exact");
+  check_arg(name_of(kSearch, search) != "unknown", "search", static_cast<int>(search), "targeted | envmap | full-flann | full-exact | coherent");
+  check_arg(std::isfinite(tone_weight) && tone_weight >= 0.0 && tone_weight <= 1e6, "tone_weight", tone_weight, "a weight in [0, 1e6]");
+  check_arg(std::isfinite(tone_sigma) && tone_sigma > 0.0 && tone_sigma <= 100.0, "tone_sigma", tone_sigma, "a Gaussian sigma in (0, 100] px");
+  check_arg(std::isfinite(position_weight) && position_weight >= 0.0 && position_weight <= 1e6, "position_weight", position_weight, "a weight in [0, 1e6]");
+  check_arg(std::isfinite(coherence_factor) && coherence_factor > 0.0 && coherence_factor <= 1.0, "coherence_factor", coherence_factor, "a factor in (0, 1]");
   check_arg(name_of(kWeighting, weighting) != "unknown", "weighting", static_cast<int>(weighting), "gaussian | uniform");
   check_arg(name_of(kFeature, feature) != "unknown", "feature", static_cast<int>(feature), "luminance | rgb");
   check_arg(name_of(kOrder, order) != "unknown", "order", static_cast<int>(order), "scanline | random | interval");

@@ -60,7 +60,7 @@ TEST(Options, RefusesNonsenseNamingTheField) {
 
 TEST(Options, NamesRoundTripAndUnknownNamesAreRefused) {
   for (auto v : {Init::Envmap, Init::Noise}) EXPECT_EQ(parse_init(to_string(v)), v);
-  for (auto v : {Search::Targeted, Search::Envmap, Search::FullFlann, Search::FullExact}) EXPECT_EQ(parse_search(to_string(v)), v);
+  for (auto v : {Search::Targeted, Search::Envmap, Search::FullFlann, Search::FullExact, Search::Coherent}) EXPECT_EQ(parse_search(to_string(v)), v);
   for (auto v : {Weighting::Gaussian, Weighting::Uniform}) EXPECT_EQ(parse_weighting(to_string(v)), v);
   for (auto v : {Feature::Luminance, Feature::Rgb}) EXPECT_EQ(parse_feature(to_string(v)), v);
   for (auto v : {Order::Scanline, Order::Random, Order::Interval}) EXPECT_EQ(parse_order(to_string(v)), v);
@@ -69,7 +69,7 @@ TEST(Options, NamesRoundTripAndUnknownNamesAreRefused) {
     parse_search("flann");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "search = 'flann': expected one of targeted | envmap | full-flann | full-exact");
+    EXPECT_STREQ(e.what(), "search = 'flann': expected one of targeted | envmap | full-flann | full-exact | coherent");
   }
   EXPECT_THROW(parse_order("Scanline", "--order"), std::invalid_argument);
 }

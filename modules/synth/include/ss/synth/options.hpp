@@ -18,7 +18,9 @@ enum class Init { Envmap, Noise };
 // targeted: the paper's search, a small window around the atlas pixel at each pixel's normal.
 // envmap:   no synthesis; the output is the lit-sphere image (Lit Sphere / MatCap).
 // full-flann, full-exact: full-image Image Analogies (ss::analogy), for comparison.
-enum class Search { Targeted, Envmap, FullFlann, FullExact };
+// coherent: beyond the paper (synth README, "Beyond the paper"): the finished-half neighbourhood,
+//           a tone guide and Ashikhmin coherence candidates added to the targeted window.
+enum class Search { Targeted, Envmap, FullFlann, FullExact, Coherent };
 
 enum class Weighting { Gaussian, Uniform };
 enum class Feature { Luminance, Rgb };
@@ -42,6 +44,12 @@ struct Options {
   double inset = 0.97;      // normal-to-atlas scale so that silhouettes land just inside the rim
   std::uint64_t seed = 0;   // for noise init and random order
   int threads = 1;          // 0 = all cores; the output is the same at any count
+  // search = coherent only (see the synth README, "Beyond the paper"):
+  double tone_weight = 1.0;      // weight of the squared tone-guide difference (luminance^2 units)
+  double tone_sigma = 3.0;       // px, blur of the atlas luminance that makes the tone guide
+  double position_weight = 0.0;  // weight of the squared distance (atlas px) to the normal's pixel
+  bool coherence = true;         // add Ashikhmin candidates continuing finished neighbours' sources
+  double coherence_factor = 1.0; // multiplies a coherence candidate's score (< 1 favours continuing)
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;

@@ -1,0 +1,221 @@
+// beyond_eval: the coherent mode against the lit sphere (envmap), the paper preset and, with
+// --full, full-flann Image Analogies, on the procedural styles with ground truth (synth README,
+// "Beyond the paper"). Prints one table row per style and method, then the means.
+//
+//   beyond_eval [--shape sphere|ellipsoid|torus|capsule|blob] [--size 800] [--styles grain,hatching,...]
+//               [--full] [--tone_weight W] [--tone_sigma S] [--position_weight W] [--patch P]
+//               [--window N] [--passes N] [--no-coherence] [--dump DIR]
+//
+// Columns: tex = texture-statistics distance (band-pass energy, metrics texture_distance) to the
+// truth in the object; gap = (tex_lit - tex) / (tex_lit - tex_floor), the floor being the style
+// drawn again with seed 2; orient = gradient-orientation distance; tone = tone error / the lit
+// sphere's; band = outline-band tone error (luminance, the band of the truth) and band texture
+// distance; seam = source-map seam contrast in the object; ms = CPU time of the whole synthesize call.
+#include <cmath>
+#include <ctime>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ss/metrics/compare.hpp"
+#include "ss/metrics/source_map.hpp"
+#include "ss/procedural/procedural.hpp"
+#include "ss/synth/synth.hpp"
+#ifdef SS_EVAL_ANALOGY
+#include "ss/analogy/analogy.hpp"
+#endif
+
+namespace sp = ss::procedural;
+namespace sm = ss::metrics;
+namespace sy = ss::synth;
+
+namespace {
+
+// Process CPU time of one call (the box is shared: wall time is noisy), ms.
+template <class F>
+sy::Result timed(F&& f, double& cpu_ms) {
+  const std::clock_t c0 = std::clock();
+  sy::Result r = f();
+  cpu_ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  return r;
+}
+
+struct Row {
+  double tex = 0, orient = 0, tone = 0, band_tone = 0, band_tex = 0, seam = 0, ms = 0;
+};
+
+Row measure(const cv::Mat& out, const cv::Mat& truth, const ss::GBuffer& gb, const cv::Mat& source,
+            const cv::Mat& domain, double ms) {
+  const sm::Scores s = source.empty() ? sm::compare(out, truth, gb) : sm::compare(out, truth, gb, source, domain);
+  Row r;
+  r.tex = s.object.band_energy_distance;
+  r.orient = s.object.orientation_distance;
+  r.tone = s.object.tone_error;
+  r.band_tone = s.band.tone_error;
+  r.band_tex = s.band.band_energy_distance;
+  r.seam = s.object.source ? s.object.source->seam_contrast : std::nan("");
+  r.ms = ms;
+  return r;
+}
+
+void save(const std::string& dir, const std::string& name, const cv::Mat& rgb) {
+  if (dir.empty()) return;
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  cv::imwrite(dir + "/" + name + ".png", bgr);
+}
+
+// Side-by-side 3x crops of the same window of each image (for looking at texture and outline).
+void save_crops(const std::string& dir, const std::string& name, const std::vector<cv::Mat>& imgs, cv::Rect r) {
+  if (dir.empty()) return;
+  std::vector<cv::Mat> parts;
+  for (const cv::Mat& m : imgs) {
+    cv::Mat c;
+    cv::resize(m(r & cv::Rect(0, 0, m.cols, m.rows)), c, cv::Size(), 3, 3, cv::INTER_NEAREST);
+    parts.push_back(c);
+  }
+  cv::Mat row;
+  cv::hconcat(parts, row);
+  save(dir, name, row);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sp::TargetOptions t;
+  std::vector<std::string> styles{"grain", "hatching", "stipple", "watercolor", "outlined"};
+  bool full = false;
+  std::string dump;
+  sy::Options co;
+  co.search = sy::Search::Coherent;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--shape") {
+      t.shape = sp::parse_shape(next());
+      if (t.shape == sp::Shape::Torus) t.rotation = {60, 0, 20};
+    } else if (a == "--size") {
+      const int s = std::stoi(next());
+      const double k = s / 800.0;
+      t.width = t.height = s;
+      t.radius *= k;
+      t.minor_radius *= k;
+      t.axes *= k;
+    } else if (a == "--styles") {
+      styles.clear();
+      std::stringstream ss(next());
+      for (std::string s; std::getline(ss, s, ',');) styles.push_back(s);
+    } else if (a == "--full") {
+      full = true;
+    } else if (a == "--tone_weight") {
+      co.tone_weight = std::stod(next());
+    } else if (a == "--tone_sigma") {
+      co.tone_sigma = std::stod(next());
+    } else if (a == "--position_weight") {
+      co.position_weight = std::stod(next());
+    } else if (a == "--patch") {
+      co.patch = std::stoi(next());
+    } else if (a == "--window") {
+      co.window = std::stoi(next());
+    } else if (a == "--passes") {
+      co.passes = std::stoi(next());
+    } else if (a == "--coherence_factor") {
+      co.coherence_factor = std::stod(next());
+    } else if (a == "--no-coherence") {
+      co.coherence = false;
+    } else if (a == "--dump") {
+      dump = next();
+    } else {
+      std::fprintf(stderr, "unknown flag %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const ss::GBuffer gb = sp::analytic_target(t);
+  std::printf("target %s %dx%d; coherent: tone_weight %g tone_sigma %g position_weight %g patch %d window %d passes %d coherence %d factor %g\n",
+              std::string(sp::to_string(t.shape)).c_str(), t.width, t.height, co.tone_weight, co.tone_sigma,
+              co.position_weight, co.patch, co.window, co.passes, co.coherence ? 1 : 0, co.coherence_factor);
+  std::printf("%-11s %-10s %7s %6s %7s %6s %8s %8s %6s %8s\n", "style", "method", "tex", "gap", "orient", "tone",
+              "bandtone", "bandtex", "seam", "ms");
+  std::map<std::string, std::vector<double>> gaps, tones;
+  std::map<std::string, std::vector<double>> seams, bands;
+  for (const std::string& name : styles) {
+    sp::StyleOptions so = sp::default_options(sp::parse_style_kind(name));
+    so.seed = 1;
+    const ss::StyleAtlas atlas = sp::make_atlas(so);
+    const cv::Mat domain = sm::atlas_domain(atlas);
+    const cv::Mat truth = sp::draw(gb, so);
+    sp::StyleOptions fo = so;
+    fo.seed = 2;
+    const cv::Mat floor_img = sp::draw(gb, fo);
+    const Row fl = measure(floor_img, truth, gb, cv::Mat(), domain, 0);
+
+    std::vector<std::pair<std::string, Row>> rows;
+    sy::Options lo;
+    lo.search = sy::Search::Envmap;
+    const sy::Result lit = sy::synthesize(atlas, gb, lo);
+    const Row lr = measure(lit.rgb, truth, gb, cv::Mat(), domain, lit.synthesis_ms);
+    rows.emplace_back("lit", lr);
+    rows.emplace_back("floor", fl);
+    double cpu = 0;
+    sy::Options po;
+    po.search = sy::Search::Targeted;
+    const sy::Result pap = timed([&] { return sy::synthesize(atlas, gb, po); }, cpu);
+    rows.emplace_back("paper", measure(pap.rgb, truth, gb, pap.source, domain, cpu));
+    const sy::Result coh = timed([&] { return sy::synthesize(atlas, gb, co); }, cpu);
+    rows.emplace_back("coherent", measure(coh.rgb, truth, gb, coh.source, domain, cpu));
+    save(dump, name + "_truth", truth);
+    save(dump, name + "_lit", lit.rgb);
+    save(dump, name + "_paper", pap.rgb);
+    save(dump, name + "_coherent", coh.rgb);
+    const cv::Rect edge(gb.mask.cols / 2 - 60, gb.mask.rows / 2 - t.height * 0.3 - 40 < 0 ? 0 : static_cast<int>(gb.mask.rows / 2 - t.radius - 30), 120, 120);
+    save_crops(dump, name + "_crops_edge", {truth, lit.rgb, pap.rgb, coh.rgb}, edge);
+    save_crops(dump, name + "_crops_mid", {truth, lit.rgb, pap.rgb, coh.rgb},
+               cv::Rect(gb.mask.cols / 2 + 20, gb.mask.rows / 2 + 20, 120, 120));
+#ifdef SS_EVAL_ANALOGY
+    if (full) {
+      sy::Options fo2;
+      fo2.search = sy::Search::FullFlann;
+      const sy::Result ff = timed([&] { return ss::analogy::synthesize(atlas, gb, fo2, ss::analogy::Options{}); }, cpu);
+      rows.emplace_back("full-flann", measure(ff.rgb, truth, gb, ff.source, domain, cpu));
+      save(dump, name + "_fullflann", ff.rgb);
+    }
+#else
+    (void)full;
+#endif
+    for (const auto& [m, r] : rows) {
+      const double gap = (lr.tex - r.tex) / (lr.tex - fl.tex);
+      std::printf("%-11s %-10s %7.4f %6.3f %7.4f %6.3f %8.2f %8.4f %6.3f %8.1f\n", name.c_str(), m.c_str(), r.tex, gap,
+                  r.orient, r.tone / lr.tone, r.band_tone, r.band_tex, r.seam, r.ms);
+      gaps[m].push_back(gap);
+      tones[m].push_back(r.tone / lr.tone);
+      seams[m].push_back(r.seam);
+      bands[m].push_back(r.band_tone);
+    }
+    std::fflush(stdout);
+  }
+  std::printf("mean over %zu styles:\n", styles.size());
+  for (const auto& [m, g] : gaps) {
+    double sg = 0, st = 0, ss_ = 0, sb = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      sg += g[i];
+      st += tones[m][i];
+      ss_ += seams[m][i];
+      sb += bands[m][i];
+    }
+    const double n = static_cast<double>(g.size());
+    std::printf("  %-10s gap %6.3f  tone/lit %6.3f  seam %6.3f  bandtone %6.2f\n", m.c_str(), sg / n, st / n, ss_ / n, sb / n);
+  }
+  return 0;
+}
