@@ -127,89 +127,17 @@ __attribute__((target("avx2"))) int lum_best_avx2(const float* a0, std::size_t a
   }
   return 8 * h + h;  // not reached: some candidate scores the minimum
 }
-
-// The same with AVX-512F: window rows 2j and 2j + 1 share a 16-lane vector (lanes 0-7 and 8-15,
-// filled by two masked loads that touch only those rows), the last (odd) row an 8-lane one.
-// Same per-lane order and roundings, same choice; index 8 * dy + dx as above.
-template <int WIN>
-__attribute__((target("avx512f"))) int lum_best_avx512(const float* a0, std::size_t arow, const float* o0,
-                                                      std::size_t orow, const float* w, int P) {
-  constexpr int NP = WIN / 2;
-  __m512 acc[NP > 0 ? NP : 1];
-  for (int j = 0; j < NP; ++j) acc[j] = _mm512_setzero_ps();
-  __m256 last = _mm256_setzero_ps();
-  for (int r = 0; r < P; ++r) {
-    const float* ar = a0 + static_cast<std::size_t>(r) * arow;
-    const float* orr = o0 + static_cast<std::size_t>(r) * orow;
-    for (int i = 0; i < P; ++i, ++w) {
-      const __m512 wv = _mm512_set1_ps(*w), vv = _mm512_set1_ps(orr[i]);
-      for (int j = 0; j < NP; ++j) {
-        const float* q = ar + static_cast<std::size_t>(2 * j) * arow + i;
-        const __m512 a = _mm512_mask_loadu_ps(_mm512_maskz_loadu_ps(0x00FF, q), 0xFF00, q + arow - 8);
-        const __m512 d = _mm512_sub_ps(a, vv);
-        acc[j] = _mm512_add_ps(acc[j], _mm512_mul_ps(wv, _mm512_mul_ps(d, d)));
-      }
-      const __m256 d = _mm256_sub_ps(_mm256_loadu_ps(ar + static_cast<std::size_t>(2 * NP) * arow + i), _mm256_set1_ps(orr[i]));
-      last = _mm256_add_ps(last, _mm256_mul_ps(_mm256_set1_ps(*w), _mm256_mul_ps(d, d)));
-    }
-  }
-  const float inff = std::numeric_limits<float>::infinity();
-  constexpr unsigned row_bits = (1u << WIN) - 1u;
-  constexpr __mmask16 valid16 = static_cast<__mmask16>(row_bits | (row_bits << 8));
-  __m512 m = _mm512_set1_ps(inff);
-  for (int j = 0; j < NP; ++j) {
-    acc[j] = _mm512_mask_mov_ps(_mm512_set1_ps(inff), valid16, acc[j]);
-    m = _mm512_min_ps(m, acc[j]);
-  }
-  m = _mm512_min_ps(m, _mm512_shuffle_f32x4(m, m, 0x4E));
-  m = _mm512_min_ps(m, _mm512_shuffle_f32x4(m, m, 0xB1));
-  m = _mm512_min_ps(m, _mm512_shuffle_ps(m, m, 0x4E));
-  m = _mm512_min_ps(m, _mm512_shuffle_ps(m, m, 0xB1));
-  const __m256 valid8 = _mm256_castsi256_ps(
-      _mm256_cmpgt_epi32(_mm256_set1_epi32(WIN), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
-  last = _mm256_blendv_ps(_mm256_set1_ps(inff), last, valid8);
-  __m256 l = _mm256_min_ps(last, _mm256_permute2f128_ps(last, last, 1));
-  l = _mm256_min_ps(l, _mm256_shuffle_ps(l, l, 0x4E));
-  l = _mm256_min_ps(l, _mm256_shuffle_ps(l, l, 0xB1));
-  const float mf = std::min(_mm512_cvtss_f32(m), _mm256_cvtss_f32(l));
-  const __m512 m16 = _mm512_set1_ps(mf);
-  const __m256 m8 = _mm256_set1_ps(mf);
-  constexpr int h = WIN / 2;
-  // The centre: row h is the upper half of pair h / 2 (h odd), or the last row (h = 2 NP).
-  if constexpr (h < 2 * NP) {
-    if (_mm512_cmp_ps_mask(acc[h / 2], m16, _CMP_EQ_OQ) & (1u << ((h % 2) * 8 + h))) return 8 * h + h;
-  } else {
-    if (_mm256_movemask_ps(_mm256_cmp_ps(last, m8, _CMP_EQ_OQ)) & (1 << h)) return 8 * h + h;
-  }
-  for (int j = 0; j < NP; ++j) {
-    const unsigned eq = _mm512_cmp_ps_mask(acc[j], m16, _CMP_EQ_OQ);
-    if (eq) return 16 * j + __builtin_ctz(eq);
-  }
-  const int eq = _mm256_movemask_ps(_mm256_cmp_ps(last, m8, _CMP_EQ_OQ));
-  if (eq) return 16 * NP + __builtin_ctz(static_cast<unsigned>(eq));
-  return 8 * h + h;  // not reached: some candidate scores the minimum
-}
 #endif
 
 using LumBestFn = int (*)(const float*, std::size_t, const float*, std::size_t, const float*, int);
 
-// The vectorised luminance matcher for a window of `win` (odd) candidates per side: AVX-512F, else
-// AVX2, as this CPU has them; else nullptr (then the portable lane code runs, with the same
-// result). SS_SYNTH_SIMD=avx2 or =scalar in the environment forces the slower paths (to benchmark
-// and test them).
+// The vectorised luminance matcher for a window of `win` (odd) candidates per side when this CPU
+// has AVX2, else nullptr (then the portable lane code runs, with the same result).
+// SS_SYNTH_SIMD=scalar in the environment forces the portable code (to benchmark and test it).
 LumBestFn pick_lum_kernel(int win) {
 #ifdef SS_SYNTH_X86
   const char* force = std::getenv("SS_SYNTH_SIMD");
-  const std::string_view f = force ? force : "";
-  if (win > 7 || f == "scalar") return nullptr;
-  if (f != "avx2" && __builtin_cpu_supports("avx512f")) {
-    switch (win) {
-      case 1: return &lum_best_avx512<1>;
-      case 3: return &lum_best_avx512<3>;
-      case 5: return &lum_best_avx512<5>;
-      default: return &lum_best_avx512<7>;
-    }
-  }
+  if (win > 7 || (force && std::string_view(force) == "scalar")) return nullptr;
   if (__builtin_cpu_supports("avx2")) {
     switch (win) {
       case 1: return &lum_best_avx2<1>;
