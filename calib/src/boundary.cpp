@@ -39,10 +39,17 @@ WorkImage make_work_image(const cv::Mat& rgb8, cv::Point2d center, double radius
   } else {
     small = crop;
   }
-  small.convertTo(w.rgb, CV_32FC3);
-  cv::GaussianBlur(w.rgb, w.coarse, cv::Size(0, 0), std::clamp(radius / k / 60.0, 1.5, 4.0));
-  cv::GaussianBlur(w.rgb, w.rgb, cv::Size(0, 0), 0.8);
+  w.small8 = small;
+  cv::Mat f;
+  small.convertTo(f, CV_32FC3);
+  cv::GaussianBlur(f, w.coarse, cv::Size(0, 0), std::clamp(radius / k / 60.0, 1.5, 4.0));
   return w;
+}
+
+void make_fine(WorkImage& w) {
+  if (!w.rgb.empty()) return;
+  w.small8.convertTo(w.rgb, CV_32FC3);
+  cv::GaussianBlur(w.rgb, w.rgb, cv::Size(0, 0), 0.8);
 }
 
 namespace {

@@ -64,7 +64,8 @@ struct Tracked {
   bool ok = false;
   WorkImage w;
   Ellipse e;                          // tracking fit, work px
-  std::vector<RayEdge> edges;         // last pass: the points the fits use
+  std::vector<RayEdge> edges;         // last pass: the points the fits use (chosen candidate only)
+  double r0 = 0;                      // the candidate's radius, work px (sets the last pass's window)
   std::vector<cv::Point2d> dropped;   // first-pass points off the consensus circle, work px
   double support = 0;                 // fraction of rays with an inlier
   double score = 0;                   // inlier edge strength per ray x sqrt(radius)
@@ -143,11 +144,12 @@ Tracked track(const cv::Mat& rgb8, const Candidate& cand, const CalibOptions& op
   // Mean contrast per ray, times sqrt(radius): a highlight or a shading band inside the sphere can
   // be as crisp as the rim, but the rim is the larger circle.
   t.score = strength / opt.rays * std::sqrt(std::max(1.0, t.w.to_scan(e).mean_radius()));
-  // Pass 3: a narrow window; these are the points the fits use.
-  t.edges = detail::gather_edges(t.w.rgb, e, opt.rays, opt.final_window_frac * r + 3);
+  // Pass 3 (a narrow window on the fine image: the points the fits use) runs in calibrate, on the
+  // candidates that can matter only: the fine image is a costly part on a large photo.
   t.e = e;
+  t.r0 = r;
   t.support = static_cast<double>(support) / opt.rays;
-  t.ok = t.edges.size() >= 12;
+  t.ok = true;
   return t;
 }
 
@@ -216,7 +218,18 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
       (void)r;
       if (cv::norm(s.center() - ds.center()) < 0.9 * (s.mean_radius() + ds.mean_radius())) dup = true;
     }
-    if (!dup) distinct.push_back(std::move(t));
+    if (dup) continue;
+    // Pass 3 (the fine image, costly on a large photo) only for the candidates that can matter:
+    // the best, and rivals scoring high enough to make it ambiguous. Failing it drops the candidate.
+    const bool matters = distinct.empty() ||
+                         (!opt.hint && t.score >= opt.ambiguity * distinct[0].score &&
+                          s.mean_radius() >= 0.5 * distinct[0].w.to_scan(distinct[0].e).mean_radius());
+    if (matters) {
+      detail::make_fine(t.w);
+      t.edges = detail::gather_edges(t.w.rgb, t.e, opt.rays, opt.final_window_frac * t.r0 + 3);
+      if (t.edges.size() < 12) continue;
+    }
+    distinct.push_back(std::move(t));
   }
   if (distinct.empty() || distinct[0].support < opt.min_support) {
     std::ostringstream os;

@@ -26,7 +26,9 @@ std::vector<Candidate> find_candidates(const cv::Mat& rgb8, double min_radius_fr
 // The scan cropped around a candidate, downscaled by an integer factor so that the sphere's
 // radius is at most ~320 px, lightly blurred, as float RGB 0..255.
 struct WorkImage {
-  cv::Mat rgb;            // CV_32FC3, blurred a little (sigma 0.8 px): where the rim points come from
+  cv::Mat rgb;            // CV_32FC3, blurred a little (sigma 0.8 px): where the rim points come from;
+                          // empty until make_fine (only the chosen candidate needs it)
+  cv::Mat small8;         // the 8-bit crop at work scale (a view into the scan when factor = 1)
   cv::Mat coarse;         // CV_32FC3, blurred at ~1/60 of the radius: hatching and grain average out
   int factor = 1;         // scan px per work px
   cv::Point2i offset;     // crop origin in work px (the crop starts at factor*offset in scan px)
@@ -40,6 +42,8 @@ struct WorkImage {
   Ellipse to_work(const Ellipse& e) const;
 };
 WorkImage make_work_image(const cv::Mat& rgb8, cv::Point2d center, double radius);
+// Fills w.rgb from w.small8.
+void make_fine(WorkImage& w);
 
 // One sub-pixel edge per ray (where one is found) within +-window px of the model's curve along
 // the ray from the model's centre; work px.
