@@ -10,6 +10,10 @@ ss_add_test(synth
   SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp
   DEPS ss::synth)
 
+if(TARGET ss_procedural AND TARGET ss_metrics)
+  ss_add_test(synth NAME synth_beyond_test SOURCES test/beyond_test.cpp DEPS ss::synth ss::procedural ss::metrics)
+endif()
+
 ss_add_benchmark(synth synth_bench SOURCES perf/synth_bench.cpp DEPS ss::synth)
 
 # Beyond the paper: the coherent mode against the lit sphere, the paper preset and the floor on the

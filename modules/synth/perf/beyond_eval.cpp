@@ -92,8 +92,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> styles{"grain", "hatching", "stipple", "watercolor", "outlined"};
   bool full = false;
   std::string dump;
-  sy::Options co;
-  co.search = sy::Search::Coherent;
+  sy::Options co = sy::preset("coherent");
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {

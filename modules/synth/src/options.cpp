@@ -58,6 +58,17 @@ Weighting parse_weighting(std::string_view s, std::string_view field) { return p
 Feature parse_feature(std::string_view s, std::string_view field) { return parse(kFeature, s, field); }
 Order parse_order(std::string_view s, std::string_view field) { return parse(kOrder, s, field); }
 
+Options preset(std::string_view name) {
+  Options o;
+  if (name == "paper") return o;
+  if (name == "coherent") {
+    o.search = Search::Coherent;
+    o.window = 3;
+    return o;
+  }
+  fail_arg("preset", to_display(name), "paper | coherent");
+}
+
 void Options::check() const {
   auto odd_size = [](int v) { return v >= 1 && v <= 31 && v % 2 == 1; };
   check_arg(odd_size(window), "window", window, "an odd number from 1 to 31");

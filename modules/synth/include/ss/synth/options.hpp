@@ -45,11 +45,11 @@ struct Options {
   std::uint64_t seed = 0;   // for noise init and random order
   int threads = 1;          // 0 = all cores; the output is the same at any count
   // search = coherent only (see the synth README, "Beyond the paper"):
-  double tone_weight = 1.0;      // weight of the squared tone-guide difference (luminance^2 units)
-  double tone_sigma = 3.0;       // px, blur of the atlas luminance that makes the tone guide
+  double tone_weight = 0.3;      // weight of the squared tone-guide difference (luminance^2 units)
+  double tone_sigma = 8.0;       // px, blur of the atlas luminance that makes the tone guide
   double position_weight = 0.0;  // weight of the squared distance (atlas px) to the normal's pixel
   bool coherence = true;         // add Ashikhmin candidates continuing finished neighbours' sources
-  double coherence_factor = 1.0; // multiplies a coherence candidate's score (< 1 favours continuing)
+  double coherence_factor = 0.8; // multiplies a coherence candidate's score (< 1 favours continuing)
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
@@ -67,6 +67,11 @@ struct Result {
   std::int64_t object_pixels = 0;
   std::int64_t band_pixels = 0;
 };
+
+// Named settings: "paper" = Options{} (the paper's targeted search, as published); "coherent" =
+// search coherent with window 3 and the coherent fields' defaults (synth README, "Beyond the
+// paper"). Throws std::invalid_argument for other names.
+Options preset(std::string_view name);
 
 // Names used by the CLI, JSON stats and Python ("envmap", "full-flann", ...).
 std::string_view to_string(Init v);

@@ -1,0 +1,82 @@
+// The coherent mode's gains on procedural styles with ground truth (synth README, "Beyond the
+// paper"): on a target larger than the atlas sphere, the share of the texture-statistics gap
+// between the lit-sphere image and the floor (the style drawn again with another seed) that the
+// mode closes, its tone error against the lit sphere's, and its seams against the paper preset's.
+// A smaller scene than beyond_eval's 800x800 (same magnification, 2.25x) keeps the test quick.
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "ss/metrics/compare.hpp"
+#include "ss/metrics/source_map.hpp"
+#include "ss/procedural/procedural.hpp"
+#include "ss/synth/synth.hpp"
+
+namespace {
+
+namespace sp = ss::procedural;
+namespace sm = ss::metrics;
+using ss::synth::Options;
+using ss::synth::Search;
+
+struct Outcome {
+  double gap_paper, gap_coherent, tone_ratio, seam_paper, seam_coherent;
+};
+
+Outcome run(sp::StyleKind kind) {
+  sp::StyleOptions so = sp::default_options(kind);
+  so.seed = 1;
+  const ss::StyleAtlas atlas = sp::make_atlas(so, 128, 8);  // radius 55.5
+  sp::TargetOptions t;
+  t.width = t.height = 320;
+  t.radius = 125;  // 2.25 x the atlas sphere, as 250 px from the 256 px atlas
+  const ss::GBuffer gb = sp::analytic_target(t);
+  const cv::Mat truth = sp::draw(gb, so);
+  sp::StyleOptions fo = so;
+  fo.seed = 2;
+  const cv::Mat domain = sm::atlas_domain(atlas);
+  const double tex_floor = sm::compare(sp::draw(gb, fo), truth, gb).object.band_energy_distance;
+  Options lo;
+  lo.search = Search::Envmap;
+  const sm::Scores lit = sm::compare(ss::synth::synthesize(atlas, gb, lo).rgb, truth, gb);
+  const ss::synth::Result pr = ss::synth::synthesize(atlas, gb, ss::synth::preset("paper"));
+  const ss::synth::Result cr = ss::synth::synthesize(atlas, gb, ss::synth::preset("coherent"));
+  const sm::Scores ps = sm::compare(pr.rgb, truth, gb, pr.source, domain);
+  const sm::Scores cs = sm::compare(cr.rgb, truth, gb, cr.source, domain);
+  const double span = lit.object.band_energy_distance - tex_floor;
+  Outcome o{(lit.object.band_energy_distance - ps.object.band_energy_distance) / span,
+            (lit.object.band_energy_distance - cs.object.band_energy_distance) / span,
+            cs.object.tone_error / lit.object.tone_error, ps.object.source->seam_contrast,
+            cs.object.source->seam_contrast};
+  std::printf("%s: gap closed paper %.3f coherent %.3f; tone / lit %.3f; seam contrast paper %.3f coherent %.3f\n",
+              std::string(sp::to_string(kind)).c_str(), o.gap_paper, o.gap_coherent, o.tone_ratio, o.seam_paper,
+              o.seam_coherent);
+  return o;
+}
+
+TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
+  const Outcome o = run(sp::StyleKind::Hatching);
+  EXPECT_GT(o.gap_coherent, 0.78);  // measured 0.832
+  EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
+  EXPECT_LT(o.tone_ratio, 1.2);
+  EXPECT_LE(o.seam_coherent, o.seam_paper);
+}
+
+TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
+  const Outcome o = run(sp::StyleKind::Stipple);
+  EXPECT_GT(o.gap_coherent, 0.75);  // measured 0.812
+  EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
+  EXPECT_LT(o.tone_ratio, 1.2);
+  EXPECT_LE(o.seam_coherent, o.seam_paper);
+}
+
+TEST(Beyond, PresetsNameThePaperAndTheCoherentMode) {
+  const Options paper = ss::synth::preset("paper");
+  EXPECT_EQ(paper.search, Search::Targeted);
+  EXPECT_EQ(paper.window, Options{}.window);
+  EXPECT_EQ(paper.patch, 5);
+  EXPECT_EQ(ss::synth::preset("coherent").search, Search::Coherent);
+  EXPECT_THROW(ss::synth::preset("fast"), std::invalid_argument);
+}
+
+}  // namespace
