@@ -10,15 +10,18 @@
 //    o.y < 0, or o.y = 0 and o.x < 0, whose pixel q + o is an object pixel already drawn. Later
 //    passes read every offset but the centre (all object pixels are drawn by then). Pixels
 //    outside the object are not compared.
-//  * Candidates, in this order: the `window` x `window` atlas pixels around the atlas pixel
-//    nearest c_q (moved inward to stay inside the atlas, as in the targeted search), row-major;
-//    then, with `coherence`, for each compared neighbour q + o (offset order) the pixel
-//    source(q + o) - o (Ashikhmin). A candidate is kept once (first occurrence), and only if it
-//    lies inside the atlas image and within radius - 0.5 of the disc centre.
-//  * Score E(k) = sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 / sum_o w(o)
-//                 + tone_weight * (G_a(k) - G_a(c_q))^2 + position_weight * |k - c_q|^2,
-//    in double; w as in the targeted search; Y_a beyond the atlas edge is the paper's luminance.
-//    The first candidate is the first best; another replaces it only when strictly smaller.
+//  * Candidates, in this order: with `coherence`, for each compared neighbour q + o (offsets in
+//    decreasing weight, then row-major) the pixel source(q + o) - o (Ashikhmin); then the
+//    `window` x `window` atlas pixels around the atlas pixel nearest c_q (moved inward to stay
+//    inside the atlas, as in the targeted search), row-major. A candidate is kept once (first
+//    occurrence), and only if it lies inside the atlas image and within radius - 0.5 of the disc
+//    centre (object pixels never copy an outline drawn outside the rim).
+//  * Score E(k) = [tone_weight * (G_a(k) - G_a(c_q))^2 + position_weight * |k - c_q|^2
+//                  + sum_o w(o) / sum w * (Y_a(k + o) - Y_o(q + o))^2] * f, in float, summed in
+//    that order (neighbours by decreasing weight, stopping once the best cannot be beaten); f is
+//    coherence_factor for coherence candidates, 1 for the window. w as in the targeted search;
+//    Y_a beyond the atlas edge is the paper's luminance. The first candidate is the first best;
+//    another replaces it only when strictly smaller.
 //  * After each sweep the silhouette band is drawn exactly as the targeted search draws it
 //    (complete neighbourhood over the current output, window around the silhouette start).
 #include "coherent.hpp"
