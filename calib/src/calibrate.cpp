@@ -205,7 +205,10 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
     Tracked t = track(rgb8, c, opt);
     if (t.ok) tracked.push_back(std::move(t));
   }
-  std::stable_sort(tracked.begin(), tracked.end(), [](const Tracked& a, const Tracked& b) { return a.score > b.score; });
+  // Ranked by score x support: of two overlapping readings of one object (the rim and a shading
+  // band or stroke arc inside it), the one traced around more of its circumference stands.
+  std::stable_sort(tracked.begin(), tracked.end(),
+                   [](const Tracked& a, const Tracked& b) { return a.score * a.support > b.score * b.support; });
   // Overlapping discs are rival readings of one object (a sphere and its highlight, shading band or
   // shadow): the best scoring one stands for them. Only separate discs can make it ambiguous.
   std::vector<Tracked> distinct;
