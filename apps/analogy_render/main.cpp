@@ -124,7 +124,15 @@ ss::StyleAtlas load_style(const std::string& style, const std::string& disc, std
   }
 #if SS_HAVE_CALIB
   how = "calibrated";
-  return ss::calib::calibrate(img).atlas;
+  try {
+    return ss::calib::calibrate(img).atlas;
+  } catch (const ss::InputError& e) {
+    const std::string msg = e.what();
+    if (msg.find(style) != std::string::npos) throw;
+    ss::fail_input("style", style, msg);
+  } catch (const std::invalid_argument& e) {  // e.g. too small to hold a sphere
+    ss::fail_input("style", style, e.what());
+  }
 #else
   how = "inscribed";
   const double r = std::min(img.cols, img.rows) / 2.0;
@@ -151,7 +159,7 @@ extern "C" void on_signal(int) {
   ss::remove_pending_temporaries_from_signal_handler();
   if (seen) {
     static const char msg[] = "analogy_render: interrupted\n";
-    [[maybe_unused]] const auto n = ::write(2, msg, sizeof msg - 1);
+    [[maybe_unused]] const auto n = ::write(ss::stderr_fd_for_signal_handler(), msg, sizeof msg - 1);
     ::_exit(kExitInterrupted);
   }
   seen = 1;
@@ -233,6 +241,21 @@ int run(int argc, char** argv) {
     throw UsageError(e.what());
   }
   const Background bg = parse_background(background);
+  // Refuse an output that cannot be written before doing the work, not after.
+  for (const auto& [flag, path] : {std::pair<const char*, std::string>{"--out", out}, {"--stats", stats}}) {
+    if (path.empty()) continue;
+    const fs::path parent = fs::path(path).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent)) {
+      throw UsageError(std::string(flag) + " '" + path + "': folder '" + parent.string() + "' does not exist");
+    }
+  }
+  {
+    std::string ext = fs::path(out).extension().string();
+    for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp" && ext != ".exr") {
+      throw UsageError("--out '" + out + "': extension '" + ext + "': expected .png, .jpg, .bmp or .exr");
+    }
+  }
   const bool full = o.search == ss::synth::Search::FullFlann || o.search == ss::synth::Search::FullExact;
 #if !SS_HAVE_ANALOGY
   if (full) throw UsageError("--search " + search + ": this build has no full-image analogies (modules/analogy)");
@@ -241,8 +264,7 @@ int run(int argc, char** argv) {
   if (!mesh_path.empty()) throw UsageError("--mesh: this build has no renderer (modules/render); use --normals");
 #endif
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  ss::throw_if_cancelled();  // a signal during start-up and parsing
 
   // load
   const auto t_load0 = Clock::now();
@@ -255,6 +277,7 @@ int run(int argc, char** argv) {
   if (!mesh_path.empty()) mesh = ss::mesh::load(mesh_path);
 #endif
   if (!normals_path.empty()) gb = ss::load_gbuffer(normals_path, mask_path, o.band);
+  ss::throw_if_cancelled();
   const auto t_load1 = Clock::now();
 #if SS_HAVE_RENDER && SS_HAVE_MESH
   if (mesh) {
@@ -351,6 +374,8 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   // OpenCV's own warnings would break the one-line-on-stderr promise; our errors say what matters.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  std::signal(SIGINT, on_signal);  // first thing: a signal at any later moment is handled
+  std::signal(SIGTERM, on_signal);
   try {
     return run(argc, argv);
   } catch (const UsageError& e) {
@@ -363,6 +388,10 @@ int main(int argc, char** argv) {
     std::cerr << "analogy_render: interrupted\n";
     return kExitInterrupted;
   } catch (const std::exception& e) {
+    if (ss::cancelled()) {  // e.g. a write whose temporary the signal handler removed
+      std::cerr << "analogy_render: interrupted\n";
+      return kExitInterrupted;
+    }
     std::cerr << "analogy_render: " << e.what() << "\n";
     return 1;
   }

@@ -1,11 +1,17 @@
 // sphere_calibrate SCAN [--out atlas.json] [--size N] [--shape auto|circle|ellipse]
 //                  [--hint cx,cy,r] [--overlay overlay.png] [--no-refine]
 // Finds the drawn sphere in a scan or photo, fits its outline and writes the atlas (JSON + PNG).
-// Exit codes: 0 ok, 2 usage or bad flags, 3 bad input file, 4 no sphere found or ambiguous.
+// Exit codes: 0 ok, 1 other failure, 2 usage or bad flags, 3 bad input file, 4 no sphere found or
+// ambiguous, 5 interrupted (SIGINT/SIGTERM before the outputs are written: exits at once, leaving no
+// output or temporary; once writing starts the signals wait until the files are complete).
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <string>
+
+#include <signal.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -17,6 +23,14 @@ namespace {
 int fail(int code, const std::string& msg) {
   std::cerr << "sphere_calibrate: " << msg << "\n";
   return code;
+}
+
+extern "C" void on_signal(int) {
+  // Async-signal-safe: unlink() over a fixed table, write(), _exit().
+  ss::remove_pending_temporaries_from_signal_handler();
+  static const char msg[] = "sphere_calibrate: interrupted\n";
+  [[maybe_unused]] const auto n = ::write(ss::stderr_fd_for_signal_handler(), msg, sizeof msg - 1);
+  ::_exit(5);
 }
 
 ss::calib::Hint parse_hint(const std::string& s) {
@@ -32,6 +46,8 @@ ss::calib::Hint parse_hint(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::signal(SIGINT, on_signal);  // first thing: a signal at any later moment is handled
+  std::signal(SIGTERM, on_signal);
   CLI::App app{"Find the drawn sphere in a scan or photo, fit its outline and write a style atlas."};
   std::string scan, out = "atlas.json", shape = "auto", hint, overlay;
   ss::calib::CalibOptions opt;
@@ -65,6 +81,12 @@ int main(int argc, char** argv) {
   try {
     const cv::Mat rgb = ss::load_rgb8(scan);
     const ss::calib::CalibResult r = ss::calib::calibrate(rgb, opt);
+    // The overlay, the atlas PNG and its JSON go out together or not at all.
+    sigset_t block;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    sigprocmask(SIG_BLOCK, &block, nullptr);
     if (!overlay.empty()) ss::write_image(overlay, ss::calib::draw_overlay(rgb, r));
     ss::save_atlas(out, r.atlas, ss::calib::calibration_json(r, opt, scan));
     const auto& e = r.ellipse;

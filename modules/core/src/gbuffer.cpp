@@ -173,7 +173,8 @@ GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_pa
   try {
     return gbuffer_from_normals(n, mask, band);
   } catch (const std::invalid_argument& e) {
-    fail_input("normal map", normals_path, e.what());
+    fail_input("normal map", normals_path,
+               std::string(e.what()) + (mask_path.empty() ? std::string() : " (with mask '" + mask_path + "')"));
   }
 }
 

@@ -3,6 +3,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <atomic>
+#include <mutex>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -13,6 +18,39 @@
 namespace ss {
 
 namespace {
+
+// libpng, libjpeg and OpenCV's imdecode print their own complaints on stderr ("libpng error: IDAT:
+// CRC error", "imdecode_(...): can't read data") before we throw a clearer InputError; the apps
+// promise one error line, so file descriptor 2 points at /dev/null while a decoder runs.
+std::atomic<int> g_saved_stderr{-1};
+
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(mutex()) {
+    saved_ = ::dup(2);
+    g_saved_stderr.store(saved_);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      g_saved_stderr.store(-1);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
 
 std::uint32_t be32(const unsigned char* p) {
   return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) | p[3];
@@ -167,6 +205,7 @@ Decoded decode(const std::string& path) {
   Decoded d{cv::Mat(), probe_image(bytes, path)};
   if (d.info.format == ImageFormat::Exr) enable_exr_codec();
   try {
+    const QuietStderr quiet;
     d.color = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     fail_input("image", path, "cannot decode: " + e.msg);
@@ -209,6 +248,11 @@ cv::Mat to_8bit(const cv::Mat& m) {
 }
 
 }  // namespace
+
+int stderr_fd_for_signal_handler() {
+  const int fd = g_saved_stderr.load();
+  return fd >= 0 ? fd : 2;
+}
 
 ImageInfo probe_image(const std::vector<unsigned char>& b, const std::string& path) {
   static const unsigned char png_sig[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};

@@ -30,6 +30,11 @@ struct ImageInfo {
   int bit_depth = 8;  // 8, 16 or 32 (float)
 };
 
+// Decoders' own messages (libpng, OpenCV) are silenced while an image decodes: file descriptor 2
+// points at /dev/null meanwhile. A signal handler that prints writes to this descriptor instead
+// (async-signal-safe): the real stderr at any moment.
+int stderr_fd_for_signal_handler();
+
 // Reads only the header of an encoded image in memory. Throws InputError naming `path`.
 ImageInfo probe_image(const std::vector<unsigned char>& bytes, const std::string& path);
 

@@ -1,0 +1,588 @@
+// A corpus of broken and hostile inputs, made here, run against the real programs. Every refusal
+// must be: exactly one line on stderr that names the input, an exit code from 1 to 127 (a normal
+// exit, never a signal), no output file and no temporary left in the output folder.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ss/core/core.hpp"
+#include "ss_testing/temp_dir.hpp"
+
+namespace {
+
+using ss::testing::TempDir;
+using Clock = std::chrono::steady_clock;
+
+struct Outcome {
+  bool exited = false;  // a normal exit (not a signal, not killed for hanging)
+  int code = -1;
+  int signal = 0;
+  std::string err;
+  double seconds = 0;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+pid_t spawn(const std::vector<std::string>& argv, const std::string& err_path) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int out = ::open("/dev/null", O_WRONLY);
+    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Waits for `pid` up to `limit` seconds (then kills it: a hang is a failure like a crash).
+Outcome wait_for(pid_t pid, const std::string& err_path, double limit, Clock::time_point t0) {
+  Outcome o;
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (std::chrono::duration<double>(Clock::now() - t0).count() > limit) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      o.err = "(killed after " + std::to_string(limit) + " s: hang)";
+      o.signal = SIGKILL;
+      return o;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  o.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  o.exited = WIFEXITED(status);
+  o.code = o.exited ? WEXITSTATUS(status) : -1;
+  o.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  o.err = slurp(err_path);
+  return o;
+}
+
+Outcome run(const TempDir& dir, const std::vector<std::string>& argv, double limit = 300) {
+  const std::string err = dir.file("stderr.txt");
+  const auto t0 = Clock::now();
+  return wait_for(spawn(argv, err), err, limit, t0);
+}
+
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  if (!s.empty() && s.back() != '\n') ++n;
+  return n;
+}
+
+std::string base_name(const std::string& p) { return std::filesystem::path(p).filename().string(); }
+
+// The promise for a refused input: one line naming `names`, code 1..127 (or exactly `code`), no
+// output and no temporaries.
+void expect_refused(const Outcome& o, const std::string& names, const std::string& out, [[maybe_unused]] const TempDir& dir,
+                    int code = 0) {
+  EXPECT_TRUE(o.exited) << "signal " << o.signal << " " << o.err;
+  EXPECT_GE(o.code, 1) << o.err;
+  EXPECT_LE(o.code, 127) << o.err;
+  if (code) {
+    EXPECT_EQ(o.code, code) << o.err;
+  }
+  EXPECT_EQ(count_lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find(names), std::string::npos) << "stderr does not name '" << names << "': " << o.err;
+  EXPECT_FALSE(std::filesystem::exists(out)) << out;
+  if (std::filesystem::is_directory(std::filesystem::path(out).parent_path())) {
+    EXPECT_EQ(ss::testing::count_temporaries(std::filesystem::path(out).parent_path()), 0);
+  }
+}
+
+// Either a clean success (code 0, an output) or a clean refusal: for inputs that may be converted.
+void expect_clean(const Outcome& o, const std::string& names, const std::string& out, const TempDir& dir) {
+  if (o.exited && o.code == 0) {
+    EXPECT_TRUE(std::filesystem::exists(out));
+    EXPECT_EQ(ss::testing::count_temporaries(std::filesystem::path(out).parent_path()), 0);
+  } else {
+    expect_refused(o, names, out, dir);
+  }
+}
+
+std::string bytes_of(const cv::Mat& m, const std::string& ext) {
+  std::vector<unsigned char> buf;
+  EXPECT_TRUE(cv::imencode(ext, m, buf));
+  return {buf.begin(), buf.end()};
+}
+
+std::uint32_t crc32(const unsigned char* p, std::size_t n) {
+  std::uint32_t c = 0xffffffffu;
+  for (std::size_t i = 0; i < n; ++i) {
+    c ^= p[i];
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
+  }
+  return ~c;
+}
+
+void put_be32(std::string& s, std::size_t at, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) s[at + k] = static_cast<char>((v >> (24 - 8 * k)) & 0xff);
+}
+
+// A valid PNG whose IHDR now declares w x h (CRC fixed, so only the size is a lie).
+std::string png_with_size(const std::string& png, std::uint32_t w, std::uint32_t h) {
+  std::string s = png;
+  put_be32(s, 16, w);
+  put_be32(s, 20, h);
+  put_be32(s, 29, crc32(reinterpret_cast<const unsigned char*>(s.data()) + 12, 17));
+  return s;
+}
+
+// A shaded sphere drawing (disc at 40, 40, radius 30, 81 x 81) and an ellipsoid normal map.
+struct Good {
+  cv::Mat sphere;
+  std::string style_png, atlas, normals, mask;
+};
+
+Good make_good(const TempDir& dir) {
+  Good g;
+  g.sphere = cv::Mat(81, 81, CV_8UC3);
+  ss::Rng rng(5);
+  for (int y = 0; y < 81; ++y)
+    for (int x = 0; x < 81; ++x) {
+      const double nx = (x - 40) / 30.0, ny = -(y - 40) / 30.0, rr = nx * nx + ny * ny;
+      const double shade = rr < 1 ? 60 + 160 * std::max(0.0, -0.4 * nx + 0.5 * ny + 0.77 * std::sqrt(1 - rr)) : 235;
+      const auto v = static_cast<uchar>(std::clamp(shade + rng.uniform(-20, 20), 0.0, 255.0));
+      g.sphere.at<cv::Vec3b>(y, x) = {v, v, v};
+    }
+  g.style_png = dir.file("sphere.png");
+  ss::write_image(g.style_png, g.sphere);
+  g.atlas = dir.file("sphere.json");
+  ss::save_atlas(g.atlas, ss::StyleAtlas::from_image(g.sphere, 40, 40, 30, 16));
+  cv::Mat normals(40, 50, CV_32FC3, cv::Scalar(0, 0, 0)), mask(40, 50, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 50; ++x) {
+      const double X = (x - 25) / 18.0, Y = -(y - 20) / 14.0, rr = X * X + Y * Y;
+      if (rr >= 1) continue;
+      normals.at<cv::Vec3f>(y, x) = cv::Vec3f(float(X), float(Y), float(std::sqrt(1 - rr)));
+      mask.at<uchar>(y, x) = 255;
+    }
+  const ss::GBuffer gb = ss::gbuffer_from_normals(normals, mask, 4);
+  g.normals = dir.file("normals.png");
+  g.mask = dir.file("mask.png");
+  ss::write_image(g.normals, ss::encode_normals(gb, CV_16U));
+  ss::write_image(g.mask, mask);
+  return g;
+}
+
+std::vector<std::string> render_args(const std::string& style, const std::string& normals, const std::string& out) {
+  return {ANALOGY_RENDER, "--style", style, "--normals", normals, "--out", out, "--threads", "1"};
+}
+
+class Hostile : public ::testing::Test {
+ protected:
+  TempDir dir;
+  Good good = make_good(dir);
+  std::string out = dir.file("out/result.png");
+  void SetUp() override { std::filesystem::create_directories(dir.file("out")); }
+};
+
+TEST_F(Hostile, GoodInputsRender) {  // the baseline the corpus breaks: these inputs do work
+  const Outcome o = run(dir, render_args(good.atlas, good.normals, out));
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+// Broken images, as the style (a plain image with --disc) and as the normal map.
+TEST_F(Hostile, BrokenImages) {
+  const std::string png = bytes_of(good.sphere, ".png"), jpg = bytes_of(good.sphere, ".jpg");
+  cv::Mat f32;
+  good.sphere.convertTo(f32, CV_32FC3, 1 / 255.0);
+  ss::write_image(dir.file("ok.exr"), f32);
+  const std::string exr = slurp(dir.file("ok.exr"));
+  ASSERT_GT(exr.size(), 100u);
+  std::string png_bad = png, jpg_bad = jpg, exr_bad = exr;
+  for (std::size_t i = png.size() / 2; i < png.size() / 2 + 64 && i + 12 < png.size(); ++i) png_bad[i] = char(png_bad[i] ^ 0x5a);
+  for (std::size_t i = 2; i < 40; ++i) jpg_bad[i] = char(0xff);  // marker soup where the tables were
+  for (std::size_t i = 8; i < 200 && i < exr.size(); ++i) exr_bad[i] = char(exr_bad[i] ^ 0x77);
+  struct Case {
+    std::string name, bytes;
+  };
+  const std::vector<Case> cases = {
+      {"empty.png", ""}, {"empty.jpg", ""}, {"empty.exr", ""},
+      {"truncated.png", png.substr(0, png.size() / 2)}, {"header_only.png", png.substr(0, 33)},
+      {"truncated.jpg", jpg.substr(0, jpg.size() / 3)}, {"truncated.exr", exr.substr(0, exr.size() / 3)},
+      {"exr_header_only.exr", exr.substr(0, 20)},
+      {"corrupted.png", png_bad}, {"corrupted.jpg", jpg_bad}, {"corrupted.exr", exr_bad},
+      {"huge.png", png_with_size(png, 200000, 200000)}, {"wide.png", png_with_size(png, 0x7fffffffu, 1)},
+      {"zero.png", png_with_size(png, 0, 81)},
+      {"not_an_image.png", std::string(500, 'x')}, {"text.jpg", "hello, I am not a JPEG\n"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = dir.write(c.name, c.bytes);
+    expect_refused(run(dir, {ANALOGY_RENDER, "--style", path, "--disc", "40,40,30", "--normals", good.normals,
+                             "--out", out}),
+                   c.name, out, dir, 3);
+    expect_refused(run(dir, render_args(good.atlas, path, out)), c.name, out, dir, 3);
+#ifdef SPHERE_CALIBRATE
+    const std::string atlas_out = dir.file("out/atlas.json");
+    expect_refused(run(dir, {SPHERE_CALIBRATE, path, "--out", atlas_out}), c.name, atlas_out, dir, 3);
+#endif
+  }
+}
+
+// Tiny images are refused as styles (no disc fits); 16-bit, gray and alpha styles are converted;
+// an EXR style (float) is refused by the 8-bit style loader.
+TEST_F(Hostile, TinyAndOddFormatImages) {
+  for (int n : {1, 2}) {
+    SCOPED_TRACE(n);
+    const std::string path = dir.file("tiny" + std::to_string(n) + ".png");
+    ss::write_image(path, cv::Mat(n, n, CV_8UC3, cv::Scalar(90, 90, 90)));
+    expect_refused(run(dir, {ANALOGY_RENDER, "--style", path, "--normals", good.normals, "--out", out}),
+                   base_name(path), out, dir);
+    expect_refused(run(dir, {ANALOGY_RENDER, "--style", path, "--disc", "0,0,1", "--normals", good.normals,
+                             "--out", out}), "--disc", out, dir, 2);
+    // A tiny normal map: refused or rendered, cleanly.
+    const std::string nm = dir.file("tiny_normals" + std::to_string(n) + ".png");
+    ss::write_image(nm, cv::Mat(n, n, CV_16UC3, cv::Scalar(32768, 32768, 65535)));
+    expect_clean(run(dir, render_args(good.atlas, nm, out)), base_name(nm), out, dir);
+    std::filesystem::remove(out);
+  }
+  cv::Mat s16, gray, rgba;
+  good.sphere.convertTo(s16, CV_16UC3, 257);
+  cv::cvtColor(good.sphere, gray, cv::COLOR_RGB2GRAY);
+  cv::cvtColor(good.sphere, rgba, cv::COLOR_RGB2RGBA);
+  for (const auto& [name, img] : std::vector<std::pair<std::string, cv::Mat>>{
+           {"s16.png", s16}, {"gray.png", gray}, {"rgba.png", rgba}, {"gray.jpg", gray}}) {
+    SCOPED_TRACE(name);
+    ss::write_image(dir.file(name), img);
+    const Outcome o = run(dir, {ANALOGY_RENDER, "--style", dir.file(name), "--disc", "40,40,30", "--normals",
+                                good.normals, "--out", out});
+    EXPECT_EQ(o.code, 0) << o.err;  // converted to 8-bit RGB
+    std::filesystem::remove(out);
+  }
+  cv::Mat f32;
+  good.sphere.convertTo(f32, CV_32FC3, 1 / 255.0);
+  ss::write_image(dir.file("float.exr"), f32);
+  expect_refused(run(dir, {ANALOGY_RENDER, "--style", dir.file("float.exr"), "--disc", "40,40,30", "--normals",
+                           good.normals, "--out", out}), "float.exr", out, dir, 3);
+}
+
+// OpenCV cannot encode a CMYK JPEG, so a real one is not made here; a JPEG whose frame header claims
+// four components (as CMYK does) over three components' data must be refused cleanly.
+TEST_F(Hostile, FourComponentJpegHeader) {
+  std::string jpg = bytes_of(good.sphere, ".jpg");
+  const std::size_t sof = jpg.find("\xff\xc0");
+  ASSERT_NE(sof, std::string::npos);
+  jpg[sof + 9] = 4;  // components: 3 -> 4, the component table now runs into the next marker
+  const std::string path = dir.write("cmyk_lie.jpg", jpg);
+  expect_refused(run(dir, {ANALOGY_RENDER, "--style", path, "--disc", "40,40,30", "--normals", good.normals,
+                           "--out", out}), "cmyk_lie.jpg", out, dir);
+}
+
+// Normal maps with NaN, zero-length or non-unit normals, or an empty mask.
+TEST_F(Hostile, BadNormalMaps) {
+  cv::Mat base(20, 20, CV_32FC3, cv::Scalar(0, 0, 1));
+  cv::Mat mask(20, 20, CV_8UC1, cv::Scalar(255));
+  const auto exr_with = [&](const std::string& name, cv::Vec3f v) {
+    cv::Mat m = base.clone();
+    m.at<cv::Vec3f>(10, 10) = v;
+    ss::write_image(dir.file(name), m);
+    return dir.file(name);
+  };
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const std::vector<std::string> bad_exr = {exr_with("nan.exr", {nan, 0, 1}), exr_with("inf.exr", {0, inf, 0}),
+                                            exr_with("zero.exr", {0, 0, 0}), exr_with("long.exr", {0, 0, 3}),
+                                            exr_with("short.exr", {0, 0.2f, 0.2f})};
+  const std::string mask_path = dir.file("full_mask.png");
+  ss::write_image(mask_path, mask);
+  for (const auto& p : bad_exr) {
+    SCOPED_TRACE(p);
+    expect_refused(run(dir, {ANALOGY_RENDER, "--style", good.atlas, "--normals", p, "--mask", mask_path, "--out", out}),
+                   base_name(p), out, dir, 3);
+  }
+  // PNG encoding: 32768 everywhere decodes to a zero-length normal.
+  const std::string zero_png = dir.file("zero_normals.png");
+  ss::write_image(zero_png, cv::Mat(20, 20, CV_16UC3, cv::Scalar(32768, 32768, 32768)));
+  expect_refused(run(dir, {ANALOGY_RENDER, "--style", good.atlas, "--normals", zero_png, "--mask", mask_path,
+                           "--out", out}), "zero_normals.png", out, dir, 3);
+  // An empty mask, a mask of the wrong size.
+  const std::string empty_mask = dir.file("empty_mask.png"), small_mask = dir.file("small_mask.png");
+  ss::write_image(empty_mask, cv::Mat(40, 50, CV_8UC1, cv::Scalar(0)));
+  ss::write_image(small_mask, cv::Mat(7, 9, CV_8UC1, cv::Scalar(255)));
+  expect_refused(run(dir, {ANALOGY_RENDER, "--style", good.atlas, "--normals", good.normals, "--mask", empty_mask,
+                           "--out", out}), "empty_mask.png", out, dir, 3);
+  expect_refused(run(dir, {ANALOGY_RENDER, "--style", good.atlas, "--normals", good.normals, "--mask", small_mask,
+                           "--out", out}), "small_mask.png", out, dir, 3);
+}
+
+#ifdef SS_APP_HAS_MESH
+TEST_F(Hostile, BadMeshes) {
+  std::string stl(80, ' ');
+  const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const auto f32 = [](float v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  std::string one_tri;
+  for (float v : {0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) one_tri += f32(v);
+  one_tri += std::string(2, '\0');
+  std::string nan_tri = one_tri;
+  nan_tri.replace(12, 4, f32(std::numeric_limits<float>::quiet_NaN()));
+  std::string degenerate = "v 0 0 0\nv 1 0 0\nv 2 0 0\n";
+  degenerate.reserve(degenerate.size() + 12'000'000);
+  for (int i = 0; i < 1'000'000; ++i) degenerate += "f 1 2 3\n";  // collinear: zero area
+  struct Case {
+    std::string name, bytes;
+  };
+  const std::vector<Case> cases = {
+      {"empty.obj", ""},
+      {"empty.stl", ""},
+      {"no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
+      {"no_faces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"},
+      {"lying_count.stl", stl + u32(1'000'000) + one_tri},
+      {"huge_count.stl", stl + u32(0xffffffffu) + one_tri},
+      {"lying_count.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+                          "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                          "end_header\n"},
+      {"lying_count.off", "OFF\n900000000 900000000 0\n0 0 0\n"},
+      {"out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n"},
+      {"negative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -7\n"},
+      {"zero_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
+      {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"inf.obj", "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n"},
+      {"overflow.obj", "v 0 0 0\nv 1 1e999 0\nv 0 1 0\nf 1 2 3\n"},
+      {"nan.stl", stl + u32(1) + nan_tri},
+      {"garbage.ply", "ply\nthis is not a header\n"},
+      {"million_degenerate.obj", degenerate},
+      {"unknown.xyz", "1 2 3\n"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = dir.write(c.name, c.bytes);
+    const Outcome o = run(dir, {ANALOGY_RENDER, "--style", good.atlas, "--mesh", path, "--out", out, "--width", "64",
+                                "--height", "64"});
+    expect_refused(o, c.name, out, dir, 3);
+  }
+}
+#endif
+
+// Atlas JSON: malformed, missing fields, wrong types, an image outside its folder.
+TEST_F(Hostile, BadAtlases) {
+  const nlohmann::json ok = nlohmann::json::parse(slurp(good.atlas));
+  std::filesystem::create_directories(dir.file("atlases"));
+  std::filesystem::copy_file(dir.file("sphere.png"), dir.file("atlases/sphere.png"));
+  const auto with = [&](const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json j = ok;
+    edit(j);
+    return std::make_pair(name, j.dump());
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"empty.json", ""},
+      {"malformed.json", "{\"atlas\": {\"image\": \"sphere.png\", "},
+      {"array.json", "[1, 2, 3]"},
+      {"nul.json", std::string("{\"a\":\0}", 7)},
+      with("no_atlas.json", [](auto& j) { j.erase("atlas"); }),
+      with("no_image.json", [](auto& j) { j["atlas"].erase("image"); }),
+      with("no_radius.json", [](auto& j) { j["atlas"].erase("radius"); }),
+      with("radius_string.json", [](auto& j) { j["atlas"]["radius"] = "thirty"; }),
+      with("center_short.json", [](auto& j) { j["atlas"]["center"] = {1}; }),
+      with("size_wrong.json", [](auto& j) { j["atlas"]["size"] = {5, 5}; }),
+      with("image_number.json", [](auto& j) { j["atlas"]["image"] = 7; }),
+      with("negative_radius.json", [](auto& j) { j["atlas"]["radius"] = -3; }),
+      with("huge_margin.json", [](auto& j) { j["atlas"]["margin"] = 1e300; }),
+      with("wrong_format.json", [](auto& j) { j["format"] = "something-else"; }),
+      with("parent.json", [](auto& j) { j["atlas"]["image"] = "../sphere.png"; }),
+      with("absolute.json", [&](auto& j) { j["atlas"]["image"] = dir.file("sphere.png"); }),
+      with("missing_image.json", [](auto& j) { j["atlas"]["image"] = "nothere.png"; }),
+  };
+  for (const auto& [name, text] : cases) {
+    SCOPED_TRACE(name);
+    const std::string path = dir.write("atlases/" + name, text);
+    expect_refused(run(dir, render_args(path, good.normals, out)), name, out, dir, 3);
+  }
+}
+
+// Flags that contradict each other or are out of range: code 2, one line naming the flag.
+TEST_F(Hostile, BadFlags) {
+  const std::string A = ANALOGY_RENDER;
+  struct Case {
+    std::vector<std::string> args;
+    std::string names;
+  };
+  const std::vector<Case> cases = {
+      {{"--normals", good.normals, "--out", out}, "--style"},
+      {{"--style", good.atlas, "--out", out}, "--mesh or --normals"},
+      {{"--style", good.atlas, "--normals", good.normals}, "--out"},
+      {{"--style", good.atlas, "--normals", good.normals, "--mesh", "x.obj", "--out", out}, "--mesh"},
+      {{"--style", good.atlas, "--mask", good.mask, "--mesh", "x.obj", "--out", out}, "--mask"},
+      {{"--style", good.atlas, "--disc", "1,2,3", "--normals", good.normals, "--out", out}, "--disc"},
+      {{"--style", good.style_png, "--disc", "1,2", "--normals", good.normals, "--out", out}, "--disc"},
+      {{"--style", good.style_png, "--disc", "40,40,nan", "--normals", good.normals, "--out", out}, "--disc"},
+      {{"--style", good.style_png, "--disc", "4000,40,30", "--normals", good.normals, "--out", out}, "--disc"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--window", "4"}, "window"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--window", "-3"}, "window"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--patch", "0"}, "patch"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--inset", "2"}, "inset"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--inset", "nan"}, "inset"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--sigma", "-1"}, "sigma"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--passes", "0"}, "passes"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--threads", "-1"}, "threads"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--threads", "99999999999"}, "threads"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--band", "-5"}, "band"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--search", "magic"}, "search"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--init", ""}, "init"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--order", "sideways"}, "order"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--silhouette", "maybe"}, "silhouette"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--background", "300,0,0"}, "--background"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--background", "#12345"}, "--background"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--bogus"}, "--bogus"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", dir.file("out/result.tiff")}, "result.tiff"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", dir.file("missing_folder/result.png")},
+       "result.png"},
+#ifdef SS_APP_HAS_MESH
+      {{"--style", good.atlas, "--mesh", dir.file("x.obj"), "--out", out, "--width", "0"}, "width"},
+      {{"--style", good.atlas, "--mesh", dir.file("x.obj"), "--out", out, "--width", "100000", "--height",
+        "100000"}, "width"},
+      {{"--style", good.atlas, "--mesh", dir.file("x.obj"), "--out", out, "--fov", "180"}, "fov"},
+#endif
+  };
+  dir.write("x.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  for (const auto& c : cases) {
+    std::vector<std::string> argv = {A};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    std::string joined;
+    for (const auto& a : c.args) joined += a + " ";
+    SCOPED_TRACE(joined);
+    const auto at = std::find(c.args.begin(), c.args.end(), "--out");
+    expect_refused(run(dir, argv), c.names, at != c.args.end() ? *(at + 1) : out, dir, 2);
+  }
+}
+
+#ifdef SPHERE_CALIBRATE
+// A scan with no sphere in it: sphere_calibrate says so (code 4), and analogy_render too when
+// given such a style without --disc.
+TEST_F(Hostile, ScanWithoutSphere) {
+  // (Pure uniform noise is not here: the calibrator currently finds a "sphere" in it; see the report.)
+  cv::Mat blank(300, 400, CV_8UC3, cv::Scalar(236, 232, 224));
+  cv::Mat lines = blank.clone();
+  for (int k = 0; k < 12; ++k) cv::line(lines, {0, 20 + 22 * k}, {399, 10 + 25 * k}, cv::Scalar(40, 40, 40), 2);
+  for (const auto& [name, img] : std::vector<std::pair<std::string, cv::Mat>>{
+           {"blank.png", blank}, {"lines.png", lines}}) {
+    SCOPED_TRACE(name);
+    ss::write_image(dir.file(name), img);
+    const std::string atlas_out = dir.file("out/atlas.json");
+    expect_refused(run(dir, {SPHERE_CALIBRATE, dir.file(name), "--out", atlas_out}), name, atlas_out, dir, 4);
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out/atlas.png")));
+    expect_refused(run(dir, {ANALOGY_RENDER, "--style", dir.file(name), "--normals", good.normals, "--out", out}),
+                   name, out, dir);
+  }
+}
+
+TEST_F(Hostile, CalibrateBadFlags) {
+  const std::string atlas_out = dir.file("out/atlas.json");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--size", "-4"}, "size"},         {{"--size", "0"}, "size"},
+      {{"--size", "100000000"}, "size"},  {{"--shape", "square"}, "shape"},
+      {{"--hint", "1,2"}, "hint"},        {{"--hint", "nan,2,3"}, "hint"},
+      {{"--margin", "-1"}, "margin"},     {{"--bogus"}, "--bogus"},
+  };
+  for (const auto& [extra, names] : cases) {
+    SCOPED_TRACE(names);
+    std::vector<std::string> argv = {SPHERE_CALIBRATE, good.style_png, "--out", atlas_out};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    expect_refused(run(dir, argv), names, atlas_out, dir, 2);
+  }
+}
+#endif
+
+// SIGINT / SIGTERM to a running job: a prompt exit with code 5, no output, no temporary.
+class Interrupt : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupt, AnalogyRenderStopsPromptlyAndWritesNothing) {
+  TempDir dir;
+  const Good good = make_good(dir);
+  // A big enough job to be running when the signal comes: 1600 x 1600 with many passes.
+  const int n = 1600;
+  cv::Mat normals(n, n, CV_32FC3, cv::Scalar(0, 0, 0)), mask(n, n, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const double X = (x - n / 2.0) / (0.45 * n), Y = -(y - n / 2.0) / (0.45 * n), rr = X * X + Y * Y;
+      if (rr >= 1) continue;
+      normals.at<cv::Vec3f>(y, x) = cv::Vec3f(float(X), float(Y), float(std::sqrt(1 - rr)));
+      mask.at<uchar>(y, x) = 255;
+    }
+  const std::string nm = dir.file("big_normals.png"), mk = dir.file("big_mask.png");
+  ss::write_image(nm, ss::encode_normals(ss::gbuffer_from_normals(normals, mask, 4), CV_16U));
+  ss::write_image(mk, mask);
+  const std::string out = dir.file("big.png"), err = dir.file("stderr.txt");
+  const auto t0 = Clock::now();
+  const pid_t pid = spawn({ANALOGY_RENDER, "--style", good.atlas, "--normals", nm, "--mask", mk, "--out", out,
+                           "--passes", "50", "--threads", "2", "--stats", dir.file("stats.json")},
+                          err);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the job ended before the signal: make it bigger";
+  ASSERT_EQ(::kill(pid, GetParam()), 0);
+  const auto t_signal = Clock::now();
+  const Outcome o = wait_for(pid, err, 60, t0);
+  const double after = std::chrono::duration<double>(Clock::now() - t_signal).count();
+  EXPECT_LT(after, 3.0) << "exit took " << after << " s after the signal";
+  EXPECT_TRUE(o.exited) << "signal " << o.signal;
+  EXPECT_EQ(o.code, 5) << o.err;
+  EXPECT_EQ(o.err, "analogy_render: interrupted\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("stats.json")));
+  EXPECT_EQ(ss::testing::count_temporaries(dir.path()), 0);
+}
+
+#ifdef SPHERE_CALIBRATE
+TEST_P(Interrupt, SphereCalibrateStopsPromptlyAndWritesNothing) {
+  TempDir dir;
+  // A large scan of a drawn sphere, so that the run lasts past the signal.
+  const int n = 6000;
+  cv::Mat scan(n, n, CV_8UC3, cv::Scalar(236, 232, 224));
+  cv::circle(scan, {n / 2, n / 2}, n / 3, cv::Scalar(120, 120, 120), cv::FILLED);
+  cv::circle(scan, {n / 2, n / 2}, n / 3, cv::Scalar(30, 30, 30), 6);
+  const std::string path = dir.file("scan.png"), err = dir.file("stderr.txt"), atlas = dir.file("atlas.json");
+  ss::write_image(path, scan);
+  const auto t0 = Clock::now();
+  const pid_t pid = spawn({SPHERE_CALIBRATE, path, "--out", atlas, "--overlay", dir.file("overlay.png")}, err);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  int status = 0;
+  if (::waitpid(pid, &status, WNOHANG) != 0) GTEST_SKIP() << "calibration finished before the signal";
+  ASSERT_EQ(::kill(pid, GetParam()), 0);
+  const auto t_signal = Clock::now();
+  const Outcome o = wait_for(pid, err, 60, t0);
+  const double after = std::chrono::duration<double>(Clock::now() - t_signal).count();
+  EXPECT_LT(after, 3.0);
+  EXPECT_TRUE(o.exited) << "signal " << o.signal;
+  EXPECT_EQ(o.code, 5) << o.err;
+  EXPECT_EQ(count_lines(o.err), 1) << o.err;
+  EXPECT_FALSE(std::filesystem::exists(atlas));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("atlas.png")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("overlay.png")));
+  EXPECT_EQ(ss::testing::count_temporaries(dir.path()), 0);
+}
+#endif
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM),
+                         [](const auto& info) { return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM"); });
+
+}  // namespace
