@@ -225,7 +225,7 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
     // Pass 3 (the fine image, costly on a large photo) only for the candidates that can matter:
     // the best, and rivals scoring high enough to make it ambiguous. Failing it drops the candidate.
     const bool matters = distinct.empty() ||
-                         (!opt.hint && t.score >= opt.ambiguity * distinct[0].score &&
+                         (!opt.hint && t.score * t.support >= opt.ambiguity * distinct[0].score * distinct[0].support &&
                           s.mean_radius() >= 0.5 * distinct[0].w.to_scan(distinct[0].e).mean_radius());
     if (matters) {
       detail::make_fine(t.w);
@@ -247,7 +247,7 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
     const double rb = best.w.to_scan(best.e).mean_radius();
     for (std::size_t i = 1; i < distinct.size(); ++i) {
       const Tracked& o = distinct[i];
-      if (o.score >= opt.ambiguity * best.score && o.w.to_scan(o.e).mean_radius() >= 0.5 * rb) {
+      if (o.score * o.support >= opt.ambiguity * best.score * best.support && o.w.to_scan(o.e).mean_radius() >= 0.5 * rb) {
         throw NoSphereError("ambiguous: several candidate spheres are about equally good, " + describe(best) +
                             " and " + describe(o) + "; pass a hint (cx,cy,r) to choose");
       }
