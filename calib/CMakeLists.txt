@@ -17,7 +17,9 @@ ss_warnings(calib_make_set)
 ss_add_test(calib
   SOURCES test/synthetic_set_test.cpp
   DEPS ss::calib ss::calib_sets)
-target_include_directories(calib_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+if(TARGET calib_test)  # absent when SS_BUILD_TESTS is off (scripts/fuzz.sh)
+  target_include_directories(calib_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endif()
 
 # Unit tests: ellipse maths vs plain formulas, the Ceres fit vs the OpenCV fit, refusals, JSON fields.
 ss_add_test(calib NAME calib_unit_test
