@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <iomanip>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -50,6 +51,9 @@ void CalibOptions::check() const {
   check_arg(std::isfinite(inlier_px) && inlier_px > 0 && inlier_px <= 100, "inlier_px", inlier_px, "(0, 100] px");
   check_arg(min_support > 0 && min_support <= 1, "min_support", min_support, "a fraction in (0, 1]");
   check_arg(ambiguity > 0 && ambiguity <= 1, "ambiguity", ambiguity, "a fraction in (0, 1]");
+  check_arg(closed_support > 0 && closed_support <= 1, "closed_support", closed_support, "a fraction in (0, 1]");
+  check_arg(min_region_contrast >= 0 && min_region_contrast <= 255, "min_region_contrast", min_region_contrast, "0 to 255 levels");
+  check_arg(min_axis_ratio > 0 && min_axis_ratio <= 1, "min_axis_ratio", min_axis_ratio, "a fraction in (0, 1]");
   check_arg(min_radius_frac > 0 && min_radius_frac < 0.5, "min_radius_frac", min_radius_frac, "a fraction in (0, 0.5)");
   check_arg(max_iterations >= 1 && max_iterations <= 10000, "max_iterations", max_iterations, "1 to 10000");
   if (hint) {
@@ -319,8 +323,53 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
   if (!(res.ellipse.b >= 2) || !std::isfinite(res.ellipse.cx) || !std::isfinite(res.ellipse.cy)) {
     throw NoSphereError("no sphere found: the outline fit degenerated");
   }
+  if (res.ellipse.b < opt.min_axis_ratio * res.ellipse.a) {
+    std::ostringstream os;
+    os << "no sphere found: the best outline is an ellipse of axis ratio " << std::setprecision(2)
+       << res.ellipse.b / res.ellipse.a << ", flatter than a drawn sphere (min_axis_ratio " << opt.min_axis_ratio << ")";
+    throw NoSphereError(os.str());
+  }
+  // A closed rim (an outline, a sphere all round) needs nothing more; a rim seen only in part must
+  // bound a region of its own tone, or it is a pattern on the sheet (ruled lines, hatching).
+  if (res.support < opt.closed_support) {
+    const double contrast = region_contrast(rgb8, res.ellipse);
+    if (contrast < opt.min_region_contrast) {
+      std::ostringstream os;
+      os << "no sphere found: the best outline " << std::setprecision(4) << "(" << res.ellipse.cx << ", "
+         << res.ellipse.cy << ", r " << res.ellipse.mean_radius() << ") has edges on only "
+         << std::lround(100 * res.support) << "% of its rim and its inside has the paper's tone";
+      throw NoSphereError(os.str());
+    }
+  }
   res.atlas = rectify(rgb8, res.ellipse, opt.size, opt.margin);
   return res;
+}
+
+double region_contrast(const cv::Mat& rgb8, const Ellipse& e) {
+  const double th = e.angle_deg * std::numbers::pi / 180, c = std::cos(th), s = std::sin(th);
+  const double reach = 1.4 * e.a;
+  const int x0 = std::max(0, static_cast<int>(e.cx - reach)), x1 = std::min(rgb8.cols - 1, static_cast<int>(e.cx + reach));
+  const int y0 = std::max(0, static_cast<int>(e.cy - reach)), y1 = std::min(rgb8.rows - 1, static_cast<int>(e.cy + reach));
+  const int step = std::max(1, static_cast<int>(e.a / 100));
+  double sum_in = 0, sum_out = 0;
+  long n_in = 0, n_out = 0;
+  for (int y = y0; y <= y1; y += step) {
+    for (int x = x0; x <= x1; x += step) {
+      const double dx = x - e.cx, dy = y - e.cy;
+      const double u = (c * dx + s * dy) / e.a, v = (-s * dx + c * dy) / e.b;
+      const double q = std::sqrt(u * u + v * v);
+      const double y_lum = luminance(rgb8.at<cv::Vec3b>(y, x));
+      if (q < 0.9) {
+        sum_in += y_lum;
+        ++n_in;
+      } else if (q > 1.1 && q < 1.4) {
+        sum_out += y_lum;
+        ++n_out;
+      }
+    }
+  }
+  if (n_in == 0 || n_out == 0) return 255;  // nothing to compare with: do not refuse on this ground
+  return std::abs(sum_in / n_in - sum_out / n_out);
 }
 
 cv::Vec3b estimate_paper(const cv::Mat& rgb8, const Ellipse& e) {

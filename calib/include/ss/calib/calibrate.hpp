@@ -68,6 +68,9 @@ struct CalibOptions {
   double final_window_frac = 0.05;  // final point search: +- this fraction of the radius (+3 px) around the tracked curve
   double inlier_px = 2.5;       // a point within this distance of the final curve is an inlier
   double min_support = 0.35;    // fewer inlier rays than this fraction: no sphere
+  double closed_support = 0.6;  // below this rim support the disc must also differ in tone from the paper around it
+  double min_region_contrast = 6;  // ... by this many luminance levels (0..255): a partial rim on a patterned sheet is no sphere
+  double min_axis_ratio = 0.7;  // a flatter fit (b/a) is no sphere: a sheet seen more than ~45 deg off its normal loses too much resolution to rectify, and ruled lines fit flat ellipses
   double ambiguity = 0.85;      // a distinct candidate scoring above this fraction of the best: ambiguous
   double min_radius_frac = 0.04;  // smallest sphere radius searched, fraction of the image's short side
   int max_iterations = 50;      // Ceres iterations
@@ -118,6 +121,9 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& options = {});
 // The fitted ellipse rectified into an atlas (the affine map that takes the ellipse to a circle of
 // diameter `size`, with `margin` px beyond the rim, paper colour estimated outside the ellipse).
 StyleAtlas rectify(const cv::Mat& rgb8, const Ellipse& e, int size, int margin);
+
+// |mean luminance inside 0.9 of the ellipse - mean in the ring 1.1 to 1.4 of it|, clipped to the image.
+double region_contrast(const cv::Mat& rgb8, const Ellipse& e);
 
 // Median colour of a ring just outside the ellipse (1.08 to 1.3 of its size), clipped to the image.
 cv::Vec3b estimate_paper(const cv::Mat& rgb8, const Ellipse& e);
