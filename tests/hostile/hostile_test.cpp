@@ -515,6 +515,24 @@ TEST_F(Hostile, CalibrateBadFlags) {
 // SIGINT / SIGTERM to a running job: a prompt exit with code 5, no output, no temporary.
 class Interrupt : public ::testing::TestWithParam<int> {};
 
+// Waits (up to 30 s) until the process catches `sig` (its SigCgt mask in /proc), so that a slow
+// start on a loaded machine (loading the shared libraries, before main) is not mistaken for a
+// missing handler. False if the process ended or never installed one.
+bool wait_until_catching(pid_t pid, int sig) {
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while (Clock::now() < deadline) {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    std::string line;
+    while (std::getline(status, line)) {
+      if (line.rfind("SigCgt:", 0) != 0) continue;
+      const std::uint64_t mask = std::stoull(line.substr(7), nullptr, 16);
+      if (mask & (std::uint64_t{1} << (sig - 1))) return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 TEST_P(Interrupt, AnalogyRenderStopsPromptlyAndWritesNothing) {
   TempDir dir;
   const Good good = make_good(dir);
@@ -536,6 +554,7 @@ TEST_P(Interrupt, AnalogyRenderStopsPromptlyAndWritesNothing) {
   const pid_t pid = spawn({ANALOGY_RENDER, "--style", good.atlas, "--normals", nm, "--mask", mk, "--out", out,
                            "--passes", "50", "--threads", "2", "--stats", dir.file("stats.json")},
                           err);
+  ASSERT_TRUE(wait_until_catching(pid, GetParam())) << "analogy_render never installed its handler";
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the job ended before the signal: make it bigger";
@@ -564,6 +583,7 @@ TEST_P(Interrupt, SphereCalibrateStopsPromptlyAndWritesNothing) {
   ss::write_image(path, scan);
   const auto t0 = Clock::now();
   const pid_t pid = spawn({SPHERE_CALIBRATE, path, "--out", atlas, "--overlay", dir.file("overlay.png")}, err);
+  ASSERT_TRUE(wait_until_catching(pid, GetParam())) << "sphere_calibrate never installed its handler";
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   int status = 0;
   if (::waitpid(pid, &status, WNOHANG) != 0) GTEST_SKIP() << "calibration finished before the signal";
