@@ -32,6 +32,9 @@ PYBIND11_MODULE(stylespheres, m) {
 #ifdef SS_HAVE_RENDER
   ss::py_bind::bind_render(m);
 #endif
+#ifdef SS_HAVE_CALIB
+  ss::py_bind::bind_calib(m);
+#endif
 #ifdef SS_HAVE_ANALOGY
   ss::py_bind::bind_analogy(m);
 #endif
