@@ -14,42 +14,73 @@ import numpy as np
 
 import stylespheres as ss
 
+# The checkout whose data/ (meshes, bundled styles) the inputs come from. Workers of an existing
+# cluster get grid.py uploaded to a scratch folder, so run.py tells them where it is (set_repo).
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def set_repo(path):
+    global REPO
+    if not os.path.isdir(os.path.join(path, "data", "meshes")):
+        raise ValueError(f"--worker-repo {path!r}: no data/meshes there (a stylespheres checkout is needed)")
+    REPO = path
+    build_input.cache_clear()
+    return path
 
 STYLES = ("grain", "hatching", "stipple", "watercolor", "outlined")
 ATLAS_SEED = 1  # the atlas and the truth are drawn by the same hand; the floor by seed 2
 FLOOR_SEED = 2
 
-# name -> (SynthOptions keywords, AnalogyOptions keywords or None, group).
-# "paper" is the paper preset (SynthOptions defaults); the ablations change one field each.
+# name -> (preset, SynthOptions keywords over it, AnalogyOptions keywords or None, group).
+# "targeted" is the paper preset; the ablations change one field of it each; "coherent" is the
+# beyond-the-paper mode (issue 10) with its own preset.
 STRATEGIES = {
-    "targeted": ({}, None, "main"),
-    "envmap": ({"search": "envmap"}, None, "main"),
-    "full-flann": ({"search": "full-flann"}, {}, "main"),
-    "full-exact": ({"search": "full-exact"}, {}, "main"),
-    "coherent": ({"search": "coherent"}, None, "main"),
-    "noise-init": ({"init": "noise"}, None, "ablation"),
-    "uniform-weights": ({"weighting": "uniform"}, None, "ablation"),
-    "rgb-feature": ({"feature": "rgb"}, None, "ablation"),
-    "order-random": ({"order": "random"}, None, "ablation"),
-    "order-interval": ({"order": "interval"}, None, "ablation"),
-    "window-3": ({"window": 3}, None, "ablation"),
-    "window-9": ({"window": 9}, None, "ablation"),
-    "patch-3": ({"patch": 3}, None, "ablation"),
-    "patch-7": ({"patch": 7}, None, "ablation"),
-    "silhouette-off": ({"silhouette": False}, None, "ablation"),
+    "targeted": ("paper", {}, None, "main"),
+    "envmap": ("paper", {"search": "envmap"}, None, "main"),
+    "full-flann": ("paper", {"search": "full-flann"}, {}, "main"),
+    "full-exact": ("paper", {"search": "full-exact"}, {}, "main"),
+    "coherent": ("coherent", {"search": "coherent"}, None, "main"),
+    "noise-init": ("paper", {"init": "noise"}, None, "ablation"),
+    "uniform-weights": ("paper", {"weighting": "uniform"}, None, "ablation"),
+    "rgb-feature": ("paper", {"feature": "rgb"}, None, "ablation"),
+    "order-random": ("paper", {"order": "random"}, None, "ablation"),
+    "order-interval": ("paper", {"order": "interval"}, None, "ablation"),
+    "window-3": ("paper", {"window": 3}, None, "ablation"),
+    "window-9": ("paper", {"window": 9}, None, "ablation"),
+    "patch-3": ("paper", {"patch": 3}, None, "ablation"),
+    "patch-7": ("paper", {"patch": 7}, None, "ablation"),
+    "silhouette-off": ("paper", {"silhouette": False}, None, "ablation"),
 }
 # Not a synthesis: the same style drawn by another hand on the target (the floor of every distance).
 FLOOR = "floor"
 
 
+def preset_options(preset):
+    """ss.SynthOptions of a named preset ("paper", "coherent"). Builds without presets in Python had
+    the paper's settings as SynthOptions() defaults and coherent as search="coherent" on them."""
+    for f in (getattr(ss.SynthOptions, "preset", None), getattr(ss, "synth_preset", None)):
+        if callable(f):
+            return f(preset)
+    return ss.SynthOptions()
+
+
+def strategy_options(strategy, **extra):
+    """(SynthOptions, AnalogyOptions or None) for a strategy name, with `extra` fields set."""
+    preset, kw, akw, _ = STRATEGIES[strategy]
+    opts = preset_options(preset)
+    for k, v in {**kw, **extra}.items():
+        setattr(opts, k, v)
+    opts.check()
+    return opts, (ss.AnalogyOptions(**akw) if akw is not None else None)
+
+
 def available_strategies():
     """The strategies this build of stylespheres accepts (coherent only once the synth module has it)."""
     out = []
-    for name, (kw, _, _) in STRATEGIES.items():
+    for name in STRATEGIES:
         try:
-            ss.SynthOptions(**kw)
-        except ValueError:
+            strategy_options(name)
+        except (ValueError, AttributeError):
             continue
         out.append(name)
     return out
@@ -57,13 +88,44 @@ def available_strategies():
 
 # ---------------------------------------------------------------- inputs
 # An input spec is a tuple: ("procedural", style, target, size, atlas_size) with a ground truth,
-# or ("bundled", atlas_json_name, mesh_name, size, 0) without one.
+# ("bundled", atlas_json_name, mesh_name, size, 0) without one, or ("real", image_path, mesh_name,
+# size, atlas_size): a real drawn sphere (calibrated by ss.calibrate) or a matcap (a file in a folder
+# named matcaps*: the sphere fills the square), without a truth.
+REAL_ATLAS = 128  # real style spheres are brought to the procedural atlases' size
+
 
 def input_name(spec):
     kind, style, target, size, _ = spec
     if kind == "procedural":
         return f"{style}/{target}{size}"
+    if kind == "real":
+        return f"real-{os.path.splitext(os.path.basename(style))[0]}/{os.path.splitext(target)[0]}{size}"
     return f"{os.path.splitext(style)[0]}/{os.path.splitext(target)[0]}{size}"
+
+
+def is_matcap(path):
+    return os.path.basename(os.path.dirname(os.path.abspath(path))).lower().startswith("matcap")
+
+
+def _block_mean(rgb, f):
+    """Area downsampling by an integer factor (numpy only: no OpenCV in Python here)."""
+    h, w = (rgb.shape[0] // f) * f, (rgb.shape[1] // f) * f
+    a = rgb[:h, :w].astype(np.float32).reshape(h // f, f, w // f, f, 3).mean(axis=(1, 3))
+    return np.clip(np.rint(a), 0, 255).astype(np.uint8)
+
+
+def real_atlas(path, size=REAL_ATLAS):
+    """The atlas of a real style sphere: a matcap's inscribed disc, or sphere_calibrate's pipeline
+    on a drawing (raises ValueError when it finds no sphere)."""
+    rgb = ss.load_image(path)
+    if is_matcap(path):
+        f = max(1, int(round(min(rgb.shape[:2]) / size)))
+        rgb = _block_mean(rgb, f) if f > 1 else rgb
+        h, w = rgb.shape[:2]
+        return ss.Atlas.from_image(rgb, disc=((w - 1) / 2, (h - 1) / 2, min(w, h) / 2 - 0.5),
+                                   margin=max(8, size // 16))
+    atlas, _ = ss.calibrate(rgb, ss.CalibOptions(size=size))
+    return atlas
 
 
 def has_truth(spec):
@@ -99,6 +161,8 @@ def build_input(spec):
         o.seed = FLOOR_SEED
         floor = ss.procedural.draw(gb, o)
         return atlas, gb, truth, floor
+    if kind == "real":
+        return real_atlas(style, atlas_size), _target(target, size), None, None
     atlas = ss.Atlas.load(os.path.join(REPO, "data", "styles", style))
     return atlas, _target(target, size), None, None
 
@@ -146,22 +210,33 @@ def measure(out_rgb, source, spec, atlas, gb, truth):
 # ---------------------------------------------------------------- one task
 
 def run_case(spec, strategy, threads=1):
-    """Runs one strategy on one input; returns (row dict, output HxWx3 uint8)."""
-    atlas, gb, truth, floor = build_input(spec)
+    """Runs one strategy on one input; returns (row dict, output HxWx3 uint8 or None). A real
+    drawing in which no sphere is found gives a row with an "error" and no output. The envmap row
+    carries the atlas image under "_atlas" (for the montage; run.py saves and drops it)."""
     row = {"input": input_name(spec), "kind": spec[0], "style": spec[1], "target": spec[2], "size": spec[3],
-           "atlas_size": spec[4], "pixels": int(np.count_nonzero(gb.mask)), "strategy": strategy}
+           "atlas_size": spec[4], "strategy": strategy}
+    try:
+        atlas, gb, truth, floor = build_input(spec)
+    except ValueError as e:
+        if spec[0] != "real":
+            raise
+        row.update(group=STRATEGIES.get(strategy, (0, 0, 0, "reference"))[3], seconds=float("nan"),
+                   error=str(e).splitlines()[0][:200])
+        return row, None
+    row["pixels"] = int(np.count_nonzero(gb.mask))
     if strategy == FLOOR:
         row.update(group="reference", seconds=0.0)
         out, source = floor, None
     else:
-        kw, akw, group = STRATEGIES[strategy]
-        opts = ss.SynthOptions(seed=0, threads=threads, **kw)
-        analogy = ss.AnalogyOptions(**akw) if akw is not None else None
+        group = STRATEGIES[strategy][3]
+        opts, analogy = strategy_options(strategy, seed=0, threads=threads)
         t0 = time.perf_counter()
         res = ss.synthesize(atlas, gb, opts, analogy)
         row.update(group=group, seconds=time.perf_counter() - t0)
         out, source = np.asarray(res.rgb), res.source
     row.update(measure(out, source, spec, atlas, gb, truth))
+    if strategy == "envmap":
+        row["_atlas"] = np.asarray(atlas.rgb)
     return row, out
 
 

@@ -23,7 +23,7 @@ METRICS = [
     ("gap_share", "issue-10 gap share (lit - method) / (lit - floor)", False),
     ("atlas.band_energy_distance", "truth-free: texture distance to the atlas", True),
     ("atlas.patch_distance", "truth-free: patch distance to the atlas", True),
-    ("object.source.seam_contrast", "truth-free: seam contrast", True),
+    ("object.source.seam_contrast", "truth-free: seam contrast (1 = seams do not show)", None),
     ("object.source.mean_run_length", "truth-free: mean copied run length, px", False),
     ("seconds", "seconds per case", True),
 ]
@@ -67,17 +67,29 @@ def _strategies(rows):
     return [s for s in ORDER if s in present] + sorted(present - set(ORDER))
 
 
+TRUTH_FREE_SETS = ("bundled", "real")
+
+
 def input_sets(rows):
-    """{name: inputs}: "main" = the procedural inputs every strategy but full-exact ran on; "tiny" =
-    those full-exact ran on (when they differ); "bundled" = the inputs without a truth. Means are
-    only compared over one set, so that every strategy is averaged over the same inputs."""
+    """{set name: inputs}, in the runner's order (main, large, tiny, bundled, real): each row names
+    its set. Means are only compared within one set, so that every strategy is averaged over the
+    same inputs. (Rows without a set, from older CSVs: main = procedural inputs full-exact did not
+    run on, tiny = those it did, bundled = the rest.)"""
+    sets = {}
+    if all("set" in r for r in rows):
+        for r in rows:
+            sets.setdefault(r["set"], [])
+            if r["input"] not in sets[r["set"]]:
+                sets[r["set"]].append(r["input"])
+        order = ["main", "large", "tiny", "bundled", "real"]
+        return {k: sorted(sets[k]) for k in sorted(sets, key=lambda k: order.index(k) if k in order else 99)}
     exact = sorted({r["input"] for r in rows if r["strategy"] == "full-exact"})
     proc = sorted({r["input"] for r in rows if r["kind"] == "procedural"})
     main = [i for i in proc if i not in exact] or exact
     sets = {"main": main}
     if exact and exact != main:
         sets["tiny"] = exact
-    bundled = sorted({r["input"] for r in rows if r["kind"] == "bundled"})
+    bundled = sorted({r["input"] for r in rows if r["kind"] != "procedural"})
     if bundled:
         sets["bundled"] = bundled
     return sets
@@ -167,7 +179,8 @@ def plot_metrics(path, summary):
                yerr=[e if math.isfinite(e) else 0 for e in std], color=colors, capsize=2)
         ax.set_xticks(range(len(names)))
         ax.set_xticklabels(names, rotation=60, ha="right", fontsize=7)
-        ax.set_title(label + (" (lower is better)" if lower else " (higher is better)"), fontsize=8)
+        ax.set_title(label + ("" if lower is None else " (lower is better)" if lower else " (higher is better)"),
+                     fontsize=8)
         ax.tick_params(axis="y", labelsize=7)
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
@@ -177,7 +190,7 @@ def plot_metrics(path, summary):
 
 
 def montage(path, out_dir, rows, inputs, columns, cell=2.0):
-    by = {(r["input"], r["strategy"]): r for r in rows}
+    by = {(r["input"], r["strategy"]): r for r in rows if r.get("image")}
     inputs = [i for i in inputs if any((i, c) in by for c in columns)]
     columns = [c for c in columns if any((i, c) in by for i in inputs)]
     if not inputs or not columns:
@@ -217,22 +230,35 @@ def write_all(out, rows, summary, grid_seconds, quick=False):
             rel = os.path.join("images", r["input"].replace("/", "_") + "__truth.png")
             save_png(os.path.join(out, rel), truth)
             truths[r["input"]] = {"input": r["input"], "strategy": "truth", "image": rel, "kind": "procedural"}
-    shown = rows + list(truths.values())
+    atlases = {}
+    for r in rows:
+        if r.get("atlas_image") and r["input"] not in atlases:
+            atlases[r["input"]] = {"input": r["input"], "strategy": "atlas", "image": r["atlas_image"], "kind": r["kind"]}
+    shown = rows + list(truths.values()) + list(atlases.values())
     cols = ["truth", grid.FLOOR, "envmap", "targeted", "coherent", "full-flann", "full-exact"]
     size = 64 if quick else 160
     proc = [f"{s}/{t}{size}" for t in (("sphere",) if quick else ("torus", "bunny")) for s in grid.STYLES]
     montage(os.path.join(out, "montage.png"), out, shown, proc, cols)
-    ablation_cols = ["truth", "targeted"] + [s for s in summary if grid.STRATEGIES.get(s, (0, 0, ""))[2] == "ablation"]
+    large = [f"{s}/{t}320" for t in ("torus", "sphere") for s in grid.STYLES]
+    montage(os.path.join(out, "montage_large.png"), out, shown, large, cols, cell=2.6)
+    ablation_cols = ["truth", "targeted"] + [s for s in summary if grid.STRATEGIES.get(s, (0, 0, 0, ""))[3] == "ablation"]
     montage(os.path.join(out, "montage_ablations.png"), out, shown, [f"{s}/torus{size}" for s in grid.STYLES],
             ablation_cols, cell=1.6)
+    main4 = ["atlas", "envmap", "targeted", "coherent", "full-flann"]
     bundled = sorted({r["input"] for r in rows if r["kind"] == "bundled"})
-    montage(os.path.join(out, "montage_bundled.png"), out, shown, bundled, ["envmap", "targeted", "coherent", "full-flann"])
+    montage(os.path.join(out, "montage_bundled.png"), out, shown, bundled, main4)
+    real = sorted({r["input"] for r in rows if r["kind"] == "real"})
+    real = [i for i in real if "/bunny" in i] or real
+    montage(os.path.join(out, "montage_real.png"), out, shown, real, main4)
     sets = input_sets(rows)
     plot_time_quality(os.path.join(out, "time_quality.png"), rows, summary, sets["main"],
                       f"Time against quality ({len(sets['main'])} procedural inputs with ground truth)")
     if "tiny" in sets:
         plot_time_quality(os.path.join(out, "time_quality_tiny.png"), rows, summarise(rows, sets["tiny"]),
                           sets["tiny"], f"Time against quality ({len(sets['tiny'])} tiny inputs, with full-exact)")
+    if "large" in sets:
+        plot_time_quality(os.path.join(out, "time_quality_large.png"), rows, summarise(rows, sets["large"]),
+                          sets["large"], f"Time against quality ({len(sets['large'])} inputs at 320 px from a 128 px atlas)")
     plot_metrics(os.path.join(out, "metrics.png"), summary)
     with open(os.path.join(out, "findings.md"), "w") as f:
         f.write(findings_text(rows))
@@ -245,9 +271,13 @@ def findings_text(rows):
     for name, inputs in sets.items():
         summ = summarise(rows, inputs)
         text.append(f"**{name}** ({len(inputs)} inputs: {', '.join(inputs[:3])}{', ...' if len(inputs) > 3 else ''})\n")
-        if name == "bundled":
+        if name in TRUTH_FREE_SETS:
             text.append(findings_markdown(summ, cols=("atlas.band_energy_distance", "atlas.patch_distance",
                                                       "object.source.seam_contrast", "seconds")))
+            failed = sorted({r["input"].split("/")[0] + ": " + r["error"] for r in rows
+                             if r["input"] in set(inputs) and r.get("error")})
+            if failed:
+                text.append("\nNot calibrated (no output): " + "; ".join(failed))
         else:
             text.append(findings_markdown(summ))
         text.append("")
@@ -255,17 +285,26 @@ def findings_text(rows):
 
 
 def _html(out, rows, summary, grid_seconds):
-    cols = [c for c, _, _ in METRICS] + ["gap_of_means"]
-    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
-    body = []
-    for s, m in summary.items():
-        cells = "".join(
-            f"<td>{m[c][0]:.3f}<small> ±{m[c][1]:.3f} (n={m[c][2]})</small></td>" if m[c][2] else "<td>-</td>" for c in cols)
-        body.append(f"<tr><th>{html.escape(s)}</th>{cells}</tr>")
+    tables = []
+    for name, inputs in input_sets(rows).items():
+        summ = summary if name == "main" else summarise(rows, inputs)
+        cols = [c for c, _, _ in METRICS if any(summ[s][c][2] for s in summ)] + (["gap_of_means"] if name not in TRUTH_FREE_SETS else [])
+        head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+        body = []
+        for s, m in summ.items():
+            cells = "".join(
+                f"<td>{m[c][0]:.3f}<small> ±{m[c][1]:.3f} (n={m[c][2]})</small></td>" if m[c][2] else "<td>-</td>"
+                for c in cols)
+            body.append(f"<tr><th>{html.escape(s)}</th>{cells}</tr>")
+        tables.append(f"<h2>Set {html.escape(name)}: {len(inputs)} inputs</h2>"
+                      f"<table><tr><th>strategy</th>{head}</tr>{''.join(body)}</table>")
     imgs = [(f, t) for f, t in [("montage.png", "Outputs side by side (procedural styles with ground truth)"),
                                 ("montage_ablations.png", "Ablations of the paper preset (torus target)"),
+                                ("montage_large.png", "Targets twice the atlas's size (320 px from 128 px)"),
                                 ("montage_bundled.png", "Bundled style spheres on the bundled meshes (no truth)"),
+                                ("montage_real.png", "Real drawn spheres and matcaps on the bunny (no truth)"),
                                 ("time_quality.png", "Time against quality"),
+                                ("time_quality_large.png", "Time against quality, targets twice the atlas"),
                                 ("time_quality_tiny.png", "Time against quality, tiny inputs (full-exact)"),
                                 ("metrics.png", "Each metric per strategy (mean ± std over the main inputs)")]
             if os.path.exists(os.path.join(out, f))]
@@ -279,7 +318,7 @@ td,th{{border:1px solid #ccc;padding:3px 6px;text-align:right}} small{{color:#88
 Truth metrics over the procedural inputs (truth = the same style and seed drawn on the target; floor =
 another seed); truth-free metrics over every input. gap share = (lit - method) / (lit - floor) on the
 texture-statistics distance (band energy) in the object.</p>
-<table><tr><th>strategy</th>{head}</tr>{''.join(body)}</table>
+{''.join(tables)}
 {fig_html}
 </body></html>"""
     with open(os.path.join(out, "index.html"), "w") as f:
