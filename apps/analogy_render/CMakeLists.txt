@@ -1,13 +1,21 @@
 # analogy_render: Style Spheres from the command line. The parts other modules provide are wired in
 # when their targets exist: --mesh (ss_render, ss_mesh), plain-image styles without --disc
 # (ss_calib), --search full-flann | full-exact (ss_analogy).
+# analogy_render_cli: the command line as a function (cli.hpp), for the app and its fuzz target.
+add_library(analogy_render_cli STATIC cli.cpp)
+target_include_directories(analogy_render_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(analogy_render_cli PUBLIC ss::synth PRIVATE CLI11::CLI11)
 add_executable(analogy_render main.cpp)
-target_link_libraries(analogy_render PRIVATE ss::synth CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(analogy_render PRIVATE analogy_render_cli ss::synth nlohmann_json::nlohmann_json)
 foreach(dep render mesh calib analogy)
   if(TARGET ss_${dep})
     string(TOUPPER ${dep} DEP)
     target_link_libraries(analogy_render PRIVATE ss::${dep})
-    target_compile_definitions(analogy_render PRIVATE SS_HAVE_${DEP}=1)
+    if(NOT dep STREQUAL "calib")
+      target_link_libraries(analogy_render_cli PUBLIC ss::${dep})
+    endif()
+    target_compile_definitions(analogy_render_cli PUBLIC SS_HAVE_${DEP}=1)
   endif()
 endforeach()
+ss_warnings(analogy_render_cli)
 ss_warnings(analogy_render)

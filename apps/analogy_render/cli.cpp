@@ -1,0 +1,188 @@
+#include "cli.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace fs = std::filesystem;
+
+namespace ss::apps {
+
+namespace {
+
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+std::vector<double> parse_numbers(const std::string& s, std::size_t n, const char* flag) {
+  const auto bad = [&] {
+    return ss::UsageError(std::string(flag) + " = " + ss::to_display(s) + ": expected " + std::to_string(n) +
+                          " comma-separated numbers");
+  };
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size() || !std::isfinite(v.back())) throw bad();
+    } catch (const std::exception&) {
+      throw bad();
+    }
+  }
+  if (v.size() != n) throw bad();
+  return v;
+}
+
+std::string lower_extension(const std::string& p) {
+  std::string ext = fs::path(p).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
+Background parse_background(const std::string& s) {
+  Background b;
+  if (s == "paper") return b;
+  if (s == "transparent") {
+    b.kind = Background::Transparent;
+    return b;
+  }
+  b.kind = Background::Colour;
+  const auto bad = [&] {
+    return ss::UsageError("--background = " + ss::to_display(s) + ": expected paper, transparent, R,G,B (0 to 255) or #rrggbb");
+  };
+  if (s.size() == 7 && s[0] == '#' && s.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string::npos) {
+    for (int c = 0; c < 3; ++c) b.colour[c] = static_cast<uchar>(std::stoi(s.substr(1 + 2 * c, 2), nullptr, 16));
+    return b;
+  }
+  std::vector<double> v;
+  try {
+    v = parse_numbers(s, 3, "--background");
+  } catch (const ss::UsageError&) {
+    throw bad();
+  }
+  for (int c = 0; c < 3; ++c) {
+    if (!(v[c] >= 0 && v[c] <= 255) || v[c] != std::floor(v[c])) throw bad();
+    b.colour[c] = static_cast<uchar>(v[c]);
+  }
+  return b;
+}
+
+ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char* const* argv) {
+  AnalogyRenderArgs a;
+  CLI::App app{"Render a mesh or a normal map in the style of a drawn sphere (Style Spheres, Roy & Humphreys)."};
+  app.footer(ss::kExitCodesHelp);
+  ss::synth::Options& o = a.synth;
+  std::string disc, init = "envmap", weighting = "gaussian", feature = "luminance", order = "scanline", silhouette = "on";
+  app.add_option("--style", a.style, "atlas JSON (sphere_calibrate), or an image of a sphere")->required();
+  app.add_option("--disc", disc, "cx,cy,r: the sphere's disc in the style image (pixel centres at integers)");
+  app.add_flag("--allow-atlas-outside", a.allow_atlas_outside,
+               "let the atlas JSON name an image outside its own folder (refused otherwise)");
+  auto* mesh_opt = app.add_option("--mesh", a.mesh, "mesh to render (obj, off, ply, stl, om)");
+  auto* normals_opt = app.add_option("--normals", a.normals, "normal map (PNG n*0.5+0.5, or EXR)");
+  app.add_option("--mask", a.mask, "object mask for --normals (non-zero = inside)")->needs(normals_opt);
+  mesh_opt->excludes(normals_opt);
+  app.add_option("--out", a.out, "output image (.png, .jpg, .bmp or .exr; written atomically)")->required();
+  app.add_option("--dump", a.dump, "folder for normals.png, mask.png, envmap.png, source.png");
+  app.add_option("--stats", a.stats, "JSON file: parameters, seed, pixel counts, timings_ms");
+  app.add_option("--background", a.background_text, "paper (the atlas's), transparent, R,G,B or #rrggbb")->capture_default_str();
+  app.add_option("--init", init, "envmap | noise")->capture_default_str();
+  app.add_option("--search", a.search_text, "targeted | envmap | full-flann | full-exact")->capture_default_str();
+  app.add_option("--window", o.window, "search window, atlas px (odd)")->capture_default_str();
+  app.add_option("--patch", o.patch, "neighbourhood compared, px (odd)")->capture_default_str();
+  app.add_option("--weighting", weighting, "gaussian | uniform")->capture_default_str();
+  app.add_option("--sigma", o.sigma, "Gaussian sigma of the neighbourhood weights, px")->capture_default_str();
+  app.add_option("--feature", feature, "luminance | rgb")->capture_default_str();
+  app.add_option("--order", order, "scanline | random | interval")->capture_default_str();
+  app.add_option("--interval", o.interval, "step of the interval order")->capture_default_str();
+  app.add_option("--passes", o.passes, "sweeps over the object")->capture_default_str();
+  app.add_option("--silhouette", silhouette, "on | off: the silhouette pass")->capture_default_str();
+  app.add_option("--band", o.band, "silhouette band, px outside the object")->capture_default_str();
+  app.add_option("--inset", o.inset, "normal-to-atlas scale, (0, 1]")->capture_default_str();
+  app.add_option("--seed", o.seed, "seed for noise init and random order")->capture_default_str();
+  app.add_option("--threads", o.threads, "threads, 0 = all cores (same output at any count)")->capture_default_str();
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+  ss::render::CameraOptions& cam = a.camera;
+  app.add_option("--width", cam.width, "image width for --mesh")->capture_default_str();
+  app.add_option("--height", cam.height, "image height for --mesh")->capture_default_str();
+  app.add_option("--azimuth", cam.azimuth, "camera azimuth, degrees")->capture_default_str();
+  app.add_option("--elevation", cam.elevation, "camera elevation, degrees")->capture_default_str();
+  app.add_option("--fov", cam.fov, "perspective field of view, degrees")->capture_default_str();
+  app.add_flag("--ortho", cam.ortho, "orthographic camera");
+#endif
+#if SS_HAVE_ANALOGY
+  ss::analogy::Options& ao = a.analogy;
+  app.add_option("--levels", ao.levels, "full-*: pyramid levels")->capture_default_str();
+  app.add_option("--kappa", ao.kappa, "full-*: coherence parameter")->capture_default_str();
+  app.add_option("--coarse_patch", ao.coarse_patch, "full-*: coarser level's neighbourhood, px (odd)")->capture_default_str();
+  app.add_option("--flann_trees", ao.flann_trees, "full-flann: randomized kd-trees")->capture_default_str();
+  app.add_option("--flann_checks", ao.flann_checks, "full-flann: leaves checked per query")->capture_default_str();
+  app.add_option("--guide_weight", ao.guide_weight, "full-*: weight of the normals against luminance")->capture_default_str();
+  app.add_flag("--remap_luminance", ao.remap_luminance, "full-*: Hertzmann's luminance remapping of the atlas");
+  app.add_flag("--quiet", a.quiet, "full-*: no progress bar (none either when stderr is not a terminal)");
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    return ss::ParsedArgs<AnalogyRenderArgs>::help(app.help());
+  } catch (const CLI::CallForAllHelp&) {
+    return ss::ParsedArgs<AnalogyRenderArgs>::help(app.help());
+  } catch (const CLI::ParseError& e) {
+    return ss::ParsedArgs<AnalogyRenderArgs>::error(one_line(e.what()));
+  }
+  try {
+    if (a.mesh.empty() && a.normals.empty()) throw ss::UsageError("one of --mesh or --normals is required");
+    o.init = ss::synth::parse_init(init, "--init");
+    o.search = ss::synth::parse_search(a.search_text, "--search");
+    o.weighting = ss::synth::parse_weighting(weighting, "--weighting");
+    o.feature = ss::synth::parse_feature(feature, "--feature");
+    o.order = ss::synth::parse_order(order, "--order");
+    if (silhouette != "on" && silhouette != "off") ss::fail_arg("--silhouette", ss::to_display(silhouette), "on | off");
+    o.silhouette = silhouette == "on";
+    o.check();
+    a.background = parse_background(a.background_text);
+    a.style_is_atlas = lower_extension(a.style) == ".json";
+    if (!disc.empty()) {
+      if (a.style_is_atlas) throw ss::UsageError("--disc is for plain-image styles; '" + a.style + "' is an atlas JSON");
+      const auto d = parse_numbers(disc, 3, "--disc");
+      if (!(d[2] > 0)) throw ss::UsageError("--disc = " + ss::to_display(disc) + ": expected a radius > 0");
+      a.has_disc = true;
+      a.disc_cx = d[0];
+      a.disc_cy = d[1];
+      a.disc_r = d[2];
+    }
+    if (a.allow_atlas_outside && !a.style_is_atlas) {
+      throw ss::UsageError("--allow-atlas-outside is for atlas JSON styles; '" + a.style + "' is an image");
+    }
+    const std::string ext = lower_extension(a.out);
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp" && ext != ".exr") {
+      throw ss::UsageError("--out '" + a.out + "': extension '" + ext + "': expected .png, .jpg, .bmp or .exr");
+    }
+    if (!a.stats.empty() && a.stats == a.out) throw ss::UsageError("--stats and --out name the same file '" + a.out + "'");
+    a.full = o.search == ss::synth::Search::FullFlann || o.search == ss::synth::Search::FullExact;
+#if SS_HAVE_ANALOGY
+    a.analogy.check();
+#else
+    if (a.full) throw ss::UsageError("--search " + a.search_text + ": this build has no full-image analogies (modules/analogy)");
+#endif
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+    if (!a.mesh.empty()) a.camera.check();
+#else
+    if (!a.mesh.empty()) throw ss::UsageError("--mesh: this build has no renderer (modules/render); use --normals");
+#endif
+  } catch (const std::invalid_argument& e) {
+    return ss::ParsedArgs<AnalogyRenderArgs>::error(one_line(e.what()));
+  }
+  return ss::ParsedArgs<AnalogyRenderArgs>::run(std::move(a));
+}
+
+}  // namespace ss::apps
