@@ -141,7 +141,8 @@ def plot_time_quality(path, rows, summary, inputs, title, col="object.band_energ
     fig, ax = plt.subplots(figsize=(7, 4.8), dpi=100)
     truth_rows = [r for r in rows if r["input"] in set(inputs) and r["strategy"] != grid.FLOOR]
     strategies = [s for s in summary if s != grid.FLOOR]
-    cmap = plt.get_cmap("tab20")
+    cmap = plt.get_cmap("tab10" if len(strategies) <= 10 else "tab20")
+    ncolors = 10 if len(strategies) <= 10 else 20
     for i, s in enumerate(strategies):
         rs = [r for r in truth_rows if r["strategy"] == s]
         x = np.array([max(_num(r["seconds"]), 1e-3) for r in rs])
@@ -149,8 +150,9 @@ def plot_time_quality(path, rows, summary, inputs, title, col="object.band_energ
         ok = np.isfinite(y)
         if not ok.any():
             continue
-        ax.scatter(x[ok], y[ok], s=8, alpha=0.25, color=cmap(i % 20))
-        ax.scatter([np.median(x[ok])], [np.mean(y[ok])], s=60, color=cmap(i % 20), edgecolor="k", label=s, zorder=3)
+        ax.scatter(x[ok], y[ok], s=8, alpha=0.25, color=cmap(i % ncolors))
+        ax.scatter([np.median(x[ok])], [np.mean(y[ok])], s=60, color=cmap(i % ncolors), edgecolor="k", label=s,
+                   zorder=3)
     fl = summary.get(grid.FLOOR, {}).get(col)
     if fl and math.isfinite(fl[0]):
         ax.axhline(fl[0], color="k", ls="--", lw=1, label="floor (another seed)")
