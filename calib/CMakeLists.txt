@@ -36,3 +36,8 @@ target_compile_definitions(calib_measure_drawn PRIVATE SS_SOURCE_DIR="${PROJECT_
 ss_warnings(calib_measure_drawn)
 
 ss_add_benchmark(calib calib_bench SOURCES perf/calibrate_bench.cpp DEPS ss::calib ss::calib_sets)
+
+# A polar unwrap around a rim with curves and points drawn on it: for annotating and checking by eye.
+add_executable(calib_rim_view tools/rim_view.cpp)
+target_link_libraries(calib_rim_view PRIVATE ss::calib ss::core opencv_imgproc)
+ss_warnings(calib_rim_view)

@@ -28,12 +28,21 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-// The annotated rim: an axis-aligned ellipse through the four extreme points, or a circle when the
-// bottom could not be seen.
+// The annotated rim: an axis-aligned ellipse through the four extreme points, or, when one of them
+// could not be seen (null), the circle whose diameter is the opposite pair and which passes through
+// the remaining point.
 Ellipse truth_of(const nlohmann::json& a) {
-  const double l = a["left"], r = a["right"], t = a["top"];
-  if (a["bottom"].is_null()) return Ellipse::circle(0.5 * (l + r), t + 0.5 * (r - l), 0.5 * (r - l));
-  const double b = a["bottom"];
+  const bool nl = a["left"].is_null(), nr = a["right"].is_null(), nt = a["top"].is_null(), nb = a["bottom"].is_null();
+  if (nl + nr + nt + nb > 1) throw std::invalid_argument("an annotation needs three of left/right/top/bottom");
+  if (nt || nb) {
+    const double l = a["left"], r = a["right"], rad = 0.5 * (r - l);
+    return Ellipse::circle(0.5 * (l + r), nb ? double(a["top"]) + rad : double(a["bottom"]) - rad, rad);
+  }
+  if (nl || nr) {
+    const double t = a["top"], b = a["bottom"], rad = 0.5 * (b - t);
+    return Ellipse::circle(nr ? double(a["left"]) + rad : double(a["right"]) - rad, 0.5 * (t + b), rad);
+  }
+  const double l = a["left"], r = a["right"], t = a["top"], b = a["bottom"];
   return Ellipse{0.5 * (l + r), 0.5 * (t + b), 0.5 * (r - l), 0.5 * (b - t), 0.0}.normalised();
 }
 
