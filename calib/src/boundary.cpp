@@ -72,6 +72,7 @@ double parabola(double ym, double y0, double yp) {
 
 constexpr double kStep = 0.5;        // profile sample spacing, work px
 constexpr double kMinStrength = 3;   // weakest edge kept, 0..255 units per px
+constexpr double kMaxLineFrac = 0.07; // widest drawn outline, fraction of the radius
 
 struct Found {
   bool ok = false;
@@ -80,8 +81,12 @@ struct Found {
   bool outline = false;
 };
 
-Found edge_on_ray(const cv::Mat& img, cv::Point2d c, double phi, double rho0, double rho1, double rho_model) {
+Found edge_on_ray(const cv::Mat& img, cv::Point2d c, double phi, double rho0_in, double rho1_in, double rho_model) {
   const cv::Point2d u(std::cos(phi), std::sin(phi)), n(-u.y, u.x);
+  // The edge is searched in [rho0_in, rho1_in]; the profile reaches a line's width beyond on both
+  // sides, so that the other side of a drawn line at the window's end is still seen.
+  const double line_max = std::max(4.0, kMaxLineFrac * rho_model);
+  const double rho0 = std::max(0.0, rho0_in - line_max), rho1 = rho1_in + line_max;
   const int m = static_cast<int>((rho1 - rho0) / kStep) + 1;
   if (m < 9) return {};
   std::vector<cv::Vec3f> prof;
@@ -116,7 +121,9 @@ Found edge_on_ray(const cv::Mat& img, cv::Point2d c, double phi, double rho0, do
     dL[j] = ss::luminance(d);
   }
   int best = -1;
-  for (int j = 2; j < M - 2; ++j) {
+  const int j_lo = std::max(2, static_cast<int>(std::ceil((rho0_in - rho0) / kStep)));
+  const int j_hi = std::min(M - 2, static_cast<int>((rho1_in - rho0) / kStep) + 1);
+  for (int j = j_lo; j < j_hi; ++j) {
     if (D[j] >= D[j - 1] && D[j] > D[j + 1] && D[j] >= kMinStrength && (best < 0 || D[j] > D[best])) best = j;
   }
   if (best < 0) return {};
@@ -126,7 +133,7 @@ Found edge_on_ray(const cv::Mat& img, cv::Point2d c, double phi, double rho0, do
   f.rho = rho0 + (best + parabola(D[best - 1], D[best], D[best + 1])) * kStep;
   f.sign = dL[best] < 0 ? -1 : 1;
   // A drawn line: a darkening edge and a brightening one close together around a dark valley.
-  const int wmax = static_cast<int>(std::max(4.0, 0.06 * rho_model) / kStep);
+  const int wmax = static_cast<int>(line_max / kStep);
   int partner = -1;
   for (int j = std::max(2, best - wmax); j <= std::min(M - 3, best + wmax); ++j) {
     if (j == best || !(D[j] >= D[j - 1] && D[j] > D[j + 1]) || D[j] < 0.3 * D[best]) continue;
