@@ -1,9 +1,14 @@
+# make_style_cli: the command line as a function (cli.hpp), for the app and its fuzz target.
+add_library(make_style_cli STATIC cli.cpp)
+target_include_directories(make_style_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(make_style_cli PUBLIC ss::procedural PRIVATE CLI11::CLI11)
+ss_warnings(make_style_cli)
 add_executable(make_style make_style.cpp)
-target_link_libraries(make_style PRIVATE ss::procedural CLI11::CLI11)
+target_link_libraries(make_style PRIVATE make_style_cli ss::procedural)
 ss_warnings(make_style)
 
 if(SS_BUILD_TESTS)
-  # End-to-end: the app writes a loadable atlas and a ground truth; bad flags fail with exit code 1.
+  # End-to-end: the app writes a loadable atlas and a ground truth; bad flags fail with exit code 2 (ss/core/exit_codes.hpp).
   add_test(NAME procedural.make_style.WritesAtlasAndTruth
     COMMAND make_style --kind stipple --outline --seed 5 --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_stipple.json
             --shape torus --width 200 --height 160 --radius 60 --minor_radius 25 --rotation 50,0,0

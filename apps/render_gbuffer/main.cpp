@@ -2,16 +2,22 @@
 //   render_gbuffer --mesh data/meshes/bunny.obj --out normals.png [--mask mask.png] [--depth depth.exr]
 //                  [--report report.json] [camera flags] [mesh flags]
 // normals.png is 16-bit RGB = n * 0.5 + 0.5 (zero outside the object), the encoding
-// ss::load_gbuffer reads back. Exit codes: 0 ok, 1 other failure, 2 bad flags, 3 bad input file.
+// ss::load_gbuffer reads back. Exit codes (ss/core/exit_codes.hpp, shared by all apps): 0 ok,
+// 1 other failure, 2 bad or contradicting flags, 3 bad input file, 5 interrupted. The command line
+// is parsed by cli.cpp.
 #include <cmath>
+#include <csignal>
 #include <iostream>
 #include <stdexcept>
 #include <string>
 
-#include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
+#include "cli.hpp"
 #include "ss/core/check.hpp"
+#include "ss/core/exit_codes.hpp"
 #include "ss/core/file_io.hpp"
 #include "ss/core/image_io.hpp"
 #include "ss/mesh/mesh.hpp"
@@ -19,50 +25,23 @@
 
 namespace {
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+extern "C" void on_signal(int) {
+  // Async-signal-safe: unlink() over a fixed table, write(), _exit(). No output is left half-written.
+  ss::remove_pending_temporaries_from_signal_handler();
+  static const char msg[] = "render_gbuffer: interrupted\n";
+  [[maybe_unused]] const auto n = ::write(ss::stderr_fd_for_signal_handler(), msg, sizeof msg - 1);
+  ::_exit(ss::exit_code::interrupted);
+}
 
 int run(int argc, char** argv) {
-  CLI::App app{"Renders a mesh's G-buffer (camera-space normals, mask, depth) to image files"};
-  std::string mesh_path, out, mask_out, depth_out, report_out, normals_mode = "angle";
-  int band = ss::kDefaultBand;
-  ss::mesh::LoadOptions lo;
-  ss::render::CameraOptions cam;
-  app.add_option("--mesh", mesh_path, "mesh file: .obj .off .ply .stl .om")->required();
-  app.add_option("--out", out, "normal map PNG (16-bit, n * 0.5 + 0.5)")->required();
-  app.add_option("--mask", mask_out, "mask PNG (255 inside)");
-  app.add_option("--depth", depth_out, "eye-space depth EXR (float, +inf outside)");
-  app.add_option("--report", report_out, "JSON with the mesh report and the camera");
-  app.add_option("--band", band, "silhouette band, px")->capture_default_str();
-  app.add_option("--width", cam.width, "image width, px")->capture_default_str();
-  app.add_option("--height", cam.height, "image height, px")->capture_default_str();
-  app.add_option("--azimuth", cam.azimuth, "camera azimuth about the y axis, degrees")->capture_default_str();
-  app.add_option("--elevation", cam.elevation, "camera elevation, degrees")->capture_default_str();
-  app.add_option("--fov", cam.fov, "perspective field of view across the smaller side, degrees")->capture_default_str();
-  app.add_flag("--ortho", cam.ortho, "orthographic camera");
-  app.add_option("--fill", cam.fill, "bounding sphere radius / half the smaller side")->capture_default_str();
-  app.add_flag("--weld", lo.weld, "merge vertices a file splits");
-  app.add_option("--weld_tolerance,--weld-tolerance", lo.weld_tolerance, "fraction of the bounding-box diagonal")->capture_default_str();
-  app.add_option("--normals", normals_mode, "vertex normals: angle, area or face")->capture_default_str();
-  app.add_option("--crease_angle_deg,--crease-angle-deg", lo.crease_angle_deg, "split normals where faces meet at more than this")
-      ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    throw UsageError(e.what());
-  }
-  try {
-    lo.normals = ss::mesh::parse_normal_mode(normals_mode);
-    lo.check();
-    cam.check();
-    ss::check_arg(band >= 0 && band <= 256, "band", band, "0 to 256 px");
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  const auto parsed = ss::apps::parse_render_gbuffer_args(argc, argv);
+  if (!parsed.options) return ss::finish_parse("render_gbuffer", parsed);
+  const ss::apps::RenderGbufferArgs& a = *parsed.options;
+  const std::string &mesh_path = a.mesh, &out = a.out, &mask_out = a.mask, &depth_out = a.depth,
+                    &report_out = a.report;
+  const ss::render::CameraOptions& cam = a.camera;
+  const int band = a.band;
+  const ss::mesh::LoadOptions& lo = a.load;
 
   const ss::mesh::Mesh mesh = ss::mesh::load(mesh_path, lo);
   ss::render::Renderer renderer;
@@ -95,16 +74,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "render_gbuffer: " << e.what() << "\n";
-    return 2;
-  } catch (const ss::InputError& e) {
-    std::cerr << "render_gbuffer: " << e.what() << "\n";
-    return 3;
-  } catch (const std::exception& e) {
-    std::cerr << "render_gbuffer: " << e.what() << "\n";
-    return 1;
-  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return ss::run_app("render_gbuffer", [&] { return run(argc, argv); });
 }

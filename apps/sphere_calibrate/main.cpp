@@ -1,20 +1,20 @@
 // sphere_calibrate SCAN [--out atlas.json] [--size N] [--shape auto|circle|ellipse]
 //                  [--hint cx,cy,r] [--overlay overlay.png] [--no-refine]
 // Finds the drawn sphere in a scan or photo, fits its outline and writes the atlas (JSON + PNG).
-// Exit codes: 0 ok, 1 other failure, 2 usage or bad flags, 3 bad input file, 4 no sphere found or
-// ambiguous, 5 interrupted (SIGINT/SIGTERM before the outputs are written: exits at once, leaving no
-// output or temporary; once writing starts the signals wait until the files are complete).
+// Exit codes (ss/core/exit_codes.hpp, shared by all apps): 0 ok, 1 other failure, 2 bad or
+// contradicting flags, 3 bad input file, 4 no sphere found or ambiguous, 5 interrupted
+// (SIGINT/SIGTERM before the outputs are written: exits at once, leaving no output or temporary;
+// once writing starts the signals wait until the files are complete). The command line is parsed
+// by cli.cpp.
 #include <csignal>
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 #include <string>
 
 #include <signal.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
-
+#include "cli.hpp"
 #include "ss/calib/calib.hpp"
 #include "ss/core/core.hpp"
 
@@ -30,17 +30,7 @@ extern "C" void on_signal(int) {
   ss::remove_pending_temporaries_from_signal_handler();
   static const char msg[] = "sphere_calibrate: interrupted\n";
   [[maybe_unused]] const auto n = ::write(ss::stderr_fd_for_signal_handler(), msg, sizeof msg - 1);
-  ::_exit(5);
-}
-
-ss::calib::Hint parse_hint(const std::string& s) {
-  ss::calib::Hint h;
-  char c1 = 0, c2 = 0;
-  std::istringstream is(s);
-  if (!(is >> h.cx >> c1 >> h.cy >> c2 >> h.r) || c1 != ',' || c2 != ',' || !is.eof()) {
-    ss::fail_arg("hint", ss::to_display(s), "cx,cy,r in scan pixels, e.g. 250,240,180");
-  }
-  return h;
+  ::_exit(ss::exit_code::interrupted);
 }
 
 }  // namespace
@@ -48,36 +38,11 @@ ss::calib::Hint parse_hint(const std::string& s) {
 int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);  // first thing: a signal at any later moment is handled
   std::signal(SIGTERM, on_signal);
-  CLI::App app{"Find the drawn sphere in a scan or photo, fit its outline and write a style atlas."};
-  std::string scan, out = "atlas.json", shape = "auto", hint, overlay;
-  ss::calib::CalibOptions opt;
-  bool no_refine = false;
-  app.add_option("scan", scan, "the scanned or photographed drawing (PNG, JPEG, BMP)")->required();
-  app.add_option("--out", out, "atlas JSON to write; its PNG goes beside it")->capture_default_str();
-  app.add_option("--size", opt.size, "atlas disc diameter in px (the image is size + 2*margin + 1)")->capture_default_str();
-  app.add_option("--shape", shape, "outline model: auto (an ellipse only when clearly needed), circle, ellipse")
-      ->capture_default_str();
-  app.add_option("--hint", hint, "rough disc cx,cy,r in scan px: resolves ambiguity");
-  app.add_option("--overlay", overlay, "write the scan with the fitted outline and boundary points drawn on it");
-  app.add_option("--margin", opt.margin, "atlas px kept beyond the rim (>= 14)")->capture_default_str();
-  app.add_flag("--no-refine", no_refine, "skip the Ceres refinement: the OpenCV fit is final");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    return fail(2, e.what());
-  }
-  try {
-    opt.shape = ss::calib::parse_shape(shape);
-    if (!hint.empty()) opt.hint = parse_hint(hint);
-    opt.refine = !no_refine;
-    opt.check();
-  } catch (const std::invalid_argument& e) {
-    return fail(2, e.what());
-  }
+  const auto parsed = ss::apps::parse_sphere_calibrate_args(argc, argv);
+  if (!parsed.options) return ss::finish_parse("sphere_calibrate", parsed);
+  const ss::apps::SphereCalibrateArgs& args = *parsed.options;
+  const std::string &scan = args.scan, &out = args.out, &overlay = args.overlay;
+  const ss::calib::CalibOptions& opt = args.calib;
   try {
     const cv::Mat rgb = ss::load_rgb8(scan);
     const ss::calib::CalibResult r = ss::calib::calibrate(rgb, opt);
@@ -96,13 +61,9 @@ int main(int argc, char** argv) {
                 r.fit.rms_px, r.fit.inliers, r.fit.points, r.fit.iterations, out.c_str(), r.atlas.rgb.cols,
                 r.atlas.rgb.rows, r.atlas.radius);
   } catch (const ss::calib::NoSphereError& e) {
-    return fail(4, scan + ": " + e.what());
-  } catch (const ss::InputError& e) {
-    return fail(3, e.what());
-  } catch (const std::invalid_argument& e) {
-    return fail(2, e.what());
+    return fail(ss::exit_code::nothing_found, scan + ": " + e.what());
   } catch (const std::exception& e) {
-    return fail(1, e.what());
+    return fail(ss::exit_code_for(e), e.what());
   }
   return 0;
 }

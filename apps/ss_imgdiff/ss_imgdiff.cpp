@@ -5,7 +5,8 @@
 //   ss_imgdiff out.png truth.png --mask mask.png --band 10 --source out_source.png --atlas style.json --json
 //
 // Flags carry the names of ss::metrics::CompareOptions fields (tone_sigma = tone.sigma, ...).
-// Exit codes: 0 ok, 1 bad arguments, 2 bad input, 3 interrupted/other.
+// Exit codes (ss/core/exit_codes.hpp, shared by all apps): 0 ok, 1 other failure, 2 bad or
+// contradicting flags, 3 bad input file, 5 interrupted. The command line is parsed by cli.cpp.
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -13,17 +14,17 @@
 #include <iostream>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
+#include "cli.hpp"
 #include "ss/core/atlas.hpp"
 #include "ss/core/check.hpp"
+#include "ss/core/exit_codes.hpp"
 #include "ss/core/gbuffer.hpp"
 #include "ss/core/image_io.hpp"
 #include "ss/metrics/metrics.hpp"
 
 namespace {
 
-void on_signal(int) { std::_Exit(3); }
+void on_signal(int) { std::_Exit(ss::exit_code::interrupted); }  // writes no file: nothing to remove
 
 std::string cell(double v, int precision = 4) {
   if (std::isnan(v)) return "-";
@@ -59,75 +60,40 @@ void print_table(const ss::metrics::Scores& s) {
   }
 }
 
+int run(int argc, char** argv) {
+  const auto parsed = ss::apps::parse_imgdiff_args(argc, argv);
+  if (!parsed.options) return ss::finish_parse("ss_imgdiff", parsed);
+  const ss::apps::ImgDiffArgs& args = *parsed.options;
+  const std::string &a_path = args.a, &b_path = args.b, &mask_path = args.mask, &source_path = args.source,
+                    &atlas_path = args.atlas;
+  const ss::metrics::CompareOptions& o = args.compare;
+  const cv::Mat a = ss::load_rgb8(a_path), b = ss::load_rgb8(b_path);
+  const cv::Mat mask = ss::load_gray8(mask_path);
+  if (b.size() != a.size()) ss::fail_input("image", b_path, "is " + ss::to_display(b.size()) + ", A is " + ss::to_display(a.size()));
+  if (mask.size() != a.size()) ss::fail_input("mask", mask_path, "is " + ss::to_display(mask.size()) + ", A is " + ss::to_display(a.size()));
+  if (cv::countNonZero(mask) == 0) ss::fail_input("mask", mask_path, "has no object pixels");
+  const ss::GBuffer gb = ss::metrics::gbuffer_from_mask(mask, args.band);
+  ss::metrics::Scores scores;
+  if (source_path.empty()) {
+    scores = ss::metrics::compare(a, b, gb, o);
+  } else {
+    const cv::Mat source = ss::metrics::load_source_map(source_path);
+    if (source.size() != a.size()) ss::fail_input("source map", source_path, "is " + ss::to_display(source.size()) + ", A is " + ss::to_display(a.size()));
+    const cv::Mat domain = atlas_path.empty() ? cv::Mat() : ss::metrics::atlas_domain(ss::load_atlas(atlas_path));
+    scores = ss::metrics::compare(a, b, gb, source, domain, o);
+  }
+  if (args.json) {
+    std::cout << ss::metrics::to_json(scores).dump(2) << "\n";
+  } else {
+    print_table(scores);
+  }
+  return ss::exit_code::ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  CLI::App app{"Stylisation measures between an output image and a reference, in an object mask and its silhouette band."};
-
-  std::string a_path, b_path, mask_path, source_path, atlas_path;
-  int band = ss::kDefaultBand;
-  bool json = false;
-  ss::metrics::CompareOptions o;
-  app.add_option("A", a_path, "output image (RGB)")->required();
-  app.add_option("B", b_path, "reference image (RGB), the same size")->required();
-  app.add_option("--mask", mask_path, "object mask (non-zero = inside)")->required();
-  app.add_option("--band", band, "silhouette band, px outside the object")->capture_default_str();
-  app.add_option("--source", source_path, "A's source map (16-bit PNG as analogy_render --dump writes: R = x, G = y, B = 65535)");
-  app.add_option("--atlas", atlas_path, "the style atlas JSON the source map points into (for atlas_share)");
-  app.add_flag("--json", json, "print JSON instead of a table");
-  app.add_option("--tone_sigma", o.tone.sigma, "tone blur sigma, px")->capture_default_str();
-  app.add_option("--scales", o.texture.scales, "band-pass octaves")->capture_default_str();
-  app.add_option("--orientation_bins", o.texture.orientation_bins, "gradient-orientation bins")->capture_default_str();
-  app.add_option("--patch", o.patches.patch, "patch side for the sliced Wasserstein distance, px")->capture_default_str();
-  app.add_option("--projections", o.patches.projections, "random directions")->capture_default_str();
-  app.add_option("--max_patches", o.patches.max_patches, "patches sampled per region")->capture_default_str();
-  app.add_option("--seed", o.patches.seed, "seed of the directions and the sample")->capture_default_str();
-  app.add_option("--ssim_sigma", o.ssim.sigma, "SSIM window sigma, px")->capture_default_str();
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;
-  }
-
-  try {
-    o.check();
-    ss::check_arg(band >= 0 && band <= 256, "band", band, "0 to 256 px");
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "ss_imgdiff: %s\n", e.what());
-    return 1;
-  }
-
-  try {
-    const cv::Mat a = ss::load_rgb8(a_path), b = ss::load_rgb8(b_path);
-    const cv::Mat mask = ss::load_gray8(mask_path);
-    if (b.size() != a.size()) ss::fail_input("image", b_path, "is " + ss::to_display(b.size()) + ", A is " + ss::to_display(a.size()));
-    if (mask.size() != a.size()) ss::fail_input("mask", mask_path, "is " + ss::to_display(mask.size()) + ", A is " + ss::to_display(a.size()));
-    if (cv::countNonZero(mask) == 0) ss::fail_input("mask", mask_path, "has no object pixels");
-    const ss::GBuffer gb = ss::metrics::gbuffer_from_mask(mask, band);
-    ss::metrics::Scores scores;
-    if (source_path.empty()) {
-      if (!atlas_path.empty()) ss::fail_arg("--atlas", ss::to_display(atlas_path), "a --source map to go with it");
-      scores = ss::metrics::compare(a, b, gb, o);
-    } else {
-      const cv::Mat source = ss::metrics::load_source_map(source_path);
-      if (source.size() != a.size()) ss::fail_input("source map", source_path, "is " + ss::to_display(source.size()) + ", A is " + ss::to_display(a.size()));
-      const cv::Mat domain = atlas_path.empty() ? cv::Mat() : ss::metrics::atlas_domain(ss::load_atlas(atlas_path));
-      scores = ss::metrics::compare(a, b, gb, source, domain, o);
-    }
-    if (json) {
-      std::cout << ss::metrics::to_json(scores).dump(2) << "\n";
-    } else {
-      print_table(scores);
-    }
-    return 0;
-  } catch (const std::invalid_argument& e) {  // InputError included
-    std::fprintf(stderr, "ss_imgdiff: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ss_imgdiff: %s\n", e.what());
-    return 3;
-  }
+  return ss::run_app("ss_imgdiff", [&] { return run(argc, argv); });
 }

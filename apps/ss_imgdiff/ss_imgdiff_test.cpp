@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ss/core/exit_codes.hpp"
 #include "ss/core/image_io.hpp"
 #include "ss/core/rng.hpp"
 #include "ss/metrics/metrics.hpp"
@@ -84,11 +85,12 @@ TEST(ImgDiff, TablePrintsEveryMeasure) {
 
 TEST(ImgDiff, ExitCodes) {
   const Files fs;
-  EXPECT_EQ(run(fs.f("a.png") + " " + fs.f("missing.png") + " --mask " + fs.f("mask.png")).code, 2);
-  EXPECT_EQ(run(fs.f("a.png") + " " + fs.f("b.png")).code, 1);  // --mask is required
-  EXPECT_EQ(run(fs.f("a.png") + " " + fs.f("b.png") + " --mask " + fs.f("mask.png") + " --patch 4").code, 1);
+  // The shared table (ss/core/exit_codes.hpp): 2 bad flags, 3 bad input file.
+  EXPECT_EQ(run(fs.f("a.png") + " " + fs.f("missing.png") + " --mask " + fs.f("mask.png")).code, ss::exit_code::bad_input);
+  EXPECT_EQ(run(fs.f("a.png") + " " + fs.f("b.png")).code, ss::exit_code::usage);  // --mask is required
+  EXPECT_EQ(run(fs.f("a.png") + " " + fs.f("b.png") + " --mask " + fs.f("mask.png") + " --patch 4").code, ss::exit_code::usage);
   write_image(fs.f("small.png"), cv::Mat(10, 10, CV_8UC3, cv::Scalar(0)));
-  EXPECT_EQ(run(fs.f("a.png") + " " + fs.f("small.png") + " --mask " + fs.f("mask.png")).code, 2);
+  EXPECT_EQ(run(fs.f("a.png") + " " + fs.f("small.png") + " --mask " + fs.f("mask.png")).code, ss::exit_code::bad_input);
 }
 
 }  // namespace
