@@ -62,23 +62,59 @@ std::vector<EdgePixel> colour_edges(const cv::Mat& small_rgb8) {
   return edges;
 }
 
+// The region that differs from the paper, as an 8-bit RGB image (white on black) whose edges are
+// the region's outline only: the paper's colour is the median of the image's border frame, the
+// region is Otsu's threshold on the Lab distance to it, closed. Strokes inside the sphere
+// (concentric hatching that out-votes the rim in the colour-edge vote) are gone from it. Empty
+// when no region stands out from the paper (a blank or uniformly noisy sheet).
+cv::Mat region_image(const cv::Mat& small_rgb8) {
+  cv::Mat f, lab;
+  small_rgb8.convertTo(f, CV_32FC3, 1.0 / 255);
+  cv::cvtColor(f, lab, cv::COLOR_RGB2Lab);
+  cv::GaussianBlur(lab, lab, cv::Size(0, 0), 1.5);
+  const int H = lab.rows, W = lab.cols;
+  const int fr = std::max(2, static_cast<int>(0.03 * std::min(W, H)));
+  std::vector<float> ch[3];
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      if (y >= fr && y < H - fr && x >= fr && x < W - fr) continue;
+      const cv::Vec3f v = lab.at<cv::Vec3f>(y, x);
+      for (int k = 0; k < 3; ++k) ch[k].push_back(v[k]);
+    }
+  }
+  cv::Vec3f paper;
+  for (int k = 0; k < 3; ++k) {
+    auto mid = ch[k].begin() + static_cast<std::ptrdiff_t>(ch[k].size() / 2);
+    std::nth_element(ch[k].begin(), mid, ch[k].end());
+    paper[k] = *mid;
+  }
+  cv::Mat dist8(H, W, CV_8U);
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const cv::Vec3f d = lab.at<cv::Vec3f>(y, x) - paper;
+      dist8.at<uchar>(y, x) = cv::saturate_cast<uchar>(2.0 * std::sqrt(d.dot(d)));
+    }
+  }
+  cv::Mat mask;
+  const double t = cv::threshold(dist8, mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  if (t < 10) return {};
+  const int k = std::max(5, (std::min(W, H) / 40) | 1);
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+  cv::Mat out;
+  cv::merge(std::vector<cv::Mat>{mask, mask, mask}, out);
+  return out;
+}
+
 }  // namespace
 
-std::vector<Candidate> find_candidates(const cv::Mat& rgb8, double min_radius_frac, int max_candidates) {
-  const double scale = std::min(1.0, 384.0 / std::max(rgb8.cols, rgb8.rows));
-  cv::Mat small;
-  if (scale < 1.0) {
-    cv::resize(rgb8, small, cv::Size(), scale, scale, cv::INTER_AREA);
-  } else {
-    small = rgb8;
-  }
-  const double sx = static_cast<double>(rgb8.cols) / small.cols, sy = static_cast<double>(rgb8.rows) / small.rows;
+namespace {
+
+// Circle candidates from the colour edges of `small`: centre votes along the edges' gradients, then
+// per centre peak the radius with the best angular coverage; scan px, strongest first.
+std::vector<Candidate> hough_candidates(const cv::Mat& small, double sx, double sy, int rmin, int rmax, int max_candidates) {
   const int W = small.cols, H = small.rows;
   const int short_side = std::min(W, H);
-  const int rmin = std::max(5, static_cast<int>(min_radius_frac * short_side));
-  const int rmax = std::max(rmin + 2, static_cast<int>(0.6 * short_side));
   const std::vector<EdgePixel> edges = colour_edges(small);
-
   // Centre votes along both directions of every edge's gradient.
   cv::Mat acc = cv::Mat::zeros(H, W, CV_32F);
   for (const auto& e : edges) {
@@ -151,6 +187,50 @@ std::vector<Candidate> find_candidates(const cv::Mat& rgb8, double min_radius_fr
     if (static_cast<int>(distinct.size()) >= max_candidates) break;
   }
   return distinct;
+}
+
+}  // namespace
+
+std::vector<Candidate> find_candidates(const cv::Mat& rgb8, double min_radius_frac, int max_candidates) {
+  const double scale = std::min(1.0, 384.0 / std::max(rgb8.cols, rgb8.rows));
+  cv::Mat small;
+  if (scale < 1.0) {
+    cv::resize(rgb8, small, cv::Size(), scale, scale, cv::INTER_AREA);
+  } else {
+    small = rgb8;
+  }
+  const double sx = static_cast<double>(rgb8.cols) / small.cols, sy = static_cast<double>(rgb8.rows) / small.rows;
+  const int short_side = std::min(small.cols, small.rows);
+  const int rmin = std::max(5, static_cast<int>(min_radius_frac * short_side));
+  const int rmax = std::max(rmin + 2, static_cast<int>(0.6 * short_side));
+  std::vector<Candidate> out = hough_candidates(small, sx, sy, rmin, rmax, max_candidates);
+  // The best circle of the region that differs from the paper, as one more candidate (first, so
+  // that it is always examined; the ranking after tracking decides).
+  const cv::Mat region = region_image(small);
+  if (!region.empty()) {
+    cv::Mat m;
+    cv::extractChannel(region, m, 0);
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(m, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    std::vector<cv::Point2d> pts;
+    for (const auto& c : contours) {
+      for (const auto& p : c) {
+        if (p.x > 0 && p.y > 0 && p.x < small.cols - 1 && p.y < small.rows - 1) pts.emplace_back(p.x, p.y);
+      }
+    }
+    const auto in = ransac_circle(pts, 1.5, 500);
+    if (in.size() >= 24) {
+      std::vector<cv::Point2d> sub;
+      for (int i : in) sub.push_back(pts[i]);
+      const Ellipse e = fit_circle_lsq(sub);
+      if (e.a >= rmin && e.a <= rmax) {
+        const cv::Point2d centre((e.cx + 0.5) * sx - 0.5, (e.cy + 0.5) * sy - 0.5);
+        out.insert(out.begin(), {centre, e.a * 0.5 * (sx + sy), out.empty() ? 1.0 : out.front().score});
+        if (static_cast<int>(out.size()) > max_candidates + 1) out.pop_back();
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace ss::calib::detail
