@@ -7,7 +7,7 @@ ss_add_module(NAME synth
 target_compile_options(ss_synth PRIVATE -ffp-contract=off)
 
 ss_add_test(synth
-  SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp
+  SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp test/speed_test.cpp
   DEPS ss::synth)
 
 if(TARGET ss_procedural AND TARGET ss_metrics)

@@ -53,7 +53,7 @@ ss::GBuffer make_target(int size) {
 void BM_Synthesize(benchmark::State& state) {
   const ss::StyleAtlas atlas = make_atlas();
   const ss::GBuffer gb = make_target(static_cast<int>(state.range(0)));
-  ss::synth::Options o;
+  ss::synth::Options o = ss::synth::preset("paper");  // the paper's targeted search
   o.threads = static_cast<int>(state.range(1));
   o.feature = state.range(2) ? ss::synth::Feature::Rgb : ss::synth::Feature::Luminance;
   double init_ms = 0, synth_ms = 0, sil_ms = 0;
@@ -87,7 +87,7 @@ BENCHMARK(BM_Synthesize)
 void BM_Init(benchmark::State& state) {
   const ss::StyleAtlas atlas = make_atlas();
   const ss::GBuffer gb = make_target(static_cast<int>(state.range(0)));
-  ss::synth::Options o;
+  ss::synth::Options o = ss::synth::preset("paper");
   o.search = ss::synth::Search::Envmap;
   for (auto _ : state) {
     const ss::synth::Result r = ss::synth::synthesize(atlas, gb, o);

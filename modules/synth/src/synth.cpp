@@ -1,6 +1,7 @@
 #include "ss/synth/synth.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <string_view>
 #include <atomic>
@@ -13,7 +14,19 @@
 #include <utility>
 
 #if defined(__x86_64__) || defined(__i386__)
+// GCC 12's AVX-512 intrinsics initialise their "undefined" operands from themselves, which
+// -Wuninitialized reports at the header's lines once inlined (GCC bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
+#pragma GCC diagnostic pop
+#endif
+
+#ifdef __linux__
+#include <climits>
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #endif
 
 #include "ss/core/cancel.hpp"
@@ -39,12 +52,20 @@ struct Plane {
   std::size_t row = 0;  // floats per padded row
   std::vector<float> data;
 
+  // Rows are rounded up to whole 64-byte lines (so that threads drawing neighbouring rows share
+  // no line but at its ends).
   Plane(int w_, int h_, int pad_, int C_, const float* fill)
-      : w(w_), h(h_), pad(pad_), C(C_), row(static_cast<std::size_t>(w_ + 2 * pad_) * C_) {
-    // Slack at the end: the luminance matcher reads up to 7 floats past a window row (lanes it
-    // then ignores), which at the last row would leave the array.
+      : w(w_), h(h_), pad(pad_), C(C_), row((static_cast<std::size_t>(w_ + 2 * pad_) * C_ + 15) / 16 * 16) {
+    // Slack at the end: the portable luminance lanes read up to 7 floats past a window row (lanes
+    // they then ignore), which at the last row would leave the array.
     data.resize(row * static_cast<std::size_t>(h + 2 * pad) + 8);
-    for (std::size_t i = 0; i < data.size(); ++i) data[i] = fill[i % C];
+    std::fill(data.begin(), data.end(), fill[0]);
+    if (C > 1) {
+      for (int y = 0; y < h + 2 * pad; ++y) {
+        float* r = data.data() + static_cast<std::size_t>(y) * row;
+        for (int x = 0; x < w + 2 * pad; ++x) std::copy_n(fill, C, r + static_cast<std::size_t>(x) * C);
+      }
+    }
   }
   float* at(int x, int y) {
     return data.data() + static_cast<std::size_t>(y + pad) * row + static_cast<std::size_t>(x + pad) * C;
@@ -77,79 +98,330 @@ void fill_plane(Plane& plane, const cv::Mat& rgb) {
 
 // ---- Vectorised luminance distances (x86: AVX-512F or AVX2, chosen at run time) ----
 //
-// Lanes are window candidates: one window row of up to 8 candidates per 8 lanes. Every lane
-// accumulates its candidate's sum in exactly the order of the definition (patch offsets
-// row-major, sum += w * (d * d), separate roundings: the module is built with
-// -ffp-contract=off so that no multiply-add is fused), so the distances are bit-identical to the
-// scalar ones and so is the choice. `a0` is the atlas at the window's top-left candidate minus the
-// patch half-size, `row` the plane's row stride, `nb` the output neighbourhood (P * P), `w` the
-// weights; `dist` receives window row dy's candidates at dist[8 * dy + dx].
-#if defined(__x86_64__) || defined(__i386__)
-#define SS_SYNTH_X86 1
-// Returns the chosen candidate as 8 * dy + dx (window row-major). `a0` is the atlas at the
-// window's top-left candidate minus the patch half-size, `o0` the output at the pixel minus the
-// patch half-size, `arow` / `orow` their row strides, `w` the P * P weights. The choice is the
-// definition's (the centre first, then strictly smaller distances in row-major order), which with
-// no NaN among the distances is: the minimum m; the centre if it scores m, else the first
-// candidate that scores m.
-template <int WIN>  // window rows, one 8-lane vector each (lanes dx >= WIN are ignored)
-__attribute__((target("avx2"))) int lum_best_avx2(const float* a0, std::size_t arow, const float* o0,
-                                                 std::size_t orow, const float* w, int P) {
-  __m256 acc[WIN];
-  for (int j = 0; j < WIN; ++j) acc[j] = _mm256_setzero_ps();
-  for (int r = 0; r < P; ++r) {
-    const float* ar = a0 + static_cast<std::size_t>(r) * arow;
-    const float* orr = o0 + static_cast<std::size_t>(r) * orow;
-    for (int i = 0; i < P; ++i, ++w) {
-      const __m256 wv = _mm256_broadcast_ss(w), vv = _mm256_broadcast_ss(orr + i);
-      for (int j = 0; j < WIN; ++j) {
-        const __m256 d = _mm256_sub_ps(_mm256_loadu_ps(ar + static_cast<std::size_t>(j) * arow + i), vv);
-        acc[j] = _mm256_add_ps(acc[j], _mm256_mul_ps(wv, _mm256_mul_ps(d, d)));
+// Lanes are window candidates. For a window of W x W candidates (W = 3, 5 or 7) a lane group holds
+// R = 16 / W whole window rows, lane l = (candidate row within the group) * W + column, so that the
+// G = ceil(W / R) groups hold the W * W candidates in row-major order: candidate k = (row * W +
+// column) is lane k % (R * W) of group k / (R * W). For W = 5: 15 candidates per group, 2 groups (the
+// old layout, one 8-lane vector per window row, needed 5 vectors and left 3 of 8 lanes idle).
+//
+// A candidate group reads, at patch tap (r, i), the atlas pixels of R * W different positions; the
+// LaneAtlas stores them next to each other: for every padded-plane position (x, y), 16 floats =
+// the plane at (x + l % W, y + l / W), l < R * W (then paper colour). So every group load is one
+// aligned 64-byte load. Every lane accumulates its candidate's sum in exactly the order of the
+// definition (patch offsets row-major, sum += w * (d * d), separate roundings: the module is built
+// with -ffp-contract=off so that no multiply-add is fused), so the distances are bit-identical to
+// the scalar ones and so is the choice: the minimum m; the centre if it scores m, else the first
+// candidate (row-major) that scores m; with no NaN among the distances that is the definition's
+// "centre first, replaced only when strictly closer".
+struct LaneAtlas {
+  static constexpr int kLanes = 16;
+  int W = 0, R = 0, G = 0;
+  int wp = 0, hp = 0;      // positions: the padded plane's size
+  std::size_t row = 0;     // floats per row of positions
+  std::vector<float> buf;  // with room to align `base` to 64 bytes
+  float* base = nullptr;
+
+  LaneAtlas() = default;
+  LaneAtlas(const Plane& p, int window, float fill) : W(window), R(kLanes / window), G((window + R - 1) / R) {
+    wp = p.w + 2 * p.pad;
+    hp = p.h + 2 * p.pad;
+    row = static_cast<std::size_t>(wp) * kLanes;
+    buf.resize(row * static_cast<std::size_t>(hp) + kLanes);
+    auto addr = reinterpret_cast<std::uintptr_t>(buf.data());
+    base = buf.data() + ((64 - addr % 64) % 64) / sizeof(float);
+    std::fill(buf.begin(), buf.end(), fill);
+    const float* src = p.data.data();  // padded plane, C = 1, row stride p.row
+    for (int y = 0; y < hp; ++y) {
+      for (int dy = 0; dy < R && y + dy < hp; ++dy) {
+        const float* s = src + static_cast<std::size_t>(y + dy) * p.row;
+        float* d = base + static_cast<std::size_t>(y) * row + static_cast<std::size_t>(dy) * W;
+        for (int x = 0; x < wp; ++x, d += kLanes) {
+          const int n = std::min(W, wp - x);
+          for (int dx = 0; dx < n; ++dx) d[dx] = s[x + dx];
+        }
       }
     }
   }
+  // Position (x, y) in image coordinates of the plane (x, y >= -pad).
+  const float* at(int x, int y, int pad) const {
+    return base + static_cast<std::size_t>(y + pad) * row + static_cast<std::size_t>(x + pad) * kLanes;
+  }
+};
+
+// Kernel arguments: `l0` = the LaneAtlas at the window's top-left candidate minus the patch
+// half-size, `lrow` its row stride; `o0` = the output plane at the pixel minus the patch half-size,
+// `orow` its row stride; `w` the P * P weights. Returns the chosen candidate k = row * W + column.
+// kEarly: the centre's group is summed first; every other group stops as soon as all its
+// candidates' partial sums exceed the best distance of the centre's group (sums of non-negative
+// terms never decrease, so such a candidate cannot score the minimum; the choice is unchanged).
+using LumBestFn = int (*)(const float*, std::size_t, const float*, std::size_t, const float*, int);
+
+template <int W>
+struct LaneShape {
+  static constexpr int R = LaneAtlas::kLanes / W, G = (W + R - 1) / R, K = W * W;
+  static constexpr int KC = (W / 2) * W + W / 2, GC = KC / (R * W), LC = KC % (R * W);
+  static constexpr int valid(int g) { return std::min(R * W, K - g * R * W); }  // lanes of group g
+};
+
+#if defined(__x86_64__) || defined(__i386__)
+#define SS_SYNTH_X86 1
+#define SS_AVX512 __attribute__((target("avx512f"), always_inline)) inline
+#define SS_AVX2 __attribute__((target("avx2"), always_inline)) inline
+
+SS_AVX2 float hmin_avx2(__m256 v) {
+  v = _mm256_min_ps(v, _mm256_permute2f128_ps(v, v, 1));
+  v = _mm256_min_ps(v, _mm256_shuffle_ps(v, v, 0x4E));
+  v = _mm256_min_ps(v, _mm256_shuffle_ps(v, v, 0xB1));
+  return _mm256_cvtss_f32(v);
+}
+
+// The minimum of v's lanes in `mask` (the others count as +inf).
+SS_AVX512 float hmin512(__mmask16 mask, __m512 v) {
+  v = _mm512_mask_blend_ps(mask, _mm512_set1_ps(std::numeric_limits<float>::infinity()), v);
+  v = _mm512_min_ps(v, _mm512_shuffle_f32x4(v, v, 0x4E));  // the two 256-bit halves swapped
+  return hmin_avx2(_mm512_castps512_ps256(v));
+}
+
+template <int W>
+constexpr __mmask16 lane_mask(int g) {
+  return static_cast<__mmask16>((1u << LaneShape<W>::valid(g)) - 1u);
+}
+
+// Group g's sums over patch rows [r0, r1) added to `a`.
+template <int W>
+SS_AVX512 __m512 group512(__m512 a, int g, int r0, int r1, const float* l0, std::size_t lrow, const float* o0,
+                          std::size_t orow, const float* w, int P) {
+  const float* lg = l0 + static_cast<std::size_t>(g * LaneShape<W>::R) * lrow;
+  for (int r = r0; r < r1; ++r) {
+    const float* lr = lg + static_cast<std::size_t>(r) * lrow;
+    const float* orr = o0 + static_cast<std::size_t>(r) * orow;
+    for (int i = 0; i < P; ++i) {
+      const __m512 d = _mm512_sub_ps(_mm512_load_ps(lr + 16 * i), _mm512_set1_ps(orr[i]));
+      a = _mm512_add_ps(a, _mm512_mul_ps(_mm512_set1_ps(w[r * P + i]), _mm512_mul_ps(d, d)));
+    }
+  }
+  return a;
+}
+
+template <int W, bool kEarly>
+__attribute__((target("avx512f"))) int lum_best_avx512(const float* l0, std::size_t lrow, const float* o0,
+                                                       std::size_t orow, const float* w, int P) {
+  using S = LaneShape<W>;
+  constexpr int G = S::G, R = S::R;
+  const float kInf = std::numeric_limits<float>::infinity();
+  __m512 acc[G];
+  for (int g = 0; g < G; ++g) acc[g] = _mm512_setzero_ps();
+  if constexpr (!kEarly || G == 1) {
+    for (int r = 0; r < P; ++r) {
+      const float* lr = l0 + static_cast<std::size_t>(r) * lrow;
+      const float* orr = o0 + static_cast<std::size_t>(r) * orow;
+      for (int i = 0; i < P; ++i) {
+        const __m512 wv = _mm512_set1_ps(w[r * P + i]), vv = _mm512_set1_ps(orr[i]);
+        for (int g = 0; g < G; ++g) {
+          const __m512 d =
+              _mm512_sub_ps(_mm512_load_ps(lr + static_cast<std::size_t>(g * R) * lrow + 16 * i), vv);
+          acc[g] = _mm512_add_ps(acc[g], _mm512_mul_ps(wv, _mm512_mul_ps(d, d)));
+        }
+      }
+    }
+  } else {
+    acc[S::GC] = group512<W>(acc[S::GC], S::GC, 0, P, l0, lrow, o0, orow, w, P);
+    const __m512 bv = _mm512_set1_ps(hmin512(lane_mask<W>(S::GC), acc[S::GC]));
+    for (int g = 0; g < G; ++g) {
+      if (g == S::GC) continue;
+      for (int r = 0; r < P; ++r) {
+        acc[g] = group512<W>(acc[g], g, r, r + 1, l0, lrow, o0, orow, w, P);
+        if (_mm512_mask_cmp_ps_mask(lane_mask<W>(g), acc[g], bv, _CMP_GT_OQ) == lane_mask<W>(g)) {
+          acc[g] = _mm512_set1_ps(kInf);  // every candidate of the group already above the bound
+          break;
+        }
+      }
+    }
+  }
+  float m = kInf;
+  for (int g = 0; g < G; ++g) m = std::min(m, hmin512(lane_mask<W>(g), acc[g]));
+  const __m512 mv = _mm512_set1_ps(m);
+  if (_mm512_mask_cmp_ps_mask(lane_mask<W>(S::GC), acc[S::GC], mv, _CMP_EQ_OQ) & (1u << S::LC)) return S::KC;
+  for (int g = 0; g < G; ++g) {
+    const unsigned eq = _mm512_mask_cmp_ps_mask(lane_mask<W>(g), acc[g], mv, _CMP_EQ_OQ);
+    if (eq) return g * R * W + __builtin_ctz(eq);
+  }
+  return S::KC;  // not reached: some candidate scores the minimum
+}
+
+// The same with 8-lane vectors: every group is two halves h = 2 g, 2 g + 1 (lanes 0-7, 8-15); a
+// half without candidates is skipped.
+template <int W>
+constexpr int half_lanes(int h) {
+  return std::clamp(LaneShape<W>::valid(h / 2) - 8 * (h % 2), 0, 8);
+}
+
+
+SS_AVX2 __m256 valid_avx2(int lanes) {
+  return _mm256_castsi256_ps(
+      _mm256_cmpgt_epi32(_mm256_set1_epi32(lanes), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+}
+
+// Group g's sums (both halves) over patch rows [r0, r1).
+template <int W>
+SS_AVX2 void group256(__m256* acc, int g, int r0, int r1, const float* l0, std::size_t lrow, const float* o0,
+                      std::size_t orow, const float* w, int P) {
+  const float* lg = l0 + static_cast<std::size_t>(g * LaneShape<W>::R) * lrow;
+  const bool second = half_lanes<W>(2 * g + 1) > 0;
+  for (int r = r0; r < r1; ++r) {
+    const float* lr = lg + static_cast<std::size_t>(r) * lrow;
+    const float* orr = o0 + static_cast<std::size_t>(r) * orow;
+    for (int i = 0; i < P; ++i) {
+      const __m256 wv = _mm256_broadcast_ss(w + r * P + i), vv = _mm256_broadcast_ss(orr + i);
+      const __m256 d0 = _mm256_sub_ps(_mm256_load_ps(lr + 16 * i), vv);
+      acc[0] = _mm256_add_ps(acc[0], _mm256_mul_ps(wv, _mm256_mul_ps(d0, d0)));
+      if (second) {
+        const __m256 d1 = _mm256_sub_ps(_mm256_load_ps(lr + 16 * i + 8), vv);
+        acc[1] = _mm256_add_ps(acc[1], _mm256_mul_ps(wv, _mm256_mul_ps(d1, d1)));
+      }
+    }
+  }
+}
+
+template <int W, bool kEarly>
+__attribute__((target("avx2"))) int lum_best_avx2(const float* l0, std::size_t lrow, const float* o0,
+                                                 std::size_t orow, const float* w, int P) {
+  using S = LaneShape<W>;
+  constexpr int G = S::G, R = S::R, H = 2 * G;
   const __m256 inf = _mm256_set1_ps(std::numeric_limits<float>::infinity());
-  const __m256 valid = _mm256_castsi256_ps(
-      _mm256_cmpgt_epi32(_mm256_set1_epi32(WIN), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
-  __m256 m = inf;
-  for (int j = 0; j < WIN; ++j) {
-    acc[j] = _mm256_blendv_ps(inf, acc[j], valid);
-    m = _mm256_min_ps(m, acc[j]);
+  __m256 acc[H];
+  for (int h = 0; h < H; ++h) acc[h] = _mm256_setzero_ps();
+  if constexpr (!kEarly || G == 1) {
+    for (int r = 0; r < P; ++r) {
+      const float* lr = l0 + static_cast<std::size_t>(r) * lrow;
+      const float* orr = o0 + static_cast<std::size_t>(r) * orow;
+      for (int i = 0; i < P; ++i) {
+        const __m256 wv = _mm256_broadcast_ss(w + r * P + i), vv = _mm256_broadcast_ss(orr + i);
+        for (int h = 0; h < H; ++h) {
+          if (half_lanes<W>(h) == 0) continue;
+          const float* p = lr + static_cast<std::size_t>((h / 2) * R) * lrow + 16 * i + 8 * (h % 2);
+          const __m256 d = _mm256_sub_ps(_mm256_load_ps(p), vv);
+          acc[h] = _mm256_add_ps(acc[h], _mm256_mul_ps(wv, _mm256_mul_ps(d, d)));
+        }
+      }
+    }
+  } else {
+    group256<W>(acc + 2 * S::GC, S::GC, 0, P, l0, lrow, o0, orow, w, P);
+    float bound = hmin_avx2(_mm256_blendv_ps(inf, acc[2 * S::GC], valid_avx2(half_lanes<W>(2 * S::GC))));
+    if (half_lanes<W>(2 * S::GC + 1) > 0) {
+      bound = std::min(bound, hmin_avx2(_mm256_blendv_ps(inf, acc[2 * S::GC + 1],
+                                                         valid_avx2(half_lanes<W>(2 * S::GC + 1)))));
+    }
+    const __m256 bv = _mm256_set1_ps(bound);
+    for (int g = 0; g < G; ++g) {
+      if (g == S::GC) continue;
+      for (int r = 0; r < P; ++r) {
+        group256<W>(acc + 2 * g, g, r, r + 1, l0, lrow, o0, orow, w, P);
+        bool above = true;
+        for (int h = 2 * g; h < 2 * g + 2; ++h) {
+          const int n = half_lanes<W>(h);
+          if (n == 0) continue;
+          const int gt = _mm256_movemask_ps(_mm256_cmp_ps(acc[h], bv, _CMP_GT_OQ));
+          above = above && (gt & ((1 << n) - 1)) == (1 << n) - 1;
+        }
+        if (above) {  // every candidate of the group already above the bound
+          acc[2 * g] = acc[2 * g + 1] = inf;
+          break;
+        }
+      }
+    }
   }
-  m = _mm256_min_ps(m, _mm256_permute2f128_ps(m, m, 1));
-  m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, 0x4E));
-  m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, 0xB1));
-  constexpr int h = WIN / 2;
-  if (_mm256_movemask_ps(_mm256_cmp_ps(acc[h], m, _CMP_EQ_OQ)) & (1 << h)) return 8 * h + h;
-  for (int j = 0; j < WIN; ++j) {
-    const int eq = _mm256_movemask_ps(_mm256_cmp_ps(acc[j], m, _CMP_EQ_OQ));
-    if (eq) return 8 * j + __builtin_ctz(static_cast<unsigned>(eq));
+  __m256 mv = inf;
+  for (int h = 0; h < H; ++h) {
+    if (half_lanes<W>(h) == 0) continue;
+    acc[h] = _mm256_blendv_ps(inf, acc[h], valid_avx2(half_lanes<W>(h)));
+    mv = _mm256_min_ps(mv, acc[h]);
   }
-  return 8 * h + h;  // not reached: some candidate scores the minimum
+  mv = _mm256_set1_ps(hmin_avx2(mv));
+  constexpr int hc = 2 * S::GC + S::LC / 8;
+  if (_mm256_movemask_ps(_mm256_cmp_ps(acc[hc], mv, _CMP_EQ_OQ)) & (1 << (S::LC % 8))) return S::KC;
+  for (int h = 0; h < H; ++h) {
+    if (half_lanes<W>(h) == 0) continue;
+    const int eq = _mm256_movemask_ps(_mm256_cmp_ps(acc[h], mv, _CMP_EQ_OQ));
+    if (eq) return (h / 2) * R * W + 8 * (h % 2) + __builtin_ctz(static_cast<unsigned>(eq));
+  }
+  return S::KC;  // not reached
 }
 #endif
 
-using LumBestFn = int (*)(const float*, std::size_t, const float*, std::size_t, const float*, int);
+// Which matcher runs: the best this CPU has, or what SS_SYNTH_SIMD names ("scalar" = the portable
+// lane code, "avx2", "avx512"; a name the CPU cannot run falls back to the next lower one).
+// SS_SYNTH_EARLY=0/1 chooses the vector kernels without/with early termination (default: see
+// kEarlyDefault and the README's measurement).
+enum class Simd { Scalar, Avx2, Avx512 };
 
-// The vectorised luminance matcher for a window of `win` (odd) candidates per side when this CPU
-// has AVX2, else nullptr (then the portable lane code runs, with the same result).
-// SS_SYNTH_SIMD=scalar in the environment forces the portable code (to benchmark and test it).
-LumBestFn pick_lum_kernel(int win) {
-#ifdef SS_SYNTH_X86
+Simd pick_simd() {
   const char* force = std::getenv("SS_SYNTH_SIMD");
-  if (win > 7 || (force && std::string_view(force) == "scalar")) return nullptr;
-  if (__builtin_cpu_supports("avx2")) {
+  const std::string_view f = force ? force : "";
+#ifdef SS_SYNTH_X86
+  if (f == "scalar") return Simd::Scalar;
+  if (f != "avx2" && __builtin_cpu_supports("avx512f")) return Simd::Avx512;
+  if (__builtin_cpu_supports("avx2")) return Simd::Avx2;
+#endif
+  return Simd::Scalar;
+}
+
+template <bool kEarly>
+LumBestFn lum_kernel_for([[maybe_unused]] Simd simd, [[maybe_unused]] int win) {
+#ifdef SS_SYNTH_X86
+  if (simd == Simd::Avx512) {
     switch (win) {
-      case 1: return &lum_best_avx2<1>;
-      case 3: return &lum_best_avx2<3>;
-      case 5: return &lum_best_avx2<5>;
-      default: return &lum_best_avx2<7>;
+      case 3: return &lum_best_avx512<3, kEarly>;
+      case 5: return &lum_best_avx512<5, kEarly>;
+      case 7: return &lum_best_avx512<7, kEarly>;
+      default: return nullptr;
     }
   }
-#else
-  (void)win;
+  if (simd == Simd::Avx2) {
+    switch (win) {
+      case 3: return &lum_best_avx2<3, kEarly>;
+      case 5: return &lum_best_avx2<5, kEarly>;
+      case 7: return &lum_best_avx2<7, kEarly>;
+      default: return nullptr;
+    }
+  }
 #endif
   return nullptr;
+}
+
+constexpr bool kEarlyDefault = false;
+
+// The vectorised luminance matcher for a window of `win` (odd) candidates per side, or nullptr
+// (then the portable lane code runs, with the same result): windows 3, 5 and 7 on AVX2 or AVX-512F.
+LumBestFn pick_lum_kernel(int win) {
+  const Simd simd = pick_simd();
+  const char* e = std::getenv("SS_SYNTH_EARLY");
+  const bool early = e ? std::string_view(e) == "1" : kEarlyDefault;
+  return early ? lum_kernel_for<true>(simd, win) : lum_kernel_for<false>(simd, win);
+}
+
+inline void cpu_relax() {
+#ifdef SS_SYNTH_X86
+  _mm_pause();
+#endif
+}
+
+// Sleep while `a` holds `v` (or until woken); wake every thread sleeping on `a`. Linux futexes;
+// elsewhere a yield.
+void sleep_while(std::atomic<int>& a, int v) {
+#ifdef __linux__
+  static_assert(sizeof(std::atomic<int>) == sizeof(int));
+  syscall(SYS_futex, reinterpret_cast<int*>(&a), FUTEX_WAIT_PRIVATE, v, nullptr, nullptr, 0);
+#else
+  (void)a;
+  (void)v;
+  std::this_thread::yield();
+#endif
+}
+void wake_all([[maybe_unused]] std::atomic<int>& a) {
+#ifdef __linux__
+  syscall(SYS_futex, reinterpret_cast<int*>(&a), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
+#endif
 }
 
 // std::lround (half away from zero) without the library call: the fraction v - trunc(v) is exact.
@@ -172,6 +444,11 @@ class Matcher {
   Matcher(const Plane& atlas, const Plane& out, int patch, int window, std::vector<float> weights)
       : atlas_(atlas), out_(out), P_(patch), ph_(patch / 2), wh_(window / 2), w_(std::move(weights)),
         lum_kernel_(C == 1 ? pick_lum_kernel(window) : nullptr) {}
+
+  // Once the atlas plane holds the atlas: its copy in the vector kernels' layout.
+  void prepare(float fill) {
+    if (lum_kernel_) lanes_ = LaneAtlas(atlas_, 2 * wh_ + 1, fill);
+  }
 
   // Best atlas pixel for output pixel (qx, qy), window centred at atlas pixel (cx, cy) (already
   // clamped so that the window lies inside the atlas). `nb` is scratch of scratch_size() floats.
@@ -211,9 +488,10 @@ class Matcher {
  private:
   // The run-time chosen kernel reads the atlas and output planes in place.
   cv::Point best_by_kernel(int qx, int qy, int cx, int cy) const {
-    const int k = lum_kernel_(atlas_.at(cx - wh_ - ph_, cy - wh_ - ph_), atlas_.row, out_.at(qx - ph_, qy - ph_),
+    const int k = lum_kernel_(lanes_.at(cx - wh_ - ph_, cy - wh_ - ph_, ph_), lanes_.row, out_.at(qx - ph_, qy - ph_),
                               out_.row, w_.data(), P_);
-    return {cx - wh_ + k % 8, cy - wh_ + k / 8};
+    const int win = 2 * wh_ + 1;
+    return {cx - wh_ + k % win, cy - wh_ + k / win};
   }
 
   // Luminance: the distances of all window candidates, kLanes neighbouring candidates of a window
@@ -279,6 +557,7 @@ class Matcher {
   int P_, ph_, wh_;
   std::vector<float> w_;  // patch weights, row-major
   LumBestFn lum_kernel_;  // vectorised luminance matcher, or nullptr
+  LaneAtlas lanes_;       // the atlas in the vector kernels' layout (with lum_kernel_ only)
 };
 
 std::vector<float> patch_weights(const Options& o) {
@@ -322,6 +601,7 @@ struct Run {
         scale(opt.inset * a.radius) {
     fill_plane<C>(apl, a.rgb);
     fill_plane<C>(opl, rgb);
+    matcher.prepare(bg[0]);
   }
 
   cv::Point clamp_centre(cv::Point2d p) const {
@@ -333,10 +613,9 @@ struct Run {
   void draw(int x, int y, cv::Point2d start, float* nb) {
     const cv::Point c = clamp_centre(start);
     const cv::Point b = matcher.best(x, y, c.x, c.y, nb);
-    const cv::Vec3b& p = atlas.rgb.at<cv::Vec3b>(b.y, b.x);
-    rgb.at<cv::Vec3b>(y, x) = p;
+    rgb.at<cv::Vec3b>(y, x) = atlas.rgb.at<cv::Vec3b>(b.y, b.x);
     source.at<cv::Vec2i>(y, x) = {b.x, b.y};
-    feature_of<C>(p, opl.at(x, y));
+    std::copy_n(apl.at(b.x, b.y), C, opl.at(x, y));  // the feature of the pixel just copied
   }
 
   // atlas.normal_to_pixel(n, inset), inlined: the same double arithmetic.
@@ -393,30 +672,62 @@ struct Run {
 
   // Scan-line order on several threads with exactly the sequential result: row y may draw column x
   // once row y-1 has finished column x + patch/2, so every pixel sees the rows above finished and
-  // the rows below untouched over its whole neighbourhood, as in the sequential sweep.
+  // the rows below untouched over its whole neighbourhood, as in the sequential sweep. Rows go to
+  // the threads in turn. To keep the threads from fighting over cache lines, each row's progress
+  // counter has a line of its own and is published every kStep columns, and a row waits until the
+  // row above is kLag columns further ahead than it must be (so that it reads output lines the
+  // other thread has finished writing). A waiting thread spins briefly, then sleeps until the row
+  // above publishes (so that on a busy machine it gives its core away instead of spinning).
+  static constexpr int kStep = 16, kLag = 32, kSpins = 256, kWakeAhead = 128;
+  struct alignas(64) Progress {
+    std::atomic<int> x{0};                      // columns finished
+    std::atomic<int> wake_at{INT_MAX};          // the sleeping reader's wake-up column, if any
+    void publish(int v) {
+      x.store(v, std::memory_order_seq_cst);
+      if (v >= wake_at.load(std::memory_order_seq_cst) && wake_at.exchange(INT_MAX) != INT_MAX) wake_all(x);
+    }
+    // Returns once x >= need (the reader of the row below is the only one who waits on x). Spins
+    // briefly; then sleeps until x reaches `later` >= need, so that a thread that fell asleep on
+    // a busy machine wakes with a batch of work instead of once per published step.
+    int wait_for(int need, int later) {
+      int v = x.load(std::memory_order_acquire);
+      for (int spins = 0; v < need && spins < kSpins; ++spins) {
+        cpu_relax();
+        v = x.load(std::memory_order_acquire);
+      }
+      if (v >= need) return v;
+      wake_at.store(later, std::memory_order_seq_cst);
+      for (v = x.load(std::memory_order_seq_cst); v < later; v = x.load(std::memory_order_seq_cst)) {
+        sleep_while(x, v);
+      }
+      return v;  // publish() has reset wake_at
+    }
+  };
+
   void sweep_wavefront(int T) {
     const int W = gb.mask.cols, H = gb.mask.rows, ph = o.patch / 2;
-    std::vector<std::atomic<int>> done(static_cast<std::size_t>(H));
-    for (auto& d : done) d.store(0, std::memory_order_relaxed);
+    std::vector<Progress> done(static_cast<std::size_t>(H));
     std::atomic<bool> stop{false};
     auto worker = [&](int t) {
       std::vector<float> nb(matcher.scratch_size());
       for (int y = t; y < H; y += T) {
+        Progress& mine = done[static_cast<std::size_t>(y)];
         if (cancelled()) stop.store(true);
-        if (stop.load(std::memory_order_relaxed)) return;
+        if (stop.load(std::memory_order_relaxed)) {
+          mine.publish(W);  // release the row below (its work is discarded)
+          return;
+        }
         const auto* m = gb.mask.ptr<std::uint8_t>(y);
         int above = y == 0 ? W : 0;
-        for (int x = 0; x < W; ++x) {
-          const int need = std::min(W, x + ph + 1);
-          int spins = 0;
-          while (above < need) {
-            above = done[static_cast<std::size_t>(y - 1)].load(std::memory_order_acquire);
-            if (above >= need) break;
-            if (stop.load(std::memory_order_relaxed)) return;
-            if (++spins > 64) std::this_thread::yield();
+        for (int x0 = 0; x0 < W; x0 += kStep) {
+          const int x1 = std::min(W, x0 + kStep);
+          // Columns x0 .. x1-1 need the row above finished up to x1 - 1 + ph; ask for kLag more.
+          const int need = std::min(W, x1 + ph + kLag);
+          if (above < need) above = done[static_cast<std::size_t>(y - 1)].wait_for(need, std::min(W, need + kWakeAhead));
+          for (int x = x0; x < x1; ++x) {
+            if (m[x]) draw_object(x, y, nb.data());
           }
-          if (m[x]) draw_object(x, y, nb.data());
-          done[static_cast<std::size_t>(y)].store(x + 1, std::memory_order_release);
+          mine.publish(x1);
         }
       }
     };
