@@ -168,6 +168,15 @@ struct LaneShape {
 #define SS_AVX512 __attribute__((target("avx512f"), always_inline)) inline
 #define SS_AVX2 __attribute__((target("avx2"), always_inline)) inline
 
+// The choice among the candidates scoring the minimum (bit k of eq, row-major, not all zero): the
+// centre if it is one of them, else the first. Branch-free: which it is varies from pixel to pixel.
+template <int W>
+inline int pick_first_or_centre(std::uint64_t eq) {
+  constexpr int kc = LaneShape<W>::KC;
+  const int first = __builtin_ctzll(eq);
+  return (eq >> kc) & 1u ? kc : first;
+}
+
 SS_AVX2 float hmin_avx2(__m256 v) {
   v = _mm256_min_ps(v, _mm256_permute2f128_ps(v, v, 1));
   v = _mm256_min_ps(v, _mm256_shuffle_ps(v, v, 0x4E));
@@ -203,9 +212,10 @@ SS_AVX512 __m512 group512(__m512 a, int g, int r0, int r1, const float* l0, std:
   return a;
 }
 
-template <int W, bool kEarly>
+template <int W, bool kEarly, int PT>
 __attribute__((target("avx512f"))) int lum_best_avx512(const float* l0, std::size_t lrow, const float* o0,
-                                                       std::size_t orow, const float* w, int P) {
+                                                       std::size_t orow, const float* w, int P_) {
+  const int P = PT > 0 ? PT : P_;  // PT > 0: the patch size known at compile time
   using S = LaneShape<W>;
   constexpr int G = S::G, R = S::R;
   const float kInf = std::numeric_limits<float>::infinity();
@@ -241,12 +251,11 @@ __attribute__((target("avx512f"))) int lum_best_avx512(const float* l0, std::siz
   float m = kInf;
   for (int g = 0; g < G; ++g) m = std::min(m, hmin512(lane_mask<W>(g), acc[g]));
   const __m512 mv = _mm512_set1_ps(m);
-  if (_mm512_mask_cmp_ps_mask(lane_mask<W>(S::GC), acc[S::GC], mv, _CMP_EQ_OQ) & (1u << S::LC)) return S::KC;
+  std::uint64_t eq = 0;  // bit k: candidate k scores the minimum (some candidate does)
   for (int g = 0; g < G; ++g) {
-    const unsigned eq = _mm512_mask_cmp_ps_mask(lane_mask<W>(g), acc[g], mv, _CMP_EQ_OQ);
-    if (eq) return g * R * W + __builtin_ctz(eq);
+    eq |= std::uint64_t{_mm512_mask_cmp_ps_mask(lane_mask<W>(g), acc[g], mv, _CMP_EQ_OQ)} << (g * R * W);
   }
-  return S::KC;  // not reached: some candidate scores the minimum
+  return pick_first_or_centre<W>(eq);
 }
 
 // The same with 8-lane vectors: every group is two halves h = 2 g, 2 g + 1 (lanes 0-7, 8-15); a
@@ -283,9 +292,10 @@ SS_AVX2 void group256(__m256* acc, int g, int r0, int r1, const float* l0, std::
   }
 }
 
-template <int W, bool kEarly>
+template <int W, bool kEarly, int PT>
 __attribute__((target("avx2"))) int lum_best_avx2(const float* l0, std::size_t lrow, const float* o0,
-                                                 std::size_t orow, const float* w, int P) {
+                                                 std::size_t orow, const float* w, int P_) {
+  const int P = PT > 0 ? PT : P_;  // PT > 0: the patch size known at compile time
   using S = LaneShape<W>;
   constexpr int G = S::G, R = S::R, H = 2 * G;
   const __m256 inf = _mm256_set1_ps(std::numeric_limits<float>::infinity());
@@ -338,14 +348,13 @@ __attribute__((target("avx2"))) int lum_best_avx2(const float* l0, std::size_t l
     mv = _mm256_min_ps(mv, acc[h]);
   }
   mv = _mm256_set1_ps(hmin_avx2(mv));
-  constexpr int hc = 2 * S::GC + S::LC / 8;
-  if (_mm256_movemask_ps(_mm256_cmp_ps(acc[hc], mv, _CMP_EQ_OQ)) & (1 << (S::LC % 8))) return S::KC;
+  std::uint64_t eq = 0;  // bit k: candidate k scores the minimum (lanes without one hold +inf)
   for (int h = 0; h < H; ++h) {
     if (half_lanes<W>(h) == 0) continue;
-    const int eq = _mm256_movemask_ps(_mm256_cmp_ps(acc[h], mv, _CMP_EQ_OQ));
-    if (eq) return (h / 2) * R * W + 8 * (h % 2) + __builtin_ctz(static_cast<unsigned>(eq));
+    const auto bits = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(acc[h], mv, _CMP_EQ_OQ)));
+    eq |= std::uint64_t{bits} << ((h / 2) * R * W + 8 * (h % 2));
   }
-  return S::KC;  // not reached
+  return pick_first_or_centre<W>(eq);
 }
 #endif
 
@@ -366,22 +375,24 @@ Simd pick_simd() {
   return Simd::Scalar;
 }
 
+// The paper's 5 x 5 patch gets kernels with the patch size known at compile time (unrolled).
 template <bool kEarly>
-LumBestFn lum_kernel_for([[maybe_unused]] Simd simd, [[maybe_unused]] int win) {
+LumBestFn lum_kernel_for([[maybe_unused]] Simd simd, [[maybe_unused]] int win, [[maybe_unused]] int patch) {
 #ifdef SS_SYNTH_X86
+  const bool p5 = patch == 5;
   if (simd == Simd::Avx512) {
     switch (win) {
-      case 3: return &lum_best_avx512<3, kEarly>;
-      case 5: return &lum_best_avx512<5, kEarly>;
-      case 7: return &lum_best_avx512<7, kEarly>;
+      case 3: return p5 ? &lum_best_avx512<3, kEarly, 5> : &lum_best_avx512<3, kEarly, 0>;
+      case 5: return p5 ? &lum_best_avx512<5, kEarly, 5> : &lum_best_avx512<5, kEarly, 0>;
+      case 7: return p5 ? &lum_best_avx512<7, kEarly, 5> : &lum_best_avx512<7, kEarly, 0>;
       default: return nullptr;
     }
   }
   if (simd == Simd::Avx2) {
     switch (win) {
-      case 3: return &lum_best_avx2<3, kEarly>;
-      case 5: return &lum_best_avx2<5, kEarly>;
-      case 7: return &lum_best_avx2<7, kEarly>;
+      case 3: return p5 ? &lum_best_avx2<3, kEarly, 5> : &lum_best_avx2<3, kEarly, 0>;
+      case 5: return p5 ? &lum_best_avx2<5, kEarly, 5> : &lum_best_avx2<5, kEarly, 0>;
+      case 7: return p5 ? &lum_best_avx2<7, kEarly, 5> : &lum_best_avx2<7, kEarly, 0>;
       default: return nullptr;
     }
   }
@@ -393,11 +404,11 @@ constexpr bool kEarlyDefault = false;
 
 // The vectorised luminance matcher for a window of `win` (odd) candidates per side, or nullptr
 // (then the portable lane code runs, with the same result): windows 3, 5 and 7 on AVX2 or AVX-512F.
-LumBestFn pick_lum_kernel(int win) {
+LumBestFn pick_lum_kernel(int win, int patch) {
   const Simd simd = pick_simd();
   const char* e = std::getenv("SS_SYNTH_EARLY");
   const bool early = e ? std::string_view(e) == "1" : kEarlyDefault;
-  return early ? lum_kernel_for<true>(simd, win) : lum_kernel_for<false>(simd, win);
+  return early ? lum_kernel_for<true>(simd, win, patch) : lum_kernel_for<false>(simd, win, patch);
 }
 
 inline void cpu_relax() {
@@ -427,14 +438,9 @@ void wake_all([[maybe_unused]] std::atomic<int>& a) {
 // std::lround (half away from zero) without the library call: the fraction v - trunc(v) is exact.
 inline long round_half_away(double v) {
   if (!(std::fabs(v) < 1e15)) return std::lround(v);
-  long i = static_cast<long>(v);
+  const long i = static_cast<long>(v);
   const double f = v - static_cast<double>(i);
-  if (f >= 0.5) {
-    ++i;
-  } else if (f <= -0.5) {
-    --i;
-  }
-  return i;
+  return i + static_cast<long>(f >= 0.5) - static_cast<long>(f <= -0.5);  // no branch on the fraction
 }
 
 // BESTMATCH over a padded atlas plane, against the current output plane.
@@ -443,11 +449,14 @@ class Matcher {
  public:
   Matcher(const Plane& atlas, const Plane& out, int patch, int window, std::vector<float> weights)
       : atlas_(atlas), out_(out), P_(patch), ph_(patch / 2), wh_(window / 2), w_(std::move(weights)),
-        lum_kernel_(C == 1 ? pick_lum_kernel(window) : nullptr) {}
+        lum_kernel_(C == 1 ? pick_lum_kernel(window, patch) : nullptr) {}
 
   // Once the atlas plane holds the atlas: its copy in the vector kernels' layout.
   void prepare(float fill) {
-    if (lum_kernel_) lanes_ = LaneAtlas(atlas_, 2 * wh_ + 1, fill);
+    if (!lum_kernel_) return;
+    const int win = 2 * wh_ + 1;
+    lanes_ = LaneAtlas(atlas_, win, fill);
+    for (int k = 0; k < win * win; ++k) koff_.emplace_back(k % win, k / win);
   }
 
   // Best atlas pixel for output pixel (qx, qy), window centred at atlas pixel (cx, cy) (already
@@ -490,8 +499,7 @@ class Matcher {
   cv::Point best_by_kernel(int qx, int qy, int cx, int cy) const {
     const int k = lum_kernel_(lanes_.at(cx - wh_ - ph_, cy - wh_ - ph_, ph_), lanes_.row, out_.at(qx - ph_, qy - ph_),
                               out_.row, w_.data(), P_);
-    const int win = 2 * wh_ + 1;
-    return {cx - wh_ + k % win, cy - wh_ + k / win};
+    return {cx - wh_ + koff_[static_cast<std::size_t>(k)].x, cy - wh_ + koff_[static_cast<std::size_t>(k)].y};
   }
 
   // Luminance: the distances of all window candidates, kLanes neighbouring candidates of a window
@@ -558,6 +566,7 @@ class Matcher {
   std::vector<float> w_;  // patch weights, row-major
   LumBestFn lum_kernel_;  // vectorised luminance matcher, or nullptr
   LaneAtlas lanes_;       // the atlas in the vector kernels' layout (with lum_kernel_ only)
+  std::vector<cv::Point> koff_;  // candidate k's (column, row) in the window
 };
 
 std::vector<float> patch_weights(const Options& o) {
