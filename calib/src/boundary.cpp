@@ -20,9 +20,12 @@ Ellipse WorkImage::to_work(const Ellipse& e) const {
   return {c.x, c.y, e.a / factor, e.b / factor, e.angle_deg};
 }
 
-WorkImage make_work_image(const cv::Mat& rgb8, cv::Point2d center, double radius) {
+int fine_factor(double radius) { return std::max(1, static_cast<int>(std::floor(radius / 320.0))); }
+int coarse_factor(double radius) { return std::max(fine_factor(radius), static_cast<int>(std::floor(radius / 240.0))); }
+
+WorkImage make_work_image(const cv::Mat& rgb8, cv::Point2d center, double radius, int factor, bool coarse) {
   WorkImage w;
-  w.factor = std::max(1, static_cast<int>(std::floor(radius / 320.0)));
+  w.factor = std::max(1, factor);
   const int k = w.factor;
   const double half = 1.5 * radius + 8 * k;
   int x0 = static_cast<int>(std::floor((center.x - half) / k)), y0 = static_cast<int>(std::floor((center.y - half) / k));
@@ -40,9 +43,13 @@ WorkImage make_work_image(const cv::Mat& rgb8, cv::Point2d center, double radius
     small = crop;
   }
   w.small8 = small;
-  cv::Mat f;
-  small.convertTo(f, CV_32FC3);
-  cv::GaussianBlur(f, w.coarse, cv::Size(0, 0), std::clamp(radius / k / 60.0, 1.5, 4.0));
+  if (!coarse) return w;
+  // Blurred in 8 bits (OpenCV's fixed-point path, several times faster than in float on a large
+  // photo's crop), then floats: the coarse passes only track and score; the points the fits use come
+  // from the fine image.
+  cv::Mat blurred;
+  cv::GaussianBlur(small, blurred, cv::Size(0, 0), std::clamp(radius / k / 60.0, 1.5, 4.0));
+  blurred.convertTo(w.coarse, CV_32FC3);
   return w;
 }
 

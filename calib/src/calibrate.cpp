@@ -69,8 +69,8 @@ struct Tracked {
   WorkImage w;
   Ellipse e;                          // tracking fit, work px
   std::vector<RayEdge> edges;         // last pass: the points the fits use (chosen candidate only)
-  double r0 = 0;                      // the candidate's radius, work px (sets the last pass's window)
-  std::vector<cv::Point2d> dropped;   // first-pass points off the consensus circle, work px
+  double r0 = 0;                      // the candidate's radius, scan px (sets the last pass's window)
+  std::vector<cv::Point2d> dropped;   // first-pass points off the consensus circle, scan px
   double support = 0;                 // fraction of rays with an inlier
   double score = 0;                   // inlier edge strength per ray x sqrt(radius)
 };
@@ -105,7 +105,7 @@ std::vector<cv::Point2d> near(const std::vector<cv::Point2d>& pts, const Ellipse
 
 Tracked track(const cv::Mat& rgb8, const Candidate& cand, const CalibOptions& opt) {
   Tracked t;
-  t.w = detail::make_work_image(rgb8, cand.center, cand.radius);
+  t.w = detail::make_work_image(rgb8, cand.center, cand.radius, detail::coarse_factor(cand.radius));
   const Ellipse start = t.w.to_work(Ellipse::circle(cand.center.x, cand.center.y, cand.radius));
   const bool circle = opt.shape == Shape::Circle;
   const double r = start.a;
@@ -121,7 +121,7 @@ Tracked track(const cv::Mat& rgb8, const Candidate& cand, const CalibOptions& op
     keep[i] = 1;
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (!keep[i]) t.dropped.push_back(pts[i]);
+    if (!keep[i]) t.dropped.push_back(t.w.to_scan(pts[i]));
   }
   Ellipse e = tracking_fit(sub, circle, start);
   for (double thr : {0.03 * r + 1.5, 0.015 * r + 1.5}) {
@@ -151,7 +151,7 @@ Tracked track(const cv::Mat& rgb8, const Candidate& cand, const CalibOptions& op
   // Pass 3 (a narrow window on the fine image: the points the fits use) runs in calibrate, on the
   // candidates that can matter only: the fine image is a costly part on a large photo.
   t.e = e;
-  t.r0 = r;
+  t.r0 = cand.radius;
   t.support = static_cast<double>(support) / opt.rays;
   t.ok = true;
   return t;
@@ -232,8 +232,16 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
                          (!opt.hint && t.score * t.support >= opt.ambiguity * distinct[0].score * distinct[0].support &&
                           s.mean_radius() >= 0.5 * distinct[0].w.to_scan(distinct[0].e).mean_radius());
     if (matters) {
+      // The fine image may be at a finer scale than the coarse passes' (a large photo): the
+      // tracked curve moves to its frame, and so does everything after.
+      const int kf = detail::fine_factor(t.r0);
+      if (kf != t.w.factor) {
+        detail::WorkImage fw = detail::make_work_image(rgb8, s.center(), t.r0, kf, false);
+        t.e = fw.to_work(s);
+        t.w = std::move(fw);
+      }
       detail::make_fine(t.w);
-      t.edges = detail::gather_edges(t.w.rgb, t.e, opt.rays, opt.final_window_frac * t.r0 + 3);
+      t.edges = detail::gather_edges(t.w.rgb, t.e, opt.rays, opt.final_window_frac * t.r0 / t.w.factor + 3);
       if (t.edges.size() < 12) continue;
     }
     distinct.push_back(std::move(t));
@@ -307,7 +315,7 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
       ++n_init;
     }
   }
-  for (const auto& p : best.dropped) res.rejected.push_back({w.to_scan(p), 0, false});
+  for (const auto& p : best.dropped) res.rejected.push_back({p, 0, false});
   rep.points = static_cast<int>(pts.size());
   rep.inliers = static_cast<int>(res.used.size());
   rep.rms_px = rep.inliers > 0 ? w.factor * std::sqrt(ss_fin / rep.inliers) : 0;

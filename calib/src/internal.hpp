@@ -23,8 +23,8 @@ struct Candidate {
 // still votes. Distinct candidates, best first.
 std::vector<Candidate> find_candidates(const cv::Mat& rgb8, double min_radius_frac, int max_candidates);
 
-// The scan cropped around a candidate, downscaled by an integer factor so that the sphere's
-// radius is at most ~320 px, lightly blurred, as float RGB 0..255.
+// The scan cropped around a candidate, downscaled by an integer factor (see fine_factor and
+// coarse_factor), blurred, as float RGB 0..255.
 struct WorkImage {
   cv::Mat rgb;            // CV_32FC3, blurred a little (sigma 0.8 px): where the rim points come from;
                           // empty until make_fine (only the chosen candidate needs it)
@@ -41,7 +41,12 @@ struct WorkImage {
   Ellipse to_scan(const Ellipse& e) const;
   Ellipse to_work(const Ellipse& e) const;
 };
-WorkImage make_work_image(const cv::Mat& rgb8, cv::Point2d center, double radius);
+// Work scale for the rim points the fits use (a radius of at most ~320 px) and for tracking and
+// scoring, which need less (at most ~240 px, so that a large photo's coarse passes are cheaper).
+int fine_factor(double radius);
+int coarse_factor(double radius);
+// The crop around (center, radius) at `factor`; `coarse` fills w.coarse too.
+WorkImage make_work_image(const cv::Mat& rgb8, cv::Point2d center, double radius, int factor, bool coarse = true);
 // Fills w.rgb from w.small8.
 void make_fine(WorkImage& w);
 
