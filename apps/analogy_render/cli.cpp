@@ -82,7 +82,26 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   CLI::App app{"Render a mesh or a normal map in the style of a drawn sphere (Style Spheres, Roy & Humphreys)."};
   app.footer(ss::kExitCodesHelp);
   ss::synth::Options& o = a.synth;
-  std::string disc, init = "envmap", weighting = "gaussian", feature = "luminance", order = "scanline", silhouette = "on";
+  // --preset NAME sets every synthesis field first; the explicit flags then override it (wherever
+  // they stand), so the preset is found before CLI11 binds the fields.
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    std::string name;
+    if (arg == "--preset" && i + 1 < argc) name = argv[i + 1];
+    else if (arg.rfind("--preset=", 0) == 0) name = arg.substr(9);
+    else continue;
+    try {
+      o = ss::synth::preset(name);
+    } catch (const std::invalid_argument& e) {
+      return ss::ParsedArgs<AnalogyRenderArgs>::error(std::string("--") + one_line(e.what()));
+    }
+    a.preset = name;
+  }
+  a.search_text = std::string(ss::synth::to_string(o.search));
+  std::string disc, init(ss::synth::to_string(o.init)), weighting(ss::synth::to_string(o.weighting)),
+      feature(ss::synth::to_string(o.feature)), order(ss::synth::to_string(o.order)), silhouette = o.silhouette ? "on" : "off";
+  std::string preset_flag;
+  std::string coherence = o.coherence ? "on" : "off";
   app.add_option("--style", a.style, "atlas JSON (sphere_calibrate), or an image of a sphere")->required();
   app.add_option("--disc", disc, "cx,cy,r: the sphere's disc in the style image (pixel centres at integers)");
   app.add_flag("--allow-atlas-outside", a.allow_atlas_outside,
@@ -95,8 +114,10 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   app.add_option("--dump", a.dump, "folder for normals.png, mask.png, envmap.png, source.png");
   app.add_option("--stats", a.stats, "JSON file: parameters, seed, pixel counts, timings_ms");
   app.add_option("--background", a.background_text, "paper (the atlas's), transparent, R,G,B or #rrggbb")->capture_default_str();
+  app.add_option("--preset", preset_flag,
+                 "coherent (the default) | paper (the paper's targeted search, window 5); flags override it");
   app.add_option("--init", init, "envmap | noise")->capture_default_str();
-  app.add_option("--search", a.search_text, "targeted | envmap | full-flann | full-exact")->capture_default_str();
+  app.add_option("--search", a.search_text, "coherent | targeted | envmap | full-flann | full-exact")->capture_default_str();
   app.add_option("--window", o.window, "search window, atlas px (odd)")->capture_default_str();
   app.add_option("--patch", o.patch, "neighbourhood compared, px (odd)")->capture_default_str();
   app.add_option("--weighting", weighting, "gaussian | uniform")->capture_default_str();
@@ -110,6 +131,21 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   app.add_option("--inset", o.inset, "normal-to-atlas scale, (0, 1]")->capture_default_str();
   app.add_option("--seed", o.seed, "seed for noise init and random order")->capture_default_str();
   app.add_option("--threads", o.threads, "threads, 0 = all cores (same output at any count)")->capture_default_str();
+  app.add_option("--tone_weight", o.tone_weight, "coherent: weight of the tone guide")->capture_default_str();
+  app.add_option("--tone_sigma", o.tone_sigma, "coherent: blur of the tone guide, atlas px")->capture_default_str();
+  app.add_option("--position_weight", o.position_weight, "coherent: weight of the distance to the normal's pixel")
+      ->capture_default_str();
+  app.add_option("--coherence", coherence, "on | off: coherent: Ashikhmin candidates")->capture_default_str();
+  app.add_option("--coherence_factor", o.coherence_factor, "coherent: factor on a coherence candidate's score")
+      ->capture_default_str();
+  app.add_option("--tone_feedback", o.tone_feedback, "coherent: weight holding the output's local mean to the tone")
+      ->capture_default_str();
+  app.add_option("--feedback_radius", o.feedback_radius, "coherent: half size of that local mean's box, px")
+      ->capture_default_str();
+  app.add_option("--feedback_sigma", o.feedback_sigma, "coherent: blur of the tone it is held to, atlas px")
+      ->capture_default_str();
+  app.add_option("--tone_shift", o.tone_shift, "coherent: fraction of the tone difference added to copies, [0, 1]")
+      ->capture_default_str();
 #if SS_HAVE_RENDER && SS_HAVE_MESH
   ss::render::CameraOptions& cam = a.camera;
   app.add_option("--width", cam.width, "image width for --mesh")->capture_default_str();
@@ -148,6 +184,8 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
     o.order = ss::synth::parse_order(order, "--order");
     if (silhouette != "on" && silhouette != "off") ss::fail_arg("--silhouette", ss::to_display(silhouette), "on | off");
     o.silhouette = silhouette == "on";
+    if (coherence != "on" && coherence != "off") ss::fail_arg("--coherence", ss::to_display(coherence), "on | off");
+    o.coherence = coherence == "on";
     o.check();
     a.background = parse_background(a.background_text);
     a.style_is_atlas = lower_extension(a.style) == ".json";

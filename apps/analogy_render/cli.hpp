@@ -34,8 +34,9 @@ struct AnalogyRenderArgs {
   bool has_disc = false;  // --disc cx,cy,r given (only for plain-image styles)
   double disc_cx = 0, disc_cy = 0, disc_r = 0;
   bool style_is_atlas = false;  // STYLE ends in .json
-  ss::synth::Options synth;     // checked
-  std::string search_text = "targeted";
+  ss::synth::Options synth;     // checked; --preset's settings under the explicit flags
+  std::string preset = "coherent";  // --preset as given (the default mode when absent)
+  std::string search_text = "coherent";
   bool full = false;  // --search full-flann | full-exact
   bool allow_atlas_outside = false;  // an atlas JSON may name an image outside its own folder
 #if SS_HAVE_RENDER && SS_HAVE_MESH

@@ -201,7 +201,14 @@ int run(int argc, char** argv) {
         {"window", o.window}, {"patch", o.patch}, {"weighting", ss::synth::to_string(o.weighting)},
         {"sigma", o.sigma}, {"feature", ss::synth::to_string(o.feature)}, {"order", ss::synth::to_string(o.order)},
         {"interval", o.interval}, {"passes", o.passes}, {"silhouette", o.silhouette ? "on" : "off"},
-        {"band", o.band}, {"inset", o.inset}, {"threads", o.threads}};
+        {"band", o.band}, {"inset", o.inset}, {"threads", o.threads}, {"preset", a.preset}};
+    if (o.search == ss::synth::Search::Coherent) {
+      p["coherent"] = {{"tone_weight", o.tone_weight}, {"tone_sigma", o.tone_sigma},
+                       {"position_weight", o.position_weight}, {"coherence", o.coherence ? "on" : "off"},
+                       {"coherence_factor", o.coherence_factor}, {"tone_feedback", o.tone_feedback},
+                       {"feedback_radius", o.feedback_radius}, {"feedback_sigma", o.feedback_sigma},
+                       {"tone_shift", o.tone_shift}};
+    }
     if (!mesh_path.empty()) p["mesh"] = mesh_path;
     if (!normals_path.empty()) p["normals"] = normals_path;
     if (!mask_path.empty()) p["mask"] = mask_path;

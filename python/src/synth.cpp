@@ -28,7 +28,8 @@ void def_enum_field(py::class_<Options>& cls, const char* name, E (*parse)(std::
 void bind_synth(py::module_& m) {
   auto opts = py::class_<Options>(m, "SynthOptions",
                                   "ss::synth::Options: the same field names, defaults and validation; enums as "
-                                  "their names ('targeted', 'envmap', 'full-flann', 'full-exact', ...).");
+                                  "their names ('coherent', 'targeted', 'envmap', 'full-flann', 'full-exact'). The defaults are the coherent "
+                                  "mode; SynthOptions.preset('paper') gives the paper's settings.");
   def_enum_field<ss::synth::Init, &Options::init>(opts, "init", &ss::synth::parse_init);
   def_enum_field<ss::synth::Search, &Options::search>(opts, "search", &ss::synth::parse_search);
   opts.def_readwrite("window", &Options::window).def_readwrite("patch", &Options::patch);
@@ -42,10 +43,24 @@ void bind_synth(py::module_& m) {
       .def_readwrite("band", &Options::band)
       .def_readwrite("inset", &Options::inset)
       .def_readwrite("seed", &Options::seed)
-      .def_readwrite("threads", &Options::threads);
+      .def_readwrite("threads", &Options::threads)
+      .def_readwrite("tone_weight", &Options::tone_weight)
+      .def_readwrite("tone_sigma", &Options::tone_sigma)
+      .def_readwrite("position_weight", &Options::position_weight)
+      .def_readwrite("coherence", &Options::coherence)
+      .def_readwrite("coherence_factor", &Options::coherence_factor)
+      .def_readwrite("tone_feedback", &Options::tone_feedback)
+      .def_readwrite("feedback_radius", &Options::feedback_radius)
+      .def_readwrite("feedback_sigma", &Options::feedback_sigma)
+      .def_readwrite("tone_shift", &Options::tone_shift);
   def_options(opts, "SynthOptions",
               {"init", "search", "window", "patch", "weighting", "sigma", "feature", "order", "interval", "passes",
-               "silhouette", "band", "inset", "seed", "threads"});
+               "silhouette", "band", "inset", "seed", "threads", "tone_weight", "tone_sigma", "position_weight",
+               "coherence", "coherence_factor", "tone_feedback", "feedback_radius", "feedback_sigma", "tone_shift"});
+  opts.def_static(
+      "preset", [](const std::string& name) { return ss::synth::preset(name); }, py::arg("name"),
+      "SynthOptions of a named preset: 'coherent' (= SynthOptions(), the default mode) or 'paper' (the paper's "
+      "targeted search, window 5). Raises ValueError for other names.");
 
   py::class_<Result>(m, "SynthResult", "ss::synth::Result; np.asarray(result) is its rgb image.")
       .def_property_readonly("rgb", [](const Result& r) { return to_array(r.rgb); }, "HxWx3 uint8 output")
@@ -83,7 +98,7 @@ void bind_synth(py::module_& m) {
         return ss::synth::synthesize(atlas, gb, o);
       },
       py::arg("atlas"), py::arg("gb"), py::arg("options") = py::none(), py::arg("analogy") = py::none(),
-      "Style Spheres synthesis (search 'targeted' or 'envmap'), or full-image Image Analogies for 'full-flann' "
+      "Style Spheres synthesis (search 'coherent', the default, 'targeted' or 'envmap'), or full-image Image Analogies for 'full-flann' "
       "and 'full-exact' (with `analogy`, AnalogyOptions). Returns a SynthResult; ss.metrics.compare accepts it "
       "as `out`. The same inputs and seed give the same pixels as analogy_render.");
 #else
@@ -95,7 +110,7 @@ void bind_synth(py::module_& m) {
         return ss::synth::synthesize(atlas, gb, o);
       },
       py::arg("atlas"), py::arg("gb"), py::arg("options") = py::none(),
-      "Style Spheres synthesis (search 'targeted' or 'envmap'; this build has no full-image analogies). "
+      "Style Spheres synthesis (search 'coherent', the default, 'targeted' or 'envmap'; this build has no full-image analogies). "
       "Returns a SynthResult; ss.metrics.compare accepts it as `out`.");
 #endif
 }

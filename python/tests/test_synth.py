@@ -9,13 +9,22 @@ from conftest import requires
 
 pytestmark = requires("synth", "synthesize")
 
+# ss::synth::Options' coherent-mode defaults (include/ss/synth/options.hpp).
+DEFAULTS = dict(tone_weight=0.3, tone_sigma=8.0, position_weight=0.0, coherence=True, coherence_factor=0.8,
+                tone_feedback=1.0, feedback_radius=3, feedback_sigma=1.0, tone_shift=0.0)
+
 
 def test_options_mirror_the_cpp_struct():
     o = ss.SynthOptions()
     assert (o.init, o.search, o.window, o.patch, o.weighting, o.sigma, o.feature, o.order) == (
-        "envmap", "targeted", 5, 5, "gaussian", 1.0, "luminance", "scanline")
+        "envmap", "coherent", 3, 5, "gaussian", 1.0, "luminance", "scanline")
     assert (o.interval, o.passes, o.silhouette, o.band, o.inset, o.seed, o.threads) == (4, 1, True, 10, 0.97, 0, 1)
     assert "window" in ss.SynthOptions.fields
+    p = ss.SynthOptions.preset("paper")
+    assert (p.search, p.window, p.patch) == ("targeted", 5, 5)
+    assert repr(ss.SynthOptions.preset("coherent")) == repr(ss.SynthOptions())
+    with pytest.raises(ValueError, match="preset = 'fast'"):
+        ss.SynthOptions.preset("fast")
     o = ss.SynthOptions(search="envmap", order="random", seed=3)
     assert o.search == "envmap" and o.order == "random" and o.seed == 3
     with pytest.raises(ValueError, match="window = 4"):
@@ -24,6 +33,36 @@ def test_options_mirror_the_cpp_struct():
         ss.SynthOptions(search="bogus")
     with pytest.raises(TypeError):
         ss.SynthOptions(windw=5)
+
+
+def test_coherent_fields_mirror_the_cpp_struct():
+    o = ss.SynthOptions()
+    for f in ("tone_weight", "tone_sigma", "position_weight", "coherence", "coherence_factor", "tone_feedback",
+              "feedback_radius", "feedback_sigma", "tone_shift"):
+        assert f in ss.SynthOptions.fields
+    assert (o.tone_weight, o.tone_sigma, o.position_weight, o.coherence, o.coherence_factor) == (
+        DEFAULTS["tone_weight"], DEFAULTS["tone_sigma"], DEFAULTS["position_weight"], DEFAULTS["coherence"],
+        DEFAULTS["coherence_factor"])
+    assert (o.tone_feedback, o.feedback_radius, o.feedback_sigma, o.tone_shift) == (
+        DEFAULTS["tone_feedback"], DEFAULTS["feedback_radius"], DEFAULTS["feedback_sigma"], DEFAULTS["tone_shift"])
+    for field, bad in (("tone_weight", -1.0), ("tone_sigma", 0.0), ("position_weight", float("nan")),
+                       ("coherence_factor", 0.0), ("tone_feedback", -0.5), ("feedback_radius", 0),
+                       ("feedback_sigma", 101.0), ("tone_shift", 1.5)):
+        with pytest.raises(ValueError, match=field):
+            ss.SynthOptions(**{field: bad})
+    # The coherent sweep refuses what it would ignore; the paper preset takes it.
+    with pytest.raises(ValueError, match="order = 'random': expected scanline for search coherent"):
+        ss.SynthOptions(order="random")
+    ss.SynthOptions(search="targeted", window=5, order="random")
+
+
+def test_coherent_and_paper_differ_and_coherence_matters(atlas, gbuffer):
+    d = ss.synthesize(atlas, gbuffer)
+    np.testing.assert_array_equal(d.rgb, ss.synthesize(atlas, gbuffer, ss.SynthOptions.preset("coherent")).rgb)
+    p = ss.synthesize(atlas, gbuffer, ss.SynthOptions.preset("paper"))
+    assert (d.rgb != p.rgb).any()
+    assert (d.rgb != ss.synthesize(atlas, gbuffer, ss.SynthOptions(coherence=False)).rgb).any()
+    assert (d.source[gbuffer.mask] >= 0).all()
 
 
 def test_synthesize_is_deterministic_and_measurable(atlas, gbuffer):
@@ -82,6 +121,16 @@ def _run_app(tmp_path, atlas, gbuffer, args):
     return ss.load_image(str(out)), gb, ss.Atlas.load(str(tmp_path / "a.json"))
 
 
+def test_default_is_the_same_bytes_as_analogy_render_default(tmp_path, atlas, gbuffer):
+    app_rgb, gb, loaded = _run_app(tmp_path, atlas, gbuffer, ["--band", "6"])
+    np.testing.assert_array_equal(ss.synthesize(loaded, gb, ss.SynthOptions(band=6)).rgb, app_rgb)
+    # and --preset paper is SynthOptions.preset("paper")
+    app_rgb, gb, loaded = _run_app(tmp_path, atlas, gbuffer, ["--preset", "paper", "--band", "6"])
+    paper = ss.SynthOptions.preset("paper")
+    paper.band = 6
+    np.testing.assert_array_equal(ss.synthesize(loaded, gb, paper).rgb, app_rgb)
+
+
 @pytest.mark.parametrize("search", ["targeted", "full-flann"])
 def test_same_pixels_as_analogy_render(tmp_path, atlas, gbuffer, search):
     if search.startswith("full") and not hasattr(ss, "AnalogyOptions"):
@@ -90,7 +139,7 @@ def test_same_pixels_as_analogy_render(tmp_path, atlas, gbuffer, search):
                                    ["--search", search, "--band", "6", "--seed", "3", "--order", "random"]
                                    if search == "targeted" else ["--search", search, "--band", "6", "--seed", "3", "--levels", "2"])
     if search == "targeted":
-        r = ss.synthesize(loaded, gb, ss.SynthOptions(search=search, band=6, seed=3, order="random"))
+        r = ss.synthesize(loaded, gb, ss.SynthOptions(search=search, window=3, band=6, seed=3, order="random"))
     else:
         r = ss.synthesize(loaded, gb, ss.SynthOptions(search=search, band=6, seed=3), analogy=ss.AnalogyOptions(levels=2))
     np.testing.assert_array_equal(r.rgb, app_rgb)

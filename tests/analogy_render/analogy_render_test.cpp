@@ -96,8 +96,10 @@ TEST(AnalogyRender, RendersNormalsLikeTheLibraryAndWritesStatsAndDump) {
   }
   EXPECT_EQ(s["pixels"]["object"].get<std::int64_t>(), lib.object_pixels);
   EXPECT_EQ(s["pixels"]["band"].get<std::int64_t>(), lib.band_pixels);
-  EXPECT_EQ(s["parameters"]["window"], 5);
-  EXPECT_EQ(s["parameters"]["search"], "targeted");
+  EXPECT_EQ(s["parameters"]["window"], 3);
+  EXPECT_EQ(s["parameters"]["search"], "coherent");  // the default mode
+  EXPECT_EQ(s["parameters"]["preset"], "coherent");
+  EXPECT_EQ(s["parameters"]["coherent"]["tone_weight"], ss::synth::Options{}.tone_weight);
   EXPECT_EQ(s["seed"], 0);
 
   const cv::Mat src = cv::imread(dir.file("dump/source.png"), cv::IMREAD_UNCHANGED);
@@ -117,10 +119,55 @@ TEST(AnalogyRender, RendersNormalsLikeTheLibraryAndWritesStatsAndDump) {
   EXPECT_EQ(ss::testing::count_temporaries(dir.path()), 0);
 }
 
-TEST(AnalogyRender, SameBytesAtAnyThreadCountAndFlagsChangeTheOutput) {
+TEST(AnalogyRender, PresetPaperIsThePapersSettingsAndFlagsOverrideIt) {
   TempDir dir;
   const Inputs in = make_inputs(dir);
   const std::string base = "--style " + in.atlas + " --normals " + in.normals + " --mask " + in.mask;
+  const ss::StyleAtlas atlas = ss::load_atlas(in.atlas);
+  ASSERT_EQ(run(dir, base + " --preset paper --out " + dir.file("p.png") + " --stats " + dir.file("p.json")).code, 0);
+  const ss::synth::Result paper = ss::synth::synthesize(atlas, in.gb, ss::synth::preset("paper"));
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("p.png")), paper.rgb, cv::NORM_INF), 0);
+  std::ifstream sf(dir.file("p.json"));
+  const nlohmann::json s = nlohmann::json::parse(sf);
+  EXPECT_EQ(s["parameters"]["search"], "targeted");
+  EXPECT_EQ(s["parameters"]["window"], 5);
+  EXPECT_EQ(s["parameters"]["preset"], "paper");
+  // An explicit flag overrides the preset, before or after it.
+  ss::synth::Options w3 = ss::synth::preset("paper");
+  w3.window = 3;
+  const cv::Mat lib3 = ss::synth::synthesize(atlas, in.gb, w3).rgb;
+  ASSERT_EQ(run(dir, base + " --preset paper --window 3 --out " + dir.file("a.png")).code, 0);
+  ASSERT_EQ(run(dir, base + " --window 3 --preset=paper --out " + dir.file("b.png")).code, 0);
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("a.png")), lib3, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("b.png")), lib3, cv::NORM_INF), 0);
+  ASSERT_EQ(run(dir, base + " --preset coherent --out " + dir.file("c.png")).code, 0);
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("c.png")), ss::synth::synthesize(atlas, in.gb, ss::synth::Options{}).rgb,
+                     cv::NORM_INF),
+            0);
+  const Outcome bad = run(dir, base + " --preset fast --out " + dir.file("x.png"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--preset = 'fast': expected paper | coherent"), std::string::npos) << bad.err;
+  // The coherent sweep refuses the paper-only settings it would ignore, naming the preset that has them.
+  const Outcome order = run(dir, base + " --order random --out " + dir.file("x.png"));
+  EXPECT_EQ(order.code, 2);
+  EXPECT_NE(order.err.find("preset paper"), std::string::npos) << order.err;
+}
+
+TEST(AnalogyRender, SameBytesAtAnyThreadCountAndFlagsChangeTheOutput) {
+  TempDir dir;
+  const Inputs in = make_inputs(dir);
+  const std::string coherent = "--style " + in.atlas + " --normals " + in.normals + " --mask " + in.mask;
+  ASSERT_EQ(run(dir, coherent + " --out " + dir.file("c1.png") + " --threads 1").code, 0);
+  ASSERT_EQ(run(dir, coherent + " --out " + dir.file("c2.png") + " --threads 2").code, 0);
+  const cv::Mat c1 = ss::load_rgb8(dir.file("c1.png"));
+  EXPECT_EQ(cv::norm(c1, ss::load_rgb8(dir.file("c2.png")), cv::NORM_INF), 0);
+  for (const char* flag : {"--window 5", "--tone_weight 3", "--tone_sigma 2", "--coherence off", "--coherence_factor 0.5",
+                           "--tone_feedback 3", "--tone_shift 1", "--passes 2", "--patch 3"}) {
+    const Outcome r = run(dir, coherent + " --out " + dir.file("f.png") + " " + flag);
+    ASSERT_EQ(r.code, 0) << flag << ": " << r.err;
+    EXPECT_GT(cv::norm(c1, ss::load_rgb8(dir.file("f.png")), cv::NORM_L1), 0) << flag;
+  }
+  const std::string base = coherent + " --preset paper";
   ASSERT_EQ(run(dir, base + " --out " + dir.file("t1.png") + " --threads 1").code, 0);
   ASSERT_EQ(run(dir, base + " --out " + dir.file("t2.png") + " --threads 2").code, 0);
   const cv::Mat t1 = ss::load_rgb8(dir.file("t1.png"));

@@ -4,13 +4,16 @@
 //
 //   beyond_eval [--shape sphere|ellipsoid|torus|capsule|blob] [--size 800] [--styles grain,hatching,...]
 //               [--full] [--tone_weight W] [--tone_sigma S] [--position_weight W] [--patch P]
-//               [--window N] [--passes N] [--no-coherence] [--dump DIR]
+//               [--window N] [--passes N] [--no-coherence] [--tone_feedback W] [--feedback_sigma S]
+//               [--feedback_radius R] [--tone_shift F] [--repeat N] [--dump DIR]
 //
 // Columns: tex = texture-statistics distance (band-pass energy, metrics texture_distance) to the
 // truth in the object; gap = (tex_lit - tex) / (tex_lit - tex_floor), the floor being the style
 // drawn again with seed 2; orient = gradient-orientation distance; tone = tone error / the lit
 // sphere's; band = outline-band tone error (luminance, the band of the truth) and band texture
 // distance; seam = source-map seam contrast in the object; ms = CPU time of the whole synthesize call.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <cstdio>
@@ -37,6 +40,12 @@ namespace sy = ss::synth;
 
 namespace {
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? std::nan("") : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 // Process CPU time of one call (the box is shared: wall time is noisy), ms.
 template <class F>
 sy::Result timed(F&& f, double& cpu_ms) {
@@ -47,7 +56,7 @@ sy::Result timed(F&& f, double& cpu_ms) {
 }
 
 struct Row {
-  double tex = 0, orient = 0, tone = 0, band_tone = 0, band_tex = 0, seam = 0, ms = 0;
+  double tone6 = 0, tex = 0, orient = 0, tone = 0, band_tone = 0, band_tex = 0, seam = 0, ms = 0;
 };
 
 Row measure(const cv::Mat& out, const cv::Mat& truth, const ss::GBuffer& gb, const cv::Mat& source,
@@ -57,6 +66,9 @@ Row measure(const cv::Mat& out, const cv::Mat& truth, const ss::GBuffer& gb, con
   r.tex = s.object.band_energy_distance;
   r.orient = s.object.orientation_distance;
   r.tone = s.object.tone_error;
+  sm::ToneOptions t6;
+  t6.sigma = 6;
+  r.tone6 = sm::tone_error(out, truth, gb.mask, t6);
   r.band_tone = s.band.tone_error;
   r.band_tex = s.band.band_energy_distance;
   r.seam = s.object.source ? s.object.source->seam_contrast : std::nan("");
@@ -91,6 +103,8 @@ int main(int argc, char** argv) {
   sp::TargetOptions t;
   std::vector<std::string> styles{"grain", "hatching", "stipple", "watercolor", "outlined"};
   bool full = false;
+  int repeat = 1;
+  std::map<std::string, double> cpu_paper, cpu_coh, cpu_ff;
   std::string dump;
   sy::Options co = sy::preset("coherent");
   for (int i = 1; i < argc; ++i) {
@@ -116,6 +130,8 @@ int main(int argc, char** argv) {
       styles.clear();
       std::stringstream ss(next());
       for (std::string s; std::getline(ss, s, ',');) styles.push_back(s);
+    } else if (a == "--repeat") {
+      repeat = std::max(1, std::stoi(next()));
     } else if (a == "--full") {
       full = true;
     } else if (a == "--tone_weight") {
@@ -132,6 +148,14 @@ int main(int argc, char** argv) {
       co.passes = std::stoi(next());
     } else if (a == "--coherence_factor") {
       co.coherence_factor = std::stod(next());
+    } else if (a == "--tone_feedback") {
+      co.tone_feedback = std::stod(next());
+    } else if (a == "--tone_shift") {
+      co.tone_shift = std::stod(next());
+    } else if (a == "--feedback_sigma") {
+      co.feedback_sigma = std::stod(next());
+    } else if (a == "--feedback_radius") {
+      co.feedback_radius = std::stoi(next());
     } else if (a == "--no-coherence") {
       co.coherence = false;
     } else if (a == "--dump") {
@@ -142,9 +166,9 @@ int main(int argc, char** argv) {
     }
   }
   const ss::GBuffer gb = sp::analytic_target(t);
-  std::printf("target %s %dx%d; coherent: tone_weight %g tone_sigma %g position_weight %g patch %d window %d passes %d coherence %d factor %g\n",
+  std::printf("target %s %dx%d; coherent: tone_weight %g tone_sigma %g position_weight %g patch %d window %d passes %d coherence %d factor %g feedback %g r %d\n",
               std::string(sp::to_string(t.shape)).c_str(), t.width, t.height, co.tone_weight, co.tone_sigma,
-              co.position_weight, co.patch, co.window, co.passes, co.coherence ? 1 : 0, co.coherence_factor);
+              co.position_weight, co.patch, co.window, co.passes, co.coherence ? 1 : 0, co.coherence_factor, co.tone_feedback, co.feedback_radius);
   std::printf("%-11s %-10s %7s %6s %7s %6s %8s %8s %6s %8s\n", "style", "method", "tex", "gap", "orient", "tone",
               "bandtone", "bandtex", "seam", "ms");
   std::map<std::string, std::vector<double>> gaps, tones;
@@ -168,12 +192,30 @@ int main(int argc, char** argv) {
     rows.emplace_back("lit", lr);
     rows.emplace_back("floor", fl);
     double cpu = 0;
-    sy::Options po;
-    po.search = sy::Search::Targeted;
-    const sy::Result pap = timed([&] { return sy::synthesize(atlas, gb, po); }, cpu);
-    rows.emplace_back("paper", measure(pap.rgb, truth, gb, pap.source, domain, cpu));
-    const sy::Result coh = timed([&] { return sy::synthesize(atlas, gb, co); }, cpu);
-    rows.emplace_back("coherent", measure(coh.rgb, truth, gb, coh.source, domain, cpu));
+    const sy::Options po = sy::preset("paper");
+    // The paper preset and the coherent mode alternate `repeat` times; ms = median process CPU.
+    std::vector<double> cpu_p, cpu_c, wall_p, wall_c;
+    sy::Result pap, coh;
+    for (int rep = 0; rep < repeat; ++rep) {
+      auto w0 = std::chrono::steady_clock::now();
+      pap = timed([&] { return sy::synthesize(atlas, gb, po); }, cpu);
+      wall_p.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+      cpu_p.push_back(cpu);
+      w0 = std::chrono::steady_clock::now();
+      coh = timed([&] { return sy::synthesize(atlas, gb, co); }, cpu);
+      wall_c.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+      cpu_c.push_back(cpu);
+    }
+    rows.emplace_back("paper", measure(pap.rgb, truth, gb, pap.source, domain, median(cpu_p)));
+    rows.emplace_back("coherent", measure(coh.rgb, truth, gb, coh.source, domain, median(cpu_c)));
+    std::printf("%s: median of %d, CPU ms paper %.1f coherent %.1f (x%.2f); wall ms paper %.1f coherent %.1f\n",
+                name.c_str(), repeat, median(cpu_p), median(cpu_c), median(cpu_c) / median(cpu_p), median(wall_p),
+                median(wall_c));
+    std::printf("%s: last run's stages, wall ms (init, synthesis, silhouette): paper %.1f %.1f %.1f, coherent %.1f %.1f %.1f\n",
+                name.c_str(), pap.init_ms, pap.synthesis_ms, pap.silhouette_ms, coh.init_ms, coh.synthesis_ms,
+                coh.silhouette_ms);
+    cpu_paper[name] = median(cpu_p);
+    cpu_coh[name] = median(cpu_c);
     save(dump, name + "_truth", truth);
     save(dump, name + "_lit", lit.rgb);
     save(dump, name + "_paper", pap.rgb);
@@ -188,6 +230,8 @@ int main(int argc, char** argv) {
       fo2.search = sy::Search::FullFlann;
       const sy::Result ff = timed([&] { return ss::analogy::synthesize(atlas, gb, fo2, ss::analogy::Options{}); }, cpu);
       rows.emplace_back("full-flann", measure(ff.rgb, truth, gb, ff.source, domain, cpu));
+      std::printf("%s: full-flann CPU ms %.0f = %.0fx coherent\n", name.c_str(), cpu, cpu / cpu_coh[name]);
+      cpu_ff[name] = cpu;
       save(dump, name + "_fullflann", ff.rgb);
     }
 #else
@@ -195,8 +239,8 @@ int main(int argc, char** argv) {
 #endif
     for (const auto& [m, r] : rows) {
       const double gap = (lr.tex - r.tex) / (lr.tex - fl.tex);
-      std::printf("%-11s %-10s %7.4f %6.3f %7.4f %6.3f %8.2f %8.4f %6.3f %8.1f\n", name.c_str(), m.c_str(), r.tex, gap,
-                  r.orient, r.tone / lr.tone, r.band_tone, r.band_tex, r.seam, r.ms);
+      std::printf("%-11s %-10s %7.4f %6.3f %7.4f %6.3f %6.2f %6.2f %8.2f %8.4f %6.3f %8.1f\n", name.c_str(), m.c_str(), r.tex, gap,
+                  r.orient, r.tone / lr.tone, r.tone, r.tone6, r.band_tone, r.band_tex, r.seam, r.ms);
       gaps[m].push_back(gap);
       tones[m].push_back(r.tone / lr.tone);
       seams[m].push_back(r.seam);
@@ -204,6 +248,14 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
   }
+  double rp = 0, rf = 0;
+  for (const auto& [n, c] : cpu_coh) {
+    rp += c / cpu_paper[n];
+    if (cpu_ff.count(n)) rf += cpu_ff[n] / c;
+  }
+  std::printf("CPU time: coherent / paper %.2f (mean over styles)", rp / cpu_coh.size());
+  if (!cpu_ff.empty()) std::printf(", full-flann / coherent %.0f", rf / cpu_ff.size());
+  std::printf("\n");
   std::printf("mean over %zu styles:\n", styles.size());
   for (const auto& [m, g] : gaps) {
     double sg = 0, st = 0, ss_ = 0, sb = 0;

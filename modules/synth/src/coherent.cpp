@@ -105,6 +105,7 @@ class Coherent {
         ya_(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, luminance(atlas.background)),
         yo_(gb.size().width, gb.size().height, o.patch / 2, luminance(atlas.background)),
         guide_(tone_guide(atlas, o.tone_sigma)),
+        fguide_(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : guide_),
         stamp_(static_cast<std::size_t>(atlas.rgb.total()), -1),
         drawn_(gb.size(), CV_8U, cv::Scalar(0)) {
     for (int y = 0; y < atlas.rgb.rows; ++y) {
@@ -139,12 +140,45 @@ class Coherent {
 
   void sweep(int pass) {
     const std::vector<Offset>& offs = pass == 0 ? causal_ : without_centre();
-    const int W = gb_.mask.cols, H = gb_.mask.rows;
+    const int W = gb_.mask.cols, H = gb_.mask.rows, R = o_.feedback_radius;
+    feedback_ = pass == 0 && o_.tone_feedback > 0;
+    if (feedback_) {
+      colsum_.assign(W, 0.0);
+      colcnt_.assign(W, 0.0);
+      cp_.assign(W + 1, 0.0);
+      cc_.assign(W + 1, 0.0);
+      rp_.assign(W + 1, 0.0);
+      rc_.assign(W + 1, 0.0);
+    }
     for (int y = 0; y < H; ++y) {
       throw_if_cancelled();
+      if (feedback_) {
+        // colsum_ / colcnt_: drawn object luminance and count in rows y-R .. y-1, per column.
+        auto add_row = [&](int r, double sign) {
+          if (r < 0) return;
+          const auto* d = drawn_.ptr<std::uint8_t>(r);
+          for (int x = 0; x < W; ++x) {
+            if (d[x]) {
+              colsum_[x] += sign * yo_.at(x, r);
+              colcnt_[x] += sign;
+            }
+          }
+        };
+        add_row(y - 1, 1.0);
+        add_row(y - 1 - R, -1.0);
+        for (int x = 0; x < W; ++x) {
+          cp_[x + 1] = cp_[x] + colsum_[x];
+          cc_[x + 1] = cc_[x] + colcnt_[x];
+        }
+      }
       const auto* m = gb_.mask.ptr<std::uint8_t>(y);
       for (int x = 0; x < W; ++x) {
         if (m[x]) draw_object(x, y, offs);
+        if (feedback_) {
+          const bool d = m[x] != 0;
+          rp_[x + 1] = rp_[x] + (d ? yo_.at(x, y) : 0.0);
+          rc_[x + 1] = rc_[x] + (d ? 1.0 : 0.0);
+        }
       }
     }
   }
@@ -197,8 +231,11 @@ class Coherent {
             static_cast<int>(std::clamp<long>(y, wh_, atlas_.rgb.rows - 1 - wh_))};
   }
 
-  void put(int x, int y, cv::Point k) {
-    const cv::Vec3b& p = atlas_.rgb.at<cv::Vec3b>(k.y, k.x);
+  void put(int x, int y, cv::Point k, float shift = 0.f) {
+    cv::Vec3b p = atlas_.rgb.at<cv::Vec3b>(k.y, k.x);
+    if (shift != 0.f) {
+      for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<std::uint8_t>(p[c] + shift);
+    }
     res_.rgb.at<cv::Vec3b>(y, x) = p;
     res_.source.at<cv::Vec2i>(y, x) = {k.x, k.y};
     yo_.at(x, y) = luminance(p);
@@ -228,8 +265,22 @@ class Coherent {
     ++tick_;
     float best = std::numeric_limits<float>::infinity();
     cv::Point b(-1, -1);
+    float bshift = 0.f;
+    const float ts = static_cast<float>(o_.tone_shift);
     const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
     const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
+    // Tone feedback: the finished output's mean over the box (2R+1 wide, R rows above, the row's
+    // left part) with the candidate added, against the tone guide at q: fb * ((A + Y_a(k)) inv)^2.
+    float fb = 0.f, fa = 0.f, finv = 0.f;
+    if (feedback_) {
+      const int R = o_.feedback_radius, W = gb_.mask.cols;
+      const int x0 = std::max(0, x - R), x1 = std::min(W - 1, x + R);
+      const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
+      const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];
+      fb = static_cast<float>(o_.tone_feedback);
+      fa = static_cast<float>(S - static_cast<double>(bilinear(fguide_, cq)) * (N + 1.0));
+      finv = static_cast<float>(1.0 / (N + 1.0));
+    }
     // factor scales a candidate's whole score (coherence_factor for the coherence candidates);
     // the partial sums compare against best / factor.
     auto consider = [&](int kx, int ky, float factor) {
@@ -240,16 +291,19 @@ class Coherent {
       const float g = guide_.at<float>(ky, kx) - tq;
       const float px = static_cast<float>(kx) - cqx, py = static_cast<float>(ky) - cqy;
       const float limit = best / factor;
-      float e = tw * g * g + pw * (px * px + py * py);
-      if (!(e < limit)) return;
       const float* a = &ya_.at(kx, ky);
+      const float sh = -ts * g;  // the copied luminance's shift toward q's tone
+      const float f = (fa + a[0] + sh) * finv;
+      float e = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
+      if (!(e < limit)) return;
       for (std::size_t i = 0; i < n; ++i) {
-        const float d = a[nbi_[i]] - nbv_[i];
+        const float d = a[nbi_[i]] + sh - nbv_[i];
         e += nbw_[i] * (d * d);
         if (!(e < limit)) return;
       }
       best = e * factor;
       b = {kx, ky};
+      bshift = sh;
     };
     const float cf = static_cast<float>(o_.coherence_factor);
     if (o_.coherence) {
@@ -263,7 +317,7 @@ class Coherent {
       for (int dx = -wh_; dx <= wh_; ++dx) consider(c.x + dx, c.y + dy, 1.f);
     }
     if (b.x < 0) b = c;  // every candidate outside the disc (tiny atlases): the targeted centre
-    put(x, y, b);
+    put(x, y, b, bshift);
     drawn_.at<std::uint8_t>(y, x) = 1;
   }
 
@@ -273,7 +327,7 @@ class Coherent {
   Result& res_;
   int ph_, wh_;
   Padded ya_, yo_;
-  cv::Mat guide_;
+  cv::Mat guide_, fguide_;
   std::vector<int> stamp_;
   int tick_ = 0;
   cv::Mat drawn_;
@@ -282,6 +336,8 @@ class Coherent {
   std::vector<std::ptrdiff_t> nbi_;
   std::vector<float> nbw_, nbv_;
   std::vector<std::uint8_t> inside_;
+  bool feedback_ = false;
+  std::vector<double> colsum_, colcnt_, cp_, cc_, rp_, rc_;
 };
 
 }  // namespace

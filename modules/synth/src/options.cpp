@@ -60,10 +60,10 @@ Order parse_order(std::string_view s, std::string_view field) { return parse(kOr
 
 Options preset(std::string_view name) {
   Options o;
-  if (name == "paper") return o;
-  if (name == "coherent") {
-    o.search = Search::Coherent;
-    o.window = 3;
+  if (name == "coherent") return o;
+  if (name == "paper") {
+    o.search = Search::Targeted;
+    o.window = 5;
     return o;
   }
   fail_arg("preset", to_display(name), "paper | coherent");
@@ -85,6 +85,16 @@ void Options::check() const {
   check_arg(std::isfinite(tone_sigma) && tone_sigma > 0.0 && tone_sigma <= 100.0, "tone_sigma", tone_sigma, "a Gaussian sigma in (0, 100] px");
   check_arg(std::isfinite(position_weight) && position_weight >= 0.0 && position_weight <= 1e6, "position_weight", position_weight, "a weight in [0, 1e6]");
   check_arg(std::isfinite(coherence_factor) && coherence_factor > 0.0 && coherence_factor <= 1.0, "coherence_factor", coherence_factor, "a factor in (0, 1]");
+  check_arg(std::isfinite(tone_feedback) && tone_feedback >= 0.0 && tone_feedback <= 1e6, "tone_feedback", tone_feedback, "a weight in [0, 1e6]");
+  check_arg(std::isfinite(feedback_sigma) && feedback_sigma > 0.0 && feedback_sigma <= 100.0, "feedback_sigma", feedback_sigma, "a Gaussian sigma in (0, 100] px");
+  check_arg(std::isfinite(tone_shift) && tone_shift >= 0.0 && tone_shift <= 1.0, "tone_shift", tone_shift, "a fraction in [0, 1]");
+  check_arg(feedback_radius >= 1 && feedback_radius <= 64, "feedback_radius", feedback_radius, "1 to 64 px");
+  if (search == Search::Coherent) {
+    // The coherent sweep is scan-line, luminance, from the finished half: refuse what it would ignore.
+    check_arg(order == Order::Scanline, "order", to_string(order), "scanline for search coherent (preset paper has the others)");
+    check_arg(feature == Feature::Luminance, "feature", to_string(feature), "luminance for search coherent (preset paper has rgb)");
+    check_arg(init == Init::Envmap, "init", to_string(init), "envmap for search coherent (preset paper has noise)");
+  }
   check_arg(name_of(kWeighting, weighting) != "unknown", "weighting", static_cast<int>(weighting), "gaussian | uniform");
   check_arg(name_of(kFeature, feature) != "unknown", "feature", static_cast<int>(feature), "luminance | rgb");
   check_arg(name_of(kOrder, order) != "unknown", "order", static_cast<int>(order), "scanline | random | interval");

@@ -40,7 +40,7 @@ Outcome run(sp::StyleKind kind) {
   lo.search = Search::Envmap;
   const sm::Scores lit = sm::compare(ss::synth::synthesize(atlas, gb, lo).rgb, truth, gb);
   const ss::synth::Result pr = ss::synth::synthesize(atlas, gb, ss::synth::preset("paper"));
-  const ss::synth::Result cr = ss::synth::synthesize(atlas, gb, ss::synth::preset("coherent"));
+  const ss::synth::Result cr = ss::synth::synthesize(atlas, gb, Options{});  // the default mode
   const sm::Scores ps = sm::compare(pr.rgb, truth, gb, pr.source, domain);
   const sm::Scores cs = sm::compare(cr.rgb, truth, gb, cr.source, domain);
   const double span = lit.object.band_energy_distance - tex_floor;
@@ -70,12 +70,14 @@ TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
   EXPECT_LE(o.seam_coherent, o.seam_paper);
 }
 
-TEST(Beyond, PresetsNameThePaperAndTheCoherentMode) {
+TEST(Beyond, TheDefaultIsTheCoherentModeAndThePaperAPreset) {
   const Options paper = ss::synth::preset("paper");
   EXPECT_EQ(paper.search, Search::Targeted);
-  EXPECT_EQ(paper.window, Options{}.window);
+  EXPECT_EQ(paper.window, 5);
   EXPECT_EQ(paper.patch, 5);
+  EXPECT_EQ(Options{}.search, Search::Coherent);
   EXPECT_EQ(ss::synth::preset("coherent").search, Search::Coherent);
+  EXPECT_EQ(ss::synth::preset("coherent").window, Options{}.window);
   EXPECT_THROW(ss::synth::preset("fast"), std::invalid_argument);
 }
 

@@ -16,8 +16,14 @@ std::string message_of(const Options& o) {
   return "";
 }
 
-TEST(Options, DefaultsAreThePapersAndValid) {
-  const Options o;
+TEST(Options, DefaultsAreTheCoherentModeAndThePaperIsAPreset) {
+  const Options d;
+  EXPECT_NO_THROW(d.check());
+  EXPECT_EQ(d.search, Search::Coherent);
+  EXPECT_EQ(d.window, 3);
+  EXPECT_EQ(preset("coherent").search, Search::Coherent);
+  EXPECT_EQ(preset("coherent").window, 3);
+  const Options o = preset("paper");
   EXPECT_NO_THROW(o.check());
   EXPECT_EQ(o.init, Init::Envmap);
   EXPECT_EQ(o.search, Search::Targeted);
@@ -29,6 +35,29 @@ TEST(Options, DefaultsAreThePapersAndValid) {
   EXPECT_EQ(o.passes, 1);
   EXPECT_TRUE(o.silhouette);
   EXPECT_EQ(o.band, 10);
+}
+
+TEST(Options, CoherentRefusesTheSettingsItWouldIgnore) {
+  Options o;
+  o.order = Order::Random;
+  EXPECT_EQ(message_of(o), "order = 'random': expected scanline for search coherent (preset paper has the others)");
+  o = {};
+  o.feature = Feature::Rgb;
+  EXPECT_NE(message_of(o).find("feature = 'rgb'"), std::string::npos);
+  o = {};
+  o.init = Init::Noise;
+  EXPECT_NE(message_of(o).find("init = 'noise'"), std::string::npos);
+  o.search = Search::Targeted;
+  EXPECT_EQ(message_of(o), "");
+  o = {};
+  o.tone_shift = 1.5;
+  EXPECT_NE(message_of(o).find("tone_shift = 1.5"), std::string::npos);
+  o = {};
+  o.feedback_radius = 0;
+  EXPECT_NE(message_of(o).find("feedback_radius = 0"), std::string::npos);
+  o = {};
+  o.coherence_factor = 0;
+  EXPECT_NE(message_of(o).find("coherence_factor"), std::string::npos);
 }
 
 TEST(Options, RefusesNonsenseNamingTheField) {

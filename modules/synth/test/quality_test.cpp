@@ -111,7 +111,7 @@ TEST(Quality, FineTextureComesCloserToTheGroundTruthThanTheLitSphere) {
   const StyleAtlas atlas = make_atlas(false);
   const GBuffer gb = shape();
   const cv::Mat truth = ground_truth(gb, false);
-  const Result res = synthesize(atlas, gb, Options{});
+  const Result res = synthesize(atlas, gb, preset("paper"));
   const auto e_truth = octave_energy(truth, gb.mask);
   const auto e_synth = octave_energy(res.rgb, gb.mask);
   const auto e_lit = octave_energy(res.initial, gb.mask);
@@ -132,7 +132,10 @@ TEST(Quality, OutlineDrawnJustOutsideTheRimComesOutJustOutsideTheSilhouette) {
   const StyleAtlas atlas = make_atlas(true);
   const GBuffer gb = shape();
   maybe_dump("outline_truth", ground_truth(gb, true));
-  Options o;
+  // The paper's silhouette pass, and the default (coherent) mode that keeps it.
+  for (const char* name : {"paper", "coherent"}) {
+  SCOPED_TRACE(name);
+  Options o = preset(name);
   const Result res = synthesize(atlas, gb, o);
   maybe_dump("outline_synth", res.rgb);
   int near = 0, near_red = 0, far = 0, far_red = 0, object = 0, object_red = 0;
@@ -151,8 +154,8 @@ TEST(Quality, OutlineDrawnJustOutsideTheRimComesOutJustOutsideTheSilhouette) {
         far_red += red;
       }
     }
-  std::printf("outline: red in band d<=2.5 %d/%d, d>=5 %d/%d, inside %d/%d\n", near_red, near, far_red, far,
-              object_red, object);
+  std::printf("outline (%s): red in band d<=2.5 %d/%d, d>=5 %d/%d, inside %d/%d\n", name, near_red, near, far_red,
+              far, object_red, object);
   EXPECT_GT(near_red, 0.9 * near);    // the outline is there, just outside the silhouette
   EXPECT_LT(far_red, 0.02 * far);     // and not beyond it
   EXPECT_LT(object_red, 0.002 * object);  // nor inside the object
@@ -163,6 +166,7 @@ TEST(Quality, OutlineDrawnJustOutsideTheRimComesOutJustOutsideTheSilhouette) {
   for (int y = 0; y < gb.mask.rows; ++y)
     for (int x = 0; x < gb.mask.cols; ++x) off_red += is_red(off.rgb.at<cv::Vec3b>(y, x));
   EXPECT_LT(off_red, 0.002 * object);
+  }
 }
 
 }  // namespace

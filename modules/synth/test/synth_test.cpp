@@ -138,7 +138,7 @@ TEST(Synth, FastMatcherEqualsBruteForceReferencePixelForPixel) {
     const StyleAtlas A = random_atlas(seed, 12, 4, seed % 2 ? 256 : 3);  // 3 levels: many ties
     const GBuffer gb = random_shape(seed + 100, 34, 28);
     for (int variant = 0; variant < 6; ++variant) {
-      Options o;
+      Options o = preset("paper");
       o.band = 4;
       o.window = std::array{5, 3, 1, 5, 7, 5}[variant];
       o.patch = std::array{5, 3, 5, 1, 5, 7}[variant];
@@ -166,7 +166,7 @@ TEST(Synth, PortableFallbackEqualsBruteForceReferenceToo) {
     const StyleAtlas A = random_atlas(seed, 12, 4, seed % 2 ? 256 : 3);
     const GBuffer gb = random_shape(seed + 200, 30, 26);
     for (int window : {1, 3, 5, 7}) {
-      Options o;
+      Options o = preset("paper");
       o.band = 4;
       o.window = window;
       o.patch = window == 3 ? 7 : 5;
@@ -182,7 +182,7 @@ TEST(Synth, PortableFallbackEqualsBruteForceReferenceToo) {
 TEST(Synth, OneByOneWindowWithoutSilhouetteIsNearestPixelLitSphere) {
   const StyleAtlas A = random_atlas(7, 20, 6, 256);
   const GBuffer gb = random_shape(8, 60, 50);
-  Options o;
+  Options o = preset("paper");
   o.window = 1;
   o.silhouette = false;
   const Result res = synthesize(A, gb, o);
@@ -206,7 +206,7 @@ TEST(Synth, EveryDrawnPixelIsAnExactCopyOfTheAtlasPixelInTheSourceMap) {
   const StyleAtlas A = random_atlas(9, 24, 12, 256);
   const GBuffer gb = random_shape(10, 80, 64);
   for (Feature f : {Feature::Luminance, Feature::Rgb}) {
-    Options o;
+    Options o = preset("paper");
     o.band = gb.band;
     o.feature = f;
     const Result res = synthesize(A, gb, o);
@@ -237,7 +237,7 @@ TEST(Synth, SameSeedSameBytesAtAnyThreadCount) {
   const GBuffer gb = random_shape(12, 120, 90);
   for (Order order : {Order::Scanline, Order::Random, Order::Interval}) {
     for (Init init : {Init::Envmap, Init::Noise}) {
-      Options o;
+      Options o = preset("paper");
       o.order = order;
       o.init = init;
       o.seed = 42;
@@ -257,7 +257,7 @@ TEST(Synth, SameSeedSameBytesAtAnyThreadCount) {
 TEST(Synth, EveryFlagThatChangesTheMethodChangesTheOutput) {
   const StyleAtlas A = random_atlas(13, 30, 14, 256);
   const GBuffer gb = random_shape(14, 100, 80);
-  const Options base;
+  const Options base = preset("paper");
   const cv::Mat ref = synthesize(A, gb, base).rgb;
   auto differs = [&](auto&& tweak) {
     Options o = base;
@@ -293,7 +293,7 @@ TEST(Synth, EveryFlagThatChangesTheMethodChangesTheOutput) {
 TEST(Synth, EnvmapSearchIsTheLitSphereImage) {
   const StyleAtlas A = random_atlas(15, 20, 8, 256);
   const GBuffer gb = random_shape(16, 60, 50);
-  Options o;
+  Options o = preset("paper");
   o.search = Search::Envmap;
   const Result res = synthesize(A, gb, o);
   EXPECT_EQ(cv::norm(res.rgb, lit_sphere(A, gb, o.inset, A.background), cv::NORM_INF), 0);
@@ -303,7 +303,7 @@ TEST(Synth, EnvmapSearchIsTheLitSphereImage) {
 TEST(Synth, RefusesWhatItCannotDo) {
   const StyleAtlas A = random_atlas(17, 6, 1, 256);  // 15 x 15 atlas
   const GBuffer gb = random_shape(18, 30, 30);
-  Options o;
+  Options o = preset("paper");
   o.window = 17;
   try {
     synthesize(A, gb, o);
@@ -319,14 +319,14 @@ TEST(Synth, RefusesWhatItCannotDo) {
   EXPECT_THROW(synthesize(A, gb, o), std::invalid_argument);
   GBuffer empty = gb;
   empty.mask.setTo(0);
-  EXPECT_THROW(synthesize(A, empty, Options{}), std::invalid_argument);
+  EXPECT_THROW(synthesize(A, empty, preset("paper")), std::invalid_argument);
 }
 
 TEST(Synth, StopsWhenCancelled) {
   const StyleAtlas A = random_atlas(21, 20, 8, 256);
   const GBuffer gb = random_shape(22, 60, 50);
   for (int threads : {1, 2}) {
-    Options o;
+    Options o = preset("paper");
     o.threads = threads;
     ss::request_cancel();
     EXPECT_THROW(synthesize(A, gb, o), ss::Cancelled) << threads;

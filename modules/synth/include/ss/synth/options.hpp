@@ -1,5 +1,6 @@
 // Options and result of the Style Spheres synthesis (Roy & Humphreys, sections 3.2 to 3.4).
-// Defaults reproduce the paper. The CLI flags of analogy_render and the Python attributes of
+// Defaults are the coherent mode (synth README, "Beyond the paper"); preset("paper") gives the
+// paper's settings (search targeted, window 5). The CLI flags of analogy_render and the Python attributes of
 // stylespheres.SynthOptions carry the same names as these fields.
 #pragma once
 
@@ -30,8 +31,8 @@ enum class Order { Scanline, Random, Interval };
 
 struct Options {
   Init init = Init::Envmap;
-  Search search = Search::Targeted;
-  int window = 5;           // search window in atlas pixels (odd, >= 1)
+  Search search = Search::Coherent;  // the default mode; preset("paper") is Targeted
+  int window = 3;           // search window in atlas pixels (odd, >= 1); the paper's is 5
   int patch = 5;            // neighbourhood compared, output pixels (odd, >= 1)
   Weighting weighting = Weighting::Gaussian;
   double sigma = 1.0;       // Gaussian sigma in px for the neighbourhood weights (see synth README)
@@ -50,6 +51,12 @@ struct Options {
   double position_weight = 0.0;  // weight of the squared distance (atlas px) to the normal's pixel
   bool coherence = true;         // add Ashikhmin candidates continuing finished neighbours' sources
   double coherence_factor = 0.8; // multiplies a coherence candidate's score (< 1 favours continuing)
+  double tone_feedback = 1.0;    // weight of the squared difference between the finished output's
+                                 // local mean (with the candidate) and the atlas tone at q
+  int feedback_radius = 3;       // px, half size of the box that local mean covers
+  double feedback_sigma = 1.0;   // px, blur of the atlas luminance that the local mean is held to
+  double tone_shift = 0.0;       // fraction of the tone-guide difference G(c_q) - G(k) added to the
+                                 // copied colour (0: exact copies; 1: the chunk takes q's tone)
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
@@ -68,9 +75,9 @@ struct Result {
   std::int64_t band_pixels = 0;
 };
 
-// Named settings: "paper" = Options{} (the paper's targeted search, as published); "coherent" =
-// search coherent with window 3 and the coherent fields' defaults (synth README, "Beyond the
-// paper"). Throws std::invalid_argument for other names.
+// Named settings: "coherent" = Options{} (the default mode, synth README "Beyond the paper");
+// "paper" = the paper's targeted search as published (search targeted, window 5, the other fields
+// as Options{}; the coherent-only fields are unused). Throws std::invalid_argument for other names.
 Options preset(std::string_view name);
 
 // Names used by the CLI, JSON stats and Python ("envmap", "full-flann", ...).
