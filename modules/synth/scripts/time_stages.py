@@ -3,8 +3,11 @@
 
 Each case (mesh, size, threads) runs --runs times; every run writes --stats and the table gives
 the median of each of its timings_ms (load, render, init, synthesis, silhouette, write, total),
-with the mesh's triangle count and the drawn pixel counts. The synthesis and silhouette columns
-should grow with the pixels and not with the triangles (only render should).
+with the mesh's triangle count and the drawn pixel counts, and the median CPU time (user + system)
+of the whole process ("cpu"), which a busy machine inflates less than the wall times. The synthesis
+and silhouette columns should grow with the pixels and not with the triangles (only load and
+render should). --preset paper (the default here) times the paper's targeted search; --preset ""
+passes no preset (for an analogy_render from before the flag existed).
 
   /usr/bin/python3 modules/synth/scripts/time_stages.py --app build-speed/apps/analogy_render/analogy_render \\
       --style data/styles/pencil_hatching.json --mesh data/meshes/bunny.obj --sizes 400 800 1600 --threads 1 0
@@ -12,6 +15,7 @@ should grow with the pixels and not with the triangles (only render should).
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -40,10 +44,11 @@ def main():
     ap.add_argument("--sizes", nargs="+", type=int, default=[800], help="square output sizes, px")
     ap.add_argument("--threads", nargs="+", type=int, default=[1, 0], help="--threads values (0 = all cores)")
     ap.add_argument("--runs", type=int, default=5, help="runs per case (median)")
+    ap.add_argument("--preset", default="paper", help='analogy_render --preset ("" = none)')
     ap.add_argument("--extra", nargs=argparse.REMAINDER, default=[], help="more analogy_render flags")
     a = ap.parse_args()
 
-    head = ["mesh", "tris", "size", "thr", "object", "band"] + STAGES + ["synth+sil"]
+    head = ["mesh", "tris", "size", "thr", "object", "band"] + STAGES + ["synth+sil", "cpu"]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         out, st = os.path.join(tmp, "out.png"), os.path.join(tmp, "stats.json")
@@ -51,11 +56,16 @@ def main():
             tris = triangles(mesh)
             for size in a.sizes:
                 for thr in a.threads:
-                    runs = []
+                    runs, cpus = [], []
                     for _ in range(a.runs):
                         cmd = [a.app, "--style", a.style, "--mesh", mesh, "--width", str(size), "--height",
                                str(size), "--threads", str(thr), "--out", out, "--stats", st] + a.extra
+                        if a.preset:
+                            cmd += ["--preset", a.preset]
+                        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
                         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+                        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                        cpus.append(1000 * (r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime))
                         with open(st) as f:
                             runs.append(json.load(f))
                     med = {s: statistics.median(r["timings_ms"][s] for r in runs) for s in STAGES}
@@ -63,8 +73,9 @@ def main():
                         r["timings_ms"]["synthesis"] + r["timings_ms"]["silhouette"] for r in runs)
                     px = runs[0]["pixels"]
                     rows.append([os.path.basename(mesh), str(tris), str(size), str(thr), str(px["object"]),
-                                 str(px["band"])] + ["%.1f" % med[s] for s in STAGES + ["synth+sil"]])
-    print("medians of %d runs, ms" % a.runs)
+                                 str(px["band"])] + ["%.1f" % med[s] for s in STAGES + ["synth+sil"]] +
+                                ["%.0f" % statistics.median(cpus)])
+    print("medians of %d runs, ms (cpu: the whole process, user + system)" % a.runs)
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
     print("| " + " | ".join(h.ljust(w) for h, w in zip(head, widths)) + " |")
     print("|" + "|".join("-" * (w + 2) for w in widths) + "|")

@@ -763,7 +763,9 @@ void run_synthesis(const StyleAtlas& atlas, const GBuffer& gb, const Options& o,
                    const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
   float bg[3];
   feature_of<C>(atlas.background, bg);
+  const auto t_planes = Clock::now();  // the planes and the kernels' atlas layout count as init
   Run<C> run(atlas, gb, o, patch_weights(o), bg, res.rgb, res.source);
+  res.init_ms += ms_since(t_planes);
   const int threads = resolve_threads(o.threads);
   for (int pass = 0; pass < o.passes; ++pass) {
     auto t0 = Clock::now();
