@@ -13,15 +13,16 @@ targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=($(cd fuzz/targets && ls *.cpp | sed 's/\.cpp$//'))
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_make_seeds $(printf 'fuzz_%s ' "${targets[@]}")
 ./build-fuzz/fuzz/fuzz_make_seeds build-fuzz/corpus
-printf '%-16s %12s %8s\n' target executions crashes
+printf '%-24s %12s %8s\n' target executions crashes
 for t in "${targets[@]}"; do
   mkdir -p "build-fuzz/corpus/$t" "fuzz/regressions/$t"
   log="build-fuzz/fuzz_$t.log"
-  dict=""
-  ./build-fuzz/fuzz/fuzz_"$t" -max_total_time="$SECONDS_EACH" -max_len=65536 -rss_limit_mb=4096 \
+  dict=()
+  [ -f "build-fuzz/corpus/$t.dict" ] && dict=(-dict="build-fuzz/corpus/$t.dict")
+  ./build-fuzz/fuzz/fuzz_"$t" "${dict[@]}" -max_total_time="$SECONDS_EACH" -max_len=65536 -rss_limit_mb=4096 \
     -timeout=10 -artifact_prefix="fuzz/regressions/$t/" -print_final_stats=1 \
     "build-fuzz/corpus/$t" "fuzz/regressions/$t" > "$log" 2>&1 || true
   runs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' || echo "?")
   crashes=$(ls "fuzz/regressions/$t" | grep -cE '^(crash|leak|timeout|oom)-' || true)
-  printf '%-16s %12s %8s\n' "$t" "$runs" "$crashes"
+  printf '%-24s %12s %8s\n' "$t" "$runs" "$crashes"
 done

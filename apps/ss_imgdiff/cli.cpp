@@ -28,7 +28,10 @@ ss::ParsedArgs<ImgDiffArgs> parse_imgdiff_args(int argc, const char* const* argv
   app.add_option("--patch", o.patches.patch, "patch side for the sliced Wasserstein distance, px")->capture_default_str();
   app.add_option("--projections", o.patches.projections, "random directions")->capture_default_str();
   app.add_option("--max_patches", o.patches.max_patches, "patches sampled per region")->capture_default_str();
-  app.add_option("--seed", o.patches.seed, "seed of the directions and the sample")->capture_default_str();
+  // CLI11 would wrap a negative value into the unsigned seed: refuse it instead.
+  app.add_option("--seed", o.patches.seed, "seed of the directions and the sample (0 or more)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--ssim_sigma", o.ssim.sigma, "SSIM window sigma, px")->capture_default_str();
   const auto one_line = [](std::string s) {
     std::replace(s.begin(), s.end(), '\n', ' ');
