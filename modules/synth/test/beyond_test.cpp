@@ -56,7 +56,7 @@ Outcome run(sp::StyleKind kind) {
 
 TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
   const Outcome o = run(sp::StyleKind::Hatching);
-  EXPECT_GT(o.gap_coherent, 0.78);  // measured 0.832
+  EXPECT_GT(o.gap_coherent, 0.78);  // measured 0.811 (default mode with tone feedback)
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);
@@ -64,7 +64,7 @@ TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
 
 TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
   const Outcome o = run(sp::StyleKind::Stipple);
-  EXPECT_GT(o.gap_coherent, 0.75);  // measured 0.812
+  EXPECT_GT(o.gap_coherent, 0.76);  // measured 0.805
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);
