@@ -1,6 +1,7 @@
 #include "ss/calib/calibrate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <iomanip>
@@ -55,6 +56,8 @@ void CalibOptions::check() const {
   check_arg(min_region_contrast >= 0 && min_region_contrast <= 255, "min_region_contrast", min_region_contrast, "0 to 255 levels");
   check_arg(min_axis_ratio > 0 && min_axis_ratio <= 1, "min_axis_ratio", min_axis_ratio, "a fraction in (0, 1]");
   check_arg(min_radius_frac > 0 && min_radius_frac < 0.5, "min_radius_frac", min_radius_frac, "a fraction in (0, 0.5)");
+  check_arg(std::isfinite(min_rim_snr) && min_rim_snr >= 0 && min_rim_snr <= 100, "min_rim_snr", min_rim_snr, "0 to 100");
+  check_arg(max_spill_runs >= 0 && max_spill_runs <= 32, "max_spill_runs", max_spill_runs, "0 to 32");
   check_arg(max_iterations >= 1 && max_iterations <= 10000, "max_iterations", max_iterations, "1 to 10000");
   if (hint) {
     check_arg(std::isfinite(hint->cx) && std::isfinite(hint->cy) && std::isfinite(hint->r) && hint->r >= 4,
@@ -182,6 +185,83 @@ std::string describe(const Tracked& t) {
   return os.str();
 }
 
+cv::Vec3d bilinear(const cv::Mat& rgb8, cv::Point2d p) {
+  const double x = std::clamp(p.x, 0.0, rgb8.cols - 1.001), y = std::clamp(p.y, 0.0, rgb8.rows - 1.001);
+  const int ix = static_cast<int>(x), iy = static_cast<int>(y);
+  const double fx = x - ix, fy = y - iy;
+  const cv::Vec3b* r0 = rgb8.ptr<cv::Vec3b>(iy) + ix;
+  const cv::Vec3b* r1 = rgb8.ptr<cv::Vec3b>(iy + 1) + ix;
+  cv::Vec3d out;
+  for (int k = 0; k < 3; ++k) {
+    out[k] = (1 - fy) * ((1 - fx) * r0[0][k] + fx * r0[1][k]) + fy * ((1 - fx) * r1[0][k] + fx * r1[1][k]);
+  }
+  return out;
+}
+
+}  // namespace
+
+RimEvidence rim_evidence(const cv::Mat& rgb8, const Ellipse& e) {
+  check_image(rgb8, "image", CV_8UC3);
+  constexpr int kSectors = 32, kRaysPerSector = 8, kSamples = 8;
+  // Bands in fractions of the ellipse's radius along each ray: two inside, two outside, the paper.
+  constexpr double kBand[5] = {0.65, 0.80, 1.05, 1.20, 1.30};
+  constexpr double kWidth = 0.15;
+  RimEvidence ev;
+  std::vector<std::array<cv::Vec3d, 4>> mean(kSectors);
+  std::vector<double> across, control;
+  std::vector<cv::Vec3d> far;
+  for (int s = 0; s < kSectors; ++s) {
+    std::array<cv::Vec3d, 4> sum{};
+    int n = 0;
+    for (int k = 0; k < kRaysPerSector; ++k) {
+      const double phi = 2 * std::numbers::pi * (s * kRaysPerSector + k + 0.5) / (kSectors * kRaysPerSector);
+      const cv::Point2d u(std::cos(phi), std::sin(phi));
+      const double rho = e.radius_along(phi);
+      for (int j = 0; j < kSamples; ++j) {
+        const double t = (j + 0.5) / kSamples * kWidth;
+        for (int b = 0; b < 4; ++b) sum[b] += bilinear(rgb8, e.center() + (kBand[b] + t) * rho * u);
+        far.push_back(bilinear(rgb8, e.center() + (kBand[4] + t) * rho * u));
+        ++n;
+      }
+    }
+    for (int b = 0; b < 4; ++b) mean[s][b] = sum[b] / n;
+    across.push_back(cv::norm(mean[s][1] - mean[s][2]));
+    control.push_back(std::max(cv::norm(mean[s][0] - mean[s][1]), cv::norm(mean[s][2] - mean[s][3])));
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  ev.contrast = median(across);
+  ev.control = median(control);
+  ev.snr = ev.contrast / std::max(1.0, ev.control);
+  // The paper: the per-channel median of the far ring. A sector "spills" when the colour just
+  // outside the rim is much closer to the inside's than the paper is.
+  cv::Vec3d paper;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> c;
+    for (const auto& v : far) c.push_back(v[k]);
+    paper[k] = median(c);
+  }
+  std::vector<char> spill(kSectors, 0);
+  for (int s = 0; s < kSectors; ++s) {
+    const double to_paper = cv::norm(mean[s][1] - paper);
+    spill[s] = to_paper > 20 && cv::norm(mean[s][2] - mean[s][1]) < 0.35 * to_paper;
+  }
+  // A one-sector break does not split a run (a shadow's edge wavering across the band).
+  std::vector<char> closed = spill;
+  for (int s = 0; s < kSectors; ++s) {
+    if (!spill[s] && spill[(s + kSectors - 1) % kSectors] && spill[(s + 1) % kSectors]) closed[s] = 1;
+  }
+  for (int s = 0; s < kSectors; ++s) {
+    if (closed[s] && !closed[(s + kSectors - 1) % kSectors]) ++ev.spill_runs;
+  }
+  spill = closed;
+  if (ev.spill_runs == 0 && spill[0]) ev.spill_runs = 1;  // every sector spills
+  return ev;
+}
+
+namespace {
 }  // namespace
 
 CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
@@ -336,6 +416,25 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
     os << "no sphere found: the best outline is an ellipse of axis ratio " << std::setprecision(2)
        << res.ellipse.b / res.ellipse.a << ", flatter than a drawn sphere (min_axis_ratio " << opt.min_axis_ratio << ")";
     throw NoSphereError(os.str());
+  }
+  // Without a hint, the rim must stand out from the image's own texture (uniform noise has edges
+  // on any circle, but no colour difference across it), and the disc's colour must not run on past
+  // the rim in several separate directions (the corners of a colour swatch).
+  if (!opt.hint) {
+    const RimEvidence ev = rim_evidence(rgb8, res.ellipse);
+    std::ostringstream os;
+    os << std::setprecision(4) << "no sphere found: the best outline (" << res.ellipse.cx << ", " << res.ellipse.cy
+       << ", r " << res.ellipse.mean_radius() << ") ";
+    if (ev.snr < opt.min_rim_snr) {
+      os << "differs across its rim no more than within the image on either side of it (step ratio " << std::setprecision(2)
+         << ev.snr << " < " << opt.min_rim_snr << ")";
+      throw NoSphereError(os.str());
+    }
+    if (ev.spill_runs > opt.max_spill_runs) {
+      os << "is not round: its inside colour continues past it in " << ev.spill_runs
+         << " separate directions (a swatch or other polygon); pass a hint to take it anyway";
+      throw NoSphereError(os.str());
+    }
   }
   // A closed rim (an outline, a sphere all round) needs nothing more; a rim seen only in part must
   // bound a region of its own tone, or it is a pattern on the sheet (ruled lines, hatching).

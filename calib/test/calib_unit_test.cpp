@@ -279,13 +279,69 @@ TEST(Calibrate, BlankSheetIsNoSphere) {
   cv::line(img, {40, 300}, {440, 280}, cv::Scalar(90, 90, 90), 2, cv::LINE_AA);
   cv::line(img, {60, 60}, {160, 90}, cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
   cv::line(img, {300, 40}, {420, 120}, cv::Scalar(100, 100, 100), 1, cv::LINE_AA);
-  // (A filled 70 x 50 colour swatch alone on the sheet is still taken for a sphere of radius ~35
-  // with 43% support: a known weakness of the detector, see calib/README.md.)
   try {
     const auto r = ss::calib::calibrate(img);
     ADD_FAILURE() << "found " << r.ellipse.to_json().dump() << " support " << r.support;
   } catch (const ss::calib::NoSphereError&) {
   }
+}
+
+// A lone colour swatch (a filled rectangle or square) on a blank sheet is no sphere: its colour
+// continues past any fitted circle at its corners. With a hint it is taken anyway.
+TEST(Calibrate, LoneSwatchIsNoSphereUnlessHinted) {
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    cv::Mat img = paper(10 + k);
+    const cv::Rect rect = k == 2 ? cv::Rect(180, 120, 90, 90) : cv::Rect(200 + 20 * k, 150, 70, 50);
+    cv::rectangle(img, rect, cv::Scalar(60 + 40 * k, 120, 200 - 30 * k), cv::FILLED);
+    try {
+      const auto r = ss::calib::calibrate(img);
+      ADD_FAILURE() << "found " << r.ellipse.to_json().dump() << " support " << r.support;
+    } catch (const ss::calib::NoSphereError& e) {
+      EXPECT_NE(std::string(e.what()).find("not round"), std::string::npos) << e.what();
+    }
+    ss::calib::CalibOptions opt;
+    opt.hint = ss::calib::Hint{rect.x + 0.5 * rect.width, rect.y + 0.5 * rect.height, 0.5 * rect.width};
+    EXPECT_NO_THROW(ss::calib::calibrate(img, opt));
+  }
+}
+
+// Uniform noise has edges on any circle but no colour step across one: no sphere, at several sizes.
+TEST(Calibrate, UniformNoiseIsNoSphere) {
+  const cv::Size sizes[] = {{480, 360}, {100, 100}, {256, 256}};
+  int k = 0;
+  for (const cv::Size sz : sizes) {
+    for (int gray = 0; gray < 2; ++gray, ++k) {
+      SCOPED_TRACE(k);
+      cv::Mat img(sz, CV_8UC3);
+      std::mt19937_64 rng(100 + k);
+      for (int y = 0; y < img.rows; ++y) {
+        for (int x = 0; x < img.cols; ++x) {
+          const auto v = static_cast<uchar>(rng() % 256);
+          img.at<cv::Vec3b>(y, x) = gray ? cv::Vec3b(v, v, v) : cv::Vec3b(v, static_cast<uchar>(rng() % 256), static_cast<uchar>(rng() % 256));
+        }
+      }
+      try {
+        const auto r = ss::calib::calibrate(img);
+        ADD_FAILURE() << "found " << r.ellipse.to_json().dump() << " support " << r.support << " snr "
+                      << ss::calib::rim_evidence(img, r.ellipse).snr;
+      } catch (const ss::calib::NoSphereError&) {
+      }
+    }
+  }
+}
+
+// The rim evidence on a drawn sphere: a clear step across the rim, no spill; on a square swatch, the
+// four corners spill.
+TEST(Calibrate, RimEvidenceSeesSphereAndSquareCorners) {
+  cv::Mat img = paper(7);
+  draw_sphere(img, 240, 180, 90);
+  const auto ev = ss::calib::rim_evidence(img, ss::calib::Ellipse::circle(240, 180, 90));
+  EXPECT_GT(ev.snr, 3.0);
+  EXPECT_EQ(ev.spill_runs, 0);
+  cv::Mat sq = paper(8);
+  cv::rectangle(sq, cv::Rect(180, 120, 120, 120), cv::Scalar(200, 80, 60), cv::FILLED);
+  EXPECT_EQ(ss::calib::rim_evidence(sq, ss::calib::Ellipse::circle(239.5, 179.5, 60)).spill_runs, 4);
 }
 
 TEST(Calibrate, OneSphereFound) {

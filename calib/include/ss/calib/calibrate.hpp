@@ -71,6 +71,8 @@ struct CalibOptions {
   double closed_support = 0.6;  // below this rim support the disc must also differ in tone from the paper around it
   double min_region_contrast = 6;  // ... by this many luminance levels (0..255): a partial rim on a patterned sheet is no sphere
   double min_axis_ratio = 0.7;  // a flatter fit (b/a) is no sphere: a sheet seen more than ~45 deg off its normal loses too much resolution to rectify, and ruled lines fit flat ellipses
+  double min_rim_snr = 1.6;     // without a hint: the colour step across the rim over the steps beside it (RimEvidence::snr); below: no sphere (uniform noise)
+  int max_spill_runs = 2;       // without a hint: more separate runs of sectors where the inside's colour continues past the rim than this: no sphere (a swatch's corners; a shadow of the sphere's own colour is one run)
   double ambiguity = 0.85;      // a distinct candidate scoring above this fraction of the best: ambiguous
   double min_radius_frac = 0.04;  // smallest sphere radius searched, fraction of the image's short side
   int max_iterations = 50;      // Ceres iterations
@@ -121,6 +123,17 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& options = {});
 // The fitted ellipse rectified into an atlas (the affine map that takes the ellipse to a circle of
 // diameter `size`, with `margin` px beyond the rim, paper colour estimated outside the ellipse).
 StyleAtlas rectify(const cv::Mat& rgb8, const Ellipse& e, int size, int margin);
+
+// Colour evidence across a fitted rim, over 32 angular sectors of 8 rays, in bands of 0.15 of the
+// ellipse's radius along each ray: 0.65 and 0.80 (inside), 1.05 and 1.20 (outside), 1.30 (paper).
+struct RimEvidence {
+  double contrast = 0;   // median over sectors of |mean 0.80 band - mean 1.05 band| (RGB levels): the step across the rim
+  double control = 0;    // median over sectors of the larger step between the two inside or the two outside bands
+  double snr = 0;        // contrast / max(1, control): ~1 on uniform noise, well above on a drawn rim
+  int spill_runs = 0;    // separate runs (a one-sector break closed) of sectors whose 1.05 band has the
+                         // inside's colour: |out - in| < 0.35 |in - paper| with |in - paper| > 20
+};
+RimEvidence rim_evidence(const cv::Mat& rgb8, const Ellipse& e);
 
 // |mean luminance inside 0.9 of the ellipse - mean in the ring 1.1 to 1.4 of it|, clipped to the image.
 double region_contrast(const cv::Mat& rgb8, const Ellipse& e);
