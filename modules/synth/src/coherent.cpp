@@ -185,25 +185,38 @@ class Coherent {
 
   // The targeted search's silhouette pass: complete neighbourhood, window around the start.
   void silhouette(const std::vector<cv::Point>& band) {
+    // q's complete neighbourhood is read once; each candidate sums the same terms in the same
+    // (row-major) order as the definition and stops once it cannot be strictly smaller.
+    const std::size_t m = full_.size();
+    std::vector<float> w(m), qv(m);
+    std::vector<std::ptrdiff_t> ai(m);
+    const std::ptrdiff_t astride = atlas_.rgb.cols + 2 * ph_;
+    for (std::size_t j = 0; j < m; ++j) {
+      w[j] = static_cast<float>(full_[j].w);
+      ai[j] = full_[j].dy * astride + full_[j].dx;
+    }
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
       const cv::Point c = clamp_centre(silhouette_start(atlas_, gb_, q.x, q.y));
-      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < m; ++j) qv[j] = yo_.at(q.x + full_[j].dx, q.y + full_[j].dy);
+      float best = std::numeric_limits<float>::infinity();
       cv::Point b = c;
       auto score = [&](int kx, int ky) {
+        const float* a = &ya_.at(kx, ky);
         float s = 0.f;
-        for (const Offset& of : full_) {
-          const float d = ya_.at(kx + of.dx, ky + of.dy) - yo_.at(q.x + of.dx, q.y + of.dy);
-          s += static_cast<float>(of.w) * (d * d);
+        for (std::size_t j = 0; j < m; ++j) {
+          const float d = a[ai[j]] - qv[j];
+          s += w[j] * (d * d);
+          if (!(s < best)) return s;
         }
-        return static_cast<double>(s);
+        return s;
       };
       best = score(c.x, c.y);
       for (int dy = -wh_; dy <= wh_; ++dy) {
         for (int dx = -wh_; dx <= wh_; ++dx) {
           if (dx == 0 && dy == 0) continue;
-          const double s = score(c.x + dx, c.y + dy);
+          const float s = score(c.x + dx, c.y + dy);
           if (s < best) {
             best = s;
             b = {c.x + dx, c.y + dy};
