@@ -57,6 +57,7 @@ void CalibOptions::check() const {
   check_arg(min_axis_ratio > 0 && min_axis_ratio <= 1, "min_axis_ratio", min_axis_ratio, "a fraction in (0, 1]");
   check_arg(min_radius_frac > 0 && min_radius_frac < 0.5, "min_radius_frac", min_radius_frac, "a fraction in (0, 0.5)");
   check_arg(std::isfinite(min_rim_snr) && min_rim_snr >= 0 && min_rim_snr <= 100, "min_rim_snr", min_rim_snr, "0 to 100");
+  check_arg(std::isfinite(min_arc_bend) && min_arc_bend >= 0 && min_arc_bend <= 1, "min_arc_bend", min_arc_bend, "0 to 1");
   check_arg(max_spill_runs >= 0 && max_spill_runs <= 32, "max_spill_runs", max_spill_runs, "0 to 32");
   check_arg(max_iterations >= 1 && max_iterations <= 10000, "max_iterations", max_iterations, "1 to 10000");
   if (hint) {
@@ -262,6 +263,54 @@ RimEvidence rim_evidence(const cv::Mat& rgb8, const Ellipse& e) {
 }
 
 namespace {
+
+// How much the traced rim bends compared with the fitted curve: over 40-degree arcs (every 20
+// degrees) that have points on at least 60% of their rays, the median of (sagitta of the points'
+// middle from the chord through their ends) / (the same on the fitted curve). ~1 on a drawn sphere,
+// ~0 on the straight sides of a swatch; 1 when fewer than two arcs are traced.
+double arc_bend(const std::vector<BoundaryPoint>& used, const Ellipse& e, int rays) {
+  // Points by angle around the centre; arcs of 40 degrees every 20 degrees.
+  std::vector<std::pair<double, cv::Point2d>> a;
+  for (const auto& p : used) {
+    double t = std::atan2(p.p.y - e.cy, p.p.x - e.cx);
+    if (t < 0) t += 2 * std::numbers::pi;
+    a.push_back({t, p.p});
+  }
+  std::sort(a.begin(), a.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  const double w = 40 * std::numbers::pi / 180;
+  const int need = static_cast<int>(0.6 * rays * 40 / 360);
+  std::vector<double> ratios;
+  for (int k = 0; k < 18; ++k) {
+    const double t0 = k * w / 2;
+    std::vector<cv::Point2d> arc;
+    for (const auto& [t, p] : a) {
+      double d = t - t0;
+      if (d < 0) d += 2 * std::numbers::pi;
+      if (d < w) arc.push_back(p);
+    }
+    if (static_cast<int>(arc.size()) < std::max(need, 9)) continue;
+    // Sagitta: the middle point's distance from the chord through the ends (each the mean of 3).
+    const int n = static_cast<int>(arc.size());
+    const cv::Point2d p0 = (arc[0] + arc[1] + arc[2]) / 3, p1 = (arc[n - 1] + arc[n - 2] + arc[n - 3]) / 3;
+    const cv::Point2d pm = (arc[n / 2 - 1] + arc[n / 2] + arc[n / 2 + 1]) / 3;
+    auto sagitta = [](cv::Point2d q0, cv::Point2d q1, cv::Point2d qm) {
+      const cv::Point2d c = q1 - q0;
+      const double len = cv::norm(c);
+      return len > 0 ? std::abs(c.x * (qm.y - q0.y) - c.y * (qm.x - q0.x)) / len : 0.0;
+    };
+    // The same for the fitted curve through the points' directions.
+    auto on_curve = [&](cv::Point2d q) {
+      const double phi = std::atan2(q.y - e.cy, q.x - e.cx);
+      return e.center() + e.radius_along(phi) * cv::Point2d(std::cos(phi), std::sin(phi));
+    };
+    const double expect = sagitta(on_curve(p0), on_curve(p1), on_curve(pm));
+    if (expect > 0.5) ratios.push_back(sagitta(p0, p1, pm) / expect);
+  }
+  if (ratios.size() < 2) return 1.0;  // too few traced arcs to judge
+  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
 }  // namespace
 
 CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
@@ -418,8 +467,9 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
     throw NoSphereError(os.str());
   }
   // Without a hint, the rim must stand out from the image's own texture (uniform noise has edges
-  // on any circle, but no colour difference across it), and the disc's colour must not run on past
-  // the rim in several separate directions (the corners of a colour swatch).
+  // on any circle, but no colour difference across it), the traced arcs must bend like the fitted
+  // curve (a swatch's sides are straight), and the disc's colour must not run on past the rim in
+  // several separate directions (the corners of a colour swatch).
   if (!opt.hint) {
     const RimEvidence ev = rim_evidence(rgb8, res.ellipse);
     std::ostringstream os;
@@ -428,6 +478,12 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
     if (ev.snr < opt.min_rim_snr) {
       os << "differs across its rim no more than within the image on either side of it (step ratio " << std::setprecision(2)
          << ev.snr << " < " << opt.min_rim_snr << ")";
+      throw NoSphereError(os.str());
+    }
+    const double bend = arc_bend(res.used, res.ellipse, opt.rays);
+    if (bend < opt.min_arc_bend) {
+      os << "is not round: its traced arcs are straighter than the circle (bend " << std::setprecision(2) << bend
+         << " < " << opt.min_arc_bend << ": a swatch's sides); pass a hint to take it anyway";
       throw NoSphereError(os.str());
     }
     if (ev.spill_runs > opt.max_spill_runs) {

@@ -289,10 +289,10 @@ TEST(Calibrate, BlankSheetIsNoSphere) {
 // A lone colour swatch (a filled rectangle or square) on a blank sheet is no sphere: its colour
 // continues past any fitted circle at its corners. With a hint it is taken anyway.
 TEST(Calibrate, LoneSwatchIsNoSphereUnlessHinted) {
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 4; ++k) {
     SCOPED_TRACE(k);
-    cv::Mat img = paper(10 + k);
-    const cv::Rect rect = k == 2 ? cv::Rect(180, 120, 90, 90) : cv::Rect(200 + 20 * k, 150, 70, 50);
+    cv::Mat img = k == 3 ? cv::Mat(360, 480, CV_8UC3, cv::Scalar(225, 236, 242)) : paper(10 + k);
+    const cv::Rect rect = k == 2 ? cv::Rect(180, 120, 90, 90) : k == 3 ? cv::Rect(180, 120, 80, 56) : cv::Rect(200 + 20 * k, 150, 70, 50);
     cv::rectangle(img, rect, cv::Scalar(60 + 40 * k, 120, 200 - 30 * k), cv::FILLED);
     try {
       const auto r = ss::calib::calibrate(img);

@@ -201,4 +201,27 @@ TEST(SphereCalibrate, NoSphereAndAmbiguousExit4AndHintResolves) {
   EXPECT_NEAR(j["ellipse"]["a"].get<double>(), 70, 1.5);
 }
 
+// A lone colour swatch and uniform noise: "no sphere" (code 4, nothing written); the swatch is
+// taken when a hint points at it.
+TEST(SphereCalibrate, SwatchAndNoiseExit4UnlessHinted) {
+  TempDir dir;
+  cv::Mat swatch(300, 440, CV_8UC3, cv::Scalar(225, 236, 242));
+  cv::rectangle(swatch, cv::Rect(180, 120, 80, 56), cv::Scalar(40, 140, 200), cv::FILLED);
+  cv::Mat noise(240, 320, CV_8UC3);
+  cv::randu(noise, cv::Scalar::all(0), cv::Scalar::all(256));  // OpenCV's default seed: same bytes every run
+  cv::imwrite(dir.file("swatch.png"), swatch);
+  cv::imwrite(dir.file("noise.png"), noise);
+  const std::string out = " --out " + dir.file("atlas.json");
+  for (const std::string name : {"swatch.png", "noise.png"}) {
+    SCOPED_TRACE(name);
+    const Outcome r = run(dir, dir.file(name) + out);
+    EXPECT_EQ(r.code, 4) << r.err;
+    EXPECT_NE(r.err.find("no sphere"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir.file("atlas.json")));
+  }
+  const Outcome r = run(dir, dir.file("swatch.png") + out + " --hint 219.5,147.5,40");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.file("atlas.json")));
+}
+
 }  // namespace

@@ -72,6 +72,7 @@ struct CalibOptions {
   double min_region_contrast = 6;  // ... by this many luminance levels (0..255): a partial rim on a patterned sheet is no sphere
   double min_axis_ratio = 0.7;  // a flatter fit (b/a) is no sphere: a sheet seen more than ~45 deg off its normal loses too much resolution to rectify, and ruled lines fit flat ellipses
   double min_rim_snr = 1.6;     // without a hint: the colour step across the rim over the steps beside it (RimEvidence::snr); below: no sphere (uniform noise)
+  double min_arc_bend = 0.5;    // without a hint: median over the traced 40-degree arcs of (sagitta of the points / the fitted curve's); below: no sphere (a swatch's straight sides)
   int max_spill_runs = 2;       // without a hint: more separate runs of sectors where the inside's colour continues past the rim than this: no sphere (a swatch's corners; a shadow of the sphere's own colour is one run)
   double ambiguity = 0.85;      // a distinct candidate scoring above this fraction of the best: ambiguous
   double min_radius_frac = 0.04;  // smallest sphere radius searched, fraction of the image's short side
