@@ -68,11 +68,15 @@ void bind_calib(py::module_& m) {
       .def_readwrite("min_axis_ratio", &CalibOptions::min_axis_ratio)
       .def_readwrite("ambiguity", &CalibOptions::ambiguity)
       .def_readwrite("min_radius_frac", &CalibOptions::min_radius_frac)
+      .def_readwrite("min_rim_snr", &CalibOptions::min_rim_snr)
+      .def_readwrite("min_arc_bend", &CalibOptions::min_arc_bend)
+      .def_readwrite("max_spill_runs", &CalibOptions::max_spill_runs)
       .def_readwrite("max_iterations", &CalibOptions::max_iterations);
   def_options(opts, "CalibOptions",
               {"size", "shape", "hint", "refine", "margin", "rays", "loss", "loss_px", "final_window_frac",
                "inlier_px", "min_support", "closed_support", "min_region_contrast", "min_axis_ratio",
-               "ambiguity", "min_radius_frac", "max_iterations"});
+               "ambiguity", "min_radius_frac", "min_rim_snr", "min_arc_bend", "max_spill_runs",
+               "max_iterations"});
 
   m.def(
       "calibrate",

@@ -47,3 +47,17 @@ def test_no_sphere_and_bad_options_raise_value_error():
     with pytest.raises(ValueError, match="shape"):
         ss.CalibOptions(shape="square")
     assert ss.CalibOptions(hint=(10.0, 20.0, 30.0)).hint == (10.0, 20.0, 30.0)
+
+
+def test_options_mirror_the_cpp_defaults_and_refusals():
+    """The refusal thresholds are Python fields with the C++ defaults; a threshold nothing can pass
+    turns the drawn disc into "no sphere" unless a hint is given (then the hinted outline is taken)."""
+    o = ss.CalibOptions()
+    assert (o.min_rim_snr, o.min_arc_bend, o.max_spill_runs) == (1.6, 0.5, 2)
+    assert {"min_rim_snr", "min_arc_bend", "max_spill_runs"} <= set(ss.CalibOptions.fields)
+    with pytest.raises(ValueError, match="no sphere"):
+        ss.calibrate(drawn_disc(), ss.CalibOptions(min_rim_snr=100.0))
+    _, report = ss.calibrate(drawn_disc(), ss.CalibOptions(min_rim_snr=100.0, hint=(171.0, 119.0, 77.0)))
+    assert abs(report["ellipse"]["cx"] - 171.3) < 0.7
+    with pytest.raises(ValueError, match="min_rim_snr"):
+        ss.CalibOptions(min_rim_snr=1e6)
