@@ -13,6 +13,8 @@ targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=($(cd fuzz/targets && ls *.cpp | sed 's/\.cpp$//'))
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_make_seeds $(printf 'fuzz_%s ' "${targets[@]}")
 ./build-fuzz/fuzz/fuzz_make_seeds build-fuzz/corpus
+# OpenMesh leaks 16 bytes per mostream connect (a library bug, scripts/lsan.supp): not a finding.
+export LSAN_OPTIONS="suppressions=$(pwd)/scripts/lsan.supp:print_suppressions=0"
 printf '%-24s %12s %8s\n' target executions crashes
 for t in "${targets[@]}"; do
   mkdir -p "build-fuzz/corpus/$t" "fuzz/regressions/$t"

@@ -129,7 +129,12 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   app.add_option("--silhouette", silhouette, "on | off: the silhouette pass")->capture_default_str();
   app.add_option("--band", o.band, "silhouette band, px outside the object")->capture_default_str();
   app.add_option("--inset", o.inset, "normal-to-atlas scale, (0, 1]")->capture_default_str();
-  app.add_option("--seed", o.seed, "seed for noise init and random order")->capture_default_str();
+  // CLI11 would wrap a negative value into the unsigned seed (-1 -> 2^64 - 1): refuse it instead.
+  app.add_option("--seed", o.seed, "seed for noise init and random order (0 or more)")
+      ->check(CLI::Validator(
+          [](std::string& v) { return !v.empty() && v.front() == '-' ? "expected 0 or more, not " + v : std::string(); },
+          "0 or more"))
+      ->capture_default_str();
   app.add_option("--threads", o.threads, "threads, 0 = all cores (same output at any count)")->capture_default_str();
   app.add_option("--tone_weight", o.tone_weight, "coherent: weight of the tone guide")->capture_default_str();
   app.add_option("--tone_sigma", o.tone_sigma, "coherent: blur of the tone guide, atlas px")->capture_default_str();
@@ -177,6 +182,9 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   }
   try {
     if (a.mesh.empty() && a.normals.empty()) throw ss::UsageError("one of --mesh or --normals is required");
+    // CLI11 takes "" as given: an empty path is a usage error, not a file to fail on later.
+    if (a.style.empty()) throw ss::UsageError("--style: an empty path");
+    if (a.out.empty()) throw ss::UsageError("--out: an empty path");
     o.init = ss::synth::parse_init(init, "--init");
     o.search = ss::synth::parse_search(a.search_text, "--search");
     o.weighting = ss::synth::parse_weighting(weighting, "--weighting");

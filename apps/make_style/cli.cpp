@@ -51,7 +51,9 @@ ss::ParsedArgs<MakeStyleArgs> parse_make_style_args(int argc, const char* const*
   app.add_option("--from", a.from, "start from the options stored in this atlas JSON (its \"procedural\" field); flags override");
   app.add_option("--kind", kind, "grain, hatching, stipple, watercolor or outlined")->capture_default_str();
   // CLI11 would wrap a negative value into an unsigned seed (-1 -> 2^64 - 1): refuse it instead.
-  app.add_option("--seed", seed, "random seed (0 or more)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--seed", seed, "random seed (0 or more)")->check(CLI::Validator(
+          [](std::string& v) { return !v.empty() && v.front() == '-' ? "expected 0 or more, not " + v : std::string(); },
+          "0 or more"))->capture_default_str();
   app.add_option("--size", a.size, "atlas image size, px")->capture_default_str();
   app.add_option("--margin", a.margin, "atlas margin beyond the rim, px (also the band drawn)")->capture_default_str();
   app.add_option("--light", light, "direction toward the light x,y,z (camera space)")->delimiter(',')->expected(3);

@@ -50,6 +50,9 @@ ss::ParsedArgs<RenderGbufferArgs> parse_render_gbuffer_args(int argc, const char
     return Parsed::error(one_line(e.what()));
   }
   try {
+    // CLI11 takes "" as given: refuse empty paths for the required flags (as the fuzz target checks).
+    if (a.mesh.empty()) throw ss::UsageError("--mesh: an empty path");
+    if (a.out.empty()) throw ss::UsageError("--out: an empty path");
     lo.normals = ss::mesh::parse_normal_mode(normals_mode);
     lo.check();
     cam.check();

@@ -49,6 +49,10 @@ ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const 
     return Parsed::error(one_line(e.what()));
   }
   try {
+    // CLI11 takes "" as given; an empty path is a usage error here, not a file to fail on later
+    // (fuzz finding, fuzz/regressions/sphere_calibrate_args/crash-5ba93c9...).
+    if (a.scan.empty()) throw ss::UsageError("scan: an empty path; expected the scanned drawing");
+    if (a.out.empty()) throw ss::UsageError("--out: an empty path; expected the atlas JSON to write");
     opt.shape = ss::calib::parse_shape(shape);
     if (!hint.empty()) opt.hint = parse_hint(hint);
     opt.refine = !no_refine;

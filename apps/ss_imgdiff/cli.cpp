@@ -30,7 +30,9 @@ ss::ParsedArgs<ImgDiffArgs> parse_imgdiff_args(int argc, const char* const* argv
   app.add_option("--max_patches", o.patches.max_patches, "patches sampled per region")->capture_default_str();
   // CLI11 would wrap a negative value into the unsigned seed: refuse it instead.
   app.add_option("--seed", o.patches.seed, "seed of the directions and the sample (0 or more)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Validator(
+          [](std::string& v) { return !v.empty() && v.front() == '-' ? "expected 0 or more, not " + v : std::string(); },
+          "0 or more"))
       ->capture_default_str();
   app.add_option("--ssim_sigma", o.ssim.sigma, "SSIM window sigma, px")->capture_default_str();
   const auto one_line = [](std::string s) {
@@ -47,6 +49,9 @@ ss::ParsedArgs<ImgDiffArgs> parse_imgdiff_args(int argc, const char* const* argv
     return Parsed::error(one_line(e.what()));
   }
   try {
+    // CLI11 takes "" as given: refuse empty paths for the required arguments.
+    if (a.a.empty() || a.b.empty()) throw ss::UsageError("A and B: expected two image paths, got an empty one");
+    if (a.mask.empty()) throw ss::UsageError("--mask: an empty path");
     o.check();
     ss::check_arg(a.band >= 0 && a.band <= 256, "band", a.band, "0 to 256 px");
     if (!a.atlas.empty() && a.source.empty()) ss::fail_arg("--atlas", ss::to_display(a.atlas), "a --source map to go with it");

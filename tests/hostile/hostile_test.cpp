@@ -301,8 +301,8 @@ TEST_F(Hostile, TinyAndOddFormatImages) {
                            good.normals, "--out", out}), "float.exr", out, dir, 3);
 }
 
-// OpenCV cannot encode a CMYK JPEG, so a real one is not made here; a JPEG whose frame header claims
-// four components (as CMYK does) over three components' data must be refused cleanly.
+// A JPEG whose frame header claims four components (as CMYK does) over three components' data must
+// be refused cleanly. (A real CMYK JPEG, written with libjpeg, is converted: CmykJpegIsConverted.)
 TEST_F(Hostile, FourComponentJpegHeader) {
   std::string jpg = bytes_of(good.sphere, ".jpg");
   const std::size_t sof = jpg.find("\xff\xc0");
@@ -470,6 +470,8 @@ TEST_F(Hostile, BadFlags) {
       {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--background", "300,0,0"}, "--background"},
       {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--background", "#12345"}, "--background"},
       {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--bogus"}, "--bogus"},
+      {{"--style", good.atlas, "--normals", good.normals, "--out", out, "--seed", "-1"}, "--seed"},
+      {{"--style", "", "--normals", good.normals, "--out", out}, "--style"},
       {{"--style", good.atlas, "--normals", good.normals, "--out", dir.file("out/result.tiff")}, "result.tiff"},
       {{"--style", good.atlas, "--normals", good.normals, "--out", dir.file("missing_folder/result.png")},
        "result.png"},
@@ -519,6 +521,7 @@ TEST_F(Hostile, CalibrateBadFlags) {
       {{"--size", "100000000"}, "size"},  {{"--shape", "square"}, "shape"},
       {{"--hint", "1,2"}, "hint"},        {{"--hint", "nan,2,3"}, "hint"},
       {{"--margin", "-1"}, "margin"},     {{"--bogus"}, "--bogus"},
+      {{"--out", ""}, "--out"},
   };
   for (const auto& [extra, names] : cases) {
     SCOPED_TRACE(names);

@@ -152,6 +152,8 @@ ImageInfo probe_exr(const std::vector<unsigned char>& b, const std::string& path
   };
   bool have_window = false;
   int nchannels = 0;
+  int compression = 3;                  // OpenEXR's code; a header without one reads as ZIP (3)
+  std::uint32_t tile_w = 0, tile_h = 0;  // set for tiled files
   std::string name, type;
   for (int attr = 0; attr < 1000; ++attr) {
     read_cstr(name);
@@ -169,6 +171,11 @@ ImageInfo probe_exr(const std::vector<unsigned char>& b, const std::string& path
       info.width = static_cast<int>(w);
       info.height = static_cast<int>(h);
       have_window = true;
+    } else if (name == "compression" && type == "compression" && size == 1) {
+      compression = b[i];
+    } else if (name == "tiles" && type == "tiledesc" && size == 9) {
+      tile_w = le32(&b[i]);
+      tile_h = le32(&b[i + 4]);
     } else if (name == "channels" && type == "chlist") {
       // entries: name\0, int32 pixel type, uint8 pLinear, 3 reserved, int32 xs, int32 ys; then \0
       std::size_t k = i;
@@ -181,6 +188,36 @@ ImageInfo probe_exr(const std::vector<unsigned char>& b, const std::string& path
     i += size;
   }
   if (!have_window) fail_input("image", path, "corrupted EXR header (no data window)");
+  // Every chunk (a block of scanlines, or a tile) needs an 8-byte entry in the offset table after
+  // the header and at least 8 bytes of its own: a file too short for the chunks its size implies
+  // is truncated. Refused here, before the decoder allocates the declared size (fuzz finding: a
+  // 197-byte file declaring 513 x 147713 took 19 s and ~1 GiB inside OpenCV).
+  {
+    std::int64_t chunks = 0;
+    if (tile_w > 0 && tile_h > 0) {
+      chunks = ((std::int64_t(info.width) + tile_w - 1) / tile_w) * ((std::int64_t(info.height) + tile_h - 1) / tile_h);
+    } else {
+      static const int lines_per_chunk[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
+      const int lines = compression >= 0 && compression <= 9 ? lines_per_chunk[compression] : 256;
+      chunks = (std::int64_t(info.height) + lines - 1) / lines;
+    }
+    // The pixel data cannot shrink below what the codec's best ratio allows (half-float channels,
+    // the smallest): none 1:1, RLE 1:256, zlib-based (ZIPS, ZIP, PXR24) 1:2048, B44/B44A 1:32; PIZ
+    // and DWA are not bounded here. (Fuzz finding: 200 bytes declaring 8.5 M x 2 px, ZIP: 11 s.)
+    static const double max_ratio[] = {1, 256, 2048, 2048, 0, 2048, 32, 32, 0, 0};
+    const std::int64_t raw = std::int64_t(info.width) * info.height * std::max(nchannels, 1) * 2;
+    const double ratio = compression >= 0 && compression <= 9 ? max_ratio[compression] : 0;
+    if (ratio > 0 && double(b.size() - i) < double(raw) / ratio) {
+      fail_input("image", path,
+                 "truncated EXR (" + std::to_string(b.size()) + " bytes cannot hold " + std::to_string(info.width) + "x" +
+                     std::to_string(info.height) + " pixels with its compression)");
+    }
+    if (std::int64_t(b.size() - i) < 16 * chunks) {
+      fail_input("image", path,
+                 "truncated EXR (" + std::to_string(b.size()) + " bytes cannot hold the " + std::to_string(chunks) +
+                     " chunks of a " + std::to_string(info.width) + "x" + std::to_string(info.height) + " image)");
+    }
+  }
   info.channels = nchannels > 0 ? nchannels : 3;
   return info;
 }

@@ -177,12 +177,16 @@ void check_declared_counts(const std::vector<unsigned char>& bytes, const std::s
       std::istringstream ls(line);
       double nv = 0, nf = 0;
       if (!(ls >> nv)) continue;
-      if (ls >> nf) {
-        if (nv > 0) declared(std::uint64_t(std::min(nv, 1e18)), kMaxMeshVertices, "vertices", path);
-        if (nf > 0) declared(std::uint64_t(std::min(nf, 1e18)), kMaxMeshFaces, "faces", path);
+      // OpenMesh reads the counts as ints and reserves them: a missing or negative count would
+      // reserve whatever it holds (fuzz finding: "OFF/" asked for 53 GB).
+      if (!(ls >> nf) || !(nv >= 0) || !(nf >= 0)) {
+        fail_input("mesh", path, "OFF header: expected non-negative vertex and face counts on one line");
       }
+      declared(std::uint64_t(std::min(nv, 1e18)), kMaxMeshVertices, "vertices", path);
+      declared(std::uint64_t(std::min(nf, 1e18)), kMaxMeshFaces, "faces", path);
       return;
     }
+    fail_input("mesh", path, "OFF header without vertex and face counts");
   } else if (ext == "om") {
     // Header: magic "OM", mesh type, version, then n_vertices, n_faces, n_edges (uint32 each).
     if (bytes.size() >= 16 && bytes[0] == 'O' && bytes[1] == 'M') {
