@@ -168,14 +168,26 @@ double sum_sq_within(const std::vector<cv::Point2d>& pts, const Ellipse& e, doub
 }
 
 // An ellipse only when it clearly explains the points better than a circle: a visible
-// elongation and a BIC gain for its two extra parameters on the ellipse's inliers.
+// elongation, an RMS on the ellipse's inliers clearly below the circle's there (kEllipseMaxRmsRatio:
+// the drawings' wobbly round rims gain 2-5%, the truly elliptical ones 25% and more), and a BIC gain
+// for its two extra parameters on those inliers.
+constexpr double kEllipseMaxRmsRatio = 0.9;
 bool ellipse_needed(const std::vector<cv::Point2d>& pts, const Ellipse& circle, const Ellipse& ellipse, double cap) {
   if (1.0 - ellipse.b / ellipse.a < 0.002) return false;
   const auto in = near(pts, ellipse, cap);
   const double n = static_cast<double>(in.size());
   if (n < 12) return false;
   const double rss_c = sum_sq_within(in, circle, cap) + 1e-12, rss_e = sum_sq_within(in, ellipse, cap) + 1e-12;
+  if (rss_e > kEllipseMaxRmsRatio * kEllipseMaxRmsRatio * rss_c) return false;
   return n * std::log(rss_c / rss_e) > 2 * 2 * std::log(n);
+}
+
+// An ellipse on which under this fraction of the traced points lie is not trusted with its two
+// extra parameters (hatching around the sphere bends it: StyLit's coloured pencil, 32%; the drawn
+// ellipses have 51% and more); `auto` then tracks and fits the rim as a circle from the start.
+constexpr double kEllipseMinInlierFrac = 0.4;
+bool ellipse_poorly_supported(const std::vector<cv::Point2d>& pts, const Ellipse& ellipse, double cap) {
+  return static_cast<double>(near(pts, ellipse, cap).size()) < kEllipseMinInlierFrac * static_cast<double>(pts.size());
 }
 
 std::string describe(const Tracked& t) {
@@ -409,6 +421,11 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
     detail::Refined rc, re;
     if (opt.shape != Shape::Ellipse) rc = detail::refine_ceres(pts, init_circle, true, opt.loss == Loss::Cauchy, opt.loss_px, opt.max_iterations);
     if (opt.shape != Shape::Circle) re = detail::refine_ceres(pts, init_ellipse, false, opt.loss == Loss::Cauchy, opt.loss_px, opt.max_iterations);
+    if (opt.shape == Shape::Auto && ellipse_poorly_supported(pts, re.e, inl)) {
+      CalibOptions as_circle = opt;
+      as_circle.shape = Shape::Circle;
+      return calibrate(rgb8, as_circle);
+    }
     if (opt.shape == Shape::Auto) use_circle = !ellipse_needed(pts, rc.e, re.e, inl);
     const detail::Refined& r = use_circle ? rc : re;
     initial = use_circle ? init_circle : init_ellipse;
@@ -419,6 +436,11 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
     rep.final_cost = r.final_cost;
     rep.solver_report = r.report;
   } else {
+    if (opt.shape == Shape::Auto && ellipse_poorly_supported(pts, init_ellipse, inl)) {
+      CalibOptions as_circle = opt;
+      as_circle.shape = Shape::Circle;
+      return calibrate(rgb8, as_circle);
+    }
     if (opt.shape == Shape::Auto) use_circle = !ellipse_needed(pts, init_circle, init_ellipse, inl);
     initial = use_circle ? init_circle : init_ellipse;
     final_e = initial;
