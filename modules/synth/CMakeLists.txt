@@ -5,6 +5,11 @@ ss_add_module(NAME synth
   DEPS ss::core Threads::Threads)
 # The vectorised distances must round exactly as the scalar definition: no fused multiply-adds.
 target_compile_options(ss_synth PRIVATE -ffp-contract=off)
+# GCC 12 with the sanitizers reports a false -Wmaybe-uninitialized inside its own AVX-512 headers
+# (_mm512_undefined_ps is a self-initialised `__m512 __Y = __Y`, inlined into our kernels).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND SS_SANITIZE)
+  set_source_files_properties(src/synth.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 
 ss_add_test(synth
   SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp test/speed_test.cpp
