@@ -9,16 +9,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ss/apps/command_line.hpp"
+
 namespace fs = std::filesystem;
 
 namespace ss::apps {
 
 namespace {
-
-std::string one_line(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  return s;
-}
 
 std::vector<double> parse_numbers(const std::string& s, std::size_t n, const char* flag) {
   const auto bad = [&] {
@@ -93,7 +90,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
     try {
       o = ss::synth::preset(name);
     } catch (const std::invalid_argument& e) {
-      return ss::ParsedArgs<AnalogyRenderArgs>::error(std::string("--") + one_line(e.what()));
+      return ss::ParsedArgs<AnalogyRenderArgs>::error(std::string("--") + ss::apps::one_line(e.what()));
     }
     a.preset = name;
   }
@@ -171,16 +168,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   app.add_flag("--remap_luminance", ao.remap_luminance, "full-*: Hertzmann's luminance remapping of the atlas");
   app.add_flag("--quiet", a.quiet, "full-*: no progress bar (none either when stderr is not a terminal)");
 #endif
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    return ss::ParsedArgs<AnalogyRenderArgs>::help(app.help());
-  } catch (const CLI::CallForAllHelp&) {
-    return ss::ParsedArgs<AnalogyRenderArgs>::help(app.help());
-  } catch (const CLI::ParseError& e) {
-    return ss::ParsedArgs<AnalogyRenderArgs>::error(one_line(e.what()));
-  }
-  try {
+  return ss::apps::parse_command_line<AnalogyRenderArgs>(app, argc, argv, [&] {
     if (a.mesh.empty() && a.normals.empty()) throw ss::UsageError("one of --mesh or --normals is required");
     // CLI11 takes "" as given: an empty path is a usage error, not a file to fail on later.
     if (a.style.empty()) throw ss::UsageError("--style: an empty path");
@@ -225,10 +213,8 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
 #else
     if (!a.mesh.empty()) throw ss::UsageError("--mesh: this build has no renderer (modules/render); use --normals");
 #endif
-  } catch (const std::invalid_argument& e) {
-    return ss::ParsedArgs<AnalogyRenderArgs>::error(one_line(e.what()));
-  }
-  return ss::ParsedArgs<AnalogyRenderArgs>::run(std::move(a));
+    return std::move(a);
+  });
 }
 
 }  // namespace ss::apps

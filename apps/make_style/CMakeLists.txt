@@ -1,7 +1,7 @@
 # make_style_cli: the command line as a function (cli.hpp), for the app and its fuzz target.
 add_library(make_style_cli STATIC cli.cpp)
 target_include_directories(make_style_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(make_style_cli PUBLIC ss::procedural PRIVATE CLI11::CLI11)
+target_link_libraries(make_style_cli PUBLIC ss::procedural PRIVATE ss_app_cli)
 ss_warnings(make_style_cli)
 add_executable(make_style make_style.cpp)
 target_link_libraries(make_style PRIVATE make_style_cli ss::procedural)

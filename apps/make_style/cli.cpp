@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ss/apps/command_line.hpp"
+
 namespace ss::apps {
 
 namespace {
@@ -21,16 +23,10 @@ cv::Vec3d to_vec3(const std::vector<double>& v, const char* name) {
   return {v[0], v[1], v[2]};
 }
 
-std::string one_line(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  return s;
-}
-
 }  // namespace
 
 ss::ParsedArgs<MakeStyleArgs> parse_make_style_args(int argc, const char* const* argv) {
   namespace sp = ss::procedural;
-  using Parsed = ss::ParsedArgs<MakeStyleArgs>;
   MakeStyleArgs a;
   CLI::App app{"Draw a procedural style on a sphere (a style atlas) and, optionally, on an analytic target."};
   app.footer(ss::kExitCodesHelp);
@@ -92,17 +88,7 @@ ss::ParsedArgs<MakeStyleArgs> parse_make_style_args(int argc, const char* const*
   app.add_option("--rotation", rotation, "target rotation rx,ry,rz, degrees")->delimiter(',')->expected(3);
   app.add_option("--band", target.band, "target silhouette band, px")->capture_default_str();
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    return Parsed::help(app.help());
-  } catch (const CLI::CallForAllHelp&) {
-    return Parsed::help(app.help());
-  } catch (const CLI::ParseError& e) {
-    return Parsed::error(one_line(e.what()));
-  }
-
-  try {
+  return ss::apps::parse_command_line<MakeStyleArgs>(app, argc, argv, [&] {
     if (a.out.empty() && a.truth.empty() && a.target_normals.empty() && a.target_mask.empty()) {
       ss::fail_arg("--out", "''", "an atlas JSON to write (or --truth / --target_normals / --target_mask)");
     }
@@ -160,10 +146,8 @@ ss::ParsedArgs<MakeStyleArgs> parse_make_style_args(int argc, const char* const*
     if (!axes.empty()) target.axes = to_vec3(axes, "axes");
     if (!rotation.empty()) target.rotation = to_vec3(rotation, "rotation");
     if (!a.truth.empty() || !a.target_normals.empty() || !a.target_mask.empty()) target.check();
-  } catch (const std::invalid_argument& e) {
-    return Parsed::error(one_line(e.what()));
-  }
-  return Parsed::run(std::move(a));
+    return std::move(a);
+  });
 }
 
 }  // namespace ss::apps

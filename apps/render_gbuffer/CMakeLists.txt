@@ -2,7 +2,7 @@
 # render_gbuffer_cli: the command line as a function (cli.hpp), for the app and its fuzz target.
 add_library(render_gbuffer_cli STATIC cli.cpp)
 target_include_directories(render_gbuffer_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(render_gbuffer_cli PUBLIC ss::render ss::mesh PRIVATE CLI11::CLI11)
+target_link_libraries(render_gbuffer_cli PUBLIC ss::render ss::mesh PRIVATE ss_app_cli)
 ss_warnings(render_gbuffer_cli)
 add_executable(render_gbuffer main.cpp)
 target_link_libraries(render_gbuffer PRIVATE render_gbuffer_cli ss::render ss::mesh nlohmann_json::nlohmann_json)

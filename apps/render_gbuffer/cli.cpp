@@ -5,12 +5,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ss/apps/command_line.hpp"
+
 #include "ss/core/gbuffer.hpp"
 
 namespace ss::apps {
 
 ss::ParsedArgs<RenderGbufferArgs> parse_render_gbuffer_args(int argc, const char* const* argv) {
-  using Parsed = ss::ParsedArgs<RenderGbufferArgs>;
   RenderGbufferArgs a;
   a.band = ss::kDefaultBand;
   CLI::App app{"Renders a mesh's G-buffer (camera-space normals, mask, depth) to image files"};
@@ -36,20 +37,7 @@ ss::ParsedArgs<RenderGbufferArgs> parse_render_gbuffer_args(int argc, const char
   app.add_option("--normals", normals_mode, "vertex normals: angle, area or face")->capture_default_str();
   app.add_option("--crease_angle_deg,--crease-angle-deg", lo.crease_angle_deg, "split normals where faces meet at more than this")
       ->capture_default_str();
-  const auto one_line = [](std::string s) {
-    std::replace(s.begin(), s.end(), '\n', ' ');
-    return s;
-  };
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    return Parsed::help(app.help());
-  } catch (const CLI::CallForAllHelp&) {
-    return Parsed::help(app.help());
-  } catch (const CLI::ParseError& e) {
-    return Parsed::error(one_line(e.what()));
-  }
-  try {
+  return ss::apps::parse_command_line<RenderGbufferArgs>(app, argc, argv, [&] {
     // CLI11 takes "" as given: refuse empty paths for the required flags (as the fuzz target checks).
     if (a.mesh.empty()) throw ss::UsageError("--mesh: an empty path");
     if (a.out.empty()) throw ss::UsageError("--out: an empty path");
@@ -64,10 +52,8 @@ ss::ParsedArgs<RenderGbufferArgs> parse_render_gbuffer_args(int argc, const char
       if (path->empty()) continue;
       if (!seen.insert(*path).second) throw ss::UsageError(std::string(flag) + " '" + *path + "': names a file already named by another flag");
     }
-  } catch (const std::invalid_argument& e) {
-    return Parsed::error(one_line(e.what()));
-  }
-  return Parsed::run(std::move(a));
+    return std::move(a);
+  });
 }
 
 }  // namespace ss::apps

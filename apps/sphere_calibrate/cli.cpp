@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ss/apps/command_line.hpp"
+
 namespace ss::apps {
 
 ss::calib::Hint parse_hint(const std::string& s) {
@@ -19,7 +21,6 @@ ss::calib::Hint parse_hint(const std::string& s) {
 }
 
 ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const char* const* argv) {
-  using Parsed = ss::ParsedArgs<SphereCalibrateArgs>;
   SphereCalibrateArgs a;
   CLI::App app{"Find the drawn sphere in a scan or photo, fit its outline and write a style atlas."};
   app.footer(ss::kExitCodesHelp);
@@ -35,20 +36,7 @@ ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const 
   app.add_option("--overlay", a.overlay, "write the scan with the fitted outline and boundary points drawn on it");
   app.add_option("--margin", opt.margin, "atlas px kept beyond the rim (>= 14)")->capture_default_str();
   app.add_flag("--no-refine", no_refine, "skip the Ceres refinement: the OpenCV fit is final");
-  const auto one_line = [](std::string s) {
-    std::replace(s.begin(), s.end(), '\n', ' ');
-    return s;
-  };
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    return Parsed::help(app.help());
-  } catch (const CLI::CallForAllHelp&) {
-    return Parsed::help(app.help());
-  } catch (const CLI::ParseError& e) {
-    return Parsed::error(one_line(e.what()));
-  }
-  try {
+  return ss::apps::parse_command_line<SphereCalibrateArgs>(app, argc, argv, [&] {
     // CLI11 takes "" as given; an empty path is a usage error here, not a file to fail on later
     // (fuzz finding, fuzz/regressions/sphere_calibrate_args/crash-5ba93c9...).
     if (a.scan.empty()) throw ss::UsageError("scan: an empty path; expected the scanned drawing");
@@ -58,10 +46,8 @@ ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const 
     opt.refine = !no_refine;
     opt.check();
     if (!a.overlay.empty() && a.overlay == a.out) throw ss::UsageError("--overlay and --out name the same file '" + a.out + "'");
-  } catch (const std::invalid_argument& e) {
-    return Parsed::error(one_line(e.what()));
-  }
-  return Parsed::run(std::move(a));
+    return std::move(a);
+  });
 }
 
 }  // namespace ss::apps

@@ -1,7 +1,7 @@
 # ss_imgdiff_cli: the command line as a function (cli.hpp), for the app and its fuzz target.
 add_library(ss_imgdiff_cli STATIC cli.cpp)
 target_include_directories(ss_imgdiff_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ss_imgdiff_cli PUBLIC ss::metrics PRIVATE CLI11::CLI11)
+target_link_libraries(ss_imgdiff_cli PUBLIC ss::metrics PRIVATE ss_app_cli)
 ss_warnings(ss_imgdiff_cli)
 add_executable(ss_imgdiff ss_imgdiff.cpp)
 target_link_libraries(ss_imgdiff PRIVATE ss_imgdiff_cli ss::metrics)

@@ -4,12 +4,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ss/apps/command_line.hpp"
+
 #include "ss/core/gbuffer.hpp"
 
 namespace ss::apps {
 
 ss::ParsedArgs<ImgDiffArgs> parse_imgdiff_args(int argc, const char* const* argv) {
-  using Parsed = ss::ParsedArgs<ImgDiffArgs>;
   ImgDiffArgs a;
   a.band = ss::kDefaultBand;
   ss::metrics::CompareOptions& o = a.compare;
@@ -35,30 +36,15 @@ ss::ParsedArgs<ImgDiffArgs> parse_imgdiff_args(int argc, const char* const* argv
           "0 or more"))
       ->capture_default_str();
   app.add_option("--ssim_sigma", o.ssim.sigma, "SSIM window sigma, px")->capture_default_str();
-  const auto one_line = [](std::string s) {
-    std::replace(s.begin(), s.end(), '\n', ' ');
-    return s;
-  };
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    return Parsed::help(app.help());
-  } catch (const CLI::CallForAllHelp&) {
-    return Parsed::help(app.help());
-  } catch (const CLI::ParseError& e) {
-    return Parsed::error(one_line(e.what()));
-  }
-  try {
+  return ss::apps::parse_command_line<ImgDiffArgs>(app, argc, argv, [&] {
     // CLI11 takes "" as given: refuse empty paths for the required arguments.
     if (a.a.empty() || a.b.empty()) throw ss::UsageError("A and B: expected two image paths, got an empty one");
     if (a.mask.empty()) throw ss::UsageError("--mask: an empty path");
     o.check();
     ss::check_arg(a.band >= 0 && a.band <= 256, "band", a.band, "0 to 256 px");
     if (!a.atlas.empty() && a.source.empty()) ss::fail_arg("--atlas", ss::to_display(a.atlas), "a --source map to go with it");
-  } catch (const std::invalid_argument& e) {
-    return Parsed::error(one_line(e.what()));
-  }
-  return Parsed::run(std::move(a));
+    return std::move(a);
+  });
 }
 
 }  // namespace ss::apps
