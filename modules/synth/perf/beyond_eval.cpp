@@ -2,7 +2,7 @@
 // --full, full-flann Image Analogies, on the procedural styles with ground truth (synth README,
 // "Beyond the paper"). Prints one table row per style and method, then the means.
 //
-//   beyond_eval [--shape sphere|ellipsoid|torus|capsule|blob] [--size 800] [--styles grain,hatching,...]
+//   beyond_eval [--shape sphere|ellipsoid|torus|capsule|blob | --mesh PATH] [--size 800] [--styles grain,hatching,...]
 //               [--full] [--tone_weight W] [--tone_sigma S] [--position_weight W] [--patch P]
 //               [--window N] [--passes N] [--no-coherence] [--tone_feedback W] [--feedback_sigma S]
 //               [--feedback_radius R] [--tone_shift F] [--repeat N] [--dump DIR]
@@ -12,6 +12,14 @@
 // drawn again with seed 2; orient = gradient-orientation distance; tone = tone error / the lit
 // sphere's; band = outline-band tone error (luminance, the band of the truth) and band texture
 // distance; seam = source-map seam contrast in the object; ms = CPU time of the whole synthesize call.
+//
+// --mesh PATH (builds with modules/mesh and modules/render): the target is the mesh's normals and
+// mask rendered by OSMesa at --size x --size, framed as analogy_render frames a mesh by default
+// (ss::render::CameraOptions{}: azimuth 0, elevation 0, fov 30, fill 0.9; band = the synthesis band).
+// The truth and the floor are the procedural styles drawn on that G-buffer (sp::draw).
+//
+// The last line, "SUMMARY target ... | method gap G tone T tonemax M ms C | ...", gives per method
+// the mean gap, the mean and the largest tone/lit over the styles and the mean CPU ms (for grep).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,6 +40,10 @@
 #include "ss/synth/synth.hpp"
 #ifdef SS_EVAL_ANALOGY
 #include "ss/analogy/analogy.hpp"
+#endif
+#ifdef SS_EVAL_MESH
+#include "ss/mesh/mesh.hpp"
+#include "ss/render/renderer.hpp"
 #endif
 
 namespace sp = ss::procedural;
@@ -105,7 +117,8 @@ int main(int argc, char** argv) {
   bool full = false;
   int repeat = 1;
   std::map<std::string, double> cpu_paper, cpu_coh, cpu_ff;
-  std::string dump;
+  std::string dump, mesh_path;
+  int size = 800;
   sy::Options co = sy::preset("coherent");
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -121,6 +134,7 @@ int main(int argc, char** argv) {
       if (t.shape == sp::Shape::Torus) t.rotation = {60, 0, 20};
     } else if (a == "--size") {
       const int s = std::stoi(next());
+      size = s;
       const double k = s / 800.0;
       t.width = t.height = s;
       t.radius *= k;
@@ -158,6 +172,8 @@ int main(int argc, char** argv) {
       co.feedback_radius = std::stoi(next());
     } else if (a == "--no-coherence") {
       co.coherence = false;
+    } else if (a == "--mesh") {
+      mesh_path = next();
     } else if (a == "--dump") {
       dump = next();
     } else {
@@ -165,14 +181,33 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const ss::GBuffer gb = sp::analytic_target(t);
-  std::printf("target %s %dx%d; coherent: tone_weight %g tone_sigma %g position_weight %g patch %d window %d passes %d coherence %d factor %g feedback %g r %d\n",
-              std::string(sp::to_string(t.shape)).c_str(), t.width, t.height, co.tone_weight, co.tone_sigma,
+  ss::GBuffer gb;
+  std::string target_name;
+  if (mesh_path.empty()) {
+    gb = sp::analytic_target(t);
+    target_name = std::string(sp::to_string(t.shape));
+  } else {
+#ifdef SS_EVAL_MESH
+    ss::render::CameraOptions cam;
+    cam.width = cam.height = size;
+    const ss::mesh::Mesh mesh = ss::mesh::load(mesh_path);
+    ss::render::Renderer renderer;
+    gb = renderer.render(mesh, cam, co.band);
+    target_name = "mesh:" + mesh_path;
+#else
+    std::fprintf(stderr, "--mesh: this build has no modules/mesh and modules/render\n");
+    return 2;
+#endif
+  }
+  // The crops: the top of the object (its outline) and a window below and right of its centre.
+  const cv::Rect bbox = cv::boundingRect(gb.mask);
+  std::printf("target %s %dx%d, object %d px (bounding box %dx%d); coherent: tone_weight %g tone_sigma %g position_weight %g patch %d window %d passes %d coherence %d factor %g feedback %g r %d\n",
+              target_name.c_str(), gb.mask.cols, gb.mask.rows, cv::countNonZero(gb.mask), bbox.width, bbox.height, co.tone_weight, co.tone_sigma,
               co.position_weight, co.patch, co.window, co.passes, co.coherence ? 1 : 0, co.coherence_factor, co.tone_feedback, co.feedback_radius);
   std::printf("%-11s %-10s %7s %6s %7s %6s %8s %8s %6s %8s\n", "style", "method", "tex", "gap", "orient", "tone",
               "bandtone", "bandtex", "seam", "ms");
   std::map<std::string, std::vector<double>> gaps, tones;
-  std::map<std::string, std::vector<double>> seams, bands;
+  std::map<std::string, std::vector<double>> seams, bands, msec;
   for (const std::string& name : styles) {
     sp::StyleOptions so = sp::default_options(sp::parse_style_kind(name));
     so.seed = 1;
@@ -220,10 +255,10 @@ int main(int argc, char** argv) {
     save(dump, name + "_lit", lit.rgb);
     save(dump, name + "_paper", pap.rgb);
     save(dump, name + "_coherent", coh.rgb);
-    const cv::Rect edge(gb.mask.cols / 2 - 60, gb.mask.rows / 2 - t.height * 0.3 - 40 < 0 ? 0 : static_cast<int>(gb.mask.rows / 2 - t.radius - 30), 120, 120);
-    save_crops(dump, name + "_crops_edge", {truth, lit.rgb, pap.rgb, coh.rgb}, edge);
-    save_crops(dump, name + "_crops_mid", {truth, lit.rgb, pap.rgb, coh.rgb},
-               cv::Rect(gb.mask.cols / 2 + 20, gb.mask.rows / 2 + 20, 120, 120));
+    const int cx = bbox.x + bbox.width / 2, cy = bbox.y + bbox.height / 2;
+    save_crops(dump, name + "_crops_edge", {truth, lit.rgb, pap.rgb, coh.rgb},
+               cv::Rect(cx - 60, std::max(0, bbox.y - 30), 120, 120));
+    save_crops(dump, name + "_crops_mid", {truth, lit.rgb, pap.rgb, coh.rgb}, cv::Rect(cx + 20, cy + 20, 120, 120));
 #ifdef SS_EVAL_ANALOGY
     if (full) {
       sy::Options fo2;
@@ -245,6 +280,7 @@ int main(int argc, char** argv) {
       tones[m].push_back(r.tone / lr.tone);
       seams[m].push_back(r.seam);
       bands[m].push_back(r.band_tone);
+      msec[m].push_back(r.ms);
     }
     std::fflush(stdout);
   }
@@ -268,5 +304,22 @@ int main(int argc, char** argv) {
     const double n = static_cast<double>(g.size());
     std::printf("  %-10s gap %6.3f  tone/lit %6.3f  seam %6.3f  bandtone %6.2f\n", m.c_str(), sg / n, st / n, ss_ / n, sb / n);
   }
+  // One line for grep: per synthesis method, mean gap, mean and largest tone/lit, mean CPU ms.
+  std::printf("SUMMARY target %s %dx%d styles %zu", target_name.c_str(), gb.mask.cols, gb.mask.rows, styles.size());
+  for (const char* m : {"paper", "coherent", "full-flann"}) {
+    if (!gaps.count(m)) continue;
+    const std::vector<double>& g = gaps[m];
+    const std::vector<double>& tl = tones[m];
+    double sg = 0, st = 0, sm_ = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      sg += g[i];
+      st += tl[i];
+      sm_ += msec[m][i];
+    }
+    const double n = static_cast<double>(g.size());
+    std::printf(" | %s gap %.3f tone %.3f tonemax %.3f ms %.1f", m, sg / n, st / n, *std::max_element(tl.begin(), tl.end()),
+                sm_ / n);
+  }
+  std::printf("\n");
   return 0;
 }
