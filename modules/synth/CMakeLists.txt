@@ -12,7 +12,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND SS_SANITIZE)
 endif()
 
 ss_add_test(synth
-  SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp test/speed_test.cpp
+  SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp test/speed_test.cpp test/coherent_test.cpp
   DEPS ss::synth)
 
 if(TARGET ss_procedural AND TARGET ss_metrics)

@@ -1,6 +1,6 @@
 // Speed of Style Spheres at the paper's setting: 400, 800 (the paper's 11 s case) and 1600 px
 // square outputs from a 256 x 256 atlas, synthesis plus silhouette pass, on one thread and all
-// cores. SS_SYNTH_SIMD=scalar in the environment times the portable (non-AVX2) matcher.
+// cores; BM_Coherent times the default (coherent) mode on the same inputs. SS_SYNTH_SIMD=scalar in the environment times the portable (non-AVX2) matcher.
 //   build-synth/modules/synth/synth_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -78,6 +78,33 @@ BENCHMARK(BM_Synthesize)
     ->ArgNames({"size", "threads", "rgb"})
     ->ArgsProduct({{400, 800, 1600}, {1, 0}, {0}})
     ->Args({800, 1, 1})
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The default mode (preset "coherent", synth README "Beyond the paper") on the same inputs: the
+// issue's budget is three times BM_Synthesize's synthesis time at the same size and threads.
+void BM_Coherent(benchmark::State& state) {
+  const ss::StyleAtlas atlas = make_atlas();
+  const ss::GBuffer gb = make_target(static_cast<int>(state.range(0)));
+  ss::synth::Options o = ss::synth::preset("coherent");
+  o.threads = static_cast<int>(state.range(1));
+  double init_ms = 0, synth_ms = 0, sil_ms = 0;
+  for (auto _ : state) {
+    const ss::synth::Result r = ss::synth::synthesize(atlas, gb, o);
+    benchmark::DoNotOptimize(r.rgb.data);
+    init_ms = r.init_ms;
+    synth_ms = r.synthesis_ms;
+    sil_ms = r.silhouette_ms;
+  }
+  state.counters["init_ms"] = init_ms;
+  state.counters["synthesis_ms"] = synth_ms;
+  state.counters["silhouette_ms"] = sil_ms;
+  state.counters["synth+sil_ms"] = synth_ms + sil_ms;
+}
+BENCHMARK(BM_Coherent)
+    ->ArgNames({"size", "threads"})
+    ->ArgsProduct({{400, 800, 1600}, {1, 0}})
     ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

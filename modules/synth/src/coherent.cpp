@@ -16,14 +16,21 @@
 //    inside the atlas, as in the targeted search), row-major. A candidate is kept once (first
 //    occurrence), and only if it lies inside the atlas image and within radius - 0.5 of the disc
 //    centre (object pixels never copy an outline drawn outside the rim).
-//  * Score E(k) = [tone_weight * (G_a(k) - G_a(c_q))^2 + position_weight * |k - c_q|^2
-//                  + sum_o w(o) / sum w * (Y_a(k + o) - Y_o(q + o))^2] * f, in float, summed in
-//    that order (neighbours by decreasing weight, stopping once the best cannot be beaten); f is
-//    coherence_factor for coherence candidates, 1 for the window. w as in the targeted search;
-//    Y_a beyond the atlas edge is the paper's luminance. The first candidate is the first best;
-//    another replaces it only when strictly smaller.
-//  * After each sweep the silhouette band is drawn exactly as the targeted search draws it
-//    (complete neighbourhood over the current output, window around the silhouette start).
+//  * Score E(k) = [T(k) + N(k)] * f in float, f = coherence_factor for coherence candidates and 1
+//    for the window. T(k) = tone_weight * (G_a(k) - G_a(c_q))^2 + position_weight * |k - c_q|^2
+//    + tone_feedback * F(k)^2 (F below), summed in that order. N(k) = sum_o w'(o) (Y_a(k + o) + s
+//    - Y_o(q + o))^2 over the compared offsets, w'(o) = float(w(o)) * (1 / W) with W the float sum
+//    of the compared float(w(o)) in decreasing weight, then row-major, order; s the tone shift. N is summed in 8
+//    lanes, as the AVX2 code does: the patch row dy = -P..P is laid out in lanes dx = -P..P (P the
+//    half size), padded with zero weights to a multiple of 8; lane l accumulates
+//    acc_l += w' * (d * d) over the rows top to bottom, then the row's 8-lane chunks left to right;
+//    then N = ((acc_0 + acc_4) + (acc_2 + acc_6)) + ((acc_1 + acc_5) + (acc_3 + acc_7)).
+//    w as in the targeted search; Y_a beyond the atlas edge is the paper's luminance. The first
+//    candidate is the first best; another replaces it only when E(k) < best / f, and best = E * f.
+//  * After each sweep the silhouette band is drawn as the targeted search draws it (complete
+//    neighbourhood over the current output, window around the silhouette start, the start first
+//    and replaced only by a strictly smaller sum), the sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2
+//    (weights not normalised) taken in the lanes of N(k).
 #include "coherent.hpp"
 
 #include <algorithm>
@@ -38,6 +45,12 @@
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/synth/synth.hpp"
+#include "simd.hpp"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define SS_COHERENT_X86 1
+#endif
 
 namespace ss::synth::detail {
 
@@ -48,12 +61,14 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// One float per pixel, padded by `pad` on every side with `fill`.
+// One float per pixel, padded by `pad` on every side with `fill`, and `kLanes` more floats at the
+// end: the lane sums read a patch row in whole 8-lane chunks, up to 7 floats past its last pixel.
+constexpr int kLanes = 8;
 struct Padded {
   int w = 0, h = 0, pad = 0;
   std::vector<float> v;
   Padded(int w_, int h_, int pad_, float fill)
-      : w(w_), h(h_), pad(pad_), v(static_cast<std::size_t>(w_ + 2 * pad_) * (h_ + 2 * pad_), fill) {}
+      : w(w_), h(h_), pad(pad_), v(static_cast<std::size_t>(w_ + 2 * pad_) * (h_ + 2 * pad_) + kLanes, fill) {}
   float& at(int x, int y) { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
   float at(int x, int y) const { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
 };
@@ -98,6 +113,61 @@ float bilinear(const cv::Mat& f, cv::Point2d p) {
   return static_cast<float>((1 - ay) * top + ay * bot);
 }
 
+// N(k) of the definition for `n` candidates: candidate i's Y_a window starts at a + off[i] (Y_a at
+// (k.x - P, k.y - P)), rows `stride` apart; `t`, `w` = the output's neighbourhood and the weights
+// w' in `rows` x `chunks` chunks of 8 lanes; sh[i] the candidate's shift. Writes out[i].
+using LaneSumsFn = void (*)(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh,
+                            int n, const float* t, const float* w, int rows, int chunks, float* out);
+
+void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh, int n,
+                      const float* t, const float* w, int rows, int chunks, float* out) {
+  for (int i = 0; i < n; ++i) {
+    float acc[kLanes] = {};
+    for (int r = 0; r < rows; ++r) {
+      for (int j = 0; j < chunks; ++j) {
+        const float* ar = a + off[i] + r * stride + j * kLanes;
+        const int c = (r * chunks + j) * kLanes;
+        for (int l = 0; l < kLanes; ++l) {
+          const float d = (ar[l] + sh[i]) - t[c + l];
+          acc[l] = acc[l] + w[c + l] * (d * d);
+        }
+      }
+    }
+    out[i] = ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
+  }
+}
+
+#ifdef SS_COHERENT_X86
+__attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
+                                                    const float* sh, int n, const float* t, const float* w, int rows,
+                                                    int chunks, float* out) {
+  for (int i = 0; i < n; ++i) {
+    __m256 acc = _mm256_setzero_ps();
+    const __m256 shv = _mm256_set1_ps(sh[i]);
+    const float* ai = a + off[i];
+    for (int r = 0; r < rows; ++r) {
+      for (int j = 0; j < chunks; ++j) {
+        const int c = (r * chunks + j) * kLanes;
+        const __m256 d = _mm256_sub_ps(_mm256_add_ps(_mm256_loadu_ps(ai + r * stride + j * kLanes), shv),
+                                       _mm256_loadu_ps(t + c));
+        acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(w + c), _mm256_mul_ps(d, d)));
+      }
+    }
+    // ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)), as lane_sums_scalar.
+    const __m128 s = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
+    const __m128 u = _mm_add_ps(s, _mm_movehl_ps(s, s));
+    out[i] = _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
+  }
+}
+#endif
+
+LaneSumsFn pick_lane_sums() {
+#ifdef SS_COHERENT_X86
+  if (pick_simd() != Simd::Scalar) return &lane_sums_avx2;
+#endif
+  return &lane_sums_scalar;
+}
+
 class Coherent {
  public:
   Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res)
@@ -126,9 +196,13 @@ class Coherent {
     auto by_weight = [](const Offset& a, const Offset& b) { return a.w > b.w; };
     std::stable_sort(causal_.begin(), causal_.end(), by_weight);
     nb_.resize(full_.size());
-    nbi_.resize(full_.size());
-    nbw_.resize(full_.size());
-    nbv_.resize(full_.size());
+    chunks_ = (o.patch + kLanes - 1) / kLanes;
+    lt_.assign(static_cast<std::size_t>(o.patch) * chunks_ * kLanes, 0.f);
+    lw_.assign(lt_.size(), 0.f);
+    const std::size_t max_candidates = full_.size() + static_cast<std::size_t>(o.window) * o.window;
+    ck_.resize(max_candidates);
+    coff_.resize(max_candidates);
+    for (auto* v : {&csh_, &cf_, &ce_, &cn_}) v->resize(max_candidates);
     inside_.assign(atlas.rgb.total(), 0);
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) {
@@ -140,6 +214,14 @@ class Coherent {
 
   void sweep(int pass) {
     const std::vector<Offset>& offs = pass == 0 ? causal_ : without_centre();
+    rows_ = pass == 0 ? ph_ + 1 : o_.patch;  // the finished half has no rows below q
+    {
+      const int L = chunks_ * kLanes;
+      float wsum = 0;
+      for (const Offset& of : offs) wsum += static_cast<float>(of.w);
+      lw_all_.assign(lt_.size(), 0.f);
+      for (const Offset& of : offs) lw_all_[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w) * (1.f / wsum);
+    }
     const int W = gb_.mask.cols, H = gb_.mask.rows, R = o_.feedback_radius;
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     if (feedback_) {
@@ -183,47 +265,38 @@ class Coherent {
     }
   }
 
-  // The targeted search's silhouette pass: complete neighbourhood, window around the start.
+  // The targeted search's silhouette pass: complete neighbourhood, window around the start; the
+  // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k).
   void silhouette(const std::vector<cv::Point>& band) {
-    // q's complete neighbourhood is read once; each candidate sums the same terms in the same
-    // (row-major) order as the definition and stops once it cannot be strictly smaller.
-    const std::size_t m = full_.size();
-    std::vector<float> w(m), qv(m);
-    std::vector<std::ptrdiff_t> ai(m);
-    const std::ptrdiff_t astride = atlas_.rgb.cols + 2 * ph_;
-    for (std::size_t j = 0; j < m; ++j) {
-      w[j] = static_cast<float>(full_[j].w);
-      ai[j] = full_[j].dy * astride + full_[j].dx;
-    }
+    const int L = chunks_ * kLanes;
+    std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
+    for (const Offset& of : full_) w[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w);
+    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
+    const std::ptrdiff_t a00 = &ya_.at(-ph_, -ph_) - ya_.v.data();
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
       const cv::Point c = clamp_centre(silhouette_start(atlas_, gb_, q.x, q.y));
-      for (std::size_t j = 0; j < m; ++j) qv[j] = yo_.at(q.x + full_[j].dx, q.y + full_[j].dy);
-      float best = std::numeric_limits<float>::infinity();
-      cv::Point b = c;
-      auto score = [&](int kx, int ky) {
-        const float* a = &ya_.at(kx, ky);
-        float s = 0.f;
-        for (std::size_t j = 0; j < m; ++j) {
-          const float d = a[ai[j]] - qv[j];
-          s += w[j] * (d * d);
-          if (!(s < best)) return s;
-        }
-        return s;
-      };
-      best = score(c.x, c.y);
+      for (const Offset& of : full_) lt_[(of.dy + ph_) * L + of.dx + ph_] = yo_.at(q.x + of.dx, q.y + of.dy);
+      // The centre first, then the window row-major.
+      int nk = 0;
+      ck_[nk++] = c;
       for (int dy = -wh_; dy <= wh_; ++dy) {
         for (int dx = -wh_; dx <= wh_; ++dx) {
-          if (dx == 0 && dy == 0) continue;
-          const float s = score(c.x + dx, c.y + dy);
-          if (s < best) {
-            best = s;
-            b = {c.x + dx, c.y + dy};
-          }
+          if (dx != 0 || dy != 0) ck_[nk++] = {c.x + dx, c.y + dy};
         }
       }
-      put(q.x, q.y, b);
+      for (int j = 0; j < nk; ++j) {
+        coff_[j] = a00 + ck_[j].y * astride + ck_[j].x;
+        csh_[j] = 0.f;
+      }
+      lane_sums_(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), w.data(), o_.patch, chunks_,
+                 cn_.data());
+      int b = 0;
+      for (int j = 1; j < nk; ++j) {
+        if (cn_[j] < cn_[b]) b = j;
+      }
+      put(q.x, q.y, ck_[b]);
     }
   }
 
@@ -257,28 +330,29 @@ class Coherent {
   void draw_object(int x, int y, const std::vector<Offset>& offs) {
     const cv::Point2d cq = atlas_.normal_to_pixel(cv::Vec3d(gb_.normals.at<cv::Vec3f>(y, x)), o_.inset);
     const float tq = bilinear(guide_, cq);
-    // The compared neighbours (offsets sorted by decreasing weight, so that the partial sums
-    // below pass the best score early).
-    const int stride = atlas_.rgb.cols + 2 * ph_;
+    // The compared neighbours: as lanes (lt_, lw_: row dy + P, lane dx + P) for the sums, and as a
+    // list in `offs` order (decreasing weight) for the coherence candidates.
+    // Lanes of offsets not compared keep weight 0 and a stale (finite) value in lt_.
+    const int L = chunks_ * kLanes, nl = rows_ * L;
     std::size_t n = 0;
     float wsum = 0;
     for (const Offset& of : offs) {
       const int nx = x + of.dx, ny = y + of.dy;
       if (nx < 0 || ny < 0 || nx >= gb_.mask.cols || ny >= gb_.mask.rows) continue;
       if (!drawn_.at<std::uint8_t>(ny, nx)) continue;
-      nb_[n] = of;
-      nbi_[n] = of.dy * stride + of.dx;
-      nbw_[n] = static_cast<float>(of.w);
-      nbv_[n] = yo_.at(nx, ny);
-      wsum += nbw_[n];
-      ++n;
+      nb_[n++] = of;
+      lt_[(of.dy + ph_) * L + of.dx + ph_] = yo_.at(nx, ny);
+      wsum += static_cast<float>(of.w);
     }
-    const float inv = wsum > 0 ? 1.f / wsum : 0.f;
-    for (std::size_t i = 0; i < n; ++i) nbw_[i] *= inv;
+    // Inside the object every offset is compared and the weights are the sweep's (lw_all_).
+    const float* lw = lw_all_.data();
+    if (n != offs.size()) {
+      std::fill_n(lw_.begin(), nl, 0.f);
+      const float inv = wsum > 0 ? 1.f / wsum : 0.f;
+      for (std::size_t i = 0; i < n; ++i) lw_[(nb_[i].dy + ph_) * L + nb_[i].dx + ph_] = static_cast<float>(nb_[i].w) * inv;
+      lw = lw_.data();
+    }
     ++tick_;
-    float best = std::numeric_limits<float>::infinity();
-    cv::Point b(-1, -1);
-    float bshift = 0.f;
     const float ts = static_cast<float>(o_.tone_shift);
     const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
     const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
@@ -294,40 +368,49 @@ class Coherent {
       fa = static_cast<float>(S - static_cast<double>(bilinear(fguide_, cq)) * (N + 1.0));
       finv = static_cast<float>(1.0 / (N + 1.0));
     }
-    // factor scales a candidate's whole score (coherence_factor for the coherence candidates);
-    // the partial sums compare against best / factor.
-    auto consider = [&](int kx, int ky, float factor) {
+    // The candidates in order (first occurrence, inside the disc), each with T(k), its shift and
+    // factor; then N(k) for all of them in one call of the lane sums.
+    int nk = 0;
+    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
+    const std::ptrdiff_t a00 = &ya_.at(-ph_, -ph_) - ya_.v.data();
+    auto add = [&](int kx, int ky, float factor) {
       if (kx < 0 || ky < 0 || kx >= atlas_.rgb.cols || ky >= atlas_.rgb.rows) return;
       const std::size_t ki = static_cast<std::size_t>(ky) * atlas_.rgb.cols + kx;
       if (!inside_[ki] || stamp_[ki] == tick_) return;
       stamp_[ki] = tick_;
       const float g = guide_.at<float>(ky, kx) - tq;
       const float px = static_cast<float>(kx) - cqx, py = static_cast<float>(ky) - cqy;
-      const float limit = best / factor;
-      const float* a = &ya_.at(kx, ky);
       const float sh = -ts * g;  // the copied luminance's shift toward q's tone
-      const float f = (fa + a[0] + sh) * finv;
-      float e = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
-      if (!(e < limit)) return;
-      for (std::size_t i = 0; i < n; ++i) {
-        const float d = a[nbi_[i]] + sh - nbv_[i];
-        e += nbw_[i] * (d * d);
-        if (!(e < limit)) return;
-      }
-      best = e * factor;
-      b = {kx, ky};
-      bshift = sh;
+      const float f = (fa + ya_.at(kx, ky) + sh) * finv;
+      ck_[nk] = {kx, ky};
+      coff_[nk] = a00 + ky * astride + kx;
+      csh_[nk] = sh;
+      cf_[nk] = factor;
+      ce_[nk] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
+      ++nk;
     };
     const float cf = static_cast<float>(o_.coherence_factor);
     if (o_.coherence) {
       for (std::size_t i = 0; i < n; ++i) {
-        const cv::Vec2i s = res_.source.at<cv::Vec2i>(y + nb_[i].dy, x + nb_[i].dx);
-        consider(s[0] - nb_[i].dx, s[1] - nb_[i].dy, cf);
+        const cv::Vec2i src = res_.source.at<cv::Vec2i>(y + nb_[i].dy, x + nb_[i].dx);
+        add(src[0] - nb_[i].dx, src[1] - nb_[i].dy, cf);
       }
     }
     const cv::Point c = clamp_centre(cq);
     for (int dy = -wh_; dy <= wh_; ++dy) {
-      for (int dx = -wh_; dx <= wh_; ++dx) consider(c.x + dx, c.y + dy, 1.f);
+      for (int dx = -wh_; dx <= wh_; ++dx) add(c.x + dx, c.y + dy, 1.f);
+    }
+    lane_sums_(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), lw, rows_, chunks_, cn_.data());
+    float best = std::numeric_limits<float>::infinity();
+    cv::Point b(-1, -1);
+    float bshift = 0.f;
+    for (int i = 0; i < nk; ++i) {
+      const float e = ce_[i] + cn_[i];
+      if (e < best / cf_[i]) {
+        best = e * cf_[i];
+        b = ck_[i];
+        bshift = csh_[i];
+      }
     }
     if (b.x < 0) b = c;  // every candidate outside the disc (tiny atlases): the targeted centre
     put(x, y, b, bshift);
@@ -346,8 +429,13 @@ class Coherent {
   cv::Mat drawn_;
   double max_r2_ = 0;
   std::vector<Offset> full_, causal_, others_, nb_;
-  std::vector<std::ptrdiff_t> nbi_;
-  std::vector<float> nbw_, nbv_;
+  LaneSumsFn lane_sums_ = pick_lane_sums();
+  int rows_ = 0, chunks_ = 0;      // the lanes of the current sweep: patch rows, 8-lane chunks per row
+  std::vector<float> lt_, lw_;     // the compared neighbourhood Y_o(q + o) and w'(o), as lanes
+  std::vector<float> lw_all_;      // w'(o) when every offset of the sweep is compared
+  std::vector<cv::Point> ck_;      // the candidates of one pixel: atlas pixel,
+  std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P),
+  std::vector<float> csh_, cf_, ce_, cn_;  // shift, factor, T(k), N(k)
   std::vector<std::uint8_t> inside_;
   bool feedback_ = false;
   std::vector<double> colsum_, colcnt_, cp_, cc_, rp_, rc_;

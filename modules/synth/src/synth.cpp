@@ -35,6 +35,7 @@
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
 #include "coherent.hpp"
+#include "simd.hpp"
 
 namespace ss::synth {
 
@@ -358,22 +359,11 @@ __attribute__((target("avx2"))) int lum_best_avx2(const float* l0, std::size_t l
 }
 #endif
 
-// Which matcher runs: the best this CPU has, or what SS_SYNTH_SIMD names ("scalar" = the portable
-// lane code, "avx2", "avx512"; a name the CPU cannot run falls back to the next lower one).
+// Which matcher runs: detail::pick_simd() (simd.hpp, defined at the end of this file).
 // SS_SYNTH_EARLY=0/1 chooses the vector kernels without/with early termination (default: see
 // kEarlyDefault and the README's measurement).
-enum class Simd { Scalar, Avx2, Avx512 };
-
-Simd pick_simd() {
-  const char* force = std::getenv("SS_SYNTH_SIMD");
-  const std::string_view f = force ? force : "";
-#ifdef SS_SYNTH_X86
-  if (f == "scalar") return Simd::Scalar;
-  if (f != "avx2" && __builtin_cpu_supports("avx512f")) return Simd::Avx512;
-  if (__builtin_cpu_supports("avx2")) return Simd::Avx2;
-#endif
-  return Simd::Scalar;
-}
+using detail::Simd;
+using detail::pick_simd;
 
 // The paper's 5 x 5 patch gets kernels with the patch size known at compile time (unrolled).
 template <bool kEarly>
@@ -883,6 +873,17 @@ Result synthesize(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& 
     run_synthesis<3>(atlas, gb, o, res, band, starts);
   }
   return res;
+}
+
+Simd detail::pick_simd() {
+  const char* force = std::getenv("SS_SYNTH_SIMD");
+  const std::string_view f = force ? force : "";
+#ifdef SS_SYNTH_X86
+  if (f == "scalar") return Simd::Scalar;
+  if (f != "avx2" && __builtin_cpu_supports("avx512f")) return Simd::Avx512;
+  if (__builtin_cpu_supports("avx2")) return Simd::Avx2;
+#endif
+  return Simd::Scalar;
 }
 
 }  // namespace ss::synth

@@ -1,0 +1,273 @@
+// The coherent mode's object sweep (coherent.cpp, the default mode) against a plain reference
+// written here from the definition at the top of coherent.cpp: every candidate's score computed in
+// full, in the defined order, on the AVX2 lane sums and on the portable ones (SS_SYNTH_SIMD).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "fixtures.hpp"
+#include "ss/core/image.hpp"
+#include "ss/core/lit_sphere.hpp"
+#include "ss/core/rng.hpp"
+#include "ss/synth/synth.hpp"
+
+namespace ss::synth {
+namespace {
+
+using testing::atlas_from;
+using testing::ellipsoid;
+
+struct SimdEnv {  // sets SS_SYNTH_SIMD for one scope
+  explicit SimdEnv(const char* simd) { setenv("SS_SYNTH_SIMD", simd, 1); }
+  ~SimdEnv() { unsetenv("SS_SYNTH_SIMD"); }
+};
+
+// G_a: the atlas luminance blurred by a Gaussian of sigma px inside the disc (normalised convolution).
+cv::Mat guide(const StyleAtlas& A, double sigma) {
+  cv::Mat y(A.rgb.size(), CV_32F), m(A.rgb.size(), CV_32F);
+  for (int r = 0; r < y.rows; ++r) {
+    for (int c = 0; c < y.cols; ++c) {
+      const bool in = std::hypot(c - A.center.x, r - A.center.y) <= A.radius;
+      m.at<float>(r, c) = in ? 1.f : 0.f;
+      y.at<float>(r, c) = in ? luminance(A.rgb.at<cv::Vec3b>(r, c)) : 0.f;
+    }
+  }
+  cv::Mat by, bm;
+  cv::GaussianBlur(y, by, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
+  cv::GaussianBlur(m, bm, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
+  cv::Mat g(y.size(), CV_32F);
+  for (int r = 0; r < y.rows; ++r) {
+    for (int c = 0; c < y.cols; ++c) {
+      const float mm = bm.at<float>(r, c);
+      g.at<float>(r, c) = mm > 1e-4f ? by.at<float>(r, c) / mm : 0.f;
+    }
+  }
+  return g;
+}
+
+float bilinear(const cv::Mat& f, cv::Point2d p) {
+  const double x = std::clamp(p.x, 0.0, f.cols - 1.0), y = std::clamp(p.y, 0.0, f.rows - 1.0);
+  const int x0 = std::min(static_cast<int>(x), std::max(0, f.cols - 2));
+  const int y0 = std::min(static_cast<int>(y), std::max(0, f.rows - 2));
+  const int x1 = std::min(x0 + 1, f.cols - 1), y1 = std::min(y0 + 1, f.rows - 1);
+  const double ax = x - x0, ay = y - y0;
+  const double top = (1 - ax) * f.at<float>(y0, x0) + ax * f.at<float>(y0, x1);
+  const double bot = (1 - ax) * f.at<float>(y1, x0) + ax * f.at<float>(y1, x1);
+  return static_cast<float>((1 - ay) * top + ay * bot);
+}
+
+struct Sweep {
+  cv::Mat rgb, source;
+};
+
+// The object sweeps of Search::Coherent with the silhouette pass off, straight from the definition.
+Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
+  const int P = o.patch / 2, wh = o.window / 2, W = gb.mask.cols, H = gb.mask.rows;
+  Sweep s{lit_sphere(A, gb, o.inset, A.background), cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1))};
+  cv::Mat yo(gb.size(), CV_32F);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) yo.at<float>(y, x) = luminance(s.rgb.at<cv::Vec3b>(y, x));
+  auto ya = [&](int x, int y) {
+    return x < 0 || y < 0 || x >= A.rgb.cols || y >= A.rgb.rows ? luminance(A.background)
+                                                                  : luminance(A.rgb.at<cv::Vec3b>(y, x));
+  };
+  const cv::Mat G = guide(A, o.tone_sigma), Gf = guide(A, o.feedback_sigma);
+  const double rr = A.radius - 0.5;
+  cv::Mat drawn(gb.size(), CV_8U, cv::Scalar(0));
+  auto weight = [&](int dx, int dy) {
+    return o.weighting == Weighting::Uniform ? 1.0 : std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma));
+  };
+  for (int pass = 0; pass < o.passes; ++pass) {
+    const bool feedback = pass == 0 && o.tone_feedback > 0;
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        if (!gb.mask.at<uchar>(y, x)) continue;
+        const cv::Point2d cq = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset);
+        const float tq = bilinear(G, cq);
+        // The compared offsets, row-major, and their weights.
+        struct Nb {
+          int dx, dy;
+          double w;
+        };
+        std::vector<Nb> nbs;
+        for (int dy = -P; dy <= P; ++dy) {
+          for (int dx = -P; dx <= P; ++dx) {
+            if (pass == 0 ? !(dy < 0 || (dy == 0 && dx < 0)) : (dx == 0 && dy == 0)) continue;
+            const int nx = x + dx, ny = y + dy;
+            if (nx < 0 || ny < 0 || nx >= W || ny >= H || !drawn.at<uchar>(ny, nx)) continue;
+            nbs.push_back({dx, dy, weight(dx, dy)});
+          }
+        }
+        std::vector<Nb> by_weight = nbs;
+        std::stable_sort(by_weight.begin(), by_weight.end(), [](const Nb& a, const Nb& b) { return a.w > b.w; });
+        float wsum = 0;
+        for (const Nb& nb : by_weight) wsum += static_cast<float>(nb.w);
+        const float inv = wsum > 0 ? 1.f / wsum : 0.f;
+        // Tone feedback: the drawn object pixels of the box (rows y-R..y-1, columns x-R..x+R, and
+        // row y left of x).
+        float fb = 0, fa = 0, finv = 0;
+        if (feedback) {
+          const int R = o.feedback_radius;
+          double S = 0, N = 0;
+          for (int yy = std::max(0, y - R); yy <= y; ++yy) {
+            for (int xx = std::max(0, x - R); xx <= std::min(W - 1, x + R); ++xx) {
+              if (yy == y && xx >= x) break;
+              if (!drawn.at<uchar>(yy, xx)) continue;
+              S += yo.at<float>(yy, xx);
+              N += 1;
+            }
+          }
+          fb = static_cast<float>(o.tone_feedback);
+          fa = static_cast<float>(S - static_cast<double>(bilinear(Gf, cq)) * (N + 1.0));
+          finv = static_cast<float>(1.0 / (N + 1.0));
+        }
+        // Candidates: coherence (neighbours by decreasing weight, then row-major), then the window.
+        std::vector<std::pair<cv::Point, float>> cands;
+        if (o.coherence) {
+          for (const Nb& nb : by_weight) {
+            const cv::Vec2i src = s.source.at<cv::Vec2i>(y + nb.dy, x + nb.dx);
+            cands.push_back({{src[0] - nb.dx, src[1] - nb.dy}, static_cast<float>(o.coherence_factor)});
+          }
+        }
+        const cv::Point c(std::clamp<int>(int(std::lround(cq.x)), wh, A.rgb.cols - 1 - wh),
+                          std::clamp<int>(int(std::lround(cq.y)), wh, A.rgb.rows - 1 - wh));
+        for (int dy = -wh; dy <= wh; ++dy)
+          for (int dx = -wh; dx <= wh; ++dx) cands.push_back({c + cv::Point(dx, dy), 1.f});
+        float best = std::numeric_limits<float>::infinity(), bshift = 0;
+        cv::Point b(-1, -1);
+        std::vector<cv::Point> seen;
+        for (const auto& [k, f] : cands) {
+          if (k.x < 0 || k.y < 0 || k.x >= A.rgb.cols || k.y >= A.rgb.rows) continue;
+          const double ddx = k.x - A.center.x, ddy = k.y - A.center.y;
+          if (ddx * ddx + ddy * ddy > rr * rr) continue;
+          if (std::find(seen.begin(), seen.end(), k) != seen.end()) continue;
+          seen.push_back(k);
+          const float g = G.at<float>(k.y, k.x) - tq;
+          const float px = static_cast<float>(k.x) - static_cast<float>(cq.x);
+          const float py = static_cast<float>(k.y) - static_cast<float>(cq.y);
+          const float sh = -static_cast<float>(o.tone_shift) * g;
+          const float fm = (fa + ya(k.x, k.y) + sh) * finv;
+          const float t = static_cast<float>(o.tone_weight) * g * g +
+                          static_cast<float>(o.position_weight) * (px * px + py * py) + fb * (fm * fm);
+          // N(k) in eight lanes: lane l of chunk j holds dx = 8 j + l - P.
+          float acc[8] = {};
+          for (int dy = -P; dy <= (pass == 0 ? 0 : P); ++dy) {
+            for (int dx = -P; dx <= P; ++dx) {
+              const auto it = std::find_if(nbs.begin(), nbs.end(), [&](const Nb& nb) { return nb.dx == dx && nb.dy == dy; });
+              if (it == nbs.end()) continue;
+              const float d = (ya(k.x + dx, k.y + dy) + sh) - yo.at<float>(y + dy, x + dx);
+              float& a = acc[(dx + P) % 8];
+              a = a + (static_cast<float>(it->w) * inv) * (d * d);
+            }
+          }
+          const float n = ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
+          const float e = t + n;
+          if (e < best / f) {
+            best = e * f;
+            b = k;
+            bshift = sh;
+          }
+        }
+        if (b.x < 0) b = c;
+        cv::Vec3b p = A.rgb.at<cv::Vec3b>(b);
+        if (bshift != 0.f)
+          for (int ch = 0; ch < 3; ++ch) p[ch] = cv::saturate_cast<uchar>(p[ch] + bshift);
+        s.rgb.at<cv::Vec3b>(y, x) = p;
+        s.source.at<cv::Vec2i>(y, x) = {b.x, b.y};
+        yo.at<float>(y, x) = luminance(p);
+        drawn.at<uchar>(y, x) = 1;
+      }
+    }
+  }
+  return s;
+}
+
+// A noisy shaded atlas: strokes of random tone, so that candidates rarely tie.
+StyleAtlas noisy_atlas(std::uint64_t seed, int r) {
+  Rng rng(seed);
+  return atlas_from(r, 4, {235, 230, 220}, [&](int, int, cv::Vec3d n, bool inside) {
+    const double base = inside ? 40 + 180 * std::max(0.0, n.dot(cv::Vec3d(-0.3, 0.5, 0.81))) : 232;
+    const auto v = static_cast<uchar>(std::clamp(base + rng.uniform(-40, 40), 0.0, 255.0));
+    return cv::Vec3b(v, static_cast<uchar>(v * 0.9), static_cast<uchar>(255 - v / 2));
+  });
+}
+
+void expect_same(const Options& o, std::uint64_t seed, const std::string& what) {
+  const StyleAtlas A = noisy_atlas(seed, 20);
+  const GBuffer gb = ellipsoid(42, 36, 20.5, 17.0, 17.5, 14.0, 12.0);
+  const Sweep ref = reference(A, gb, o);
+  for (const char* simd : {"avx2", "scalar"}) {
+    SimdEnv env(simd);
+    const Result r = synthesize(A, gb, o);
+    cv::Mat diff;
+    cv::compare(r.source.reshape(1), ref.source.reshape(1), diff, cv::CMP_NE);
+    EXPECT_EQ(cv::countNonZero(diff), 0) << what << " on " << simd;
+    EXPECT_EQ(cv::norm(r.rgb, ref.rgb, cv::NORM_INF), 0.0) << what << " on " << simd;
+  }
+}
+
+Options base() {
+  Options o;  // the default, coherent mode
+  o.silhouette = false;
+  return o;
+}
+
+TEST(Coherent, DefaultMatchesTheDefinition) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) expect_same(base(), seed, "default seed " + std::to_string(seed));
+}
+
+TEST(Coherent, PatchAndWindowSizesMatchTheDefinition) {
+  // Patch 9 and 11 take two 8-lane chunks per row; window 1 leaves only the coherence candidates.
+  for (int patch : {1, 3, 7, 9, 11}) {
+    Options o = base();
+    o.patch = patch;
+    expect_same(o, 4, "patch " + std::to_string(patch));
+  }
+  for (int window : {1, 5}) {
+    Options o = base();
+    o.window = window;
+    expect_same(o, 5, "window " + std::to_string(window));
+  }
+}
+
+TEST(Coherent, EveryTermMatchesTheDefinition) {
+  Options o = base();
+  o.passes = 2;
+  expect_same(o, 6, "two passes");
+  o = base();
+  o.tone_shift = 0.5;
+  o.position_weight = 0.02;
+  expect_same(o, 7, "tone shift and position weight");
+  o = base();
+  o.tone_feedback = 0;
+  o.coherence = false;
+  expect_same(o, 8, "no feedback, no coherence");
+  o = base();
+  o.feedback_sigma = o.tone_sigma;
+  o.feedback_radius = 5;
+  o.weighting = Weighting::Uniform;
+  expect_same(o, 9, "feedback on the tone guide, uniform weights");
+}
+
+TEST(Coherent, ReferenceSeesABrokenTerm) {
+  // The comparison can fail: the same run with the tone weight changed disagrees with the reference.
+  const StyleAtlas A = noisy_atlas(10, 20);
+  const GBuffer gb = ellipsoid(42, 36, 20.5, 17.0, 17.5, 14.0, 12.0);
+  Options o = base();
+  const Sweep ref = reference(A, gb, o);
+  o.tone_weight *= 1.5;
+  const Result r = synthesize(A, gb, o);
+  cv::Mat diff;
+  cv::compare(r.source.reshape(1), ref.source.reshape(1), diff, cv::CMP_NE);
+  EXPECT_GT(cv::countNonZero(diff), 10);
+}
+
+}  // namespace
+}  // namespace ss::synth
