@@ -328,26 +328,27 @@ class Coherent {
   }
 
   void draw_object(int x, int y, const std::vector<Offset>& offs) {
-    const cv::Point2d cq = atlas_.normal_to_pixel(cv::Vec3d(gb_.normals.at<cv::Vec3f>(y, x)), o_.inset);
+    const cv::Vec3f nq = gb_.normals.at<cv::Vec3f>(y, x);
+    const cv::Point2d cq(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);  // normal_to_pixel
     const float tq = bilinear(guide_, cq);
     // The compared neighbours: as lanes (lt_, lw_: row dy + P, lane dx + P) for the sums, and as a
     // list in `offs` order (decreasing weight) for the coherence candidates.
     // Lanes of offsets not compared keep weight 0 and a stale (finite) value in lt_.
     const int L = chunks_ * kLanes, nl = rows_ * L;
     std::size_t n = 0;
-    float wsum = 0;
     for (const Offset& of : offs) {
       const int nx = x + of.dx, ny = y + of.dy;
       if (nx < 0 || ny < 0 || nx >= gb_.mask.cols || ny >= gb_.mask.rows) continue;
       if (!drawn_.at<std::uint8_t>(ny, nx)) continue;
       nb_[n++] = of;
       lt_[(of.dy + ph_) * L + of.dx + ph_] = yo_.at(nx, ny);
-      wsum += static_cast<float>(of.w);
     }
     // Inside the object every offset is compared and the weights are the sweep's (lw_all_).
     const float* lw = lw_all_.data();
     if (n != offs.size()) {
       std::fill_n(lw_.begin(), nl, 0.f);
+      float wsum = 0;
+      for (std::size_t i = 0; i < n; ++i) wsum += static_cast<float>(nb_[i].w);
       const float inv = wsum > 0 ? 1.f / wsum : 0.f;
       for (std::size_t i = 0; i < n; ++i) lw_[(nb_[i].dy + ph_) * L + nb_[i].dx + ph_] = static_cast<float>(nb_[i].w) * inv;
       lw = lw_.data();
@@ -401,13 +402,17 @@ class Coherent {
       for (int dx = -wh_; dx <= wh_; ++dx) add(c.x + dx, c.y + dy, 1.f);
     }
     lane_sums_(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), lw, rows_, chunks_, cn_.data());
-    float best = std::numeric_limits<float>::infinity();
+    // E(k) < best / f, with best / f kept for the two factors there are (1 and coherence_factor)
+    // so that the division runs only when best changes.
+    float best = std::numeric_limits<float>::infinity(), lim1 = best, limc = best;
     cv::Point b(-1, -1);
     float bshift = 0.f;
     for (int i = 0; i < nk; ++i) {
       const float e = ce_[i] + cn_[i];
-      if (e < best / cf_[i]) {
+      if (e < (cf_[i] == 1.f ? lim1 : limc)) {
         best = e * cf_[i];
+        lim1 = best;
+        limc = best / cf;
         b = ck_[i];
         bshift = csh_[i];
       }
@@ -428,6 +433,7 @@ class Coherent {
   int tick_ = 0;
   cv::Mat drawn_;
   double max_r2_ = 0;
+  double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
   std::vector<Offset> full_, causal_, others_, nb_;
   LaneSumsFn lane_sums_ = pick_lane_sums();
   int rows_ = 0, chunks_ = 0;      // the lanes of the current sweep: patch rows, 8-lane chunks per row
