@@ -3,6 +3,9 @@
 # ss_add_test(<module> SOURCES <src...> [DEPS <targets...>])
 #   A GoogleTest program whose tests CTest lists as <module>.<Suite>.<Test> (ctest -R <module>).
 # ss_add_benchmark(<module> <name> SOURCES <src...> [DEPS <targets...>])
+# ss_compile_bound(<target>)
+#   For code whose run time is negligible and whose compile time is not: test programs and the
+#   apps' CLI11 parsers (header-only CLI11 and GoogleTest's macros). They build at SS_COMPILE_BOUND_OPT.
 
 function(ss_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
@@ -12,6 +15,15 @@ function(ss_warnings target)
   endif()
   if(SS_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# Measured 2026-12-13 on the 2-core box (Release): hostile_test.cpp 20.0 s CPU at -O3, 10.7 s at -O1;
+# make_style's cli.cpp 14.6 s and 10.1 s. The libraries they call keep the build type's flags.
+set(SS_COMPILE_BOUND_OPT "-O1" CACHE STRING "Optimisation flag for test programs and CLI parsers")
+function(ss_compile_bound target)
+  if(SS_COMPILE_BOUND_OPT)
+    target_compile_options(${target} PRIVATE ${SS_COMPILE_BOUND_OPT})
   endif()
 endfunction()
 
@@ -55,6 +67,7 @@ function(ss_add_test module)
   target_compile_definitions(${T_NAME} PRIVATE
     SS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   ss_warnings(${T_NAME})
+  ss_compile_bound(${T_NAME})
   gtest_discover_tests(${T_NAME} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()

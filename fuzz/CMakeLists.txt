@@ -46,6 +46,7 @@ foreach(t ${SS_FUZZ_TARGETS})
     add_executable(replay_${t} targets/${t}.cpp replay_main.cpp)
     target_link_libraries(replay_${t} PRIVATE ${deps})
     ss_warnings(replay_${t})
+    ss_compile_bound(replay_${t})
     add_test(NAME fuzz.replay.${t}
       COMMAND replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
   endif()

@@ -4,6 +4,7 @@
 # analogy_render_cli: the command line as a function (cli.hpp), for the app and its fuzz target.
 add_library(analogy_render_cli STATIC cli.cpp)
 target_include_directories(analogy_render_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+ss_compile_bound(analogy_render_cli)  # CLI11 is header-only: compile-bound, not run-time-bound
 target_link_libraries(analogy_render_cli PUBLIC ss::synth PRIVATE ss_app_cli)
 add_executable(analogy_render main.cpp)
 target_link_libraries(analogy_render PRIVATE analogy_render_cli ss::synth nlohmann_json::nlohmann_json)
@@ -19,3 +20,4 @@ foreach(dep render mesh calib analogy)
 endforeach()
 ss_warnings(analogy_render_cli)
 ss_warnings(analogy_render)
+ss_compile_bound(analogy_render)  # a thin app: the work is in the libraries

@@ -1,11 +1,13 @@
 # make_style_cli: the command line as a function (cli.hpp), for the app and its fuzz target.
 add_library(make_style_cli STATIC cli.cpp)
 target_include_directories(make_style_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+ss_compile_bound(make_style_cli)  # CLI11 is header-only: compile-bound, not run-time-bound
 target_link_libraries(make_style_cli PUBLIC ss::procedural PRIVATE ss_app_cli)
 ss_warnings(make_style_cli)
 add_executable(make_style make_style.cpp)
 target_link_libraries(make_style PRIVATE make_style_cli ss::procedural)
 ss_warnings(make_style)
+ss_compile_bound(make_style)  # a thin app: the work is in the libraries
 
 if(SS_BUILD_TESTS)
   # End-to-end: the app writes a loadable atlas and a ground truth; bad flags fail with exit code 2 (ss/core/exit_codes.hpp).
