@@ -69,6 +69,7 @@ struct Padded {
   std::vector<float> v;
   Padded(int w_, int h_, int pad_, float fill)
       : w(w_), h(h_), pad(pad_), v(static_cast<std::size_t>(w_ + 2 * pad_) * (h_ + 2 * pad_) + kLanes, fill) {}
+  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad); }
   float& at(int x, int y) { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
   float at(int x, int y) const { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
 };
@@ -138,16 +139,21 @@ void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_
 }
 
 #ifdef SS_COHERENT_X86
+// ROWS > 0: one chunk per row and ROWS rows known at compile time (patches up to 7, unrolled);
+// ROWS = 0: any `rows` x `chunks`.
+template <int ROWS>
 __attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
                                                     const float* sh, int n, const float* t, const float* w, int rows,
                                                     int chunks, float* out) {
+  constexpr bool kFixed = ROWS > 0;
+  const int R = kFixed ? ROWS : rows, C = kFixed ? 1 : chunks;
   for (int i = 0; i < n; ++i) {
     __m256 acc = _mm256_setzero_ps();
     const __m256 shv = _mm256_set1_ps(sh[i]);
     const float* ai = a + off[i];
-    for (int r = 0; r < rows; ++r) {
-      for (int j = 0; j < chunks; ++j) {
-        const int c = (r * chunks + j) * kLanes;
+    for (int r = 0; r < R; ++r) {
+      for (int j = 0; j < C; ++j) {
+        const int c = (r * C + j) * kLanes;
         const __m256 d = _mm256_sub_ps(_mm256_add_ps(_mm256_loadu_ps(ai + r * stride + j * kLanes), shv),
                                        _mm256_loadu_ps(t + c));
         acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(w + c), _mm256_mul_ps(d, d)));
@@ -161,11 +167,36 @@ __attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff
 }
 #endif
 
-LaneSumsFn pick_lane_sums() {
+// The lane sums for `rows` x `chunks` (rows of one chunk, up to 7, get an unrolled kernel).
+LaneSumsFn pick_lane_sums(int rows, int chunks) {
 #ifdef SS_COHERENT_X86
-  if (pick_simd() != Simd::Scalar) return &lane_sums_avx2;
+  if (pick_simd() != Simd::Scalar) {
+    if (chunks == 1) {
+      switch (rows) {
+        case 1: return &lane_sums_avx2<1>;
+        case 2: return &lane_sums_avx2<2>;
+        case 3: return &lane_sums_avx2<3>;
+        case 4: return &lane_sums_avx2<4>;
+        case 5: return &lane_sums_avx2<5>;
+        case 6: return &lane_sums_avx2<6>;
+        case 7: return &lane_sums_avx2<7>;
+        default: break;
+      }
+    }
+    return &lane_sums_avx2<0>;
+  }
 #endif
+  (void)rows;
+  (void)chunks;
   return &lane_sums_scalar;
+}
+
+// std::lround without the library call (a per-pixel cost): exact for |x| < 2^62, where
+// x - trunc(x) is exact.
+inline long round_half_away(double x) {
+  const long t = static_cast<long>(x);  // toward zero
+  const double d = x - static_cast<double>(t);
+  return t + (d >= 0.5 ? 1 : 0) - (d <= -0.5 ? 1 : 0);
 }
 
 class Coherent {
@@ -176,7 +207,7 @@ class Coherent {
         yo_(gb.size().width, gb.size().height, o.patch / 2, luminance(atlas.background)),
         guide_(tone_guide(atlas, o.tone_sigma)),
         fguide_(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : guide_),
-        stamp_(static_cast<std::size_t>(atlas.rgb.total()), -1),
+        stamp_(ya_.v.size(), -1),
         drawn_(gb.size(), CV_8U, cv::Scalar(0)) {
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
@@ -203,11 +234,15 @@ class Coherent {
     ck_.resize(max_candidates);
     coff_.resize(max_candidates);
     for (auto* v : {&csh_, &cf_, &ce_, &cn_}) v->resize(max_candidates);
-    inside_.assign(atlas.rgb.total(), 0);
+    // inside_ and guide_p_ in Y_a's padded layout, so that one index serves a candidate's tests
+    // and reads (coherence candidates lie up to P px outside the atlas: inside_ is 0 there).
+    inside_.assign(ya_.v.size(), 0);
+    guide_p_.assign(ya_.v.size(), 0.f);
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) {
         const double dx = x - atlas.center.x, dy = y - atlas.center.y;
-        inside_[static_cast<std::size_t>(y) * atlas.rgb.cols + x] = dx * dx + dy * dy <= max_r2_ ? 1 : 0;
+        inside_[ya_.index(x, y)] = dx * dx + dy * dy <= max_r2_ ? 1 : 0;
+        guide_p_[ya_.index(x, y)] = guide_.at<float>(y, x);
       }
     }
   }
@@ -215,6 +250,7 @@ class Coherent {
   void sweep(int pass) {
     const std::vector<Offset>& offs = pass == 0 ? causal_ : without_centre();
     rows_ = pass == 0 ? ph_ + 1 : o_.patch;  // the finished half has no rows below q
+    lane_sums_ = pick_lane_sums(rows_, chunks_);
     {
       const int L = chunks_ * kLanes;
       float wsum = 0;
@@ -269,6 +305,7 @@ class Coherent {
   // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k).
   void silhouette(const std::vector<cv::Point>& band) {
     const int L = chunks_ * kLanes;
+    sil_sums_ = pick_lane_sums(o_.patch, chunks_);
     std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
     for (const Offset& of : full_) w[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w);
     const std::ptrdiff_t astride = ya_.w + 2 * ph_;
@@ -290,8 +327,8 @@ class Coherent {
         coff_[j] = a00 + ck_[j].y * astride + ck_[j].x;
         csh_[j] = 0.f;
       }
-      lane_sums_(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), w.data(), o_.patch, chunks_,
-                 cn_.data());
+      sil_sums_(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), w.data(), o_.patch, chunks_,
+                cn_.data());
       int b = 0;
       for (int j = 1; j < nk; ++j) {
         if (cn_[j] < cn_[b]) b = j;
@@ -312,7 +349,7 @@ class Coherent {
   }
 
   cv::Point clamp_centre(cv::Point2d p) const {
-    const long x = std::lround(p.x), y = std::lround(p.y);
+    const long x = round_half_away(p.x), y = round_half_away(p.y);
     return {static_cast<int>(std::clamp<long>(x, wh_, atlas_.rgb.cols - 1 - wh_)),
             static_cast<int>(std::clamp<long>(y, wh_, atlas_.rgb.rows - 1 - wh_))};
   }
@@ -374,17 +411,16 @@ class Coherent {
     int nk = 0;
     const std::ptrdiff_t astride = ya_.w + 2 * ph_;
     const std::ptrdiff_t a00 = &ya_.at(-ph_, -ph_) - ya_.v.data();
-    auto add = [&](int kx, int ky, float factor) {
-      if (kx < 0 || ky < 0 || kx >= atlas_.rgb.cols || ky >= atlas_.rgb.rows) return;
-      const std::size_t ki = static_cast<std::size_t>(ky) * atlas_.rgb.cols + kx;
+    auto add = [&](int kx, int ky, float factor) {  // kx, ky within P px of the atlas
+      const std::ptrdiff_t ki = a00 + (ky + ph_) * astride + kx + ph_;
       if (!inside_[ki] || stamp_[ki] == tick_) return;
       stamp_[ki] = tick_;
-      const float g = guide_.at<float>(ky, kx) - tq;
+      const float g = guide_p_[ki] - tq;
       const float px = static_cast<float>(kx) - cqx, py = static_cast<float>(ky) - cqy;
       const float sh = -ts * g;  // the copied luminance's shift toward q's tone
-      const float f = (fa + ya_.at(kx, ky) + sh) * finv;
+      const float f = (fa + ya_.v[ki] + sh) * finv;
       ck_[nk] = {kx, ky};
-      coff_[nk] = a00 + ky * astride + kx;
+      coff_[nk] = ki - ph_ * astride - ph_;
       csh_[nk] = sh;
       cf_[nk] = factor;
       ce_[nk] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
@@ -435,14 +471,16 @@ class Coherent {
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
   std::vector<Offset> full_, causal_, others_, nb_;
-  LaneSumsFn lane_sums_ = pick_lane_sums();
+  LaneSumsFn lane_sums_ = nullptr;  // for the current sweep's rows and chunks
+  LaneSumsFn sil_sums_ = nullptr;   // for the silhouette pass (all patch rows)
   int rows_ = 0, chunks_ = 0;      // the lanes of the current sweep: patch rows, 8-lane chunks per row
   std::vector<float> lt_, lw_;     // the compared neighbourhood Y_o(q + o) and w'(o), as lanes
   std::vector<float> lw_all_;      // w'(o) when every offset of the sweep is compared
   std::vector<cv::Point> ck_;      // the candidates of one pixel: atlas pixel,
   std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P),
   std::vector<float> csh_, cf_, ce_, cn_;  // shift, factor, T(k), N(k)
-  std::vector<std::uint8_t> inside_;
+  std::vector<std::uint8_t> inside_;  // in Y_a's padded layout: 1 within radius - 0.5 of the centre
+  std::vector<float> guide_p_;         // G_a in Y_a's padded layout
   bool feedback_ = false;
   std::vector<double> colsum_, colcnt_, cp_, cc_, rp_, rc_;
 };
