@@ -4,5 +4,5 @@ ss_add_module(NAME core
 
 ss_add_test(core
   SOURCES test/atlas_test.cpp test/check_test.cpp test/gbuffer_test.cpp test/image_io_test.cpp
-          test/image_test.cpp test/lit_sphere_test.cpp test/rng_test.cpp test/file_io_test.cpp
+          test/image_test.cpp test/lit_sphere_test.cpp test/rng_test.cpp test/file_io_test.cpp test/round_test.cpp
   DEPS ss::core)

@@ -5,6 +5,7 @@
 
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
+#include "ss/core/round.hpp"
 
 namespace ss {
 
@@ -22,7 +23,7 @@ cv::Vec3b sample_bilinear(const cv::Mat& rgb8, cv::Point2d p) {
   cv::Vec3b out;
   for (int k = 0; k < 3; ++k) {
     const double v = (1 - fy) * ((1 - fx) * a[k] + fx * b[k]) + fy * ((1 - fx) * c[k] + fx * d[k]);
-    out[k] = static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 255.0)));
+    out[k] = static_cast<std::uint8_t>(round_half_away(std::clamp(v, 0.0, 255.0)));
   }
   return out;
 }

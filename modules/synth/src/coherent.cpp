@@ -44,6 +44,7 @@
 #include "ss/core/cancel.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
+#include "ss/core/round.hpp"
 #include "ss/synth/synth.hpp"
 #include "simd.hpp"
 
@@ -189,14 +190,6 @@ LaneSumsFn pick_lane_sums(int rows, int chunks) {
   (void)rows;
   (void)chunks;
   return &lane_sums_scalar;
-}
-
-// std::lround without the library call (a per-pixel cost): exact for |x| < 2^62, where
-// x - trunc(x) is exact.
-inline long round_half_away(double x) {
-  const long t = static_cast<long>(x);  // toward zero
-  const double d = x - static_cast<double>(t);
-  return t + (d >= 0.5 ? 1 : 0) - (d <= -0.5 ? 1 : 0);
 }
 
 class Coherent {

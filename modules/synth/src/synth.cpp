@@ -34,6 +34,7 @@
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
+#include "ss/core/round.hpp"
 #include "coherent.hpp"
 #include "simd.hpp"
 
@@ -423,14 +424,6 @@ void wake_all([[maybe_unused]] std::atomic<int>& a) {
 #ifdef __linux__
   syscall(SYS_futex, reinterpret_cast<int*>(&a), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
 #endif
-}
-
-// std::lround (half away from zero) without the library call: the fraction v - trunc(v) is exact.
-inline long round_half_away(double v) {
-  if (!(std::fabs(v) < 1e15)) return std::lround(v);
-  const long i = static_cast<long>(v);
-  const double f = v - static_cast<double>(i);
-  return i + static_cast<long>(f >= 0.5) - static_cast<long>(f <= -0.5);  // no branch on the fraction
 }
 
 // BESTMATCH over a padded atlas plane, against the current output plane.
