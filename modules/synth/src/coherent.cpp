@@ -252,6 +252,12 @@ class Coherent {
       for (const Offset& of : offs) lw_all_[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w) * (1.f / wsum);
     }
     const int W = gb_.mask.cols, H = gb_.mask.rows, R = o_.feedback_radius;
+    taps_.clear();
+    for (const Offset& of : offs) {
+      taps_.push_back({of.dx, of.dy, static_cast<float>(of.w), (of.dy + ph_) * chunks_ * kLanes + of.dx + ph_,
+                       static_cast<std::ptrdiff_t>(of.dy) * W + of.dx,
+                       static_cast<std::ptrdiff_t>(of.dy) * (yo_.w + 2 * yo_.pad) + of.dx});
+    }
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     if (feedback_) {
       colsum_.assign(W, 0.0);
@@ -284,7 +290,7 @@ class Coherent {
       }
       const auto* m = gb_.mask.ptr<std::uint8_t>(y);
       for (int x = 0; x < W; ++x) {
-        if (m[x]) draw_object(x, y, offs);
+        if (m[x]) draw_object(x, y);
         if (feedback_) {
           const bool d = m[x] != 0;
           rp_[x + 1] = rp_[x] + (d ? yo_.at(x, y) : 0.0);
@@ -357,30 +363,37 @@ class Coherent {
     yo_.at(x, y) = luminance(p);
   }
 
-  void draw_object(int x, int y, const std::vector<Offset>& offs) {
+  void draw_object(int x, int y) {
     const cv::Vec3f nq = gb_.normals.at<cv::Vec3f>(y, x);
     const cv::Point2d cq(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);  // normal_to_pixel
     const float tq = bilinear(guide_, cq);
     // The compared neighbours: as lanes (lt_, lw_: row dy + P, lane dx + P) for the sums, and as a
     // list in `offs` order (decreasing weight) for the coherence candidates.
     // Lanes of offsets not compared keep weight 0 and a stale (finite) value in lt_.
-    const int L = chunks_ * kLanes, nl = rows_ * L;
+    const int L = chunks_ * kLanes, nl = rows_ * L, W = gb_.mask.cols, H = gb_.mask.rows;
+    const std::size_t qi = static_cast<std::size_t>(y) * W + x;
+    const float* yq = &yo_.at(x, y);
+    const std::uint8_t* dq = drawn_.ptr<std::uint8_t>() + qi;
+    const bool interior = x >= ph_ && y >= ph_ && x + ph_ < W && y + ph_ < H;
     std::size_t n = 0;
-    for (const Offset& of : offs) {
-      const int nx = x + of.dx, ny = y + of.dy;
-      if (nx < 0 || ny < 0 || nx >= gb_.mask.cols || ny >= gb_.mask.rows) continue;
-      if (!drawn_.at<std::uint8_t>(ny, nx)) continue;
-      nb_[n++] = of;
-      lt_[(of.dy + ph_) * L + of.dx + ph_] = yo_.at(nx, ny);
+    for (std::size_t j = 0; j < taps_.size(); ++j) {
+      const Tap& t = taps_[j];
+      if (!interior) {
+        const int nx = x + t.dx, ny = y + t.dy;
+        if (nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
+      }
+      if (!dq[t.dmap]) continue;
+      nb_[n++] = static_cast<int>(j);
+      lt_[t.lane] = yq[t.dyo];
     }
     // Inside the object every offset is compared and the weights are the sweep's (lw_all_).
     const float* lw = lw_all_.data();
-    if (n != offs.size()) {
+    if (n != taps_.size()) {
       std::fill_n(lw_.begin(), nl, 0.f);
       float wsum = 0;
-      for (std::size_t i = 0; i < n; ++i) wsum += static_cast<float>(nb_[i].w);
+      for (std::size_t i = 0; i < n; ++i) wsum += taps_[nb_[i]].w;
       const float inv = wsum > 0 ? 1.f / wsum : 0.f;
-      for (std::size_t i = 0; i < n; ++i) lw_[(nb_[i].dy + ph_) * L + nb_[i].dx + ph_] = static_cast<float>(nb_[i].w) * inv;
+      for (std::size_t i = 0; i < n; ++i) lw_[taps_[nb_[i]].lane] = taps_[nb_[i]].w * inv;
       lw = lw_.data();
     }
     ++tick_;
@@ -421,9 +434,11 @@ class Coherent {
     };
     const float cf = static_cast<float>(o_.coherence_factor);
     if (o_.coherence) {
+      const cv::Vec2i* sq = res_.source.ptr<cv::Vec2i>() + qi;
       for (std::size_t i = 0; i < n; ++i) {
-        const cv::Vec2i src = res_.source.at<cv::Vec2i>(y + nb_[i].dy, x + nb_[i].dx);
-        add(src[0] - nb_[i].dx, src[1] - nb_[i].dy, cf);
+        const Tap& t = taps_[nb_[i]];
+        const cv::Vec2i src = sq[t.dmap];
+        add(src[0] - t.dx, src[1] - t.dy, cf);
       }
     }
     const cv::Point c = clamp_centre(cq);
@@ -463,7 +478,17 @@ class Coherent {
   cv::Mat drawn_;
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
-  std::vector<Offset> full_, causal_, others_, nb_;
+  // The sweep's offsets in `offs` order, with their lane and their steps in the output maps.
+  struct Tap {
+    int dx, dy;
+    float w;             // float(w(o))
+    int lane;            // (dy + P) * lanes per row + dx + P
+    std::ptrdiff_t dmap; // dy * W + dx: drawn_ and res_.source (continuous W x H)
+    std::ptrdiff_t dyo;  // the same step in yo_
+  };
+  std::vector<Offset> full_, causal_, others_;
+  std::vector<Tap> taps_;
+  std::vector<int> nb_;  // the compared taps of the current pixel
   LaneSumsFn lane_sums_ = nullptr;  // for the current sweep's rows and chunks
   LaneSumsFn sil_sums_ = nullptr;   // for the silhouette pass (all patch rows)
   int rows_ = 0, chunks_ = 0;      // the lanes of the current sweep: patch rows, 8-lane chunks per row
