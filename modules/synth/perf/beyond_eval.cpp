@@ -231,6 +231,9 @@ int main(int argc, char** argv) {
     // The paper preset and the coherent mode alternate `repeat` times; ms = median process CPU.
     std::vector<double> cpu_p, cpu_c, wall_p, wall_c;
     sy::Result pap, coh;
+    // One untimed call of each first: the process's first calls pay its heap's page faults.
+    pap = sy::synthesize(atlas, gb, po);
+    coh = sy::synthesize(atlas, gb, co);
     for (int rep = 0; rep < repeat; ++rep) {
       auto w0 = std::chrono::steady_clock::now();
       pap = timed([&] { return sy::synthesize(atlas, gb, po); }, cpu);
