@@ -104,16 +104,30 @@ cv::Mat tone_guide(const StyleAtlas& atlas, double sigma) {
   return g;
 }
 
-float bilinear(const cv::Mat& f, cv::Point2d p) {
-  const double x = std::clamp(p.x, 0.0, f.cols - 1.0), y = std::clamp(p.y, 0.0, f.rows - 1.0);
-  const int x0 = std::min(static_cast<int>(x), f.cols - 2 < 0 ? 0 : f.cols - 2);
-  const int y0 = std::min(static_cast<int>(y), f.rows - 2 < 0 ? 0 : f.rows - 2);
-  const int x1 = std::min(x0 + 1, f.cols - 1), y1 = std::min(y0 + 1, f.rows - 1);
-  const double ax = x - x0, ay = y - y0;
-  const double top = (1 - ax) * f.at<float>(y0, x0) + ax * f.at<float>(y0, x1);
-  const double bot = (1 - ax) * f.at<float>(y1, x0) + ax * f.at<float>(y1, x1);
-  return static_cast<float>((1 - ay) * top + ay * bot);
-}
+// A bilinear read at p (clamped to the image) of continuous CV_32F images of one size: the taps
+// and weights are found once for the tone guide and the feedback guide.
+struct Bilinear {
+  int i00, i01, i10, i11;
+  double ax, ay;
+  Bilinear(int cols, int rows, cv::Point2d p) {
+    const double x = std::clamp(p.x, 0.0, cols - 1.0), y = std::clamp(p.y, 0.0, rows - 1.0);
+    const int x0 = std::min(static_cast<int>(x), cols - 2 < 0 ? 0 : cols - 2);
+    const int y0 = std::min(static_cast<int>(y), rows - 2 < 0 ? 0 : rows - 2);
+    const int x1 = std::min(x0 + 1, cols - 1), y1 = std::min(y0 + 1, rows - 1);
+    ax = x - x0;
+    ay = y - y0;
+    i00 = y0 * cols + x0;
+    i01 = y0 * cols + x1;
+    i10 = y1 * cols + x0;
+    i11 = y1 * cols + x1;
+  }
+  float of(const cv::Mat& f) const {
+    const float* d = f.ptr<float>();
+    const double top = (1 - ax) * d[i00] + ax * d[i01];
+    const double bot = (1 - ax) * d[i10] + ax * d[i11];
+    return static_cast<float>((1 - ay) * top + ay * bot);
+  }
+};
 
 // N(k) of the definition for `n` candidates: candidate i's Y_a window starts at a + off[i] (Y_a at
 // (k.x - P, k.y - P)), rows `stride` apart; `t`, `w` = the output's neighbourhood and the weights
@@ -366,7 +380,8 @@ class Coherent {
   void draw_object(int x, int y) {
     const cv::Vec3f nq = gb_.normals.at<cv::Vec3f>(y, x);
     const cv::Point2d cq(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);  // normal_to_pixel
-    const float tq = bilinear(guide_, cq);
+    const Bilinear at_cq(guide_.cols, guide_.rows, cq);
+    const float tq = at_cq.of(guide_);
     // The compared neighbours: as lanes (lt_, lw_: row dy + P, lane dx + P) for the sums, and as a
     // list in `offs` order (decreasing weight) for the coherence candidates.
     // Lanes of offsets not compared keep weight 0 and a stale (finite) value in lt_.
@@ -409,7 +424,7 @@ class Coherent {
       const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
       const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];
       fb = static_cast<float>(o_.tone_feedback);
-      fa = static_cast<float>(S - static_cast<double>(bilinear(fguide_, cq)) * (N + 1.0));
+      fa = static_cast<float>(S - static_cast<double>(at_cq.of(fguide_)) * (N + 1.0));
       finv = static_cast<float>(1.0 / (N + 1.0));
     }
     // The candidates in order (first occurrence, inside the disc), each with T(k), its shift and
