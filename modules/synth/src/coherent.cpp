@@ -208,7 +208,7 @@ LaneSumsFn pick_lane_sums(int rows, int chunks) {
 
 class Coherent {
  public:
-  Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res)
+  Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res, const std::vector<cv::Point>& band)
       : atlas_(atlas), gb_(gb), o_(o), res_(res), ph_(o.patch / 2), wh_(o.window / 2),
         ya_(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, luminance(atlas.background)),
         yo_(gb.size().width, gb.size().height, o.patch / 2, luminance(atlas.background)),
@@ -219,9 +219,9 @@ class Coherent {
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
     }
-    for (int y = 0; y < res.rgb.rows; ++y) {
-      for (int x = 0; x < res.rgb.cols; ++x) yo_.at(x, y) = luminance(res.rgb.at<cv::Vec3b>(y, x));
-    }
+    // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
+    // the band's initial colours; object pixels are only read once drawn, which sets them.
+    for (const cv::Point& q : band) yo_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
     const double rr = atlas.radius - 0.5;
     max_r2_ = rr * rr;
     for (int dy = -ph_; dy <= ph_; ++dy) {
@@ -544,7 +544,7 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
   for (const cv::Point& q : band) res.coverage.at<std::uint8_t>(q) = 255;
   res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
   res.rgb = res.initial.clone();
-  Coherent run(atlas, gb, o, res);
+  Coherent run(atlas, gb, o, res, band);
   res.init_ms = ms_since(t_init);
   for (int pass = 0; pass < o.passes; ++pass) {
     auto t0 = Clock::now();
