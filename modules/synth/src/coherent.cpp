@@ -316,7 +316,7 @@ class Coherent {
 
   // The targeted search's silhouette pass: complete neighbourhood, window around the start; the
   // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k).
-  void silhouette(const std::vector<cv::Point>& band) {
+  void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
     const int L = chunks_ * kLanes;
     sil_sums_ = pick_lane_sums(o_.patch, chunks_);
     std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
@@ -326,7 +326,7 @@ class Coherent {
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
-      const cv::Point c = clamp_centre(silhouette_start(atlas_, gb_, q.x, q.y));
+      const cv::Point c = clamp_centre(starts[i]);
       for (const Offset& of : full_) lt_[(of.dy + ph_) * L + of.dx + ph_] = yo_.at(q.x + of.dx, q.y + of.dy);
       // The centre first, then the window row-major.
       int nk = 0;
@@ -537,8 +537,10 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
   // The initial image only feeds the band's neighbourhoods (the object's own search reads finished
   // pixels): the lit sphere on the object, the atlas at the silhouette start on the band.
   res.initial = lit_sphere(atlas, gb, o.inset, bg);
-  for (const cv::Point& q : band) {
-    res.initial.at<cv::Vec3b>(q) = sample_bilinear(atlas.rgb, silhouette_start(atlas, gb, q.x, q.y));
+  std::vector<cv::Point2d> starts(band.size());  // silhouette starts, computed once
+  for (std::size_t i = 0; i < band.size(); ++i) {
+    starts[i] = silhouette_start(atlas, gb, band[i].x, band[i].y);
+    res.initial.at<cv::Vec3b>(band[i]) = sample_bilinear(atlas.rgb, starts[i]);
   }
   res.coverage = gb.mask.clone();
   for (const cv::Point& q : band) res.coverage.at<std::uint8_t>(q) = 255;
@@ -552,7 +554,7 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
     res.synthesis_ms += ms_since(t0);
     if (o.silhouette) {
       t0 = Clock::now();
-      run.silhouette(band);
+      run.silhouette(band, starts);
       res.band_pixels = static_cast<std::int64_t>(band.size());
       res.silhouette_ms += ms_since(t0);
     }
