@@ -35,6 +35,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -214,7 +215,7 @@ class Coherent {
         yo_(gb.size().width, gb.size().height, o.patch / 2, luminance(atlas.background)),
         guide_(tone_guide(atlas, o.tone_sigma)),
         fguide_(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : guide_),
-        stamp_(ya_.v.size(), -1),
+        stamp_(ya_.v.size(), 0),
         drawn_(gb.size(), CV_8U, cv::Scalar(0)) {
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
@@ -411,7 +412,10 @@ class Coherent {
       for (std::size_t i = 0; i < n; ++i) lw_[taps_[nb_[i]].lane] = taps_[nb_[i]].w * inv;
       lw = lw_.data();
     }
-    ++tick_;
+    if (++tick_ == 0) {  // 2^32 pixels drawn (100 MP x 43 passes): start the stamps again
+      std::fill(stamp_.begin(), stamp_.end(), 0u);
+      tick_ = 1;
+    }
     const float ts = static_cast<float>(o_.tone_shift);
     const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
     const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
@@ -488,8 +492,8 @@ class Coherent {
   int ph_, wh_;
   Padded ya_, yo_;
   cv::Mat guide_, fguide_;
-  std::vector<int> stamp_;
-  int tick_ = 0;
+  std::vector<std::uint32_t> stamp_;  // the pixel (tick) that last took each atlas pixel as a candidate
+  std::uint32_t tick_ = 0;
   cv::Mat drawn_;
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
