@@ -433,22 +433,31 @@ class Coherent {
     }
     // The candidates in order (first occurrence, inside the disc), each with T(k), its shift and
     // factor; then N(k) for all of them in one call of the lane sums.
+    // Locals for what the candidate loop reads and writes (the stores through ck_ and stamp_ would
+    // otherwise make the compiler reload the members after each one).
     int nk = 0;
     const std::ptrdiff_t astride = ya_.w + 2 * ph_;
-    const std::ptrdiff_t a00 = &ya_.at(-ph_, -ph_) - ya_.v.data();
+    const std::ptrdiff_t pad = static_cast<std::ptrdiff_t>(ph_) * astride + ph_;  // Y_a index of (0, 0)
+    const std::uint8_t* inside = inside_.data();
+    std::uint32_t* stamp = stamp_.data();
+    const std::uint32_t tick = tick_;
+    const float *guide = guide_p_.data(), *ya = ya_.v.data();
+    cv::Point* ck = ck_.data();
+    std::ptrdiff_t* coff = coff_.data();
+    float *csh = csh_.data(), *cfs = cf_.data(), *ce = ce_.data();
     auto add = [&](int kx, int ky, float factor) {  // kx, ky within P px of the atlas
-      const std::ptrdiff_t ki = a00 + (ky + ph_) * astride + kx + ph_;
-      if (!inside_[ki] || stamp_[ki] == tick_) return;
-      stamp_[ki] = tick_;
-      const float g = guide_p_[ki] - tq;
+      const std::ptrdiff_t ki = ky * astride + kx + pad;
+      if (!inside[ki] || stamp[ki] == tick) return;
+      stamp[ki] = tick;
+      const float g = guide[ki] - tq;
       const float px = static_cast<float>(kx) - cqx, py = static_cast<float>(ky) - cqy;
       const float sh = -ts * g;  // the copied luminance's shift toward q's tone
-      const float f = (fa + ya_.v[ki] + sh) * finv;
-      ck_[nk] = {kx, ky};
-      coff_[nk] = ki - ph_ * astride - ph_;
-      csh_[nk] = sh;
-      cf_[nk] = factor;
-      ce_[nk] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
+      const float f = (fa + ya[ki] + sh) * finv;
+      ck[nk] = {kx, ky};
+      coff[nk] = ki - pad;
+      csh[nk] = sh;
+      cfs[nk] = factor;
+      ce[nk] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
       ++nk;
     };
     const float cf = static_cast<float>(o_.coherence_factor);
@@ -461,23 +470,25 @@ class Coherent {
       }
     }
     const cv::Point c = clamp_centre(cq);
-    for (int dy = -wh_; dy <= wh_; ++dy) {
-      for (int dx = -wh_; dx <= wh_; ++dx) add(c.x + dx, c.y + dy, 1.f);
+    const int wh = wh_;
+    for (int dy = -wh; dy <= wh; ++dy) {
+      for (int dx = -wh; dx <= wh; ++dx) add(c.x + dx, c.y + dy, 1.f);
     }
-    lane_sums_(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), lw, rows_, chunks_, cn_.data());
+    float* cn = cn_.data();
+    lane_sums_(ya, astride, coff, csh, nk, lt_.data(), lw, rows_, chunks_, cn);
     // E(k) < best / f, with best / f kept for the two factors there are (1 and coherence_factor)
     // so that the division runs only when best changes.
     float best = std::numeric_limits<float>::infinity(), lim1 = best, limc = best;
     cv::Point b(-1, -1);
     float bshift = 0.f;
     for (int i = 0; i < nk; ++i) {
-      const float e = ce_[i] + cn_[i];
-      if (e < (cf_[i] == 1.f ? lim1 : limc)) {
-        best = e * cf_[i];
+      const float e = ce[i] + cn[i];
+      if (e < (cfs[i] == 1.f ? lim1 : limc)) {
+        best = e * cfs[i];
         lim1 = best;
         limc = best / cf;
-        b = ck_[i];
-        bshift = csh_[i];
+        b = ck[i];
+        bshift = csh[i];
       }
     }
     if (b.x < 0) b = c;  // every candidate outside the disc (tiny atlases): the targeted centre
