@@ -52,6 +52,12 @@ namespace sy = ss::synth;
 
 namespace {
 
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -118,7 +124,6 @@ int main(int argc, char** argv) {
   int repeat = 1;
   std::map<std::string, double> cpu_paper, cpu_coh, cpu_ff;
   std::string dump, mesh_path;
-  int size = 800;
   sy::Options co = sy::preset("coherent");
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -134,7 +139,6 @@ int main(int argc, char** argv) {
       if (t.shape == sp::Shape::Torus) t.rotation = {60, 0, 20};
     } else if (a == "--size") {
       const int s = std::stoi(next());
-      size = s;
       const double k = s / 800.0;
       t.width = t.height = s;
       t.radius *= k;
@@ -189,7 +193,7 @@ int main(int argc, char** argv) {
   } else {
 #ifdef SS_EVAL_MESH
     ss::render::CameraOptions cam;
-    cam.width = cam.height = size;
+    cam.width = cam.height = t.width;  // --size
     const ss::mesh::Mesh mesh = ss::mesh::load(mesh_path);
     ss::render::Renderer renderer;
     gb = renderer.render(mesh, cam, co.band);
@@ -297,31 +301,16 @@ int main(int argc, char** argv) {
   std::printf("\n");
   std::printf("mean over %zu styles:\n", styles.size());
   for (const auto& [m, g] : gaps) {
-    double sg = 0, st = 0, ss_ = 0, sb = 0;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      sg += g[i];
-      st += tones[m][i];
-      ss_ += seams[m][i];
-      sb += bands[m][i];
-    }
-    const double n = static_cast<double>(g.size());
-    std::printf("  %-10s gap %6.3f  tone/lit %6.3f  seam %6.3f  bandtone %6.2f\n", m.c_str(), sg / n, st / n, ss_ / n, sb / n);
+    std::printf("  %-10s gap %6.3f  tone/lit %6.3f  seam %6.3f  bandtone %6.2f\n", m.c_str(), mean(g), mean(tones[m]),
+                mean(seams[m]), mean(bands[m]));
   }
   // One line for grep: per synthesis method, mean gap, mean and largest tone/lit, mean CPU ms.
   std::printf("SUMMARY target %s %dx%d styles %zu", target_name.c_str(), gb.mask.cols, gb.mask.rows, styles.size());
   for (const char* m : {"paper", "coherent", "full-flann"}) {
     if (!gaps.count(m)) continue;
-    const std::vector<double>& g = gaps[m];
     const std::vector<double>& tl = tones[m];
-    double sg = 0, st = 0, sm_ = 0;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      sg += g[i];
-      st += tl[i];
-      sm_ += msec[m][i];
-    }
-    const double n = static_cast<double>(g.size());
-    std::printf(" | %s gap %.3f tone %.3f tonemax %.3f ms %.1f", m, sg / n, st / n, *std::max_element(tl.begin(), tl.end()),
-                sm_ / n);
+    std::printf(" | %s gap %.3f tone %.3f tonemax %.3f ms %.1f", m, mean(gaps[m]), mean(tl),
+                *std::max_element(tl.begin(), tl.end()), mean(msec[m]));
   }
   std::printf("\n");
   return 0;

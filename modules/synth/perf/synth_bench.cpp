@@ -46,31 +46,31 @@ ss::GBuffer make_target(int size) {
   return ss::gbuffer_from_normals(normals, mask, 10);
 }
 
-// Whole synthesize() call (init, synthesis, silhouette pass). Time column: wall; CPU column: the
-// whole process (all threads). Counters: the stages' wall times of the last run as in --stats, and
-// items/s = drawn pixels (object + band) per second of wall time: constant over sizes when the
-// time is linear in the output pixels.
-void BM_Synthesize(benchmark::State& state) {
+// Whole synthesize() call (init, synthesis, silhouette pass) with `o` at size state.range(0).
+// Time column: wall; CPU column: the whole process (all threads). Counters: the stages' wall times
+// of the last run as in --stats, and items/s = drawn pixels (object + band) per second of wall
+// time: constant over sizes when the time is linear in the output pixels.
+void run_synthesize(benchmark::State& state, const ss::synth::Options& o) {
   const ss::StyleAtlas atlas = make_atlas();
   const ss::GBuffer gb = make_target(static_cast<int>(state.range(0)));
-  ss::synth::Options o = ss::synth::preset("paper");  // the paper's targeted search
+  ss::synth::Result r;
+  for (auto _ : state) {
+    r = ss::synth::synthesize(atlas, gb, o);
+    benchmark::DoNotOptimize(r.rgb.data);
+  }
+  state.SetItemsProcessed(state.iterations() * (r.object_pixels + r.band_pixels));
+  state.counters["init_ms"] = r.init_ms;
+  state.counters["synthesis_ms"] = r.synthesis_ms;
+  state.counters["silhouette_ms"] = r.silhouette_ms;
+  state.counters["synth+sil_ms"] = r.synthesis_ms + r.silhouette_ms;
+}
+
+// The paper's targeted search.
+void BM_Synthesize(benchmark::State& state) {
+  ss::synth::Options o = ss::synth::preset("paper");
   o.threads = static_cast<int>(state.range(1));
   o.feature = state.range(2) ? ss::synth::Feature::Rgb : ss::synth::Feature::Luminance;
-  double init_ms = 0, synth_ms = 0, sil_ms = 0;
-  std::int64_t drawn = 0;
-  for (auto _ : state) {
-    const ss::synth::Result r = ss::synth::synthesize(atlas, gb, o);
-    benchmark::DoNotOptimize(r.rgb.data);
-    init_ms = r.init_ms;
-    synth_ms = r.synthesis_ms;
-    sil_ms = r.silhouette_ms;
-    drawn = r.object_pixels + r.band_pixels;
-  }
-  state.SetItemsProcessed(state.iterations() * drawn);
-  state.counters["init_ms"] = init_ms;
-  state.counters["synthesis_ms"] = synth_ms;
-  state.counters["silhouette_ms"] = sil_ms;
-  state.counters["synth+sil_ms"] = synth_ms + sil_ms;
+  run_synthesize(state, o);
 }
 // 400, 800, 1600 px squares from the 256 px atlas, one thread and all cores (threads = 0); RGB
 // features at 800 on one thread.
@@ -85,22 +85,9 @@ BENCHMARK(BM_Synthesize)
 // The default mode (preset "coherent", synth README "Beyond the paper") on the same inputs: the
 // issue's budget is three times BM_Synthesize's synthesis time at the same size and threads.
 void BM_Coherent(benchmark::State& state) {
-  const ss::StyleAtlas atlas = make_atlas();
-  const ss::GBuffer gb = make_target(static_cast<int>(state.range(0)));
   ss::synth::Options o = ss::synth::preset("coherent");
   o.threads = static_cast<int>(state.range(1));
-  double init_ms = 0, synth_ms = 0, sil_ms = 0;
-  for (auto _ : state) {
-    const ss::synth::Result r = ss::synth::synthesize(atlas, gb, o);
-    benchmark::DoNotOptimize(r.rgb.data);
-    init_ms = r.init_ms;
-    synth_ms = r.synthesis_ms;
-    sil_ms = r.silhouette_ms;
-  }
-  state.counters["init_ms"] = init_ms;
-  state.counters["synthesis_ms"] = synth_ms;
-  state.counters["silhouette_ms"] = sil_ms;
-  state.counters["synth+sil_ms"] = synth_ms + sil_ms;
+  run_synthesize(state, o);
 }
 BENCHMARK(BM_Coherent)
     ->ArgNames({"size", "threads"})

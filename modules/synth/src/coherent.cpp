@@ -56,32 +56,6 @@
 
 namespace ss::synth::detail {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-// One float per pixel, padded by `pad` on every side with `fill`, and `kLanes` more floats at the
-// end: the lane sums read a patch row in whole 8-lane chunks, up to 7 floats past its last pixel.
-constexpr int kLanes = 8;
-struct Padded {
-  int w = 0, h = 0, pad = 0;
-  std::vector<float> v;
-  Padded(int w_, int h_, int pad_, float fill)
-      : w(w_), h(h_), pad(pad_), v(static_cast<std::size_t>(w_ + 2 * pad_) * (h_ + 2 * pad_) + kLanes, fill) {}
-  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad); }
-  float& at(int x, int y) { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
-  float at(int x, int y) const { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
-};
-
-struct Offset {
-  int dx, dy;
-  double w;
-};
-
-// The atlas luminance blurred inside the disc (normalised convolution with the disc mask).
 cv::Mat tone_guide(const StyleAtlas& atlas, double sigma) {
   cv::Mat y(atlas.rgb.size(), CV_32F), m(atlas.rgb.size(), CV_32F);
   for (int r = 0; r < y.rows; ++r) {
@@ -105,29 +79,29 @@ cv::Mat tone_guide(const StyleAtlas& atlas, double sigma) {
   return g;
 }
 
-// A bilinear read at p (clamped to the image) of continuous CV_32F images of one size: the taps
-// and weights are found once for the tone guide and the feedback guide.
-struct Bilinear {
-  int i00, i01, i10, i11;
-  double ax, ay;
-  Bilinear(int cols, int rows, cv::Point2d p) {
-    const double x = std::clamp(p.x, 0.0, cols - 1.0), y = std::clamp(p.y, 0.0, rows - 1.0);
-    const int x0 = std::min(static_cast<int>(x), cols - 2 < 0 ? 0 : cols - 2);
-    const int y0 = std::min(static_cast<int>(y), rows - 2 < 0 ? 0 : rows - 2);
-    const int x1 = std::min(x0 + 1, cols - 1), y1 = std::min(y0 + 1, rows - 1);
-    ax = x - x0;
-    ay = y - y0;
-    i00 = y0 * cols + x0;
-    i01 = y0 * cols + x1;
-    i10 = y1 * cols + x0;
-    i11 = y1 * cols + x1;
-  }
-  float of(const cv::Mat& f) const {
-    const float* d = f.ptr<float>();
-    const double top = (1 - ax) * d[i00] + ax * d[i01];
-    const double bot = (1 - ax) * d[i10] + ax * d[i11];
-    return static_cast<float>((1 - ay) * top + ay * bot);
-  }
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// One float per pixel, padded by `pad` on every side with `fill`, and `kLanes` more floats at the
+// end: the lane sums read a patch row in whole 8-lane chunks, up to 7 floats past its last pixel.
+constexpr int kLanes = 8;
+struct Padded {
+  int w = 0, h = 0, pad = 0;
+  std::vector<float> v;
+  Padded(int w_, int h_, int pad_, float fill)
+      : w(w_), h(h_), pad(pad_), v(static_cast<std::size_t>(w_ + 2 * pad_) * (h_ + 2 * pad_) + kLanes, fill) {}
+  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad); }
+  float& at(int x, int y) { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
+  float at(int x, int y) const { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
+};
+
+struct Offset {
+  int dx, dy;
+  double w;
 };
 
 // N(k) of the definition for `n` candidates: candidate i's Y_a window starts at a + off[i] (Y_a at
@@ -319,7 +293,7 @@ class Coherent {
   // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k).
   void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
     const int L = chunks_ * kLanes;
-    sil_sums_ = pick_lane_sums(o_.patch, chunks_);
+    const LaneSumsFn sums = pick_lane_sums(o_.patch, chunks_);
     std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
     for (const Offset& of : full_) w[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w);
     const std::ptrdiff_t astride = ya_.w + 2 * ph_;
@@ -341,8 +315,7 @@ class Coherent {
         coff_[j] = a00 + ck_[j].y * astride + ck_[j].x;
         csh_[j] = 0.f;
       }
-      sil_sums_(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), w.data(), o_.patch, chunks_,
-                cn_.data());
+      sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), w.data(), o_.patch, chunks_, cn_.data());
       int b = 0;
       for (int j = 1; j < nk; ++j) {
         if (cn_[j] < cn_[b]) b = j;
@@ -520,7 +493,6 @@ class Coherent {
   std::vector<Tap> taps_;
   std::vector<int> nb_;  // the compared taps of the current pixel
   LaneSumsFn lane_sums_ = nullptr;  // for the current sweep's rows and chunks
-  LaneSumsFn sil_sums_ = nullptr;   // for the silhouette pass (all patch rows)
   int rows_ = 0, chunks_ = 0;      // the lanes of the current sweep: patch rows, 8-lane chunks per row
   std::vector<float> lt_, lw_;     // the compared neighbourhood Y_o(q + o) and w'(o), as lanes
   std::vector<float> lw_all_;      // w'(o) when every offset of the sweep is compared

@@ -1,6 +1,7 @@
 // The coherent mode's object sweep (coherent.cpp, the default mode) against a plain reference
 // written here from the definition at the top of coherent.cpp: every candidate's score computed in
-// full, in the defined order, on the AVX2 lane sums and on the portable ones (SS_SYNTH_SIMD).
+// full, in the defined order, on the AVX2 lane sums and on the portable ones (SS_SYNTH_SIMD). The
+// tone guide and the bilinear read are the library's, tested on their own first.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "../src/coherent.hpp"  // tone_guide and Bilinear, tested below and used by the reference
 #include "fixtures.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
@@ -24,44 +26,11 @@ namespace {
 using testing::atlas_from;
 using testing::ellipsoid;
 
-struct SimdEnv {  // sets SS_SYNTH_SIMD for one scope
-  explicit SimdEnv(const char* simd) { setenv("SS_SYNTH_SIMD", simd, 1); }
-  ~SimdEnv() { unsetenv("SS_SYNTH_SIMD"); }
-};
+using detail::Bilinear;
+using detail::tone_guide;
+using testing::ScopedEnv;
 
-// G_a: the atlas luminance blurred by a Gaussian of sigma px inside the disc (normalised convolution).
-cv::Mat guide(const StyleAtlas& A, double sigma) {
-  cv::Mat y(A.rgb.size(), CV_32F), m(A.rgb.size(), CV_32F);
-  for (int r = 0; r < y.rows; ++r) {
-    for (int c = 0; c < y.cols; ++c) {
-      const bool in = std::hypot(c - A.center.x, r - A.center.y) <= A.radius;
-      m.at<float>(r, c) = in ? 1.f : 0.f;
-      y.at<float>(r, c) = in ? luminance(A.rgb.at<cv::Vec3b>(r, c)) : 0.f;
-    }
-  }
-  cv::Mat by, bm;
-  cv::GaussianBlur(y, by, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
-  cv::GaussianBlur(m, bm, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
-  cv::Mat g(y.size(), CV_32F);
-  for (int r = 0; r < y.rows; ++r) {
-    for (int c = 0; c < y.cols; ++c) {
-      const float mm = bm.at<float>(r, c);
-      g.at<float>(r, c) = mm > 1e-4f ? by.at<float>(r, c) / mm : 0.f;
-    }
-  }
-  return g;
-}
-
-float bilinear(const cv::Mat& f, cv::Point2d p) {
-  const double x = std::clamp(p.x, 0.0, f.cols - 1.0), y = std::clamp(p.y, 0.0, f.rows - 1.0);
-  const int x0 = std::min(static_cast<int>(x), std::max(0, f.cols - 2));
-  const int y0 = std::min(static_cast<int>(y), std::max(0, f.rows - 2));
-  const int x1 = std::min(x0 + 1, f.cols - 1), y1 = std::min(y0 + 1, f.rows - 1);
-  const double ax = x - x0, ay = y - y0;
-  const double top = (1 - ax) * f.at<float>(y0, x0) + ax * f.at<float>(y0, x1);
-  const double bot = (1 - ax) * f.at<float>(y1, x0) + ax * f.at<float>(y1, x1);
-  return static_cast<float>((1 - ay) * top + ay * bot);
-}
+float bilinear(const cv::Mat& f, cv::Point2d p) { return Bilinear(f.cols, f.rows, p).of(f); }
 
 struct Sweep {
   cv::Mat rgb, source;
@@ -78,7 +47,7 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
     return x < 0 || y < 0 || x >= A.rgb.cols || y >= A.rgb.rows ? luminance(A.background)
                                                                   : luminance(A.rgb.at<cv::Vec3b>(y, x));
   };
-  const cv::Mat G = guide(A, o.tone_sigma), Gf = guide(A, o.feedback_sigma);
+  const cv::Mat G = tone_guide(A, o.tone_sigma), Gf = tone_guide(A, o.feedback_sigma);
   const double rr = A.radius - 0.5;
   cv::Mat drawn(gb.size(), CV_8U, cv::Scalar(0));
   auto weight = [&](int dx, int dy) {
@@ -204,7 +173,7 @@ void expect_same(const Options& o, std::uint64_t seed, const std::string& what) 
   const GBuffer gb = ellipsoid(42, 36, 20.5, 17.0, 17.5, 14.0, 12.0);
   const Sweep ref = reference(A, gb, o);
   for (const char* simd : {"avx2", "scalar"}) {
-    SimdEnv env(simd);
+    ScopedEnv env("SS_SYNTH_SIMD", simd);
     const Result r = synthesize(A, gb, o);
     cv::Mat diff;
     cv::compare(r.source.reshape(1), ref.source.reshape(1), diff, cv::CMP_NE);
@@ -217,6 +186,34 @@ Options base() {
   Options o;  // the default, coherent mode
   o.silhouette = false;
   return o;
+}
+
+TEST(Coherent, ToneGuideIsTheDiscsToneUpToTheRim) {
+  // Two greys (left and right halves) in the disc, d <= radius as the guide counts it, on a white
+  // sheet: near the rim the guide is its half's grey (the paper does not bleed in).
+  const StyleAtlas A = atlas_from(20, 4, {255, 255, 255}, [](int x, int y, cv::Vec3d, bool) {
+    if (std::hypot(x - 24.0, y - 24.0) > 20.0) return cv::Vec3b(255, 255, 255);
+    return x < 24 ? cv::Vec3b(100, 100, 100) : cv::Vec3b(60, 60, 60);
+  });
+  const cv::Mat g = tone_guide(A, 3.0);
+  ASSERT_EQ(g.type(), CV_32F);
+  EXPECT_NEAR(g.at<float>(24, 5), 100.f, 1e-3);   // left rim, 19 px from the centre
+  EXPECT_NEAR(g.at<float>(24, 43), 60.f, 1e-3);   // right rim
+  EXPECT_NEAR(g.at<float>(5, 24), 80.f, 25.f);    // top rim, on the edge between the halves
+  EXPECT_GT(g.at<float>(24, 22), 60.f);           // the edge is blurred
+  EXPECT_LT(g.at<float>(24, 22), 100.f);
+  EXPECT_EQ(g.at<float>(0, 0), 0.f);              // far outside the disc
+}
+
+TEST(Coherent, BilinearReadsCornersMidpointsAndClamps) {
+  cv::Mat f = (cv::Mat_<float>(2, 3) << 0, 10, 20, 30, 40, 50);
+  EXPECT_FLOAT_EQ(bilinear(f, {2, 1}), 50.f);
+  EXPECT_FLOAT_EQ(bilinear(f, {0.5, 0.5}), 20.f);
+  EXPECT_FLOAT_EQ(bilinear(f, {1.25, 0}), 12.5f);
+  EXPECT_FLOAT_EQ(bilinear(f, {-3, 7}), 30.f);   // clamped to the bottom-left corner
+  EXPECT_FLOAT_EQ(bilinear(f, {9, -1}), 20.f);   // top-right
+  const cv::Mat one = (cv::Mat_<float>(1, 1) << 7);
+  EXPECT_FLOAT_EQ(bilinear(one, {0.3, 0.8}), 7.f);
 }
 
 TEST(Coherent, DefaultMatchesTheDefinition) {

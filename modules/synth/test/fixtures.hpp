@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
+#include <string>
 
 #include <opencv2/core.hpp>
 
@@ -10,6 +12,18 @@
 #include "ss/core/gbuffer.hpp"
 
 namespace ss::synth::testing {
+
+// Sets an environment variable for one scope (SS_SYNTH_SIMD, SS_SYNTH_EARLY: the matchers read them
+// at every synthesize call).
+struct ScopedEnv {
+  ScopedEnv(const char* name, const char* value) : name_(name) { setenv(name, value, 1); }
+  ~ScopedEnv() { unsetenv(name_.c_str()); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  std::string name_;
+};
 
 // Normals of an ellipsoid with semi-axes (a, b, c) (screen x, screen y, depth) centred at (cx, cy)
 // in a W x H image; the mask is the ellipse's pixel centres inside.

@@ -23,14 +23,8 @@ using testing::atlas_from;
 using testing::ellipsoid;
 
 struct Env {  // sets SS_SYNTH_SIMD and SS_SYNTH_EARLY for one scope
-  Env(const char* simd, const char* early) {
-    setenv("SS_SYNTH_SIMD", simd, 1);
-    setenv("SS_SYNTH_EARLY", early, 1);
-  }
-  ~Env() {
-    unsetenv("SS_SYNTH_SIMD");
-    unsetenv("SS_SYNTH_EARLY");
-  }
+  Env(const char* simd, const char* early) : simd_("SS_SYNTH_SIMD", simd), early_("SS_SYNTH_EARLY", early) {}
+  testing::ScopedEnv simd_, early_;
 };
 
 float lum_or(const cv::Mat& img, int x, int y, cv::Vec3b outside) {
