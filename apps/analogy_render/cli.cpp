@@ -148,6 +148,11 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
       ->capture_default_str();
   app.add_option("--tone_shift", o.tone_shift, "coherent: fraction of the tone difference added to copies, [0, 1]")
       ->capture_default_str();
+  app.add_option("--shift_speed", o.shift_speed,
+                 "coherent: atlas px per px above which copies take the target's tone (0 = off)")
+      ->capture_default_str();
+  app.add_option("--shift_speed_span", o.shift_speed_span, "coherent: speed over which that shift reaches 1")
+      ->capture_default_str();
 #if SS_HAVE_RENDER && SS_HAVE_MESH
   ss::render::CameraOptions& cam = a.camera;
   app.add_option("--width", cam.width, "image width for --mesh")->capture_default_str();

@@ -207,7 +207,8 @@ int run(int argc, char** argv) {
                        {"position_weight", o.position_weight}, {"coherence", o.coherence ? "on" : "off"},
                        {"coherence_factor", o.coherence_factor}, {"tone_feedback", o.tone_feedback},
                        {"feedback_radius", o.feedback_radius}, {"feedback_sigma", o.feedback_sigma},
-                       {"tone_shift", o.tone_shift}};
+                       {"tone_shift", o.tone_shift}, {"shift_speed", o.shift_speed},
+                       {"shift_speed_span", o.shift_speed_span}};
     }
     if (!mesh_path.empty()) p["mesh"] = mesh_path;
     if (!normals_path.empty()) p["normals"] = normals_path;

@@ -5,7 +5,8 @@
 //   beyond_eval [--shape sphere|ellipsoid|torus|capsule|blob | --mesh PATH] [--size 800] [--styles grain,hatching,...]
 //               [--full] [--tone_weight W] [--tone_sigma S] [--position_weight W] [--patch P]
 //               [--window N] [--passes N] [--no-coherence] [--tone_feedback W] [--feedback_sigma S]
-//               [--feedback_radius R] [--tone_shift F] [--repeat N] [--dump DIR]
+//               [--feedback_radius R] [--tone_shift F] [--shift_speed V]
+//               [--shift_speed_span V] [--repeat N] [--dump DIR] [--bands]
 //
 // Columns: tex = texture-statistics distance (band-pass energy, metrics texture_distance) to the
 // truth in the object; gap = (tex_lit - tex) / (tex_lit - tex_floor), the floor being the style
@@ -34,6 +35,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ss/core/image.hpp"
 #include "ss/metrics/compare.hpp"
 #include "ss/metrics/source_map.hpp"
 #include "ss/procedural/procedural.hpp"
@@ -120,7 +122,7 @@ void save_crops(const std::string& dir, const std::string& name, const std::vect
 int main(int argc, char** argv) {
   sp::TargetOptions t;
   std::vector<std::string> styles{"grain", "hatching", "stipple", "watercolor", "outlined"};
-  bool full = false;
+  bool full = false, bands_out = false;
   int repeat = 1;
   std::map<std::string, double> cpu_paper, cpu_coh, cpu_ff;
   std::string dump, mesh_path;
@@ -152,6 +154,8 @@ int main(int argc, char** argv) {
       repeat = std::max(1, std::stoi(next()));
     } else if (a == "--full") {
       full = true;
+    } else if (a == "--bands") {
+      bands_out = true;
     } else if (a == "--tone_weight") {
       co.tone_weight = std::stod(next());
     } else if (a == "--tone_sigma") {
@@ -170,6 +174,10 @@ int main(int argc, char** argv) {
       co.tone_feedback = std::stod(next());
     } else if (a == "--tone_shift") {
       co.tone_shift = std::stod(next());
+    } else if (a == "--shift_speed") {
+      co.shift_speed = std::stod(next());
+    } else if (a == "--shift_speed_span") {
+      co.shift_speed_span = std::stod(next());
     } else if (a == "--feedback_sigma") {
       co.feedback_sigma = std::stod(next());
     } else if (a == "--feedback_radius") {
@@ -205,9 +213,9 @@ int main(int argc, char** argv) {
   }
   // The crops: the top of the object (its outline) and a window below and right of its centre.
   const cv::Rect bbox = cv::boundingRect(gb.mask);
-  std::printf("target %s %dx%d, object %d px (bounding box %dx%d); coherent: tone_weight %g tone_sigma %g position_weight %g patch %d window %d passes %d coherence %d factor %g feedback %g r %d\n",
+  std::printf("target %s %dx%d, object %d px (bounding box %dx%d); coherent: tone_weight %g tone_sigma %g position_weight %g patch %d window %d passes %d coherence %d factor %g feedback %g r %d shift %g speed %g+%g\n",
               target_name.c_str(), gb.mask.cols, gb.mask.rows, cv::countNonZero(gb.mask), bbox.width, bbox.height, co.tone_weight, co.tone_sigma,
-              co.position_weight, co.patch, co.window, co.passes, co.coherence ? 1 : 0, co.coherence_factor, co.tone_feedback, co.feedback_radius);
+              co.position_weight, co.patch, co.window, co.passes, co.coherence ? 1 : 0, co.coherence_factor, co.tone_feedback, co.feedback_radius, co.tone_shift, co.shift_speed, co.shift_speed_span);
   std::printf("%-11s %-10s %7s %6s %7s %6s %8s %8s %6s %8s\n", "style", "method", "tex", "gap", "orient", "tone",
               "bandtone", "bandtex", "seam", "ms");
   std::map<std::string, std::vector<double>> gaps, tones;
@@ -279,6 +287,18 @@ int main(int argc, char** argv) {
 #else
     (void)full;
 #endif
+    if (bands_out) {  // each method's band energies next to the truth's, per scale
+      std::vector<std::pair<std::string, cv::Mat>> imgs{{"truth", truth}, {"floor", floor_img}, {"lit", lit.rgb},
+                                                        {"paper", pap.rgb}, {"coherent", coh.rgb}};
+      for (const auto& [m, img] : imgs) {
+        sm::TextureOptions to;
+        to.scales = 6;
+        const sm::TextureStats ts = sm::texture_stats(img, gb.mask, to);
+        std::printf("%-11s %-10s mean %.2f bands", name.c_str(), m.c_str(), cv::mean(ss::luminance(img), gb.mask)[0]);
+        for (double e : ts.band_energy) std::printf(" %8.2f", e);
+        std::printf("\n");
+      }
+    }
     for (const auto& [m, r] : rows) {
       const double gap = (lr.tex - r.tex) / (lr.tex - fl.tex);
       std::printf("%-11s %-10s %7.4f %6.3f %7.4f %6.3f %6.2f %6.2f %8.2f %8.4f %6.3f %8.1f\n", name.c_str(), m.c_str(), r.tex, gap,

@@ -20,13 +20,22 @@
 //    for the window. T(k) = tone_weight * (G_a(k) - G_a(c_q))^2 + position_weight * |k - c_q|^2
 //    + tone_feedback * F(k)^2 (F below), summed in that order. N(k) = sum_o w'(o) (Y_a(k + o) + s
 //    - Y_o(q + o))^2 over the compared offsets, w'(o) = float(w(o)) * (1 / W) with W the float sum
-//    of the compared float(w(o)) in decreasing weight, then row-major, order; s the tone shift. N is summed in 8
+//    of the compared float(w(o)) in decreasing weight, then row-major, order; s the tone shift (below). N is summed in 8
 //    lanes, as the AVX2 code does: the patch row dy = -P..P is laid out in lanes dx = -P..P (P the
 //    half size), padded with zero weights to a multiple of 8; lane l accumulates
 //    acc_l += w' * (d * d) over the rows top to bottom, then the row's 8-lane chunks left to right;
 //    then N = ((acc_0 + acc_4) + (acc_2 + acc_6)) + ((acc_1 + acc_5) + (acc_3 + acc_7)).
 //    w as in the targeted search; Y_a beyond the atlas edge is the paper's luminance. The first
 //    candidate is the first best; another replaces it only when E(k) < best / f, and best = E * f.
+//  * The tone shift s = -t_q * (G_a(k) - G_a(c_q)) in float, added to Y_a in N(k) and F(k) and to
+//    each channel of the copied colour (rounded, saturated). t_q = tone_shift + (1 - tone_shift) *
+//    clamp((v_q - shift_speed) / shift_speed_span, 0, 1) in double, then float (t_q = tone_shift
+//    when shift_speed is 0), v_q the speed of c_q: the larger singular value of the 2x2 Jacobian
+//    d c_q / d(x, y), each column a central difference of c_q over the two neighbours along x (y)
+//    when both are object pixels, a one-sided difference when one is, 0 when neither, in double.
+//    Where the target sweeps the atlas faster than a copied chunk does (1 atlas px per px, as on
+//    small or bumpy features), a chunk would carry the tone of a different normal: the shift gives
+//    it q's tone.
 //  * After each sweep the silhouette band is drawn as the targeted search draws it (complete
 //    neighbourhood over the current output, window around the silhouette start, the start first
 //    and replaced only by a strictly smaller sum), the sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2
@@ -227,6 +236,7 @@ class Coherent {
         guide_p_[ya_.index(x, y)] = guide_.at<float>(y, x);
       }
     }
+    shift_fractions();
   }
 
   void sweep(int pass) {
@@ -325,6 +335,46 @@ class Coherent {
   }
 
  private:
+  // t_q of the definition per object pixel (shift_), or the constant tone_shift (shift_ empty)
+  // when shift_speed is 0 or no pixel's c_q moves faster than shift_speed.
+  void shift_fractions() {
+    const double t0 = o_.tone_shift;
+    if (o_.shift_speed <= 0) return;
+    const int W = gb_.mask.cols, H = gb_.mask.rows;
+    const double k = n2p_;  // c_q = centre + k (n_x, -n_y)
+    auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && gb_.mask.at<std::uint8_t>(y, x) != 0; };
+    auto c = [&](int x, int y) {
+      const cv::Vec3f n = gb_.normals.at<cv::Vec3f>(y, x);
+      return cv::Vec2d(k * n[0], -k * n[1]);
+    };
+    // d c_q along (dx, dy): central where both neighbours are object pixels, one-sided, or 0.
+    auto diff = [&](int x, int y, int dx, int dy) {
+      const bool p = in(x + dx, y + dy), m = in(x - dx, y - dy);
+      if (p && m) return 0.5 * (c(x + dx, y + dy) - c(x - dx, y - dy));
+      if (p) return c(x + dx, y + dy) - c(x, y);
+      if (m) return c(x, y) - c(x - dx, y - dy);
+      return cv::Vec2d(0, 0);
+    };
+    std::vector<float> t(static_cast<std::size_t>(W) * H, static_cast<float>(t0));
+    bool any = false;
+    for (int y = 0; y < H; ++y) {
+      const auto* m = gb_.mask.ptr<std::uint8_t>(y);
+      for (int x = 0; x < W; ++x) {
+        if (!m[x]) continue;
+        const cv::Vec2d jx = diff(x, y, 1, 0), jy = diff(x, y, 0, 1);
+        // The larger singular value of [jx jy]: sqrt((F + sqrt(F^2 - 4 det^2)) / 2), F = |J|^2.
+        const double f = jx.dot(jx) + jy.dot(jy), det = jx[0] * jy[1] - jy[0] * jx[1];
+        const double v = std::sqrt(0.5 * (f + std::sqrt(std::max(0.0, f * f - 4.0 * det * det))));
+        const double r = std::clamp((v - o_.shift_speed) / o_.shift_speed_span, 0.0, 1.0);
+        if (r > 0) {
+          t[static_cast<std::size_t>(y) * W + x] = static_cast<float>(t0 + (1.0 - t0) * r);
+          any = true;
+        }
+      }
+    }
+    if (any) shift_ = std::move(t);
+  }
+
   const std::vector<Offset>& without_centre() {
     if (others_.empty()) {
       for (const Offset& of : full_) {
@@ -389,7 +439,7 @@ class Coherent {
       std::fill(stamp_.begin(), stamp_.end(), 0u);
       tick_ = 1;
     }
-    const float ts = static_cast<float>(o_.tone_shift);
+    const float ts = shift_.empty() ? static_cast<float>(o_.tone_shift) : shift_[qi];
     const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
     const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
     // Tone feedback: the finished output's mean over the box (2R+1 wide, R rows above, the row's
@@ -501,6 +551,7 @@ class Coherent {
   std::vector<float> csh_, cf_, ce_, cn_;  // shift, factor, T(k), N(k)
   std::vector<std::uint8_t> inside_;  // in Y_a's padded layout: 1 within radius - 0.5 of the centre
   std::vector<float> guide_p_;         // G_a in Y_a's padded layout
+  std::vector<float> shift_;           // t_q per output pixel (W x H), empty when it is tone_shift everywhere
   bool feedback_ = false;
   std::vector<double> colsum_, colcnt_, cp_, cc_, rp_, rc_;
 };

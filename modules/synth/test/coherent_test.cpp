@@ -36,6 +36,42 @@ struct Sweep {
   cv::Mat rgb, source;
 };
 
+// t_q of the definition: the larger singular value v of d c_q / d(x, y) (central differences where
+// both neighbours are object pixels, one-sided where one is), ramped from tone_shift to 1.
+cv::Mat shift_fraction(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
+  const int W = gb.mask.cols, H = gb.mask.rows;
+  cv::Mat t(gb.size(), CV_32F, cv::Scalar(static_cast<float>(o.tone_shift)));
+  if (o.shift_speed <= 0) return t;
+  const double k = o.inset * A.radius;
+  auto obj = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && gb.mask.at<uchar>(y, x); };
+  auto c = [&](int x, int y, int i) {  // c_q minus the centre, component i
+    const cv::Vec3f n = gb.normals.at<cv::Vec3f>(y, x);
+    return i == 0 ? k * n[0] : -k * n[1];
+  };
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      if (!obj(x, y)) continue;
+      double J[2][2];  // J[i][j] = d c_i / d x_j
+      for (int j = 0; j < 2; ++j) {
+        const int dx = j == 0, dy = j == 1;
+        const bool p = obj(x + dx, y + dy), m = obj(x - dx, y - dy);
+        for (int i = 0; i < 2; ++i) {
+          J[i][j] = p && m ? 0.5 * (c(x + dx, y + dy, i) - c(x - dx, y - dy, i))
+                    : p    ? c(x + dx, y + dy, i) - c(x, y, i)
+                    : m    ? c(x, y, i) - c(x - dx, y - dy, i)
+                           : 0.0;
+        }
+      }
+      const double f = J[0][0] * J[0][0] + J[1][0] * J[1][0] + J[0][1] * J[0][1] + J[1][1] * J[1][1];
+      const double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+      const double v = std::sqrt(0.5 * (f + std::sqrt(std::max(0.0, f * f - 4 * det * det))));
+      const double r = std::clamp((v - o.shift_speed) / o.shift_speed_span, 0.0, 1.0);
+      t.at<float>(y, x) = static_cast<float>(o.tone_shift + (1 - o.tone_shift) * r);
+    }
+  }
+  return t;
+}
+
 // The object sweeps of Search::Coherent with the silhouette pass off, straight from the definition.
 Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
   const int P = o.patch / 2, wh = o.window / 2, W = gb.mask.cols, H = gb.mask.rows;
@@ -48,6 +84,7 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
                                                                   : luminance(A.rgb.at<cv::Vec3b>(y, x));
   };
   const cv::Mat G = tone_guide(A, o.tone_sigma), Gf = tone_guide(A, o.feedback_sigma);
+  const cv::Mat tshift = shift_fraction(A, gb, o);
   const double rr = A.radius - 0.5;
   cv::Mat drawn(gb.size(), CV_8U, cv::Scalar(0));
   auto weight = [&](int dx, int dy) {
@@ -121,7 +158,7 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
           const float g = G.at<float>(k.y, k.x) - tq;
           const float px = static_cast<float>(k.x) - static_cast<float>(cq.x);
           const float py = static_cast<float>(k.y) - static_cast<float>(cq.y);
-          const float sh = -static_cast<float>(o.tone_shift) * g;
+          const float sh = -tshift.at<float>(y, x) * g;
           const float fm = (fa + ya(k.x, k.y) + sh) * finv;
           const float t = static_cast<float>(o.tone_weight) * g * g +
                           static_cast<float>(o.position_weight) * (px * px + py * py) + fb * (fm * fm);
@@ -243,6 +280,15 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   o.position_weight = 0.02;
   expect_same(o, 7, "tone shift and position weight");
   o = base();
+  o.shift_speed = 0;  // the constant tone shift only
+  o.tone_shift = 0.3;
+  expect_same(o, 11, "shift speed off");
+  o = base();
+  o.shift_speed = 1.0;  // most of the ellipsoid ramps (its c_q moves 1.1 to 1.4 px per px inside)
+  o.shift_speed_span = 0.5;
+  o.tone_shift = 0.2;
+  expect_same(o, 12, "shift speed 1 + 0.5");
+  o = base();
   o.tone_feedback = 0;
   o.coherence = false;
   expect_same(o, 8, "no feedback, no coherence");
@@ -251,6 +297,29 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   o.feedback_radius = 5;
   o.weighting = Weighting::Uniform;
   expect_same(o, 9, "feedback on the tone guide, uniform weights");
+}
+
+TEST(Coherent, ShiftSpeedActsOnlyWhereTheAtlasMovesFast) {
+  // The ramp's input on two known targets: a sphere 2.5x the atlas moves c_q 0.97 / 2.5 = 0.39 atlas
+  // px per px everywhere (t_q = tone_shift: the same bytes as with the ramp off); the ellipsoid
+  // fixture is small against its atlas, so its rim ramps and the output changes.
+  const StyleAtlas A = noisy_atlas(13, 20);
+  const GBuffer big = ellipsoid(110, 110, 55, 55, 50, 50, 50);
+  Options on = base(), off = base();
+  off.shift_speed = 0;
+  const cv::Mat t = shift_fraction(A, big, on);
+  double lo, hi;
+  cv::minMaxLoc(t, &lo, &hi, nullptr, nullptr, big.mask);
+  EXPECT_EQ(hi, 0.0);
+  EXPECT_EQ(cv::norm(synthesize(A, big, on).rgb, synthesize(A, big, off).rgb, cv::NORM_INF), 0.0);
+  const GBuffer small = ellipsoid(42, 36, 20.5, 17.0, 17.5, 14.0, 12.0);
+  const cv::Mat ts = shift_fraction(A, small, on);
+  cv::minMaxLoc(ts, &lo, &hi, nullptr, nullptr, small.mask);
+  EXPECT_GT(hi, 0.5);                     // the rim, where n_z -> 0
+  EXPECT_EQ(ts.at<float>(17, 20), 0.f);   // the middle moves 19.4 / 14 = 1.4 atlas px per px
+  cv::Mat diff;
+  cv::compare(synthesize(A, small, on).source.reshape(1), synthesize(A, small, off).source.reshape(1), diff, cv::CMP_NE);
+  EXPECT_GT(cv::countNonZero(diff), 10);
 }
 
 TEST(Coherent, ReferenceSeesABrokenTerm) {

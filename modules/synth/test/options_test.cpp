@@ -53,6 +53,15 @@ TEST(Options, CoherentRefusesTheSettingsItWouldIgnore) {
   o.tone_shift = 1.5;
   EXPECT_NE(message_of(o).find("tone_shift = 1.5"), std::string::npos);
   o = {};
+  o.shift_speed = -1;
+  EXPECT_NE(message_of(o).find("shift_speed = -1"), std::string::npos);
+  o = {};
+  o.shift_speed_span = 0;
+  EXPECT_NE(message_of(o).find("shift_speed_span = 0"), std::string::npos);
+  o = {};
+  o.shift_speed = 0;  // off
+  EXPECT_EQ(message_of(o), "");
+  o = {};
   o.feedback_radius = 0;
   EXPECT_NE(message_of(o).find("feedback_radius = 0"), std::string::npos);
   o = {};

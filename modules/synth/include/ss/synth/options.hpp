@@ -57,6 +57,10 @@ struct Options {
   double feedback_sigma = 1.0;   // px, blur of the atlas luminance that the local mean is held to
   double tone_shift = 0.0;       // fraction of the tone-guide difference G(c_q) - G(k) added to the
                                  // copied colour (0: exact copies; 1: the chunk takes q's tone)
+  double shift_speed = 1.5;      // where c_q moves faster than this (atlas px per output px, the larger
+                                 // singular value of d c_q / d(x, y)), the tone shift rises from
+                                 // tone_shift to 1 over `shift_speed_span`; 0 = off (synth README)
+  double shift_speed_span = 1.0;
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
