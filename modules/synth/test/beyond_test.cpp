@@ -23,13 +23,19 @@ struct Outcome {
   double gap_paper, gap_coherent, tone_ratio, seam_paper, seam_coherent;
 };
 
-Outcome run(sp::StyleKind kind) {
-  sp::StyleOptions so = sp::default_options(kind);
-  so.seed = 1;
-  const ss::StyleAtlas atlas = sp::make_atlas(so, 128, 8);  // radius 55.5
+// 320 px scene, the sphere 2.25 x the atlas sphere, as 250 px from the 256 px atlas.
+sp::TargetOptions large_sphere() {
   sp::TargetOptions t;
   t.width = t.height = 320;
-  t.radius = 125;  // 2.25 x the atlas sphere, as 250 px from the 256 px atlas
+  t.radius = 125;
+  return t;
+}
+
+Outcome run(sp::StyleKind kind, const sp::TargetOptions& t = large_sphere(), int atlas_size = 128,
+            const Options& coherent = Options{}) {
+  sp::StyleOptions so = sp::default_options(kind);
+  so.seed = 1;
+  const ss::StyleAtlas atlas = sp::make_atlas(so, atlas_size, 8);  // 128: radius 55.5
   const ss::GBuffer gb = sp::analytic_target(t);
   const cv::Mat truth = sp::draw(gb, so);
   sp::StyleOptions fo = so;
@@ -40,7 +46,7 @@ Outcome run(sp::StyleKind kind) {
   lo.search = Search::Envmap;
   const sm::Scores lit = sm::compare(ss::synth::synthesize(atlas, gb, lo).rgb, truth, gb);
   const ss::synth::Result pr = ss::synth::synthesize(atlas, gb, ss::synth::preset("paper"));
-  const ss::synth::Result cr = ss::synth::synthesize(atlas, gb, Options{});  // the default mode
+  const ss::synth::Result cr = ss::synth::synthesize(atlas, gb, coherent);  // by default the default mode
   const sm::Scores ps = sm::compare(pr.rgb, truth, gb, pr.source, domain);
   const sm::Scores cs = sm::compare(cr.rgb, truth, gb, cr.source, domain);
   const double span = lit.object.band_energy_distance - tex_floor;
@@ -68,6 +74,29 @@ TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);
+}
+
+// A torus smaller than the atlas sphere (beyond_eval --shape torus --size 160): its normals sweep
+// the atlas 1.5 to 5 atlas px per px, faster than a copied chunk, so without the tone shift
+// (shift_speed) the chunks carry other normals' tones (grain 4.7x the lit sphere's tone error).
+sp::TargetOptions small_torus() {
+  sp::TargetOptions t;
+  t.shape = sp::Shape::Torus;
+  t.width = t.height = 160;
+  t.radius = 50;
+  t.minor_radius = 20;
+  t.rotation = {60, 0, 20};
+  return t;
+}
+
+TEST(Beyond, CoherentKeepsTheToneOnATargetSmallerThanTheAtlas) {
+  const Outcome grain = run(sp::StyleKind::Grain, small_torus(), 256);
+  EXPECT_LT(grain.tone_ratio, 1.3);  // measured 1.179
+  const Outcome outlined = run(sp::StyleKind::Outlined, small_torus(), 256);
+  EXPECT_LT(outlined.tone_ratio, 1.3);  // measured 1.193
+  Options off;
+  off.shift_speed = 0;
+  EXPECT_GT(run(sp::StyleKind::Grain, small_torus(), 256, off).tone_ratio, 3.0);  // measured 4.722
 }
 
 TEST(Beyond, TheDefaultIsTheCoherentModeAndThePaperAPreset) {
