@@ -267,6 +267,7 @@ int main(int argc, char** argv) {
     cpu_paper[name] = median(cpu_p);
     cpu_coh[name] = median(cpu_c);
     save(dump, name + "_truth", truth);
+    save(dump, name + "_floor", floor_img);
     save(dump, name + "_lit", lit.rgb);
     save(dump, name + "_paper", pap.rgb);
     save(dump, name + "_coherent", coh.rgb);
