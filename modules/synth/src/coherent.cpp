@@ -105,21 +105,25 @@ struct Offset {
 };
 
 // N(k) of the definition for `n` candidates: candidate i's Y_a window starts at a + off[i] (Y_a at
-// (k.x - P, k.y - P)), rows `stride` apart; `t`, `w` = the output's neighbourhood and the weights
-// w' in `rows` x `chunks` chunks of 8 lanes; sh[i] the candidate's shift. Writes out[i].
+// (k.x - P, k.y - P)), rows `stride` apart; `t` = the output's neighbourhood Y_o(q - P .. q + P),
+// read in place (rows `tstride` apart, each row's 8-lane chunks left to right: the lanes past the
+// patch and those not compared carry weight 0, so any finite value there adds exactly +0); `w` = the
+// weights w' in `rows` x `chunks` chunks of 8 lanes; sh[i] the candidate's shift. Writes out[i].
 using LaneSumsFn = void (*)(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh,
-                            int n, const float* t, const float* w, int rows, int chunks, float* out);
+                            int n, const float* t, std::ptrdiff_t tstride, const float* w, int rows, int chunks,
+                            float* out);
 
 void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh, int n,
-                      const float* t, const float* w, int rows, int chunks, float* out) {
+                      const float* t, std::ptrdiff_t tstride, const float* w, int rows, int chunks, float* out) {
   for (int i = 0; i < n; ++i) {
     float acc[kLanes] = {};
     for (int r = 0; r < rows; ++r) {
       for (int j = 0; j < chunks; ++j) {
         const float* ar = a + off[i] + r * stride + j * kLanes;
+        const float* tr = t + r * tstride + j * kLanes;
         const int c = (r * chunks + j) * kLanes;
         for (int l = 0; l < kLanes; ++l) {
-          const float d = (ar[l] + sh[i]) - t[c + l];
+          const float d = (ar[l] + sh[i]) - tr[l];
           acc[l] = acc[l] + w[c + l] * (d * d);
         }
       }
@@ -133,8 +137,8 @@ void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_
 // ROWS = 0: any `rows` x `chunks`.
 template <int ROWS>
 __attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
-                                                    const float* sh, int n, const float* t, const float* w, int rows,
-                                                    int chunks, float* out) {
+                                                    const float* sh, int n, const float* t, std::ptrdiff_t tstride,
+                                                    const float* w, int rows, int chunks, float* out) {
   constexpr bool kFixed = ROWS > 0;
   const int R = kFixed ? ROWS : rows, C = kFixed ? 1 : chunks;
   for (int i = 0; i < n; ++i) {
@@ -145,7 +149,7 @@ __attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff
       for (int j = 0; j < C; ++j) {
         const int c = (r * C + j) * kLanes;
         const __m256 d = _mm256_sub_ps(_mm256_add_ps(_mm256_loadu_ps(ai + r * stride + j * kLanes), shv),
-                                       _mm256_loadu_ps(t + c));
+                                       _mm256_loadu_ps(t + r * tstride + j * kLanes));
         acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(w + c), _mm256_mul_ps(d, d)));
       }
     }
@@ -210,8 +214,7 @@ class Coherent {
     std::stable_sort(causal_.begin(), causal_.end(), by_weight);
     nb_.resize(full_.size());
     chunks_ = (o.patch + kLanes - 1) / kLanes;
-    lt_.assign(static_cast<std::size_t>(o.patch) * chunks_ * kLanes, 0.f);
-    lw_.assign(lt_.size(), 0.f);
+    lw_.assign(static_cast<std::size_t>(o.patch) * chunks_ * kLanes, 0.f);
     const std::size_t max_candidates = full_.size() + static_cast<std::size_t>(o.window) * o.window;
     ck_.resize(max_candidates);
     coff_.resize(max_candidates);
@@ -229,7 +232,7 @@ class Coherent {
     }
   }
 
-  void sweep(int pass) {
+  [[gnu::noinline]] void sweep(int pass) {
     const std::vector<Offset>& offs = pass == 0 ? causal_ : without_centre();
     rows_ = pass == 0 ? ph_ + 1 : o_.patch;  // the finished half has no rows below q
     lane_sums_ = pick_lane_sums(rows_, chunks_);
@@ -237,15 +240,14 @@ class Coherent {
       const int L = chunks_ * kLanes;
       float wsum = 0;
       for (const Offset& of : offs) wsum += static_cast<float>(of.w);
-      lw_all_.assign(lt_.size(), 0.f);
+      lw_all_.assign(lw_.size(), 0.f);
       for (const Offset& of : offs) lw_all_[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w) * (1.f / wsum);
     }
     const int W = gb_.mask.cols, H = gb_.mask.rows, R = o_.feedback_radius;
     taps_.clear();
     for (const Offset& of : offs) {
       taps_.push_back({of.dx, of.dy, static_cast<float>(of.w), (of.dy + ph_) * chunks_ * kLanes + of.dx + ph_,
-                       static_cast<std::ptrdiff_t>(of.dy) * W + of.dx,
-                       static_cast<std::ptrdiff_t>(of.dy) * (yo_.w + 2 * yo_.pad) + of.dx});
+                       static_cast<std::ptrdiff_t>(of.dy) * W + of.dx});
     }
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     if (feedback_) {
@@ -291,18 +293,17 @@ class Coherent {
 
   // The targeted search's silhouette pass: complete neighbourhood, window around the start; the
   // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k).
-  void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
+  [[gnu::noinline]] void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
     const int L = chunks_ * kLanes;
     const LaneSumsFn sums = pick_lane_sums(o_.patch, chunks_);
     std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
     for (const Offset& of : full_) w[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w);
-    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
+    const std::ptrdiff_t astride = ya_.w + 2 * ph_, ostride = yo_.w + 2 * ph_;
     const std::ptrdiff_t a00 = &ya_.at(-ph_, -ph_) - ya_.v.data();
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
       const cv::Point c = clamp_centre(starts[i]);
-      for (const Offset& of : full_) lt_[(of.dy + ph_) * L + of.dx + ph_] = yo_.at(q.x + of.dx, q.y + of.dy);
       // The centre first, then the window row-major.
       int nk = 0;
       ck_[nk++] = c;
@@ -315,7 +316,8 @@ class Coherent {
         coff_[j] = a00 + ck_[j].y * astride + ck_[j].x;
         csh_[j] = 0.f;
       }
-      sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), w.data(), o_.patch, chunks_, cn_.data());
+      sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, &yo_.at(q.x - ph_, q.y - ph_), ostride, w.data(),
+           o_.patch, chunks_, cn_.data());
       int b = 0;
       for (int j = 1; j < nk; ++j) {
         if (cn_[j] < cn_[b]) b = j;
@@ -356,9 +358,9 @@ class Coherent {
     const cv::Point2d cq(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);  // normal_to_pixel
     const Bilinear at_cq(guide_.cols, guide_.rows, cq);
     const float tq = at_cq.of(guide_);
-    // The compared neighbours: as lanes (lt_, lw_: row dy + P, lane dx + P) for the sums, and as a
-    // list in `offs` order (decreasing weight) for the coherence candidates.
-    // Lanes of offsets not compared keep weight 0 and a stale (finite) value in lt_.
+    // The compared neighbours: their weights as lanes (lw_: row dy + P, lane dx + P; offsets not
+    // compared weigh 0) for the sums, which read Y_o in place, and as a list in `offs` order
+    // (decreasing weight) for the coherence candidates.
     const int L = chunks_ * kLanes, nl = rows_ * L, W = gb_.mask.cols, H = gb_.mask.rows;
     const std::size_t qi = static_cast<std::size_t>(y) * W + x;
     const float* yq = &yo_.at(x, y);
@@ -373,7 +375,6 @@ class Coherent {
       }
       if (!dq[t.dmap]) continue;
       nb_[n++] = static_cast<int>(j);
-      lt_[t.lane] = yq[t.dyo];
     }
     // Inside the object every offset is compared and the weights are the sweep's (lw_all_).
     const float* lw = lw_all_.data();
@@ -448,7 +449,7 @@ class Coherent {
       for (int dx = -wh; dx <= wh; ++dx) add(c.x + dx, c.y + dy, 1.f);
     }
     float* cn = cn_.data();
-    lane_sums_(ya, astride, coff, csh, nk, lt_.data(), lw, rows_, chunks_, cn);
+    lane_sums_(ya, astride, coff, csh, nk, yq - ph_ * (yo_.w + 2 * ph_) - ph_, yo_.w + 2 * ph_, lw, rows_, chunks_, cn);
     // E(k) < best / f, with best / f kept for the two factors there are (1 and coherence_factor)
     // so that the division runs only when best changes.
     float best = std::numeric_limits<float>::infinity(), lim1 = best, limc = best;
@@ -487,14 +488,13 @@ class Coherent {
     float w;             // float(w(o))
     int lane;            // (dy + P) * lanes per row + dx + P
     std::ptrdiff_t dmap; // dy * W + dx: drawn_ and res_.source (continuous W x H)
-    std::ptrdiff_t dyo;  // the same step in yo_
   };
   std::vector<Offset> full_, causal_, others_;
   std::vector<Tap> taps_;
   std::vector<int> nb_;  // the compared taps of the current pixel
   LaneSumsFn lane_sums_ = nullptr;  // for the current sweep's rows and chunks
   int rows_ = 0, chunks_ = 0;      // the lanes of the current sweep: patch rows, 8-lane chunks per row
-  std::vector<float> lt_, lw_;     // the compared neighbourhood Y_o(q + o) and w'(o), as lanes
+  std::vector<float> lw_;          // w'(o) of the compared neighbourhood, as lanes
   std::vector<float> lw_all_;      // w'(o) when every offset of the sweep is compared
   std::vector<cv::Point> ck_;      // the candidates of one pixel: atlas pixel,
   std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P),
