@@ -37,6 +37,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -104,85 +105,160 @@ struct Offset {
   double w;
 };
 
-// N(k) of the definition for `n` candidates: candidate i's Y_a window starts at a + off[i] (Y_a at
-// (k.x - P, k.y - P)), rows `stride` apart; `t` = the output's neighbourhood Y_o(q - P .. q + P),
-// read in place (rows `tstride` apart, each row's 8-lane chunks left to right: the lanes past the
-// patch and those not compared carry weight 0, so any finite value there adds exactly +0); `w` = the
-// weights w' in `rows` x `chunks` chunks of 8 lanes; sh[i] the candidate's shift. Writes out[i].
-using LaneSumsFn = void (*)(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh,
-                            int n, const float* t, std::ptrdiff_t tstride, const float* w, int rows, int chunks,
-                            float* out);
+// The lane sums read the output's neighbourhood Y_o(q - P .. q + P) in place: `t` its top-left,
+// rows `tstride` apart, each row's 8-lane chunks left to right (the lanes past the patch and those
+// not compared carry weight 0, so any finite value there adds exactly +0); `w` the weights w' in
+// `rows` x `chunks` chunks of 8 lanes. A candidate's Y_a window starts at `ai` (Y_a at
+// (k.x - P, k.y - P)), rows `stride` apart, shifted by `sh`.
+struct Lanes {
+  const float* t;
+  std::ptrdiff_t tstride;
+  const float* w;
+  int rows, chunks;
+};
 
-void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh, int n,
-                      const float* t, std::ptrdiff_t tstride, const float* w, int rows, int chunks, float* out) {
-  for (int i = 0; i < n; ++i) {
-    float acc[kLanes] = {};
-    for (int r = 0; r < rows; ++r) {
-      for (int j = 0; j < chunks; ++j) {
-        const float* ar = a + off[i] + r * stride + j * kLanes;
-        const float* tr = t + r * tstride + j * kLanes;
-        const int c = (r * chunks + j) * kLanes;
-        for (int l = 0; l < kLanes; ++l) {
-          const float d = (ar[l] + sh[i]) - tr[l];
-          acc[l] = acc[l] + w[c + l] * (d * d);
-        }
+inline float lane_sum_scalar(const float* ai, std::ptrdiff_t stride, float sh, const Lanes& l) {
+  float acc[kLanes] = {};
+  for (int r = 0; r < l.rows; ++r) {
+    for (int j = 0; j < l.chunks; ++j) {
+      const float* ar = ai + r * stride + j * kLanes;
+      const float* tr = l.t + r * l.tstride + j * kLanes;
+      const float* wr = l.w + (r * l.chunks + j) * kLanes;
+      for (int c = 0; c < kLanes; ++c) {
+        const float d = (ar[c] + sh) - tr[c];
+        acc[c] = acc[c] + wr[c] * (d * d);
       }
     }
-    out[i] = ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
   }
+  return ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
 }
 
 #ifdef SS_COHERENT_X86
 // ROWS > 0: one chunk per row and ROWS rows known at compile time (patches up to 7, unrolled);
 // ROWS = 0: any `rows` x `chunks`.
 template <int ROWS>
-__attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
-                                                    const float* sh, int n, const float* t, std::ptrdiff_t tstride,
-                                                    const float* w, int rows, int chunks, float* out) {
+__attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const float* ai, std::ptrdiff_t stride,
+                                                                           float sh, const Lanes& l) {
   constexpr bool kFixed = ROWS > 0;
-  const int R = kFixed ? ROWS : rows, C = kFixed ? 1 : chunks;
-  for (int i = 0; i < n; ++i) {
-    __m256 acc = _mm256_setzero_ps();
-    const __m256 shv = _mm256_set1_ps(sh[i]);
-    const float* ai = a + off[i];
-    for (int r = 0; r < R; ++r) {
-      for (int j = 0; j < C; ++j) {
-        const int c = (r * C + j) * kLanes;
-        const __m256 d = _mm256_sub_ps(_mm256_add_ps(_mm256_loadu_ps(ai + r * stride + j * kLanes), shv),
-                                       _mm256_loadu_ps(t + r * tstride + j * kLanes));
-        acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(w + c), _mm256_mul_ps(d, d)));
-      }
+  const int R = kFixed ? ROWS : l.rows, C = kFixed ? 1 : l.chunks;
+  __m256 acc = _mm256_setzero_ps();
+  const __m256 shv = _mm256_set1_ps(sh);
+  for (int r = 0; r < R; ++r) {
+    for (int j = 0; j < C; ++j) {
+      const __m256 d = _mm256_sub_ps(_mm256_add_ps(_mm256_loadu_ps(ai + r * stride + j * kLanes), shv),
+                                     _mm256_loadu_ps(l.t + r * l.tstride + j * kLanes));
+      acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(l.w + (r * C + j) * kLanes), _mm256_mul_ps(d, d)));
     }
-    // ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)), as lane_sums_scalar.
-    const __m128 s = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
-    const __m128 u = _mm_add_ps(s, _mm_movehl_ps(s, s));
-    out[i] = _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
   }
+  // ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)), as lane_sum_scalar.
+  const __m128 s = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
+  const __m128 u = _mm_add_ps(s, _mm_movehl_ps(s, s));
+  return _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
 }
 #endif
 
-// The lane sums for `rows` x `chunks` (rows of one chunk, up to 7, get an unrolled kernel).
-LaneSumsFn pick_lane_sums(int rows, int chunks) {
+// N(k) for `n` candidates, candidate i's window at a + off[i] with shift sh[i]: writes out[i].
+using LaneSumsFn = void (*)(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh,
+                            int n, const Lanes& l, float* out);
+
+void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh, int n,
+                      const Lanes& l, float* out) {
+  for (int i = 0; i < n; ++i) out[i] = lane_sum_scalar(a + off[i], stride, sh[i], l);
+}
+
+// The winner among the object candidates, in order: candidate i has T(k) = ce[i], its window at
+// a + off[i] - pad, shift sh[i] and factor cf for i < nc (coherence), 1 after (the window). As the
+// definition: the first is the first best, another replaces it only when E(k) < best / f, best =
+// E * f, with best / f kept for the two factors. N(k) >= 0 and float addition is monotonic, so
+// T(k) + N(k) >= T(k): a candidate with T(k) >= best / f cannot replace the best and its lane sums
+// are skipped (exact). Returns the winner's index, or -1 when there is no candidate.
+struct Pick {
+  const float* a;
+  std::ptrdiff_t stride, pad;
+  const std::ptrdiff_t* off;
+  const float *sh, *ce;
+  int n, nc;
+  float cf;
+};
+using PickFn = int (*)(const Pick& p, const Lanes& l);
+
+template <class Sum>
+inline int pick_with(const Pick& p, Sum&& sum) {
+  float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
+  int b = -1;
+  for (int i = 0; i < p.n; ++i) {
+    const bool coh = i < p.nc;
+    const float lim = coh ? limc : lim1;
+    if (!(p.ce[i] < lim)) continue;
+    const float e = p.ce[i] + sum(p.a + (p.off[i] - p.pad), p.sh[i]);
+    if (e < lim) {
+      const float best = e * (coh ? p.cf : 1.f);
+      lim1 = best;
+      limc = best / p.cf;
+      b = i;
+    }
+  }
+  return b;
+}
+
+int pick_scalar(const Pick& p, const Lanes& l) {
+  return pick_with(p, [&](const float* ai, float sh) { return lane_sum_scalar(ai, p.stride, sh, l); });
+}
+
+#ifdef SS_COHERENT_X86
+template <int ROWS>
+__attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
+                                                    const float* sh, int n, const Lanes& l, float* out) {
+  for (int i = 0; i < n; ++i) out[i] = lane_sum_avx2<ROWS>(a + off[i], stride, sh[i], l);
+}
+
+// pick_with's loop, written out: a lambda in an AVX2 function is not compiled for AVX2.
+template <int ROWS>
+__attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
+  float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
+  int b = -1;
+  for (int i = 0; i < p.n; ++i) {
+    const bool coh = i < p.nc;
+    const float lim = coh ? limc : lim1;
+    if (!(p.ce[i] < lim)) continue;
+    const float e = p.ce[i] + lane_sum_avx2<ROWS>(p.a + (p.off[i] - p.pad), p.stride, p.sh[i], l);
+    if (e < lim) {
+      const float best = e * (coh ? p.cf : 1.f);
+      lim1 = best;
+      limc = best / p.cf;
+      b = i;
+    }
+  }
+  return b;
+}
+#endif
+
+// The kernels for `rows` x `chunks` (rows of one chunk, up to 7, get unrolled ones).
+struct Kernels {
+  LaneSumsFn sums;
+  PickFn pick;
+};
+Kernels pick_kernels(int rows, int chunks) {
 #ifdef SS_COHERENT_X86
   if (pick_simd() != Simd::Scalar) {
     if (chunks == 1) {
       switch (rows) {
-        case 1: return &lane_sums_avx2<1>;
-        case 2: return &lane_sums_avx2<2>;
-        case 3: return &lane_sums_avx2<3>;
-        case 4: return &lane_sums_avx2<4>;
-        case 5: return &lane_sums_avx2<5>;
-        case 6: return &lane_sums_avx2<6>;
-        case 7: return &lane_sums_avx2<7>;
+        case 1: return {&lane_sums_avx2<1>, &pick_avx2<1>};
+        case 2: return {&lane_sums_avx2<2>, &pick_avx2<2>};
+        case 3: return {&lane_sums_avx2<3>, &pick_avx2<3>};
+        case 4: return {&lane_sums_avx2<4>, &pick_avx2<4>};
+        case 5: return {&lane_sums_avx2<5>, &pick_avx2<5>};
+        case 6: return {&lane_sums_avx2<6>, &pick_avx2<6>};
+        case 7: return {&lane_sums_avx2<7>, &pick_avx2<7>};
         default: break;
       }
     }
-    return &lane_sums_avx2<0>;
+    return {&lane_sums_avx2<0>, &pick_avx2<0>};
   }
 #endif
   (void)rows;
   (void)chunks;
-  return &lane_sums_scalar;
+  return {&lane_sums_scalar, &pick_scalar};
 }
 
 class Coherent {
@@ -193,8 +269,8 @@ class Coherent {
         yo_(gb.size().width, gb.size().height, o.patch / 2, luminance(atlas.background)),
         guide_(tone_guide(atlas, o.tone_sigma)),
         fguide_(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : guide_),
-        stamp_(ya_.v.size(), 0),
-        drawn_(gb.size(), CV_8U, cv::Scalar(0)) {
+        stamp_(ya_.v.size(), kOutside),
+        drawn_(static_cast<std::size_t>(gb.size().area()) + kLanes, 0) {
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
     }
@@ -213,20 +289,22 @@ class Coherent {
     auto by_weight = [](const Offset& a, const Offset& b) { return a.w > b.w; };
     std::stable_sort(causal_.begin(), causal_.end(), by_weight);
     nb_.resize(full_.size());
+    all_.resize(full_.size());
+    for (std::size_t i = 0; i < all_.size(); ++i) all_[i] = static_cast<int>(i);
     chunks_ = (o.patch + kLanes - 1) / kLanes;
     lw_.assign(static_cast<std::size_t>(o.patch) * chunks_ * kLanes, 0.f);
     const std::size_t max_candidates = full_.size() + static_cast<std::size_t>(o.window) * o.window;
     ck_.resize(max_candidates);
     coff_.resize(max_candidates);
-    for (auto* v : {&csh_, &cf_, &ce_, &cn_}) v->resize(max_candidates);
-    // inside_ and guide_p_ in Y_a's padded layout, so that one index serves a candidate's tests
-    // and reads (coherence candidates lie up to P px outside the atlas: inside_ is 0 there).
-    inside_.assign(ya_.v.size(), 0);
+    for (auto* v : {&csh_, &ce_, &cn_}) v->resize(max_candidates);
+    // stamp_ and guide_p_ in Y_a's padded layout, so that one index serves a candidate's test and
+    // reads; pixels outside radius - 0.5 (coherence candidates lie up to P px outside the atlas)
+    // keep the stamp kOutside, which no tick reaches, so that one test rejects them and repeats.
     guide_p_.assign(ya_.v.size(), 0.f);
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) {
         const double dx = x - atlas.center.x, dy = y - atlas.center.y;
-        inside_[ya_.index(x, y)] = dx * dx + dy * dy <= max_r2_ ? 1 : 0;
+        if (dx * dx + dy * dy <= max_r2_) stamp_[ya_.index(x, y)] = 0;
         guide_p_[ya_.index(x, y)] = guide_.at<float>(y, x);
       }
     }
@@ -235,7 +313,7 @@ class Coherent {
   [[gnu::noinline]] void sweep(int pass) {
     const std::vector<Offset>& offs = pass == 0 ? causal_ : without_centre();
     rows_ = pass == 0 ? ph_ + 1 : o_.patch;  // the finished half has no rows below q
-    lane_sums_ = pick_lane_sums(rows_, chunks_);
+    kernels_ = pick_kernels(rows_, chunks_);
     {
       const int L = chunks_ * kLanes;
       float wsum = 0;
@@ -244,10 +322,26 @@ class Coherent {
       for (const Offset& of : offs) lw_all_[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w) * (1.f / wsum);
     }
     const int W = gb_.mask.cols, H = gb_.mask.rows, R = o_.feedback_radius;
+    const std::ptrdiff_t astride = ya_.w + 2 * ph_, pad = static_cast<std::ptrdiff_t>(ph_) * astride + ph_;
     taps_.clear();
     for (const Offset& of : offs) {
       taps_.push_back({of.dx, of.dy, static_cast<float>(of.w), (of.dy + ph_) * chunks_ * kLanes + of.dx + ph_,
-                       static_cast<std::ptrdiff_t>(of.dy) * W + of.dx});
+                       static_cast<std::ptrdiff_t>(of.dy) * W + of.dx,
+                       pad - (static_cast<std::ptrdiff_t>(of.dy) * astride + of.dx)});
+    }
+    // The drawn_ spans that hold every offset of the sweep (pass 0: the rows above q and q's left;
+    // later: the whole patch, q included, drawn since pass 0): all drawn => every offset compared.
+    spans_.clear();
+    for (int dy = -ph_; dy <= (pass == 0 ? 0 : ph_); ++dy) {
+      const int len = pass == 0 && dy == 0 ? ph_ : o_.patch;
+      if (len == 0) continue;
+      Span s{static_cast<std::ptrdiff_t>(dy) * W - ph_, len, 0};
+      if (len <= 8) {
+        std::uint8_t ones[8] = {};
+        std::fill_n(ones, len, std::uint8_t{1});
+        std::memcpy(&s.ones, ones, 8);
+      }
+      spans_.push_back(s);
     }
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     if (feedback_) {
@@ -264,7 +358,7 @@ class Coherent {
         // colsum_ / colcnt_: drawn object luminance and count in rows y-R .. y-1, per column.
         auto add_row = [&](int r, double sign) {
           if (r < 0) return;
-          const auto* d = drawn_.ptr<std::uint8_t>(r);
+          const std::uint8_t* d = drawn_.data() + static_cast<std::size_t>(r) * W;
           for (int x = 0; x < W; ++x) {
             if (d[x]) {
               colsum_[x] += sign * yo_.at(x, r);
@@ -295,7 +389,7 @@ class Coherent {
   // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k).
   [[gnu::noinline]] void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
     const int L = chunks_ * kLanes;
-    const LaneSumsFn sums = pick_lane_sums(o_.patch, chunks_);
+    const LaneSumsFn sums = pick_kernels(o_.patch, chunks_).sums;
     std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
     for (const Offset& of : full_) w[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w);
     const std::ptrdiff_t astride = ya_.w + 2 * ph_, ostride = yo_.w + 2 * ph_;
@@ -316,8 +410,8 @@ class Coherent {
         coff_[j] = a00 + ck_[j].y * astride + ck_[j].x;
         csh_[j] = 0.f;
       }
-      sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, &yo_.at(q.x - ph_, q.y - ph_), ostride, w.data(),
-           o_.patch, chunks_, cn_.data());
+      const Lanes lanes{&yo_.at(q.x - ph_, q.y - ph_), ostride, w.data(), o_.patch, chunks_};
+      sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lanes, cn_.data());
       int b = 0;
       for (int j = 1; j < nk; ++j) {
         if (cn_[j] < cn_[b]) b = j;
@@ -327,6 +421,8 @@ class Coherent {
   }
 
  private:
+  static constexpr std::uint32_t kOutside = 0xffffffffu;  // stamp_ of Y_a pixels no object pixel copies
+
   const std::vector<Offset>& without_centre() {
     if (others_.empty()) {
       for (const Offset& of : full_) {
@@ -353,51 +449,72 @@ class Coherent {
     yo_.at(x, y) = luminance(p);
   }
 
+  // Every span of the sweep drawn at q (interior q only: the spans stay inside the image).
+  bool all_drawn(const std::uint8_t* dq) const {
+    for (const Span& s : spans_) {
+      const std::uint8_t* p = dq + s.off;
+      if (s.len <= 8) {  // drawn_ holds 0 or 1 (and kLanes bytes of slack at its end)
+        std::uint64_t v;
+        std::memcpy(&v, p, 8);
+        if ((v & s.ones) != s.ones) return false;
+      } else {
+        for (int i = 0; i < s.len; ++i) {
+          if (!p[i]) return false;
+        }
+      }
+    }
+    return true;
+  }
+
   void draw_object(int x, int y) {
     const cv::Vec3f nq = gb_.normals.at<cv::Vec3f>(y, x);
     const cv::Point2d cq(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);  // normal_to_pixel
     const Bilinear at_cq(guide_.cols, guide_.rows, cq);
     const float tq = at_cq.of(guide_);
-    // The compared neighbours: their weights as lanes (lw_: row dy + P, lane dx + P; offsets not
-    // compared weigh 0) for the sums, which read Y_o in place, and as a list in `offs` order
-    // (decreasing weight) for the coherence candidates.
-    const int L = chunks_ * kLanes, nl = rows_ * L, W = gb_.mask.cols, H = gb_.mask.rows;
+    // The compared neighbours: as a list in `offs` order (decreasing weight) for the coherence
+    // candidates, and their weights as lanes (lw_: row dy + P, lane dx + P; offsets not compared
+    // weigh 0) for the sums, which read Y_o in place. Inside the object every offset is compared
+    // (all_, lw_all_); the test per offset runs only where a span is not drawn.
+    const int W = gb_.mask.cols, H = gb_.mask.rows, T = static_cast<int>(taps_.size());
     const std::size_t qi = static_cast<std::size_t>(y) * W + x;
-    const float* yq = &yo_.at(x, y);
-    const std::uint8_t* dq = drawn_.ptr<std::uint8_t>() + qi;
+    const std::uint8_t* dq = drawn_.data() + qi;
     const bool interior = x >= ph_ && y >= ph_ && x + ph_ < W && y + ph_ < H;
-    std::size_t n = 0;
-    for (std::size_t j = 0; j < taps_.size(); ++j) {
-      const Tap& t = taps_[j];
-      if (!interior) {
-        const int nx = x + t.dx, ny = y + t.dy;
-        if (nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
-      }
-      if (!dq[t.dmap]) continue;
-      nb_[n++] = static_cast<int>(j);
-    }
-    // Inside the object every offset is compared and the weights are the sweep's (lw_all_).
+    const Tap* taps = taps_.data();
+    const int* nb = all_.data();
+    int n = T;
     const float* lw = lw_all_.data();
-    if (n != taps_.size()) {
-      std::fill_n(lw_.begin(), nl, 0.f);
-      float wsum = 0;
-      for (std::size_t i = 0; i < n; ++i) wsum += taps_[nb_[i]].w;
-      const float inv = wsum > 0 ? 1.f / wsum : 0.f;
-      for (std::size_t i = 0; i < n; ++i) lw_[taps_[nb_[i]].lane] = taps_[nb_[i]].w * inv;
-      lw = lw_.data();
+    if (!interior || !all_drawn(dq)) {
+      int* nbw = nb_.data();
+      n = 0;
+      for (int j = 0; j < T; ++j) {
+        const Tap& t = taps[j];
+        if (!interior) {
+          const int nx = x + t.dx, ny = y + t.dy;
+          if (nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
+        }
+        if (!dq[t.dmap]) continue;
+        nbw[n++] = j;
+      }
+      nb = nbw;
+      if (n != T) {
+        const int nl = rows_ * chunks_ * kLanes;
+        std::fill_n(lw_.begin(), nl, 0.f);
+        float wsum = 0;
+        for (int i = 0; i < n; ++i) wsum += taps[nb[i]].w;
+        const float inv = wsum > 0 ? 1.f / wsum : 0.f;
+        for (int i = 0; i < n; ++i) lw_[taps[nb[i]].lane] = taps[nb[i]].w * inv;
+        lw = lw_.data();
+      }
     }
-    if (++tick_ == 0) {  // 2^32 pixels drawn (100 MP x 43 passes): start the stamps again
-      std::fill(stamp_.begin(), stamp_.end(), 0u);
+    if (++tick_ == kOutside) {  // 2^32 - 1 pixels drawn (100 MP x 43 passes): start the stamps again
+      for (std::uint32_t& s : stamp_) s = s == kOutside ? kOutside : 0u;
       tick_ = 1;
     }
-    const float ts = static_cast<float>(o_.tone_shift);
-    const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
-    const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
     // Tone feedback: the finished output's mean over the box (2R+1 wide, R rows above, the row's
     // left part) with the candidate added, against the tone guide at q: fb * ((A + Y_a(k)) inv)^2.
     float fb = 0.f, fa = 0.f, finv = 0.f;
     if (feedback_) {
-      const int R = o_.feedback_radius, W = gb_.mask.cols;
+      const int R = o_.feedback_radius;
       const int x0 = std::max(0, x - R), x1 = std::min(W - 1, x + R);
       const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
       const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];
@@ -405,69 +522,66 @@ class Coherent {
       fa = static_cast<float>(S - static_cast<double>(at_cq.of(fguide_)) * (N + 1.0));
       finv = static_cast<float>(1.0 / (N + 1.0));
     }
-    // The candidates in order (first occurrence, inside the disc), each with T(k), its shift and
-    // factor; then N(k) for all of them in one call of the lane sums.
-    // Locals for what the candidate loop reads and writes (the stores through ck_ and stamp_ would
-    // otherwise make the compiler reload the members after each one).
-    int nk = 0;
+    // The candidates in order (first occurrence, inside the disc) as Y_a indices: the coherence
+    // candidates first (nc of them), then the window. Locals for what the loops read and write (the
+    // stores through the members would otherwise make the compiler reload them after each one).
     const std::ptrdiff_t astride = ya_.w + 2 * ph_;
     const std::ptrdiff_t pad = static_cast<std::ptrdiff_t>(ph_) * astride + ph_;  // Y_a index of (0, 0)
-    const std::uint8_t* inside = inside_.data();
     std::uint32_t* stamp = stamp_.data();
     const std::uint32_t tick = tick_;
-    const float *guide = guide_p_.data(), *ya = ya_.v.data();
-    cv::Point* ck = ck_.data();
-    std::ptrdiff_t* coff = coff_.data();
-    float *csh = csh_.data(), *cfs = cf_.data(), *ce = ce_.data();
-    auto add = [&](int kx, int ky, float factor) {  // kx, ky within P px of the atlas
-      const std::ptrdiff_t ki = ky * astride + kx + pad;
-      if (!inside[ki] || stamp[ki] == tick) return;
+    std::ptrdiff_t* ck = coff_.data();
+    int nk = 0;
+    auto add = [&](std::ptrdiff_t ki) {  // ki within P px of the atlas
+      if (stamp[ki] >= tick) return;     // outside the disc (kOutside) or taken already
       stamp[ki] = tick;
-      const float g = guide[ki] - tq;
-      const float px = static_cast<float>(kx) - cqx, py = static_cast<float>(ky) - cqy;
-      const float sh = -ts * g;  // the copied luminance's shift toward q's tone
-      const float f = (fa + ya[ki] + sh) * finv;
-      ck[nk] = {kx, ky};
-      coff[nk] = ki - pad;
-      csh[nk] = sh;
-      cfs[nk] = factor;
-      ce[nk] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
-      ++nk;
+      ck[nk++] = ki;
     };
-    const float cf = static_cast<float>(o_.coherence_factor);
     if (o_.coherence) {
       const cv::Vec2i* sq = res_.source.ptr<cv::Vec2i>() + qi;
-      for (std::size_t i = 0; i < n; ++i) {
-        const Tap& t = taps_[nb_[i]];
-        const cv::Vec2i src = sq[t.dmap];
-        add(src[0] - t.dx, src[1] - t.dy, cf);
+      for (int i = 0; i < n; ++i) {
+        const Tap& t = taps[nb[i]];
+        const cv::Vec2i src = sq[t.dmap];  // source(q + o) - o
+        add(src[1] * astride + src[0] + t.kback);
       }
     }
+    const int nc = nk;
     const cv::Point c = clamp_centre(cq);
     const int wh = wh_;
-    for (int dy = -wh; dy <= wh; ++dy) {
-      for (int dx = -wh; dx <= wh; ++dx) add(c.x + dx, c.y + dy, 1.f);
+    const std::ptrdiff_t c0 = (c.y - wh) * astride + (c.x - wh) + pad;
+    for (int dy = 0; dy <= 2 * wh; ++dy) {
+      for (int dx = 0; dx <= 2 * wh; ++dx) add(c0 + dy * astride + dx);
     }
-    float* cn = cn_.data();
-    lane_sums_(ya, astride, coff, csh, nk, yq - ph_ * (yo_.w + 2 * ph_) - ph_, yo_.w + 2 * ph_, lw, rows_, chunks_, cn);
-    // E(k) < best / f, with best / f kept for the two factors there are (1 and coherence_factor)
-    // so that the division runs only when best changes.
-    float best = std::numeric_limits<float>::infinity(), lim1 = best, limc = best;
-    cv::Point b(-1, -1);
-    float bshift = 0.f;
+    // T(k) of each candidate and its shift.
+    const float ts = static_cast<float>(o_.tone_shift);
+    const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
+    const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
+    const float *guide = guide_p_.data(), *ya = ya_.v.data();
+    float *csh = csh_.data(), *ce = ce_.data();
     for (int i = 0; i < nk; ++i) {
-      const float e = ce[i] + cn[i];
-      if (e < (cfs[i] == 1.f ? lim1 : limc)) {
-        best = e * cfs[i];
-        lim1 = best;
-        limc = best / cf;
-        b = ck[i];
-        bshift = csh[i];
+      const std::ptrdiff_t ki = ck[i];
+      const float g = guide[ki] - tq;
+      const float sh = -ts * g;  // the copied luminance's shift toward q's tone
+      const float f = (fa + ya[ki] + sh) * finv;
+      float e = tw * g * g;
+      if (pw != 0.f) {  // else pw * |k - c_q|^2 = +0 adds nothing
+        const float px = static_cast<float>(ki % astride - ph_) - cqx, py = static_cast<float>(ki / astride - ph_) - cqy;
+        e = e + pw * (px * px + py * py);
       }
+      ce[i] = e + fb * (f * f);
+      csh[i] = sh;
     }
-    if (b.x < 0) b = c;  // every candidate outside the disc (tiny atlases): the targeted centre
-    put(x, y, b, bshift);
-    drawn_.at<std::uint8_t>(y, x) = 1;
+    const float cf = static_cast<float>(o_.coherence_factor);
+    const Pick pk{ya, astride, pad, ck, csh, ce, nk, nc, cf};
+    const float* yq = &yo_.at(x, y);
+    const Lanes lanes{yq - ph_ * (yo_.w + 2 * ph_) - ph_, yo_.w + 2 * ph_, lw, rows_, chunks_};
+    const int b = kernels_.pick(pk, lanes);
+    if (b < 0) {
+      put(x, y, c);  // every candidate outside the disc (tiny atlases): the targeted centre
+    } else {
+      const std::ptrdiff_t ki = ck[b];
+      put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, csh[b]);
+    }
+    drawn_[qi] = 1;
   }
 
   const StyleAtlas& atlas_;
@@ -477,29 +591,37 @@ class Coherent {
   int ph_, wh_;
   Padded ya_, yo_;
   cv::Mat guide_, fguide_;
-  std::vector<std::uint32_t> stamp_;  // the pixel (tick) that last took each atlas pixel as a candidate
+  // In Y_a's padded layout: the pixel (tick) that last took each atlas pixel as a candidate, or
+  // kOutside beyond radius - 0.5 of the disc centre.
+  std::vector<std::uint32_t> stamp_;
   std::uint32_t tick_ = 0;
-  cv::Mat drawn_;
+  std::vector<std::uint8_t> drawn_;  // W x H, 1 once drawn, and kLanes bytes of slack
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
   // The sweep's offsets in `offs` order, with their lane and their steps in the output maps.
   struct Tap {
     int dx, dy;
-    float w;             // float(w(o))
-    int lane;            // (dy + P) * lanes per row + dx + P
-    std::ptrdiff_t dmap; // dy * W + dx: drawn_ and res_.source (continuous W x H)
+    float w;               // float(w(o))
+    int lane;              // (dy + P) * lanes per row + dx + P
+    std::ptrdiff_t dmap;   // dy * W + dx: drawn_ and res_.source (continuous W x H)
+    std::ptrdiff_t kback;  // Y_a index of source(q + o) - o = that of source(q + o) + kback
+  };
+  struct Span {
+    std::ptrdiff_t off;  // from q in drawn_
+    int len;
+    std::uint64_t ones;  // len <= 8: bytes 1 over the span, as read from memory
   };
   std::vector<Offset> full_, causal_, others_;
   std::vector<Tap> taps_;
-  std::vector<int> nb_;  // the compared taps of the current pixel
-  LaneSumsFn lane_sums_ = nullptr;  // for the current sweep's rows and chunks
+  std::vector<Span> spans_;
+  std::vector<int> nb_, all_;      // the compared taps of the current pixel; 0, 1, ... (all compared)
+  Kernels kernels_{};              // for the current sweep's rows and chunks
   int rows_ = 0, chunks_ = 0;      // the lanes of the current sweep: patch rows, 8-lane chunks per row
   std::vector<float> lw_;          // w'(o) of the compared neighbourhood, as lanes
   std::vector<float> lw_all_;      // w'(o) when every offset of the sweep is compared
-  std::vector<cv::Point> ck_;      // the candidates of one pixel: atlas pixel,
-  std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P),
-  std::vector<float> csh_, cf_, ce_, cn_;  // shift, factor, T(k), N(k)
-  std::vector<std::uint8_t> inside_;  // in Y_a's padded layout: 1 within radius - 0.5 of the centre
+  std::vector<cv::Point> ck_;      // the silhouette's candidates: atlas pixel,
+  std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P) (object candidates: of k),
+  std::vector<float> csh_, ce_, cn_;  // shift, T(k), N(k)
   std::vector<float> guide_p_;         // G_a in Y_a's padded layout
   bool feedback_ = false;
   std::vector<double> colsum_, colcnt_, cp_, cc_, rp_, rc_;
