@@ -136,7 +136,7 @@ inline float lane_sum_scalar(const float* ai, std::ptrdiff_t stride, float sh, c
 #ifdef SS_COHERENT_X86
 // ROWS > 0: one chunk per row and ROWS rows known at compile time (patches up to 7, unrolled);
 // ROWS = 0: any `rows` x `chunks`.
-template <int ROWS>
+template <int ROWS, bool SHIFT = true>
 __attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const float* ai, std::ptrdiff_t stride,
                                                                            float sh, const Lanes& l) {
   constexpr bool kFixed = ROWS > 0;
@@ -145,8 +145,8 @@ __attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const 
   const __m256 shv = _mm256_set1_ps(sh);
   for (int r = 0; r < R; ++r) {
     for (int j = 0; j < C; ++j) {
-      const __m256 d = _mm256_sub_ps(_mm256_add_ps(_mm256_loadu_ps(ai + r * stride + j * kLanes), shv),
-                                     _mm256_loadu_ps(l.t + r * l.tstride + j * kLanes));
+      const __m256 ar = _mm256_loadu_ps(ai + r * stride + j * kLanes);
+      const __m256 d = _mm256_sub_ps(SHIFT ? _mm256_add_ps(ar, shv) : ar, _mm256_loadu_ps(l.t + r * l.tstride + j * kLanes));
       acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(l.w + (r * C + j) * kLanes), _mm256_mul_ps(d, d)));
     }
   }
@@ -169,9 +169,11 @@ void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_
 // The winner among the object candidates, in order: candidate i has T(k) = ce[i], its window at
 // a + off[i] - pad, shift sh[i] and factor cf for i < nc (coherence), 1 after (the window). As the
 // definition: the first is the first best, another replaces it only when E(k) < best / f, best =
-// E * f, with best / f kept for the two factors. N(k) >= 0 and float addition is monotonic, so
-// T(k) + N(k) >= T(k): a candidate with T(k) >= best / f cannot replace the best and its lane sums
-// are skipped (exact). Returns the winner's index, or -1 when there is no candidate.
+// E * f, with best / f kept for the two factors (only best / cf is read among the coherence
+// candidates, only best after them). N(k) >= 0 and float addition is monotonic, so T(k) + N(k) >=
+// T(k): a candidate with T(k) >= best / f cannot replace the best and its lane sums are skipped
+// (exact). SHIFT = false when every shift is +-0 (tone_shift 0): Y_a + s = Y_a, the add is skipped.
+// Returns the winner's index, or -1 when there is no candidate.
 struct Pick {
   const float* a;
   std::ptrdiff_t stride, pad;
@@ -182,27 +184,34 @@ struct Pick {
 };
 using PickFn = int (*)(const Pick& p, const Lanes& l);
 
-template <class Sum>
-inline int pick_with(const Pick& p, Sum&& sum) {
+template <bool SHIFT>
+int pick_scalar(const Pick& p, const Lanes& l) {
+  const float *a = p.a, *ce = p.ce, *sh = p.sh;
+  const std::ptrdiff_t* off = p.off;
+  const std::ptrdiff_t stride = p.stride, pad = p.pad;
+  const float cf = p.cf;
+  const int n = p.n, nc = p.nc;
+  auto sum = [&](int i) { return lane_sum_scalar(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, l); };
   float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
   int b = -1;
-  for (int i = 0; i < p.n; ++i) {
-    const bool coh = i < p.nc;
-    const float lim = coh ? limc : lim1;
-    if (!(p.ce[i] < lim)) continue;
-    const float e = p.ce[i] + sum(p.a + (p.off[i] - p.pad), p.sh[i]);
-    if (e < lim) {
-      const float best = e * (coh ? p.cf : 1.f);
-      lim1 = best;
-      limc = best / p.cf;
+  for (int i = 0; i < nc; ++i) {
+    if (!(ce[i] < limc)) continue;
+    const float e = ce[i] + sum(i);
+    if (e < limc) {
+      lim1 = e * cf;
+      limc = lim1 / cf;
+      b = i;
+    }
+  }
+  for (int i = nc; i < n; ++i) {
+    if (!(ce[i] < lim1)) continue;
+    const float e = ce[i] + sum(i);
+    if (e < lim1) {
+      lim1 = e;
       b = i;
     }
   }
   return b;
-}
-
-int pick_scalar(const Pick& p, const Lanes& l) {
-  return pick_with(p, [&](const float* ai, float sh) { return lane_sum_scalar(ai, p.stride, sh, l); });
 }
 
 #ifdef SS_COHERENT_X86
@@ -212,20 +221,32 @@ __attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff
   for (int i = 0; i < n; ++i) out[i] = lane_sum_avx2<ROWS>(a + off[i], stride, sh[i], l);
 }
 
-// pick_with's loop, written out: a lambda in an AVX2 function is not compiled for AVX2.
-template <int ROWS>
+// pick_scalar's loops with the AVX2 lane sums (a lambda in an AVX2 function is not compiled for
+// AVX2, so they are written out).
+template <int ROWS, bool SHIFT>
 __attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
+  const float *a = p.a, *ce = p.ce, *sh = p.sh;
+  const std::ptrdiff_t* off = p.off;
+  const std::ptrdiff_t stride = p.stride, pad = p.pad;
+  const float cf = p.cf;
+  const int n = p.n, nc = p.nc;
+  const Lanes lanes = l;
   float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
   int b = -1;
-  for (int i = 0; i < p.n; ++i) {
-    const bool coh = i < p.nc;
-    const float lim = coh ? limc : lim1;
-    if (!(p.ce[i] < lim)) continue;
-    const float e = p.ce[i] + lane_sum_avx2<ROWS>(p.a + (p.off[i] - p.pad), p.stride, p.sh[i], l);
-    if (e < lim) {
-      const float best = e * (coh ? p.cf : 1.f);
-      lim1 = best;
-      limc = best / p.cf;
+  for (int i = 0; i < nc; ++i) {
+    if (!(ce[i] < limc)) continue;
+    const float e = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
+    if (e < limc) {
+      lim1 = e * cf;
+      limc = lim1 / cf;
+      b = i;
+    }
+  }
+  for (int i = nc; i < n; ++i) {
+    if (!(ce[i] < lim1)) continue;
+    const float e = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
+    if (e < lim1) {
+      lim1 = e;
       b = i;
     }
   }
@@ -233,32 +254,76 @@ __attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
 }
 #endif
 
-// The kernels for `rows` x `chunks` (rows of one chunk, up to 7, get unrolled ones).
+// T(k) and the shift s of candidates ck[0 .. n) with position_weight 0 (pw |k - c_q|^2 = +0 then,
+// which adds nothing): g = G_a(k) - G_a(c_q), s = -tone_shift g, f = (fa + Y_a(k) + s) finv, T =
+// tone_weight g g + fb f f, in that order. The AVX2 kernel fills whole 8-lane blocks: ck, ce and
+// sh have room for n rounded up to 8, and ck holds valid indices there.
+struct Tone {
+  const float *guide, *ya;
+  float tq, ts, tw, fb, fa, finv;
+};
+using ToneFn = void (*)(const Tone& t, const std::ptrdiff_t* ck, int n, float* ce, float* sh);
+
+void tone_scalar(const Tone& t, const std::ptrdiff_t* ck, int n, float* ce, float* sh) {
+  for (int i = 0; i < n; ++i) {
+    const float g = t.guide[ck[i]] - t.tq;
+    const float s = -t.ts * g;
+    const float f = (t.fa + t.ya[ck[i]] + s) * t.finv;
+    ce[i] = t.tw * g * g + t.fb * (f * f);
+    sh[i] = s;
+  }
+}
+
+#ifdef SS_COHERENT_X86
+__attribute__((target("avx2"))) void tone_avx2(const Tone& t, const std::ptrdiff_t* ck, int n, float* ce, float* sh) {
+  const __m256 tq = _mm256_set1_ps(t.tq), nts = _mm256_set1_ps(-t.ts), tw = _mm256_set1_ps(t.tw);
+  const __m256 fb = _mm256_set1_ps(t.fb), fa = _mm256_set1_ps(t.fa), finv = _mm256_set1_ps(t.finv);
+  for (int i = 0; i < n; i += kLanes) {
+    const __m256i i0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ck + i));
+    const __m256i i1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ck + i + 4));
+    const __m256 gk = _mm256_set_m128(_mm256_i64gather_ps(t.guide, i1, 4), _mm256_i64gather_ps(t.guide, i0, 4));
+    const __m256 yk = _mm256_set_m128(_mm256_i64gather_ps(t.ya, i1, 4), _mm256_i64gather_ps(t.ya, i0, 4));
+    const __m256 g = _mm256_sub_ps(gk, tq);
+    const __m256 s = _mm256_mul_ps(nts, g);
+    const __m256 f = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(fa, yk), s), finv);
+    _mm256_storeu_ps(ce + i, _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(tw, g), g), _mm256_mul_ps(fb, _mm256_mul_ps(f, f))));
+    _mm256_storeu_ps(sh + i, s);
+  }
+}
+#endif
+
+// The kernels for `rows` x `chunks` (rows of one chunk, up to 7, get unrolled ones); `shift`:
+// some candidate shift may be other than +-0.
 struct Kernels {
   LaneSumsFn sums;
   PickFn pick;
+  ToneFn tone;
 };
-Kernels pick_kernels(int rows, int chunks) {
+template <bool SHIFT>
+Kernels pick_kernels_for(int rows, int chunks) {
 #ifdef SS_COHERENT_X86
   if (pick_simd() != Simd::Scalar) {
     if (chunks == 1) {
       switch (rows) {
-        case 1: return {&lane_sums_avx2<1>, &pick_avx2<1>};
-        case 2: return {&lane_sums_avx2<2>, &pick_avx2<2>};
-        case 3: return {&lane_sums_avx2<3>, &pick_avx2<3>};
-        case 4: return {&lane_sums_avx2<4>, &pick_avx2<4>};
-        case 5: return {&lane_sums_avx2<5>, &pick_avx2<5>};
-        case 6: return {&lane_sums_avx2<6>, &pick_avx2<6>};
-        case 7: return {&lane_sums_avx2<7>, &pick_avx2<7>};
+        case 1: return {&lane_sums_avx2<1>, &pick_avx2<1, SHIFT>, &tone_avx2};
+        case 2: return {&lane_sums_avx2<2>, &pick_avx2<2, SHIFT>, &tone_avx2};
+        case 3: return {&lane_sums_avx2<3>, &pick_avx2<3, SHIFT>, &tone_avx2};
+        case 4: return {&lane_sums_avx2<4>, &pick_avx2<4, SHIFT>, &tone_avx2};
+        case 5: return {&lane_sums_avx2<5>, &pick_avx2<5, SHIFT>, &tone_avx2};
+        case 6: return {&lane_sums_avx2<6>, &pick_avx2<6, SHIFT>, &tone_avx2};
+        case 7: return {&lane_sums_avx2<7>, &pick_avx2<7, SHIFT>, &tone_avx2};
         default: break;
       }
     }
-    return {&lane_sums_avx2<0>, &pick_avx2<0>};
+    return {&lane_sums_avx2<0>, &pick_avx2<0, SHIFT>, &tone_avx2};
   }
 #endif
   (void)rows;
   (void)chunks;
-  return {&lane_sums_scalar, &pick_scalar};
+  return {&lane_sums_scalar, &pick_scalar<SHIFT>, &tone_scalar};
+}
+Kernels pick_kernels(int rows, int chunks, bool shift) {
+  return shift ? pick_kernels_for<true>(rows, chunks) : pick_kernels_for<false>(rows, chunks);
 }
 
 class Coherent {
@@ -293,9 +358,10 @@ class Coherent {
     for (std::size_t i = 0; i < all_.size(); ++i) all_[i] = static_cast<int>(i);
     chunks_ = (o.patch + kLanes - 1) / kLanes;
     lw_.assign(static_cast<std::size_t>(o.patch) * chunks_ * kLanes, 0.f);
-    const std::size_t max_candidates = full_.size() + static_cast<std::size_t>(o.window) * o.window;
+    // Room for every candidate tried (coherence and window), rounded up to whole 8-lane blocks.
+    const std::size_t max_candidates = full_.size() + static_cast<std::size_t>(o.window) * o.window + kLanes;
     ck_.resize(max_candidates);
-    coff_.resize(max_candidates);
+    coff_.resize(max_candidates, 0);
     for (auto* v : {&csh_, &ce_, &cn_}) v->resize(max_candidates);
     // stamp_ and guide_p_ in Y_a's padded layout, so that one index serves a candidate's test and
     // reads; pixels outside radius - 0.5 (coherence candidates lie up to P px outside the atlas)
@@ -313,7 +379,7 @@ class Coherent {
   [[gnu::noinline]] void sweep(int pass) {
     const std::vector<Offset>& offs = pass == 0 ? causal_ : without_centre();
     rows_ = pass == 0 ? ph_ + 1 : o_.patch;  // the finished half has no rows below q
-    kernels_ = pick_kernels(rows_, chunks_);
+    kernels_ = pick_kernels(rows_, chunks_, o_.tone_shift != 0);
     {
       const int L = chunks_ * kLanes;
       float wsum = 0;
@@ -389,7 +455,7 @@ class Coherent {
   // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k).
   [[gnu::noinline]] void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
     const int L = chunks_ * kLanes;
-    const LaneSumsFn sums = pick_kernels(o_.patch, chunks_).sums;
+    const LaneSumsFn sums = pick_kernels(o_.patch, chunks_, false).sums;
     std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
     for (const Offset& of : full_) w[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w);
     const std::ptrdiff_t astride = ya_.w + 2 * ph_, ostride = yo_.w + 2 * ph_;
@@ -532,9 +598,11 @@ class Coherent {
     std::ptrdiff_t* ck = coff_.data();
     int nk = 0;
     auto add = [&](std::ptrdiff_t ki) {  // ki within P px of the atlas
-      if (stamp[ki] >= tick) return;     // outside the disc (kOutside) or taken already
-      stamp[ki] = tick;
-      ck[nk++] = ki;
+      // Kept unless outside the disc (kOutside) or taken already; without a branch (unpredictable).
+      const std::uint32_t st = stamp[ki];
+      stamp[ki] = std::max(st, tick);
+      ck[nk] = ki;
+      nk += st < tick ? 1 : 0;
     };
     if (o_.coherence) {
       const cv::Vec2i* sq = res_.source.ptr<cv::Vec2i>() + qi;
@@ -557,18 +625,18 @@ class Coherent {
     const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
     const float *guide = guide_p_.data(), *ya = ya_.v.data();
     float *csh = csh_.data(), *ce = ce_.data();
-    for (int i = 0; i < nk; ++i) {
-      const std::ptrdiff_t ki = ck[i];
-      const float g = guide[ki] - tq;
-      const float sh = -ts * g;  // the copied luminance's shift toward q's tone
-      const float f = (fa + ya[ki] + sh) * finv;
-      float e = tw * g * g;
-      if (pw != 0.f) {  // else pw * |k - c_q|^2 = +0 adds nothing
+    if (pw == 0.f) {
+      kernels_.tone(Tone{guide, ya, tq, ts, tw, fb, fa, finv}, ck, nk, ce, csh);
+    } else {
+      for (int i = 0; i < nk; ++i) {
+        const std::ptrdiff_t ki = ck[i];
+        const float g = guide[ki] - tq;
+        const float sh = -ts * g;  // the copied luminance's shift toward q's tone
+        const float f = (fa + ya[ki] + sh) * finv;
         const float px = static_cast<float>(ki % astride - ph_) - cqx, py = static_cast<float>(ki / astride - ph_) - cqy;
-        e = e + pw * (px * px + py * py);
+        ce[i] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
+        csh[i] = sh;
       }
-      ce[i] = e + fb * (f * f);
-      csh[i] = sh;
     }
     const float cf = static_cast<float>(o_.coherence_factor);
     const Pick pk{ya, astride, pad, ck, csh, ce, nk, nc, cf};
