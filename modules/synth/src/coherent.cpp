@@ -181,6 +181,7 @@ struct Pick {
   const float *sh, *ce;
   int n, nc;
   float cf;
+  float* e;  // room for n floats
 };
 using PickFn = int (*)(const Pick& p, const Lanes& l);
 
@@ -221,34 +222,37 @@ __attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff
   for (int i = 0; i < n; ++i) out[i] = lane_sum_avx2<ROWS>(a + off[i], stride, sh[i], l);
 }
 
-// pick_scalar's loops with the AVX2 lane sums (a lambda in an AVX2 function is not compiled for
-// AVX2, so they are written out).
+// pick_scalar's choice with the AVX2 lane sums. Here every candidate's E(k) is summed first
+// (independent sums, no branch on the limits) and the choice runs without branches on the float
+// compares (the replacements are unpredictable); the same compares and values as pick_scalar, so
+// the same winner (a candidate pick_scalar skips, T(k) >= best / f, fails E(k) < best / f too).
 template <int ROWS, bool SHIFT>
 __attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
   const float *a = p.a, *ce = p.ce, *sh = p.sh;
   const std::ptrdiff_t* off = p.off;
   const std::ptrdiff_t stride = p.stride, pad = p.pad;
-  const float cf = p.cf;
   const int n = p.n, nc = p.nc;
   const Lanes lanes = l;
-  float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
+  float* en = p.e;
+  for (int i = 0; i < n; ++i) {
+    en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
+  }
+  const __m128 cf = _mm_set_ss(p.cf);
+  __m128 lim1 = _mm_set_ss(std::numeric_limits<float>::infinity()), limc = lim1;
   int b = -1;
   for (int i = 0; i < nc; ++i) {
-    if (!(ce[i] < limc)) continue;
-    const float e = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
-    if (e < limc) {
-      lim1 = e * cf;
-      limc = lim1 / cf;
-      b = i;
-    }
+    const __m128 e = _mm_load_ss(en + i);
+    const __m128 best = _mm_mul_ss(e, cf);
+    const __m128 r = _mm_cmplt_ss(e, limc);
+    lim1 = _mm_blendv_ps(lim1, best, r);
+    limc = _mm_blendv_ps(limc, _mm_div_ss(best, cf), r);
+    b = _mm_movemask_ps(r) & 1 ? i : b;
   }
   for (int i = nc; i < n; ++i) {
-    if (!(ce[i] < lim1)) continue;
-    const float e = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
-    if (e < lim1) {
-      lim1 = e;
-      b = i;
-    }
+    const __m128 e = _mm_load_ss(en + i);
+    const __m128 r = _mm_cmplt_ss(e, lim1);
+    lim1 = _mm_blendv_ps(lim1, e, r);
+    b = _mm_movemask_ps(r) & 1 ? i : b;
   }
   return b;
 }
@@ -639,7 +643,7 @@ class Coherent {
       }
     }
     const float cf = static_cast<float>(o_.coherence_factor);
-    const Pick pk{ya, astride, pad, ck, csh, ce, nk, nc, cf};
+    const Pick pk{ya, astride, pad, ck, csh, ce, nk, nc, cf, cn_.data()};
     const float* yq = &yo_.at(x, y);
     const Lanes lanes{yq - ph_ * (yo_.w + 2 * ph_) - ph_, yo_.w + 2 * ph_, lw, rows_, chunks_};
     const int b = kernels_.pick(pk, lanes);
