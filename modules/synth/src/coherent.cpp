@@ -343,6 +343,14 @@ class Coherent {
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
     }
+    rows_x_.assign(gb.mask.rows, {0, -1});
+    for (int y = 0; y < gb.mask.rows; ++y) {
+      const std::uint8_t* m = gb.mask.ptr<std::uint8_t>(y);
+      int lo = 0, hi = gb.mask.cols - 1;
+      while (lo <= hi && !m[lo]) ++lo;
+      while (hi >= lo && !m[hi]) --hi;
+      rows_x_[y] = {lo, hi};
+    }
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
     for (const cv::Point& q : band) yo_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
@@ -416,40 +424,71 @@ class Coherent {
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     if (feedback_) {
       colsum_.assign(W, 0.0);
-      colcnt_.assign(W, 0.0);
+      colcnt_.assign(W, 0);
       cp_.assign(W + 1, 0.0);
-      cc_.assign(W + 1, 0.0);
+      cc_.assign(W + 1, 0);
       rp_.assign(W + 1, 0.0);
-      rc_.assign(W + 1, 0.0);
+      rc_.assign(W + 1, 0);
     }
+    // The rows' loops run over each row's object columns only (rows_x_): the prefix sums are
+    // written where draw_object reads them, with the values the sums over whole rows take there
+    // (exactly +0 left of every column drawn so far, constant right of them).
+    int tlo = W, thi = -1;  // the columns drawn in rows < y: colsum_ and colcnt_ are 0 elsewhere
     for (int y = 0; y < H; ++y) {
       throw_if_cancelled();
+      const int rlo = rows_x_[y].first, rhi = rows_x_[y].second;
+      const int A = std::max(0, rlo - R), B = std::min(W, rhi + R + 1);  // the indices row y reads
       if (feedback_) {
         // colsum_ / colcnt_: drawn object luminance and count in rows y-R .. y-1, per column.
-        auto add_row = [&](int r, double sign) {
+        auto add_row = [&](int r, double sign, int step) {
           if (r < 0) return;
           const std::uint8_t* d = drawn_.data() + static_cast<std::size_t>(r) * W;
-          for (int x = 0; x < W; ++x) {
+          for (int x = rows_x_[r].first; x <= rows_x_[r].second; ++x) {
             if (d[x]) {
               colsum_[x] += sign * yo_.at(x, r);
-              colcnt_[x] += sign;
+              colcnt_[x] += step;
             }
           }
         };
-        add_row(y - 1, 1.0);
-        add_row(y - 1 - R, -1.0);
-        for (int x = 0; x < W; ++x) {
-          cp_[x + 1] = cp_[x] + colsum_[x];
-          cc_[x + 1] = cc_[x] + colcnt_[x];
+        add_row(y - 1, 1.0, 1);
+        add_row(y - 1 - R, -1.0, -1);
+        if (y > 0 && rows_x_[y - 1].first <= rows_x_[y - 1].second) {
+          tlo = std::min(tlo, rows_x_[y - 1].first);
+          thi = std::max(thi, rows_x_[y - 1].second);
+        }
+        if (rlo <= rhi) {
+          for (int i = A; i <= std::min(B, tlo); ++i) cp_[i] = 0.0, cc_[i] = 0;
+          if (tlo <= thi && B > tlo) {
+            const int e = std::min(B, thi + 1);
+            double sum = 0.0;  // cp_[tlo]: +0
+            int cnt = 0;
+            for (int x = tlo; x < e; ++x) {
+              sum = sum + colsum_[x];
+              cnt += colcnt_[x];
+              cp_[x + 1] = sum;
+              cc_[x + 1] = cnt;
+            }
+            for (int i = e + 1; i <= B; ++i) cp_[i] = sum, cc_[i] = cnt;
+          }
         }
       }
       const auto* m = gb_.mask.ptr<std::uint8_t>(y);
-      for (int x = 0; x < W; ++x) {
-        if (m[x]) draw_object(x, y);
-        if (feedback_) {
-          const bool d = m[x] != 0;
-          rp_[x + 1] = rp_[x] + (d ? yo_.at(x, y) : 0.0);
-          rc_[x + 1] = rc_[x] + (d ? 1.0 : 0.0);
+      if (feedback_) {
+        for (int i = A; i <= rlo; ++i) rp_[i] = 0.0, rc_[i] = 0;
+        double sum = 0.0;
+        int cnt = 0;
+        for (int x = rlo; x <= rhi; ++x) {
+          if (m[x]) {
+            draw_object(x, y);
+            sum = sum + static_cast<double>(yo_.at(x, y));
+            ++cnt;
+          }
+          rp_[x + 1] = sum;
+          rc_[x + 1] = cnt;
+        }
+      } else {
+        for (int x = rlo; x <= rhi; ++x) {
+          if (m[x]) draw_object(x, y);
         }
       }
     }
@@ -587,7 +626,7 @@ class Coherent {
       const int R = o_.feedback_radius;
       const int x0 = std::max(0, x - R), x1 = std::min(W - 1, x + R);
       const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
-      const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];
+      const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];  // counts: exact in int
       fb = static_cast<float>(o_.tone_feedback);
       fa = static_cast<float>(S - static_cast<double>(at_cq.of(fguide_)) * (N + 1.0));
       finv = static_cast<float>(1.0 / (N + 1.0));
@@ -696,7 +735,9 @@ class Coherent {
   std::vector<float> csh_, ce_, cn_;  // shift, T(k), N(k)
   std::vector<float> guide_p_;         // G_a in Y_a's padded layout
   bool feedback_ = false;
-  std::vector<double> colsum_, colcnt_, cp_, cc_, rp_, rc_;
+  std::vector<double> colsum_, cp_, rp_;  // drawn luminance: per column, prefix over the columns, over row y
+  std::vector<int> colcnt_, cc_, rc_;     // the same counts
+  std::vector<std::pair<int, int>> rows_x_;  // per row: first and last object column (first > last: none)
 };
 
 }  // namespace
