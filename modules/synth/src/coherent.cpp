@@ -258,35 +258,35 @@ __attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
 }
 #endif
 
-// T(k) and the shift s of candidates ck[0 .. n) with position_weight 0 (pw |k - c_q|^2 = +0 then,
-// which adds nothing): g = G_a(k) - G_a(c_q), s = -tone_shift g, f = (fa + Y_a(k) + s) finv, T =
-// tone_weight g g + fb f f, in that order. The AVX2 kernel fills whole 8-lane blocks: ck, ce and
-// sh have room for n rounded up to 8, and ck holds valid indices there.
+// T(k) and the shift s of candidates 0 .. n-1 with position_weight 0 (pw |k - c_q|^2 = +0 then,
+// which adds nothing), gy = their (G_a(k), Y_a(k)) pairs: g = G_a(k) - G_a(c_q), s = -tone_shift g,
+// f = (fa + Y_a(k) + s) finv, T = tone_weight g g + fb f f, in that order. The AVX2 kernel fills
+// whole 8-lane blocks: gy, ce and sh have room for n rounded up to 8 (finite values past n).
 struct Tone {
-  const float *guide, *ya;
   float tq, ts, tw, fb, fa, finv;
 };
-using ToneFn = void (*)(const Tone& t, const std::ptrdiff_t* ck, int n, float* ce, float* sh);
+using ToneFn = void (*)(const Tone& t, const float* gy, int n, float* ce, float* sh);
 
-void tone_scalar(const Tone& t, const std::ptrdiff_t* ck, int n, float* ce, float* sh) {
+void tone_scalar(const Tone& t, const float* gy, int n, float* ce, float* sh) {
   for (int i = 0; i < n; ++i) {
-    const float g = t.guide[ck[i]] - t.tq;
+    const float g = gy[2 * i] - t.tq;
     const float s = -t.ts * g;
-    const float f = (t.fa + t.ya[ck[i]] + s) * t.finv;
+    const float f = (t.fa + gy[2 * i + 1] + s) * t.finv;
     ce[i] = t.tw * g * g + t.fb * (f * f);
     sh[i] = s;
   }
 }
 
 #ifdef SS_COHERENT_X86
-__attribute__((target("avx2"))) void tone_avx2(const Tone& t, const std::ptrdiff_t* ck, int n, float* ce, float* sh) {
+__attribute__((target("avx2"))) void tone_avx2(const Tone& t, const float* gy, int n, float* ce, float* sh) {
   const __m256 tq = _mm256_set1_ps(t.tq), nts = _mm256_set1_ps(-t.ts), tw = _mm256_set1_ps(t.tw);
   const __m256 fb = _mm256_set1_ps(t.fb), fa = _mm256_set1_ps(t.fa), finv = _mm256_set1_ps(t.finv);
   for (int i = 0; i < n; i += kLanes) {
-    const __m256i i0 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ck + i));
-    const __m256i i1 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ck + i + 4));
-    const __m256 gk = _mm256_set_m128(_mm256_i64gather_ps(t.guide, i1, 4), _mm256_i64gather_ps(t.guide, i0, 4));
-    const __m256 yk = _mm256_set_m128(_mm256_i64gather_ps(t.ya, i1, 4), _mm256_i64gather_ps(t.ya, i0, 4));
+    // Candidates 0-3 and 4-7 as pairs; the even (G_a) and odd (Y_a) floats come out in the order
+    // 0 1 4 5 2 3 6 7, put back by the 64-bit permute.
+    const __m256 v0 = _mm256_loadu_ps(gy + 2 * i), v1 = _mm256_loadu_ps(gy + 2 * i + 8);
+    const __m256 gk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0x88)), 0xd8));
+    const __m256 yk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0xdd)), 0xd8));
     const __m256 g = _mm256_sub_ps(gk, tq);
     const __m256 s = _mm256_mul_ps(nts, g);
     const __m256 f = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(fa, yk), s), finv);
@@ -375,15 +375,17 @@ class Coherent {
     ck_.resize(max_candidates);
     coff_.resize(max_candidates, 0);
     for (auto* v : {&csh_, &ce_, &cn_}) v->resize(max_candidates);
-    // stamp_ and guide_p_ in Y_a's padded layout, so that one index serves a candidate's test and
+    cgy_.resize(max_candidates, 0);
+    // stamp_ and gy_ in Y_a's padded layout, so that one index serves a candidate's test and
     // reads; pixels outside radius - 0.5 (coherence candidates lie up to P px outside the atlas)
     // keep the stamp kOutside, which no tick reaches, so that one test rejects them and repeats.
-    guide_p_.assign(ya_.v.size(), 0.f);
+    gy_.assign(ya_.v.size(), 0);
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) {
         const double dx = x - atlas.center.x, dy = y - atlas.center.y;
         if (dx * dx + dy * dy <= max_r2_) stamp_[ya_.index(x, y)] = 0;
-        guide_p_[ya_.index(x, y)] = guide_.at<float>(y, x);
+        const float pair[2] = {guide_.at<float>(y, x), ya_.at(x, y)};
+        std::memcpy(&gy_[ya_.index(x, y)], pair, sizeof pair);
       }
     }
   }
@@ -639,12 +641,15 @@ class Coherent {
     std::uint32_t* stamp = stamp_.data();
     const std::uint32_t tick = tick_;
     std::ptrdiff_t* ck = coff_.data();
+    const std::uint64_t* gy = gy_.data();
+    std::uint64_t* cgy = cgy_.data();
     int nk = 0;
     auto add = [&](std::ptrdiff_t ki) {  // ki within P px of the atlas
       // Kept unless outside the disc (kOutside) or taken already; without a branch (unpredictable).
       const std::uint32_t st = stamp[ki];
       stamp[ki] = std::max(st, tick);
       ck[nk] = ki;
+      cgy[nk] = gy[ki];
       nk += st < tick ? 1 : 0;
     };
     if (o_.coherence) {
@@ -666,16 +671,17 @@ class Coherent {
     const float ts = static_cast<float>(o_.tone_shift);
     const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
     const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
-    const float *guide = guide_p_.data(), *ya = ya_.v.data();
+    const float* ya = ya_.v.data();
+    const float* cp = reinterpret_cast<const float*>(cgy);  // (G_a(k), Y_a(k)) of candidate i at 2i
     float *csh = csh_.data(), *ce = ce_.data();
     if (pw == 0.f) {
-      kernels_.tone(Tone{guide, ya, tq, ts, tw, fb, fa, finv}, ck, nk, ce, csh);
+      kernels_.tone(Tone{tq, ts, tw, fb, fa, finv}, cp, nk, ce, csh);
     } else {
       for (int i = 0; i < nk; ++i) {
         const std::ptrdiff_t ki = ck[i];
-        const float g = guide[ki] - tq;
+        const float g = cp[2 * i] - tq;
         const float sh = -ts * g;  // the copied luminance's shift toward q's tone
-        const float f = (fa + ya[ki] + sh) * finv;
+        const float f = (fa + cp[2 * i + 1] + sh) * finv;
         const float px = static_cast<float>(ki % astride - ph_) - cqx, py = static_cast<float>(ki / astride - ph_) - cqy;
         ce[i] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
         csh[i] = sh;
@@ -733,7 +739,8 @@ class Coherent {
   std::vector<cv::Point> ck_;      // the silhouette's candidates: atlas pixel,
   std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P) (object candidates: of k),
   std::vector<float> csh_, ce_, cn_;  // shift, T(k), N(k)
-  std::vector<float> guide_p_;         // G_a in Y_a's padded layout
+  std::vector<std::uint64_t> gy_;     // (G_a, Y_a) float pairs in Y_a's padded layout (0 beyond the atlas)
+  std::vector<std::uint64_t> cgy_;    // those of the candidates
   bool feedback_ = false;
   std::vector<double> colsum_, cp_, rp_;  // drawn luminance: per column, prefix over the columns, over row y
   std::vector<int> colcnt_, cc_, rc_;     // the same counts
