@@ -44,6 +44,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ss/core/cancel.hpp"
+#include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/round.hpp"
@@ -339,7 +340,11 @@ class Coherent {
         guide_(tone_guide(atlas, o.tone_sigma)),
         fguide_(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : guide_),
         stamp_(ya_.v.size(), kOutside),
-        drawn_(static_cast<std::size_t>(gb.size().area()) + kLanes, 0) {
+        drawn_(static_cast<std::size_t>(gb.size().area()) + kLanes, 0),
+        sk_(static_cast<std::size_t>(gb.size().area()), 0) {
+    // sk_ holds Y_a indices in 32 bits: Y_a (the atlas padded by P) stays below 2^32 pixels.
+    check_arg(ya_.v.size() < (std::size_t{1} << 32), "atlas size", static_cast<double>(ya_.v.size()),
+              "fewer than 2^32 pixels");
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
     }
@@ -402,12 +407,12 @@ class Coherent {
       for (const Offset& of : offs) lw_all_[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w) * (1.f / wsum);
     }
     const int W = gb_.mask.cols, H = gb_.mask.rows, R = o_.feedback_radius;
-    const std::ptrdiff_t astride = ya_.w + 2 * ph_, pad = static_cast<std::ptrdiff_t>(ph_) * astride + ph_;
+    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
     taps_.clear();
     for (const Offset& of : offs) {
       taps_.push_back({of.dx, of.dy, static_cast<float>(of.w), (of.dy + ph_) * chunks_ * kLanes + of.dx + ph_,
                        static_cast<std::ptrdiff_t>(of.dy) * W + of.dx,
-                       pad - (static_cast<std::ptrdiff_t>(of.dy) * astride + of.dx)});
+                       static_cast<std::ptrdiff_t>(of.dy) * astride + of.dx});
     }
     // The drawn_ spans that hold every offset of the sweep (pass 0: the rows above q and q's left;
     // later: the whole patch, q included, drawn since pass 0): all drawn => every offset compared.
@@ -653,11 +658,10 @@ class Coherent {
       nk += st < tick ? 1 : 0;
     };
     if (o_.coherence) {
-      const cv::Vec2i* sq = res_.source.ptr<cv::Vec2i>() + qi;
+      const std::uint32_t* sq = sk_.data() + qi;
       for (int i = 0; i < n; ++i) {
         const Tap& t = taps[nb[i]];
-        const cv::Vec2i src = sq[t.dmap];  // source(q + o) - o
-        add(src[1] * astride + src[0] + t.kback);
+        add(static_cast<std::ptrdiff_t>(sq[t.dmap]) - t.kstep);  // source(q + o) - o
       }
     }
     const int nc = nk;
@@ -692,12 +696,13 @@ class Coherent {
     const float* yq = &yo_.at(x, y);
     const Lanes lanes{yq - ph_ * (yo_.w + 2 * ph_) - ph_, yo_.w + 2 * ph_, lw, rows_, chunks_};
     const int b = kernels_.pick(pk, lanes);
-    if (b < 0) {
-      put(x, y, c);  // every candidate outside the disc (tiny atlases): the targeted centre
-    } else {
-      const std::ptrdiff_t ki = ck[b];
-      put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, csh[b]);
-    }
+    // The winner's Y_a index goes to sk_ and, without a shift, its Y_a to Y_o, so that the next
+    // pixels' reads do not wait for the division that finds its atlas pixel.
+    const std::ptrdiff_t ki = b < 0 ? c.y * astride + c.x + pad : ck[b];  // b < 0: every candidate outside
+    const float shift = b < 0 ? 0.f : csh[b];                               // the disc (tiny atlases): c
+    sk_[qi] = static_cast<std::uint32_t>(ki);
+    put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, shift);
+    if (shift == 0.f) yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote
     drawn_[qi] = 1;
   }
 
@@ -713,6 +718,7 @@ class Coherent {
   std::vector<std::uint32_t> stamp_;
   std::uint32_t tick_ = 0;
   std::vector<std::uint8_t> drawn_;  // W x H, 1 once drawn, and kLanes bytes of slack
+  std::vector<std::uint32_t> sk_;    // W x H: Y_a index of source(q), for the object pixels drawn
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
   // The sweep's offsets in `offs` order, with their lane and their steps in the output maps.
@@ -721,7 +727,7 @@ class Coherent {
     float w;               // float(w(o))
     int lane;              // (dy + P) * lanes per row + dx + P
     std::ptrdiff_t dmap;   // dy * W + dx: drawn_ and res_.source (continuous W x H)
-    std::ptrdiff_t kback;  // Y_a index of source(q + o) - o = that of source(q + o) + kback
+    std::ptrdiff_t kstep;  // dy * (Y_a's stride) + dx: Y_a index of source(q + o) - o = sk_[q + o] - kstep
   };
   struct Span {
     std::ptrdiff_t off;  // from q in drawn_
