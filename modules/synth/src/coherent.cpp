@@ -142,13 +142,15 @@ __attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const 
                                                                            float sh, const Lanes& l) {
   constexpr bool kFixed = ROWS > 0;
   const int R = kFixed ? ROWS : l.rows, C = kFixed ? 1 : l.chunks;
+  // acc starts at +0; w (d d) >= +0, so the first chunk's products stand for 0 + w (d d).
   __m256 acc = _mm256_setzero_ps();
   const __m256 shv = _mm256_set1_ps(sh);
   for (int r = 0; r < R; ++r) {
     for (int j = 0; j < C; ++j) {
       const __m256 ar = _mm256_loadu_ps(ai + r * stride + j * kLanes);
       const __m256 d = _mm256_sub_ps(SHIFT ? _mm256_add_ps(ar, shv) : ar, _mm256_loadu_ps(l.t + r * l.tstride + j * kLanes));
-      acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(l.w + (r * C + j) * kLanes), _mm256_mul_ps(d, d)));
+      const __m256 v = _mm256_mul_ps(_mm256_loadu_ps(l.w + (r * C + j) * kLanes), _mm256_mul_ps(d, d));
+      acc = r == 0 && j == 0 ? v : _mm256_add_ps(acc, v);
     }
   }
   // ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)), as lane_sum_scalar.
@@ -241,14 +243,13 @@ __attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
   const __m128 cf = _mm_set_ss(p.cf);
   __m128 lim1 = _mm_set_ss(std::numeric_limits<float>::infinity()), limc = lim1;
   int b = -1;
-  for (int i = 0; i < nc; ++i) {
+  for (int i = 0; i < nc; ++i) {  // only best / cf is read here; best = E(winner) cf after
     const __m128 e = _mm_load_ss(en + i);
-    const __m128 best = _mm_mul_ss(e, cf);
     const __m128 r = _mm_cmplt_ss(e, limc);
-    lim1 = _mm_blendv_ps(lim1, best, r);
-    limc = _mm_blendv_ps(limc, _mm_div_ss(best, cf), r);
+    limc = _mm_blendv_ps(limc, _mm_div_ss(_mm_mul_ss(e, cf), cf), r);
     b = _mm_movemask_ps(r) & 1 ? i : b;
   }
+  if (b >= 0) lim1 = _mm_mul_ss(_mm_load_ss(en + b), cf);
   for (int i = nc; i < n; ++i) {
     const __m128 e = _mm_load_ss(en + i);
     const __m128 r = _mm_cmplt_ss(e, lim1);
@@ -413,6 +414,12 @@ class Coherent {
       taps_.push_back({of.dx, of.dy, static_cast<float>(of.w), (of.dy + ph_) * chunks_ * kLanes + of.dx + ph_,
                        static_cast<std::ptrdiff_t>(of.dy) * W + of.dx,
                        static_cast<std::ptrdiff_t>(of.dy) * astride + of.dx});
+    }
+    tap_dmap_.clear();
+    tap_kstep_.clear();
+    for (const Tap& t : taps_) {
+      tap_dmap_.push_back(t.dmap);
+      tap_kstep_.push_back(t.kstep);
     }
     // The drawn_ spans that hold every offset of the sweep (pass 0: the rows above q and q's left;
     // later: the whole patch, q included, drawn since pass 0): all drawn => every offset compared.
@@ -659,9 +666,11 @@ class Coherent {
     };
     if (o_.coherence) {
       const std::uint32_t* sq = sk_.data() + qi;
-      for (int i = 0; i < n; ++i) {
-        const Tap& t = taps[nb[i]];
-        add(static_cast<std::ptrdiff_t>(sq[t.dmap]) - t.kstep);  // source(q + o) - o
+      const std::ptrdiff_t *dmap = tap_dmap_.data(), *kstep = tap_kstep_.data();
+      if (n == T) {  // every tap
+        for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(sq[dmap[j]]) - kstep[j]);  // source(q + o) - o
+      } else {
+        for (int i = 0; i < n; ++i) add(static_cast<std::ptrdiff_t>(sq[dmap[nb[i]]]) - kstep[nb[i]]);
       }
     }
     const int nc = nk;
@@ -736,6 +745,7 @@ class Coherent {
   };
   std::vector<Offset> full_, causal_, others_;
   std::vector<Tap> taps_;
+  std::vector<std::ptrdiff_t> tap_dmap_, tap_kstep_;  // the taps' dmap and kstep, contiguous
   std::vector<Span> spans_;
   std::vector<int> nb_, all_;      // the compared taps of the current pixel; 0, 1, ... (all compared)
   Kernels kernels_{};              // for the current sweep's rows and chunks
