@@ -735,7 +735,7 @@ class Coherent {
     int dx, dy;
     float w;               // float(w(o))
     int lane;              // (dy + P) * lanes per row + dx + P
-    std::ptrdiff_t dmap;   // dy * W + dx: drawn_ and res_.source (continuous W x H)
+    std::ptrdiff_t dmap;   // dy * W + dx: drawn_ and sk_ (W x H)
     std::ptrdiff_t kstep;  // dy * (Y_a's stride) + dx: Y_a index of source(q + o) - o = sk_[q + o] - kstep
   };
   struct Span {
