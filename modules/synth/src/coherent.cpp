@@ -20,8 +20,8 @@
 //    for the window. T(k) = tone_weight * (G_a(k) - G_a(c_q))^2 + position_weight * |k - c_q|^2
 //    + tone_feedback * F(k)^2 (F below), summed in that order. N(k) = sum_o w'(o) (Y_a(k + o) + s
 //    - Y_o(q + o))^2 over the compared offsets, w'(o) = float(w(o)) * (1 / W) with W the float sum
-//    of the compared float(w(o)) in decreasing weight, then row-major, order; s the tone shift (below). N is summed in 8
-//    lanes, as the AVX2 code does: the patch row dy = -P..P is laid out in lanes dx = -P..P (P the
+//    of the compared float(w(o)) in decreasing weight, then row-major, order; s the tone shift
+//    (below). N is summed in 8 lanes, as the AVX2 code does: the patch row dy = -P..P is laid out in lanes dx = -P..P (P the
 //    half size), padded with zero weights to a multiple of 8; lane l accumulates
 //    acc_l += w' * (d * d) over the rows top to bottom, then the row's 8-lane chunks left to right;
 //    then N = ((acc_0 + acc_4) + (acc_2 + acc_6)) + ((acc_1 + acc_5) + (acc_3 + acc_7)).
@@ -46,12 +46,14 @@
 #include <chrono>
 #include <cstdint>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 #include "ss/core/cancel.hpp"
+#include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/round.hpp"
@@ -113,81 +115,230 @@ struct Offset {
   double w;
 };
 
-// N(k) of the definition for `n` candidates: candidate i's Y_a window starts at a + off[i] (Y_a at
-// (k.x - P, k.y - P)), rows `stride` apart; `t`, `w` = the output's neighbourhood and the weights
-// w' in `rows` x `chunks` chunks of 8 lanes; sh[i] the candidate's shift. Writes out[i].
-using LaneSumsFn = void (*)(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh,
-                            int n, const float* t, const float* w, int rows, int chunks, float* out);
+// The lane sums read the output's neighbourhood Y_o(q - P .. q + P) in place: `t` its top-left,
+// rows `tstride` apart, each row's 8-lane chunks left to right (the lanes past the patch and those
+// not compared carry weight 0, so any finite value there adds exactly +0); `w` the weights w' in
+// `rows` x `chunks` chunks of 8 lanes. A candidate's Y_a window starts at `ai` (Y_a at
+// (k.x - P, k.y - P)), rows `stride` apart, shifted by `sh`.
+struct Lanes {
+  const float* t;
+  std::ptrdiff_t tstride;
+  const float* w;
+  int rows, chunks;
+};
 
-void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh, int n,
-                      const float* t, const float* w, int rows, int chunks, float* out) {
-  for (int i = 0; i < n; ++i) {
-    float acc[kLanes] = {};
-    for (int r = 0; r < rows; ++r) {
-      for (int j = 0; j < chunks; ++j) {
-        const float* ar = a + off[i] + r * stride + j * kLanes;
-        const int c = (r * chunks + j) * kLanes;
-        for (int l = 0; l < kLanes; ++l) {
-          const float d = (ar[l] + sh[i]) - t[c + l];
-          acc[l] = acc[l] + w[c + l] * (d * d);
-        }
+inline float lane_sum_scalar(const float* ai, std::ptrdiff_t stride, float sh, const Lanes& l) {
+  float acc[kLanes] = {};
+  for (int r = 0; r < l.rows; ++r) {
+    for (int j = 0; j < l.chunks; ++j) {
+      const float* ar = ai + r * stride + j * kLanes;
+      const float* tr = l.t + r * l.tstride + j * kLanes;
+      const float* wr = l.w + (r * l.chunks + j) * kLanes;
+      for (int c = 0; c < kLanes; ++c) {
+        const float d = (ar[c] + sh) - tr[c];
+        acc[c] = acc[c] + wr[c] * (d * d);
       }
     }
-    out[i] = ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
   }
+  return ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
 }
 
 #ifdef SS_COHERENT_X86
 // ROWS > 0: one chunk per row and ROWS rows known at compile time (patches up to 7, unrolled);
 // ROWS = 0: any `rows` x `chunks`.
+template <int ROWS, bool SHIFT = true>
+__attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const float* ai, std::ptrdiff_t stride,
+                                                                           float sh, const Lanes& l) {
+  constexpr bool kFixed = ROWS > 0;
+  const int R = kFixed ? ROWS : l.rows, C = kFixed ? 1 : l.chunks;
+  // acc starts at +0; w (d d) >= +0, so the first chunk's products stand for 0 + w (d d).
+  __m256 acc = _mm256_setzero_ps();
+  const __m256 shv = _mm256_set1_ps(sh);
+  for (int r = 0; r < R; ++r) {
+    for (int j = 0; j < C; ++j) {
+      const __m256 ar = _mm256_loadu_ps(ai + r * stride + j * kLanes);
+      const __m256 d = _mm256_sub_ps(SHIFT ? _mm256_add_ps(ar, shv) : ar, _mm256_loadu_ps(l.t + r * l.tstride + j * kLanes));
+      const __m256 v = _mm256_mul_ps(_mm256_loadu_ps(l.w + (r * C + j) * kLanes), _mm256_mul_ps(d, d));
+      acc = r == 0 && j == 0 ? v : _mm256_add_ps(acc, v);
+    }
+  }
+  // ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)), as lane_sum_scalar.
+  const __m128 s = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
+  const __m128 u = _mm_add_ps(s, _mm_movehl_ps(s, s));
+  return _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
+}
+#endif
+
+// N(k) for `n` candidates, candidate i's window at a + off[i] with shift sh[i]: writes out[i].
+using LaneSumsFn = void (*)(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh,
+                            int n, const Lanes& l, float* out);
+
+void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh, int n,
+                      const Lanes& l, float* out) {
+  for (int i = 0; i < n; ++i) out[i] = lane_sum_scalar(a + off[i], stride, sh[i], l);
+}
+
+// The winner among the object candidates, in order: candidate i has T(k) = ce[i], its window at
+// a + off[i] - pad, shift sh[i] and factor cf for i < nc (coherence), 1 after (the window). As the
+// definition: the first is the first best, another replaces it only when E(k) < best / f, best =
+// E * f, with best / f kept for the two factors (only best / cf is read among the coherence
+// candidates, only best after them). N(k) >= 0 and float addition is monotonic, so T(k) + N(k) >=
+// T(k): a candidate with T(k) >= best / f cannot replace the best and its lane sums are skipped
+// (exact). SHIFT = false when every shift is +-0 (tone_shift 0): Y_a + s = Y_a, the add is skipped.
+// Returns the winner's index, or -1 when there is no candidate.
+struct Pick {
+  const float* a;
+  std::ptrdiff_t stride, pad;
+  const std::ptrdiff_t* off;
+  const float *sh, *ce;
+  int n, nc;
+  float cf;
+  float* e;  // room for n floats
+};
+using PickFn = int (*)(const Pick& p, const Lanes& l);
+
+template <bool SHIFT>
+int pick_scalar(const Pick& p, const Lanes& l) {
+  const float *a = p.a, *ce = p.ce, *sh = p.sh;
+  const std::ptrdiff_t* off = p.off;
+  const std::ptrdiff_t stride = p.stride, pad = p.pad;
+  const float cf = p.cf;
+  const int n = p.n, nc = p.nc;
+  auto sum = [&](int i) { return lane_sum_scalar(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, l); };
+  float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
+  int b = -1;
+  for (int i = 0; i < nc; ++i) {
+    if (!(ce[i] < limc)) continue;
+    const float e = ce[i] + sum(i);
+    if (e < limc) {
+      lim1 = e * cf;
+      limc = lim1 / cf;
+      b = i;
+    }
+  }
+  for (int i = nc; i < n; ++i) {
+    if (!(ce[i] < lim1)) continue;
+    const float e = ce[i] + sum(i);
+    if (e < lim1) {
+      lim1 = e;
+      b = i;
+    }
+  }
+  return b;
+}
+
+#ifdef SS_COHERENT_X86
 template <int ROWS>
 __attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
-                                                    const float* sh, int n, const float* t, const float* w, int rows,
-                                                    int chunks, float* out) {
-  constexpr bool kFixed = ROWS > 0;
-  const int R = kFixed ? ROWS : rows, C = kFixed ? 1 : chunks;
+                                                    const float* sh, int n, const Lanes& l, float* out) {
+  for (int i = 0; i < n; ++i) out[i] = lane_sum_avx2<ROWS>(a + off[i], stride, sh[i], l);
+}
+
+// pick_scalar's choice with the AVX2 lane sums. Here every candidate's E(k) is summed first
+// (independent sums, no branch on the limits) and the choice runs without branches on the float
+// compares (the replacements are unpredictable); the same compares and values as pick_scalar, so
+// the same winner (a candidate pick_scalar skips, T(k) >= best / f, fails E(k) < best / f too).
+template <int ROWS, bool SHIFT>
+__attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
+  const float *a = p.a, *ce = p.ce, *sh = p.sh;
+  const std::ptrdiff_t* off = p.off;
+  const std::ptrdiff_t stride = p.stride, pad = p.pad;
+  const int n = p.n, nc = p.nc;
+  const Lanes lanes = l;
+  float* en = p.e;
   for (int i = 0; i < n; ++i) {
-    __m256 acc = _mm256_setzero_ps();
-    const __m256 shv = _mm256_set1_ps(sh[i]);
-    const float* ai = a + off[i];
-    for (int r = 0; r < R; ++r) {
-      for (int j = 0; j < C; ++j) {
-        const int c = (r * C + j) * kLanes;
-        const __m256 d = _mm256_sub_ps(_mm256_add_ps(_mm256_loadu_ps(ai + r * stride + j * kLanes), shv),
-                                       _mm256_loadu_ps(t + c));
-        acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(w + c), _mm256_mul_ps(d, d)));
-      }
-    }
-    // ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)), as lane_sums_scalar.
-    const __m128 s = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
-    const __m128 u = _mm_add_ps(s, _mm_movehl_ps(s, s));
-    out[i] = _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
+    en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
+  }
+  const __m128 cf = _mm_set_ss(p.cf);
+  __m128 lim1 = _mm_set_ss(std::numeric_limits<float>::infinity()), limc = lim1;
+  int b = -1;
+  for (int i = 0; i < nc; ++i) {  // only best / cf is read here; best = E(winner) cf after
+    const __m128 e = _mm_load_ss(en + i);
+    const __m128 r = _mm_cmplt_ss(e, limc);
+    limc = _mm_blendv_ps(limc, _mm_div_ss(_mm_mul_ss(e, cf), cf), r);
+    b = _mm_movemask_ps(r) & 1 ? i : b;
+  }
+  if (b >= 0) lim1 = _mm_mul_ss(_mm_load_ss(en + b), cf);
+  for (int i = nc; i < n; ++i) {
+    const __m128 e = _mm_load_ss(en + i);
+    const __m128 r = _mm_cmplt_ss(e, lim1);
+    lim1 = _mm_blendv_ps(lim1, e, r);
+    b = _mm_movemask_ps(r) & 1 ? i : b;
+  }
+  return b;
+}
+#endif
+
+// T(k) and the shift s of candidates 0 .. n-1 with position_weight 0 (pw |k - c_q|^2 = +0 then,
+// which adds nothing), gy = their (G_a(k), Y_a(k)) pairs: g = G_a(k) - G_a(c_q), s = -tone_shift g,
+// f = (fa + Y_a(k) + s) finv, T = tone_weight g g + fb f f, in that order. The AVX2 kernel fills
+// whole 8-lane blocks: gy, ce and sh have room for n rounded up to 8 (finite values past n).
+struct Tone {
+  float tq, ts, tw, fb, fa, finv;
+};
+using ToneFn = void (*)(const Tone& t, const float* gy, int n, float* ce, float* sh);
+
+void tone_scalar(const Tone& t, const float* gy, int n, float* ce, float* sh) {
+  for (int i = 0; i < n; ++i) {
+    const float g = gy[2 * i] - t.tq;
+    const float s = -t.ts * g;
+    const float f = (t.fa + gy[2 * i + 1] + s) * t.finv;
+    ce[i] = t.tw * g * g + t.fb * (f * f);
+    sh[i] = s;
+  }
+}
+
+#ifdef SS_COHERENT_X86
+__attribute__((target("avx2"))) void tone_avx2(const Tone& t, const float* gy, int n, float* ce, float* sh) {
+  const __m256 tq = _mm256_set1_ps(t.tq), nts = _mm256_set1_ps(-t.ts), tw = _mm256_set1_ps(t.tw);
+  const __m256 fb = _mm256_set1_ps(t.fb), fa = _mm256_set1_ps(t.fa), finv = _mm256_set1_ps(t.finv);
+  for (int i = 0; i < n; i += kLanes) {
+    // Candidates 0-3 and 4-7 as pairs; the even (G_a) and odd (Y_a) floats come out in the order
+    // 0 1 4 5 2 3 6 7, put back by the 64-bit permute.
+    const __m256 v0 = _mm256_loadu_ps(gy + 2 * i), v1 = _mm256_loadu_ps(gy + 2 * i + 8);
+    const __m256 gk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0x88)), 0xd8));
+    const __m256 yk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0xdd)), 0xd8));
+    const __m256 g = _mm256_sub_ps(gk, tq);
+    const __m256 s = _mm256_mul_ps(nts, g);
+    const __m256 f = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(fa, yk), s), finv);
+    _mm256_storeu_ps(ce + i, _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(tw, g), g), _mm256_mul_ps(fb, _mm256_mul_ps(f, f))));
+    _mm256_storeu_ps(sh + i, s);
   }
 }
 #endif
 
-// The lane sums for `rows` x `chunks` (rows of one chunk, up to 7, get an unrolled kernel).
-LaneSumsFn pick_lane_sums(int rows, int chunks) {
+// The kernels for `rows` x `chunks` (rows of one chunk, up to 7, get unrolled ones); `shift`:
+// some candidate shift may be other than +-0.
+struct Kernels {
+  LaneSumsFn sums;
+  PickFn pick;
+  ToneFn tone;
+};
+template <bool SHIFT>
+Kernels pick_kernels_for(int rows, int chunks) {
 #ifdef SS_COHERENT_X86
   if (pick_simd() != Simd::Scalar) {
     if (chunks == 1) {
       switch (rows) {
-        case 1: return &lane_sums_avx2<1>;
-        case 2: return &lane_sums_avx2<2>;
-        case 3: return &lane_sums_avx2<3>;
-        case 4: return &lane_sums_avx2<4>;
-        case 5: return &lane_sums_avx2<5>;
-        case 6: return &lane_sums_avx2<6>;
-        case 7: return &lane_sums_avx2<7>;
+        case 1: return {&lane_sums_avx2<1>, &pick_avx2<1, SHIFT>, &tone_avx2};
+        case 2: return {&lane_sums_avx2<2>, &pick_avx2<2, SHIFT>, &tone_avx2};
+        case 3: return {&lane_sums_avx2<3>, &pick_avx2<3, SHIFT>, &tone_avx2};
+        case 4: return {&lane_sums_avx2<4>, &pick_avx2<4, SHIFT>, &tone_avx2};
+        case 5: return {&lane_sums_avx2<5>, &pick_avx2<5, SHIFT>, &tone_avx2};
+        case 6: return {&lane_sums_avx2<6>, &pick_avx2<6, SHIFT>, &tone_avx2};
+        case 7: return {&lane_sums_avx2<7>, &pick_avx2<7, SHIFT>, &tone_avx2};
         default: break;
       }
     }
-    return &lane_sums_avx2<0>;
+    return {&lane_sums_avx2<0>, &pick_avx2<0, SHIFT>, &tone_avx2};
   }
 #endif
   (void)rows;
   (void)chunks;
-  return &lane_sums_scalar;
+  return {&lane_sums_scalar, &pick_scalar<SHIFT>, &tone_scalar};
+}
+Kernels pick_kernels(int rows, int chunks, bool shift) {
+  return shift ? pick_kernels_for<true>(rows, chunks) : pick_kernels_for<false>(rows, chunks);
 }
 
 class Coherent {
@@ -198,10 +349,22 @@ class Coherent {
         yo_(gb.size().width, gb.size().height, o.patch / 2, luminance(atlas.background)),
         guide_(tone_guide(atlas, o.tone_sigma)),
         fguide_(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : guide_),
-        stamp_(ya_.v.size(), 0),
-        drawn_(gb.size(), CV_8U, cv::Scalar(0)) {
+        stamp_(ya_.v.size(), kOutside),
+        drawn_(static_cast<std::size_t>(gb.size().area()) + kLanes, 0),
+        sk_(static_cast<std::size_t>(gb.size().area()), 0) {
+    // sk_ holds Y_a indices in 32 bits: Y_a (the atlas padded by P) stays below 2^32 pixels.
+    check_arg(ya_.v.size() < (std::size_t{1} << 32), "atlas size", static_cast<double>(ya_.v.size()),
+              "fewer than 2^32 pixels");
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
+    }
+    rows_x_.assign(gb.mask.rows, {0, -1});
+    for (int y = 0; y < gb.mask.rows; ++y) {
+      const std::uint8_t* m = gb.mask.ptr<std::uint8_t>(y);
+      int lo = 0, hi = gb.mask.cols - 1;
+      while (lo <= hi && !m[lo]) ++lo;
+      while (hi >= lo && !m[hi]) --hi;
+      rows_x_[y] = {lo, hi};
     }
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
@@ -218,82 +381,139 @@ class Coherent {
     auto by_weight = [](const Offset& a, const Offset& b) { return a.w > b.w; };
     std::stable_sort(causal_.begin(), causal_.end(), by_weight);
     nb_.resize(full_.size());
+    all_.resize(full_.size());
+    for (std::size_t i = 0; i < all_.size(); ++i) all_[i] = static_cast<int>(i);
     chunks_ = (o.patch + kLanes - 1) / kLanes;
-    lt_.assign(static_cast<std::size_t>(o.patch) * chunks_ * kLanes, 0.f);
-    lw_.assign(lt_.size(), 0.f);
-    const std::size_t max_candidates = full_.size() + static_cast<std::size_t>(o.window) * o.window;
+    lw_.assign(static_cast<std::size_t>(o.patch) * chunks_ * kLanes, 0.f);
+    // Room for every candidate tried (coherence and window), rounded up to whole 8-lane blocks.
+    const std::size_t max_candidates = full_.size() + static_cast<std::size_t>(o.window) * o.window + kLanes;
     ck_.resize(max_candidates);
-    coff_.resize(max_candidates);
-    for (auto* v : {&csh_, &cf_, &ce_, &cn_}) v->resize(max_candidates);
-    // inside_ and guide_p_ in Y_a's padded layout, so that one index serves a candidate's tests
-    // and reads (coherence candidates lie up to P px outside the atlas: inside_ is 0 there).
-    inside_.assign(ya_.v.size(), 0);
-    guide_p_.assign(ya_.v.size(), 0.f);
+    coff_.resize(max_candidates, 0);
+    for (auto* v : {&csh_, &ce_, &cn_}) v->resize(max_candidates);
+    cgy_.resize(max_candidates, 0);
+    // stamp_ and gy_ in Y_a's padded layout, so that one index serves a candidate's test and
+    // reads; pixels outside radius - 0.5 (coherence candidates lie up to P px outside the atlas)
+    // keep the stamp kOutside, which no tick reaches, so that one test rejects them and repeats.
+    gy_.assign(ya_.v.size(), 0);
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) {
         const double dx = x - atlas.center.x, dy = y - atlas.center.y;
-        inside_[ya_.index(x, y)] = dx * dx + dy * dy <= max_r2_ ? 1 : 0;
-        guide_p_[ya_.index(x, y)] = guide_.at<float>(y, x);
+        if (dx * dx + dy * dy <= max_r2_) stamp_[ya_.index(x, y)] = 0;
+        const float pair[2] = {guide_.at<float>(y, x), ya_.at(x, y)};
+        std::memcpy(&gy_[ya_.index(x, y)], pair, sizeof pair);
       }
     }
     shift_fractions();
   }
 
-  void sweep(int pass) {
+  [[gnu::noinline]] void sweep(int pass) {
     const std::vector<Offset>& offs = pass == 0 ? causal_ : without_centre();
     rows_ = pass == 0 ? ph_ + 1 : o_.patch;  // the finished half has no rows below q
-    lane_sums_ = pick_lane_sums(rows_, chunks_);
+    kernels_ = pick_kernels(rows_, chunks_, true);
+    kernels_unshifted_ = pick_kernels(rows_, chunks_, false);  // for the pixels whose t_q is 0
     {
       const int L = chunks_ * kLanes;
       float wsum = 0;
       for (const Offset& of : offs) wsum += static_cast<float>(of.w);
-      lw_all_.assign(lt_.size(), 0.f);
+      lw_all_.assign(lw_.size(), 0.f);
       for (const Offset& of : offs) lw_all_[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w) * (1.f / wsum);
     }
     const int W = gb_.mask.cols, H = gb_.mask.rows, R = o_.feedback_radius;
+    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
     taps_.clear();
     for (const Offset& of : offs) {
       taps_.push_back({of.dx, of.dy, static_cast<float>(of.w), (of.dy + ph_) * chunks_ * kLanes + of.dx + ph_,
                        static_cast<std::ptrdiff_t>(of.dy) * W + of.dx,
-                       static_cast<std::ptrdiff_t>(of.dy) * (yo_.w + 2 * yo_.pad) + of.dx});
+                       static_cast<std::ptrdiff_t>(of.dy) * astride + of.dx});
+    }
+    tap_dmap_.clear();
+    tap_kstep_.clear();
+    for (const Tap& t : taps_) {
+      tap_dmap_.push_back(t.dmap);
+      tap_kstep_.push_back(t.kstep);
+    }
+    // The drawn_ spans that hold every offset of the sweep (pass 0: the rows above q and q's left;
+    // later: the whole patch, q included, drawn since pass 0): all drawn => every offset compared.
+    spans_.clear();
+    for (int dy = -ph_; dy <= (pass == 0 ? 0 : ph_); ++dy) {
+      const int len = pass == 0 && dy == 0 ? ph_ : o_.patch;
+      if (len == 0) continue;
+      Span s{static_cast<std::ptrdiff_t>(dy) * W - ph_, len, 0};
+      if (len <= 8) {
+        std::uint8_t ones[8] = {};
+        std::fill_n(ones, len, std::uint8_t{1});
+        std::memcpy(&s.ones, ones, 8);
+      }
+      spans_.push_back(s);
     }
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     if (feedback_) {
       colsum_.assign(W, 0.0);
-      colcnt_.assign(W, 0.0);
+      colcnt_.assign(W, 0);
       cp_.assign(W + 1, 0.0);
-      cc_.assign(W + 1, 0.0);
+      cc_.assign(W + 1, 0);
       rp_.assign(W + 1, 0.0);
-      rc_.assign(W + 1, 0.0);
+      rc_.assign(W + 1, 0);
     }
+    // The rows' loops run over each row's object columns only (rows_x_): the prefix sums are
+    // written where draw_object reads them, with the values the sums over whole rows take there
+    // (exactly +0 left of every column drawn so far, constant right of them).
+    int tlo = W, thi = -1;  // the columns drawn in rows < y: colsum_ and colcnt_ are 0 elsewhere
     for (int y = 0; y < H; ++y) {
       throw_if_cancelled();
+      const int rlo = rows_x_[y].first, rhi = rows_x_[y].second;
+      const int A = std::max(0, rlo - R), B = std::min(W, rhi + R + 1);  // the indices row y reads
       if (feedback_) {
         // colsum_ / colcnt_: drawn object luminance and count in rows y-R .. y-1, per column.
-        auto add_row = [&](int r, double sign) {
+        auto add_row = [&](int r, double sign, int step) {
           if (r < 0) return;
-          const auto* d = drawn_.ptr<std::uint8_t>(r);
-          for (int x = 0; x < W; ++x) {
+          const std::uint8_t* d = drawn_.data() + static_cast<std::size_t>(r) * W;
+          for (int x = rows_x_[r].first; x <= rows_x_[r].second; ++x) {
             if (d[x]) {
               colsum_[x] += sign * yo_.at(x, r);
-              colcnt_[x] += sign;
+              colcnt_[x] += step;
             }
           }
         };
-        add_row(y - 1, 1.0);
-        add_row(y - 1 - R, -1.0);
-        for (int x = 0; x < W; ++x) {
-          cp_[x + 1] = cp_[x] + colsum_[x];
-          cc_[x + 1] = cc_[x] + colcnt_[x];
+        add_row(y - 1, 1.0, 1);
+        add_row(y - 1 - R, -1.0, -1);
+        if (y > 0 && rows_x_[y - 1].first <= rows_x_[y - 1].second) {
+          tlo = std::min(tlo, rows_x_[y - 1].first);
+          thi = std::max(thi, rows_x_[y - 1].second);
+        }
+        if (rlo <= rhi) {
+          for (int i = A; i <= std::min(B, tlo); ++i) cp_[i] = 0.0, cc_[i] = 0;
+          if (tlo <= thi && B > tlo) {
+            const int e = std::min(B, thi + 1);
+            double sum = 0.0;  // cp_[tlo]: +0
+            int cnt = 0;
+            for (int x = tlo; x < e; ++x) {
+              sum = sum + colsum_[x];
+              cnt += colcnt_[x];
+              cp_[x + 1] = sum;
+              cc_[x + 1] = cnt;
+            }
+            for (int i = e + 1; i <= B; ++i) cp_[i] = sum, cc_[i] = cnt;
+          }
         }
       }
       const auto* m = gb_.mask.ptr<std::uint8_t>(y);
-      for (int x = 0; x < W; ++x) {
-        if (m[x]) draw_object(x, y);
-        if (feedback_) {
-          const bool d = m[x] != 0;
-          rp_[x + 1] = rp_[x] + (d ? yo_.at(x, y) : 0.0);
-          rc_[x + 1] = rc_[x] + (d ? 1.0 : 0.0);
+      if (feedback_) {
+        for (int i = A; i <= rlo; ++i) rp_[i] = 0.0, rc_[i] = 0;
+        double sum = 0.0;
+        int cnt = 0;
+        for (int x = rlo; x <= rhi; ++x) {
+          if (m[x]) {
+            draw_object(x, y);
+            sum = sum + static_cast<double>(yo_.at(x, y));
+            ++cnt;
+          }
+          rp_[x + 1] = sum;
+          rc_[x + 1] = cnt;
+        }
+      } else {
+        for (int x = rlo; x <= rhi; ++x) {
+          if (m[x]) draw_object(x, y);
         }
       }
     }
@@ -301,18 +521,17 @@ class Coherent {
 
   // The targeted search's silhouette pass: complete neighbourhood, window around the start; the
   // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k).
-  void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
+  [[gnu::noinline]] void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
     const int L = chunks_ * kLanes;
-    const LaneSumsFn sums = pick_lane_sums(o_.patch, chunks_);
+    const LaneSumsFn sums = pick_kernels(o_.patch, chunks_, false).sums;
     std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
     for (const Offset& of : full_) w[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w);
-    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
+    const std::ptrdiff_t astride = ya_.w + 2 * ph_, ostride = yo_.w + 2 * ph_;
     const std::ptrdiff_t a00 = &ya_.at(-ph_, -ph_) - ya_.v.data();
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
       const cv::Point c = clamp_centre(starts[i]);
-      for (const Offset& of : full_) lt_[(of.dy + ph_) * L + of.dx + ph_] = yo_.at(q.x + of.dx, q.y + of.dy);
       // The centre first, then the window row-major.
       int nk = 0;
       ck_[nk++] = c;
@@ -325,7 +544,8 @@ class Coherent {
         coff_[j] = a00 + ck_[j].y * astride + ck_[j].x;
         csh_[j] = 0.f;
       }
-      sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lt_.data(), w.data(), o_.patch, chunks_, cn_.data());
+      const Lanes lanes{&yo_.at(q.x - ph_, q.y - ph_), ostride, w.data(), o_.patch, chunks_};
+      sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lanes, cn_.data());
       int b = 0;
       for (int j = 1; j < nk; ++j) {
         if (cn_[j] < cn_[b]) b = j;
@@ -374,6 +594,7 @@ class Coherent {
     }
     if (any) shift_ = std::move(t);
   }
+  static constexpr std::uint32_t kOutside = 0xffffffffu;  // stamp_ of Y_a pixels no object pixel copies
 
   const std::vector<Offset>& without_centre() {
     if (others_.empty()) {
@@ -401,122 +622,148 @@ class Coherent {
     yo_.at(x, y) = luminance(p);
   }
 
+  // Every span of the sweep drawn at q (interior q only: the spans stay inside the image).
+  bool all_drawn(const std::uint8_t* dq) const {
+    for (const Span& s : spans_) {
+      const std::uint8_t* p = dq + s.off;
+      if (s.len <= 8) {  // drawn_ holds 0 or 1 (and kLanes bytes of slack at its end)
+        std::uint64_t v;
+        std::memcpy(&v, p, 8);
+        if ((v & s.ones) != s.ones) return false;
+      } else {
+        for (int i = 0; i < s.len; ++i) {
+          if (!p[i]) return false;
+        }
+      }
+    }
+    return true;
+  }
+
   void draw_object(int x, int y) {
     const cv::Vec3f nq = gb_.normals.at<cv::Vec3f>(y, x);
     const cv::Point2d cq(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);  // normal_to_pixel
     const Bilinear at_cq(guide_.cols, guide_.rows, cq);
     const float tq = at_cq.of(guide_);
-    // The compared neighbours: as lanes (lt_, lw_: row dy + P, lane dx + P) for the sums, and as a
-    // list in `offs` order (decreasing weight) for the coherence candidates.
-    // Lanes of offsets not compared keep weight 0 and a stale (finite) value in lt_.
-    const int L = chunks_ * kLanes, nl = rows_ * L, W = gb_.mask.cols, H = gb_.mask.rows;
+    // The compared neighbours: as a list in `offs` order (decreasing weight) for the coherence
+    // candidates, and their weights as lanes (lw_: row dy + P, lane dx + P; offsets not compared
+    // weigh 0) for the sums, which read Y_o in place. Inside the object every offset is compared
+    // (all_, lw_all_); the test per offset runs only where a span is not drawn.
+    const int W = gb_.mask.cols, H = gb_.mask.rows, T = static_cast<int>(taps_.size());
     const std::size_t qi = static_cast<std::size_t>(y) * W + x;
-    const float* yq = &yo_.at(x, y);
-    const std::uint8_t* dq = drawn_.ptr<std::uint8_t>() + qi;
+    const std::uint8_t* dq = drawn_.data() + qi;
     const bool interior = x >= ph_ && y >= ph_ && x + ph_ < W && y + ph_ < H;
-    std::size_t n = 0;
-    for (std::size_t j = 0; j < taps_.size(); ++j) {
-      const Tap& t = taps_[j];
-      if (!interior) {
-        const int nx = x + t.dx, ny = y + t.dy;
-        if (nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
-      }
-      if (!dq[t.dmap]) continue;
-      nb_[n++] = static_cast<int>(j);
-      lt_[t.lane] = yq[t.dyo];
-    }
-    // Inside the object every offset is compared and the weights are the sweep's (lw_all_).
+    const Tap* taps = taps_.data();
+    const int* nb = all_.data();
+    int n = T;
     const float* lw = lw_all_.data();
-    if (n != taps_.size()) {
-      std::fill_n(lw_.begin(), nl, 0.f);
-      float wsum = 0;
-      for (std::size_t i = 0; i < n; ++i) wsum += taps_[nb_[i]].w;
-      const float inv = wsum > 0 ? 1.f / wsum : 0.f;
-      for (std::size_t i = 0; i < n; ++i) lw_[taps_[nb_[i]].lane] = taps_[nb_[i]].w * inv;
-      lw = lw_.data();
+    if (!interior || !all_drawn(dq)) {
+      int* nbw = nb_.data();
+      n = 0;
+      for (int j = 0; j < T; ++j) {
+        const Tap& t = taps[j];
+        if (!interior) {
+          const int nx = x + t.dx, ny = y + t.dy;
+          if (nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
+        }
+        if (!dq[t.dmap]) continue;
+        nbw[n++] = j;
+      }
+      nb = nbw;
+      if (n != T) {
+        const int nl = rows_ * chunks_ * kLanes;
+        std::fill_n(lw_.begin(), nl, 0.f);
+        float wsum = 0;
+        for (int i = 0; i < n; ++i) wsum += taps[nb[i]].w;
+        const float inv = wsum > 0 ? 1.f / wsum : 0.f;
+        for (int i = 0; i < n; ++i) lw_[taps[nb[i]].lane] = taps[nb[i]].w * inv;
+        lw = lw_.data();
+      }
     }
-    if (++tick_ == 0) {  // 2^32 pixels drawn (100 MP x 43 passes): start the stamps again
-      std::fill(stamp_.begin(), stamp_.end(), 0u);
+    if (++tick_ == kOutside) {  // 2^32 - 1 pixels drawn (100 MP x 43 passes): start the stamps again
+      for (std::uint32_t& s : stamp_) s = s == kOutside ? kOutside : 0u;
       tick_ = 1;
     }
-    const float ts = shift_.empty() ? static_cast<float>(o_.tone_shift) : shift_[qi];
-    const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
-    const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
     // Tone feedback: the finished output's mean over the box (2R+1 wide, R rows above, the row's
     // left part) with the candidate added, against the tone guide at q: fb * ((A + Y_a(k)) inv)^2.
     float fb = 0.f, fa = 0.f, finv = 0.f;
     if (feedback_) {
-      const int R = o_.feedback_radius, W = gb_.mask.cols;
+      const int R = o_.feedback_radius;
       const int x0 = std::max(0, x - R), x1 = std::min(W - 1, x + R);
       const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
-      const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];
+      const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];  // counts: exact in int
       fb = static_cast<float>(o_.tone_feedback);
       fa = static_cast<float>(S - static_cast<double>(at_cq.of(fguide_)) * (N + 1.0));
       finv = static_cast<float>(1.0 / (N + 1.0));
     }
-    // The candidates in order (first occurrence, inside the disc), each with T(k), its shift and
-    // factor; then N(k) for all of them in one call of the lane sums.
-    // Locals for what the candidate loop reads and writes (the stores through ck_ and stamp_ would
-    // otherwise make the compiler reload the members after each one).
-    int nk = 0;
+    // The candidates in order (first occurrence, inside the disc) as Y_a indices: the coherence
+    // candidates first (nc of them), then the window. Locals for what the loops read and write (the
+    // stores through the members would otherwise make the compiler reload them after each one).
     const std::ptrdiff_t astride = ya_.w + 2 * ph_;
     const std::ptrdiff_t pad = static_cast<std::ptrdiff_t>(ph_) * astride + ph_;  // Y_a index of (0, 0)
-    const std::uint8_t* inside = inside_.data();
     std::uint32_t* stamp = stamp_.data();
     const std::uint32_t tick = tick_;
-    const float *guide = guide_p_.data(), *ya = ya_.v.data();
-    cv::Point* ck = ck_.data();
-    std::ptrdiff_t* coff = coff_.data();
-    float *csh = csh_.data(), *cfs = cf_.data(), *ce = ce_.data();
-    auto add = [&](int kx, int ky, float factor) {  // kx, ky within P px of the atlas
-      const std::ptrdiff_t ki = ky * astride + kx + pad;
-      if (!inside[ki] || stamp[ki] == tick) return;
-      stamp[ki] = tick;
-      const float g = guide[ki] - tq;
-      const float px = static_cast<float>(kx) - cqx, py = static_cast<float>(ky) - cqy;
-      const float sh = -ts * g;  // the copied luminance's shift toward q's tone
-      const float f = (fa + ya[ki] + sh) * finv;
-      ck[nk] = {kx, ky};
-      coff[nk] = ki - pad;
-      csh[nk] = sh;
-      cfs[nk] = factor;
-      ce[nk] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
-      ++nk;
+    std::ptrdiff_t* ck = coff_.data();
+    const std::uint64_t* gy = gy_.data();
+    std::uint64_t* cgy = cgy_.data();
+    int nk = 0;
+    auto add = [&](std::ptrdiff_t ki) {  // ki within P px of the atlas
+      // Kept unless outside the disc (kOutside) or taken already; without a branch (unpredictable).
+      const std::uint32_t st = stamp[ki];
+      stamp[ki] = std::max(st, tick);
+      ck[nk] = ki;
+      cgy[nk] = gy[ki];
+      nk += st < tick ? 1 : 0;
     };
-    const float cf = static_cast<float>(o_.coherence_factor);
     if (o_.coherence) {
-      const cv::Vec2i* sq = res_.source.ptr<cv::Vec2i>() + qi;
-      for (std::size_t i = 0; i < n; ++i) {
-        const Tap& t = taps_[nb_[i]];
-        const cv::Vec2i src = sq[t.dmap];
-        add(src[0] - t.dx, src[1] - t.dy, cf);
+      const std::uint32_t* sq = sk_.data() + qi;
+      const std::ptrdiff_t *dmap = tap_dmap_.data(), *kstep = tap_kstep_.data();
+      if (n == T) {  // every tap
+        for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(sq[dmap[j]]) - kstep[j]);  // source(q + o) - o
+      } else {
+        for (int i = 0; i < n; ++i) add(static_cast<std::ptrdiff_t>(sq[dmap[nb[i]]]) - kstep[nb[i]]);
       }
     }
+    const int nc = nk;
     const cv::Point c = clamp_centre(cq);
     const int wh = wh_;
-    for (int dy = -wh; dy <= wh; ++dy) {
-      for (int dx = -wh; dx <= wh; ++dx) add(c.x + dx, c.y + dy, 1.f);
+    const std::ptrdiff_t c0 = (c.y - wh) * astride + (c.x - wh) + pad;
+    for (int dy = 0; dy <= 2 * wh; ++dy) {
+      for (int dx = 0; dx <= 2 * wh; ++dx) add(c0 + dy * astride + dx);
     }
-    float* cn = cn_.data();
-    lane_sums_(ya, astride, coff, csh, nk, lt_.data(), lw, rows_, chunks_, cn);
-    // E(k) < best / f, with best / f kept for the two factors there are (1 and coherence_factor)
-    // so that the division runs only when best changes.
-    float best = std::numeric_limits<float>::infinity(), lim1 = best, limc = best;
-    cv::Point b(-1, -1);
-    float bshift = 0.f;
-    for (int i = 0; i < nk; ++i) {
-      const float e = ce[i] + cn[i];
-      if (e < (cfs[i] == 1.f ? lim1 : limc)) {
-        best = e * cfs[i];
-        lim1 = best;
-        limc = best / cf;
-        b = ck[i];
-        bshift = csh[i];
+    // T(k) of each candidate and its shift.
+    const float ts = shift_.empty() ? static_cast<float>(o_.tone_shift) : shift_[qi];
+    const Kernels& kn = ts != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
+    const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
+    const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
+    const float* ya = ya_.v.data();
+    const float* cp = reinterpret_cast<const float*>(cgy);  // (G_a(k), Y_a(k)) of candidate i at 2i
+    float *csh = csh_.data(), *ce = ce_.data();
+    if (pw == 0.f) {
+      kn.tone(Tone{tq, ts, tw, fb, fa, finv}, cp, nk, ce, csh);
+    } else {
+      for (int i = 0; i < nk; ++i) {
+        const std::ptrdiff_t ki = ck[i];
+        const float g = cp[2 * i] - tq;
+        const float sh = -ts * g;  // the copied luminance's shift toward q's tone
+        const float f = (fa + cp[2 * i + 1] + sh) * finv;
+        const float px = static_cast<float>(ki % astride - ph_) - cqx, py = static_cast<float>(ki / astride - ph_) - cqy;
+        ce[i] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
+        csh[i] = sh;
       }
     }
-    if (b.x < 0) b = c;  // every candidate outside the disc (tiny atlases): the targeted centre
-    put(x, y, b, bshift);
-    drawn_.at<std::uint8_t>(y, x) = 1;
+    const float cf = static_cast<float>(o_.coherence_factor);
+    const Pick pk{ya, astride, pad, ck, csh, ce, nk, nc, cf, cn_.data()};
+    const float* yq = &yo_.at(x, y);
+    const Lanes lanes{yq - ph_ * (yo_.w + 2 * ph_) - ph_, yo_.w + 2 * ph_, lw, rows_, chunks_};
+    const int b = kn.pick(pk, lanes);
+    // The winner's Y_a index goes to sk_ and, without a shift, its Y_a to Y_o, so that the next
+    // pixels' reads do not wait for the division that finds its atlas pixel.
+    const std::ptrdiff_t ki = b < 0 ? c.y * astride + c.x + pad : ck[b];  // b < 0: every candidate outside
+    const float shift = b < 0 ? 0.f : csh[b];                               // the disc (tiny atlases): c
+    sk_[qi] = static_cast<std::uint32_t>(ki);
+    put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, shift);
+    if (shift == 0.f) yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote
+    drawn_[qi] = 1;
   }
 
   const StyleAtlas& atlas_;
@@ -526,34 +773,46 @@ class Coherent {
   int ph_, wh_;
   Padded ya_, yo_;
   cv::Mat guide_, fguide_;
-  std::vector<std::uint32_t> stamp_;  // the pixel (tick) that last took each atlas pixel as a candidate
+  // In Y_a's padded layout: the pixel (tick) that last took each atlas pixel as a candidate, or
+  // kOutside beyond radius - 0.5 of the disc centre.
+  std::vector<std::uint32_t> stamp_;
   std::uint32_t tick_ = 0;
-  cv::Mat drawn_;
+  std::vector<std::uint8_t> drawn_;  // W x H, 1 once drawn, and kLanes bytes of slack
+  std::vector<std::uint32_t> sk_;    // W x H: Y_a index of source(q), for the object pixels drawn
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
   // The sweep's offsets in `offs` order, with their lane and their steps in the output maps.
   struct Tap {
     int dx, dy;
-    float w;             // float(w(o))
-    int lane;            // (dy + P) * lanes per row + dx + P
-    std::ptrdiff_t dmap; // dy * W + dx: drawn_ and res_.source (continuous W x H)
-    std::ptrdiff_t dyo;  // the same step in yo_
+    float w;               // float(w(o))
+    int lane;              // (dy + P) * lanes per row + dx + P
+    std::ptrdiff_t dmap;   // dy * W + dx: drawn_ and sk_ (W x H)
+    std::ptrdiff_t kstep;  // dy * (Y_a's stride) + dx: Y_a index of source(q + o) - o = sk_[q + o] - kstep
+  };
+  struct Span {
+    std::ptrdiff_t off;  // from q in drawn_
+    int len;
+    std::uint64_t ones;  // len <= 8: bytes 1 over the span, as read from memory
   };
   std::vector<Offset> full_, causal_, others_;
   std::vector<Tap> taps_;
-  std::vector<int> nb_;  // the compared taps of the current pixel
-  LaneSumsFn lane_sums_ = nullptr;  // for the current sweep's rows and chunks
+  std::vector<std::ptrdiff_t> tap_dmap_, tap_kstep_;  // the taps' dmap and kstep, contiguous
+  std::vector<Span> spans_;
+  std::vector<int> nb_, all_;      // the compared taps of the current pixel; 0, 1, ... (all compared)
+  Kernels kernels_{}, kernels_unshifted_{};  // for the current sweep's rows and chunks, with and without shifts
   int rows_ = 0, chunks_ = 0;      // the lanes of the current sweep: patch rows, 8-lane chunks per row
-  std::vector<float> lt_, lw_;     // the compared neighbourhood Y_o(q + o) and w'(o), as lanes
+  std::vector<float> lw_;          // w'(o) of the compared neighbourhood, as lanes
   std::vector<float> lw_all_;      // w'(o) when every offset of the sweep is compared
-  std::vector<cv::Point> ck_;      // the candidates of one pixel: atlas pixel,
-  std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P),
-  std::vector<float> csh_, cf_, ce_, cn_;  // shift, factor, T(k), N(k)
-  std::vector<std::uint8_t> inside_;  // in Y_a's padded layout: 1 within radius - 0.5 of the centre
-  std::vector<float> guide_p_;         // G_a in Y_a's padded layout
-  std::vector<float> shift_;           // t_q per output pixel (W x H), empty when it is tone_shift everywhere
+  std::vector<cv::Point> ck_;      // the silhouette's candidates: atlas pixel,
+  std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P) (object candidates: of k),
+  std::vector<float> csh_, ce_, cn_;  // shift, T(k), N(k)
+  std::vector<std::uint64_t> gy_;     // (G_a, Y_a) float pairs in Y_a's padded layout (0 beyond the atlas)
+  std::vector<std::uint64_t> cgy_;    // those of the candidates
+  std::vector<float> shift_;         // t_q per output pixel (W x H), empty when it is tone_shift everywhere
   bool feedback_ = false;
-  std::vector<double> colsum_, colcnt_, cp_, cc_, rp_, rc_;
+  std::vector<double> colsum_, cp_, rp_;  // drawn luminance: per column, prefix over the columns, over row y
+  std::vector<int> colcnt_, cc_, rc_;     // the same counts
+  std::vector<std::pair<int, int>> rows_x_;  // per row: first and last object column (first > last: none)
 };
 
 }  // namespace
