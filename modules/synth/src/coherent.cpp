@@ -21,8 +21,9 @@
 //    + tone_feedback * F(k)^2 (F below), summed in that order. N(k) = sum_o w'(o) (Y_a(k + o) + s
 //    - Y_o(q + o))^2 over the compared offsets, w'(o) = float(w(o)) * (1 / W) with W the float sum
 //    of the compared float(w(o)) in decreasing weight, then row-major, order; s the tone shift
-//    (below). N is summed in 8 lanes, as the AVX2 code does: the patch row dy = -P..P is laid out in lanes dx = -P..P (P the
-//    half size), padded with zero weights to a multiple of 8; lane l accumulates
+//    (below). N is summed in 8 lanes, as the AVX2 code does: the patch row dy = -P..P is laid
+//    out in lanes dx = -P..P (P the half size), padded with zero weights to a multiple of 8; lane l
+//    accumulates
 //    acc_l += w' * (d * d) over the rows top to bottom, then the row's 8-lane chunks left to right;
 //    then N = ((acc_0 + acc_4) + (acc_2 + acc_6)) + ((acc_1 + acc_5) + (acc_3 + acc_7)).
 //    w as in the targeted search; Y_a beyond the atlas edge is the paper's luminance. The first
