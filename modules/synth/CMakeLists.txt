@@ -14,6 +14,8 @@ endif()
 ss_add_test(synth
   SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp test/speed_test.cpp test/coherent_test.cpp
   DEPS ss::synth)
+# The reference sweeps in the tests are compared byte for byte with the library: the same rule.
+target_compile_options(synth_test PRIVATE -ffp-contract=off)
 
 if(TARGET ss_procedural AND TARGET ss_metrics)
   ss_add_test(synth NAME synth_beyond_test SOURCES test/beyond_test.cpp DEPS ss::synth ss::procedural ss::metrics)

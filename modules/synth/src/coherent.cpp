@@ -32,8 +32,10 @@
 //    each channel of the copied colour (rounded, saturated). t_q = tone_shift + (1 - tone_shift) *
 //    clamp((v_q - shift_speed) / shift_speed_span, 0, 1) in double, then float (t_q = tone_shift
 //    when shift_speed is 0), v_q the speed of c_q: the larger singular value of the 2x2 Jacobian
-//    d c_q / d(x, y), each column a central difference of c_q over the two neighbours along x (y)
-//    when both are object pixels, a one-sided difference when one is, 0 when neither, in double.
+//    J = [j_x j_y] = d c_q / d(x, y), in double: each column the difference of k (n_x, -n_y),
+//    k = inset * radius, central (halved) over the two neighbours along x (y) when both are object
+//    pixels, one-sided when one is, 0 when neither; F = (j_x0^2 + j_x1^2) + (j_y0^2 + j_y1^2),
+//    v = sqrt((F + sqrt(max(0, F^2 - 4 det(J)^2))) / 2).
 //    Where the target sweeps the atlas faster than a copied chunk does (1 atlas px per px, as on
 //    small or bumpy features), a chunk would carry the tone of a different normal: the shift gives
 //    it q's tone.
@@ -351,11 +353,8 @@ class Coherent {
         guide_(tone_guide(atlas, o.tone_sigma)),
         fguide_(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : guide_),
         stamp_(ya_.v.size(), kOutside),
-        drawn_(static_cast<std::size_t>(gb.size().area()) + kLanes, 0),
-        sk_(static_cast<std::size_t>(gb.size().area()), 0) {
-    // sk_ holds Y_a indices in 32 bits: Y_a (the atlas padded by P) stays below 2^32 pixels.
-    check_arg(ya_.v.size() < (std::size_t{1} << 32), "atlas size", static_cast<double>(ya_.v.size()),
-              "fewer than 2^32 pixels");
+        drawn_(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0),
+        sk_(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows, 0) {
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
     }
@@ -391,17 +390,17 @@ class Coherent {
     ck_.resize(max_candidates);
     coff_.resize(max_candidates, 0);
     for (auto* v : {&csh_, &ce_, &cn_}) v->resize(max_candidates);
-    cgy_.resize(max_candidates, 0);
+    cgy_.resize(2 * max_candidates, 0.f);
     // stamp_ and gy_ in Y_a's padded layout, so that one index serves a candidate's test and
     // reads; pixels outside radius - 0.5 (coherence candidates lie up to P px outside the atlas)
     // keep the stamp kOutside, which no tick reaches, so that one test rejects them and repeats.
-    gy_.assign(ya_.v.size(), 0);
+    gy_.assign(2 * ya_.v.size(), 0.f);
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) {
         const double dx = x - atlas.center.x, dy = y - atlas.center.y;
         if (dx * dx + dy * dy <= max_r2_) stamp_[ya_.index(x, y)] = 0;
         const float pair[2] = {guide_.at<float>(y, x), ya_.at(x, y)};
-        std::memcpy(&gy_[ya_.index(x, y)], pair, sizeof pair);
+        std::memcpy(&gy_[2 * ya_.index(x, y)], pair, sizeof pair);
       }
     }
     shift_fractions();
@@ -704,15 +703,15 @@ class Coherent {
     std::uint32_t* stamp = stamp_.data();
     const std::uint32_t tick = tick_;
     std::ptrdiff_t* ck = coff_.data();
-    const std::uint64_t* gy = gy_.data();
-    std::uint64_t* cgy = cgy_.data();
+    const float* gy = gy_.data();
+    float* cgy = cgy_.data();
     int nk = 0;
     auto add = [&](std::ptrdiff_t ki) {  // ki within P px of the atlas
       // Kept unless outside the disc (kOutside) or taken already; without a branch (unpredictable).
       const std::uint32_t st = stamp[ki];
       stamp[ki] = std::max(st, tick);
       ck[nk] = ki;
-      cgy[nk] = gy[ki];
+      std::memcpy(cgy + 2 * nk, gy + 2 * ki, 2 * sizeof(float));  // one 64-bit move
       nk += st < tick ? 1 : 0;
     };
     if (o_.coherence) {
@@ -737,7 +736,7 @@ class Coherent {
     const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
     const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
     const float* ya = ya_.v.data();
-    const float* cp = reinterpret_cast<const float*>(cgy);  // (G_a(k), Y_a(k)) of candidate i at 2i
+    const float* cp = cgy;  // (G_a(k), Y_a(k)) of candidate i at 2i
     float *csh = csh_.data(), *ce = ce_.data();
     if (pw == 0.f) {
       kn.tone(Tone{tq, ts, tw, fb, fa, finv}, cp, nk, ce, csh);
@@ -807,8 +806,8 @@ class Coherent {
   std::vector<cv::Point> ck_;      // the silhouette's candidates: atlas pixel,
   std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P) (object candidates: of k),
   std::vector<float> csh_, ce_, cn_;  // shift, T(k), N(k)
-  std::vector<std::uint64_t> gy_;     // (G_a, Y_a) float pairs in Y_a's padded layout (0 beyond the atlas)
-  std::vector<std::uint64_t> cgy_;    // those of the candidates
+  std::vector<float> gy_;     // (G_a, Y_a) pairs in Y_a's padded layout (0 beyond the atlas)
+  std::vector<float> cgy_;    // those of the candidates
   std::vector<float> shift_;         // t_q per output pixel (W x H), empty when it is tone_shift everywhere
   bool feedback_ = false;
   std::vector<double> colsum_, cp_, rp_;  // drawn luminance: per column, prefix over the columns, over row y
@@ -820,6 +819,11 @@ class Coherent {
 
 Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o) {
   const auto t_init = Clock::now();
+  // The sweep keeps sources as Y_a indices in 32 bits: refuse before anything is allocated.
+  const std::size_t ph = static_cast<std::size_t>(o.patch / 2);
+  const std::size_t padded = (atlas.rgb.cols + 2 * ph) * (atlas.rgb.rows + 2 * ph) + kLanes;  // Padded's size
+  check_arg(padded < (std::size_t{1} << 32), "atlas size", static_cast<double>(padded),
+            "fewer than 2^32 pixels padded by patch / 2");
   GBuffer gb_local;
   const GBuffer* gbp = &gb_in;
   if (o.silhouette && (gb_in.nearest.empty() || gb_in.band != o.band)) {

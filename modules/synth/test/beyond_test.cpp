@@ -76,7 +76,9 @@ TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
   EXPECT_LE(o.seam_coherent, o.seam_paper);
 }
 
-// A torus smaller than the atlas sphere (beyond_eval --shape torus --size 160): its normals sweep
+// A torus smaller than the atlas sphere (as beyond_eval --shape torus --size 160, but the atlas's
+// margin is 8 px here, 16 there, so the figures differ a little: grain 4.72 / 1.18 here, 4.71 /
+// 1.14 there): its normals sweep
 // the atlas 1.5 to 5 atlas px per px, faster than a copied chunk, so without the tone shift
 // (shift_speed) the chunks carry other normals' tones (grain 4.7x the lit sphere's tone error).
 sp::TargetOptions small_torus() {

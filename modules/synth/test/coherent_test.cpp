@@ -62,7 +62,7 @@ cv::Mat shift_fraction(const StyleAtlas& A, const GBuffer& gb, const Options& o)
                            : 0.0;
         }
       }
-      const double f = J[0][0] * J[0][0] + J[1][0] * J[1][0] + J[0][1] * J[0][1] + J[1][1] * J[1][1];
+      const double f = (J[0][0] * J[0][0] + J[1][0] * J[1][0]) + (J[0][1] * J[0][1] + J[1][1] * J[1][1]);
       const double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
       const double v = std::sqrt(0.5 * (f + std::sqrt(std::max(0.0, f * f - 4 * det * det))));
       const double r = std::clamp((v - o.shift_speed) / o.shift_speed_span, 0.0, 1.0);
@@ -205,9 +205,14 @@ StyleAtlas noisy_atlas(std::uint64_t seed, int r) {
   });
 }
 
-void expect_same(const Options& o, std::uint64_t seed, const std::string& what) {
+// The ellipsoid fixture (inside the image) or one cut by the image's left and bottom edges.
+GBuffer fixture(bool clipped) {
+  return clipped ? ellipsoid(30, 26, 2.0, 24.5, 17.5, 14.0, 12.0) : ellipsoid(42, 36, 20.5, 17.0, 17.5, 14.0, 12.0);
+}
+
+void expect_same(const Options& o, std::uint64_t seed, const std::string& what, bool clipped = false) {
   const StyleAtlas A = noisy_atlas(seed, 20);
-  const GBuffer gb = ellipsoid(42, 36, 20.5, 17.0, 17.5, 14.0, 12.0);
+  const GBuffer gb = fixture(clipped);
   const Sweep ref = reference(A, gb, o);
   for (const char* simd : {"avx2", "scalar"}) {
     ScopedEnv env("SS_SYNTH_SIMD", simd);
@@ -284,7 +289,7 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   o.tone_shift = 0.3;
   expect_same(o, 11, "shift speed off");
   o = base();
-  o.shift_speed = 1.0;  // most of the ellipsoid ramps (its c_q moves 1.1 to 1.4 px per px inside)
+  o.shift_speed = 1.0;  // the ellipsoid's c_q moves 1.19 (centre) to 2.1 atlas px per px
   o.shift_speed_span = 0.5;
   o.tone_shift = 0.2;
   expect_same(o, 12, "shift speed 1 + 0.5");
@@ -316,10 +321,54 @@ TEST(Coherent, ShiftSpeedActsOnlyWhereTheAtlasMovesFast) {
   const cv::Mat ts = shift_fraction(A, small, on);
   cv::minMaxLoc(ts, &lo, &hi, nullptr, nullptr, small.mask);
   EXPECT_GT(hi, 0.5);                     // the rim, where n_z -> 0
-  EXPECT_EQ(ts.at<float>(17, 20), 0.f);   // the middle moves 19.4 / 14 = 1.4 atlas px per px
+  EXPECT_EQ(ts.at<float>(17, 20), 0.f);   // the middle moves 19.4 * 12 / 14^2 = 1.19 atlas px per px
   cv::Mat diff;
   cv::compare(synthesize(A, small, on).source.reshape(1), synthesize(A, small, off).source.reshape(1), diff, cv::CMP_NE);
   EXPECT_GT(cv::countNonZero(diff), 10);
+}
+
+TEST(Coherent, TheImageBorderMatchesTheDefinition) {
+  // Object pixels on the image's edges: taps beyond the image, one-sided speed differences there.
+  for (int patch : {1, 3, 5, 7}) {
+    Options o = base();
+    o.patch = patch;
+    expect_same(o, 14, "clipped, patch " + std::to_string(patch), true);
+  }
+  Options o = base();
+  o.passes = 2;
+  o.tone_shift = 0.3;
+  o.shift_speed = 1.0;
+  o.shift_speed_span = 0.5;
+  expect_same(o, 15, "clipped, two passes, shift", true);
+}
+
+TEST(Coherent, ShiftSpeedIsTheJacobiansLargerSingularValue) {
+  // Independent of the reference's formula: at the ellipsoid's centre, n = (X / a, Y / b, 1 / c)
+  // normalised, so c_q moves k c / a^2 and k c / b^2 atlas px per px along x and y (k = 0.97 * 20
+  // = 19.4): v = 19.4 * 12 / 14^2 = 1.188. With shift_speed 1 and span 1, t = 0.188 there.
+  const StyleAtlas A = noisy_atlas(16, 20);
+  const GBuffer gb = fixture(false);
+  Options o = base();
+  o.shift_speed = 1.0;
+  o.shift_speed_span = 1.0;
+  const double k = o.inset * A.radius, v = k * 12.0 / (14.0 * 14.0);
+  EXPECT_NEAR(shift_fraction(A, gb, o).at<float>(17, 20), v - 1.0, 2e-3);  // the pixel centre is 0.5 px off
+  // Away from the centre, against cv::SVD of the same central differences.
+  for (const cv::Point q : {cv::Point(28, 12), cv::Point(12, 22), cv::Point(31, 25)}) {
+    ASSERT_TRUE(gb.mask.at<uchar>(q) && gb.mask.at<uchar>(q + cv::Point(1, 1)) && gb.mask.at<uchar>(q - cv::Point(1, 1)));
+    auto c = [&](cv::Point p) {
+      const cv::Vec3f n = gb.normals.at<cv::Vec3f>(p);
+      return cv::Vec2d(k * n[0], -k * n[1]);
+    };
+    const cv::Vec2d jx = 0.5 * (c(q + cv::Point(1, 0)) - c(q - cv::Point(1, 0)));
+    const cv::Vec2d jy = 0.5 * (c(q + cv::Point(0, 1)) - c(q - cv::Point(0, 1)));
+    const cv::Matx22d J(jx[0], jy[0], jx[1], jy[1]);
+    cv::Mat w;
+    cv::SVD::compute(cv::Mat(J), w, cv::SVD::NO_UV);
+    const double expect = std::clamp(w.at<double>(0) - 1.0, 0.0, 1.0);
+    EXPECT_NEAR(shift_fraction(A, gb, o).at<float>(q), expect, 1e-5) << q;
+  }
+  EXPECT_EQ(cv::norm(synthesize(A, gb, o).rgb, reference(A, gb, o).rgb, cv::NORM_INF), 0.0);  // the library's t_q
 }
 
 TEST(Coherent, ReferenceSeesABrokenTerm) {

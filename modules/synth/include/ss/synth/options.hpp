@@ -60,7 +60,7 @@ struct Options {
   double shift_speed = 1.5;      // where c_q moves faster than this (atlas px per output px, the larger
                                  // singular value of d c_q / d(x, y)), the tone shift rises from
                                  // tone_shift to 1 over `shift_speed_span`; 0 = off (synth README)
-  double shift_speed_span = 1.0;
+  double shift_speed_span = 1.0; // atlas px per px over which that shift rises to 1 (> 0)
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
