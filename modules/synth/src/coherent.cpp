@@ -187,7 +187,8 @@ void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_
 // E * f, with best / f kept for the two factors (only best / cf is read among the coherence
 // candidates, only best after them). N(k) >= 0 and float addition is monotonic, so T(k) + N(k) >=
 // T(k): a candidate with T(k) >= best / f cannot replace the best and its lane sums are skipped
-// (exact). SHIFT = false when every shift is +-0 (tone_shift 0): Y_a + s = Y_a, the add is skipped.
+// (exact). SHIFT = false when every shift is +-0 (the pixel's t_q is 0): Y_a + s = Y_a, the add is
+// skipped.
 // Returns the winner's index, or -1 when there is no candidate.
 struct Pick {
   const float* a;
@@ -273,7 +274,7 @@ __attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
 #endif
 
 // T(k) and the shift s of candidates 0 .. n-1 with position_weight 0 (pw |k - c_q|^2 = +0 then,
-// which adds nothing), gy = their (G_a(k), Y_a(k)) pairs: g = G_a(k) - G_a(c_q), s = -tone_shift g,
+// which adds nothing), gy = their (G_a(k), Y_a(k)) pairs: g = G_a(k) - G_a(c_q), s = -t_q g,
 // f = (fa + Y_a(k) + s) finv, T = tone_weight g g + fb f f, in that order. The AVX2 kernel fills
 // whole 8-lane blocks: gy, ce and sh have room for n rounded up to 8 (finite values past n).
 struct Tone {
@@ -575,26 +576,24 @@ class Coherent {
       if (m) return c(x, y) - c(x - dx, y - dy);
       return cv::Vec2d(0, 0);
     };
-    std::vector<float> t(static_cast<std::size_t>(W) * H, static_cast<float>(t0));
-    bool any = false;
+    const double slow2 = o_.shift_speed * o_.shift_speed * (1.0 - 1e-9);  // below shift_speed^2, safely
     for (int y = 0; y < H; ++y) {
       const auto* m = gb_.mask.ptr<std::uint8_t>(y);
-      for (int x = 0; x < W; ++x) {
+      for (int x = rows_x_[y].first; x <= rows_x_[y].second; ++x) {
         if (!m[x]) continue;
         const cv::Vec2d jx = diff(x, y, 1, 0), jy = diff(x, y, 0, 1);
         // The larger singular value of [jx jy]: sqrt((F + sqrt(F^2 - 4 det^2)) / 2), F = |J|^2.
         const double f = jx.dot(jx) + jy.dot(jy), det = jx[0] * jy[1] - jy[0] * jx[1];
+        if (f < slow2) continue;  // v^2 <= F < shift_speed^2: r = 0 (the square roots skipped)
         const double v = std::sqrt(0.5 * (f + std::sqrt(std::max(0.0, f * f - 4.0 * det * det))));
         const double r = std::clamp((v - o_.shift_speed) / o_.shift_speed_span, 0.0, 1.0);
         if (r > 0) {
-          t[static_cast<std::size_t>(y) * W + x] = static_cast<float>(t0 + (1.0 - t0) * r);
-          any = true;
+          if (shift_.empty()) shift_.assign(static_cast<std::size_t>(W) * H, static_cast<float>(t0));
+          shift_[static_cast<std::size_t>(y) * W + x] = static_cast<float>(t0 + (1.0 - t0) * r);
         }
       }
     }
-    if (any) shift_ = std::move(t);
   }
-  static constexpr std::uint32_t kOutside = 0xffffffffu;  // stamp_ of Y_a pixels no object pixel copies
 
   const std::vector<Offset>& without_centre() {
     if (others_.empty()) {
@@ -775,6 +774,7 @@ class Coherent {
   cv::Mat guide_, fguide_;
   // In Y_a's padded layout: the pixel (tick) that last took each atlas pixel as a candidate, or
   // kOutside beyond radius - 0.5 of the disc centre.
+  static constexpr std::uint32_t kOutside = 0xffffffffu;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t tick_ = 0;
   std::vector<std::uint8_t> drawn_;  // W x H, 1 once drawn, and kLanes bytes of slack
