@@ -146,6 +146,11 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
       ->capture_default_str();
   app.add_option("--feedback_sigma", o.feedback_sigma, "coherent: blur of the tone it is held to, atlas px")
       ->capture_default_str();
+  app.add_option("--tone_inset", o.tone_inset, "coherent: normal-to-atlas scale at which the tone is read, (0, 1]")
+      ->capture_default_str();
+  app.add_option("--tone_balance", o.tone_balance,
+                 "coherent: share of the finished box's mean tone error taken off the next target (0 = off)")
+      ->capture_default_str();
   app.add_option("--tone_shift", o.tone_shift, "coherent: fraction of the tone difference added to copies, [0, 1]")
       ->capture_default_str();
   app.add_option("--shift_speed", o.shift_speed,

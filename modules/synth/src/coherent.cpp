@@ -4,8 +4,9 @@
 // Exact definitions:
 //  * Tone guide of the atlas G_a: the atlas luminance (0..255) blurred by a Gaussian of
 //    `tone_sigma` px inside the disc only (normalised convolution with the disc mask, so the paper
-//    around the sphere does not bleed in). The target's tone at object pixel q is G_a read
-//    bilinearly at c_q = normal_to_pixel(n_q, inset).
+//    around the sphere does not bleed in). G_f: the same with `feedback_sigma`. The window and the
+//    position weight use c_q = normal_to_pixel(n_q, inset); the tone is read where the normal lies
+//    on the drawn sphere, bilinearly at c'_q = normal_to_pixel(n_q, tone_inset): g_q = G_a(c'_q).
 //  * Pass 0 reads the finished half of the `patch` x `patch` neighbourhood: offsets o with
 //    o.y < 0, or o.y = 0 and o.x < 0, whose pixel q + o is an object pixel already drawn. Later
 //    passes read every offset but the centre (all object pixels are drawn by then). Pixels
@@ -17,8 +18,12 @@
 //    occurrence), and only if it lies inside the atlas image and within radius - 0.5 of the disc
 //    centre (object pixels never copy an outline drawn outside the rim).
 //  * Score E(k) = [T(k) + N(k)] * f in float, f = coherence_factor for coherence candidates and 1
-//    for the window. T(k) = tone_weight * (G_a(k) - G_a(c_q))^2 + position_weight * |k - c_q|^2
-//    + tone_feedback * F(k)^2 (F below), summed in that order. N(k) = sum_o w'(o) (Y_a(k + o) + s
+//    for the window. T(k) = tone_weight * (G_a(k) - tau_q)^2 + position_weight * |k - c_q|^2
+//    + tone_feedback * F(k)^2, summed in that order, tau_q the target tone (the tone balance,
+//    below; g_q without it). In pass 0, F(k) = (float(S - G_f(c'_q) (M + 1)) + Y_a(k) + s) *
+//    float(1 / (M + 1)) over the feedback box: the drawn object pixels in rows y-R..y-1, columns
+//    x-R..x+R, and row y left of x (R = feedback_radius; M of them, S the double sum of their Y_o);
+//    F = 0 in later passes. N(k) = sum_o w'(o) (Y_a(k + o) + s
 //    - Y_o(q + o))^2 over the compared offsets, w'(o) = float(w(o)) * (1 / W) with W the float sum
 //    of the compared float(w(o)) in decreasing weight, then row-major, order; s the tone shift
 //    (below). N is summed in 8 lanes, as the AVX2 code does: the patch row dy = -P..P is laid
@@ -28,7 +33,14 @@
 //    then N = ((acc_0 + acc_4) + (acc_2 + acc_6)) + ((acc_1 + acc_5) + (acc_3 + acc_7)).
 //    w as in the targeted search; Y_a beyond the atlas edge is the paper's luminance. The first
 //    candidate is the first best; another replaces it only when E(k) < best / f, and best = E * f.
-//  * The tone shift s = -t_q * (G_a(k) - G_a(c_q)) in float, added to Y_a in N(k) and F(k) and to
+//  * Tone balance (pass 0, tone_balance b > 0): each drawn object pixel p keeps its copy's tone
+//    error by the guide, r_p = (G_a(k_p) + s_p) - g_p in float (k_p its source, s_p its shift; 0 if
+//    no candidate was inside the disc), rounded half away to 1/4096 levels (integers: exact sums in
+//    any order). tau_q = float(g_q - b * (sum r_p / 4096) / M) over the feedback's box, in double
+//    (tau_q = g_q when M = 0). In scan-line order a chunk grows right and down from its start, and
+//    on a target larger than the sphere its source runs ahead of c_q (1 atlas px per px against
+//    less), so its tone drifts one way; the balance takes the box's mean drift off the target.
+//  * The tone shift s = -t_q * (G_a(k) - tau_q) in float, added to Y_a in N(k) and F(k) and to
 //    each channel of the copied colour (rounded, saturated). t_q = tone_shift + (1 - tone_shift) *
 //    clamp((v_q - shift_speed) / shift_speed_span, 0, 1) in double, then float (t_q = tone_shift
 //    when shift_speed is 0), v_q the speed of c_q: the larger singular value of the 2x2 Jacobian
@@ -448,13 +460,19 @@ class Coherent {
       spans_.push_back(s);
     }
     feedback_ = pass == 0 && o_.tone_feedback > 0;
-    if (feedback_) {
+    balance_ = pass == 0 && o_.tone_balance > 0;
+    box_ = feedback_ || balance_;
+    if (box_) {
       colsum_.assign(W, 0.0);
       colcnt_.assign(W, 0);
       cp_.assign(W + 1, 0.0);
       cc_.assign(W + 1, 0);
       rp_.assign(W + 1, 0.0);
       rc_.assign(W + 1, 0);
+      colres_.assign(W, 0);
+      cr_.assign(W + 1, 0);
+      rr_.assign(W + 1, 0);
+      if (balance_) terr_.assign(static_cast<std::size_t>(W) * H, 0);
     }
     // The rows' loops run over each row's object columns only (rows_x_): the prefix sums are
     // written where draw_object reads them, with the values the sums over whole rows take there
@@ -464,15 +482,18 @@ class Coherent {
       throw_if_cancelled();
       const int rlo = rows_x_[y].first, rhi = rows_x_[y].second;
       const int A = std::max(0, rlo - R), B = std::min(W, rhi + R + 1);  // the indices row y reads
-      if (feedback_) {
-        // colsum_ / colcnt_: drawn object luminance and count in rows y-R .. y-1, per column.
+      if (box_) {
+        // colsum_ / colcnt_ / colres_: drawn object luminance, count and tone errors r_p (in
+        // 1/4096 levels, so that the sums are exact in any order) in rows y-R .. y-1, per column.
         auto add_row = [&](int r, double sign, int step) {
           if (r < 0) return;
           const std::uint8_t* d = drawn_.data() + static_cast<std::size_t>(r) * W;
+          const std::int32_t* rs = balance_ ? terr_.data() + static_cast<std::size_t>(r) * W : nullptr;
           for (int x = rows_x_[r].first; x <= rows_x_[r].second; ++x) {
             if (d[x]) {
               colsum_[x] += sign * yo_.at(x, r);
               colcnt_[x] += step;
+              if (rs) colres_[x] += step * static_cast<std::int64_t>(rs[x]);
             }
           }
         };
@@ -483,34 +504,41 @@ class Coherent {
           thi = std::max(thi, rows_x_[y - 1].second);
         }
         if (rlo <= rhi) {
-          for (int i = A; i <= std::min(B, tlo); ++i) cp_[i] = 0.0, cc_[i] = 0;
+          for (int i = A; i <= std::min(B, tlo); ++i) cp_[i] = 0.0, cc_[i] = 0, cr_[i] = 0;
           if (tlo <= thi && B > tlo) {
             const int e = std::min(B, thi + 1);
             double sum = 0.0;  // cp_[tlo]: +0
             int cnt = 0;
+            std::int64_t res = 0;
             for (int x = tlo; x < e; ++x) {
               sum = sum + colsum_[x];
               cnt += colcnt_[x];
+              res += colres_[x];
               cp_[x + 1] = sum;
               cc_[x + 1] = cnt;
+              cr_[x + 1] = res;
             }
-            for (int i = e + 1; i <= B; ++i) cp_[i] = sum, cc_[i] = cnt;
+            for (int i = e + 1; i <= B; ++i) cp_[i] = sum, cc_[i] = cnt, cr_[i] = res;
           }
         }
       }
       const auto* m = gb_.mask.ptr<std::uint8_t>(y);
-      if (feedback_) {
-        for (int i = A; i <= rlo; ++i) rp_[i] = 0.0, rc_[i] = 0;
+      if (box_) {
+        for (int i = A; i <= rlo; ++i) rp_[i] = 0.0, rc_[i] = 0, rr_[i] = 0;
         double sum = 0.0;
         int cnt = 0;
+        std::int64_t res = 0;
+        const std::int32_t* rs = balance_ ? terr_.data() + static_cast<std::size_t>(y) * W : nullptr;
         for (int x = rlo; x <= rhi; ++x) {
           if (m[x]) {
             draw_object(x, y);
             sum = sum + static_cast<double>(yo_.at(x, y));
             ++cnt;
+            if (rs) res += rs[x];
           }
           rp_[x + 1] = sum;
           rc_[x + 1] = cnt;
+          rr_[x + 1] = res;
         }
       } else {
         for (int x = rlo; x <= rhi; ++x) {
@@ -641,8 +669,11 @@ class Coherent {
   void draw_object(int x, int y) {
     const cv::Vec3f nq = gb_.normals.at<cv::Vec3f>(y, x);
     const cv::Point2d cq(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);  // normal_to_pixel
-    const Bilinear at_cq(guide_.cols, guide_.rows, cq);
-    const float tq = at_cq.of(guide_);
+    // The tone is read where the normal lies on the drawn sphere (tone_inset), not inset as the window.
+    const cv::Point2d ct(atlas_.center.x + n2t_ * nq[0], atlas_.center.y - n2t_ * nq[1]);
+    const Bilinear at_ct(guide_.cols, guide_.rows, ct);
+    const float gq = at_ct.of(guide_);
+    float tq = gq;  // the target tone: G_a(ct), less the box's mean tone error with tone_balance
     // The compared neighbours: as a list in `offs` order (decreasing weight) for the coherence
     // candidates, and their weights as lanes (lw_: row dy + P, lane dx + P; offsets not compared
     // weigh 0) for the sums, which read Y_o in place. Inside the object every offset is compared
@@ -685,14 +716,20 @@ class Coherent {
     // Tone feedback: the finished output's mean over the box (2R+1 wide, R rows above, the row's
     // left part) with the candidate added, against the tone guide at q: fb * ((A + Y_a(k)) inv)^2.
     float fb = 0.f, fa = 0.f, finv = 0.f;
-    if (feedback_) {
+    if (box_) {
       const int R = o_.feedback_radius;
       const int x0 = std::max(0, x - R), x1 = std::min(W - 1, x + R);
-      const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
       const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];  // counts: exact in int
-      fb = static_cast<float>(o_.tone_feedback);
-      fa = static_cast<float>(S - static_cast<double>(at_cq.of(fguide_)) * (N + 1.0));
-      finv = static_cast<float>(1.0 / (N + 1.0));
+      if (feedback_) {
+        const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
+        fb = static_cast<float>(o_.tone_feedback);
+        fa = static_cast<float>(S - static_cast<double>(at_ct.of(fguide_)) * (N + 1.0));
+        finv = static_cast<float>(1.0 / (N + 1.0));
+      }
+      if (balance_ && N > 0) {  // tone balance: take back the box's mean tone error
+        const std::int64_t Sr = cr_[x1 + 1] - cr_[x0] + rr_[x] - rr_[x0];
+        tq = static_cast<float>(static_cast<double>(gq) - o_.tone_balance * (static_cast<double>(Sr) / (kResUnit * N)));
+      }
     }
     // The candidates in order (first occurrence, inside the disc) as Y_a indices: the coherence
     // candidates first (nc of them), then the window. Locals for what the loops read and write (the
@@ -761,6 +798,10 @@ class Coherent {
     const float shift = b < 0 ? 0.f : csh[b];                               // the disc (tiny atlases): c
     sk_[qi] = static_cast<std::uint32_t>(ki);
     put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, shift);
+    if (balance_) {  // r_q = (G_a(k) + s) - G_a(ct), in 1/kResUnit levels; 0 without a candidate
+      const float r = b < 0 ? 0.f : (cp[2 * b] + shift) - gq;
+      terr_[qi] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * kResUnit));
+    }
     if (shift == 0.f) yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote
     drawn_[qi] = 1;
   }
@@ -781,6 +822,7 @@ class Coherent {
   std::vector<std::uint32_t> sk_;    // W x H: Y_a index of source(q), for the object pixels drawn
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
+  double n2t_ = o_.tone_inset * atlas_.radius;  // the same for the tone's place
   // The sweep's offsets in `offs` order, with their lane and their steps in the output maps.
   struct Tap {
     int dx, dy;
@@ -809,9 +851,12 @@ class Coherent {
   std::vector<float> gy_;     // (G_a, Y_a) pairs in Y_a's padded layout (0 beyond the atlas)
   std::vector<float> cgy_;    // those of the candidates
   std::vector<float> shift_;         // t_q per output pixel (W x H), empty when it is tone_shift everywhere
-  bool feedback_ = false;
+  bool feedback_ = false, balance_ = false, box_ = false;  // this sweep's terms; box_: their box sums
   std::vector<double> colsum_, cp_, rp_;  // drawn luminance: per column, prefix over the columns, over row y
   std::vector<int> colcnt_, cc_, rc_;     // the same counts
+  std::vector<std::int64_t> colres_, cr_, rr_;  // and the tone errors r_p, in 1/kResUnit levels
+  std::vector<std::int32_t> terr_;              // W x H: r_q of each object pixel drawn in pass 0
+  static constexpr double kResUnit = 4096.0;
   std::vector<std::pair<int, int>> rows_x_;  // per row: first and last object column (first > last: none)
 };
 

@@ -62,7 +62,7 @@ Outcome run(sp::StyleKind kind, const sp::TargetOptions& t = large_sphere(), int
 
 TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
   const Outcome o = run(sp::StyleKind::Hatching);
-  EXPECT_GT(o.gap_coherent, 0.78);  // measured 0.811 (default mode with tone feedback)
+  EXPECT_GT(o.gap_coherent, 0.78);  // measured 0.801 (default mode with tone feedback and balance)
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);
@@ -70,7 +70,7 @@ TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
 
 TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
   const Outcome o = run(sp::StyleKind::Stipple);
-  EXPECT_GT(o.gap_coherent, 0.76);  // measured 0.805
+  EXPECT_GT(o.gap_coherent, 0.76);  // measured 0.847
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);
@@ -93,12 +93,35 @@ sp::TargetOptions small_torus() {
 
 TEST(Beyond, CoherentKeepsTheToneOnATargetSmallerThanTheAtlas) {
   const Outcome grain = run(sp::StyleKind::Grain, small_torus(), 256);
-  EXPECT_LT(grain.tone_ratio, 1.3);  // measured 1.179
+  EXPECT_LT(grain.tone_ratio, 1.25);  // measured 1.122
   const Outcome outlined = run(sp::StyleKind::Outlined, small_torus(), 256);
-  EXPECT_LT(outlined.tone_ratio, 1.3);  // measured 1.193
-  Options off;
+  EXPECT_LT(outlined.tone_ratio, 1.25);  // measured 1.087
+  Options off;  // the tone balance alone holds some of it: 1.57 without the ramp, 4.75 without both
   off.shift_speed = 0;
-  EXPECT_GT(run(sp::StyleKind::Grain, small_torus(), 256, off).tone_ratio, 3.0);  // measured 4.722
+  EXPECT_GT(run(sp::StyleKind::Grain, small_torus(), 256, off).tone_ratio, 1.4);  // measured 1.574
+  off.tone_balance = 0;
+  EXPECT_GT(run(sp::StyleKind::Grain, small_torus(), 256, off).tone_ratio, 3.0);
+}
+
+// In scan-line order a chunk grows right and down from where it starts, and on a target larger
+// than the atlas sphere its source runs ahead of c_q (1 atlas px per px against 0.43): its tone
+// drifts one way (darker, toward this light's shadow side). The tone balance takes the finished
+// box's mean drift off the next pixel's target; with it, and the tone read at the normal's own place
+// (tone_inset 1), grain's tone error falls, while the texture gap stays closed.
+TEST(Beyond, CoherentsToneBalanceTakesBackTheChunksDrift) {
+  Options off;
+  off.tone_balance = 0;
+  off.tone_inset = off.inset;
+  const Outcome without = run(sp::StyleKind::Grain, large_sphere(), 128, off);
+  const Outcome with = run(sp::StyleKind::Grain);
+  EXPECT_LT(with.tone_ratio, without.tone_ratio - 0.1);  // measured 0.911 against 1.119
+  EXPECT_LT(with.tone_ratio, 1.0);
+  // Grain's texture gap is not closed at this scale (128 px atlas) either way (0.05 without, -1.0
+  // with): its fine grain is too weak in both; beyond_eval's 800 px scene from the 256 px atlas
+  // closes it (0.95 without, 0.83 with).
+  // Hatching keeps its texture (its gap is asserted above with the defaults).
+  const Outcome h = run(sp::StyleKind::Hatching, large_sphere(), 128, off);
+  EXPECT_LT(run(sp::StyleKind::Hatching).tone_ratio, h.tone_ratio);  // 0.772 against 0.816
 }
 
 TEST(Beyond, TheDefaultIsTheCoherentModeAndThePaperAPreset) {

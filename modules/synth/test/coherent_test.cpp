@@ -87,16 +87,20 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
   const cv::Mat tshift = shift_fraction(A, gb, o);
   const double rr = A.radius - 0.5;
   cv::Mat drawn(gb.size(), CV_8U, cv::Scalar(0));
+  cv::Mat terr(gb.size(), CV_32S, cv::Scalar(0));  // r_q of the tone balance, in 1/4096 levels
   auto weight = [&](int dx, int dy) {
     return o.weighting == Weighting::Uniform ? 1.0 : std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma));
   };
   for (int pass = 0; pass < o.passes; ++pass) {
     const bool feedback = pass == 0 && o.tone_feedback > 0;
+    const bool balance = pass == 0 && o.tone_balance > 0;
     for (int y = 0; y < H; ++y) {
       for (int x = 0; x < W; ++x) {
         if (!gb.mask.at<uchar>(y, x)) continue;
         const cv::Point2d cq = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset);
-        const float tq = bilinear(G, cq);
+        const cv::Point2d ct = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.tone_inset);
+        const float gq = bilinear(G, ct);
+        float tq = gq;
         // The compared offsets, row-major, and their weights.
         struct Nb {
           int dx, dy;
@@ -118,21 +122,27 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
         const float inv = wsum > 0 ? 1.f / wsum : 0.f;
         // Tone feedback: the drawn object pixels of the box (rows y-R..y-1, columns x-R..x+R, and
         // row y left of x).
+        // The tone balance: the same box's mean r_p taken off the target tone.
         float fb = 0, fa = 0, finv = 0;
-        if (feedback) {
+        if (feedback || balance) {
           const int R = o.feedback_radius;
           double S = 0, N = 0;
+          std::int64_t Sr = 0;
           for (int yy = std::max(0, y - R); yy <= y; ++yy) {
             for (int xx = std::max(0, x - R); xx <= std::min(W - 1, x + R); ++xx) {
               if (yy == y && xx >= x) break;
               if (!drawn.at<uchar>(yy, xx)) continue;
               S += yo.at<float>(yy, xx);
+              Sr += terr.at<std::int32_t>(yy, xx);
               N += 1;
             }
           }
-          fb = static_cast<float>(o.tone_feedback);
-          fa = static_cast<float>(S - static_cast<double>(bilinear(Gf, cq)) * (N + 1.0));
-          finv = static_cast<float>(1.0 / (N + 1.0));
+          if (feedback) {
+            fb = static_cast<float>(o.tone_feedback);
+            fa = static_cast<float>(S - static_cast<double>(bilinear(Gf, ct)) * (N + 1.0));
+            finv = static_cast<float>(1.0 / (N + 1.0));
+          }
+          if (balance && N > 0) tq = static_cast<float>(gq - o.tone_balance * (static_cast<double>(Sr) / (4096.0 * N)));
         }
         // Candidates: coherence (neighbours by decreasing weight, then row-major), then the window.
         std::vector<std::pair<cv::Point, float>> cands;
@@ -146,7 +156,7 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
                           std::clamp<int>(int(std::lround(cq.y)), wh, A.rgb.rows - 1 - wh));
         for (int dy = -wh; dy <= wh; ++dy)
           for (int dx = -wh; dx <= wh; ++dx) cands.push_back({c + cv::Point(dx, dy), 1.f});
-        float best = std::numeric_limits<float>::infinity(), bshift = 0;
+        float best = std::numeric_limits<float>::infinity(), bshift = 0, bg = 0;
         cv::Point b(-1, -1);
         std::vector<cv::Point> seen;
         for (const auto& [k, f] : cands) {
@@ -179,8 +189,10 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
             best = e * f;
             b = k;
             bshift = sh;
+            bg = G.at<float>(k.y, k.x);
           }
         }
+        if (balance) terr.at<std::int32_t>(y, x) = b.x < 0 ? 0 : static_cast<std::int32_t>(std::lround(static_cast<double>((bg + bshift) - gq) * 4096.0));
         if (b.x < 0) b = c;
         cv::Vec3b p = A.rgb.at<cv::Vec3b>(b);
         if (bshift != 0.f)
@@ -302,6 +314,24 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   o.feedback_radius = 5;
   o.weighting = Weighting::Uniform;
   expect_same(o, 9, "feedback on the tone guide, uniform weights");
+  o = base();
+  o.tone_balance = 0;  // the mode before the tone balance
+  o.tone_inset = o.inset;
+  expect_same(o, 13, "no tone balance, tone read at the search's inset");
+  o = base();
+  o.tone_feedback = 0;  // the balance's box without the feedback term
+  o.tone_balance = 2.5;
+  o.feedback_radius = 2;
+  expect_same(o, 14, "tone balance without feedback");
+  o = base();
+  o.tone_balance = 0.7;  // r_q counts the shift
+  o.tone_shift = 0.4;
+  o.tone_inset = 0.9;
+  expect_same(o, 15, "tone balance with a shift, tone inset 0.9");
+  o = base();
+  o.passes = 2;  // the balance acts in pass 0 only, as the feedback
+  o.tone_balance = 3;
+  expect_same(o, 16, "tone balance, two passes");
 }
 
 TEST(Coherent, ShiftSpeedActsOnlyWhereTheAtlasMovesFast) {
@@ -322,8 +352,10 @@ TEST(Coherent, ShiftSpeedActsOnlyWhereTheAtlasMovesFast) {
   cv::minMaxLoc(ts, &lo, &hi, nullptr, nullptr, small.mask);
   EXPECT_GT(hi, 0.5);                     // the rim, where n_z -> 0
   EXPECT_EQ(ts.at<float>(17, 20), 0.f);   // the middle moves 19.4 * 12 / 14^2 = 1.19 atlas px per px
+  // The copies there take q's tone: their colours change (their sources barely, as the tone balance
+  // already holds the chunks to the target's tone).
   cv::Mat diff;
-  cv::compare(synthesize(A, small, on).source.reshape(1), synthesize(A, small, off).source.reshape(1), diff, cv::CMP_NE);
+  cv::compare(synthesize(A, small, on).rgb.reshape(1), synthesize(A, small, off).rgb.reshape(1), diff, cv::CMP_NE);
   EXPECT_GT(cv::countNonZero(diff), 10);
 }
 
@@ -377,7 +409,7 @@ TEST(Coherent, ReferenceSeesABrokenTerm) {
   const GBuffer gb = ellipsoid(42, 36, 20.5, 17.0, 17.5, 14.0, 12.0);
   Options o = base();
   const Sweep ref = reference(A, gb, o);
-  o.tone_weight *= 1.5;
+  o.tone_weight *= 3;
   const Result r = synthesize(A, gb, o);
   cv::Mat diff;
   cv::compare(r.source.reshape(1), ref.source.reshape(1), diff, cv::CMP_NE);

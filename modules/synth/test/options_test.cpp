@@ -62,6 +62,18 @@ TEST(Options, CoherentRefusesTheSettingsItWouldIgnore) {
   o.shift_speed = 0;  // off
   EXPECT_EQ(message_of(o), "");
   o = {};
+  o.tone_inset = 0;
+  EXPECT_NE(message_of(o).find("tone_inset = 0"), std::string::npos);
+  o = {};
+  o.tone_inset = 1.01;
+  EXPECT_NE(message_of(o).find("tone_inset = 1.01"), std::string::npos);
+  o = {};
+  o.tone_balance = -0.5;
+  EXPECT_NE(message_of(o).find("tone_balance = -0.5"), std::string::npos);
+  o = {};
+  o.tone_balance = 0;  // off
+  EXPECT_EQ(message_of(o), "");
+  o = {};
   o.feedback_radius = 0;
   EXPECT_NE(message_of(o).find("feedback_radius = 0"), std::string::npos);
   o = {};

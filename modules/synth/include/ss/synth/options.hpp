@@ -55,6 +55,10 @@ struct Options {
                                  // local mean (with the candidate) and the atlas tone at q
   int feedback_radius = 3;       // px, half size of the box that local mean covers
   double feedback_sigma = 1.0;   // px, blur of the atlas luminance that the local mean is held to
+  double tone_inset = 1.0;       // the target's tone is read at normal_to_pixel(n, tone_inset): 1 = where
+                                 // the normal lies on the drawn sphere (`inset` keeps the window off the rim)
+  double tone_balance = 2.0;     // share of the feedback box's mean tone error (the copies' guide tone
+                                 // against their targets') taken off the next pixel's target; 0 = off
   double tone_shift = 0.0;       // fraction of the tone-guide difference G(c_q) - G(k) added to the
                                  // copied colour (0: exact copies; 1: the chunk takes q's tone)
   double shift_speed = 1.5;      // where c_q moves faster than this (atlas px per output px, the larger
