@@ -34,10 +34,12 @@
 //    w as in the targeted search; Y_a beyond the atlas edge is the paper's luminance. The first
 //    candidate is the first best; another replaces it only when E(k) < best / f, and best = E * f.
 //  * Tone balance (pass 0, tone_balance b > 0): each drawn object pixel p keeps its copy's tone
-//    error by the guide, r_p = (G_a(k_p) + s_p) - g_p in float (k_p its source, s_p its shift; 0 if
-//    no candidate was inside the disc), rounded half away to 1/4096 levels (integers: exact sums in
-//    any order). tau_q = float(g_q - b * (sum r_p / 4096) / M) over the feedback's box, in double
-//    (tau_q = g_q when M = 0). In scan-line order a chunk grows right and down from its start, and
+//    error by the guide, r_p = (1 - t_p) * (G_a(k_p) - g_p) in float (k_p its source, t_p as in the
+//    tone shift below; r_p = 0 when no candidate was inside the disc), rounded half away to 1/4096
+//    levels (integers: exact sums in any order). The shifted share t_p is left out: it takes tau_p,
+//    which the balance set, and counting it would feed the balance back on itself (gain t b).
+//    tau_q = float(g_q - b * (sum r_p / (4096 M))) over the feedback box, in double (tau_q = g_q
+//    when M = 0). In scan-line order a chunk grows right and down from its start, and
 //    on a target larger than the sphere its source runs ahead of c_q (1 atlas px per px against
 //    less), so its tone drifts one way; the balance takes the box's mean drift off the target.
 //  * The tone shift s = -t_q * (G_a(k) - tau_q) in float, added to Y_a in N(k) and F(k) and to
@@ -286,7 +288,7 @@ __attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
 #endif
 
 // T(k) and the shift s of candidates 0 .. n-1 with position_weight 0 (pw |k - c_q|^2 = +0 then,
-// which adds nothing), gy = their (G_a(k), Y_a(k)) pairs: g = G_a(k) - G_a(c_q), s = -t_q g,
+// which adds nothing), gy = their (G_a(k), Y_a(k)) pairs: g = G_a(k) - tau_q, s = -t_q g,
 // f = (fa + Y_a(k) + s) finv, T = tone_weight g g + fb f f, in that order. The AVX2 kernel fills
 // whole 8-lane blocks: gy, ce and sh have room for n rounded up to 8 (finite values past n).
 struct Tone {
@@ -714,7 +716,7 @@ class Coherent {
       tick_ = 1;
     }
     // Tone feedback: the finished output's mean over the box (2R+1 wide, R rows above, the row's
-    // left part) with the candidate added, against the tone guide at q: fb * ((A + Y_a(k)) inv)^2.
+    // left part) with the candidate added, against G_f(c'_q): fb * ((A + Y_a(k)) inv)^2.
     float fb = 0.f, fa = 0.f, finv = 0.f;
     if (box_) {
       const int R = o_.feedback_radius;
@@ -798,8 +800,8 @@ class Coherent {
     const float shift = b < 0 ? 0.f : csh[b];                               // the disc (tiny atlases): c
     sk_[qi] = static_cast<std::uint32_t>(ki);
     put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, shift);
-    if (balance_) {  // r_q = (G_a(k) + s) - G_a(ct), in 1/kResUnit levels; 0 without a candidate
-      const float r = b < 0 ? 0.f : (cp[2 * b] + shift) - gq;
+    if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kResUnit levels; 0 without a candidate
+      const float r = b < 0 ? 0.f : (1.f - ts) * (cp[2 * b] - gq);
       terr_[qi] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * kResUnit));
     }
     if (shift == 0.f) yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote

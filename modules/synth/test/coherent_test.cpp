@@ -192,7 +192,10 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
             bg = G.at<float>(k.y, k.x);
           }
         }
-        if (balance) terr.at<std::int32_t>(y, x) = b.x < 0 ? 0 : static_cast<std::int32_t>(std::lround(static_cast<double>((bg + bshift) - gq) * 4096.0));
+        if (balance) {
+          const float r = b.x < 0 ? 0.f : (1.f - tshift.at<float>(y, x)) * (bg - gq);
+          terr.at<std::int32_t>(y, x) = static_cast<std::int32_t>(std::lround(static_cast<double>(r) * 4096.0));
+        }
         if (b.x < 0) b = c;
         cv::Vec3b p = A.rgb.at<cv::Vec3b>(b);
         if (bshift != 0.f)
@@ -334,6 +337,29 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   expect_same(o, 16, "tone balance, two passes");
 }
 
+TEST(Coherent, ToneBalanceDoesNotFeedOnItself) {
+  // A shifted copy takes the balanced target; if its share counted as tone error, the balance
+  // would grow by t * b each pixel and saturate the output (it did at b = 8, t = 0.5). Bounded:
+  // no more clipped pixels than without the balance.
+  const StyleAtlas A = noisy_atlas(17, 20);
+  const GBuffer gb = fixture(false);
+  auto clipped = [&](double b) {
+    Options o = base();
+    o.tone_shift = 0.5;
+    o.tone_balance = b;
+    const Result r = synthesize(A, gb, o);
+    int n = 0;
+    for (int y = 0; y < gb.mask.rows; ++y)
+      for (int x = 0; x < gb.mask.cols; ++x) {
+        const cv::Vec3b p = r.rgb.at<cv::Vec3b>(y, x);
+        if (gb.mask.at<uchar>(y, x) && (p[0] == 0 || p[0] == 255 || p[1] == 0 || p[1] == 255)) ++n;
+      }
+    return n;
+  };
+  const int off = clipped(0);
+  EXPECT_LE(clipped(10), off + cv::countNonZero(gb.mask) / 100);
+}
+
 TEST(Coherent, ShiftSpeedActsOnlyWhereTheAtlasMovesFast) {
   // The ramp's input on two known targets: a sphere 2.5x the atlas moves c_q 0.97 / 2.5 = 0.39 atlas
   // px per px everywhere (t_q = tone_shift: the same bytes as with the ramp off); the ellipsoid
@@ -413,6 +439,10 @@ TEST(Coherent, ReferenceSeesABrokenTerm) {
   const Result r = synthesize(A, gb, o);
   cv::Mat diff;
   cv::compare(r.source.reshape(1), ref.source.reshape(1), diff, cv::CMP_NE);
+  EXPECT_GT(cv::countNonZero(diff), 10);
+  o = base();  // and with the tone balance changed
+  o.tone_balance *= 1.5;
+  cv::compare(synthesize(A, gb, o).source.reshape(1), ref.source.reshape(1), diff, cv::CMP_NE);
   EXPECT_GT(cv::countNonZero(diff), 10);
 }
 

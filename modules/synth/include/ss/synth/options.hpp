@@ -59,7 +59,7 @@ struct Options {
                                  // the normal lies on the drawn sphere (`inset` keeps the window off the rim)
   double tone_balance = 2.0;     // share of the feedback box's mean tone error (the copies' guide tone
                                  // against their targets') taken off the next pixel's target; 0 = off
-  double tone_shift = 0.0;       // fraction of the tone-guide difference G(c_q) - G(k) added to the
+  double tone_shift = 0.0;       // fraction of the tone-guide difference tau_q - G(k) added to the
                                  // copied colour (0: exact copies; 1: the chunk takes q's tone)
   double shift_speed = 1.5;      // where c_q moves faster than this (atlas px per output px, the larger
                                  // singular value of d c_q / d(x, y)), the tone shift rises from
