@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
   bool full = false, bands_out = false;
   int repeat = 1;
   std::map<std::string, double> cpu_paper, cpu_coh, cpu_ff;
+  std::vector<double> stage_ratio;  // per style, median coherent / median paper synthesis + silhouette
   std::string dump, mesh_path;
   sy::Options co = sy::preset("coherent");
   for (int i = 1; i < argc; ++i) {
@@ -245,7 +246,7 @@ int main(int argc, char** argv) {
     double cpu = 0;
     const sy::Options po = sy::preset("paper");
     // The paper preset and the coherent mode alternate `repeat` times; ms = median process CPU.
-    std::vector<double> cpu_p, cpu_c, wall_p, wall_c;
+    std::vector<double> cpu_p, cpu_c, wall_p, wall_c, stage_p, stage_c;
     sy::Result pap, coh;
     // One untimed call of each first: the process's first calls pay its heap's page faults.
     pap = sy::synthesize(atlas, gb, po);
@@ -255,16 +256,21 @@ int main(int argc, char** argv) {
       pap = timed([&] { return sy::synthesize(atlas, gb, po); }, cpu);
       wall_p.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
       cpu_p.push_back(cpu);
+      stage_p.push_back(pap.synthesis_ms + pap.silhouette_ms);
       w0 = std::chrono::steady_clock::now();
       coh = timed([&] { return sy::synthesize(atlas, gb, co); }, cpu);
       wall_c.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
       cpu_c.push_back(cpu);
+      stage_c.push_back(coh.synthesis_ms + coh.silhouette_ms);
     }
     rows.emplace_back("paper", measure(pap.rgb, truth, gb, pap.source, domain, median(cpu_p)));
     rows.emplace_back("coherent", measure(coh.rgb, truth, gb, coh.source, domain, median(cpu_c)));
     std::printf("%s: median of %d, CPU ms paper %.1f coherent %.1f (x%.2f); wall ms paper %.1f coherent %.1f\n",
                 name.c_str(), repeat, median(cpu_p), median(cpu_c), median(cpu_c) / median(cpu_p), median(wall_p),
                 median(wall_c));
+    std::printf("%s: synthesis + silhouette stages, median wall ms: paper %.1f coherent %.1f (x%.2f)\n", name.c_str(),
+                median(stage_p), median(stage_c), median(stage_c) / median(stage_p));
+    stage_ratio.push_back(median(stage_c) / median(stage_p));
     std::printf("%s: last run's stages, wall ms (init, synthesis, silhouette): paper %.1f %.1f %.1f, coherent %.1f %.1f %.1f\n",
                 name.c_str(), pap.init_ms, pap.synthesis_ms, pap.silhouette_ms, coh.init_ms, coh.synthesis_ms,
                 coh.silhouette_ms);
@@ -323,7 +329,7 @@ int main(int argc, char** argv) {
   }
   std::printf("CPU time: coherent / paper %.2f (mean over styles)", rp / cpu_coh.size());
   if (!cpu_ff.empty()) std::printf(", full-flann / coherent %.0f", rf / cpu_ff.size());
-  std::printf("\n");
+  std::printf("; synthesis + silhouette stages: coherent / paper %.2f (medians, mean over styles)\n", mean(stage_ratio));
   std::printf("mean over %zu styles:\n", styles.size());
   for (const auto& [m, g] : gaps) {
     std::printf("  %-10s gap %6.3f  tone/lit %6.3f  seam %6.3f  bandtone %6.2f\n", m.c_str(), mean(g), mean(tones[m]),

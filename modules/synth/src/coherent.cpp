@@ -474,7 +474,7 @@ class Coherent {
       colres_.assign(W, 0);
       cr_.assign(W + 1, 0);
       rr_.assign(W + 1, 0);
-      if (balance_) terr_.assign(static_cast<std::size_t>(W) * H, 0);
+      if (balance_) terr_.assign(static_cast<std::size_t>(R + 2) * W, 0);  // rows y-R-1 .. y, a ring
     }
     // The rows' loops run over each row's object columns only (rows_x_): the prefix sums are
     // written where draw_object reads them, with the values the sums over whole rows take there
@@ -490,7 +490,7 @@ class Coherent {
         auto add_row = [&](int r, double sign, int step) {
           if (r < 0) return;
           const std::uint8_t* d = drawn_.data() + static_cast<std::size_t>(r) * W;
-          const std::int32_t* rs = balance_ ? terr_.data() + static_cast<std::size_t>(r) * W : nullptr;
+          const std::int32_t* rs = balance_ ? terr_.data() + static_cast<std::size_t>(r % (R + 2)) * W : nullptr;
           for (int x = rows_x_[r].first; x <= rows_x_[r].second; ++x) {
             if (d[x]) {
               colsum_[x] += sign * yo_.at(x, r);
@@ -530,7 +530,7 @@ class Coherent {
         double sum = 0.0;
         int cnt = 0;
         std::int64_t res = 0;
-        const std::int32_t* rs = balance_ ? terr_.data() + static_cast<std::size_t>(y) * W : nullptr;
+        const std::int32_t* rs = balance_ ? terr_.data() + static_cast<std::size_t>(y % (R + 2)) * W : nullptr;
         for (int x = rlo; x <= rhi; ++x) {
           if (m[x]) {
             draw_object(x, y);
@@ -802,7 +802,8 @@ class Coherent {
     put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, shift);
     if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kResUnit levels; 0 without a candidate
       const float r = b < 0 ? 0.f : (1.f - ts) * (cp[2 * b] - gq);
-      terr_[qi] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * kResUnit));
+      terr_[static_cast<std::size_t>(y % (o_.feedback_radius + 2)) * W + x] =
+          static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * kResUnit));
     }
     if (shift == 0.f) yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote
     drawn_[qi] = 1;
@@ -857,7 +858,7 @@ class Coherent {
   std::vector<double> colsum_, cp_, rp_;  // drawn luminance: per column, prefix over the columns, over row y
   std::vector<int> colcnt_, cc_, rc_;     // the same counts
   std::vector<std::int64_t> colres_, cr_, rr_;  // and the tone errors r_p, in 1/kResUnit levels
-  std::vector<std::int32_t> terr_;              // W x H: r_q of each object pixel drawn in pass 0
+  std::vector<std::int32_t> terr_;              // r_q of the object pixels drawn, rows y-R-1 .. y (ring)
   static constexpr double kResUnit = 4096.0;
   std::vector<std::pair<int, int>> rows_x_;  // per row: first and last object column (first > last: none)
 };
