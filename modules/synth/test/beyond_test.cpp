@@ -70,7 +70,7 @@ TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
 
 TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
   const Outcome o = run(sp::StyleKind::Stipple);
-  EXPECT_GT(o.gap_coherent, 0.76);  // measured 0.847
+  EXPECT_GT(o.gap_coherent, 0.82);  // measured 0.847
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);
