@@ -480,6 +480,7 @@ class Coherent {
     // written where draw_object reads them, with the values the sums over whole rows take there
     // (exactly +0 left of every column drawn so far, constant right of them).
     int tlo = W, thi = -1;  // the columns drawn in rows < y: colsum_ and colcnt_ are 0 elsewhere
+    auto ring_row = [&](int r) { return terr_.data() + static_cast<std::size_t>(r % (R + 2)) * W; };  // balance_
     for (int y = 0; y < H; ++y) {
       throw_if_cancelled();
       const int rlo = rows_x_[y].first, rhi = rows_x_[y].second;
@@ -490,7 +491,7 @@ class Coherent {
         auto add_row = [&](int r, double sign, int step) {
           if (r < 0) return;
           const std::uint8_t* d = drawn_.data() + static_cast<std::size_t>(r) * W;
-          const std::int32_t* rs = balance_ ? terr_.data() + static_cast<std::size_t>(r % (R + 2)) * W : nullptr;
+          const std::int32_t* rs = balance_ ? ring_row(r) : nullptr;
           for (int x = rows_x_[r].first; x <= rows_x_[r].second; ++x) {
             if (d[x]) {
               colsum_[x] += sign * yo_.at(x, r);
@@ -530,7 +531,8 @@ class Coherent {
         double sum = 0.0;
         int cnt = 0;
         std::int64_t res = 0;
-        const std::int32_t* rs = balance_ ? terr_.data() + static_cast<std::size_t>(y % (R + 2)) * W : nullptr;
+        terr_row_ = balance_ ? ring_row(y) : nullptr;  // draw_object writes r_q there
+        const std::int32_t* rs = terr_row_;
         for (int x = rlo; x <= rhi; ++x) {
           if (m[x]) {
             draw_object(x, y);
@@ -802,8 +804,7 @@ class Coherent {
     put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, shift);
     if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kResUnit levels; 0 without a candidate
       const float r = b < 0 ? 0.f : (1.f - ts) * (cp[2 * b] - gq);
-      terr_[static_cast<std::size_t>(y % (o_.feedback_radius + 2)) * W + x] =
-          static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * kResUnit));
+      terr_row_[x] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * kResUnit));
     }
     if (shift == 0.f) yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote
     drawn_[qi] = 1;
@@ -859,6 +860,7 @@ class Coherent {
   std::vector<int> colcnt_, cc_, rc_;     // the same counts
   std::vector<std::int64_t> colres_, cr_, rr_;  // and the tone errors r_p, in 1/kResUnit levels
   std::vector<std::int32_t> terr_;              // r_q of the object pixels drawn, rows y-R-1 .. y (ring)
+  std::int32_t* terr_row_ = nullptr;            // row y's in terr_
   static constexpr double kResUnit = 4096.0;
   std::vector<std::pair<int, int>> rows_x_;  // per row: first and last object column (first > last: none)
 };

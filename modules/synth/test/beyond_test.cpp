@@ -107,7 +107,7 @@ TEST(Beyond, CoherentKeepsTheToneOnATargetSmallerThanTheAtlas) {
 // than the atlas sphere its source runs ahead of c_q (1 atlas px per px against 0.43): its tone
 // drifts one way (darker, toward this light's shadow side). The tone balance takes the finished
 // box's mean drift off the next pixel's target; with it, and the tone read at the normal's own place
-// (tone_inset 1), grain's tone error falls, while the texture gap stays closed.
+// (tone_inset 1), grain's and hatching's tone errors fall (grain's texture: below).
 TEST(Beyond, CoherentsToneBalanceTakesBackTheChunksDrift) {
   Options off;
   off.tone_balance = 0;

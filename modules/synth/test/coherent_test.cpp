@@ -327,7 +327,7 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   o.feedback_radius = 2;
   expect_same(o, 14, "tone balance without feedback");
   o = base();
-  o.tone_balance = 0.7;  // r_q counts the shift
+  o.tone_balance = 0.7;  // r_q leaves out the shifted share
   o.tone_shift = 0.4;
   o.tone_inset = 0.9;
   expect_same(o, 15, "tone balance with a shift, tone inset 0.9");
