@@ -7,6 +7,16 @@
 //    around the sphere does not bleed in). G_f: the same with `feedback_sigma`. The window and the
 //    position weight use c_q = normal_to_pixel(n_q, inset); the tone is read where the normal lies
 //    on the drawn sphere, bilinearly at c'_q = normal_to_pixel(n_q, tone_inset): g_q = G_a(c'_q).
+//  * Rim anchor (rim_anchor > 0): d_q = cv::distanceTransform(mask, DIST_L2, DIST_MASK_PRECISE) at q
+//    (1 for an object pixel beside one outside). Where d_q <= rim_anchor, with (double) s =
+//    hypot(n_x, n_y), r_n = inset * radius * s and r_a = radius - (d_q - 0.5): if s > 0, r_a > r_n
+//    and r_a - r_n <= (1 - inset) * radius + 2, then c_q = centre + r_a * (n_x / s, -(n_y / s)).
+//    Screen-space marks at a silhouette (a wash's pooled edge, a contour inside the outline) lie
+//    as many px inside the atlas's rim as inside the target's edge. On a target larger than the
+//    sphere c_q moves less than 1 atlas px per px (0.43 on the benchmark sphere), and at `inset`
+//    the window never reaches the rim's last px, so without the anchor such marks come out
+//    smeared over twice their width or more. c'_q is not moved (on meshes, whose silhouette
+//    normals are not grazing, that read the tone from the rim).
 //  * Pass 0 reads the finished half of the `patch` x `patch` neighbourhood: offsets o with
 //    o.y < 0, or o.y = 0 and o.x < 0, whose pixel q + o is an object pixel already drawn. Later
 //    passes read every offset but the centre (all object pixels are drawn by then). Pixels
@@ -386,6 +396,7 @@ class Coherent {
     for (const cv::Point& q : band) yo_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
     const double rr = atlas.radius - 0.5;
     max_r2_ = rr * rr;
+    if (o.rim_anchor > 0) cv::distanceTransform(gb.mask, edge_, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     for (int dy = -ph_; dy <= ph_; ++dy) {
       for (int dx = -ph_; dx <= ph_; ++dx) {
         const double w = o.weighting == Weighting::Uniform ? 1.0 : std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma));
@@ -670,9 +681,21 @@ class Coherent {
     return true;
   }
 
+  // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
+  cv::Point2d window_centre(int x, int y, const cv::Vec3f& nq) const {
+    const cv::Point2d c(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);
+    if (edge_.empty()) return c;
+    const double d = edge_.at<float>(y, x);
+    if (d > o_.rim_anchor) return c;
+    const double nxy = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
+    const double rn = n2p_ * nxy, ra = atlas_.radius - (d - 0.5);
+    if (nxy <= 0 || ra <= rn || ra - rn > rim_reach_) return c;
+    return {atlas_.center.x + ra * (nq[0] / nxy), atlas_.center.y - ra * (nq[1] / nxy)};
+  }
+
   void draw_object(int x, int y) {
     const cv::Vec3f nq = gb_.normals.at<cv::Vec3f>(y, x);
-    const cv::Point2d cq(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);  // normal_to_pixel
+    const cv::Point2d cq = window_centre(x, y, nq);
     // The tone is read where the normal lies on the drawn sphere (tone_inset), not inset as the window.
     const cv::Point2d ct(atlas_.center.x + n2t_ * nq[0], atlas_.center.y - n2t_ * nq[1]);
     const Bilinear at_ct(guide_.cols, guide_.rows, ct);
@@ -826,6 +849,8 @@ class Coherent {
   std::vector<std::uint32_t> sk_;    // W x H: Y_a index of source(q), for the object pixels drawn
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
+  cv::Mat edge_;  // rim anchor: each object pixel's distance to the nearest pixel outside the object
+  double rim_reach_ = (1 - o_.inset) * atlas_.radius + 2.0;  // the anchor moves c_q out this far at most
   double n2t_ = o_.tone_inset * atlas_.radius;  // the same for the tone's place
   // The sweep's offsets in `offs` order, with their lane and their steps in the output maps.
   struct Tap {

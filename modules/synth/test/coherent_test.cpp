@@ -86,6 +86,8 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
   const cv::Mat G = tone_guide(A, o.tone_sigma), Gf = tone_guide(A, o.feedback_sigma);
   const cv::Mat tshift = shift_fraction(A, gb, o);
   const double rr = A.radius - 0.5;
+  cv::Mat edge;  // the rim anchor's d_q
+  cv::distanceTransform(gb.mask, edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   cv::Mat drawn(gb.size(), CV_8U, cv::Scalar(0));
   cv::Mat terr(gb.size(), CV_32S, cv::Scalar(0));  // r_q of the tone balance, in 1/4096 levels
   auto weight = [&](int dx, int dy) {
@@ -97,7 +99,14 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
     for (int y = 0; y < H; ++y) {
       for (int x = 0; x < W; ++x) {
         if (!gb.mask.at<uchar>(y, x)) continue;
-        const cv::Point2d cq = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset);
+        cv::Point2d cq = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset);
+        if (o.rim_anchor > 0 && edge.at<float>(y, x) <= o.rim_anchor) {
+          const cv::Vec3f n = gb.normals.at<cv::Vec3f>(y, x);
+          const double s = std::hypot(double(n[0]), double(n[1]));
+          const double rn = o.inset * A.radius * s, ra = A.radius - (edge.at<float>(y, x) - 0.5);
+          if (s > 0 && ra > rn && ra - rn <= (1 - o.inset) * A.radius + 2.0)
+            cq = cv::Point2d(A.center.x + ra * (n[0] / s), A.center.y - ra * (n[1] / s));
+        }
         const cv::Point2d ct = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.tone_inset);
         const float gq = bilinear(G, ct);
         float tq = gq;
@@ -335,6 +344,17 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   o.passes = 2;  // the balance acts in pass 0 only, as the feedback
   o.tone_balance = 3;
   expect_same(o, 16, "tone balance, two passes");
+  o = base();
+  o.rim_anchor = 0;  // the mode before the rim anchor
+  expect_same(o, 17, "rim anchor off");
+  o = base();
+  o.rim_anchor = 2.5;  // a shorter anchor, with a deeper inset (it moves c_q further out)
+  o.inset = 0.9;
+  o.position_weight = 0.05;  // the position term reads the moved c_q
+  expect_same(o, 18, "rim anchor 2.5, inset 0.9, position weight");
+  o = base();
+  o.rim_anchor = 3;  // the clipped fixture: the image border is not the object's edge
+  expect_same(o, 19, "rim anchor 3, object clipped by the image", true);
 }
 
 TEST(Coherent, ToneBalanceDoesNotFeedOnItself) {
@@ -358,6 +378,55 @@ TEST(Coherent, ToneBalanceDoesNotFeedOnItself) {
   };
   const int off = clipped(0);
   EXPECT_LE(clipped(10), off + cv::countNonZero(gb.mask) / 100);
+}
+
+TEST(Coherent, RimAnchorCopiesAMarkAtTheRimAtItsWidth) {
+  // A graded dark edge in the atlas's last 3 px inside the rim (a wash's pooled edge, a contour:
+  // 40, 80, 120, then a flat 160) and a sphere 2.5x the atlas. The search is reduced to its window
+  // (1 px, no coherence, no tone terms) so each pixel copies the atlas pixel nearest c_q. At
+  // `inset` c_q moves 0.39 atlas px per px and stops 1.8 px short of the rim: the edge's darkest
+  // px are never copied (measured, d = 1..5: 101 117 131 149 160). With the anchor the target's
+  // edge takes the atlas's profile px for px (49 85 118 149 160).
+  const StyleAtlas A = atlas_from(60, 4, {255, 255, 255}, [](int x, int y, cv::Vec3d, bool) {
+    const double d = std::hypot(x - 64.0, y - 64.0);
+    const std::uint8_t v = d > 60.0 ? 255 : d > 59.0 ? 40 : d > 58.0 ? 80 : d > 57.0 ? 120 : 160;
+    return cv::Vec3b(v, v, v);
+  });
+  const GBuffer gb = testing::sphere(320, 320, 159.5, 159.5, 150.0);
+  cv::Mat edge;
+  cv::distanceTransform(gb.mask, edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  auto mean_at = [&](const cv::Mat& rgb, int d) {  // mean grey where d_q rounds to d
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < rgb.rows; ++y) {
+      for (int x = 0; x < rgb.cols; ++x) {
+        if (!gb.mask.at<uchar>(y, x) || std::lround(edge.at<float>(y, x)) != d) continue;
+        sum += rgb.at<cv::Vec3b>(y, x)[0];
+        ++n;
+      }
+    }
+    return n ? sum / n : -1.0;
+  };
+  Options o = base();
+  o.window = 1;
+  o.patch = 1;
+  o.coherence = false;
+  o.tone_weight = o.tone_feedback = o.tone_balance = 0;
+  const Result on = synthesize(A, gb, o);
+  o.rim_anchor = 0;
+  const Result off = synthesize(A, gb, o);
+  EXPECT_LT(mean_at(on.rgb, 1), 60);  // mostly the 40 px
+  EXPECT_NEAR(mean_at(on.rgb, 2), 80, 12);
+  EXPECT_NEAR(mean_at(on.rgb, 3), 120, 12);
+  EXPECT_GT(mean_at(on.rgb, 5), 155);  // the mark ends where the atlas's does
+  EXPECT_GT(mean_at(off.rgb, 1), 90);  // without the anchor: no 40, a lighter edge
+  EXPECT_GT(mean_at(off.rgb, 2), 105);
+  for (int d = 7; d <= 40; d += 11) EXPECT_EQ(mean_at(on.rgb, d), mean_at(off.rgb, d)) << d;  // inside: untouched
+  std::printf("mean grey by distance to the edge, d = 1..8: anchor");
+  for (int d = 1; d <= 8; ++d) std::printf(" %.0f", mean_at(on.rgb, d));
+  std::printf(", off");
+  for (int d = 1; d <= 8; ++d) std::printf(" %.0f", mean_at(off.rgb, d));
+  std::printf("\n");
 }
 
 TEST(Coherent, ShiftSpeedActsOnlyWhereTheAtlasMovesFast) {

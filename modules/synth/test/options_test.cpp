@@ -74,6 +74,12 @@ TEST(Options, CoherentRefusesTheSettingsItWouldIgnore) {
   o.tone_balance = 0;  // off
   EXPECT_EQ(message_of(o), "");
   o = {};
+  o.rim_anchor = 65;
+  EXPECT_NE(message_of(o).find("rim_anchor = 65"), std::string::npos);
+  o = {};
+  o.rim_anchor = 0;  // off
+  EXPECT_EQ(message_of(o), "");
+  o = {};
   o.feedback_radius = 0;
   EXPECT_NE(message_of(o).find("feedback_radius = 0"), std::string::npos);
   o = {};

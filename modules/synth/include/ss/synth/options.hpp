@@ -59,6 +59,9 @@ struct Options {
                                  // the normal lies on the drawn sphere (`inset` keeps the window off the rim)
   double tone_balance = 2.0;     // share of the feedback box's mean tone error (the copies' guide tone
                                  // against their targets') taken off the next pixel's target; 0 = off
+  double rim_anchor = 8.0;       // px: object pixels this near the object's edge take their window as far
+                                 // inside the atlas rim as they are inside the edge (1 atlas px per px),
+                                 // where that lies further out than c_q; 0 = off (synth README)
   double tone_shift = 0.0;       // fraction of the tone-guide difference tau_q - G(k) added to the
                                  // copied colour (0: exact copies; 1: the chunk takes q's tone)
   double shift_speed = 1.5;      // where c_q moves faster than this (atlas px per output px, the larger
