@@ -7,8 +7,9 @@
 //    around the sphere does not bleed in). G_f: the same with `feedback_sigma`. The window and the
 //    position weight use c_q = normal_to_pixel(n_q, inset); the tone is read where the normal lies
 //    on the drawn sphere, bilinearly at c'_q = normal_to_pixel(n_q, tone_inset): g_q = G_a(c'_q).
-//  * Rim anchor (rim_anchor > 0): d_q = cv::distanceTransform(mask, DIST_L2, DIST_MASK_PRECISE) at q
-//    (1 for an object pixel beside one outside). Where d_q <= rim_anchor, with (double) s =
+//  * Rim anchor (rim_anchor > 0): d_q = the Euclidean distance from q to the nearest pixel of the
+//    image outside the object (1 beside one; none beyond the image's border). Where d_q <=
+//    rim_anchor (squared, in float), with (double) s =
 //    hypot(n_x, n_y), r_n = inset * radius * s and r_a = radius - (d_q - 0.5): if s > 0, r_a > r_n
 //    and r_a - r_n <= (1 - inset) * radius + 2, then c_q = centre + r_a * (n_x / s, -(n_y / s)).
 //    Screen-space marks at a silhouette (a wash's pooled edge, a contour inside the outline) lie
@@ -396,7 +397,6 @@ class Coherent {
     for (const cv::Point& q : band) yo_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
     const double rr = atlas.radius - 0.5;
     max_r2_ = rr * rr;
-    if (o.rim_anchor > 0) cv::distanceTransform(gb.mask, edge_, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     for (int dy = -ph_; dy <= ph_; ++dy) {
       for (int dx = -ph_; dx <= ph_; ++dx) {
         const double w = o.weighting == Weighting::Uniform ? 1.0 : std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma));
@@ -430,6 +430,7 @@ class Coherent {
       }
     }
     shift_fractions();
+    edge_pixels();
   }
 
   [[gnu::noinline]] void sweep(int pass) {
@@ -496,6 +497,7 @@ class Coherent {
       throw_if_cancelled();
       const int rlo = rows_x_[y].first, rhi = rows_x_[y].second;
       const int A = std::max(0, rlo - R), B = std::min(W, rhi + R + 1);  // the indices row y reads
+      edge_row(y);
       if (box_) {
         // colsum_ / colcnt_ / colres_: drawn object luminance, count and tone errors r_p (in
         // 1/4096 levels, so that the sums are exact in any order) in rows y-R .. y-1, per column.
@@ -681,12 +683,57 @@ class Coherent {
     return true;
   }
 
+  // The rim anchor's edge: the pixels outside the object with an object pixel among their 4
+  // neighbours, as columns in row-major order (edge_at_[r] the first of row r). The outside pixel
+  // nearest an object pixel q is one of them (its neighbour toward q is nearer q, so inside).
+  void edge_pixels() {
+    if (o_.rim_anchor <= 0) return;
+    const int W = gb_.mask.cols, H = gb_.mask.rows;
+    auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && gb_.mask.at<std::uint8_t>(y, x) != 0; };
+    edge_at_.assign(H + 1, 0);
+    for (int y = 0; y < H; ++y) {
+      edge_at_[y] = static_cast<int>(edge_px_.size());
+      int lo = W, hi = -1;  // the object columns of rows y-1..y+1, widened by one
+      for (int r = std::max(0, y - 1); r <= std::min(H - 1, y + 1); ++r) {
+        if (rows_x_[r].first > rows_x_[r].second) continue;
+        lo = std::min(lo, rows_x_[r].first - 1);
+        hi = std::max(hi, rows_x_[r].second + 1);
+      }
+      for (int x = std::max(0, lo); x <= std::min(W - 1, hi); ++x) {
+        if (!in(x, y) && (in(x - 1, y) || in(x + 1, y) || in(x, y - 1) || in(x, y + 1))) edge_px_.push_back(x);
+      }
+    }
+    edge_at_[H] = static_cast<int>(edge_px_.size());
+    edge_row_.assign(W, 0.f);
+  }
+
+  // d_q^2 on row y's object columns (+inf where d_q > rim_anchor), from the edge pixels in rows
+  // y-D..y+D (D = floor(rim_anchor)): O(edge x rim_anchor^2) per sweep, one row of memory.
+  void edge_row(int y) {
+    const int lo = rows_x_[y].first, hi = rows_x_[y].second;
+    if (edge_at_.empty() || lo > hi) return;
+    const int H = gb_.mask.rows, D = static_cast<int>(std::floor(o_.rim_anchor));
+    const float d2max = static_cast<float>(o_.rim_anchor * o_.rim_anchor);
+    std::fill(edge_row_.begin() + lo, edge_row_.begin() + hi + 1, std::numeric_limits<float>::infinity());
+    for (int r = std::max(0, y - D); r <= std::min(H - 1, y + D); ++r) {
+      const int dy2 = (r - y) * (r - y);
+      for (int i = edge_at_[r]; i < edge_at_[r + 1]; ++i) {
+        const int bx = edge_px_[i];
+        for (int x = std::max(lo, bx - D); x <= std::min(hi, bx + D); ++x) {
+          const float d2 = static_cast<float>(dy2 + (x - bx) * (x - bx));
+          if (d2 <= d2max && d2 < edge_row_[x]) edge_row_[x] = d2;
+        }
+      }
+    }
+  }
+
   // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
-  cv::Point2d window_centre(int x, int y, const cv::Vec3f& nq) const {
+  cv::Point2d window_centre(int x, const cv::Vec3f& nq) const {  // x in the sweep's row
     const cv::Point2d c(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);
-    if (edge_.empty()) return c;
-    const double d = edge_.at<float>(y, x);
-    if (d > o_.rim_anchor) return c;
+    if (edge_at_.empty()) return c;
+    const float d2 = edge_row_[x];
+    if (!(d2 <= static_cast<float>(o_.rim_anchor * o_.rim_anchor))) return c;
+    const double d = std::sqrt(static_cast<double>(d2));
     const double nxy = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
     const double rn = n2p_ * nxy, ra = atlas_.radius - (d - 0.5);
     if (nxy <= 0 || ra <= rn || ra - rn > rim_reach_) return c;
@@ -695,7 +742,7 @@ class Coherent {
 
   void draw_object(int x, int y) {
     const cv::Vec3f nq = gb_.normals.at<cv::Vec3f>(y, x);
-    const cv::Point2d cq = window_centre(x, y, nq);
+    const cv::Point2d cq = window_centre(x, nq);
     // The tone is read where the normal lies on the drawn sphere (tone_inset), not inset as the window.
     const cv::Point2d ct(atlas_.center.x + n2t_ * nq[0], atlas_.center.y - n2t_ * nq[1]);
     const Bilinear at_ct(guide_.cols, guide_.rows, ct);
@@ -849,7 +896,8 @@ class Coherent {
   std::vector<std::uint32_t> sk_;    // W x H: Y_a index of source(q), for the object pixels drawn
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
-  cv::Mat edge_;  // rim anchor: each object pixel's distance to the nearest pixel outside the object
+  std::vector<int> edge_px_, edge_at_;  // rim anchor: the edge pixels' columns, each row's first (edge_pixels)
+  std::vector<float> edge_row_;  // rim anchor: the sweep's row's d_q^2 (edge_row)
   double rim_reach_ = (1 - o_.inset) * atlas_.radius + 2.0;  // the anchor moves c_q out this far at most
   double n2t_ = o_.tone_inset * atlas_.radius;  // the same for the tone's place
   // The sweep's offsets in `offs` order, with their lane and their steps in the output maps.

@@ -86,8 +86,17 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
   const cv::Mat G = tone_guide(A, o.tone_sigma), Gf = tone_guide(A, o.feedback_sigma);
   const cv::Mat tshift = shift_fraction(A, gb, o);
   const double rr = A.radius - 0.5;
-  cv::Mat edge;  // the rim anchor's d_q
-  cv::distanceTransform(gb.mask, edge, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  // The rim anchor's d_q: the distance to the nearest image pixel outside the object, by search.
+  cv::Mat edge(gb.size(), CV_64F, cv::Scalar(std::numeric_limits<double>::infinity()));
+  const int reach = static_cast<int>(std::ceil(o.rim_anchor)) + 1;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      if (!gb.mask.at<uchar>(y, x)) continue;
+      for (int v = std::max(0, y - reach); v <= std::min(H - 1, y + reach); ++v)
+        for (int u = std::max(0, x - reach); u <= std::min(W - 1, x + reach); ++u)
+          if (!gb.mask.at<uchar>(v, u)) edge.at<double>(y, x) = std::min(edge.at<double>(y, x), std::hypot(u - x, v - y));
+    }
+  }
   cv::Mat drawn(gb.size(), CV_8U, cv::Scalar(0));
   cv::Mat terr(gb.size(), CV_32S, cv::Scalar(0));  // r_q of the tone balance, in 1/4096 levels
   auto weight = [&](int dx, int dy) {
@@ -100,10 +109,10 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
       for (int x = 0; x < W; ++x) {
         if (!gb.mask.at<uchar>(y, x)) continue;
         cv::Point2d cq = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset);
-        if (o.rim_anchor > 0 && edge.at<float>(y, x) <= o.rim_anchor) {
+        if (o.rim_anchor > 0 && edge.at<double>(y, x) <= o.rim_anchor) {
           const cv::Vec3f n = gb.normals.at<cv::Vec3f>(y, x);
           const double s = std::hypot(double(n[0]), double(n[1]));
-          const double rn = o.inset * A.radius * s, ra = A.radius - (edge.at<float>(y, x) - 0.5);
+          const double rn = o.inset * A.radius * s, ra = A.radius - (edge.at<double>(y, x) - 0.5);
           if (s > 0 && ra > rn && ra - rn <= (1 - o.inset) * A.radius + 2.0)
             cq = cv::Point2d(A.center.x + ra * (n[0] / s), A.center.y - ra * (n[1] / s));
         }
