@@ -3,7 +3,7 @@
 one seed (synth README, "Beyond the paper"). The greedy scan-line search is chaotic: one seed's
 figure moves by +-0.1 to 0.3 per style with the drawing's noise, so compare variants here.
 
-For each style and seed s: the atlas and the truth are drawn with seed s, the floor with s + 100;
+For each style and seed s (--first, then the next --seeds - 1): the atlas and the truth are drawn with seed s, the floor with s + 100;
 gap = (lit - variant) / (lit - floor) on the texture-statistics distance in the object, tone =
 the variant's tone error / the lit sphere's. Prints per variant the mean over styles of the
 per-style means over seeds (and each style's mean, spread and tone).
@@ -55,11 +55,14 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default="sphere")
     ap.add_argument("--seeds", type=int, default=4)
+    ap.add_argument("--first", type=int, default=1, help="the first seed (then first + 1, ...)")
     ap.add_argument("--styles", default=",".join(STYLES))
     ap.add_argument("--variant", action="append", help="SynthOptions fields, 'a=1,b=2'; '' = the defaults")
     a = ap.parse_args(argv)
     if a.seeds < 1 or a.seeds > 64:
         raise SystemExit(f"--seeds {a.seeds}: expected 1 to 64")
+    if a.first < 1 or a.first > 10000:
+        raise SystemExit(f"--first {a.first}: expected 1 to 10000")
     styles = a.styles.split(",")
     for s in styles:
         if s not in STYLES:
@@ -70,7 +73,7 @@ def main(argv):
     compare = ss.metrics.compare
     results = {}  # (variant index, style) -> [(gap, tone ratio)] over seeds
     for style in styles:
-        for seed in range(1, a.seeds + 1):
+        for seed in range(a.first, a.first + a.seeds):
             so = ss.procedural.StyleOptions.defaults(style)
             so.seed = seed
             atlas = ss.procedural.make_atlas(so, atlas_size, margin)
@@ -84,7 +87,7 @@ def main(argv):
                 gap = (lit.object.band_energy_distance - s.object.band_energy_distance) / (
                     lit.object.band_energy_distance - floor)
                 results.setdefault((i, style), []).append((gap, s.object.tone_error / lit.object.tone_error))
-    print(f"scene {a.scene}, seeds 1-{a.seeds}, styles {', '.join(styles)}")
+    print(f"scene {a.scene}, seeds {a.first}-{a.first + a.seeds - 1}, styles {', '.join(styles)}")
     for i, v in enumerate(variants):
         per = [np.array(results[(i, s)]) for s in styles]
         gap = np.mean([p[:, 0].mean() for p in per])

@@ -104,3 +104,32 @@ def test_existing_scheduler(tmp_path):
         loc = read["local"][key]
         assert r["object.band_energy_distance"] == loc["object.band_energy_distance"], key
         assert (tmp_path / "remote" / r["image"]).read_bytes() == (tmp_path / "local" / loc["image"]).read_bytes(), key
+
+
+def test_seeds_averages_the_per_seed_gaps(capsys):
+    """seeds.py's mean over seeds 1-2 is the mean of its one-seed runs (printed to 3 decimals), and
+    bad input is refused naming it."""
+    import seeds
+
+    def run(args):
+        seeds.main(args)
+        out = capsys.readouterr().out.strip().splitlines()
+        assert out[0].startswith("scene s320, seeds ")
+        rows = {line.split()[0]: line for line in out[1:]}
+        return {name: (float(line.split(" gap ")[1].split()[0]), float(line.split(" tone ")[1].split()[0]))
+                for name, line in rows.items()}
+
+    args = ["--scene", "s320", "--styles", "stipple", "--variant", "", "--variant", "rim_anchor=0"]
+    first = run(args + ["--seeds", "1"])
+    second = run(args + ["--seeds", "1", "--first", "2"])
+    both = run(args + ["--seeds", "2"])
+    assert set(first) == set(both) == {"defaults", "rim_anchor=0"}
+    for name in both:
+        for i in (0, 1):  # gap, tone
+            assert both[name][i] == pytest.approx((first[name][i] + second[name][i]) / 2, abs=0.0011)
+        assert 0.5 < both[name][0] < 1.0  # stipple closes most of its gap at these seeds
+    assert first["defaults"][1] != second["defaults"][1]  # the seed reaches the drawing (tone 0.724, 0.744)
+    with pytest.raises(ValueError, match="rim_anchor"):
+        seeds.main(["--seeds", "1", "--variant", "rim_anchor=-1"])
+    with pytest.raises(SystemExit, match="--seeds 0"):
+        seeds.main(["--seeds", "0"])
