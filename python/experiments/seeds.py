@@ -12,12 +12,14 @@ per-style means over seeds (and each style's mean, spread and tone).
       --variant "" --variant "rim_anchor=0"
 """
 import argparse
+import os
 import sys
 
 import numpy as np
 
 import stylespheres as ss
 
+REPO = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 STYLES = ["grain", "hatching", "stipple", "watercolor", "outlined"]
 
 
@@ -37,18 +39,22 @@ def parse_variant(text):
 
 
 def scene(name):
-    """(target options, atlas size, atlas margin) of beyond_eval's scenes and beyond_test's."""
+    """(G-buffer, atlas size, atlas margin) of beyond_eval's scenes and beyond_test's."""
     t = ss.procedural.TargetOptions()
     if name == "sphere":  # beyond_eval's: 800 px, radius 250 from the 256 px atlas (2.25x)
-        return t, 256, 16
+        return ss.procedural.analytic_target(t), 256, 16
     if name == "torus":
         t.shape, t.rotation = "torus", (60.0, 0.0, 20.0)
-        return t, 256, 16
+        return ss.procedural.analytic_target(t), 256, 16
     if name == "s320":  # beyond_test's: 320 px, radius 125 from a 128 px atlas (2.25x)
         t.width = t.height = 320
         t.radius = 125
-        return t, 128, 8
-    raise SystemExit(f"--scene {name!r}: expected sphere, torus or s320")
+        return ss.procedural.analytic_target(t), 128, 8
+    if name in ("bunny", "bunny400"):  # beyond_eval --mesh data/meshes/bunny.obj [--size 400]
+        size = 800 if name == "bunny" else 400
+        return ss.render(os.path.join(REPO, "data", "meshes", "bunny.obj"), ss.Camera(width=size, height=size),
+                         band=10), 256, 16
+    raise SystemExit(f"--scene {name!r}: expected sphere, torus, s320, bunny or bunny400")
 
 
 def main(argv):
@@ -68,8 +74,7 @@ def main(argv):
         if s not in STYLES:
             raise SystemExit(f"--styles: {s!r} is not one of {', '.join(STYLES)}")
     variants = [parse_variant(v) for v in (a.variant or [""])]
-    target, atlas_size, margin = scene(a.scene)
-    gb = ss.procedural.analytic_target(target)
+    gb, atlas_size, margin = scene(a.scene)
     compare = ss.metrics.compare
     results = {}  # (variant index, style) -> [(gap, tone ratio)] over seeds
     for style in styles:
