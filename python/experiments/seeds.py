@@ -3,7 +3,8 @@
 one seed (synth README, "Beyond the paper"). The greedy scan-line search is chaotic: one seed's
 figure moves by +-0.1 to 0.3 per style with the drawing's noise, so compare variants here.
 
-For each style and seed s (--first, then the next --seeds - 1): the atlas and the truth are drawn with seed s, the floor with s + 100;
+For each style and seed s (--first, then the next --seeds - 1): the atlas and the truth are drawn
+with seed s, the floor with s + 1 (so seed 1 is beyond_eval's and beyond_test's drawing);
 gap = (lit - variant) / (lit - floor) on the texture-statistics distance in the object, tone =
 the variant's tone error / the lit sphere's. Prints per variant the mean over styles of the
 per-style means over seeds (and each style's mean, spread and tone).
@@ -24,17 +25,28 @@ STYLES = ["grain", "hatching", "stipple", "watercolor", "outlined"]
 
 
 def parse_variant(text):
-    """'a=1,b=off' -> {'a': 1.0, 'b': 'off'}: SynthOptions fields, numbers where they parse."""
+    """'window=5,tone_weight=0.5,coherence=off' -> {'window': 5, 'tone_weight': 0.5, 'coherence':
+    False}: SynthOptions fields; ints, floats, on/off/true/false, else the text (names)."""
     fields = {}
     for item in filter(None, (t.strip() for t in text.split(","))):
         name, sep, value = item.partition("=")
         if not sep:
             raise SystemExit(f"--variant {text!r}: {item!r} is not field=value")
+        flag = {"on": True, "true": True, "off": False, "false": False}.get(value.lower())
+        if flag is not None:
+            fields[name] = flag
+            continue
         try:
-            fields[name] = int(value) if value.isdigit() else float(value)
+            fields[name] = int(value)
         except ValueError:
-            fields[name] = {"true": True, "false": False}.get(value.lower(), value)
-    ss.SynthOptions(**fields)  # refuses unknown fields and bad values, naming them
+            try:
+                fields[name] = float(value)
+            except ValueError:
+                fields[name] = value
+    try:
+        ss.SynthOptions(**fields)  # refuses unknown fields and bad values, naming them
+    except (ValueError, TypeError) as e:
+        raise SystemExit(f"--variant {text!r}: {str(e).splitlines()[0]}") from None
     return fields
 
 
@@ -84,7 +96,7 @@ def main(argv):
             atlas = ss.procedural.make_atlas(so, atlas_size, margin)
             truth = np.asarray(ss.procedural.draw(gb, so))
             fo = ss.procedural.StyleOptions.defaults(style)
-            fo.seed = seed + 100
+            fo.seed = seed + 1
             floor = compare(np.asarray(ss.procedural.draw(gb, fo)), truth, gb).object.band_energy_distance
             lit = compare(np.asarray(ss.synthesize(atlas, gb, ss.SynthOptions(search="envmap")).rgb), truth, gb)
             for i, v in enumerate(variants):

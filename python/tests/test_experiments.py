@@ -128,8 +128,12 @@ def test_seeds_averages_the_per_seed_gaps(capsys):
         for i in (0, 1):  # gap, tone
             assert both[name][i] == pytest.approx((first[name][i] + second[name][i]) / 2, abs=0.0011)
         assert 0.5 < both[name][0] < 1.0  # stipple closes most of its gap at these seeds
-    assert first["defaults"][1] != second["defaults"][1]  # the seed reaches the drawing (tone 0.724, 0.744)
-    with pytest.raises(ValueError, match="rim_anchor"):
+    assert first["defaults"][1] != second["defaults"][1]  # the seed reaches the drawing
+    with pytest.raises(SystemExit, match="--variant 'rim_anchor=-1': .*rim_anchor = -1"):
         seeds.main(["--seeds", "1", "--variant", "rim_anchor=-1"])
+    with pytest.raises(SystemExit, match="--variant 'bogus=1': .*no field 'bogus'"):
+        seeds.main(["--seeds", "1", "--variant", "bogus=1"])
+    assert seeds.parse_variant("coherence=off,window=5,tone_weight=0.5,search=targeted") == dict(
+        coherence=False, window=5, tone_weight=0.5, search="targeted")
     with pytest.raises(SystemExit, match="--seeds 0"):
         seeds.main(["--seeds", "0"])

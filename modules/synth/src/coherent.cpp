@@ -7,17 +7,20 @@
 //    around the sphere does not bleed in). G_f: the same with `feedback_sigma`. The window and the
 //    position weight use c_q = normal_to_pixel(n_q, inset); the tone is read where the normal lies
 //    on the drawn sphere, bilinearly at c'_q = normal_to_pixel(n_q, tone_inset): g_q = G_a(c'_q).
-//  * Rim anchor (rim_anchor > 0): d_q = the Euclidean distance from q to the nearest pixel of the
-//    image outside the object (1 beside one; none beyond the image's border). Where d_q <=
-//    rim_anchor (squared, in float), with (double) s =
-//    hypot(n_x, n_y), r_n = inset * radius * s and r_a = radius - (d_q - 0.5): if s > 0, r_a > r_n
-//    and r_a - r_n <= (1 - inset) * radius + 2, then c_q = centre + r_a * (n_x / s, -(n_y / s)).
-//    Screen-space marks at a silhouette (a wash's pooled edge, a contour inside the outline) lie
-//    as many px inside the atlas's rim as inside the target's edge. On a target larger than the
-//    sphere c_q moves less than 1 atlas px per px (0.43 on the benchmark sphere), and at `inset`
-//    the window never reaches the rim's last px, so without the anchor such marks come out
-//    smeared over twice their width or more. c'_q is not moved (on meshes, whose silhouette
-//    normals are not grazing, that read the tone from the rim).
+//  * Rim anchor (rim_anchor > 0): e_q = the squared Euclidean distance (an integer) from q to the
+//    nearest pixel of the image outside the object (1 beside one; none beyond the image's
+//    border). Where e_q <= K = floor(rim_anchor^2) (in double), in double: d = sqrt(e_q),
+//    s = hypot(n_x, n_y), r_n = inset * radius * s, r_a = radius - (d - 0.5), g = r_a - r_n,
+//    reach = (1 - inset) * radius + 2. If s > 0 and 0 < g <= reach: f = min(1, (reach - g) / 2)
+//    * min(1, rim_anchor - d), r = r_a when f >= 1, else r_n + g * f, and c_q = centre + r *
+//    (n_x / s, -(n_y / s)). Screen-space marks at a silhouette (a wash's pooled edge, a contour
+//    inside the outline) lie as many px inside the atlas's rim as inside the target's edge. On a
+//    target larger than the sphere c_q moves less than 1 atlas px per px (0.43 on the benchmark
+//    sphere) and stops (1 - inset) * radius short of the rim, so without the anchor such marks
+//    came out lighter and smeared. The fades keep c_q continuous where the anchor ends (on a
+//    target smaller than the atlas g grows with d). A mask edge that is not a silhouette (g above
+//    reach) keeps its c_q. c'_q is not moved: on meshes, whose silhouette normals are not
+//    grazing, moving it read the tone from the rim. The speed v_q below is of the unmoved c_q.
 //  * Pass 0 reads the finished half of the `patch` x `patch` neighbourhood: offsets o with
 //    o.y < 0, or o.y = 0 and o.x < 0, whose pixel q + o is an object pixel already drawn. Later
 //    passes read every offset but the centre (all object pixels are drawn by then). Pixels
@@ -687,7 +690,7 @@ class Coherent {
   // neighbours, as columns in row-major order (edge_at_[r] the first of row r). The outside pixel
   // nearest an object pixel q is one of them (its neighbour toward q is nearer q, so inside).
   void edge_pixels() {
-    if (o_.rim_anchor <= 0) return;
+    if (o_.rim_anchor < 1) return;  // no object pixel is nearer than 1 to an outside one
     const int W = gb_.mask.cols, H = gb_.mask.rows;
     auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && gb_.mask.at<std::uint8_t>(y, x) != 0; };
     edge_at_.assign(H + 1, 0);
@@ -704,24 +707,24 @@ class Coherent {
       }
     }
     edge_at_[H] = static_cast<int>(edge_px_.size());
-    edge_row_.assign(W, 0.f);
+    edge_row_.assign(W, 0);
   }
 
-  // d_q^2 on row y's object columns (+inf where d_q > rim_anchor), from the edge pixels in rows
-  // y-D..y+D (D = floor(rim_anchor)): O(edge x rim_anchor^2) per sweep, one row of memory.
+  // e_q on row y's object columns (kFar where e_q > K), from the edge pixels in rows y-D..y+D
+  // (D = floor(rim_anchor)): O(edge pixels x rim_anchor^2) per sweep; memory: the edge list and
+  // one row.
   void edge_row(int y) {
     const int lo = rows_x_[y].first, hi = rows_x_[y].second;
     if (edge_at_.empty() || lo > hi) return;
     const int H = gb_.mask.rows, D = static_cast<int>(std::floor(o_.rim_anchor));
-    const float d2max = static_cast<float>(o_.rim_anchor * o_.rim_anchor);
-    std::fill(edge_row_.begin() + lo, edge_row_.begin() + hi + 1, std::numeric_limits<float>::infinity());
+    std::fill(edge_row_.begin() + lo, edge_row_.begin() + hi + 1, kFar);
     for (int r = std::max(0, y - D); r <= std::min(H - 1, y + D); ++r) {
       const int dy2 = (r - y) * (r - y);
       for (int i = edge_at_[r]; i < edge_at_[r + 1]; ++i) {
         const int bx = edge_px_[i];
         for (int x = std::max(lo, bx - D); x <= std::min(hi, bx + D); ++x) {
-          const float d2 = static_cast<float>(dy2 + (x - bx) * (x - bx));
-          if (d2 <= d2max && d2 < edge_row_[x]) edge_row_[x] = d2;
+          const int e = dy2 + (x - bx) * (x - bx);
+          if (e <= rim_k_ && e < edge_row_[x]) edge_row_[x] = e;
         }
       }
     }
@@ -730,14 +733,14 @@ class Coherent {
   // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
   cv::Point2d window_centre(int x, const cv::Vec3f& nq) const {  // x in the sweep's row
     const cv::Point2d c(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);
-    if (edge_at_.empty()) return c;
-    const float d2 = edge_row_[x];
-    if (!(d2 <= static_cast<float>(o_.rim_anchor * o_.rim_anchor))) return c;
-    const double d = std::sqrt(static_cast<double>(d2));
-    const double nxy = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
-    const double rn = n2p_ * nxy, ra = atlas_.radius - (d - 0.5);
-    if (nxy <= 0 || ra <= rn || ra - rn > rim_reach_) return c;
-    return {atlas_.center.x + ra * (nq[0] / nxy), atlas_.center.y - ra * (nq[1] / nxy)};
+    if (edge_at_.empty() || edge_row_[x] > rim_k_) return c;
+    const double d = std::sqrt(static_cast<double>(edge_row_[x]));
+    const double s = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
+    const double rn = n2p_ * s, ra = atlas_.radius - (d - 0.5), g = ra - rn;
+    if (s <= 0 || g <= 0 || g > rim_reach_) return c;
+    const double f = std::min(1.0, (rim_reach_ - g) / 2.0) * std::min(1.0, o_.rim_anchor - d);
+    const double r = f >= 1.0 ? ra : rn + g * f;
+    return {atlas_.center.x + r * (nq[0] / s), atlas_.center.y - r * (nq[1] / s)};
   }
 
   void draw_object(int x, int y) {
@@ -897,7 +900,9 @@ class Coherent {
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
   std::vector<int> edge_px_, edge_at_;  // rim anchor: the edge pixels' columns, each row's first (edge_pixels)
-  std::vector<float> edge_row_;  // rim anchor: the sweep's row's d_q^2 (edge_row)
+  std::vector<int> edge_row_;  // rim anchor: the sweep's row's e_q (edge_row)
+  static constexpr int kFar = std::numeric_limits<int>::max();  // e_q beyond K
+  int rim_k_ = static_cast<int>(std::floor(o_.rim_anchor * o_.rim_anchor));  // K (rim_anchor <= 16)
   double rim_reach_ = (1 - o_.inset) * atlas_.radius + 2.0;  // the anchor moves c_q out this far at most
   double n2t_ = o_.tone_inset * atlas_.radius;  // the same for the tone's place
   // The sweep's offsets in `offs` order, with their lane and their steps in the output maps.

@@ -86,15 +86,18 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
   const cv::Mat G = tone_guide(A, o.tone_sigma), Gf = tone_guide(A, o.feedback_sigma);
   const cv::Mat tshift = shift_fraction(A, gb, o);
   const double rr = A.radius - 0.5;
-  // The rim anchor's d_q: the distance to the nearest image pixel outside the object, by search.
-  cv::Mat edge(gb.size(), CV_64F, cv::Scalar(std::numeric_limits<double>::infinity()));
-  const int reach = static_cast<int>(std::ceil(o.rim_anchor)) + 1;
+  // The rim anchor's e_q: the squared distance to the nearest image pixel outside the object, by
+  // search; K = floor(rim_anchor^2).
+  cv::Mat edge(gb.size(), CV_32S, cv::Scalar(std::numeric_limits<int>::max()));
+  const int look = static_cast<int>(std::ceil(o.rim_anchor)) + 1;
+  const int K = static_cast<int>(std::floor(o.rim_anchor * o.rim_anchor));
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {
       if (!gb.mask.at<uchar>(y, x)) continue;
-      for (int v = std::max(0, y - reach); v <= std::min(H - 1, y + reach); ++v)
-        for (int u = std::max(0, x - reach); u <= std::min(W - 1, x + reach); ++u)
-          if (!gb.mask.at<uchar>(v, u)) edge.at<double>(y, x) = std::min(edge.at<double>(y, x), std::hypot(u - x, v - y));
+      for (int v = std::max(0, y - look); v <= std::min(H - 1, y + look); ++v)
+        for (int u = std::max(0, x - look); u <= std::min(W - 1, x + look); ++u)
+          if (!gb.mask.at<uchar>(v, u))
+            edge.at<int>(y, x) = std::min(edge.at<int>(y, x), (u - x) * (u - x) + (v - y) * (v - y));
     }
   }
   cv::Mat drawn(gb.size(), CV_8U, cv::Scalar(0));
@@ -109,12 +112,16 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
       for (int x = 0; x < W; ++x) {
         if (!gb.mask.at<uchar>(y, x)) continue;
         cv::Point2d cq = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset);
-        if (o.rim_anchor > 0 && edge.at<double>(y, x) <= o.rim_anchor) {
+        if (o.rim_anchor > 0 && edge.at<int>(y, x) <= K) {
           const cv::Vec3f n = gb.normals.at<cv::Vec3f>(y, x);
-          const double s = std::hypot(double(n[0]), double(n[1]));
-          const double rn = o.inset * A.radius * s, ra = A.radius - (edge.at<double>(y, x) - 0.5);
-          if (s > 0 && ra > rn && ra - rn <= (1 - o.inset) * A.radius + 2.0)
-            cq = cv::Point2d(A.center.x + ra * (n[0] / s), A.center.y - ra * (n[1] / s));
+          const double d = std::sqrt(double(edge.at<int>(y, x))), s = std::hypot(double(n[0]), double(n[1]));
+          const double rn = o.inset * A.radius * s, ra = A.radius - (d - 0.5), g = ra - rn;
+          const double reach = (1 - o.inset) * A.radius + 2.0;
+          if (s > 0 && g > 0 && g <= reach) {
+            const double f = std::min(1.0, (reach - g) / 2.0) * std::min(1.0, o.rim_anchor - d);
+            const double r = f >= 1.0 ? ra : rn + g * f;
+            cq = cv::Point2d(A.center.x + r * (n[0] / s), A.center.y - r * (n[1] / s));
+          }
         }
         const cv::Point2d ct = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.tone_inset);
         const float gq = bilinear(G, ct);
@@ -243,9 +250,20 @@ GBuffer fixture(bool clipped) {
   return clipped ? ellipsoid(30, 26, 2.0, 24.5, 17.5, 14.0, 12.0) : ellipsoid(42, 36, 20.5, 17.0, 17.5, 14.0, 12.0);
 }
 
-void expect_same(const Options& o, std::uint64_t seed, const std::string& what, bool clipped = false) {
+// The fixture with a hole and a slit: rows with gaps inside, edges inside the object.
+GBuffer punched() {
+  GBuffer gb = fixture(false);
+  for (int y = 12; y <= 15; ++y)
+    for (int x = 18; x <= 21; ++x) gb.mask.at<uchar>(y, x) = 0;
+  for (int y = 20; y <= 30; ++y) gb.mask.at<uchar>(y, 26) = 0;
+  compute_silhouette_band(gb, gb.band);
+  return gb;
+}
+
+void expect_same(const Options& o, std::uint64_t seed, const std::string& what, bool clipped = false,
+                 const GBuffer* target = nullptr) {
   const StyleAtlas A = noisy_atlas(seed, 20);
-  const GBuffer gb = fixture(clipped);
+  const GBuffer gb = target ? *target : fixture(clipped);
   const Sweep ref = reference(A, gb, o);
   for (const char* simd : {"avx2", "scalar"}) {
     ScopedEnv env("SS_SYNTH_SIMD", simd);
@@ -364,6 +382,12 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   o = base();
   o.rim_anchor = 3;  // the clipped fixture: the image border is not the object's edge
   expect_same(o, 19, "rim anchor 3, object clipped by the image", true);
+  const GBuffer holed = punched();
+  o = base();  // a hole and a slit: edges inside the object, rows with gaps
+  expect_same(o, 20, "rim anchor, a hole and a slit", false, &holed);
+  o.rim_anchor = 7.99999999;  // K = floor(rim_anchor^2) = 63: the d = 8 pixels are left out
+  o.inset = 0.85;             // a longer reach: the fades act
+  expect_same(o, 21, "rim anchor 7.99999999, inset 0.85, a hole and a slit", false, &holed);
 }
 
 TEST(Coherent, ToneBalanceDoesNotFeedOnItself) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 namespace ss::synth {
@@ -74,8 +75,14 @@ TEST(Options, CoherentRefusesTheSettingsItWouldIgnore) {
   o.tone_balance = 0;  // off
   EXPECT_EQ(message_of(o), "");
   o = {};
-  o.rim_anchor = 65;
-  EXPECT_NE(message_of(o).find("rim_anchor = 65"), std::string::npos);
+  o.rim_anchor = 16.5;
+  EXPECT_NE(message_of(o).find("rim_anchor = 16.5"), std::string::npos);
+  o = {};
+  o.rim_anchor = -1;
+  EXPECT_NE(message_of(o).find("rim_anchor = -1"), std::string::npos);
+  o = {};
+  o.rim_anchor = std::nan("");
+  EXPECT_NE(message_of(o).find("rim_anchor = nan"), std::string::npos);
   o = {};
   o.rim_anchor = 0;  // off
   EXPECT_EQ(message_of(o), "");
