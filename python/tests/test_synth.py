@@ -10,8 +10,8 @@ from conftest import requires
 pytestmark = requires("synth", "synthesize")
 
 # ss::synth::Options' coherent-mode defaults (include/ss/synth/options.hpp).
-DEFAULTS = dict(tone_weight=0.3, tone_sigma=8.0, position_weight=0.0, coherence=True, coherence_factor=0.8,
-                tone_feedback=1.0, feedback_radius=3, feedback_sigma=1.0, tone_inset=1.0, tone_balance=2.0, rim_anchor=8.0,
+DEFAULTS = dict(tone_weight=0.3, tone_sigma=8.0, position_weight=0.0, coherence=True, coherence_factor=0.65,
+                tone_feedback=2.0, feedback_radius=3, feedback_sigma=1.0, tone_inset=1.0, tone_balance=2.5, rim_anchor=8.0,
                 tone_shift=0.0,
                 shift_speed=1.5, shift_speed_span=1.0)
 

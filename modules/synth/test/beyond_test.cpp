@@ -62,10 +62,10 @@ Outcome run(sp::StyleKind kind, const sp::TargetOptions& t = large_sphere(), int
 
 TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
   const Outcome o = run(sp::StyleKind::Hatching);
-  // measured 0.727 (0.801 before the rim anchor: this 128 px atlas's hatching loses some strokes in
-  // the outermost px; over seeds 1-4, 0.828 against 0.862, and on beyond_eval's 800 px sphere 0.843
-  // against 0.841)
-  EXPECT_GT(o.gap_coherent, 0.70);
+  // measured 0.817 with the defaults of the coherence-factor round (0.727 with the rim anchor
+  // alone, 0.801 before it: the anchor costs this 128 px atlas's hatching some strokes in the
+  // outermost px)
+  EXPECT_GT(o.gap_coherent, 0.78);
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);
@@ -73,7 +73,7 @@ TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
 
 TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
   const Outcome o = run(sp::StyleKind::Stipple);
-  EXPECT_GT(o.gap_coherent, 0.79);  // measured 0.812 (0.847 before the rim anchor; seeds 1-4: 0.802, 0.825)
+  EXPECT_GT(o.gap_coherent, 0.84);  // measured 0.869 (0.812 with the rim anchor alone, 0.847 before it)
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);
@@ -96,12 +96,12 @@ sp::TargetOptions small_torus() {
 
 TEST(Beyond, CoherentKeepsTheToneOnATargetSmallerThanTheAtlas) {
   const Outcome grain = run(sp::StyleKind::Grain, small_torus(), 256);
-  EXPECT_LT(grain.tone_ratio, 1.25);  // measured 1.154 (1.122 before the rim anchor)
+  EXPECT_LT(grain.tone_ratio, 1.25);  // measured 1.191 (1.154 with the rim anchor alone, 1.122 before)
   const Outcome outlined = run(sp::StyleKind::Outlined, small_torus(), 256);
-  EXPECT_LT(outlined.tone_ratio, 1.25);  // measured 1.191 (1.087 before the rim anchor)
-  Options off;  // the tone balance alone holds some of it: 1.57 without the ramp, 4.75 without both
+  EXPECT_LT(outlined.tone_ratio, 1.25);  // measured 1.134 (1.191 with the rim anchor alone, 1.087 before)
+  Options off;  // the tone balance alone holds some of it: 2.09 without the ramp, 7.3 without both
   off.shift_speed = 0;
-  EXPECT_GT(run(sp::StyleKind::Grain, small_torus(), 256, off).tone_ratio, 1.4);  // measured 1.811
+  EXPECT_GT(run(sp::StyleKind::Grain, small_torus(), 256, off).tone_ratio, 1.4);  // measured 2.093
   off.tone_balance = 0;
   EXPECT_GT(run(sp::StyleKind::Grain, small_torus(), 256, off).tone_ratio, 3.0);
 }
@@ -119,14 +119,14 @@ TEST(Beyond, CoherentsToneBalanceTakesBackTheChunksDrift) {
   off.tone_inset = off.inset;
   const Outcome without = run(sp::StyleKind::Grain, large_sphere(), 128, off);
   const Outcome with = run(sp::StyleKind::Grain, large_sphere(), 128, on);
-  EXPECT_LT(with.tone_ratio, without.tone_ratio - 0.1);  // measured 0.911 against 1.119
+  EXPECT_LT(with.tone_ratio, without.tone_ratio - 0.1);  // measured 0.941 against 1.523 (0.911, 1.119 at factor 0.8)
   EXPECT_LT(with.tone_ratio, 1.0);
   // Grain's texture gap is not closed at this scale (128 px atlas) either way (0.05 without, -1.0
   // with): its fine grain is too weak in both; beyond_eval's 800 px scene from the 256 px atlas
   // closes it (0.95 without, 0.83 with).
   // Hatching keeps its texture (its gap is asserted above with the defaults).
   const Outcome h = run(sp::StyleKind::Hatching, large_sphere(), 128, off);
-  EXPECT_LT(run(sp::StyleKind::Hatching, large_sphere(), 128, on).tone_ratio, h.tone_ratio);  // 0.772 against 0.816
+  EXPECT_LT(run(sp::StyleKind::Hatching, large_sphere(), 128, on).tone_ratio, h.tone_ratio);  // 0.765 against 0.809
 }
 
 TEST(Beyond, TheDefaultIsTheCoherentModeAndThePaperAPreset) {

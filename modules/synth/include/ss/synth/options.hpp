@@ -50,14 +50,14 @@ struct Options {
   double tone_sigma = 8.0;       // px, blur of the atlas luminance that makes the tone guide
   double position_weight = 0.0;  // weight of the squared distance (atlas px) to the normal's pixel
   bool coherence = true;         // add Ashikhmin candidates continuing finished neighbours' sources
-  double coherence_factor = 0.8; // multiplies a coherence candidate's score (< 1 favours continuing)
-  double tone_feedback = 1.0;    // weight of the squared difference between the finished output's
+  double coherence_factor = 0.65; // multiplies a coherence candidate's score (< 1 favours continuing)
+  double tone_feedback = 2.0;    // weight of the squared difference between the finished output's
                                  // local mean (with the candidate) and the atlas tone at q
   int feedback_radius = 3;       // px, half size of the box that local mean covers
   double feedback_sigma = 1.0;   // px, blur of the atlas luminance that the local mean is held to
   double tone_inset = 1.0;       // the target's tone is read at normal_to_pixel(n, tone_inset): 1 = where
                                  // the normal lies on the drawn sphere (`inset` keeps the window off the rim)
-  double tone_balance = 2.0;     // share of the feedback box's mean tone error (the copies' guide tone
+  double tone_balance = 2.5;     // share of the feedback box's mean tone error (the copies' guide tone
                                  // against their targets') taken off the next pixel's target; 0 = off
   double rim_anchor = 8.0;       // px: object pixels this near the object's edge take their window as far
                                  // inside the atlas rim as they are inside the edge (1 atlas px per px),
