@@ -154,6 +154,9 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   app.add_option("--rim_anchor", o.rim_anchor,
                  "coherent: px from the object's edge over which the window is moved out to the atlas rim (0 = off)")
       ->capture_default_str();
+  app.add_option("--band_guide", o.band_guide,
+                 "coherent: weight holding the outline band's copies to their distance outside the silhouette (0 = off)")
+      ->capture_default_str();
   app.add_option("--tone_shift", o.tone_shift, "coherent: fraction of the tone difference added to copies, [0, 1]")
       ->capture_default_str();
   app.add_option("--shift_speed", o.shift_speed,

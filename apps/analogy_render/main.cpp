@@ -208,7 +208,7 @@ int run(int argc, char** argv) {
                        {"coherence_factor", o.coherence_factor}, {"tone_feedback", o.tone_feedback},
                        {"feedback_radius", o.feedback_radius}, {"feedback_sigma", o.feedback_sigma},
                        {"tone_inset", o.tone_inset}, {"tone_balance", o.tone_balance},
-                       {"rim_anchor", o.rim_anchor},
+                       {"rim_anchor", o.rim_anchor}, {"band_guide", o.band_guide},
                        {"tone_shift", o.tone_shift}, {"shift_speed", o.shift_speed},
                        {"shift_speed_span", o.shift_speed_span}};
     }

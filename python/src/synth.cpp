@@ -55,6 +55,7 @@ void bind_synth(py::module_& m) {
       .def_readwrite("tone_inset", &Options::tone_inset)
       .def_readwrite("tone_balance", &Options::tone_balance)
       .def_readwrite("rim_anchor", &Options::rim_anchor)
+      .def_readwrite("band_guide", &Options::band_guide)
       .def_readwrite("tone_shift", &Options::tone_shift)
       .def_readwrite("shift_speed", &Options::shift_speed)
       .def_readwrite("shift_speed_span", &Options::shift_speed_span);
@@ -62,7 +63,7 @@ void bind_synth(py::module_& m) {
               {"init", "search", "window", "patch", "weighting", "sigma", "feature", "order", "interval", "passes",
                "silhouette", "band", "inset", "seed", "threads", "tone_weight", "tone_sigma", "position_weight",
                "coherence", "coherence_factor", "tone_feedback", "feedback_radius", "feedback_sigma", "tone_inset",
-               "tone_balance", "rim_anchor", "tone_shift", "shift_speed", "shift_speed_span"});
+               "tone_balance", "rim_anchor", "band_guide", "tone_shift", "shift_speed", "shift_speed_span"});
   opts.def_static(
       "preset", [](const std::string& name) { return ss::synth::preset(name); }, py::arg("name"),
       "SynthOptions of a named preset: 'coherent' (= SynthOptions(), the default mode) or 'paper' (the paper's "

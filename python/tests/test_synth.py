@@ -11,7 +11,7 @@ pytestmark = requires("synth", "synthesize")
 
 # ss::synth::Options' coherent-mode defaults (include/ss/synth/options.hpp).
 DEFAULTS = dict(tone_weight=0.3, tone_sigma=8.0, position_weight=0.0, coherence=True, coherence_factor=0.65,
-                tone_feedback=2.0, feedback_radius=3, feedback_sigma=1.0, tone_inset=1.0, tone_balance=2.5, rim_anchor=8.0,
+                tone_feedback=2.0, feedback_radius=3, feedback_sigma=1.0, tone_inset=1.0, tone_balance=2.5, rim_anchor=8.0, band_guide=3e4,
                 tone_shift=0.0,
                 shift_speed=1.5, shift_speed_span=1.0)
 
@@ -40,7 +40,7 @@ def test_options_mirror_the_cpp_struct():
 def test_coherent_fields_mirror_the_cpp_struct():
     o = ss.SynthOptions()
     for f in ("tone_weight", "tone_sigma", "position_weight", "coherence", "coherence_factor", "tone_feedback",
-              "feedback_radius", "feedback_sigma", "tone_inset", "tone_balance", "rim_anchor", "tone_shift", "shift_speed",
+              "feedback_radius", "feedback_sigma", "tone_inset", "tone_balance", "rim_anchor", "band_guide", "tone_shift", "shift_speed",
               "shift_speed_span"):
         assert f in ss.SynthOptions.fields
     assert (o.tone_weight, o.tone_sigma, o.position_weight, o.coherence, o.coherence_factor) == (
@@ -50,12 +50,12 @@ def test_coherent_fields_mirror_the_cpp_struct():
         DEFAULTS["tone_feedback"], DEFAULTS["feedback_radius"], DEFAULTS["feedback_sigma"], DEFAULTS["tone_shift"])
     assert (o.shift_speed, o.shift_speed_span) == (DEFAULTS["shift_speed"], DEFAULTS["shift_speed_span"])
     assert (o.tone_inset, o.tone_balance) == (DEFAULTS["tone_inset"], DEFAULTS["tone_balance"])
-    assert o.rim_anchor == DEFAULTS["rim_anchor"]
+    assert (o.rim_anchor, o.band_guide) == (DEFAULTS["rim_anchor"], DEFAULTS["band_guide"])
     for field, bad in (("tone_weight", -1.0), ("tone_sigma", 0.0), ("position_weight", float("nan")),
                        ("coherence_factor", 0.0), ("tone_feedback", -0.5), ("feedback_radius", 0),
                        ("feedback_sigma", 101.0), ("tone_shift", 1.5),
                        ("shift_speed", -1.0), ("shift_speed_span", 0.0), ("tone_inset", 0.0),
-                       ("tone_inset", 1.5), ("tone_balance", -1.0), ("rim_anchor", -1.0)):
+                       ("tone_inset", 1.5), ("tone_balance", -1.0), ("rim_anchor", -1.0), ("band_guide", -1.0)):
         with pytest.raises(ValueError, match=field):
             ss.SynthOptions(**{field: bad})
     # The coherent sweep refuses what it would ignore; the paper preset takes it.

@@ -163,7 +163,7 @@ TEST(AnalogyRender, SameBytesAtAnyThreadCountAndFlagsChangeTheOutput) {
   EXPECT_EQ(cv::norm(c1, ss::load_rgb8(dir.file("c2.png")), cv::NORM_INF), 0);
   for (const char* flag : {"--window 5", "--tone_weight 3", "--tone_sigma 2", "--coherence off", "--coherence_factor 0.5",
                            "--tone_feedback 3", "--tone_shift 1", "--shift_speed 0.2", "--tone_inset 0.9",
-                           "--tone_balance 0", "--rim_anchor 0", "--passes 2", "--patch 3"}) {
+                           "--tone_balance 0", "--rim_anchor 0", "--band_guide 0", "--passes 2", "--patch 3"}) {
     const Outcome r = run(dir, coherent + " --out " + dir.file("f.png") + " " + flag);
     ASSERT_EQ(r.code, 0) << flag << ": " << r.err;
     EXPECT_GT(cv::norm(c1, ss::load_rgb8(dir.file("f.png")), cv::NORM_L1), 0) << flag;

@@ -6,7 +6,7 @@
 //               [--full] [--tone_weight W] [--tone_sigma S] [--position_weight W] [--patch P]
 //               [--window N] [--passes N] [--no-coherence] [--tone_feedback W] [--feedback_sigma S]
 //               [--feedback_radius R] [--tone_shift F] [--shift_speed V]
-//               [--shift_speed_span V] [--tone_inset S] [--tone_balance B] [--rim_anchor D] [--repeat N] [--dump DIR] [--bands]
+//               [--shift_speed_span V] [--tone_inset S] [--tone_balance B] [--rim_anchor D] [--band_guide W] [--repeat N] [--dump DIR] [--bands]
 //
 // Columns: tex = texture-statistics distance (band-pass energy, metrics texture_distance) to the
 // truth in the object; gap = (tex_lit - tex) / (tex_lit - tex_floor), the floor being the style
@@ -183,6 +183,8 @@ int main(int argc, char** argv) {
       co.tone_balance = std::stod(next());
     } else if (a == "--rim_anchor") {
       co.rim_anchor = std::stod(next());
+    } else if (a == "--band_guide") {
+      co.band_guide = std::stod(next());
     } else if (a == "--shift_speed_span") {
       co.shift_speed_span = std::stod(next());
     } else if (a == "--feedback_sigma") {
@@ -220,9 +222,9 @@ int main(int argc, char** argv) {
   }
   // The crops: the top of the object (its outline) and a window below and right of its centre.
   const cv::Rect bbox = cv::boundingRect(gb.mask);
-  std::printf("target %s %dx%d, object %d px (bounding box %dx%d); coherent: tone_weight %g tone_sigma %g position_weight %g patch %d window %d passes %d coherence %d factor %g feedback %g r %d shift %g speed %g+%g tone_inset %g balance %g rim %g\n",
+  std::printf("target %s %dx%d, object %d px (bounding box %dx%d); coherent: tone_weight %g tone_sigma %g position_weight %g patch %d window %d passes %d coherence %d factor %g feedback %g r %d shift %g speed %g+%g tone_inset %g balance %g rim %g band_guide %g\n",
               target_name.c_str(), gb.mask.cols, gb.mask.rows, cv::countNonZero(gb.mask), bbox.width, bbox.height, co.tone_weight, co.tone_sigma,
-              co.position_weight, co.patch, co.window, co.passes, co.coherence ? 1 : 0, co.coherence_factor, co.tone_feedback, co.feedback_radius, co.tone_shift, co.shift_speed, co.shift_speed_span, co.tone_inset, co.tone_balance, co.rim_anchor);
+              co.position_weight, co.patch, co.window, co.passes, co.coherence ? 1 : 0, co.coherence_factor, co.tone_feedback, co.feedback_radius, co.tone_shift, co.shift_speed, co.shift_speed_span, co.tone_inset, co.tone_balance, co.rim_anchor, co.band_guide);
   std::printf("%-11s %-10s %7s %6s %7s %6s %8s %8s %6s %8s\n", "style", "method", "tex", "gap", "orient", "tone",
               "bandtone", "bandtex", "seam", "ms");
   std::map<std::string, std::vector<double>> gaps, tones;

@@ -69,8 +69,14 @@
 //    it q's tone.
 //  * After each sweep the silhouette band is drawn as the targeted search draws it (complete
 //    neighbourhood over the current output, window around the silhouette start, the start first
-//    and replaced only by a strictly smaller sum), the sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2
-//    (weights not normalised) taken in the lanes of N(k).
+//    and replaced only by a strictly smaller score), the sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2
+//    (weights not normalised) taken in the lanes of N(k), plus, with band_guide g > 0, the band
+//    guide float(g) * (e * e), e = B_a(k) - b_q in float: b_q = gb.band_distance at q, B_a(k) the
+//    distance from k to the nearest disc pixel (d <= radius), float(sqrt) of the integer squared
+//    distance: 0 inside the disc, and beyond reach = band + window / 2 + 2 px, reach + 1. An outline drawn in screen space (ink a few px wide just outside the silhouette)
+//    lies at the same distance outside both; the paper's pass copies it up to a window's half
+//    width inward or outward (the 800 px sphere's outline came out 0.2 px wider, with gaps), and
+//    the guide holds each copy to its own distance.
 #include "coherent.hpp"
 
 #include <algorithm>
@@ -434,6 +440,7 @@ class Coherent {
     }
     shift_fractions();
     edge_pixels();
+    if (o.silhouette && o.band_guide > 0 && !band.empty()) atlas_band_ = atlas_band_distance();
   }
 
   [[gnu::noinline]] void sweep(int pass) {
@@ -595,6 +602,13 @@ class Coherent {
       }
       const Lanes lanes{&yo_.at(q.x - ph_, q.y - ph_), ostride, w.data(), o_.patch, chunks_};
       sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lanes, cn_.data());
+      if (!atlas_band_.empty()) {  // the band guide
+        const float bq = gb_.band_distance.at<float>(q.y, q.x), g = static_cast<float>(o_.band_guide);
+        for (int j = 0; j < nk; ++j) {
+          const float e = atlas_band_.at<float>(ck_[j].y, ck_[j].x) - bq;
+          cn_[j] += g * (e * e);
+        }
+      }
       int b = 0;
       for (int j = 1; j < nk; ++j) {
         if (cn_[j] < cn_[b]) b = j;
@@ -684,6 +698,43 @@ class Coherent {
       }
     }
     return true;
+  }
+
+  // B_a of the band guide (see the top): each atlas pixel's distance outside the disc. The disc
+  // pixel nearest an outside pixel has an outside pixel among its 4 neighbours (as for the rim
+  // anchor's edge), so those stamp their squared distances around them; one thread
+  // (cv::distanceTransform would wake OpenCV's pool for a few thousand pixels).
+  cv::Mat atlas_band_distance() const {
+    const int W = atlas_.rgb.cols, H = atlas_.rgb.rows, reach = o_.band + wh_ + 2;
+    auto in = [&](int x, int y) {
+      return x >= 0 && y >= 0 && x < W && y < H && std::hypot(x - atlas_.center.x, y - atlas_.center.y) <= atlas_.radius;
+    };
+    std::vector<std::uint8_t> disc(static_cast<std::size_t>(W) * H);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) disc[static_cast<std::size_t>(y) * W + x] = in(x, y) ? 1 : 0;
+    auto at = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && disc[static_cast<std::size_t>(y) * W + x]; };
+    std::vector<int> e(static_cast<std::size_t>(W) * H, std::numeric_limits<int>::max());
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        if (!at(x, y) || (at(x - 1, y) && at(x + 1, y) && at(x, y - 1) && at(x, y + 1))) continue;
+        for (int v = std::max(0, y - reach); v <= std::min(H - 1, y + reach); ++v) {
+          for (int u = std::max(0, x - reach); u <= std::min(W - 1, x + reach); ++u) {
+            int& t = e[static_cast<std::size_t>(v) * W + u];
+            t = std::min(t, (u - x) * (u - x) + (v - y) * (v - y));
+          }
+        }
+      }
+    }
+    cv::Mat b(H, W, CV_32F);
+    const float far = static_cast<float>(reach + 1);
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        const int t = e[static_cast<std::size_t>(y) * W + x];
+        b.at<float>(y, x) = disc[static_cast<std::size_t>(y) * W + x] ? 0.f
+                            : t <= reach * reach ? static_cast<float>(std::sqrt(static_cast<double>(t))) : far;
+      }
+    }
+    return b;
   }
 
   // The rim anchor's edge: the pixels outside the object with an object pixel among their 4
@@ -899,6 +950,7 @@ class Coherent {
   std::vector<std::uint32_t> sk_;    // W x H: Y_a index of source(q), for the object pixels drawn
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
+  cv::Mat atlas_band_;  // band guide: B_a, CV_32F, the atlas's size (empty when off)
   std::vector<int> edge_px_, edge_at_;  // rim anchor: the edge pixels' columns, each row's first (edge_pixels)
   std::vector<int> edge_row_;  // rim anchor: the sweep's row's e_q (edge_row)
   static constexpr int kFar = std::numeric_limits<int>::max();  // e_q beyond K

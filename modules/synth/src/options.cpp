@@ -93,6 +93,7 @@ void Options::check() const {
   check_arg(std::isfinite(tone_inset) && tone_inset > 0.0 && tone_inset <= 1.0, "tone_inset", tone_inset, "a scale in (0, 1]");
   check_arg(std::isfinite(tone_balance) && tone_balance >= 0.0 && tone_balance <= 10.0, "tone_balance", tone_balance, "a share in [0, 10] (0 = off)");
   check_arg(std::isfinite(rim_anchor) && rim_anchor >= 0.0 && rim_anchor <= 16.0, "rim_anchor", rim_anchor, "a distance in [0, 16] px (0 = off)");
+  check_arg(std::isfinite(band_guide) && band_guide >= 0.0 && band_guide <= 1e9, "band_guide", band_guide, "a weight in [0, 1e9] (0 = off)");
   check_arg(feedback_radius >= 1 && feedback_radius <= 64, "feedback_radius", feedback_radius, "1 to 64 px");
   if (search == Search::Coherent) {
     // The coherent sweep is scan-line, luminance, from the finished half: refuse what it would ignore.

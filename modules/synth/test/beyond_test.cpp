@@ -62,7 +62,7 @@ Outcome run(sp::StyleKind kind, const sp::TargetOptions& t = large_sphere(), int
 
 TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
   const Outcome o = run(sp::StyleKind::Hatching);
-  // measured 0.817 with the defaults of the coherence-factor round (0.727 with the rim anchor
+  // measured 0.818 with the seeds round's defaults (0.727 with the rim anchor
   // alone, 0.801 before it: the anchor costs this 128 px atlas's hatching some strokes in the
   // outermost px)
   EXPECT_GT(o.gap_coherent, 0.78);
@@ -73,7 +73,7 @@ TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
 
 TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
   const Outcome o = run(sp::StyleKind::Stipple);
-  EXPECT_GT(o.gap_coherent, 0.84);  // measured 0.869 (0.812 with the rim anchor alone, 0.847 before it)
+  EXPECT_GT(o.gap_coherent, 0.84);  // measured 0.870 (0.812 with the rim anchor alone, 0.847 before it)
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);

@@ -462,6 +462,51 @@ TEST(Coherent, RimAnchorCopiesAMarkAtTheRimAtItsWidth) {
   std::printf("\n");
 }
 
+TEST(Coherent, BandGuideCopiesTheOutlineAtItsDistance) {
+  // An outline 2 px wide just outside the atlas's disc (ink where 0 < d - 60 <= 2, d the distance
+  // from the centre; paper beyond; grey inside) and a sphere 2.5x the atlas. The band pixels
+  // should copy atlas pixels as far outside the disc as they are outside the object.
+  const StyleAtlas A = atlas_from(60, 14, {240, 240, 240}, [](int x, int y, cv::Vec3d, bool) {
+    const double d = std::hypot(x - 74.0, y - 74.0) - 60.0;
+    const std::uint8_t v = d <= 0 ? 160 : d <= 2.0 ? 40 : 240;
+    return cv::Vec3b(v, v, v);
+  });
+  const GBuffer gb = testing::sphere(320, 320, 159.5, 159.5, 150.0);
+  auto score = [&](double guide, double& spread, double& ink_near, double& ink_far) {
+    Options o;  // the default mode, silhouette on
+    o.band_guide = guide;
+    const Result r = synthesize(A, gb, o);
+    double e = 0;
+    int n = 0, near = 0, near_ink = 0, far = 0, far_ink = 0;
+    for (int y = 0; y < gb.mask.rows; ++y) {
+      for (int x = 0; x < gb.mask.cols; ++x) {
+        const cv::Vec2i s = r.source.at<cv::Vec2i>(y, x);
+        const float b = gb.band_distance.at<float>(y, x);
+        if (gb.mask.at<uchar>(y, x) || s[0] < 0) continue;
+        e += std::abs(std::max(0.0, std::hypot(s[0] - 74.0, s[1] - 74.0) - 60.0) - b);
+        ++n;
+        const bool ink = r.rgb.at<cv::Vec3b>(y, x)[0] < 100;
+        if (b <= 1.5f) near += 1, near_ink += ink;
+        if (b >= 3.5f) far += 1, far_ink += ink;
+      }
+    }
+    spread = e / n;
+    ink_near = double(near_ink) / near;
+    ink_far = double(far_ink) / far;
+  };
+  double s_on, n_on, f_on, s_off, n_off, f_off;
+  score(Options{}.band_guide, s_on, n_on, f_on);
+  score(0, s_off, n_off, f_off);
+  std::printf("band: mean |distance outside the disc - outside the object| %.3f (guide off %.3f); ink at "
+              "<= 1.5 px %.3f (%.3f), at >= 3.5 px %.3f (%.3f)\n", s_on, s_off, n_on, n_off, f_on, f_off);
+  // measured 0.428 against 0.633 (the window's grid has no candidate at every distance), ink just
+  // outside the silhouette 0.997 against 0.888 (the paper's pass leaves gaps), none beyond it
+  EXPECT_LT(s_on, 0.8 * s_off);
+  EXPECT_GT(n_on, 0.97);
+  EXPECT_LT(n_off, 0.95);
+  EXPECT_LT(f_on, 0.01);
+}
+
 TEST(Coherent, ShiftSpeedActsOnlyWhereTheAtlasMovesFast) {
   // The ramp's input on two known targets: a sphere 2.5x the atlas moves c_q 0.97 / 2.5 = 0.39 atlas
   // px per px everywhere (t_q = tone_shift: the same bytes as with the ramp off); the ellipsoid

@@ -87,6 +87,12 @@ TEST(Options, CoherentRefusesTheSettingsItWouldIgnore) {
   o.rim_anchor = 0;  // off
   EXPECT_EQ(message_of(o), "");
   o = {};
+  o.band_guide = -1;
+  EXPECT_NE(message_of(o).find("band_guide = -1"), std::string::npos);
+  o = {};
+  o.band_guide = 0;  // off: the paper's band pass
+  EXPECT_EQ(message_of(o), "");
+  o = {};
   o.feedback_radius = 0;
   EXPECT_NE(message_of(o).find("feedback_radius = 0"), std::string::npos);
   o = {};

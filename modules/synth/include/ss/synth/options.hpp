@@ -62,6 +62,9 @@ struct Options {
   double rim_anchor = 8.0;       // px: object pixels this near the object's edge take their window as far
                                  // inside the atlas rim as they are inside the edge (1 atlas px per px),
                                  // where that lies further out than c_q; 0 = off (synth README)
+  double band_guide = 3e4;       // weight of the squared difference (px^2) between a band candidate's
+                                 // distance outside the atlas disc and the band pixel's outside the
+                                 // object, added to the silhouette pass's sums; 0 = the paper's pass
   double tone_shift = 0.0;       // fraction of the tone-guide difference tau_q - G(k) added to the
                                  // copied colour (0: exact copies; 1: the chunk takes q's tone)
   double shift_speed = 1.5;      // where c_q moves faster than this (atlas px per output px, the larger
