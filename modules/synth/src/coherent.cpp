@@ -72,8 +72,9 @@
 //    and replaced only by a strictly smaller score), the sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2
 //    (weights not normalised) taken in the lanes of N(k), plus, with band_guide g > 0, the band
 //    guide float(g) * (e * e), e = B_a(k) - b_q in float: b_q = gb.band_distance at q, B_a(k) the
-//    distance from k to the nearest disc pixel (d <= radius), float(sqrt) of the integer squared
-//    distance: 0 inside the disc, and beyond reach = band + window / 2 + 2 px, reach + 1. An outline drawn in screen space (ink a few px wide just outside the silhouette)
+//    distance from k to the nearest disc pixel (hypot in double <= radius), float(sqrt) of the
+//    integer squared distance: 0 inside the disc, and beyond reach = band + ceil(sqrt(2) (window -
+//    1) / 2) + 3 px (where no candidate lies), reach + 1. An outline drawn in screen space (ink a few px wide just outside the silhouette)
 //    lies at the same distance outside both; the paper's pass copies it up to a window's half
 //    width inward or outward (the 800 px sphere's outline came out 0.2 px wider, with gaps), and
 //    the guide holds each copy to its own distance.
@@ -576,7 +577,8 @@ class Coherent {
   }
 
   // The targeted search's silhouette pass: complete neighbourhood, window around the start; the
-  // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k).
+  // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k),
+  // plus the band guide (see the top).
   [[gnu::noinline]] void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
     const int L = chunks_ * kLanes;
     const LaneSumsFn sums = pick_kernels(o_.patch, chunks_, false).sums;
@@ -705,7 +707,9 @@ class Coherent {
   // anchor's edge), so those stamp their squared distances around them; one thread
   // (cv::distanceTransform would wake OpenCV's pool for a few thousand pixels).
   cv::Mat atlas_band_distance() const {
-    const int W = atlas_.rgb.cols, H = atlas_.rgb.rows, reach = o_.band + wh_ + 2;
+    // Candidates lie within the band + sqrt(2) (window - 1) / 2 + 1.6 px of the disc: never at far.
+    const int W = atlas_.rgb.cols, H = atlas_.rgb.rows;
+    const int reach = o_.band + static_cast<int>(std::ceil(std::sqrt(2.0) * wh_)) + 3;
     auto in = [&](int x, int y) {
       return x >= 0 && y >= 0 && x < W && y < H && std::hypot(x - atlas_.center.x, y - atlas_.center.y) <= atlas_.radius;
     };

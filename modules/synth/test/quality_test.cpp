@@ -132,7 +132,7 @@ TEST(Quality, OutlineDrawnJustOutsideTheRimComesOutJustOutsideTheSilhouette) {
   const StyleAtlas atlas = make_atlas(true);
   const GBuffer gb = shape();
   maybe_dump("outline_truth", ground_truth(gb, true));
-  // The paper's silhouette pass, and the default (coherent) mode that keeps it.
+  // The paper's silhouette pass, and the default (coherent) mode's, which adds the band guide.
   for (const char* name : {"paper", "coherent"}) {
   SCOPED_TRACE(name);
   Options o = preset(name);
