@@ -86,6 +86,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -379,6 +380,44 @@ Kernels pick_kernels_for(int rows, int chunks) {
 Kernels pick_kernels(int rows, int chunks, bool shift) {
   return shift ? pick_kernels_for<true>(rows, chunks) : pick_kernels_for<false>(rows, chunks);
 }
+
+// The pixels of one kind (a predicate `in`) with a pixel of the other kind among their 4
+// neighbours, as columns in row-major order (at[r] the first of row r). The pixel of the other kind
+// nearest a pixel q is one of them (its neighbour toward q is nearer q), so stamping squared
+// distances from them gives exact Euclidean distances: the rim anchor (outside pixels beside the
+// object, stamped on the object) and the band guide (disc pixels beside the outside, stamped
+// outside the disc). One thread: cv::distanceTransform ran on OpenCV's pool and cost more CPU
+// than the sweep's use of it.
+struct EdgeList {
+  std::vector<int> px, at;
+  // cols(y) = [lo, hi], the columns of row y that may hold an edge pixel.
+  template <class In, class Cols>
+  EdgeList(int H, In in, Cols cols) : at(H + 1, 0) {
+    for (int y = 0; y < H; ++y) {
+      at[y] = static_cast<int>(px.size());
+      const auto [lo, hi] = cols(y);
+      for (int x = lo; x <= hi; ++x) {
+        if (in(x, y) && !(in(x - 1, y) && in(x + 1, y) && in(x, y - 1) && in(x, y + 1))) px.push_back(x);
+      }
+    }
+    at[H] = static_cast<int>(px.size());
+  }
+  // row[x] = min(row[x], e) for x in [lo, hi] and every edge pixel in rows y-D..y+D within D
+  // columns, e its squared distance, where e <= kmax.
+  void stamp_row(int y, int lo, int hi, int D, int kmax, int* row) const {
+    const int H = static_cast<int>(at.size()) - 1;
+    for (int r = std::max(0, y - D); r <= std::min(H - 1, y + D); ++r) {
+      const int dy2 = (r - y) * (r - y);
+      for (int i = at[r]; i < at[r + 1]; ++i) {
+        const int bx = px[i];
+        for (int x = std::max(lo, bx - D); x <= std::min(hi, bx + D); ++x) {
+          const int e = dy2 + (x - bx) * (x - bx);
+          if (e <= kmax && e < row[x]) row[x] = e;
+        }
+      }
+    }
+  }
+};
 
 class Coherent {
  public:
@@ -702,66 +741,48 @@ class Coherent {
     return true;
   }
 
-  // B_a of the band guide (see the top): each atlas pixel's distance outside the disc. The disc
-  // pixel nearest an outside pixel has an outside pixel among its 4 neighbours (as for the rim
-  // anchor's edge), so those stamp their squared distances around them; one thread
-  // (cv::distanceTransform would wake OpenCV's pool for a few thousand pixels).
+  // B_a of the band guide (see the top): each atlas pixel's distance outside the disc.
   cv::Mat atlas_band_distance() const {
     // Candidates lie within the band + sqrt(2) (window - 1) / 2 + 1.6 px of the disc: never at far.
     const int W = atlas_.rgb.cols, H = atlas_.rgb.rows;
     const int reach = o_.band + static_cast<int>(std::ceil(std::sqrt(2.0) * wh_)) + 3;
-    auto in = [&](int x, int y) {
-      return x >= 0 && y >= 0 && x < W && y < H && std::hypot(x - atlas_.center.x, y - atlas_.center.y) <= atlas_.radius;
-    };
     std::vector<std::uint8_t> disc(static_cast<std::size_t>(W) * H);
     for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x) disc[static_cast<std::size_t>(y) * W + x] = in(x, y) ? 1 : 0;
-    auto at = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && disc[static_cast<std::size_t>(y) * W + x]; };
-    std::vector<int> e(static_cast<std::size_t>(W) * H, std::numeric_limits<int>::max());
-    for (int y = 0; y < H; ++y) {
-      for (int x = 0; x < W; ++x) {
-        if (!at(x, y) || (at(x - 1, y) && at(x + 1, y) && at(x, y - 1) && at(x, y + 1))) continue;
-        for (int v = std::max(0, y - reach); v <= std::min(H - 1, y + reach); ++v) {
-          for (int u = std::max(0, x - reach); u <= std::min(W - 1, x + reach); ++u) {
-            int& t = e[static_cast<std::size_t>(v) * W + u];
-            t = std::min(t, (u - x) * (u - x) + (v - y) * (v - y));
-          }
-        }
-      }
-    }
+      for (int x = 0; x < W; ++x)
+        disc[static_cast<std::size_t>(y) * W + x] = std::hypot(x - atlas_.center.x, y - atlas_.center.y) <= atlas_.radius;
+    auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && disc[static_cast<std::size_t>(y) * W + x]; };
+    const EdgeList edge(H, in, [&](int) { return std::pair{0, W - 1}; });
     cv::Mat b(H, W, CV_32F);
     const float far = static_cast<float>(reach + 1);
+    std::vector<int> e(W);
     for (int y = 0; y < H; ++y) {
+      std::fill(e.begin(), e.end(), kFar);
+      edge.stamp_row(y, 0, W - 1, reach, reach * reach, e.data());
       for (int x = 0; x < W; ++x) {
-        const int t = e[static_cast<std::size_t>(y) * W + x];
-        b.at<float>(y, x) = disc[static_cast<std::size_t>(y) * W + x] ? 0.f
-                            : t <= reach * reach ? static_cast<float>(std::sqrt(static_cast<double>(t))) : far;
+        b.at<float>(y, x) = in(x, y) ? 0.f : e[x] != kFar ? static_cast<float>(std::sqrt(static_cast<double>(e[x]))) : far;
       }
     }
     return b;
   }
 
-  // The rim anchor's edge: the pixels outside the object with an object pixel among their 4
-  // neighbours, as columns in row-major order (edge_at_[r] the first of row r). The outside pixel
-  // nearest an object pixel q is one of them (its neighbour toward q is nearer q, so inside).
+  // The rim anchor's edge: the outside pixels beside the object (EdgeList), in rows' object
+  // columns widened by one (rows y-1..y+1).
   void edge_pixels() {
     if (o_.rim_anchor < 1) return;  // no object pixel is nearer than 1 to an outside one
     const int W = gb_.mask.cols, H = gb_.mask.rows;
-    auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && gb_.mask.at<std::uint8_t>(y, x) != 0; };
-    edge_at_.assign(H + 1, 0);
-    for (int y = 0; y < H; ++y) {
-      edge_at_[y] = static_cast<int>(edge_px_.size());
-      int lo = W, hi = -1;  // the object columns of rows y-1..y+1, widened by one
+    auto out = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && !gb_.mask.at<std::uint8_t>(y, x); };
+    auto cols = [&](int y) {
+      int lo = W, hi = -1;
       for (int r = std::max(0, y - 1); r <= std::min(H - 1, y + 1); ++r) {
         if (rows_x_[r].first > rows_x_[r].second) continue;
         lo = std::min(lo, rows_x_[r].first - 1);
         hi = std::max(hi, rows_x_[r].second + 1);
       }
-      for (int x = std::max(0, lo); x <= std::min(W - 1, hi); ++x) {
-        if (!in(x, y) && (in(x - 1, y) || in(x + 1, y) || in(x, y - 1) || in(x, y + 1))) edge_px_.push_back(x);
-      }
-    }
-    edge_at_[H] = static_cast<int>(edge_px_.size());
+      return std::pair{std::max(0, lo), std::min(W - 1, hi)};
+    };
+    // Pixels beyond the image count as outside here, so that the image border is no edge.
+    auto outside = [&](int x, int y) { return x < 0 || y < 0 || x >= W || y >= H || out(x, y); };
+    edge_.emplace(H, outside, cols);
     edge_row_.assign(W, 0);
   }
 
@@ -770,25 +791,15 @@ class Coherent {
   // one row.
   void edge_row(int y) {
     const int lo = rows_x_[y].first, hi = rows_x_[y].second;
-    if (edge_at_.empty() || lo > hi) return;
-    const int H = gb_.mask.rows, D = static_cast<int>(std::floor(o_.rim_anchor));
+    if (!edge_ || lo > hi) return;
     std::fill(edge_row_.begin() + lo, edge_row_.begin() + hi + 1, kFar);
-    for (int r = std::max(0, y - D); r <= std::min(H - 1, y + D); ++r) {
-      const int dy2 = (r - y) * (r - y);
-      for (int i = edge_at_[r]; i < edge_at_[r + 1]; ++i) {
-        const int bx = edge_px_[i];
-        for (int x = std::max(lo, bx - D); x <= std::min(hi, bx + D); ++x) {
-          const int e = dy2 + (x - bx) * (x - bx);
-          if (e <= rim_k_ && e < edge_row_[x]) edge_row_[x] = e;
-        }
-      }
-    }
+    edge_->stamp_row(y, lo, hi, static_cast<int>(std::floor(o_.rim_anchor)), rim_k_, edge_row_.data());
   }
 
   // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
   cv::Point2d window_centre(int x, const cv::Vec3f& nq) const {  // x in the sweep's row
     const cv::Point2d c(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);
-    if (edge_at_.empty() || edge_row_[x] > rim_k_) return c;
+    if (!edge_ || edge_row_[x] > rim_k_) return c;
     const double d = std::sqrt(static_cast<double>(edge_row_[x]));
     const double s = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
     const double rn = n2p_ * s, ra = atlas_.radius - (d - 0.5), g = ra - rn;
@@ -955,7 +966,7 @@ class Coherent {
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
   cv::Mat atlas_band_;  // band guide: B_a, CV_32F, the atlas's size (empty when off)
-  std::vector<int> edge_px_, edge_at_;  // rim anchor: the edge pixels' columns, each row's first (edge_pixels)
+  std::optional<EdgeList> edge_;  // rim anchor: the outside pixels beside the object (edge_pixels)
   std::vector<int> edge_row_;  // rim anchor: the sweep's row's e_q (edge_row)
   static constexpr int kFar = std::numeric_limits<int>::max();  // e_q beyond K
   int rim_k_ = static_cast<int>(std::floor(o_.rim_anchor * o_.rim_anchor));  // K (rim_anchor <= 16)

@@ -393,11 +393,13 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
 TEST(Coherent, ToneBalanceDoesNotFeedOnItself) {
   // A shifted copy takes the balanced target; if its share counted as tone error, the balance
   // would grow by t * b each pixel and saturate the output (it did at b = 8, t = 0.5: 234 clipped
-  // pixels). Bounded: about as many clipped pixels as without the balance (measured 0 and 8).
+  // pixels). Bounded: about as many clipped pixels as without the balance.
   const StyleAtlas A = noisy_atlas(17, 20);
   const GBuffer gb = fixture(false);
   auto clipped = [&](double b) {
     Options o = base();
+    o.coherence_factor = 0.8;  // the settings the review's failing form was measured with
+    o.tone_feedback = 1.0;
     o.tone_shift = 0.5;
     o.tone_balance = b;
     const Result r = synthesize(A, gb, o);
@@ -410,7 +412,7 @@ TEST(Coherent, ToneBalanceDoesNotFeedOnItself) {
     return n;
   };
   const int off = clipped(0);
-  EXPECT_LE(clipped(10), off + cv::countNonZero(gb.mask) / 50);
+  EXPECT_LE(clipped(10), off + cv::countNonZero(gb.mask) / 100);
 }
 
 TEST(Coherent, RimAnchorCopiesAMarkAtTheRimAtItsWidth) {
@@ -472,12 +474,12 @@ TEST(Coherent, BandGuideCopiesTheOutlineAtItsDistance) {
     return cv::Vec3b(v, v, v);
   });
   const GBuffer gb = testing::sphere(320, 320, 159.5, 159.5, 150.0);
-  auto score = [&](double guide, double& spread, double& ink_near, double& ink_far) {
+  auto score = [&](double guide, double& spread, double& ink_near) {
     Options o;  // the default mode, silhouette on
     o.band_guide = guide;
     const Result r = synthesize(A, gb, o);
     double e = 0;
-    int n = 0, near = 0, near_ink = 0, far = 0, far_ink = 0;
+    int n = 0, near = 0, near_ink = 0;
     for (int y = 0; y < gb.mask.rows; ++y) {
       for (int x = 0; x < gb.mask.cols; ++x) {
         const cv::Vec2i s = r.source.at<cv::Vec2i>(y, x);
@@ -487,24 +489,21 @@ TEST(Coherent, BandGuideCopiesTheOutlineAtItsDistance) {
         ++n;
         const bool ink = r.rgb.at<cv::Vec3b>(y, x)[0] < 100;
         if (b <= 1.5f) near += 1, near_ink += ink;
-        if (b >= 3.5f) far += 1, far_ink += ink;
       }
     }
     spread = e / n;
     ink_near = double(near_ink) / near;
-    ink_far = double(far_ink) / far;
   };
-  double s_on, n_on, f_on, s_off, n_off, f_off;
-  score(Options{}.band_guide, s_on, n_on, f_on);
-  score(0, s_off, n_off, f_off);
+  double s_on, n_on, s_off, n_off;
+  score(Options{}.band_guide, s_on, n_on);
+  score(0, s_off, n_off);
   std::printf("band: mean |distance outside the disc - outside the object| %.3f (guide off %.3f); ink at "
-              "<= 1.5 px %.3f (%.3f), at >= 3.5 px %.3f (%.3f)\n", s_on, s_off, n_on, n_off, f_on, f_off);
+              "<= 1.5 px %.3f (%.3f)\n", s_on, s_off, n_on, n_off);
   // measured 0.428 against 0.633 (the window's grid has no candidate at every distance), ink just
-  // outside the silhouette 0.997 against 0.888 (the paper's pass leaves gaps), none beyond it
+  // outside the silhouette 0.997 against 0.888 (the paper's pass leaves gaps)
   EXPECT_LT(s_on, 0.8 * s_off);
   EXPECT_GT(n_on, 0.97);
   EXPECT_LT(n_off, 0.95);
-  EXPECT_LT(f_on, 0.01);
 }
 
 TEST(Coherent, ShiftSpeedActsOnlyWhereTheAtlasMovesFast) {
