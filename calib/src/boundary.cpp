@@ -193,9 +193,16 @@ std::vector<RayEdge> gather_edges(const cv::Mat& image, const Ellipse& model, in
     double rho = f.rho;
     if (outlined && !f.outline) rho -= f.sign * half_width;  // brightening outward: the line's outer side
     const double phi = 2 * std::numbers::pi * i / rays;
-    out.push_back({i, model.center() + rho * cv::Point2d(std::cos(phi), std::sin(phi)), f.strength, f.outline || outlined});
+    out.push_back({model.center() + rho * cv::Point2d(std::cos(phi), std::sin(phi)), f.strength, f.outline || outlined});
   }
   return out;
+}
+
+std::vector<cv::Point2d> points_of(const std::vector<RayEdge>& edges) {
+  std::vector<cv::Point2d> p;
+  p.reserve(edges.size());
+  for (const auto& e : edges) p.push_back(e.p);
+  return p;
 }
 
 }  // namespace ss::calib::detail

@@ -100,6 +100,14 @@ Ellipse fit_ellipse_ams(const std::vector<cv::Point2d>& pts) {
   return e;
 }
 
+std::vector<cv::Point2d> points_near(const std::vector<cv::Point2d>& pts, const Ellipse& e, double threshold) {
+  std::vector<cv::Point2d> out;
+  for (const auto& p : pts) {
+    if (e.distance(p) < threshold) out.push_back(p);
+  }
+  return out;
+}
+
 std::vector<int> ransac_circle(const std::vector<cv::Point2d>& pts, double threshold, int iterations) {
   const int n = static_cast<int>(pts.size());
   std::vector<int> best;

@@ -1,11 +1,13 @@
 // Pieces of the calibration shared between its source files (not public API).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "ss/calib/calibrate.hpp"
 #include "ss/calib/ellipse.hpp"
 
 namespace ss::calib::detail {
@@ -53,16 +55,18 @@ void make_fine(WorkImage& w);
 // One sub-pixel edge per ray (where one is found) within +-window px of the model's curve along
 // the ray from the model's centre; work px.
 struct RayEdge {
-  int ray = 0;
   cv::Point2d p;
   double strength = 0;
   bool outline = false;
 };
 std::vector<RayEdge> gather_edges(const cv::Mat& image, const Ellipse& model, int rays, double window_px);
+std::vector<cv::Point2d> points_of(const std::vector<RayEdge>& edges);
 
 // Fits. Points in any frame; the result in the same frame.
 Ellipse fit_circle_lsq(const std::vector<cv::Point2d>& pts);  // algebraic (Kasa) circle
 Ellipse fit_ellipse_ams(const std::vector<cv::Point2d>& pts); // cv::fitEllipseAMS
+// The points within `threshold` px of the curve, in their order.
+std::vector<cv::Point2d> points_near(const std::vector<cv::Point2d>& pts, const Ellipse& e, double threshold);
 // RANSAC circle (seeded, deterministic): indices of the inliers within `threshold` px.
 std::vector<int> ransac_circle(const std::vector<cv::Point2d>& pts, double threshold, int iterations);
 
@@ -77,5 +81,42 @@ struct Refined {
 // loss_px; axes as exp(log a) so that they stay positive. circle = one radius, no angle.
 Refined refine_ceres(const std::vector<cv::Point2d>& pts, const Ellipse& init, bool circle, bool cauchy,
                      double loss_px, int max_iterations);
+
+// One candidate traced (track.cpp): passes 1 and 2 on the coarse image; pass 3 (the points the
+// fits use, on the fine image) runs in rank_candidates, on the candidates that can matter only.
+struct Tracked {
+  WorkImage w;
+  Ellipse e;                          // tracking fit, work px
+  std::vector<RayEdge> edges;         // pass 3: the points the fits use (the candidates that matter only)
+  double r0 = 0;                      // the candidate's radius, scan px (sets pass 3's window)
+  std::vector<cv::Point2d> dropped;   // pass-1 points off the consensus circle, scan px
+  double support = 0;                 // fraction of rays with an inlier
+  double score = 0;                   // inlier edge strength per ray x sqrt(radius)
+};
+// Empty when the candidate cannot be traced (too few edges on or near it).
+std::optional<Tracked> track(const cv::Mat& rgb8, const Candidate& cand, const CalibOptions& opt);
+
+// The distinct candidates, best first, the best traced by pass 3 (rank.cpp). Throws NoSphereError
+// when there is none, when the best has too little support, or (without a hint) when a separate
+// rival scores about as well.
+std::vector<Tracked> rank_candidates(const cv::Mat& rgb8, const CalibOptions& opt);
+
+// The outline fitted to the best candidate's points for opt.shape, in work px (outline.cpp).
+struct Outline {
+  Ellipse initial;  // the OpenCV fit
+  Ellipse fit;      // the refined fit, or the initial one without refinement
+  FitReport report; // shape, and the Ceres fields when refined
+};
+// Empty when opt.shape is auto and the ellipse is too poorly supported to be trusted with its two
+// extra parameters: then the whole calibration runs again as a circle.
+std::optional<Outline> fit_outline(const std::vector<cv::Point2d>& pts, const CalibOptions& opt);
+// The result of the fit in scan px: the curves, the used and rejected points, the RMS and support.
+CalibResult outline_result(const Tracked& best, const Outline& outline, const CalibOptions& opt);
+
+// Throws NoSphereError when the fitted outline is degenerate or flat, or is not a sphere's rim by
+// the evidence around it (refusals.cpp).
+void refuse_unless_sphere(const cv::Mat& rgb8, const CalibResult& res, const CalibOptions& opt);
+// How much the traced rim bends compared with the fitted curve (evidence.cpp, see refusals.cpp).
+double arc_bend(const std::vector<BoundaryPoint>& used, const Ellipse& e, int rays);
 
 }  // namespace ss::calib::detail

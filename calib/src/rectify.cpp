@@ -1,0 +1,94 @@
+// Rectification: the fitted ellipse taken to the atlas's circle by the symmetric affine map,
+// resampled, with the paper's colour estimated just outside the ellipse.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <opencv2/imgproc.hpp>
+
+#include "ss/calib/calibrate.hpp"
+#include "ss/core/image.hpp"
+
+namespace ss::calib {
+
+cv::Vec3b estimate_paper(const cv::Mat& rgb8, const Ellipse& e) {
+  check_image(rgb8, "image", CV_8UC3);
+  const double th = e.angle_deg * std::numbers::pi / 180, c = std::cos(th), s = std::sin(th);
+  const double reach = 1.3 * e.a;
+  const int x0 = std::max(0, static_cast<int>(e.cx - reach)), x1 = std::min(rgb8.cols - 1, static_cast<int>(e.cx + reach));
+  const int y0 = std::max(0, static_cast<int>(e.cy - reach)), y1 = std::min(rgb8.rows - 1, static_cast<int>(e.cy + reach));
+  const int step = std::max(1, static_cast<int>(e.a / 100));
+  std::vector<std::uint8_t> ch[3];
+  for (int y = y0; y <= y1; y += step) {
+    for (int x = x0; x <= x1; x += step) {
+      const double dx = x - e.cx, dy = y - e.cy;
+      const double u = (c * dx + s * dy) / e.a, v = (-s * dx + c * dy) / e.b;
+      const double q = std::sqrt(u * u + v * v);
+      if (q < 1.08 || q > 1.3) continue;
+      const cv::Vec3b p = rgb8.at<cv::Vec3b>(y, x);
+      for (int k = 0; k < 3; ++k) ch[k].push_back(p[k]);
+    }
+  }
+  if (ch[0].size() < 16) return estimate_background(rgb8, e.center(), e.mean_radius());
+  cv::Vec3b out;
+  for (int k = 0; k < 3; ++k) {
+    auto mid = ch[k].begin() + static_cast<std::ptrdiff_t>(ch[k].size() / 2);
+    std::nth_element(ch[k].begin(), mid, ch[k].end());
+    out[k] = *mid;
+  }
+  return out;
+}
+
+StyleAtlas rectify(const cv::Mat& rgb8, const Ellipse& ein, int size, int margin) {
+  check_image(rgb8, "image", CV_8UC3);
+  check_arg(size >= 16 && size <= 8192, "size", size, "16 to 8192 px");
+  check_arg(margin >= 0 && margin <= 1024, "margin", margin, "0 to 1024 px");
+  const Ellipse e = ein.normalised();
+  check_arg(e.b >= 2 && std::isfinite(e.cx) && std::isfinite(e.cy), "ellipse", e.b, "semi-axes >= 2 px");
+  StyleAtlas atlas;
+  atlas.background = estimate_paper(rgb8, e);
+  const double R = 0.5 * size;
+  const int S = size + 2 * margin + 1;  // odd: the disc's centre on a pixel centre
+  const double ca = 0.5 * (S - 1);
+  // Downscale first (area average) when the ellipse is much larger than the atlas disc, so the
+  // resampling does not alias; then the scan-to-atlas affine map in the downscaled frame.
+  const double reach = e.a * (1.0 + (margin + 2.0) / R) + 4;
+  cv::Rect roi(static_cast<int>(std::floor(e.cx - reach)), static_cast<int>(std::floor(e.cy - reach)),
+               static_cast<int>(2 * reach) + 2, static_cast<int>(2 * reach) + 2);
+  roi &= cv::Rect(0, 0, rgb8.cols, rgb8.rows);
+  check_arg(roi.area() > 0, "ellipse", cv::Point2d(e.cx, e.cy), "an ellipse overlapping the image");
+  cv::Mat src = rgb8(roi);
+  double sx = 1, sy = 1;
+  if (e.b > 1.5 * R) {
+    const double f = 1.2 * R / e.b;
+    cv::Mat small;
+    cv::resize(src, small, cv::Size(std::max(1, static_cast<int>(std::lround(src.cols * f))),
+                                    std::max(1, static_cast<int>(std::lround(src.rows * f)))),
+               0, 0, cv::INTER_AREA);
+    sx = static_cast<double>(small.cols) / src.cols;
+    sy = static_cast<double>(small.rows) / src.rows;
+    src = small;
+  }
+  // Atlas q -> scan p = centre + R(th) diag(a, b)/R R(th)^T (q - ca): the symmetric affine map.
+  const double th = e.angle_deg * std::numbers::pi / 180, c = std::cos(th), s = std::sin(th);
+  const cv::Matx22d Rot(c, -s, s, c);
+  const cv::Matx22d M = Rot * cv::Matx22d(e.a / R, 0, 0, e.b / R) * Rot.t();
+  cv::Mat mapx(S, S, CV_32F), mapy(S, S, CV_32F);
+  for (int y = 0; y < S; ++y) {
+    for (int x = 0; x < S; ++x) {
+      const cv::Vec2d d = M * cv::Vec2d(x - ca, y - ca);
+      const double px = e.cx + d[0] - roi.x, py = e.cy + d[1] - roi.y;
+      mapx.at<float>(y, x) = static_cast<float>((px + 0.5) * sx - 0.5);
+      mapy.at<float>(y, x) = static_cast<float>((py + 0.5) * sy - 0.5);
+    }
+  }
+  const cv::Scalar bg(atlas.background[0], atlas.background[1], atlas.background[2]);
+  cv::remap(src, atlas.rgb, mapx, mapy, cv::INTER_CUBIC, cv::BORDER_CONSTANT, bg);
+  atlas.center = {ca, ca};
+  atlas.radius = R;
+  atlas.margin = margin;
+  atlas.check();
+  return atlas;
+}
+
+}  // namespace ss::calib
