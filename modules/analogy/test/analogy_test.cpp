@@ -379,10 +379,20 @@ TEST(Options, CheckNamesTheField) {
 TEST(Options, RefusesTargetedSearchTooManyLevelsAndOtherOrders) {
   const StyleAtlas atlas = drawn_sphere(12, 4, 5);
   const GBuffer gb = ellipsoid(24, 24, 9, 9, 9, 3);
-  synth::Options so;  // targeted by default
+  // Each refusal names the field it refuses and its value.
+  auto refusal = [&](const synth::Options& so, const Options& ao) {
+    try {
+      synthesize(atlas, gb, so, ao);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no refusal");
+  };
+  synth::Options so;
+  so.search = synth::Search::Targeted;
   Options ao;
   ao.levels = 1;
-  EXPECT_THROW(synthesize(atlas, gb, so, ao), std::invalid_argument);
+  EXPECT_EQ(refusal(so, ao).rfind("search = 'targeted': expected full-flann or full-exact", 0), 0u) << refusal(so, ao);
   so.search = synth::Search::FullExact;
   ao.levels = 5;  // 24 -> 12 -> 6 -> 3: too small for a 5x5 patch
   try {
@@ -393,7 +403,7 @@ TEST(Options, RefusesTargetedSearchTooManyLevelsAndOtherOrders) {
   }
   ao.levels = 1;
   so.order = synth::Order::Random;
-  EXPECT_THROW(synthesize(atlas, gb, so, ao), std::invalid_argument);
+  EXPECT_EQ(refusal(so, ao).rfind("order = 'random': expected scanline", 0), 0u) << refusal(so, ao);
 }
 
 }  // namespace
