@@ -145,8 +145,19 @@ void check_synth_fields(const synth::Options& so) {
 #ifdef SS_ANALOGY_HAVE_SYNTH
   so.check();
 #endif
+  // Named here: without synth's library, synth::to_string is not linked.
+  auto name = [](synth::Search s) {
+    switch (s) {
+      case synth::Search::Targeted: return "targeted";
+      case synth::Search::Envmap: return "envmap";
+      case synth::Search::Coherent: return "coherent";
+      case synth::Search::FullFlann: return "full-flann";
+      case synth::Search::FullExact: return "full-exact";
+    }
+    return "unknown";
+  };
   check_arg(so.search == synth::Search::FullFlann || so.search == synth::Search::FullExact, "search",
-            so.search == synth::Search::Targeted ? "targeted" : "envmap", "full-flann or full-exact for ss::analogy");
+            std::string(name(so.search)), "full-flann or full-exact for ss::analogy");
   check_arg(so.patch >= 3 && so.patch <= 15 && so.patch % 2 == 1, "patch", so.patch, "an odd number from 3 to 15");
   check_arg(std::isfinite(so.sigma) && so.sigma > 0 && so.sigma <= 100, "sigma", so.sigma, "a finite sigma in (0, 100] px");
   check_arg(so.order == synth::Order::Scanline, "order", so.order == synth::Order::Random ? "random" : "interval",

@@ -388,10 +388,11 @@ TEST(Options, RefusesTargetedSearchTooManyLevelsAndOtherOrders) {
     }
     return std::string("no refusal");
   };
-  synth::Options so;
-  so.search = synth::Search::Targeted;
+  synth::Options so;  // the default: the coherent mode
   Options ao;
   ao.levels = 1;
+  EXPECT_EQ(refusal(so, ao).rfind("search = 'coherent': expected full-flann or full-exact", 0), 0u) << refusal(so, ao);
+  so.search = synth::Search::Targeted;
   EXPECT_EQ(refusal(so, ao).rfind("search = 'targeted': expected full-flann or full-exact", 0), 0u) << refusal(so, ao);
   so.search = synth::Search::FullExact;
   ao.levels = 5;  // 24 -> 12 -> 6 -> 3: too small for a 5x5 patch
