@@ -18,6 +18,7 @@ TEST(Check, StringsAreQuoted) {
   EXPECT_THROW(check_arg(false, "order", "zigzag", "scanline, random or interval"), std::invalid_argument);
   try {
     check_arg(false, "order", std::string("zigzag"), "scanline");
+    FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "order = 'zigzag': expected scanline");
   }
@@ -28,6 +29,7 @@ TEST(Check, PassingCheckDoesNotThrow) { EXPECT_NO_THROW(check_arg(true, "x", 1, 
 TEST(Check, InputErrorNamesFile) {
   try {
     fail_input("image", "a.png", "truncated PNG");
+    FAIL() << "no throw";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "image 'a.png': truncated PNG");
   }
