@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
+#include <vector>
 
 #include "fixtures.hpp"
 #include "ss/analogy/analogy.hpp"
@@ -18,19 +21,47 @@ TEST(Progress, ReportsEveryRowOfEveryLevelWithGrowingFraction) {
   so.search = synth::Search::FullFlann;
   Options ao;
   ao.levels = 2;
-  std::vector<Progress> seen;
-  synthesize(atlas, gb, so, ao, [&](const Progress& p) { seen.push_back(p); });
+  // The callback paces the run: it waits until kPace x fraction seconds have passed, so that the
+  // run proceeds at a known, steady rate (the synthesis itself takes about a millisecond).
+  constexpr double kPace = 2.0;
+  using Clock = std::chrono::steady_clock;
+  struct Seen {
+    Progress p;
+    double wall_s;  // the test's own clock at the report, from just before the call
+  };
+  std::vector<Seen> seen;
+  const auto t0 = Clock::now();
+  synthesize(atlas, gb, so, ao, [&](const Progress& p) {
+    seen.push_back({p, std::chrono::duration<double>(Clock::now() - t0).count()});
+    std::this_thread::sleep_until(Clock::now() + std::chrono::duration<double>(kPace * p.fraction - p.elapsed_s));
+  });
   // Level 1 (15 x 13 rows) then level 0 (30 x 26), each with a start report.
   ASSERT_EQ(seen.size(), std::size_t(13 + 1 + 26 + 1));
-  EXPECT_EQ(seen.front().level, 1);
-  EXPECT_EQ(seen.back().level, 0);
-  EXPECT_EQ(seen.back().row, 26);
-  EXPECT_NEAR(seen.back().fraction, 1.0, 1e-9);
-  for (std::size_t i = 1; i < seen.size(); ++i) {
-    EXPECT_GE(seen[i].fraction, seen[i - 1].fraction);
-    EXPECT_GE(seen[i].elapsed_s, seen[i - 1].elapsed_s);
+  EXPECT_EQ(seen.front().p.level, 1);
+  EXPECT_EQ(seen.back().p.level, 0);
+  EXPECT_EQ(seen.back().p.row, 26);
+  EXPECT_NEAR(seen.back().p.fraction, 1.0, 1e-9);
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    const Progress& p = seen[i].p;
+    SCOPED_TRACE(i);
+    if (i > 0) {
+      EXPECT_GE(p.fraction, seen[i - 1].p.fraction);
+      EXPECT_GE(p.elapsed_s, seen[i - 1].p.elapsed_s);
+      // The paced waits before this report are inside the run's elapsed time, which is inside the
+      // test's own measure of it.
+      EXPECT_GE(p.elapsed_s, kPace * seen[i - 1].p.fraction - 1e-3);
+    }
+    EXPECT_LE(p.elapsed_s, seen[i].wall_s);
+    // The estimate is elapsed x (1 - f) / f (progress.hpp), unknown (-1) before any work is done.
+    EXPECT_EQ(p.remaining_s, p.fraction > 0 ? p.elapsed_s * (1 - p.fraction) / p.fraction : -1.0);
   }
-  EXPECT_GE(seen.back().remaining_s, 0.0);
+  EXPECT_NEAR(seen.back().p.remaining_s, 0.0, 1e-6);
+  // At a steady rate the estimate only falls: over the second half each report's wait is about
+  // kPace x 3% (a level-0 row) = 60 ms, against which 20 ms covers a late wake-up on a loaded machine.
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    if (seen[i - 1].p.fraction < 0.5) continue;
+    EXPECT_LE(seen[i].p.remaining_s, seen[i - 1].p.remaining_s + 0.02) << i;
+  }
 }
 
 TEST(Progress, ACallbackCanStopTheRun) {
