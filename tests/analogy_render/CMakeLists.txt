@@ -6,6 +6,7 @@ if(TARGET analogy_render)
     target_compile_definitions(analogy_render_test PRIVATE ANALOGY_RENDER="$<TARGET_FILE:analogy_render>")
     if(TARGET ss_render AND TARGET ss_mesh)
       target_compile_definitions(analogy_render_test PRIVATE SS_APP_HAS_MESH=1)
+      target_link_libraries(analogy_render_test PRIVATE ss::render ss::mesh)  # RendersAMesh's reference
     endif()
   endif()
 endif()

@@ -15,6 +15,10 @@
 
 #include "ss/core/core.hpp"
 #include "ss/synth/synth.hpp"
+#if SS_APP_HAS_MESH
+#include "ss/mesh/mesh.hpp"
+#include "ss/render/renderer.hpp"
+#endif
 #include "ss_testing/temp_dir.hpp"
 
 namespace {
@@ -90,10 +94,14 @@ TEST(AnalogyRender, RendersNormalsLikeTheLibraryAndWritesStatsAndDump) {
 
   std::ifstream sf(dir.file("stats.json"));
   const nlohmann::json s = nlohmann::json::parse(sf);
-  for (const char* k : {"load", "render", "init", "synthesis", "silhouette", "write", "total"}) {
+  // The stages are disjoint spans of the run, so the whole run is at least their sum.
+  double stages = 0;
+  for (const char* k : {"load", "render", "init", "synthesis", "silhouette", "write"}) {
     ASSERT_TRUE(s["timings_ms"].contains(k)) << k;
-    EXPECT_GE(s["timings_ms"][k].get<double>(), 0.0) << k;
+    stages += s["timings_ms"][k].get<double>();
   }
+  EXPECT_GE(s["timings_ms"]["total"].get<double>(), stages * (1 - 1e-12)) << s["timings_ms"].dump();
+  EXPECT_GT(s["timings_ms"]["synthesis"].get<double>(), 0.0);
   EXPECT_EQ(s["pixels"]["object"].get<std::int64_t>(), lib.object_pixels);
   EXPECT_EQ(s["pixels"]["band"].get<std::int64_t>(), lib.band_pixels);
   EXPECT_EQ(s["parameters"]["window"], 3);
@@ -278,15 +286,23 @@ TEST(AnalogyRender, RendersAMesh) {
   ASSERT_EQ(r.code, 0) << r.err;
   const cv::Mat out = ss::load_rgb8(dir.file("m.png"));
   EXPECT_EQ(out.size(), cv::Size(96, 64));
+  // The library's render and synthesis on the same camera give the same bytes.
+  ss::render::CameraOptions cam;
+  cam.width = 96;
+  cam.height = 64;
+  const ss::GBuffer gb = ss::render::Renderer().render(ss::mesh::load(obj), cam, ss::synth::Options{}.band);
+  const ss::synth::Result lib = ss::synth::synthesize(ss::load_atlas(in.atlas), gb, ss::synth::Options{});
+  EXPECT_EQ(cv::norm(out, lib.rgb, cv::NORM_INF), 0);
   std::ifstream sf(dir.file("m.json"));
   const nlohmann::json s = nlohmann::json::parse(sf);
-  EXPECT_GT(s["pixels"]["object"].get<int>(), 1000);  // a ball filling 90% of the short side
-  EXPECT_GT(s["pixels"]["band"].get<int>(), 100);
+  EXPECT_EQ(s["pixels"]["object"].get<std::int64_t>(), lib.object_pixels);
+  EXPECT_GT(lib.object_pixels, 1000);  // a ball filling 90% of the short side
+  EXPECT_EQ(s["pixels"]["band"].get<std::int64_t>(), lib.band_pixels);
   EXPECT_GT(s["timings_ms"]["render"].get<double>(), 0.0);
-  // The dumped G-buffer rendered through --normals gives the same picture.
-  ASSERT_EQ(run(dir, "--style " + in.atlas + " --normals " + dir.file("d/normals.png") + " --mask " +
-                         dir.file("d/mask.png") + " --out " + dir.file("n.png")).code, 0);
-  EXPECT_LT(cv::norm(out, ss::load_rgb8(dir.file("n.png")), cv::NORM_L1) / (96.0 * 64 * 3), 8.0);
+  // The dump holds that G-buffer (normals to 16-bit quantisation).
+  const ss::GBuffer dumped = ss::load_gbuffer(dir.file("d/normals.png"), dir.file("d/mask.png"));
+  EXPECT_EQ(cv::norm(dumped.mask, gb.mask, cv::NORM_INF), 0);
+  EXPECT_LT(cv::norm(dumped.normals, gb.normals, cv::NORM_INF), 1e-4);
 }
 #endif
 
