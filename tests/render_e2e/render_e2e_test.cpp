@@ -3,7 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "ss/core/gbuffer.hpp"
 #include "ss/mesh/mesh.hpp"
@@ -70,8 +75,35 @@ TEST(RenderE2E, ToolFilesReadBackAsTheLibrarysGBuffer) {
   EXPECT_LT(cv::norm(diff, cv::NORM_INF), 1e-4);  // 16-bit quantisation
   // Without the mask file, the non-zero pixels of the normal map give the same mask.
   EXPECT_EQ(cv::norm(load_gbuffer(dir.file("n.png")).mask, lib.mask, cv::NORM_INF), 0);
-  EXPECT_TRUE(std::filesystem::exists(dir.file("d.exr")));
-  EXPECT_TRUE(std::filesystem::exists(dir.file("r.json")));
+  // The depth EXR: each of its three channels the library's depth.
+  const cv::Mat depth = cv::imread(dir.file("d.exr"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(depth.type(), CV_32FC3);
+  ASSERT_EQ(lib.depth.type(), CV_32FC1);
+  std::vector<cv::Mat> ch;
+  cv::split(depth, ch);
+  for (const cv::Mat& c : ch) EXPECT_EQ(cv::norm(c, lib.depth, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(lib.depth, cv::NORM_INF), 0.0);
+  // The report: the loaded mesh's own report, the camera as given, the object's pixel count.
+  const mesh::Mesh m = mesh::load(kData + "torus_knot.obj");
+  std::ifstream rf(dir.file("r.json"));
+  const nlohmann::json r = nlohmann::json::parse(rf);
+  EXPECT_EQ(r["mesh"]["source"], m.report.source);
+  EXPECT_EQ(r["mesh"]["vertices"], m.report.vertices);
+  EXPECT_EQ(r["mesh"]["faces"], m.report.faces);
+  EXPECT_EQ(r["mesh"]["boundary_edges"], m.report.boundary_edges);
+  EXPECT_EQ(r["mesh"]["nonmanifold_edges"], m.report.nonmanifold_edges);
+  EXPECT_EQ(r["mesh"]["misoriented_edges"], m.report.misoriented_edges);
+  EXPECT_EQ(r["mesh"]["degenerate_dropped"], m.report.degenerate_dropped);
+  EXPECT_EQ(r["mesh"]["welded_vertices"], m.report.welded_vertices);
+  EXPECT_EQ(r["mesh"]["triangulated_polygons"], m.report.triangulated_polygons);
+  EXPECT_EQ(r["mesh"]["closed"], true);
+  EXPECT_EQ(r["mesh"]["inverted_components_flipped"], m.report.inverted_components_flipped);
+  EXPECT_GT(m.report.faces, 1000u);
+  const nlohmann::json cam = {{"width", 320}, {"height", 240}, {"azimuth", 20.0}, {"elevation", 15.0},
+                              {"fov", o.fov}, {"ortho", o.ortho}, {"fill", o.fill}};
+  EXPECT_EQ(r["camera"], cam);
+  EXPECT_EQ(r["object_pixels"], cv::countNonZero(lib.mask));
+  EXPECT_EQ(r["renderer"], render::Renderer().description());
 }
 
 TEST(RenderE2E, ToolExitCodesTellBadFlagsFromBadFiles) {
