@@ -220,8 +220,22 @@ TEST(SphereCalibrate, SwatchAndNoiseExit4UnlessHinted) {
     EXPECT_FALSE(fs::exists(dir.file("atlas.json")));
   }
   const Outcome r = run(dir, dir.file("swatch.png") + out + " --hint 219.5,147.5,40");
-  EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(fs::exists(dir.file("atlas.json")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The fit is the swatch's (x 179.5..259.5, y 119.5..175.5 to the pixels' edges): its centre
+  // inside it, within half the hinted radius of the hint, its size between the swatch's half
+  // height and half diagonal, and its width the swatch's (the rim points lie on its short sides).
+  const auto e = nlohmann::json::parse(slurp(dir.file("atlas.json")))["ellipse"];
+  const double cx = e["cx"], cy = e["cy"], a = e["a"], b = e["b"], th = e["angle_deg"].get<double>() * M_PI / 180;
+  EXPECT_GT(cx, 179.5) << e.dump();
+  EXPECT_LT(cx, 259.5) << e.dump();
+  EXPECT_GT(cy, 119.5) << e.dump();
+  EXPECT_LT(cy, 175.5) << e.dump();
+  EXPECT_LT(std::hypot(cx - 219.5, cy - 147.5), 20.0) << e.dump();
+  EXPECT_GT(0.5 * (a + b), 28.0) << e.dump();
+  EXPECT_LT(0.5 * (a + b), std::hypot(40.0, 28.0)) << e.dump();
+  const double half_width = std::hypot(a * std::cos(th), b * std::sin(th));
+  EXPECT_NEAR(cx - half_width, 179.5, 3.0) << e.dump();
+  EXPECT_NEAR(cx + half_width, 259.5, 3.0) << e.dump();
 }
 
 }  // namespace
