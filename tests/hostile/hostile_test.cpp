@@ -181,7 +181,7 @@ Good make_good(const TempDir& dir) {
       const auto v = static_cast<uchar>(std::clamp(shade + rng.uniform(-20, 20), 0.0, 255.0));
       g.sphere.at<cv::Vec3b>(y, x) = {v, v, v};
     }
-  g.style_png = dir.file("sphere.png");
+  g.style_png = dir.file("style.png");  // not sphere.png: save_atlas writes the atlas image there
   ss::write_image(g.style_png, g.sphere);
   g.atlas = dir.file("sphere.json");
   ss::save_atlas(g.atlas, ss::StyleAtlas::from_image(g.sphere, 40, 40, 30, 16));
@@ -281,19 +281,33 @@ TEST_F(Hostile, TinyAndOddFormatImages) {
     expect_clean(run(dir, render_args(good.atlas, nm, out)), base_name(nm), out, dir);
     std::filesystem::remove(out);
   }
+  // 16-bit, grey and opaque RGBA copies of the (grey) 8-bit style convert back to its exact pixels:
+  // the same output bytes as the 8-bit run. A grey JPEG is lossy: converted, and rendered.
+  const std::string ref = dir.file("ref.png");
+  const Outcome r8 = run(dir, {ANALOGY_RENDER, "--style", good.style_png, "--disc", "40,40,30", "--normals",
+                               good.normals, "--out", ref});
+  ASSERT_EQ(r8.code, 0) << r8.err;
   cv::Mat s16, gray, rgba;
   good.sphere.convertTo(s16, CV_16UC3, 257);
   cv::cvtColor(good.sphere, gray, cv::COLOR_RGB2GRAY);
   cv::cvtColor(good.sphere, rgba, cv::COLOR_RGB2RGBA);
+  cv::Mat first;
+  cv::extractChannel(good.sphere, first, 0);
+  ASSERT_EQ(cv::norm(gray, first, cv::NORM_INF), 0);  // the style is grey: the grey copy loses nothing
   for (const auto& [name, img] : std::vector<std::pair<std::string, cv::Mat>>{
            {"s16.png", s16}, {"gray.png", gray}, {"rgba.png", rgba}, {"gray.jpg", gray}}) {
     SCOPED_TRACE(name);
     ss::write_image(dir.file(name), img);
     const Outcome o = run(dir, {ANALOGY_RENDER, "--style", dir.file(name), "--disc", "40,40,30", "--normals",
                                 good.normals, "--out", out});
-    EXPECT_EQ(o.code, 0) << o.err;  // converted to 8-bit RGB
+    ASSERT_EQ(o.code, 0) << o.err;  // converted to 8-bit RGB
+    if (name != "gray.jpg") {
+      EXPECT_EQ(cv::norm(ss::load_rgb8(out), ss::load_rgb8(ref), cv::NORM_INF), 0) << "differs from the 8-bit run";
+      EXPECT_TRUE(slurp(out) == slurp(ref)) << "not the same bytes as the 8-bit run";
+    }
     std::filesystem::remove(out);
   }
+  std::filesystem::remove(ref);
   cv::Mat f32;
   good.sphere.convertTo(f32, CV_32FC3, 1 / 255.0);
   ss::write_image(dir.file("float.exr"), f32);
@@ -841,7 +855,8 @@ TEST_P(Interrupt, AnalogyRenderStopsPromptlyAndWritesNothing) {
 #ifdef SPHERE_CALIBRATE
 TEST_P(Interrupt, SphereCalibrateStopsPromptlyAndWritesNothing) {
   TempDir dir;
-  // A large scan of a drawn sphere, so that the run lasts past the signal.
+  // A large scan of a drawn sphere: its calibration runs for seconds (about 5 s on the 2-core
+  // box), far past the signal sent 0.3 s after the handler is in place.
   const int n = 6000;
   cv::Mat scan(n, n, CV_8UC3, cv::Scalar(236, 232, 224));
   cv::circle(scan, {n / 2, n / 2}, n / 3, cv::Scalar(120, 120, 120), cv::FILLED);
@@ -853,7 +868,7 @@ TEST_P(Interrupt, SphereCalibrateStopsPromptlyAndWritesNothing) {
   ASSERT_TRUE(wait_until_catching(pid, GetParam())) << "sphere_calibrate never installed its handler";
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   int status = 0;
-  if (::waitpid(pid, &status, WNOHANG) != 0) GTEST_SKIP() << "calibration finished before the signal";
+  ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the calibration ended before the signal: make the scan bigger";
   ASSERT_EQ(::kill(pid, GetParam()), 0);
   const auto t_signal = Clock::now();
   const Outcome o = wait_for(pid, err, 60, t0);
