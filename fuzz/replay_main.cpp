@@ -1,5 +1,6 @@
 // Replays saved fuzzer inputs through a target's LLVMFuzzerTestOneInput without libFuzzer, so the
-// regressions run in every build. Arguments: folders (or files) of inputs; missing folders are fine.
+// regressions run in every build. Arguments: folders (or files) of inputs. Fails (exit 1) when no
+// non-empty input was replayed: a missing or emptied folder must not pass as a green replay.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -12,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
-  int ran = 0;
+  int ran = 0, non_empty = 0;
   for (int i = 1; i < argc; ++i) {
     std::vector<fs::path> files;
     if (fs::is_directory(argv[i])) {
@@ -28,8 +29,13 @@ int main(int argc, char** argv) {
       const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
       ++ran;
+      non_empty += !bytes.empty();
     }
   }
-  std::printf("replayed %d inputs\n", ran);
+  std::printf("replayed %d inputs, %d non-empty\n", ran, non_empty);
+  if (non_empty == 0) {
+    std::fprintf(stderr, "replay: no non-empty input to replay\n");
+    return 1;
+  }
   return 0;
 }
