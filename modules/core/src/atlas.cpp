@@ -191,9 +191,12 @@ StyleAtlas load_atlas(const std::string& json_path, const AtlasLoadOptions& opti
   const fs::path folder = fs::path(json_path).parent_path();
   const fs::path image_path = folder / img.get<std::string>();
   if (!options.allow_image_outside_folder) {
+    // Absolute first: weakly_canonical leaves a relative path relative when none of it exists (a
+    // missing image beside an atlas named relative to the working folder), which lexically_relative
+    // to the absolute folder would call outside it.
     std::error_code ec;
-    const fs::path base = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
-    const fs::path target = fs::weakly_canonical(image_path, ec);
+    const fs::path base = fs::weakly_canonical(fs::absolute(folder.empty() ? fs::path(".") : folder, ec), ec);
+    const fs::path target = fs::weakly_canonical(fs::absolute(image_path, ec), ec);
     const auto rel = target.lexically_relative(base);
     if (fs::path(img.get<std::string>()).is_absolute() || rel.empty() || *rel.begin() == "..") {
       fail_input("atlas", json_path,

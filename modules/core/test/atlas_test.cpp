@@ -156,7 +156,18 @@ TEST_F(AtlasRefusal, ImageOutsideItsFolderUnlessAllowed) {
 TEST_F(AtlasRefusal, MissingImage) {
   auto j = json();
   j["atlas"]["image"] = "gone.png";
-  expect_refused(j.dump(), "");
+  expect_refused(j.dump(), "gone.png': no such file");
+  // The same atlas named by a path relative to the working folder (an app run in the style's
+  // folder): the missing image is still reported missing, not outside the folder.
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  try {
+    load_atlas("bad.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("gone.png': no such file"), std::string::npos) << e.what();
+  }
+  std::filesystem::current_path(cwd);
 }
 
 TEST(Atlas, CheckRefusesNonsense) {
