@@ -11,6 +11,21 @@ import stylespheres as ss
 EXPECTED = set(filter(None, os.environ.get("SS_EXPECT_BINDINGS", "").split(",")))
 
 
+# The apps the build has (SS_EXPECT_APPS="analogy_render,") and where CTest says each is
+# (SS_ANALOGY_RENDER): a test of an app the build has fails, rather than skips, when it cannot run it.
+EXPECTED_APPS = set(filter(None, os.environ.get("SS_EXPECT_APPS", "").split(",")))
+
+
+def app_path(name):
+    var = "SS_" + name.upper()
+    path = os.environ.get(var, "")
+    if name in EXPECTED_APPS or path:
+        if not (path and os.path.isfile(path) and os.access(path, os.X_OK)):
+            raise AssertionError(f"{name} is in the build but {var}={path!r} is not a program to run")
+        return path
+    pytest.skip(f"{name} is not in this build (CTest sets {var} when it is)")
+
+
 def requires(binding, attr):
     present = hasattr(ss, attr)
     if binding in EXPECTED and not present:

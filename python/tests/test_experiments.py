@@ -40,7 +40,7 @@ def _real_inputs(folder):
 
 
 def test_quick_grid(tmp_path):
-    pytest.importorskip("dask.distributed")
+    import dask.distributed  # noqa: F401  (scripts/setup.sh installs python3-distributed: missing fails)
     import run
 
     out = tmp_path / "quick"
@@ -55,9 +55,10 @@ def test_quick_grid(tmp_path):
     for style in ("hatching", "stipple"):
         inp = f"{style}/sphere64"
         lit, floor, tgt, exact = (by[(inp, s)] for s in ("envmap", "floor", "targeted", "full-exact"))
-        assert float(lit["gap_share"]) == pytest.approx(0.0)
-        assert float(floor["gap_share"]) == pytest.approx(1.0)
         tex = {s: float(by[(inp, s)]["object.band_energy_distance"]) for s in ("envmap", "floor", "targeted")}
+        # The targeted row's gap share from the CSV's own distances: (lit - method) / (lit - floor).
+        gap = (tex["envmap"] - tex["targeted"]) / (tex["envmap"] - tex["floor"])
+        assert float(tgt["gap_share"]) == pytest.approx(gap, rel=1e-9, abs=1e-12), (tgt["gap_share"], tex)
         # The lit sphere stretches a 48 px atlas over a 64 px sphere and blurs its texture;
         # the paper's search copies pixels and keeps it.
         assert tex["targeted"] < tex["envmap"], tex
@@ -85,7 +86,6 @@ def test_quick_grid(tmp_path):
 def test_existing_scheduler(tmp_path):
     """--scheduler ADDRESS: the runner uploads grid.py to an existing cluster's workers and gets the
     same pixels and numbers as with its own local cluster."""
-    pytest.importorskip("dask.distributed")
     from dask.distributed import LocalCluster
     import run
 

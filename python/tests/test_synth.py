@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import stylespheres as ss
-from conftest import requires
+from conftest import app_path, requires
 
 pytestmark = requires("synth", "synthesize")
 
@@ -86,8 +86,23 @@ def test_synthesize_is_deterministic_and_measurable(atlas, gbuffer):
     assert r1.object_pixels == mask.sum()
     # compare() takes the result itself and its source map.
     s = ss.metrics.compare(r1, r1.initial, gbuffer, atlas=atlas)
-    assert s.object.source is not None and 0 < s.object.source.atlas_share < 1
-    assert s.object.source.mean_run_length >= 1
+    assert s.object.source is not None
+    # The source statistics against the same ones counted here from the source map: a run goes on
+    # from x to x + 1 while the source moves one atlas pixel right; the share counts the distinct
+    # atlas pixels used within radius + margin of the atlas centre.
+    src = r1.source
+    has = mask & (src[..., 0] >= 0) & (src[..., 1] >= 0)
+    goes_on = np.zeros_like(has)
+    goes_on[:, 1:] = has[:, 1:] & has[:, :-1] & (src[:, 1:, 0] == src[:, :-1, 0] + 1) & (src[:, 1:, 1] == src[:, :-1, 1])
+    runs = (has & ~goes_on).sum()
+    assert s.object.source.mean_run_length == pytest.approx(has.sum() / runs, rel=1e-12)
+    assert 1 < has.sum() / runs < has.sum()  # neither single pixels nor one run: the check can tell
+    h, w = atlas.rgb.shape[:2]
+    yy, xx = np.mgrid[0:h, 0:w]
+    domain = np.hypot(xx - atlas.center[0], yy - atlas.center[1]) <= atlas.radius + atlas.margin
+    used = {(int(x), int(y)) for x, y in src[has] if domain[y, x]}
+    assert s.object.source.atlas_share == pytest.approx(len(used) / domain.sum(), rel=1e-12)
+    assert 0 < s.object.source.atlas_share < 1
 
 
 def test_envmap_search_is_the_lit_sphere(atlas, gbuffer):
@@ -116,9 +131,7 @@ def test_full_image_analogies_through_synthesize(atlas, gbuffer):
 
 
 def _run_app(tmp_path, atlas, gbuffer, args):
-    app = os.environ.get("SS_ANALOGY_RENDER")
-    if not app:
-        pytest.skip("analogy_render is not in this build")
+    app = app_path("analogy_render")
     ss.write_image(str(tmp_path / "n.exr"), np.ascontiguousarray(gbuffer.normals))
     ss.write_image(str(tmp_path / "m.png"), gbuffer.mask)
     atlas.save(str(tmp_path / "a.json"))
