@@ -15,6 +15,7 @@
 
 #include "../src/coherent.hpp"  // tone_guide and Bilinear, tested below and used by the reference
 #include "fixtures.hpp"
+#include "simd_paths.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
@@ -260,20 +261,29 @@ GBuffer punched() {
   return gb;
 }
 
-void expect_same(const Options& o, std::uint64_t seed, const std::string& what, bool clipped = false,
-                 const GBuffer* target = nullptr) {
+void expect_same_on(const char* simd, const Options& o, std::uint64_t seed, const std::string& what, bool clipped,
+                    const GBuffer* target) {
   const StyleAtlas A = noisy_atlas(seed, 20);
   const GBuffer gb = target ? *target : fixture(clipped);
   const Sweep ref = reference(A, gb, o);
-  for (const char* simd : {"avx2", "scalar"}) {
-    ScopedEnv env("SS_SYNTH_SIMD", simd);
-    const Result r = synthesize(A, gb, o);
-    cv::Mat diff;
-    cv::compare(r.source.reshape(1), ref.source.reshape(1), diff, cv::CMP_NE);
-    EXPECT_EQ(cv::countNonZero(diff), 0) << what << " on " << simd;
-    EXPECT_EQ(cv::norm(r.rgb, ref.rgb, cv::NORM_INF), 0.0) << what << " on " << simd;
-  }
+  ScopedEnv env("SS_SYNTH_SIMD", simd);
+  const Result r = synthesize(A, gb, o);
+  cv::Mat diff;
+  cv::compare(r.source.reshape(1), ref.source.reshape(1), diff, cv::CMP_NE);
+  EXPECT_EQ(cv::countNonZero(diff), 0) << what << " on " << simd;
+  EXPECT_EQ(cv::norm(r.rgb, ref.rgb, cv::NORM_INF), 0.0) << what << " on " << simd;
 }
+
+// The sweeps against the reference, once per lane-sum path (Paths/CoherentSweep.*/avx2 and
+// scalar); a path this CPU cannot run is skipped by name.
+class CoherentSweep : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override { SS_SKIP_UNLESS_THE_CPU_RUNS(GetParam()); }
+  void expect_same(const Options& o, std::uint64_t seed, const std::string& what, bool clipped = false,
+                   const GBuffer* target = nullptr) {
+    expect_same_on(GetParam(), o, seed, what, clipped, target);
+  }
+};
 
 Options base() {
   Options o;  // the default, coherent mode
@@ -309,11 +319,11 @@ TEST(Coherent, BilinearReadsCornersMidpointsAndClamps) {
   EXPECT_FLOAT_EQ(bilinear(one, {0.3, 0.8}), 7.f);
 }
 
-TEST(Coherent, DefaultMatchesTheDefinition) {
+TEST_P(CoherentSweep, DefaultMatchesTheDefinition) {
   for (std::uint64_t seed : {1u, 2u, 3u}) expect_same(base(), seed, "default seed " + std::to_string(seed));
 }
 
-TEST(Coherent, PatchAndWindowSizesMatchTheDefinition) {
+TEST_P(CoherentSweep, PatchAndWindowSizesMatchTheDefinition) {
   // Patch 9 and 11 take two 8-lane chunks per row; window 1 leaves only the coherence candidates.
   for (int patch : {1, 3, 7, 9, 11}) {
     Options o = base();
@@ -327,7 +337,7 @@ TEST(Coherent, PatchAndWindowSizesMatchTheDefinition) {
   }
 }
 
-TEST(Coherent, EveryTermMatchesTheDefinition) {
+TEST_P(CoherentSweep, EveryTermMatchesTheDefinition) {
   Options o = base();
   o.passes = 2;
   expect_same(o, 6, "two passes");
@@ -531,7 +541,7 @@ TEST(Coherent, ShiftSpeedActsOnlyWhereTheAtlasMovesFast) {
   EXPECT_GT(cv::countNonZero(diff), 10);
 }
 
-TEST(Coherent, TheImageBorderMatchesTheDefinition) {
+TEST_P(CoherentSweep, TheImageBorderMatchesTheDefinition) {
   // Object pixels on the image's edges: taps beyond the image, one-sided speed differences there.
   for (int patch : {1, 3, 5, 7}) {
     Options o = base();
@@ -591,6 +601,9 @@ TEST(Coherent, ReferenceSeesABrokenTerm) {
   cv::compare(synthesize(A, gb, o).source.reshape(1), ref.source.reshape(1), diff, cv::CMP_NE);
   EXPECT_GT(cv::countNonZero(diff), 10);
 }
+
+INSTANTIATE_TEST_SUITE_P(Paths, CoherentSweep, ::testing::Values("avx2", "scalar"),
+                         [](const auto& info) { return std::string(info.param); });
 
 }  // namespace
 }  // namespace ss::synth

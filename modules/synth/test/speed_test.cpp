@@ -1,16 +1,16 @@
 // The vector matchers (AVX2 and AVX-512F, with and without early termination; see synth README,
 // "Speed") against a plain brute-force BESTMATCH written here, and the threaded wavefront against
-// the sequential sweep. A path this CPU cannot run falls back to the next lower one (then the case
-// still passes, on the path that ran).
+// the sequential sweep. Each path is its own case (Paths/Speed.*/avx512, avx2, scalar); one this CPU
+// cannot run is skipped by name (simd_paths.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <string>
 
 #include "fixtures.hpp"
+#include "simd_paths.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
@@ -105,9 +105,13 @@ GBuffer random_shape(std::uint64_t seed, int W, int H) {
   return gb;
 }
 
-constexpr std::array<const char*, 3> kSimd = {"avx512", "avx2", "scalar"};
+class Speed : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override { SS_SKIP_UNLESS_THE_CPU_RUNS(GetParam()); }
+};
 
-TEST(Speed, EveryVectorPathEqualsTheBruteForceDefinition) {
+TEST_P(Speed, EveryVectorPathEqualsTheBruteForceDefinition) {
+  const char* simd = GetParam();
   int cases = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     // Seeds 2 and 4: 2 grey levels per channel in 4 x 4 blocks, so that many candidates score
@@ -123,23 +127,22 @@ TEST(Speed, EveryVectorPathEqualsTheBruteForceDefinition) {
         o.silhouette = false;
         o.weighting = seed == 3 ? Weighting::Uniform : Weighting::Gaussian;
         const cv::Mat ref = brute_force(A, gb, o);
-        for (const char* simd : kSimd) {
-          for (const char* early : {"0", "1"}) {
-            Env env(simd, early);
-            EXPECT_EQ(cv::norm(synthesize(A, gb, o).source, ref, cv::NORM_INF), 0.0)
-                << simd << " early " << early << " seed " << seed << " window " << window << " patch " << patch;
-            ++cases;
-          }
+        for (const char* early : {"0", "1"}) {
+          Env env(simd, early);
+          EXPECT_EQ(cv::norm(synthesize(A, gb, o).source, ref, cv::NORM_INF), 0.0)
+              << simd << " early " << early << " seed " << seed << " window " << window << " patch " << patch;
+          ++cases;
         }
       }
     }
   }
-  EXPECT_EQ(cases, 4 * 9 * 3 * 2);
+  EXPECT_EQ(cases, 4 * 9 * 2);
 }
 
 // With the silhouette pass and several threads: every path gives the portable sequential bytes
 // (which Synth.PortableFallbackEqualsBruteForceReferenceToo holds to the full reference).
-TEST(Speed, ThreadedVectorPathsEqualTheSequentialPortableSweep) {
+TEST_P(Speed, ThreadedVectorPathsEqualTheSequentialPortableSweep) {
+  const char* simd = GetParam();
   const StyleAtlas A = random_atlas(7, 20, 6, 256);
   const GBuffer gb = random_shape(8, 150, 120);  // rows longer than the wavefront's step and lag
   Options o = preset("paper");
@@ -149,18 +152,19 @@ TEST(Speed, ThreadedVectorPathsEqualTheSequentialPortableSweep) {
     Env env("scalar", "0");
     seq = synthesize(A, gb, o);
   }
-  for (const char* simd : kSimd) {
-    for (const char* early : {"0", "1"}) {
-      for (int threads : {1, 2, 3}) {
-        Env env(simd, early);
-        o.threads = threads;
-        const Result r = synthesize(A, gb, o);
-        EXPECT_EQ(cv::norm(r.rgb, seq.rgb, cv::NORM_INF), 0.0) << simd << " early " << early << " threads " << threads;
-        EXPECT_EQ(cv::norm(r.source, seq.source, cv::NORM_INF), 0.0);
-      }
+  for (const char* early : {"0", "1"}) {
+    for (int threads : {1, 2, 3}) {
+      Env env(simd, early);
+      o.threads = threads;
+      const Result r = synthesize(A, gb, o);
+      EXPECT_EQ(cv::norm(r.rgb, seq.rgb, cv::NORM_INF), 0.0) << simd << " early " << early << " threads " << threads;
+      EXPECT_EQ(cv::norm(r.source, seq.source, cv::NORM_INF), 0.0);
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Paths, Speed, ::testing::Values("avx512", "avx2", "scalar"),
+                         [](const auto& info) { return std::string(info.param); });
 
 }  // namespace
 }  // namespace ss::synth
