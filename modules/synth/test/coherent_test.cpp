@@ -302,9 +302,12 @@ TEST(Coherent, ToneGuideIsTheDiscsToneUpToTheRim) {
   ASSERT_EQ(g.type(), CV_32F);
   EXPECT_NEAR(g.at<float>(24, 5), 100.f, 1e-3);   // left rim, 19 px from the centre
   EXPECT_NEAR(g.at<float>(24, 43), 60.f, 1e-3);   // right rim
-  EXPECT_NEAR(g.at<float>(5, 24), 80.f, 25.f);    // top rim, on the edge between the halves
-  EXPECT_GT(g.at<float>(24, 22), 60.f);           // the edge is blurred
-  EXPECT_LT(g.at<float>(24, 22), 100.f);
+  // Across the edge between the halves (x = 23.5) the guide is the step 100 -> 60 blurred by the
+  // Gaussian: 60 + 40 Phi((23.5 - x) / sigma). Inside the disc, 2 px left of the middle column:
+  const auto step = [](double x) { return 60.0 + 40.0 * 0.5 * std::erfc((x - 23.5) / (3.0 * std::sqrt(2.0))); };
+  EXPECT_NEAR(g.at<float>(24, 22), step(22), 0.1);  // 87.66
+  // At the top rim, on the edge: the same step (77.35), moved 0.5 by the disc's curved edge.
+  EXPECT_NEAR(g.at<float>(5, 24), step(24), 1.0);
   EXPECT_EQ(g.at<float>(0, 0), 0.f);              // far outside the disc
 }
 
