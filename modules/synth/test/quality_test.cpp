@@ -1,8 +1,9 @@
 // Quality: a procedural style (toon shading, screen-space hatching in the shadows, paper grain, and
 // a variant with a red outline drawn just outside the rim) drawn on a sphere makes the atlas and
 // drawn on an ellipsoid makes the ground truth. Style Spheres, rendering the ellipsoid from the
-// sphere, must come closer to the ground truth's fine texture than the lit-sphere image does, and
-// must put the outline just outside the ellipsoid's silhouette.
+// sphere, must come closer to the ground truth's fine texture and patches than the lit-sphere image
+// does, at a tone no worse than its (the default mode), and must put the outline just outside the
+// ellipsoid's silhouette.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -17,6 +18,9 @@
 #include "ss/core/image.hpp"
 #include "ss/core/image_io.hpp"
 #include "ss/core/lit_sphere.hpp"
+#include "ss/metrics/patch_distance.hpp"
+#include "ss/metrics/region.hpp"
+#include "ss/metrics/tone.hpp"
 #include "ss/synth/synth.hpp"
 
 namespace ss::synth {
@@ -111,21 +115,43 @@ TEST(Quality, FineTextureComesCloserToTheGroundTruthThanTheLitSphere) {
   const StyleAtlas atlas = make_atlas(false);
   const GBuffer gb = shape();
   const cv::Mat truth = ground_truth(gb, false);
-  const Result res = synthesize(atlas, gb, preset("paper"));
   const auto e_truth = octave_energy(truth, gb.mask);
-  const auto e_synth = octave_energy(res.rgb, gb.mask);
-  const auto e_lit = octave_energy(res.initial, gb.mask);
   maybe_dump("quality_truth", truth);
-  maybe_dump("quality_synth", res.rgb);
-  maybe_dump("quality_lit", res.initial);
-  for (int k = 0; k < 3; ++k) {
-    std::printf("octave %d px: energy truth %.1f  synth %.1f  lit sphere %.1f\n", 1 << k, e_truth[k], e_synth[k], e_lit[k]);
+  // The paper's search and the default mode.
+  for (const char* name : {"paper", "coherent"}) {
+    SCOPED_TRACE(name);
+    const Result res = synthesize(atlas, gb, preset(name));
+    const auto e_synth = octave_energy(res.rgb, gb.mask);
+    const auto e_lit = octave_energy(res.initial, gb.mask);
+    maybe_dump(std::string("quality_synth_") + name, res.rgb);
+    maybe_dump("quality_lit", res.initial);
+    for (int k = 0; k < 3; ++k) {
+      std::printf("%s: octave %d px: energy truth %.1f  synth %.1f  lit sphere %.1f\n", name, 1 << k, e_truth[k],
+                  e_synth[k], e_lit[k]);
+    }
+    const double err_synth = log_error(e_synth, e_truth), err_lit = log_error(e_lit, e_truth);
+    // Any texture with the truth's spectrum would pass the spectrum's checks; the patches themselves
+    // (the distribution of 7 x 7 patches, sliced Wasserstein) and the tone (blurred luminance) are
+    // compared with the truth too (ss::metrics, in the object).
+    const cv::Mat object = metrics::object_region(gb);
+    const double patch_synth = metrics::sliced_wasserstein(res.rgb, object, truth, object);
+    const double patch_lit = metrics::sliced_wasserstein(res.initial, object, truth, object);
+    const double tone_synth = metrics::tone_error(res.rgb, truth, object);
+    const double tone_lit = metrics::tone_error(res.initial, truth, object);
+    std::printf("%s: log error over octaves: synth %.3f  lit sphere %.3f; patch distance %.2f  %.2f; tone error "
+                "%.2f  %.2f\n", name, err_synth, err_lit, patch_synth, patch_lit, tone_synth, tone_lit);
+    EXPECT_LT(err_synth, 0.7 * err_lit);
+    // The finest octave (paper grain, thin hatching) is where the lit sphere's blur loses most.
+    EXPECT_LT(std::abs(std::log(e_synth[0] / e_truth[0])), 0.6 * std::abs(std::log(e_lit[0] / e_truth[0])));
+    EXPECT_LE(patch_synth, patch_lit);  // measured: paper 7.87, default 2.77, lit sphere 8.45
+    // The tone: the default mode's guides hold it no worse than the lit sphere's (3.79 against
+    // 4.06); the paper's search lets copied chunks drift in tone (4.86, 1.20x), which they are for.
+    if (std::string(name) == "coherent") {
+      EXPECT_LE(tone_synth, tone_lit);
+    } else {
+      EXPECT_LE(tone_synth, 1.3 * tone_lit);
+    }
   }
-  const double err_synth = log_error(e_synth, e_truth), err_lit = log_error(e_lit, e_truth);
-  std::printf("log error over octaves: synth %.3f  lit sphere %.3f\n", err_synth, err_lit);
-  EXPECT_LT(err_synth, 0.7 * err_lit);
-  // The finest octave (paper grain, thin hatching) is where the lit sphere's blur loses most.
-  EXPECT_LT(std::abs(std::log(e_synth[0] / e_truth[0])), 0.6 * std::abs(std::log(e_lit[0] / e_truth[0])));
 }
 
 TEST(Quality, OutlineDrawnJustOutsideTheRimComesOutJustOutsideTheSilhouette) {
