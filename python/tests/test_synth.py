@@ -154,8 +154,10 @@ def test_default_is_the_same_bytes_as_analogy_render_default(tmp_path, atlas, gb
 
 @pytest.mark.parametrize("search", ["targeted", "full-flann"])
 def test_same_pixels_as_analogy_render(tmp_path, atlas, gbuffer, search):
-    if search.startswith("full") and not hasattr(ss, "AnalogyOptions"):
-        pytest.skip("no analogy bindings")
+    if search.startswith("full"):
+        requires("analogy", "AnalogyOptions")  # fails here when the build has them and they are missing
+        if not hasattr(ss, "AnalogyOptions"):
+            pytest.skip("analogy bindings not built")
     app_rgb, gb, loaded = _run_app(tmp_path, atlas, gbuffer,
                                    ["--search", search, "--band", "6", "--seed", "3", "--order", "random"]
                                    if search == "targeted" else ["--search", search, "--band", "6", "--seed", "3", "--levels", "2"])
