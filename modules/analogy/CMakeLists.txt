@@ -1,6 +1,6 @@
 # Full-image Image Analogies (FLANN and exact search), the comparison the Style Spheres paper makes.
 ss_add_module(NAME analogy
-  SOURCES src/analogy.cpp src/sphere.cpp src/search.cpp src/progress.cpp
+  SOURCES src/analogy.cpp src/options.cpp src/sphere.cpp src/search.cpp src/progress.cpp
           src/deterministic_random_device.cpp
   DEPS ss::core)
 
@@ -30,7 +30,7 @@ target_link_libraries(ss_analogy PRIVATE PkgConfig::FLANN)
 target_include_directories(ss_analogy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 ss_add_test(analogy
-  SOURCES test/analogy_test.cpp test/progress_test.cpp
+  SOURCES test/analogy_test.cpp test/options_test.cpp test/progress_test.cpp
   DEPS ss::analogy)
 if(TARGET analogy_test)
   # The search test reaches the private search header; the fixtures are shared with perf/.

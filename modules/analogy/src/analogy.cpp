@@ -156,17 +156,6 @@ void check_synth_fields(const synth::Options& so) {
 
 }  // namespace
 
-void Options::check() const {
-  check_arg(levels >= 1 && levels <= 12, "levels", levels, "1 to 12");
-  check_arg(std::isfinite(kappa) && kappa >= 0 && kappa <= 1e6, "kappa", kappa, "a finite kappa >= 0");
-  check_arg(coarse_patch >= 1 && coarse_patch <= 15 && coarse_patch % 2 == 1, "coarse_patch", coarse_patch,
-            "an odd number from 1 to 15");
-  check_arg(flann_trees >= 1 && flann_trees <= 64, "flann_trees", flann_trees, "1 to 64");
-  check_arg(flann_checks >= 1 && flann_checks <= 1 << 20, "flann_checks", flann_checks, "1 to 1048576");
-  check_arg(std::isfinite(guide_weight) && guide_weight > 0 && guide_weight <= 1e6, "guide_weight", guide_weight,
-            "a finite weight > 0");
-}
-
 Output image_analogy(const Problem& problem, const synth::Options& so, const Options& ao, const ProgressFn& progress) {
   check_problem(problem);
   check_synth_fields(so);

@@ -1,10 +1,7 @@
 #include "ss/synth/options.hpp"
 
 #include <array>
-#include <cmath>
-#include <stdexcept>
 #include <string>
-#include <utility>
 
 #include "ss/core/check.hpp"
 
@@ -12,39 +9,125 @@ namespace ss::synth {
 
 namespace {
 
-template <class E, std::size_t N>
-using Names = std::array<std::pair<E, std::string_view>, N>;
+using ss::fields::field;
 
-constexpr Names<Init, 2> kInit{{{Init::Envmap, "envmap"}, {Init::Noise, "noise"}}};
-constexpr Names<Search, 5> kSearch{{{Search::Targeted, "targeted"},
-                                    {Search::Envmap, "envmap"},
-                                    {Search::FullFlann, "full-flann"},
-                                    {Search::FullExact, "full-exact"},
-                                    {Search::Coherent, "coherent"}}};
-constexpr Names<Weighting, 2> kWeighting{{{Weighting::Gaussian, "gaussian"}, {Weighting::Uniform, "uniform"}}};
-constexpr Names<Feature, 2> kFeature{{{Feature::Luminance, "luminance"}, {Feature::Rgb, "rgb"}}};
-constexpr Names<Order, 3> kOrder{{{Order::Scanline, "scanline"}, {Order::Random, "random"}, {Order::Interval, "interval"}}};
+// Names of the enums' values, indexed by the value (the registry's choices).
+constexpr std::array<std::string_view, 2> kInit{"envmap", "noise"};
+constexpr std::array<std::string_view, 5> kSearch{"targeted", "envmap", "full-flann", "full-exact", "coherent"};
+constexpr std::array<std::string_view, 2> kWeighting{"gaussian", "uniform"};
+constexpr std::array<std::string_view, 2> kFeature{"luminance", "rgb"};
+constexpr std::array<std::string_view, 3> kOrder{"scanline", "random", "interval"};
+constexpr std::array<std::string_view, 2> kOnOff{"off", "on"};
 
-template <class E, std::size_t N>
-std::string_view name_of(const Names<E, N>& names, E v) {
-  for (const auto& [e, n] : names) {
-    if (e == v) return n;
-  }
-  return "unknown";
+constexpr std::string_view S = kSearchGroup, C = kCoherentGroup;
+
+constexpr std::array kFields{
+    field<&Options::init>({.name = "init", .group = S,
+                           .help = "the initial image: envmap (the lit sphere, as the paper) or noise (Wei and Levoy)",
+                           .choices = kInit}),
+    field<&Options::search>({.name = "search", .group = S,
+                             .help = "coherent (the default mode), targeted (the paper's), envmap (the lit sphere "
+                                     "alone), full-flann | full-exact (Image Analogies)",
+                             .choices = kSearch}),
+    field<&Options::window>({.name = "window", .group = S, .help = "search window, atlas px (the paper's is 5)",
+                             .expected = "an odd number from 1 to 31", .range = {.min = 1, .max = 31, .odd = true}}),
+    field<&Options::patch>({.name = "patch", .group = S, .help = "neighbourhood compared, output px",
+                            .expected = "an odd number from 1 to 31", .range = {.min = 1, .max = 31, .odd = true}}),
+    field<&Options::weighting>({.name = "weighting", .group = S, .help = "weights over the neighbourhood",
+                                .choices = kWeighting}),
+    field<&Options::sigma>({.name = "sigma", .group = S, .help = "Gaussian sigma of the neighbourhood weights, px",
+                            .expected = "a Gaussian sigma in (0, 100] px",
+                            .range = {.min = 0, .max = 100, .min_open = true}}),
+    field<&Options::feature>({.name = "feature", .group = S, .help = "what the neighbourhoods compare",
+                              .choices = kFeature}),
+    field<&Options::order>({.name = "order", .group = S,
+                            .help = "pixel order: row by row, a seeded permutation, or every interval-th pixel first",
+                            .choices = kOrder}),
+    field<&Options::interval>({.name = "interval", .group = S, .help = "step of the interval order",
+                               .expected = "a step from 1 to 64", .range = {.min = 1, .max = 64}}),
+    field<&Options::passes>({.name = "passes", .group = S, .help = "sweeps over the object",
+                             .expected = "1 to 100 sweeps", .range = {.min = 1, .max = 100}}),
+    field<&Options::silhouette>({.name = "silhouette", .group = S, .help = "the separate silhouette pass over the band",
+                                 .choices = kOnOff}),
+    field<&Options::band>({.name = "band", .group = S, .help = "silhouette band, px outside the object",
+                           .expected = "0 to 256 px", .range = {.min = 0, .max = 256}}),
+    field<&Options::inset>({.name = "inset", .group = S,
+                            .help = "normal-to-atlas scale, so that silhouettes land just inside the rim",
+                            .expected = "a factor in (0, 1]", .range = {.min = 0, .max = 1, .min_open = true}}),
+    field<&Options::seed>({.name = "seed", .group = S, .help = "seed of the noise init and the random order",
+                           .expected = "a whole number, 0 or more"}),
+    field<&Options::threads>({.name = "threads", .group = S,
+                              .help = "threads, 0 = all cores (the output is the same at any count)",
+                              .expected = "0 (all cores) to 1024", .range = {.min = 0, .max = 1024}}),
+    field<&Options::tone_weight>({.name = "tone_weight", .group = C, .help = "weight of the tone guide",
+                                  .expected = "a weight in [0, 1e6]", .range = {.min = 0, .max = 1e6}}),
+    field<&Options::tone_sigma>({.name = "tone_sigma", .group = C,
+                                 .help = "blur of the atlas luminance that makes the tone guide, atlas px",
+                                 .expected = "a Gaussian sigma in (0, 100] px",
+                                 .range = {.min = 0, .max = 100, .min_open = true}}),
+    field<&Options::position_weight>({.name = "position_weight", .group = C,
+                                      .help = "weight of the squared distance to the normal's atlas pixel",
+                                      .expected = "a weight in [0, 1e6]", .range = {.min = 0, .max = 1e6}}),
+    field<&Options::coherence>({.name = "coherence", .group = C,
+                                .help = "Ashikhmin candidates continuing the finished neighbours' sources",
+                                .choices = kOnOff}),
+    field<&Options::coherence_factor>({.name = "coherence_factor", .group = C,
+                                       .help = "factor on a coherence candidate's score (< 1 favours continuing)",
+                                       .expected = "a factor in (0, 1]",
+                                       .range = {.min = 0, .max = 1, .min_open = true}}),
+    field<&Options::tone_feedback>({.name = "tone_feedback", .group = C,
+                                    .help = "weight holding the output's local mean to the atlas tone",
+                                    .expected = "a weight in [0, 1e6]", .range = {.min = 0, .max = 1e6}}),
+    field<&Options::feedback_radius>({.name = "feedback_radius", .group = C,
+                                      .help = "half size of that local mean's box, px", .expected = "1 to 64 px",
+                                      .range = {.min = 1, .max = 64}}),
+    field<&Options::feedback_sigma>({.name = "feedback_sigma", .group = C,
+                                     .help = "blur of the tone that the local mean is held to, atlas px",
+                                     .expected = "a Gaussian sigma in (0, 100] px",
+                                     .range = {.min = 0, .max = 100, .min_open = true}}),
+    field<&Options::tone_inset>({.name = "tone_inset", .group = C,
+                                 .help = "normal-to-atlas scale at which the target's tone is read",
+                                 .expected = "a scale in (0, 1]", .range = {.min = 0, .max = 1, .min_open = true}}),
+    field<&Options::tone_balance>({.name = "tone_balance", .group = C,
+                                   .help = "share of the finished box's mean tone error taken off the next target",
+                                   .expected = "a share in [0, 10] (0 = off)", .range = {.min = 0, .max = 10}}),
+    field<&Options::rim_anchor>({.name = "rim_anchor", .group = C,
+                                 .help = "px from the object's edge over which the window moves out to the atlas rim",
+                                 .expected = "a distance in [0, 16] px (0 = off)", .range = {.min = 0, .max = 16}}),
+    field<&Options::band_guide>({.name = "band_guide", .group = C,
+                                 .help = "weight holding the outline band's copies to their distance outside the "
+                                         "silhouette",
+                                 .expected = "a weight in [0, 1e9] (0 = off)", .range = {.min = 0, .max = 1e9}}),
+    field<&Options::tone_shift>({.name = "tone_shift", .group = C,
+                                 .help = "fraction of the tone difference added to the copies",
+                                 .expected = "a fraction in [0, 1]", .range = {.min = 0, .max = 1}}),
+    field<&Options::shift_speed>({.name = "shift_speed", .group = C,
+                                  .help = "atlas px per px above which copies take the target's tone",
+                                  .expected = "a speed in [0, 1e6] atlas px per px (0 = off)",
+                                  .range = {.min = 0, .max = 1e6}}),
+    field<&Options::shift_speed_span>({.name = "shift_speed_span", .group = C,
+                                       .help = "speed over which that tone shift rises to 1",
+                                       .expected = "a span in (0, 1e6] atlas px per px",
+                                       .range = {.min = 0, .max = 1e6, .min_open = true}}),
+};
+
+template <std::size_t N, class E>
+std::string_view name_of(const std::array<std::string_view, N>& names, E v) {
+  const auto i = static_cast<std::size_t>(v);
+  return i < N ? names[i] : std::string_view("unknown");
 }
 
 template <class E, std::size_t N>
-E parse(const Names<E, N>& names, std::string_view s, std::string_view field) {
-  std::string accepted;
-  for (const auto& [e, n] : names) {
-    if (n == s) return e;
-    if (!accepted.empty()) accepted += " | ";
-    accepted += n;
+E parse(const std::array<std::string_view, N>& names, std::string_view s, std::string_view field) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (names[i] == s) return static_cast<E>(i);
   }
-  fail_arg(field, to_display(s), "one of " + accepted);
+  fail_arg(field, to_display(s), ss::fields::type_words(ss::fields::Kind::Choice, names));
 }
 
 }  // namespace
+
+std::span<const ss::fields::Field<Options>> option_fields() { return kFields; }
 
 std::string_view to_string(Init v) { return name_of(kInit, v); }
 std::string_view to_string(Search v) { return name_of(kSearch, v); }
@@ -52,11 +135,11 @@ std::string_view to_string(Weighting v) { return name_of(kWeighting, v); }
 std::string_view to_string(Feature v) { return name_of(kFeature, v); }
 std::string_view to_string(Order v) { return name_of(kOrder, v); }
 
-Init parse_init(std::string_view s, std::string_view field) { return parse(kInit, s, field); }
-Search parse_search(std::string_view s, std::string_view field) { return parse(kSearch, s, field); }
-Weighting parse_weighting(std::string_view s, std::string_view field) { return parse(kWeighting, s, field); }
-Feature parse_feature(std::string_view s, std::string_view field) { return parse(kFeature, s, field); }
-Order parse_order(std::string_view s, std::string_view field) { return parse(kOrder, s, field); }
+Init parse_init(std::string_view s, std::string_view field) { return parse<Init>(kInit, s, field); }
+Search parse_search(std::string_view s, std::string_view field) { return parse<Search>(kSearch, s, field); }
+Weighting parse_weighting(std::string_view s, std::string_view field) { return parse<Weighting>(kWeighting, s, field); }
+Feature parse_feature(std::string_view s, std::string_view field) { return parse<Feature>(kFeature, s, field); }
+Order parse_order(std::string_view s, std::string_view field) { return parse<Order>(kOrder, s, field); }
 
 Options preset(std::string_view name) {
   Options o;
@@ -70,40 +153,13 @@ Options preset(std::string_view name) {
 }
 
 void Options::check() const {
-  auto odd_size = [](int v) { return v >= 1 && v <= 31 && v % 2 == 1; };
-  check_arg(odd_size(window), "window", window, "an odd number from 1 to 31");
-  check_arg(odd_size(patch), "patch", patch, "an odd number from 1 to 31");
-  check_arg(std::isfinite(sigma) && sigma > 0.0 && sigma <= 100.0, "sigma", sigma, "a Gaussian sigma in (0, 100] px");
-  check_arg(interval >= 1 && interval <= 64, "interval", interval, "a step from 1 to 64");
-  check_arg(passes >= 1 && passes <= 100, "passes", passes, "1 to 100 sweeps");
-  check_arg(band >= 0 && band <= 256, "band", band, "0 to 256 px");
-  check_arg(std::isfinite(inset) && inset > 0.0 && inset <= 1.0, "inset", inset, "a factor in (0, 1]");
-  check_arg(threads >= 0 && threads <= 1024, "threads", threads, "0 (all cores) to 1024");
-  check_arg(name_of(kInit, init) != "unknown", "init", static_cast<int>(init), "envmap | noise");
-  check_arg(name_of(kSearch, search) != "unknown", "search", static_cast<int>(search), "targeted | envmap | full-flann | full-exact | coherent");
-  check_arg(std::isfinite(tone_weight) && tone_weight >= 0.0 && tone_weight <= 1e6, "tone_weight", tone_weight, "a weight in [0, 1e6]");
-  check_arg(std::isfinite(tone_sigma) && tone_sigma > 0.0 && tone_sigma <= 100.0, "tone_sigma", tone_sigma, "a Gaussian sigma in (0, 100] px");
-  check_arg(std::isfinite(position_weight) && position_weight >= 0.0 && position_weight <= 1e6, "position_weight", position_weight, "a weight in [0, 1e6]");
-  check_arg(std::isfinite(coherence_factor) && coherence_factor > 0.0 && coherence_factor <= 1.0, "coherence_factor", coherence_factor, "a factor in (0, 1]");
-  check_arg(std::isfinite(tone_feedback) && tone_feedback >= 0.0 && tone_feedback <= 1e6, "tone_feedback", tone_feedback, "a weight in [0, 1e6]");
-  check_arg(std::isfinite(feedback_sigma) && feedback_sigma > 0.0 && feedback_sigma <= 100.0, "feedback_sigma", feedback_sigma, "a Gaussian sigma in (0, 100] px");
-  check_arg(std::isfinite(tone_shift) && tone_shift >= 0.0 && tone_shift <= 1.0, "tone_shift", tone_shift, "a fraction in [0, 1]");
-  check_arg(std::isfinite(shift_speed) && shift_speed >= 0.0 && shift_speed <= 1e6, "shift_speed", shift_speed, "a speed in [0, 1e6] atlas px per px (0 = off)");
-  check_arg(std::isfinite(shift_speed_span) && shift_speed_span > 0.0 && shift_speed_span <= 1e6, "shift_speed_span", shift_speed_span, "a span in (0, 1e6] atlas px per px");
-  check_arg(std::isfinite(tone_inset) && tone_inset > 0.0 && tone_inset <= 1.0, "tone_inset", tone_inset, "a scale in (0, 1]");
-  check_arg(std::isfinite(tone_balance) && tone_balance >= 0.0 && tone_balance <= 10.0, "tone_balance", tone_balance, "a share in [0, 10] (0 = off)");
-  check_arg(std::isfinite(rim_anchor) && rim_anchor >= 0.0 && rim_anchor <= 16.0, "rim_anchor", rim_anchor, "a distance in [0, 16] px (0 = off)");
-  check_arg(std::isfinite(band_guide) && band_guide >= 0.0 && band_guide <= 1e9, "band_guide", band_guide, "a weight in [0, 1e9] (0 = off)");
-  check_arg(feedback_radius >= 1 && feedback_radius <= 64, "feedback_radius", feedback_radius, "1 to 64 px");
+  ss::fields::check(option_fields(), *this);  // every field's range, in declaration order
   if (search == Search::Coherent) {
     // The coherent sweep is scan-line, luminance, from the finished half: refuse what it would ignore.
     check_arg(order == Order::Scanline, "order", to_string(order), "scanline for search coherent (preset paper has the others)");
     check_arg(feature == Feature::Luminance, "feature", to_string(feature), "luminance for search coherent (preset paper has rgb)");
     check_arg(init == Init::Envmap, "init", to_string(init), "envmap for search coherent (preset paper has noise)");
   }
-  check_arg(name_of(kWeighting, weighting) != "unknown", "weighting", static_cast<int>(weighting), "gaussian | uniform");
-  check_arg(name_of(kFeature, feature) != "unknown", "feature", static_cast<int>(feature), "luminance | rgb");
-  check_arg(name_of(kOrder, order) != "unknown", "order", static_cast<int>(order), "scanline | random | interval");
 }
 
 }  // namespace ss::synth

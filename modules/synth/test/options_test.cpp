@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "ss_testing/fields_contract.hpp"
+
 namespace ss::synth {
 namespace {
 
@@ -141,6 +143,34 @@ TEST(Options, NamesRoundTripAndUnknownNamesAreRefused) {
     EXPECT_STREQ(e.what(), "search = 'flann': expected one of targeted | envmap | full-flann | full-exact | coherent");
   }
   EXPECT_THROW(parse_order("Scanline", "--order"), std::invalid_argument);
+}
+
+TEST(Options, EveryFieldIsInTheRegistryOnce) {
+  ss::testing::expect_registry_covers_struct(option_fields());
+  // The registry's names are the struct's, in declaration order (what --stats and Python show).
+  EXPECT_EQ(option_fields().front().name, "init");
+  EXPECT_EQ(option_fields().back().name, "shift_speed_span");
+  for (const auto& f : option_fields()) {
+    EXPECT_TRUE(f.group == kSearchGroup || f.group == kCoherentGroup) << f.name;
+  }
+}
+
+TEST(Options, CheckRefusesWhatTheRegistrysRangesExclude) {
+  ss::testing::expect_check_follows_ranges<Options>(option_fields(), [](const Options& o) { o.check(); });
+}
+
+// The names are indexed by the enum's value: each value keeps its own name.
+TEST(Options, EachEnumValueHasItsName) {
+  EXPECT_EQ(to_string(Search::Targeted), "targeted");
+  EXPECT_EQ(to_string(Search::Envmap), "envmap");
+  EXPECT_EQ(to_string(Search::FullExact), "full-exact");
+  EXPECT_EQ(to_string(Search::Coherent), "coherent");
+  EXPECT_EQ(to_string(Init::Noise), "noise");
+  EXPECT_EQ(to_string(Weighting::Uniform), "uniform");
+  EXPECT_EQ(to_string(Feature::Rgb), "rgb");
+  EXPECT_EQ(to_string(Order::Random), "random");
+  EXPECT_EQ(to_string(Order::Interval), "interval");
+  EXPECT_EQ(to_string(static_cast<Order>(9)), "unknown");
 }
 
 }  // namespace

@@ -1,9 +1,15 @@
 // Options of the full-image Image Analogies search (Hertzmann et al. 2001), the comparison the
 // Style Spheres paper measures itself against. The fields shared with the targeted search
 // (patch, weighting, sigma, feature, silhouette, band, inset, seed, and search = full-flann or
-// full-exact) come from ss::synth::Options; these are the ones only Image Analogies has. CLI
-// flags of analogy_render and Python attributes carry the same names.
+// full-exact) come from ss::synth::Options; these are the ones only Image Analogies has. Every
+// field is listed once in option_fields() (src/options.cpp): the CLI flags of analogy_render, its
+// --stats JSON, the Python attributes of AnalogyOptions and check()'s ranges read that list.
 #pragma once
+
+#include <span>
+#include <string_view>
+
+#include "ss/core/fields.hpp"
 
 namespace ss::analogy {
 
@@ -31,5 +37,9 @@ struct Options {
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
 };
+
+// The registry of Options' fields, in declaration order, all in kGroup.
+inline constexpr std::string_view kGroup = "full-image analogies";
+std::span<const ss::fields::Field<Options>> option_fields();
 
 }  // namespace ss::analogy

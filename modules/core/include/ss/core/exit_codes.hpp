@@ -1,13 +1,6 @@
-// The exit codes every stylespheres app uses, and the main() wrapper that maps exceptions onto them.
-//
-//   code  meaning
-//   0     ok (also --help)
-//   1     other failure (an output that could not be written, an internal error)
-//   2     usage: an unknown flag, a missing or bad value, flags that contradict each other,
-//         a value out of range (ss::UsageError, std::invalid_argument from ss::check_arg)
-//   3     bad input file: unreadable, truncated, corrupt, too large, wrong kind (ss::InputError)
-//   4     nothing found: the input is readable but holds nothing to work on (no sphere in a scan)
-//   5     interrupted by SIGINT or SIGTERM; no output and no temporary is left behind
+// The exit codes of every stylespheres app, and the main() wrapper that maps exceptions onto them.
+// The table is kExitCodes below (apps/README.md shows it); each app's --help lists only the codes
+// that app can return.
 //
 // A failure prints exactly one line on stderr, "<app>: <message>", and writes no output file.
 #pragma once
@@ -18,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
@@ -33,10 +27,39 @@ inline constexpr int nothing_found = 4;
 inline constexpr int interrupted = 5;
 }  // namespace exit_code
 
-// The text each app's --help ends with.
-inline constexpr const char* kExitCodesHelp =
-    "Exit codes: 0 ok, 1 other failure, 2 bad or contradicting flags, 3 bad input file, "
-    "4 nothing found (no sphere), 5 interrupted (SIGINT/SIGTERM; nothing written).";
+// The table: each code, a few words for --help, and what it means in full.
+struct ExitCodeInfo {
+  int code;
+  const char* brief;
+  const char* meaning;
+};
+inline constexpr ExitCodeInfo kExitCodes[] = {
+    {exit_code::ok, "ok", "ok (also --help and --version)"},
+    {exit_code::failure, "other failure",
+     "other failure: an output that could not be written (disk full, no permission), an internal error"},
+    {exit_code::usage, "bad or contradicting flags",
+     "usage: an unknown flag, a missing or bad value, flags that contradict each other, a value out of range, "
+     "an output that cannot be written where it is named (its folder missing, a wrong extension, two flags "
+     "naming one file); refused before any work"},
+    {exit_code::bad_input, "bad input file",
+     "bad input file: unreadable, empty, truncated, corrupt, too large, of the wrong kind"},
+    {exit_code::nothing_found, "nothing found (no sphere)",
+     "nothing found: the input is readable but holds nothing to work on (no sphere in a drawing, or an "
+     "ambiguous one)"},
+    {exit_code::interrupted, "interrupted (SIGINT/SIGTERM; nothing half-written)",
+     "interrupted by SIGINT or SIGTERM: no partial output and no temporary is left behind"},
+};
+
+// "Exit codes: 0 ok, 2 bad or contradicting flags, ..." for the codes an app can return.
+inline std::string exit_codes_help(const std::vector<int>& codes) {
+  std::string s = "Exit codes:";
+  for (const ExitCodeInfo& e : kExitCodes) {
+    for (const int c : codes) {
+      if (c == e.code) s.append(s.back() == ':' ? " " : ", ").append(std::to_string(e.code)).append(" ").append(e.brief);
+    }
+  }
+  return s + ".";
+}
 
 // A bad command line: unknown flag, bad value, contradiction, out of range. Exit code 2.
 class UsageError : public std::invalid_argument {

@@ -1,14 +1,18 @@
 // Options and result of the Style Spheres synthesis (Roy & Humphreys, sections 3.2 to 3.4).
 // Defaults are the coherent mode (synth README, "Beyond the paper"); preset("paper") gives the
-// paper's settings (search targeted, window 5). The CLI flags of analogy_render and the Python attributes of
-// stylespheres.SynthOptions carry the same names as these fields.
+// paper's settings (search targeted, window 5). Every field is listed once in option_fields()
+// (src/options.cpp): the CLI flags of analogy_render, its --stats JSON, the Python attributes of
+// stylespheres.SynthOptions, check()'s ranges and the docs' option tables all read that list.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
 #include <opencv2/core.hpp>
+
+#include "ss/core/fields.hpp"
 
 namespace ss::synth {
 
@@ -75,6 +79,12 @@ struct Options {
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
 };
+
+// The registry of Options' fields, in declaration order (ss/core/fields.hpp). Groups: kSearchGroup
+// (the style and search, every mode) and kCoherentGroup (search = coherent only).
+inline constexpr std::string_view kSearchGroup = "style and search";
+inline constexpr std::string_view kCoherentGroup = "coherent-mode tuning";
+std::span<const ss::fields::Field<Options>> option_fields();
 
 // What a run produced, for the output file, --dump and --stats.
 struct Result {
