@@ -1,11 +1,12 @@
 # analogy_render: Style Spheres from the command line. The parts other modules provide are wired in
 # when their targets exist: --mesh (ss_render, ss_mesh), plain-image styles without --disc
 # (ss_calib), --search full-flann | full-exact (ss_analogy).
-# analogy_render_cli: the command line as a function (cli.hpp), for the app and its fuzz target.
-add_library(analogy_render_cli STATIC cli.cpp)
+# analogy_render_cli: the command line as a function (cli.hpp) and the batch it plans (batch.hpp),
+# for the app and its fuzz target; stats.hpp, the JSON the app writes about a run.
+add_library(analogy_render_cli STATIC cli.cpp batch.cpp stats.cpp)
 target_include_directories(analogy_render_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-ss_compile_bound(analogy_render_cli)  # CLI11 is header-only: compile-bound, not run-time-bound
-target_link_libraries(analogy_render_cli PUBLIC ss::synth PRIVATE ss_app_cli)
+ss_compile_bound(analogy_render_cli)  # the parser and JSON writers' run time is negligible
+target_link_libraries(analogy_render_cli PUBLIC ss::synth ss_app_cli nlohmann_json::nlohmann_json)
 add_executable(analogy_render main.cpp)
 target_link_libraries(analogy_render PRIVATE analogy_render_cli ss::synth nlohmann_json::nlohmann_json)
 foreach(dep render mesh calib analogy)

@@ -1,10 +1,11 @@
 // analogy_render's command line as a function: parse_analogy_render_args never prints or exits, so
-// that main() stays thin and fuzz/targets/analogy_render_args_fuzz.cpp can feed it anything.
-// Build-dependent flags (--mesh camera, full-* analogies) follow the SS_HAVE_* definitions, which
-// the analogy_render_cli target exports to whoever links it.
+// that main() stays thin and fuzz/targets/analogy_render_args.cpp can feed it anything.
+// Build-dependent flags (--mesh and the camera, full-* analogies) follow the SS_HAVE_* definitions,
+// which the analogy_render_cli target exports to whoever links it.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -12,10 +13,11 @@
 #include "ss/synth/options.hpp"
 
 #if SS_HAVE_RENDER && SS_HAVE_MESH
-#include "ss/render/renderer.hpp"
+#include "ss/mesh/mesh.hpp"
+#include "ss/render/camera.hpp"
 #endif
 #if SS_HAVE_ANALOGY
-#include "ss/analogy/analogy.hpp"
+#include "ss/analogy/options.hpp"
 #endif
 
 namespace ss::apps {
@@ -27,8 +29,19 @@ struct Background {
 };
 Background parse_background(const std::string& s);  // throws ss::UsageError
 
+// One render of a batch: a mesh (or the normal map) seen from one view, and the files it writes
+// (the output patterns with the placeholders filled in; stats and dump "" when not asked for).
+struct Job {
+  std::size_t index = 0;
+  std::string mesh;  // "" for --normals
+  double azimuth = 0, elevation = 0;
+  std::string out, stats, dump;
+};
+
 struct AnalogyRenderArgs {
-  std::string style, mesh, normals, mask, out, dump, stats;
+  std::string style, normals, mask, manifest;
+  std::vector<std::string> meshes;  // --mesh, repeatable
+  std::string out, dump, stats;     // as given: patterns with {mesh} {azimuth} {elevation} {index}
   std::string background_text = "paper";  // as given, for --stats
   Background background;
   bool has_disc = false;  // --disc cx,cy,r given (only for plain-image styles)
@@ -36,21 +49,26 @@ struct AnalogyRenderArgs {
   bool style_is_atlas = false;  // STYLE ends in .json
   ss::synth::Options synth;     // checked; --preset's settings under the explicit flags
   std::string preset = "coherent";  // --preset as given (the default mode when absent)
-  std::string search_text = "coherent";
   bool full = false;  // --search full-flann | full-exact
   bool allow_atlas_outside = false;  // an atlas JSON may name an image outside its own folder
+  bool quiet = false;
+  std::vector<double> azimuths{0.0}, elevations{0.0};  // --azimuth, --elevation: one or several views
 #if SS_HAVE_RENDER && SS_HAVE_MESH
-  ss::render::CameraOptions camera;  // checked
+  ss::render::CameraOptions camera;  // checked; azimuth and elevation are each job's
+  ss::mesh::LoadOptions load;        // checked
 #endif
 #if SS_HAVE_ANALOGY
   ss::analogy::Options analogy;  // checked
-  bool quiet = false;
 #endif
+  // Meshes x elevations x azimuths (mesh-major, azimuth fastest), or the one normal-map job. Every
+  // file they name is distinct, none is an input, and every folder exists.
+  std::vector<Job> jobs;
 };
 
 // argv[0] is the program name. Refuses unknown flags, bad values, out-of-range values and
 // contradictions (--mesh with --normals, --disc with an atlas, an output extension it cannot write,
-// a full-* search or --mesh in a build without them) with a one-line message and exit_code::usage.
+// two outputs with one name, a full-* search or --mesh in a build without them) with a one-line
+// message and exit_code::usage.
 ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char* const* argv);
 
 }  // namespace ss::apps

@@ -1,12 +1,15 @@
-// analogy_render: render a G-buffer (a mesh, or a normal map) in the style of a drawn sphere.
+// analogy_render: render G-buffers (meshes, or a normal map) in the style of a drawn sphere.
 //
-//   analogy_render --style STYLE (--mesh MESH | --normals N.png [--mask M.png]) --out OUT.png [flags]
+//   analogy_render --style STYLE (--mesh MESH... | --normals N.png [--mask M.png]) --out OUT [flags]
 //
-// Exit codes (ss/core/exit_codes.hpp, shared by all apps): 0 ok, 1 other failure, 2 bad or
-// contradicting flags, 3 a bad input file, 5 interrupted (SIGINT or SIGTERM: the run stops at the
-// next row, removes its temporaries and writes nothing; a second signal exits at once, still
-// without leaving a temporary behind). The command line is parsed by cli.cpp.
-// Errors are one line on stderr, "analogy_render: <message>".
+// One call may render several meshes and views (batch.hpp): the style is loaded once, each mesh
+// once, and one renderer context serves them all; each render writes what a single call would.
+// Exit codes (ss/core/exit_codes.hpp): 0 ok, 1 other failure, 2 bad or contradicting flags (outputs
+// included, before any work), 3 a bad input file, 4 no sphere in a plain-image style, 5 interrupted
+// (SIGINT or SIGTERM: the run stops at the next row and removes its temporaries; renders finished
+// before stay whole, the one under way writes nothing, and no manifest is written; a second signal
+// exits at once). The command line is parsed by cli.cpp. Errors are one line on stderr,
+// "analogy_render: <message>".
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -21,6 +24,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "cli.hpp"
+#include "stats.hpp"
 #include "ss/core/core.hpp"
 #include "ss/core/exit_codes.hpp"
 #include "ss/synth/synth.hpp"
@@ -72,6 +76,8 @@ ss::StyleAtlas load_style(const AnalogyRenderArgs& a, std::string& how) {
   how = "calibrated";
   try {
     return ss::calib::calibrate(img).atlas;
+  } catch (const ss::calib::NoSphereError& e) {  // readable, but no sphere in it: exit code 4
+    throw ss::NothingFoundError("style '" + style + "': " + e.what());
   } catch (const ss::InputError& e) {
     const std::string msg = e.what();
     if (msg.find(style) != std::string::npos) throw;
@@ -112,67 +118,8 @@ extern "C" void on_signal(int) {
   ss::request_cancel();
 }
 
-int run(int argc, char** argv) {
-  const auto t_start = Clock::now();
-  const auto parsed = ss::apps::parse_analogy_render_args(argc, argv);
-  if (!parsed.options) return ss::finish_parse("analogy_render", parsed);
-  const AnalogyRenderArgs& a = *parsed.options;
-  const ss::synth::Options& o = a.synth;
-  const std::string &style = a.style, &mesh_path = a.mesh, &normals_path = a.normals, &mask_path = a.mask,
-                    &out = a.out, &dump = a.dump, &stats = a.stats, &background = a.background_text;
-  const Background& bg = a.background;
-  const bool full = a.full;
-#if SS_HAVE_RENDER && SS_HAVE_MESH
-  const ss::render::CameraOptions& cam = a.camera;
-#endif
-#if SS_HAVE_ANALOGY
-  const ss::analogy::Options& ao = a.analogy;
-  const bool quiet = a.quiet;
-#endif
-  // Refuse an output that cannot be written before doing the work, not after.
-  for (const auto& [flag, path] : {std::pair<const char*, std::string>{"--out", out}, {"--stats", stats}}) {
-    if (path.empty()) continue;
-    const fs::path parent = fs::path(path).parent_path();
-    if (!parent.empty() && !fs::is_directory(parent)) {
-      throw UsageError(std::string(flag) + " '" + path + "': folder '" + parent.string() + "' does not exist");
-    }
-  }
-
-  ss::throw_if_cancelled();  // a signal during start-up and parsing
-
-  // load
-  const auto t_load0 = Clock::now();
-  std::string style_how;
-  const ss::StyleAtlas atlas = load_style(a, style_how);
-  ss::GBuffer gb;
-  double render_ms = 0;
-#if SS_HAVE_RENDER && SS_HAVE_MESH
-  std::optional<ss::mesh::Mesh> mesh;
-  if (!mesh_path.empty()) mesh = ss::mesh::load(mesh_path);
-#endif
-  if (!normals_path.empty()) gb = ss::load_gbuffer(normals_path, mask_path, o.band);
-  ss::throw_if_cancelled();
-  const auto t_load1 = Clock::now();
-#if SS_HAVE_RENDER && SS_HAVE_MESH
-  if (mesh) {
-    ss::render::Renderer renderer;
-    gb = renderer.render(*mesh, cam, o.band);
-    render_ms = ms(t_load1, Clock::now());
-  }
-#endif
-
-  ss::synth::Result res;
-  if (full) {
-#if SS_HAVE_ANALOGY
-    ss::analogy::TerminalProgressBar bar(quiet);  // ends its line when it goes out of scope
-    res = ss::analogy::synthesize(atlas, gb, o, ao, bar.callback());
-#endif
-  } else {
-    res = ss::synth::synthesize(atlas, gb, o);
-  }
-
-  // write
-  const auto t_write0 = Clock::now();
+// The output image of a render, with the background asked for.
+cv::Mat compose(const ss::synth::Result& res, const Background& bg) {
   cv::Mat image;
   if (bg.kind == Background::Transparent) {
     std::vector<cv::Mat> ch;
@@ -183,63 +130,101 @@ int run(int argc, char** argv) {
     image = res.rgb.clone();
     if (bg.kind == Background::Colour) image.setTo(cv::Scalar(bg.colour[0], bg.colour[1], bg.colour[2]), res.coverage == 0);
   }
-  ss::write_image(out, image);
-  if (!dump.empty()) {
-    fs::create_directories(dump);
-    const fs::path d(dump);
-    ss::write_image((d / "normals.png").string(), ss::encode_normals(gb, CV_16U));
-    ss::write_image((d / "mask.png").string(), gb.mask);
-    ss::write_image((d / "envmap.png").string(), res.initial);
-    ss::write_image((d / "source.png").string(), encode_source(res.source));
-  }
-  const auto t_end = Clock::now();
+  return image;
+}
 
-  if (!stats.empty()) {
-    nlohmann::json p = {
-        {"style", style}, {"style_disc", style_how}, {"out", out}, {"background", background},
-        {"init", ss::synth::to_string(o.init)}, {"search", ss::synth::to_string(o.search)},
-        {"window", o.window}, {"patch", o.patch}, {"weighting", ss::synth::to_string(o.weighting)},
-        {"sigma", o.sigma}, {"feature", ss::synth::to_string(o.feature)}, {"order", ss::synth::to_string(o.order)},
-        {"interval", o.interval}, {"passes", o.passes}, {"silhouette", o.silhouette ? "on" : "off"},
-        {"band", o.band}, {"inset", o.inset}, {"threads", o.threads}, {"preset", a.preset}};
-    if (o.search == ss::synth::Search::Coherent) {
-      p["coherent"] = {{"tone_weight", o.tone_weight}, {"tone_sigma", o.tone_sigma},
-                       {"position_weight", o.position_weight}, {"coherence", o.coherence ? "on" : "off"},
-                       {"coherence_factor", o.coherence_factor}, {"tone_feedback", o.tone_feedback},
-                       {"feedback_radius", o.feedback_radius}, {"feedback_sigma", o.feedback_sigma},
-                       {"tone_inset", o.tone_inset}, {"tone_balance", o.tone_balance},
-                       {"rim_anchor", o.rim_anchor}, {"band_guide", o.band_guide},
-                       {"tone_shift", o.tone_shift}, {"shift_speed", o.shift_speed},
-                       {"shift_speed_span", o.shift_speed_span}};
-    }
-    if (!mesh_path.empty()) p["mesh"] = mesh_path;
-    if (!normals_path.empty()) p["normals"] = normals_path;
-    if (!mask_path.empty()) p["mask"] = mask_path;
+int run(int argc, char** argv) {
+  const auto t_start = Clock::now();
+  const auto parsed = ss::apps::parse_analogy_render_args(argc, argv);
+  if (!parsed.options) return ss::finish_parse("analogy_render", parsed);
+  const AnalogyRenderArgs& a = *parsed.options;
+  const ss::synth::Options& o = a.synth;
+  ss::throw_if_cancelled();  // a signal during start-up and parsing
+
+  // The style once, for every render.
+  const auto t_load0 = Clock::now();
+  std::string style_how;
+  const ss::StyleAtlas atlas = load_style(a, style_how);
+  const double style_ms = ms(t_load0, Clock::now());
+  ss::throw_if_cancelled();
 #if SS_HAVE_RENDER && SS_HAVE_MESH
-    if (!mesh_path.empty()) {
-      p["camera"] = {{"width", cam.width}, {"height", cam.height}, {"azimuth", cam.azimuth},
-                     {"elevation", cam.elevation}, {"fov", cam.fov}, {"ortho", cam.ortho}};
+  std::optional<ss::render::Renderer> renderer;  // one context for every mesh and view
+  std::optional<ss::mesh::Mesh> mesh;
+  std::string mesh_path;  // the mesh loaded now
+#endif
+  ss::GBuffer gb;
+  std::vector<ss::apps::Job> done;
+  std::vector<std::string> files;
+  for (const ss::apps::Job& job : a.jobs) {
+    // What this render loads: the style (the first render), a mesh when the batch reaches a new one,
+    // the normal map once.
+    const auto t_job = job.index == 0 ? t_start : Clock::now();
+    ss::apps::Timings t;
+    const auto t_load = Clock::now();
+    if (job.mesh.empty() && gb.normals.empty()) gb = ss::load_gbuffer(a.normals, a.mask, o.band);
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+    if (!job.mesh.empty() && job.mesh != mesh_path) {
+      mesh.reset();
+      mesh = ss::mesh::load(job.mesh, a.load);
+      mesh_path = job.mesh;
     }
 #endif
+    t.load = ms(t_load, Clock::now()) + (job.index == 0 ? style_ms : 0.0);
+    ss::throw_if_cancelled();
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+    if (!job.mesh.empty()) {
+      const auto t_render = Clock::now();
+      if (!renderer) renderer.emplace();
+      ss::render::CameraOptions cam = a.camera;
+      cam.azimuth = job.azimuth;
+      cam.elevation = job.elevation;
+      gb = renderer->render(*mesh, cam, o.band);
+      t.render = ms(t_render, Clock::now());
+    }
+#endif
+
+    ss::synth::Result res;
+    if (a.full) {
 #if SS_HAVE_ANALOGY
-    if (full) {
-      p["analogy"] = {{"levels", ao.levels}, {"kappa", ao.kappa}, {"coarse_patch", ao.coarse_patch},
-                      {"flann_trees", ao.flann_trees}, {"flann_checks", ao.flann_checks},
-                      {"guide_weight", ao.guide_weight}, {"remap_luminance", ao.remap_luminance}};
-    }
+      ss::analogy::TerminalProgressBar bar(a.quiet);  // ends its line when it goes out of scope
+      res = ss::analogy::synthesize(atlas, gb, o, a.analogy, bar.callback());
 #endif
-    nlohmann::json j = {
-        {"parameters", p},
-        {"seed", o.seed},
-        {"atlas", {{"size", {atlas.rgb.cols, atlas.rgb.rows}}, {"center", {atlas.center.x, atlas.center.y}},
-                   {"radius", atlas.radius}, {"margin", atlas.margin}}},
-        {"pixels", {{"width", gb.size().width}, {"height", gb.size().height},
-                    {"object", res.object_pixels}, {"band", res.band_pixels}}},
-        {"timings_ms", {{"load", ms(t_load0, t_load1)}, {"render", render_ms}, {"init", res.init_ms},
-                        {"synthesis", res.synthesis_ms}, {"silhouette", res.silhouette_ms},
-                        {"write", ms(t_write0, t_end)}, {"total", ms(t_start, t_end)}}}};
-    ss::write_file_atomic(stats, j.dump(2) + "\n");
+    } else {
+      res = ss::synth::synthesize(atlas, gb, o);
+    }
+
+    // write
+    const auto t_write0 = Clock::now();
+    ss::write_image(job.out, compose(res, a.background));
+    files.push_back(job.out);
+    if (!job.dump.empty()) {
+      fs::create_directories(job.dump);
+      const fs::path d(job.dump);
+      const std::pair<const char*, cv::Mat> dumps[] = {{"normals.png", ss::encode_normals(gb, CV_16U)},
+                                                       {"mask.png", gb.mask},
+                                                       {"envmap.png", res.initial},
+                                                       {"source.png", encode_source(res.source)}};
+      for (const auto& [name, image] : dumps) {
+        ss::write_image((d / name).string(), image);
+        files.push_back((d / name).string());
+      }
+    }
+    const auto t_end = Clock::now();
+    t.write = ms(t_write0, t_end);
+    t.total = ms(t_job, t_end);
+    if (!job.stats.empty()) {
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+      const ss::mesh::MeshReport* report = job.mesh.empty() ? nullptr : &mesh->report;
+      const nlohmann::json j = ss::apps::stats_json(a, job, style_how, atlas, gb, res, t, report);
+#else
+      const nlohmann::json j = ss::apps::stats_json(a, job, style_how, atlas, gb, res, t);
+#endif
+      ss::write_file_atomic(job.stats, j.dump(2) + "\n");
+      files.push_back(job.stats);
+    }
+    done.push_back(job);
   }
+  if (!a.manifest.empty()) ss::write_file_atomic(a.manifest, ss::apps::manifest_json(a, done, files).dump(2) + "\n");
   return 0;
 }
 

@@ -1,57 +1,52 @@
 #include "cli.hpp"
 
-#include <algorithm>
-#include <set>
-
-#include <CLI/CLI.hpp>
-
 #include "ss/apps/command_line.hpp"
-
 #include "ss/core/gbuffer.hpp"
+#include "ss/mesh/load_fields.hpp"
+#include "ss/render/camera_fields.hpp"
 
 namespace ss::apps {
+
+namespace {
+
+AppInfo app_info() {
+  AppInfo info;
+  info.name = "render_gbuffer";
+  info.summary = "Render a mesh's G-buffer (camera-space normals, mask, depth) to image files.";
+  info.usage = "render_gbuffer --mesh MESH --out NORMALS.png [--mask-out MASK.png] [--depth DEPTH.exr] [flags]";
+  info.exit_codes = {ss::exit_code::ok, ss::exit_code::failure, ss::exit_code::usage, ss::exit_code::bad_input,
+                     ss::exit_code::interrupted};
+  info.examples = {"render_gbuffer --mesh data/meshes/bunny.obj --out normals.png --mask-out mask.png",
+                   "render_gbuffer --mesh model.stl --out n.png --weld --vertex-normals face --azimuth 30 --report r.json"};
+  return info;
+}
+
+}  // namespace
 
 ss::ParsedArgs<RenderGbufferArgs> parse_render_gbuffer_args(int argc, const char* const* argv) {
   RenderGbufferArgs a;
   a.band = ss::kDefaultBand;
-  CLI::App app{"Renders a mesh's G-buffer (camera-space normals, mask, depth) to image files"};
-  app.footer(ss::kExitCodesHelp);
-  std::string normals_mode = "angle";
-  ss::mesh::LoadOptions& lo = a.load;
-  ss::render::CameraOptions& cam = a.camera;
-  app.add_option("--mesh", a.mesh, "mesh file: .obj .off .ply .stl .om")->required();
-  app.add_option("--out", a.out, "normal map PNG (16-bit, n * 0.5 + 0.5)")->required();
-  app.add_option("--mask", a.mask, "mask PNG (255 inside)");
-  app.add_option("--depth", a.depth, "eye-space depth EXR (float, +inf outside)");
-  app.add_option("--report", a.report, "JSON with the mesh report and the camera");
-  app.add_option("--band", a.band, "silhouette band, px")->capture_default_str();
-  app.add_option("--width", cam.width, "image width, px")->capture_default_str();
-  app.add_option("--height", cam.height, "image height, px")->capture_default_str();
-  app.add_option("--azimuth", cam.azimuth, "camera azimuth about the y axis, degrees")->capture_default_str();
-  app.add_option("--elevation", cam.elevation, "camera elevation, degrees")->capture_default_str();
-  app.add_option("--fov", cam.fov, "perspective field of view across the smaller side, degrees")->capture_default_str();
-  app.add_flag("--ortho", cam.ortho, "orthographic camera");
-  app.add_option("--fill", cam.fill, "bounding sphere radius / half the smaller side")->capture_default_str();
-  app.add_flag("--weld", lo.weld, "merge vertices a file splits");
-  app.add_option("--weld_tolerance,--weld-tolerance", lo.weld_tolerance, "fraction of the bounding-box diagonal")->capture_default_str();
-  app.add_option("--normals", normals_mode, "vertex normals: angle, area or face")->capture_default_str();
-  app.add_option("--crease_angle_deg,--crease-angle-deg", lo.crease_angle_deg, "split normals where faces meet at more than this")
-      ->capture_default_str();
-  return ss::apps::parse_command_line<RenderGbufferArgs>(app, argc, argv, [&] {
-    // CLI11 takes "" as given: refuse empty paths for the required flags (as the fuzz target checks).
-    if (a.mesh.empty()) throw ss::UsageError("--mesh: an empty path");
-    if (a.out.empty()) throw ss::UsageError("--out: an empty path");
-    lo.normals = ss::mesh::parse_normal_mode(normals_mode);
-    lo.check();
-    cam.check();
-    ss::check_arg(a.band >= 0 && a.band <= 256, "band", a.band, "0 to 256 px");
-    // Two outputs naming one file would overwrite each other; the input is never an output.
-    std::set<std::string> seen{a.mesh};
-    for (const auto& [flag, path] : {std::pair<const char*, const std::string*>{"--out", &a.out}, {"--mask", &a.mask},
-                                     {"--depth", &a.depth}, {"--report", &a.report}}) {
-      if (path->empty()) continue;
-      if (!seen.insert(*path).second) throw ss::UsageError(std::string(flag) + " '" + *path + "': names a file already named by another flag");
-    }
+  CommandLine cli(app_info());
+  cli.group("Input");
+  cli.input("--mesh", a.mesh, "MESH", "mesh file: .obj .off .ply .stl .om", true);
+  cli.group("Mesh (how it is read and framed)");
+  cli.fields(ss::mesh::load_fields(), a.load);
+  cli.fields(ss::render::camera_fields(), a.camera, ss::render::kMeshGroup);
+  cli.group("Camera");
+  cli.fields(ss::render::camera_fields(), a.camera, ss::render::kCameraGroup);
+  cli.group("Output");
+  cli.output("--out", a.out, "NORMALS.png", "normal map (16-bit RGB, n * 0.5 + 0.5)", {".png"}, true);
+  cli.output("--mask-out", a.mask_out, "MASK.png", "object mask (255 inside)", {".png", ".bmp"});
+  cli.output("--depth", a.depth, "DEPTH.exr", "eye-space depth (float, +inf outside)", {".exr"});
+  cli.output("--report", a.report, "REPORT.json", "the mesh's load report and the camera", {".json"});
+  cli.number("--band", a.band, "silhouette band, px outside the object", {.min = 0, .max = 256}, "0 to 256 px");
+  cli.retired("--normals", "--normals is now --vertex-normals here (the vertex-normal mode); --normals names an "
+                           "input normal map in analogy_render");
+  cli.retired("--mask", "--mask is now --mask-out here (the mask this writes); --mask names an input mask in "
+                        "analogy_render and ss_imgdiff");
+  return cli.parse<RenderGbufferArgs>(argc, argv, [&] {
+    a.load.check();
+    a.camera.check();
     return std::move(a);
   });
 }

@@ -11,7 +11,7 @@
 namespace ss::apps {
 
 struct RenderGbufferArgs {
-  std::string mesh, out, mask, depth, report;
+  std::string mesh, out, mask_out, depth, report;  // --mesh, --out, --mask-out, --depth, --report
   int band = 0;                      // checked, 0..256
   ss::mesh::LoadOptions load;        // checked
   ss::render::CameraOptions camera;  // checked

@@ -1,10 +1,10 @@
 // render_gbuffer: a mesh's G-buffer as files, to look at what the synthesis will be given.
-//   render_gbuffer --mesh data/meshes/bunny.obj --out normals.png [--mask mask.png] [--depth depth.exr]
-//                  [--report report.json] [camera flags] [mesh flags]
+//   render_gbuffer --mesh data/meshes/bunny.obj --out normals.png [--mask-out mask.png]
+//                  [--depth depth.exr] [--report report.json] [camera flags] [mesh flags]
 // normals.png is 16-bit RGB = n * 0.5 + 0.5 (zero outside the object), the encoding
-// ss::load_gbuffer reads back. Exit codes (ss/core/exit_codes.hpp, shared by all apps): 0 ok,
-// 1 other failure, 2 bad or contradicting flags, 3 bad input file, 5 interrupted. The command line
-// is parsed by cli.cpp.
+// ss::load_gbuffer reads back. Exit codes (ss/core/exit_codes.hpp): 0 ok, 1 other failure, 2 bad or
+// contradicting flags (outputs included, before any work), 3 bad input file, 5 interrupted. The
+// command line is parsed by cli.cpp.
 #include <cmath>
 #include <csignal>
 #include <iostream>
@@ -17,10 +17,12 @@
 
 #include "cli.hpp"
 #include "ss/core/check.hpp"
+#include "ss/core/fields_json.hpp"
 #include "ss/core/exit_codes.hpp"
 #include "ss/core/file_io.hpp"
 #include "ss/core/image_io.hpp"
 #include "ss/mesh/mesh.hpp"
+#include "ss/render/camera_fields.hpp"
 #include "ss/render/renderer.hpp"
 
 namespace {
@@ -37,7 +39,7 @@ int run(int argc, char** argv) {
   const auto parsed = ss::apps::parse_render_gbuffer_args(argc, argv);
   if (!parsed.options) return ss::finish_parse("render_gbuffer", parsed);
   const ss::apps::RenderGbufferArgs& a = *parsed.options;
-  const std::string &mesh_path = a.mesh, &out = a.out, &mask_out = a.mask, &depth_out = a.depth,
+  const std::string &mesh_path = a.mesh, &out = a.out, &mask_out = a.mask_out, &depth_out = a.depth,
                     &report_out = a.report;
   const ss::render::CameraOptions& cam = a.camera;
   const int band = a.band;
@@ -61,8 +63,7 @@ int run(int argc, char** argv) {
                   {"degenerate_dropped", r.degenerate_dropped}, {"welded_vertices", r.welded_vertices},
                   {"triangulated_polygons", r.triangulated_polygons}, {"closed", r.closed},
                   {"inverted_components_flipped", r.inverted_components_flipped}}},
-        {"camera", {{"width", cam.width}, {"height", cam.height}, {"azimuth", cam.azimuth}, {"elevation", cam.elevation},
-                    {"fov", cam.fov}, {"ortho", cam.ortho}, {"fill", cam.fill}}},
+        {"camera", ss::fields::to_json(ss::render::camera_fields(), cam)},
         {"object_pixels", cv::countNonZero(gb.mask)},
         {"renderer", renderer.description()}};
     ss::write_file_atomic(report_out, j.dump(2) + "\n");

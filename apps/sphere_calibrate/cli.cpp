@@ -1,51 +1,70 @@
 #include "cli.hpp"
 
-#include <algorithm>
-#include <cmath>
+#include <filesystem>
 #include <sstream>
 
-#include <CLI/CLI.hpp>
-
 #include "ss/apps/command_line.hpp"
+#include "ss/apps/outputs.hpp"
 
 namespace ss::apps {
+
+namespace {
+
+AppInfo app_info() {
+  AppInfo info;
+  info.name = "sphere_calibrate";
+  info.summary = "Find the drawn sphere in a scan or photo, fit its outline and write a style atlas (JSON + PNG).";
+  info.usage = "sphere_calibrate SCAN [--out ATLAS.json] [--overlay OVERLAY.png] [flags]";
+  info.exit_codes = {ss::exit_code::ok, ss::exit_code::failure, ss::exit_code::usage, ss::exit_code::bad_input,
+                     ss::exit_code::nothing_found, ss::exit_code::interrupted};
+  info.examples = {"sphere_calibrate drawing.jpg --out styles/drawing.json --overlay styles/drawing_overlay.png",
+                   "sphere_calibrate scan.png --out atlas.json --hint 250,240,180 --shape ellipse --size 512"};
+  return info;
+}
+
+}  // namespace
 
 ss::calib::Hint parse_hint(const std::string& s) {
   ss::calib::Hint h;
   char c1 = 0, c2 = 0;
   std::istringstream is(s);
   if (!(is >> h.cx >> c1 >> h.cy >> c2 >> h.r) || c1 != ',' || c2 != ',' || !is.eof()) {
-    ss::fail_arg("hint", ss::to_display(s), "cx,cy,r in scan pixels, e.g. 250,240,180");
+    ss::fail_arg("--hint", ss::to_display(s), "cx,cy,r in scan pixels, e.g. 250,240,180");
   }
   return h;
 }
 
+std::string atlas_image_path(const std::string& json) {
+  return std::filesystem::path(json).replace_extension(".png").string();
+}
+
 ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const char* const* argv) {
   SphereCalibrateArgs a;
-  CLI::App app{"Find the drawn sphere in a scan or photo, fit its outline and write a style atlas."};
-  app.footer(ss::kExitCodesHelp);
+  CommandLine cli(app_info());
   std::string shape = "auto", hint;
   ss::calib::CalibOptions& opt = a.calib;
   bool no_refine = false;
-  app.add_option("scan", a.scan, "the scanned or photographed drawing (PNG, JPEG, BMP)")->required();
-  app.add_option("--out", a.out, "atlas JSON to write; its PNG goes beside it")->capture_default_str();
-  app.add_option("--size", opt.size, "atlas disc diameter in px (the image is size + 2*margin + 1)")->capture_default_str();
-  app.add_option("--shape", shape, "outline model: auto (an ellipse only when clearly needed), circle, ellipse")
-      ->capture_default_str();
-  app.add_option("--hint", hint, "rough disc cx,cy,r in scan px: resolves ambiguity");
-  app.add_option("--overlay", a.overlay, "write the scan with the fitted outline and boundary points drawn on it");
-  app.add_option("--margin", opt.margin, "atlas px kept beyond the rim (>= 14)")->capture_default_str();
-  app.add_flag("--no-refine", no_refine, "skip the Ceres refinement: the OpenCV fit is final");
-  return ss::apps::parse_command_line<SphereCalibrateArgs>(app, argc, argv, [&] {
-    // CLI11 takes "" as given; an empty path is a usage error here, not a file to fail on later
-    // (fuzz finding, fuzz/regressions/sphere_calibrate_args/crash-5ba93c9...).
-    if (a.scan.empty()) throw ss::UsageError("scan: an empty path; expected the scanned drawing");
-    if (a.out.empty()) throw ss::UsageError("--out: an empty path; expected the atlas JSON to write");
+  cli.group("Input");
+  cli.positional("scan", a.scan, "the scanned or photographed drawing (PNG, JPEG, BMP)");
+  cli.text("--hint", hint, "CX,CY,R", "rough disc in scan px: resolves an ambiguous scan");
+  cli.group("Fit");
+  cli.text("--shape", shape, "auto|circle|ellipse", "outline model: auto (an ellipse only when clearly needed), circle, ellipse",
+           "auto");
+  cli.flag("--no-refine", no_refine, "skip the Ceres refinement: the OpenCV fit is final");
+  cli.group("Output");
+  cli.output("--out", a.out, "ATLAS.json", "atlas JSON to write; its PNG (the same name, .png) goes beside it", {".json"});
+  cli.output("--overlay", a.overlay, "OVERLAY.png", "the scan with the fitted outline and boundary points drawn on it",
+             {".png", ".jpg", ".jpeg", ".bmp"});
+  cli.number("--size", opt.size, "atlas disc diameter, px (the image is size + 2 margin + 1)");
+  cli.number("--margin", opt.margin, "atlas px kept beyond the rim (14 or more)");
+  return cli.parse<SphereCalibrateArgs>(argc, argv, [&] {
     opt.shape = ss::calib::parse_shape(shape);
     if (!hint.empty()) opt.hint = parse_hint(hint);
     opt.refine = !no_refine;
     opt.check();
-    if (!a.overlay.empty() && a.overlay == a.out) throw ss::UsageError("--overlay and --out name the same file '" + a.out + "'");
+    // The atlas image is an output too: it must not be the scan or the overlay.
+    a.atlas_image = atlas_image_path(a.out);
+    check_distinct({{"--out", a.out}, {"--overlay", a.overlay}, {"--out (its PNG)", a.atlas_image}}, {{"SCAN", a.scan}});
     return std::move(a);
   });
 }

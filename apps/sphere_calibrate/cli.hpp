@@ -1,5 +1,5 @@
 // sphere_calibrate's command line as a function: never prints or exits (main.cpp and the fuzz
-// target fuzz/targets/app_args_fuzz.cpp call it).
+// target fuzz/targets/sphere_calibrate_args.cpp call it).
 #pragma once
 
 #include <string>
@@ -11,12 +11,18 @@ namespace ss::apps {
 
 struct SphereCalibrateArgs {
   std::string scan, out = "atlas.json", overlay;
+  std::string atlas_image;  // the PNG written beside --out: the same name with .png
   ss::calib::CalibOptions calib;  // checked
 };
 
 // "cx,cy,r" in scan pixels; throws std::invalid_argument otherwise.
 ss::calib::Hint parse_hint(const std::string& s);
 
+// The atlas PNG that goes with an atlas JSON: "styles/a.json" -> "styles/a.png".
+std::string atlas_image_path(const std::string& json);
+
+// Refuses, before any work, an --out that does not end in .json, an --overlay that is not an image,
+// a missing output folder and two outputs (the atlas PNG included) naming one file.
 ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const char* const* argv);
 
 }  // namespace ss::apps

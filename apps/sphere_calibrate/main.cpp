@@ -1,11 +1,12 @@
 // sphere_calibrate SCAN [--out atlas.json] [--size N] [--shape auto|circle|ellipse]
 //                  [--hint cx,cy,r] [--overlay overlay.png] [--no-refine]
-// Finds the drawn sphere in a scan or photo, fits its outline and writes the atlas (JSON + PNG).
-// Exit codes (ss/core/exit_codes.hpp, shared by all apps): 0 ok, 1 other failure, 2 bad or
-// contradicting flags, 3 bad input file, 4 no sphere found or ambiguous, 5 interrupted
-// (SIGINT/SIGTERM before the outputs are written: exits at once, leaving no output or temporary;
-// once writing starts the signals wait until the files are complete). The command line is parsed
-// by cli.cpp.
+// Finds the drawn sphere in a scan or photo, fits its outline and writes the atlas: the JSON named
+// by --out and the PNG beside it (the same name, .png). The outputs are checked before any work.
+// Exit codes (ss/core/exit_codes.hpp): 0 ok, 1 other failure, 2 bad or contradicting flags (a
+// --out not ending in .json, a missing output folder), 3 bad input file, 4 no sphere found or
+// ambiguous, 5 interrupted (SIGINT/SIGTERM before the outputs are written: exits at once, leaving
+// no output or temporary; once writing starts the signals wait until the files are complete). The
+// command line is parsed by cli.cpp.
 #include <csignal>
 #include <cstdio>
 #include <iostream>

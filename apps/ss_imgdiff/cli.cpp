@@ -1,47 +1,51 @@
 #include "cli.hpp"
 
-#include <algorithm>
-
-#include <CLI/CLI.hpp>
-
 #include "ss/apps/command_line.hpp"
-
 #include "ss/core/gbuffer.hpp"
 
 namespace ss::apps {
+
+namespace {
+
+AppInfo app_info() {
+  AppInfo info;
+  info.name = "ss_imgdiff";
+  info.summary = "Stylisation measures between an output image and a reference, in an object mask and its silhouette band.";
+  info.usage = "ss_imgdiff A B --mask MASK [--source SOURCE.png [--atlas ATLAS.json]] [--json] [flags]";
+  info.exit_codes = {ss::exit_code::ok, ss::exit_code::failure, ss::exit_code::usage, ss::exit_code::bad_input,
+                     ss::exit_code::interrupted};
+  info.examples = {"ss_imgdiff out.png truth.png --mask mask.png",
+                   "ss_imgdiff out.png truth.png --mask mask.png --source dump/source.png --atlas style.json --json"};
+  return info;
+}
+
+}  // namespace
 
 ss::ParsedArgs<ImgDiffArgs> parse_imgdiff_args(int argc, const char* const* argv) {
   ImgDiffArgs a;
   a.band = ss::kDefaultBand;
   ss::metrics::CompareOptions& o = a.compare;
-  CLI::App app{"Stylisation measures between an output image and a reference, in an object mask and its silhouette band."};
-  app.footer(ss::kExitCodesHelp);
-  app.add_option("A", a.a, "output image (RGB)")->required();
-  app.add_option("B", a.b, "reference image (RGB), the same size")->required();
-  app.add_option("--mask", a.mask, "object mask (non-zero = inside)")->required();
-  app.add_option("--band", a.band, "silhouette band, px outside the object")->capture_default_str();
-  app.add_option("--source", a.source, "A's source map (16-bit PNG as analogy_render --dump writes: R = x, G = y, B = 65535)");
-  app.add_option("--atlas", a.atlas, "the style atlas JSON the source map points into (for atlas_share)");
-  app.add_flag("--json", a.json, "print JSON instead of a table");
-  app.add_option("--tone_sigma", o.tone.sigma, "tone blur sigma, px")->capture_default_str();
-  app.add_option("--scales", o.texture.scales, "band-pass octaves")->capture_default_str();
-  app.add_option("--orientation_bins", o.texture.orientation_bins, "gradient-orientation bins")->capture_default_str();
-  app.add_option("--patch", o.patches.patch, "patch side for the sliced Wasserstein distance, px")->capture_default_str();
-  app.add_option("--projections", o.patches.projections, "random directions")->capture_default_str();
-  app.add_option("--max_patches", o.patches.max_patches, "patches sampled per region")->capture_default_str();
-  // CLI11 would wrap a negative value into the unsigned seed: refuse it instead.
-  app.add_option("--seed", o.patches.seed, "seed of the directions and the sample (0 or more)")
-      ->check(CLI::Validator(
-          [](std::string& v) { return !v.empty() && v.front() == '-' ? "expected 0 or more, not " + v : std::string(); },
-          "0 or more"))
-      ->capture_default_str();
-  app.add_option("--ssim_sigma", o.ssim.sigma, "SSIM window sigma, px")->capture_default_str();
-  return ss::apps::parse_command_line<ImgDiffArgs>(app, argc, argv, [&] {
-    // CLI11 takes "" as given: refuse empty paths for the required arguments.
-    if (a.a.empty() || a.b.empty()) throw ss::UsageError("A and B: expected two image paths, got an empty one");
-    if (a.mask.empty()) throw ss::UsageError("--mask: an empty path");
+  CommandLine cli(app_info());
+  cli.group("Input");
+  cli.positional("A", a.a, "output image (RGB)");
+  cli.positional("B", a.b, "reference image (RGB), the same size");
+  cli.input("--mask", a.mask, "MASK", "object mask (non-zero = inside)", true);
+  cli.input("--source", a.source, "SOURCE.png", "A's source map (16-bit PNG as analogy_render --dump writes)");
+  cli.input("--atlas", a.atlas, "ATLAS.json", "the style atlas the source map points into (for atlas_share)");
+  cli.group("Measures");
+  cli.number("--band", a.band, "silhouette band, px outside the object", {.min = 0, .max = 256}, "0 to 256 px");
+  cli.number("--tone-sigma", o.tone.sigma, "tone blur sigma, px");
+  cli.number("--scales", o.texture.scales, "band-pass octaves");
+  cli.number("--orientation-bins", o.texture.orientation_bins, "gradient-orientation bins");
+  cli.number("--patch", o.patches.patch, "patch side for the sliced Wasserstein distance, px");
+  cli.number("--projections", o.patches.projections, "random directions");
+  cli.number("--max-patches", o.patches.max_patches, "patches sampled per region");
+  cli.number("--seed", o.patches.seed, "seed of the directions and the sample");
+  cli.number("--ssim-sigma", o.ssim.sigma, "SSIM window sigma, px");
+  cli.group("Output");
+  cli.flag("--json", a.json, "print JSON instead of a table");
+  return cli.parse<ImgDiffArgs>(argc, argv, [&] {
     o.check();
-    ss::check_arg(a.band >= 0 && a.band <= 256, "band", a.band, "0 to 256 px");
     if (!a.atlas.empty() && a.source.empty()) ss::fail_arg("--atlas", ss::to_display(a.atlas), "a --source map to go with it");
     return std::move(a);
   });

@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (p.options) {
     p.options->synth.check();  // what the parser let through is valid (throws = a finding)
     if (p.options->out.empty() || p.options->style.empty()) ss_fuzz::violated("required flag missing", p.options->out);
-    if (!p.options->mesh.empty() && !p.options->normals.empty()) ss_fuzz::violated("--mesh with --normals", p.options->mesh);
+    if (!p.options->meshes.empty() && !p.options->normals.empty()) ss_fuzz::violated("--mesh with --normals", p.options->normals);
+    if (p.options->jobs.empty()) ss_fuzz::violated("no render planned", p.options->out);
     if (p.options->has_disc && !(p.options->disc_r > 0)) ss_fuzz::violated("disc radius <= 0", p.options->style);
   }
   return 0;

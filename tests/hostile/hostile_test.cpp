@@ -671,7 +671,7 @@ TEST_F(Hostile, MakeStyleRefusals) {
   const std::vector<ArgCase> cases = {
       {{"--kind", "crayon", "--out", json}, "kind", U},
       {{"--hatch_spacing", "0.5", "--out", json}, "hatch_spacing", U},
-      {{"--hatch_spacing", "nan", "--out", json}, "hatch_spacing", U},
+      {{"--hatch_spacing", "nan", "--out", json}, "--hatch-spacing", U},
       {{"--ambient", "5", "--out", json}, "ambient", U},
       {{"--size", "5", "--out", json}, "size", U},
       {{"--size", "99999999999", "--out", json}, "--size", U},
@@ -695,9 +695,10 @@ TEST_F(Hostile, MakeStyleRefusals) {
       {{"--from", dir.file("missing.json"), "--out", json}, "missing.json", I},
   };
   expect_all_refused(dir, MAKE_STYLE, cases, {json, png, truth});
-  // An output folder that does not exist: an output that cannot be written (code 1).
+  // An output folder that does not exist: refused before any work, naming the flag (code 2).
   const std::string lost = dir.file("missing_folder/style.json");
-  expect_refused(run(dir, {MAKE_STYLE, "--out", lost}), "missing_folder", lost, dir, ss::exit_code::failure);
+  expect_refused(run(dir, {MAKE_STYLE, "--out", lost}), "--out", lost, dir, ss::exit_code::usage);
+  expect_refused(run(dir, {MAKE_STYLE, "--out", lost}), "missing_folder", lost, dir, ss::exit_code::usage);
   // The baseline: good flags do work.
   EXPECT_EQ(run(dir, {MAKE_STYLE, "--kind", "stipple", "--size", "64", "--margin", "8", "--out", json}).code, 0);
   EXPECT_TRUE(std::filesystem::exists(json) && std::filesystem::exists(png));
@@ -711,7 +712,7 @@ TEST_F(Hostile, RenderGbufferRefusals) {
   for (const auto& c : bad_meshes()) {
     SCOPED_TRACE(c.name);
     const std::string path = dir.write(c.name, c.bytes);
-    expect_refused(run(dir, {RENDER_GBUFFER, "--mesh", path, "--out", normals, "--mask", mask, "--width", "64",
+    expect_refused(run(dir, {RENDER_GBUFFER, "--mesh", path, "--out", normals, "--mask-out", mask, "--width", "64",
                              "--height", "64"}), c.name, normals, dir, ss::exit_code::bad_input);
     EXPECT_FALSE(std::filesystem::exists(mask));
   }
@@ -725,9 +726,14 @@ TEST_F(Hostile, RenderGbufferRefusals) {
       {{"--mesh", obj, "--out", normals, "--fov", "180"}, "fov", U},
       {{"--mesh", obj, "--out", normals, "--fov", "nan"}, "fov", U},
       {{"--mesh", obj, "--out", normals, "--band", "-1"}, "band", U},
-      {{"--mesh", obj, "--out", normals, "--normals", "smooth"}, "normals", U},
-      {{"--mesh", obj, "--out", normals, "--weld_tolerance", "-1"}, "weld_tolerance", U},
-      {{"--mesh", obj, "--out", normals, "--mask", normals}, "--mask", U},
+      {{"--mesh", obj, "--out", normals, "--vertex-normals", "smooth"}, "--vertex-normals", U},
+      {{"--mesh", obj, "--out", normals, "--weld_tolerance", "-1"}, "--weld-tolerance", U},
+      {{"--mesh", obj, "--out", normals, "--mask-out", normals}, "--mask-out", U},
+      // The names that meant something else here are refused, pointing to their new names.
+      {{"--mesh", obj, "--out", normals, "--normals", "face"}, "--vertex-normals", U},
+      {{"--mesh", obj, "--out", normals, "--mask", mask}, "--mask-out", U},
+      {{"--mesh", obj, "--out", dir.file("missing_folder/n.png")}, "--out", U},
+      {{"--mesh", obj, "--out", normals, "--depth", dir.file("out/d.png")}, "--depth", U},
       {{"--mesh", obj, "--out", obj}, "--out", U},
       {{"--mesh", obj, "--out", normals, "--bogus"}, "--bogus", U},
   };

@@ -54,7 +54,7 @@ TEST(RenderE2E, BundledMeshesFillTheDefaultFrameWithRoomForTheBand) {
 TEST(RenderE2E, ToolFilesReadBackAsTheLibrarysGBuffer) {
   testing::TempDir dir;
   const std::string args = "--mesh " + kData + "torus_knot.obj --width 320 --height 240 --azimuth 20 --elevation 15 ";
-  ASSERT_EQ(run(args + "--out " + dir.file("n.png") + " --mask " + dir.file("m.png") + " --depth " + dir.file("d.exr") +
+  ASSERT_EQ(run(args + "--out " + dir.file("n.png") + " --mask-out " + dir.file("m.png") + " --depth " + dir.file("d.exr") +
                 " --report " + dir.file("r.json")),
             0);
   const GBuffer files = load_gbuffer(dir.file("n.png"), dir.file("m.png"));
@@ -77,7 +77,9 @@ TEST(RenderE2E, ToolFilesReadBackAsTheLibrarysGBuffer) {
 TEST(RenderE2E, ToolExitCodesTellBadFlagsFromBadFiles) {
   testing::TempDir dir;
   EXPECT_EQ(run("--mesh " + kData + "bunny.obj --out " + dir.file("n.png") + " --elevation 120"), 2);
-  EXPECT_EQ(run("--mesh " + kData + "bunny.obj --out " + dir.file("n.png") + " --normals smooth"), 2);
+  EXPECT_EQ(run("--mesh " + kData + "bunny.obj --out " + dir.file("n.png") + " --vertex-normals smooth"), 2);
+  EXPECT_EQ(run("--mesh " + kData + "bunny.obj --out " + dir.file("n.png") + " --normals face"), 2);  // renamed
+  EXPECT_EQ(run("--mesh " + kData + "bunny.obj --out " + dir.file("n.png") + " --mask " + dir.file("m.png")), 2);
   EXPECT_EQ(run("--out " + dir.file("n.png")), 2);
   EXPECT_EQ(run("--mesh " + dir.file("missing.obj") + " --out " + dir.file("n.png")), 3);
   EXPECT_EQ(run("--mesh " + dir.write("bad.obj", "v 0 0 0\nv nan 1 0\nv 0 1 0\nf 1 2 3\n") + " --out " + dir.file("n.png")), 3);
