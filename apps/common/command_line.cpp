@@ -145,7 +145,7 @@ CommandLine::Bound& CommandLine::add(std::string_view flag, FlagDoc doc) {
 }
 
 void CommandLine::input(std::string_view flag, std::string& target, std::string value, std::string help, bool required) {
-  Bound& b = add(flag, {.value = std::move(value), .help = std::move(help), .required = required});
+  Bound& b = add(flag, {.value = std::move(value), .default_text = target, .help = std::move(help), .required = required});
   b.role = Bound::Role::Input;
   std::string* t = &target;
   b.apply = [t](const std::vector<std::string>& r) { *t = r.back(); };
@@ -163,7 +163,7 @@ void CommandLine::inputs(std::string_view flag, std::vector<std::string>& target
 
 void CommandLine::output(std::string_view flag, std::string& target, std::string value, std::string help,
                          std::vector<std::string> extensions, bool required, bool pattern) {
-  FlagDoc doc{.value = std::move(value), .help = std::move(help), .required = required};
+  FlagDoc doc{.value = std::move(value), .default_text = target, .help = std::move(help), .required = required};
   if (!extensions.empty()) {
     std::string e;
     for (std::size_t i = 0; i < extensions.size(); ++i) e.append(i ? ", " : "").append(extensions[i]);
@@ -420,22 +420,30 @@ std::string CommandLine::markdown() const {
     out += "**" + g + "**\n\n| flag | value | default | meaning |\n|---|---|---|---|\n";
     for (const auto& d : docs) {
       if (d.group != g) continue;
-      std::string value = d.range.empty() ? d.value : d.range;
-      if (d.value.find('|') != std::string::npos && d.range.empty()) {
-        // Names: each in code, '|'-separated.
+      // The value: names each in code, else its placeholder in code, then the range in words.
+      std::string value;
+      if (d.value.find('|') != std::string::npos) {
         std::string v = d.value, names;
         if (v.rfind("[", 0) == 0) v = v.substr(1, v.size() - 2);
         std::istringstream in(v);
         std::string n;
         while (std::getline(in, n, '|')) names += (names.empty() ? "" : " \\| ") + ("`" + n + "`");
         value = names;
-      } else {
-        value = markdown_escape(value);
+      } else if (!d.value.empty()) {
+        value = "`" + d.value + "`";
       }
+      if (!d.range.empty()) value += (value.empty() ? "" : ": ") + markdown_escape(d.range);
       const std::string def = d.required ? "required" : d.default_text.empty() ? "" : "`" + d.default_text + "`";
       out += "| `" + d.flag + "` | " + value + " | " + def + " | " + markdown_escape(d.help) + " |\n";
     }
     out += "\n";
+  }
+  // The exit codes this app can return, in the words of the one table (ss/core/exit_codes.hpp).
+  out += "**Exit codes**\n\n| code | meaning |\n|---|---|\n";
+  for (const ss::ExitCodeInfo& e : ss::kExitCodes) {
+    if (std::find(info_.exit_codes.begin(), info_.exit_codes.end(), e.code) != info_.exit_codes.end()) {
+      out += "| " + std::to_string(e.code) + " | " + markdown_escape(e.meaning) + " |\n";
+    }
   }
   return out;
 }

@@ -13,10 +13,10 @@ if(SS_BUILD_TESTS)
   # End-to-end: the app writes a loadable atlas and a ground truth; bad flags fail with exit code 2 (ss/core/exit_codes.hpp).
   add_test(NAME procedural.make_style.WritesAtlasAndTruth
     COMMAND make_style --kind stipple --outline --seed 5 --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_stipple.json
-            --shape torus --width 200 --height 160 --radius 60 --minor_radius 25 --rotation 50,0,0
+            --target-shape torus --width 200 --height 160 --radius 60 --minor_radius 25 --rotation 50,0,0
             --truth ${CMAKE_CURRENT_BINARY_DIR}/e2e_torus.png --target_normals ${CMAKE_CURRENT_BINARY_DIR}/e2e_torus_normals.png)
   add_test(NAME procedural.make_style.RedrawsABundledStyleOnATarget
-    COMMAND make_style --from ${PROJECT_SOURCE_DIR}/data/styles/pencil_hatching.json --seed 2 --shape blob
+    COMMAND make_style --from ${PROJECT_SOURCE_DIR}/data/styles/pencil_hatching.json --seed 2 --target-shape blob
             --width 300 --height 300 --smoothness 20 --truth ${CMAKE_CURRENT_BINARY_DIR}/e2e_blob_floor.png)
   add_test(NAME procedural.make_style.RefusesBadKind COMMAND make_style --kind crayon --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_x.json)
   add_test(NAME procedural.make_style.RefusesBadValue COMMAND make_style --hatch_spacing 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_x.json)

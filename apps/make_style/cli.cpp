@@ -25,7 +25,8 @@ AppInfo app_info() {
   info.exit_codes = {ss::exit_code::ok, ss::exit_code::failure, ss::exit_code::usage, ss::exit_code::bad_input,
                      ss::exit_code::interrupted};
   info.examples = {"make_style --kind hatching --outline --seed 1 --out styles/pencil_hatching.json",
-                   "make_style --from styles/pencil_hatching.json --shape blob --truth blob_truth.png --target-mask blob_mask.png"};
+                   "make_style --from styles/pencil_hatching.json --target-shape blob --truth blob_truth.png "
+                   "--target-mask blob_mask.png"};
   return info;
 }
 
@@ -52,7 +53,7 @@ ss::ParsedArgs<MakeStyleArgs> parse_make_style_args(int argc, const char* const*
   cli.group("Style");
   cli.text("--kind", kind, "grain|hatching|stipple|watercolor|outlined", "the style", "hatching");
   cli.number("--seed", seed, "random seed");
-  cli.number("--size", a.size, "atlas image size, px", {.min = 16, .max = 8192}, "16 to 8192 px");
+  cli.number("--image-size", a.size, "the atlas image's side, px", {.min = 16, .max = 8192}, "16 to 8192 px");
   cli.number("--margin", a.margin, "atlas margin beyond the rim, px (also the band drawn)");
   cli.numbers("--light", light, 3, "X,Y,Z", "direction toward the light (camera space)");
   cli.text("--shading", shading, "smooth|toon", "shading", "smooth");
@@ -76,7 +77,7 @@ ss::ParsedArgs<MakeStyleArgs> parse_make_style_args(int argc, const char* const*
   cli.flag("--outline", outline, "draw an ink outline just outside the silhouette");
   cli.number("--outline-px", outline_px, "outline width, px");
   cli.group("Target (an analytic shape drawn in the style: its ground truth)");
-  cli.text("--shape", shape, "sphere|ellipsoid|torus|capsule|blob", "target shape", "sphere");
+  cli.text("--target-shape", shape, "sphere|ellipsoid|torus|capsule|blob", "target shape", "sphere");
   cli.number("--width", target.width, "target width, px");
   cli.number("--height", target.height, "target height, px");
   cli.number("--radius", target.radius, "target radius, px");
@@ -92,6 +93,11 @@ ss::ParsedArgs<MakeStyleArgs> parse_make_style_args(int argc, const char* const*
   cli.output("--target-normals", a.target_normals, "NORMALS.png", "the target's normals (16-bit PNG, n*0.5+0.5)", {".png"});
   cli.output("--target-mask", a.target_mask, "MASK.png", "the target's mask", {".png", ".bmp"});
 
+  // Names that mean something else in sphere_calibrate: refused here, pointing to the new names.
+  cli.retired("--size", "--size is now --image-size here (the atlas image's side); sphere_calibrate's --size is the "
+                        "atlas disc's diameter");
+  cli.retired("--shape", "--shape is now --target-shape here (the target's shape); sphere_calibrate's --shape is the "
+                         "outline model");
   return cli.parse<MakeStyleArgs>(argc, argv, [&] {
     if (a.out.empty() && a.truth.empty() && a.target_normals.empty() && a.target_mask.empty()) {
       ss::fail_arg("--out", "''", "an atlas JSON to write (or --truth / --target-normals / --target-mask)");
@@ -149,7 +155,7 @@ ss::ParsedArgs<MakeStyleArgs> parse_make_style_args(int argc, const char* const*
       a.apply_flags(a.style);
       a.style.check();
     }
-    target.shape = sp::parse_shape(shape, "--shape");
+    target.shape = sp::parse_shape(shape, "--target-shape");
     if (!axes.empty()) target.axes = {axes[0], axes[1], axes[2]};
     if (!rotation.empty()) target.rotation = {rotation[0], rotation[1], rotation[2]};
     if (!a.truth.empty() || !a.target_normals.empty() || !a.target_mask.empty()) target.check();

@@ -673,8 +673,9 @@ TEST_F(Hostile, MakeStyleRefusals) {
       {{"--hatch_spacing", "0.5", "--out", json}, "hatch_spacing", U},
       {{"--hatch_spacing", "nan", "--out", json}, "--hatch-spacing", U},
       {{"--ambient", "5", "--out", json}, "ambient", U},
-      {{"--size", "5", "--out", json}, "size", U},
-      {{"--size", "99999999999", "--out", json}, "--size", U},
+      {{"--image-size", "5", "--out", json}, "--image-size", U},
+      {{"--image-size", "99999999999", "--out", json}, "--image-size", U},
+      {{"--size", "64", "--out", json}, "--image-size", U},  // renamed: sphere_calibrate's --size differs
       {{"--margin", "300", "--out", json}, "margin", U},
       {{"--light", "1,2", "--out", json}, "--light", U},
       {{"--paper", "300,0,0", "--out", json}, "paper", U},
@@ -684,8 +685,9 @@ TEST_F(Hostile, MakeStyleRefusals) {
       {{"--bogus", "--out", json}, "--bogus", U},
       {{"--kind", "stipple"}, "--out", U},  // nothing to write
       {{"--from", json, "--out", json}, "--from", U},
-      {{"--shape", "torus", "--radius", "10", "--minor_radius", "20", "--truth", truth}, "minor_radius", U},
-      {{"--shape", "cube", "--truth", truth}, "shape", U},
+      {{"--target-shape", "torus", "--radius", "10", "--minor_radius", "20", "--truth", truth}, "minor_radius", U},
+      {{"--target-shape", "cube", "--truth", truth}, "--target-shape", U},
+      {{"--shape", "torus", "--truth", truth}, "--target-shape", U},  // renamed: sphere_calibrate's --shape differs
       {{"--width", "0", "--truth", truth}, "width", U},
       {{"--rotation", "nan,0,0", "--truth", truth}, "rotation", U},
       {{"--from", from_none, "--out", json}, "no_procedural.json", I},
@@ -700,7 +702,7 @@ TEST_F(Hostile, MakeStyleRefusals) {
   expect_refused(run(dir, {MAKE_STYLE, "--out", lost}), "--out", lost, dir, ss::exit_code::usage);
   expect_refused(run(dir, {MAKE_STYLE, "--out", lost}), "missing_folder", lost, dir, ss::exit_code::usage);
   // The baseline: good flags do work.
-  EXPECT_EQ(run(dir, {MAKE_STYLE, "--kind", "stipple", "--size", "64", "--margin", "8", "--out", json}).code, 0);
+  EXPECT_EQ(run(dir, {MAKE_STYLE, "--kind", "stipple", "--image-size", "64", "--margin", "8", "--out", json}).code, 0);
   EXPECT_TRUE(std::filesystem::exists(json) && std::filesystem::exists(png));
 }
 #endif
