@@ -1,11 +1,24 @@
-# End-to-end tests of apps/analogy_render: run the program on inputs made in the test.
+# End-to-end tests of apps/analogy_render: run the program on inputs made in the test (inputs.hpp).
+#   analogy_render_test.cpp  renders against the library, presets, threads, styles, exit codes
+#   flags_test.cpp           every registry field a flag under both spellings; help, version, messages
+#   batch_test.cpp           batches: the single calls' bytes, the manifest, colliding patterns
 if(TARGET analogy_render)
-  ss_add_test(analogy_render SOURCES analogy_render_test.cpp DEPS ss::synth nlohmann_json::nlohmann_json)
+  set(ss_ar_deps ss::synth nlohmann_json::nlohmann_json)
+  foreach(dep render mesh analogy)
+    if(TARGET ss_${dep})
+      list(APPEND ss_ar_deps ss::${dep})
+    endif()
+  endforeach()
+  ss_add_test(analogy_render SOURCES analogy_render_test.cpp flags_test.cpp batch_test.cpp DEPS ${ss_ar_deps})
   if(TARGET analogy_render_test)
     add_dependencies(analogy_render_test analogy_render)
-    target_compile_definitions(analogy_render_test PRIVATE ANALOGY_RENDER="$<TARGET_FILE:analogy_render>")
+    target_compile_definitions(analogy_render_test PRIVATE ANALOGY_RENDER="$<TARGET_FILE:analogy_render>"
+                               SS_PROJECT_VERSION="${PROJECT_VERSION}")
     if(TARGET ss_render AND TARGET ss_mesh)
       target_compile_definitions(analogy_render_test PRIVATE SS_APP_HAS_MESH=1)
+    endif()
+    if(TARGET ss_analogy)
+      target_compile_definitions(analogy_render_test PRIVATE SS_APP_HAS_ANALOGY=1)
     endif()
   endif()
 endif()
