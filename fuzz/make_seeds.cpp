@@ -80,7 +80,10 @@ int main(int argc, char** argv) {
               {"--style", "s.png", "--disc", "10,10,5", "--normals", "n.exr", "--out", "o.exr", "--background", "#ff00aa",
                "--search", "envmap", "--window", "7", "--order", "interval", "--interval", "3"},
               {"--style", "s.json", "--mesh", "m.obj", "--out", "o.png", "--width", "64", "--height", "48", "--ortho",
-               "--background", "transparent", "--stats", "s.json", "--allow-atlas-outside"}});
+               "--background", "transparent", "--stats", "s.json", "--allow-atlas-outside"},
+              {"--style", "s.json", "--mesh", "a.obj", "--mesh", "b.obj", "--azimuth", "0,90", "--elevation", "-10,10",
+               "--out", "{mesh}_{azimuth}_{elevation}.png", "--stats", "{index}.json", "--manifest", "m.json",
+               "--weld", "--vertex-normals", "area", "--fill", "0.8"}});
 #endif
 #if SS_FUZZ_HAVE_SPHERE_CALIBRATE
   write_args(out, "sphere_calibrate_args", ss::apps::parse_sphere_calibrate_args,
@@ -90,15 +93,15 @@ int main(int argc, char** argv) {
 #if SS_FUZZ_HAVE_MAKE_STYLE
   write_args(out, "make_style_args", ss::apps::parse_make_style_args,
              {{"--kind", "stipple", "--out", "s.json"},
-              {"--from", "a.json", "--seed", "2", "--shape", "torus", "--radius", "60", "--minor_radius", "20", "--truth", "t.png"},
+              {"--from", "a.json", "--seed", "2", "--target-shape", "torus", "--radius", "60", "--minor_radius", "20", "--truth", "t.png"},
               {"--kind", "hatching", "--light", "1,2,3", "--paper", "1,2,3", "--hatch_spacing", "8", "--out", "h.json",
                "--shading", "toon", "--toon_levels", "4"}});
 #endif
 #if SS_FUZZ_HAVE_RENDER_GBUFFER
   write_args(out, "render_gbuffer_args", ss::apps::parse_render_gbuffer_args,
              {{"--mesh", "m.obj", "--out", "n.png"},
-              {"--mesh", "m.stl", "--out", "n.png", "--mask", "k.png", "--depth", "d.exr", "--report", "r.json",
-               "--weld", "--normals", "face", "--fov", "40", "--azimuth", "30"}});
+              {"--mesh", "m.stl", "--out", "n.png", "--mask-out", "k.png", "--depth", "d.exr", "--report", "r.json",
+               "--weld", "--vertex-normals", "face", "--fov", "40", "--azimuth", "30"}});
 #endif
 #if SS_FUZZ_HAVE_SS_IMGDIFF
   write_args(out, "ss_imgdiff_args", ss::apps::parse_imgdiff_args,

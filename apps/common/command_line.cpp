@@ -88,7 +88,7 @@ std::string one_line(std::string s) {
 std::string_view version() { return SS_VERSION; }
 
 std::string unknown_flag_message(std::string_view typed, const std::vector<std::string>& known) {
-  const std::string want = fields::kebab(typed);
+  const std::string want = fields::kebab(typed.substr(std::min(typed.find_first_not_of('-'), typed.size())));
   std::string best;
   std::size_t best_distance = std::string::npos;
   for (const auto& k : known) {
@@ -98,9 +98,9 @@ std::string unknown_flag_message(std::string_view typed, const std::vector<std::
       best = k;
     }
   }
-  std::string msg = "unknown flag --" + std::string(typed);
-  // Near enough to be a slip: a third of the name's letters, at least two.
-  if (!best.empty() && best_distance <= std::max<std::size_t>(2, want.size() / 3)) {
+  std::string msg = "unknown flag " + std::string(typed);
+  // Near enough to be a slip: one edit per three letters, at least one.
+  if (!best.empty() && best_distance <= std::max<std::size_t>(1, want.size() / 3)) {
     msg += ": did you mean --" + best + "?";
   }
   return msg + " (see --help)";
@@ -301,12 +301,13 @@ std::optional<std::pair<int, std::string>> CommandLine::parse_tokens(int argc, c
     if (*it == "--version") return std::pair{ss::exit_code::ok, info_.name + " " + std::string(version()) + " (stylespheres)\n"};
     if (*it == "--help-markdown" || *it == "--help_markdown") return std::pair{ss::exit_code::ok, markdown()};
   }
-  std::set<std::string> known;
+  std::set<std::string> known, takes_value;
   std::vector<std::string> known_list;
   for (const auto& b : bound_) {
     if (!b->positional) {
       known.insert(b->doc.flag.substr(2));
       known_list.push_back(b->doc.flag.substr(2));
+      if (b->option->get_expected_min() > 0) takes_value.insert(b->doc.flag.substr(2));
     }
   }
   for (const char* h : {"help", "version", "help-markdown"}) known_list.emplace_back(h);
@@ -318,10 +319,21 @@ std::optional<std::pair<int, std::string>> CommandLine::parse_tokens(int argc, c
       const std::string name = a.substr(2, eq == std::string::npos ? std::string::npos : eq - 2);
       const std::string canonical = fields::kebab(name);
       if (const auto r = retired_.find(canonical); r != retired_.end()) return std::pair{ss::exit_code::usage, r->second};
-      if (!known.count(canonical)) return std::pair{ss::exit_code::usage, unknown_flag_message(name, known_list)};
+      if (!known.count(canonical)) return std::pair{ss::exit_code::usage, unknown_flag_message("--" + name, known_list)};
       a = "--" + canonical + (eq == std::string::npos ? "" : a.substr(eq));
+      // A flag that takes a value, followed by another flag or by nothing: say so (CLI11 would take
+      // the next flag as the value).
+      if (eq == std::string::npos && takes_value.count(canonical)) {
+        const auto next = it + 1;
+        const bool flag_next = next != end && next->rfind("--", 0) == 0 &&
+                               known.count(fields::kebab(next->substr(2, next->find('=') - 2)));
+        if (next == end || flag_next) {
+          return std::pair{ss::exit_code::usage, a + ": expected a value" + (flag_next ? ", not the flag " + *next : "") +
+                                                     " (see --help)"};
+        }
+      }
     } else if (a.size() >= 2 && a[0] == '-' && std::isalpha(static_cast<unsigned char>(a[1]))) {
-      return std::pair{ss::exit_code::usage, unknown_flag_message(a.substr(1), known_list)};
+      return std::pair{ss::exit_code::usage, unknown_flag_message(a, known_list)};
     }
   }
   std::vector<const char*> ptrs{argc > 0 ? argv[0] : info_.name.c_str()};

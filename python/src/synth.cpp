@@ -1,4 +1,5 @@
-// Bindings of ss::synth: SynthOptions (enums as their string names), synthesize, SynthResult.
+// Bindings of ss::synth: SynthOptions (its attributes from ss::synth::option_fields(), enums as
+// their names), synthesize, SynthResult.
 #include <string>
 
 #include <pybind11/stl.h>
@@ -16,13 +17,6 @@ namespace ss::py_bind {
 namespace {
 using ss::synth::Options;
 using ss::synth::Result;
-
-template <class E, E Options::*Field>
-void def_enum_field(py::class_<Options>& cls, const char* name, E (*parse)(std::string_view, std::string_view)) {
-  cls.def_property(
-      name, [](const Options& o) { return std::string(ss::synth::to_string(o.*Field)); },
-      [name, parse](Options& o, const std::string& v) { o.*Field = parse(v, name); });
-}
 }  // namespace
 
 void bind_synth(py::module_& m) {
@@ -30,40 +24,7 @@ void bind_synth(py::module_& m) {
                                   "ss::synth::Options: the same field names, defaults and validation; enums as "
                                   "their names ('coherent', 'targeted', 'envmap', 'full-flann', 'full-exact'). The defaults are the coherent "
                                   "mode; SynthOptions.preset('paper') gives the paper's settings.");
-  def_enum_field<ss::synth::Init, &Options::init>(opts, "init", &ss::synth::parse_init);
-  def_enum_field<ss::synth::Search, &Options::search>(opts, "search", &ss::synth::parse_search);
-  opts.def_readwrite("window", &Options::window).def_readwrite("patch", &Options::patch);
-  def_enum_field<ss::synth::Weighting, &Options::weighting>(opts, "weighting", &ss::synth::parse_weighting);
-  opts.def_readwrite("sigma", &Options::sigma);
-  def_enum_field<ss::synth::Feature, &Options::feature>(opts, "feature", &ss::synth::parse_feature);
-  def_enum_field<ss::synth::Order, &Options::order>(opts, "order", &ss::synth::parse_order);
-  opts.def_readwrite("interval", &Options::interval)
-      .def_readwrite("passes", &Options::passes)
-      .def_readwrite("silhouette", &Options::silhouette)
-      .def_readwrite("band", &Options::band)
-      .def_readwrite("inset", &Options::inset)
-      .def_readwrite("seed", &Options::seed)
-      .def_readwrite("threads", &Options::threads)
-      .def_readwrite("tone_weight", &Options::tone_weight)
-      .def_readwrite("tone_sigma", &Options::tone_sigma)
-      .def_readwrite("position_weight", &Options::position_weight)
-      .def_readwrite("coherence", &Options::coherence)
-      .def_readwrite("coherence_factor", &Options::coherence_factor)
-      .def_readwrite("tone_feedback", &Options::tone_feedback)
-      .def_readwrite("feedback_radius", &Options::feedback_radius)
-      .def_readwrite("feedback_sigma", &Options::feedback_sigma)
-      .def_readwrite("tone_inset", &Options::tone_inset)
-      .def_readwrite("tone_balance", &Options::tone_balance)
-      .def_readwrite("rim_anchor", &Options::rim_anchor)
-      .def_readwrite("band_guide", &Options::band_guide)
-      .def_readwrite("tone_shift", &Options::tone_shift)
-      .def_readwrite("shift_speed", &Options::shift_speed)
-      .def_readwrite("shift_speed_span", &Options::shift_speed_span);
-  def_options(opts, "SynthOptions",
-              {"init", "search", "window", "patch", "weighting", "sigma", "feature", "order", "interval", "passes",
-               "silhouette", "band", "inset", "seed", "threads", "tone_weight", "tone_sigma", "position_weight",
-               "coherence", "coherence_factor", "tone_feedback", "feedback_radius", "feedback_sigma", "tone_inset",
-               "tone_balance", "rim_anchor", "band_guide", "tone_shift", "shift_speed", "shift_speed_span"});
+  def_registry(opts, "SynthOptions", ss::synth::option_fields());
   opts.def_static(
       "preset", [](const std::string& name) { return ss::synth::preset(name); }, py::arg("name"),
       "SynthOptions of a named preset: 'coherent' (= SynthOptions(), the default mode) or 'paper' (the paper's "

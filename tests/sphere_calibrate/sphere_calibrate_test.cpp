@@ -2,6 +2,7 @@
 // and its exit codes (2 usage, 3 bad input, 4 no sphere / ambiguous) with nothing written on failure.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -222,6 +223,64 @@ TEST(SphereCalibrate, SwatchAndNoiseExit4UnlessHinted) {
   const Outcome r = run(dir, dir.file("swatch.png") + out + " --hint 219.5,147.5,40");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir.file("atlas.json")));
+}
+
+// --out names the atlas JSON: anything not ending in .json is refused (code 2) with nothing
+// written, the PNG goes beside it, and every output is checked before the calibration starts.
+TEST(SphereCalibrate, OutMustBeJsonAndOutputsAreCheckedBeforeAnyWork) {
+  TempDir dir;
+  const std::string scan = write_case(dir, 1);
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {scan + " --out " + dir.file("s.png"), "--out '" + dir.file("s.png") + "': extension '.png': expected .json"},
+      {scan + " --out " + dir.file("s"), "--out '" + dir.file("s") + "': extension '': expected .json"},
+      {scan + " --out " + dir.file("no/s.json"), "--out '" + dir.file("no/s.json") + "': folder '" + dir.file("no") + "' does not exist"},
+      {scan + " --out " + dir.file("a.json") + " --overlay " + dir.file("no/o.png"), "--overlay '"},
+      {scan + " --out " + dir.file("a.json") + " --overlay " + dir.file("o.tiff"), "--overlay '" + dir.file("o.tiff") + "': extension"},
+      {scan + " --out " + dir.file("a.json") + " --overlay " + dir.file("a.png"), "--out (its PNG) '" + dir.file("a.png") + "': names a file --overlay also writes"},
+      {scan + " --out " + dir.file("scan1.json"), "--out (its PNG) '" + scan + "': names the file SCAN reads"},
+      {dir.file("missing.png") + " --out " + dir.file("s.png"), "--out '"},  // the output first: no read tried
+      {scan + " --out ''", "--out: an empty path"},
+  };
+  for (const Case& c : cases) {
+    const Outcome r = run(dir, c.args);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("sphere_calibrate: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << "no calibration before the refusal: " << r.out;
+  }
+  EXPECT_EQ(count_files(dir), 1);  // just the scan: nothing written
+  // The atlas image beside the JSON, named after it.
+  const Outcome ok = run(dir, scan + " --out " + dir.file("style.json"));
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("style.json")))["atlas"]["image"], "style.png");
+  EXPECT_TRUE(fs::exists(dir.file("style.png")));
+}
+
+TEST(SphereCalibrate, HelpVersionAndTheNearestFlag) {
+  TempDir dir;
+  Outcome r = run(dir, "--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* part : {"\nInput:\n", "\nOutput:\n", "\nExamples:\n  sphere_calibrate ", "--no-refine",
+                           "Exit codes: 0 ok, 1 other failure, 2 bad or contradicting flags, 3 bad input file, 4 nothing found"}) {
+    EXPECT_NE(r.out.find(part), std::string::npos) << part;
+  }
+  r = run(dir, "--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, std::string("sphere_calibrate ") + SS_PROJECT_VERSION + " (stylespheres)\n");
+  const std::string scan = write_case(dir, 1);
+  r = run(dir, scan + " --out " + dir.file("a.json") + " --no-refin");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "sphere_calibrate: unknown flag --no-refin: did you mean --no-refine? (see --help)\n");
+  r = run(dir, scan + " --out " + dir.file("a.json") + " --no_refine --size 96");  // the snake_case spelling
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir.file("a.json")))["fit"]["iterations"], 0);
+  r = run(dir, scan + " --out " + dir.file("b.json") + " --size big");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "sphere_calibrate: --size = 'big': expected an integer\n");
 }
 
 }  // namespace

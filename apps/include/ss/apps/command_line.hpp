@@ -55,7 +55,8 @@ struct FlagDoc {
   bool required = false;
 };
 
-// The one-line message for an unknown flag: "unknown flag --widht: did you mean --width? (see --help)".
+// The one-line message for an unknown flag as typed (with its dashes), against the known names
+// (without): "unknown flag --widht: did you mean --width? (see --help)".
 std::string unknown_flag_message(std::string_view typed, const std::vector<std::string>& known);
 
 // CLI11's messages may span lines; an app's error is one line on stderr.
