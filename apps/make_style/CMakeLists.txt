@@ -20,6 +20,11 @@ if(SS_BUILD_TESTS)
             --width 300 --height 300 --smoothness 20 --truth ${CMAKE_CURRENT_BINARY_DIR}/e2e_blob_floor.png)
   add_test(NAME procedural.make_style.RefusesBadKind COMMAND make_style --kind crayon --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_x.json)
   add_test(NAME procedural.make_style.RefusesBadValue COMMAND make_style --hatch_spacing 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_x.json)
+  # The names sphere_calibrate gives another meaning are refused, naming the new ones.
+  add_test(NAME procedural.make_style.RefusesTheRenamedShapeAndSize COMMAND make_style --shape torus --size 64
+           --truth ${CMAKE_CURRENT_BINARY_DIR}/e2e_x.png)
+  set_tests_properties(procedural.make_style.RefusesTheRenamedShapeAndSize PROPERTIES PASS_REGULAR_EXPRESSION
+                       "--shape is now --target-shape here")
   set_tests_properties(procedural.make_style.RefusesBadKind PROPERTIES PASS_REGULAR_EXPRESSION "kind = 'crayon'")
   set_tests_properties(procedural.make_style.RefusesBadValue PROPERTIES PASS_REGULAR_EXPRESSION "hatch_spacing = 0.5")
 endif()

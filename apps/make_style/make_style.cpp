@@ -1,14 +1,16 @@
 // make_style: draw a procedural style on a sphere and save it as a style atlas (PNG + JSON), and
 // optionally the same style drawn on an analytic target (its ground truth) with the target's
-// G-buffer. Flags carry the names of ss::procedural::StyleOptions and TargetOptions fields.
+// G-buffer. Flags carry the names of ss::procedural::StyleOptions and TargetOptions fields, in
+// kebab-case (--image-size and --target-shape are the atlas size and the target shape: README).
 //
 //   make_style --kind hatching --outline --seed 1 --out data/styles/pencil_hatching.json
-//   make_style --kind stipple --out s.json --shape torus --rotation 60,0,20 --truth torus_truth.png
-//   make_style --from data/styles/pencil_hatching.json --shape blob --truth blob_truth.png
-//   make_style --from data/styles/pencil_hatching.json --seed 2 --shape blob --truth blob_floor.png
+//   make_style --kind stipple --out s.json --target-shape torus --rotation 60,0,20 --truth torus_truth.png
+//   make_style --from data/styles/pencil_hatching.json --target-shape blob --truth blob_truth.png
+//   make_style --from data/styles/pencil_hatching.json --seed 2 --target-shape blob --truth blob_floor.png
 //
-// Exit codes (ss/core/exit_codes.hpp, shared by all apps): 0 ok, 1 other failure (e.g. an output
-// that cannot be written), 2 bad or contradicting flags, 3 bad input file (--from), 5 interrupted.
+// Exit codes (ss/core/exit_codes.hpp): 0 ok, 1 other failure (an output that could not be written),
+// 2 bad or contradicting flags (outputs included, before any work), 3 bad input file (--from),
+// 5 interrupted.
 // The command line is parsed by cli.cpp.
 #include <csignal>
 #include <cstdio>

@@ -93,5 +93,29 @@ TEST(ImgDiff, ExitCodes) {
   EXPECT_EQ(run(fs.f("a.png") + " " + fs.f("small.png") + " --mask " + fs.f("mask.png")).code, ss::exit_code::bad_input);
 }
 
+// Both spellings of a measure's flag reach it: the JSON equals the library's at those options.
+TEST(ImgDiff, FlagsInKebabAndSnakeCaseSetTheSameOptions) {
+  const Files fs;
+  const std::string base = fs.f("a.png") + " " + fs.f("b.png") + " --mask " + fs.f("mask.png") + " --json";
+  const CliRun kebab = run(base + " --tone-sigma 3 --max-patches 64 --ssim-sigma 2 --orientation-bins 6");
+  const CliRun snake = run(base + " --tone_sigma 3 --max_patches 64 --ssim_sigma 2 --orientation_bins 6");
+  ASSERT_EQ(kebab.code, 0);
+  ASSERT_EQ(snake.code, 0);
+  EXPECT_EQ(kebab.out, snake.out);
+  CompareOptions o;
+  o.tone.sigma = 3;
+  o.patches.max_patches = 64;
+  o.ssim.sigma = 2;
+  o.texture.orientation_bins = 6;
+  const Scores s = compare(fs.a, fs.b, gbuffer_from_mask(fs.mask, ss::kDefaultBand), o);
+  const nlohmann::json j = nlohmann::json::parse(kebab.out);
+  EXPECT_NEAR(j["object"]["tone_error"].get<double>(), s.object.tone_error, 1e-9);
+  EXPECT_NEAR(j["object"]["ssim"].get<double>(), s.object.ssim, 1e-9);
+  EXPECT_NEAR(j["object"]["orientation_distance"].get<double>(), s.object.orientation_distance, 1e-9);
+  // A misspelt flag and a value of the wrong type are usage errors.
+  EXPECT_EQ(run(base + " --max-patchs 64").code, ss::exit_code::usage);
+  EXPECT_EQ(run(base + " --max-patches many").code, ss::exit_code::usage);
+}
+
 }  // namespace
 }  // namespace ss::metrics

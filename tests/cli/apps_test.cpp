@@ -107,4 +107,27 @@ TEST(AppsCli, SnakeCaseSpellingsAreTheKebabCaseFlags) {
   }
 }
 
+// The mesh and camera flags mean the same in analogy_render and render_gbuffer: the same flags give
+// the same G-buffer (analogy_render's --dump against render_gbuffer's files), and they matter.
+TEST(AppsCli, MeshFlagsMeanTheSameInAnalogyRenderAndRenderGbuffer) {
+  TempDir dir;
+  const std::string mesh = std::string(SS_SOURCE_DIR) + "/data/meshes/bunny.obj";
+  const std::string style = std::string(SS_SOURCE_DIR) + "/data/styles/pencil_hatching.json";
+  const std::string view = "--mesh " + mesh + " --width 96 --height 80 --azimuth 30 --elevation 10 --ortho";
+  const std::string flags[] = {"", "--weld --vertex-normals face --fill 0.6",
+                               "--vertex-normals area --crease-angle-deg 40 --weld-tolerance 0.001 --weld on"};
+  std::string previous;
+  for (const std::string& f : flags) {
+    SCOPED_TRACE(f);
+    ASSERT_EQ(run(dir, RENDER_GBUFFER, view + " " + f + " --out " + dir.file("n.png") + " --mask-out " + dir.file("m.png")).code, 0);
+    const Outcome r = run(dir, ANALOGY_RENDER, "--style " + style + " " + view + " " + f + " --out " + dir.file("o.png") +
+                                                   " --dump " + dir.file("d"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(slurp(dir.file("d/normals.png")), slurp(dir.file("n.png")));
+    EXPECT_EQ(slurp(dir.file("d/mask.png")), slurp(dir.file("m.png")));
+    EXPECT_NE(slurp(dir.file("n.png")), previous) << "the flags changed nothing";
+    previous = slurp(dir.file("n.png"));
+  }
+}
+
 }  // namespace

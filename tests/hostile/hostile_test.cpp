@@ -846,6 +846,61 @@ TEST_P(Interrupt, AnalogyRenderStopsPromptlyAndWritesNothing) {
   EXPECT_EQ(ss::testing::count_temporaries(dir.path()), 0);
 }
 
+#ifdef SS_APP_HAS_MESH
+// A batch interrupted between renders: the renders finished stay whole, the one under way leaves
+// no output and no temporary, and no manifest is written.
+TEST_P(Interrupt, AnalogyRenderBatchLeavesNoPartialFile) {
+  TempDir dir;
+  const Good good = make_good(dir);
+  const std::string bunny = std::string(SS_SOURCE_DIR) + "/data/meshes/bunny.obj";
+  std::filesystem::create_directories(dir.file("out"));
+  const std::string err = dir.file("stderr.txt"), manifest = dir.file("out/manifest.json");
+  const int views = 12;
+  std::string azimuths;
+  for (int k = 0; k < views; ++k) azimuths += (k ? "," : "") + std::to_string(k * 30);
+  const auto t0 = Clock::now();
+  const pid_t pid = spawn({ANALOGY_RENDER, "--style", good.atlas, "--mesh", bunny, "--width", "700", "--height", "700",
+                           "--azimuth", azimuths, "--passes", "4", "--out", dir.file("out/{azimuth}.png"), "--stats",
+                           dir.file("out/{azimuth}.json"), "--manifest", manifest},
+                          err);
+  ASSERT_TRUE(wait_until_catching(pid, GetParam())) << "analogy_render never installed its handler";
+  // Wait for the first render to be written, then interrupt the ones after it.
+  const auto deadline = Clock::now() + std::chrono::seconds(120);
+  while (!std::filesystem::exists(dir.file("out/0.json")) && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(std::filesystem::exists(dir.file("out/0.json"))) << "the first render never finished";
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the batch ended before the signal: make it bigger";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the next render
+  ASSERT_EQ(::kill(pid, GetParam()), 0);
+  const auto t_signal = Clock::now();
+  const Outcome o = wait_for(pid, err, 60, t0);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t_signal).count(), 3.0);
+  EXPECT_TRUE(o.exited) << "signal " << o.signal;
+  EXPECT_EQ(o.code, ss::exit_code::interrupted) << o.err;
+  EXPECT_EQ(o.err, "analogy_render: interrupted\n");
+  EXPECT_FALSE(std::filesystem::exists(manifest));
+  EXPECT_EQ(ss::testing::count_temporaries(dir.file("out")), 0);
+  // Every image there is whole; the batch did not finish.
+  int images = 0;
+  for (int k = 0; k < views; ++k) {
+    const std::string png = dir.file("out/" + std::to_string(k * 30) + ".png");
+    if (!std::filesystem::exists(png)) continue;
+    ++images;
+    const cv::Mat m = cv::imread(png, cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(m.size(), cv::Size(700, 700)) << png;
+  }
+  for (int k = 0; k < views; ++k) {  // a render's stats only after its image
+    if (std::filesystem::exists(dir.file("out/" + std::to_string(k * 30) + ".json"))) {
+      EXPECT_TRUE(std::filesystem::exists(dir.file("out/" + std::to_string(k * 30) + ".png"))) << k;
+    }
+  }
+  EXPECT_GE(images, 1);
+  EXPECT_LT(images, views);
+}
+#endif
+
 #ifdef SPHERE_CALIBRATE
 TEST_P(Interrupt, SphereCalibrateStopsPromptlyAndWritesNothing) {
   TempDir dir;
