@@ -130,7 +130,8 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   cli.fields(ss::analogy::option_fields(), a.analogy);
 #endif
   cli.group("Output");
-  cli.output("--out", a.out, "OUT", "output image, a pattern for batches (see Batches in the README)",
+  cli.output("--out", a.out, "OUT",
+             "output image; in a batch a pattern of {mesh} (the file's stem), {azimuth}, {elevation}, {index}",
              {".png", ".jpg", ".jpeg", ".bmp", ".exr"}, true, true);
   cli.output("--stats", a.stats, "FILE.json", "JSON: parameters, seed, pixel counts, timings_ms (a pattern too)", {},
              false, true);

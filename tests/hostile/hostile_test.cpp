@@ -495,8 +495,8 @@ TEST_F(Hostile, BadFlags) {
 }
 
 #ifdef SPHERE_CALIBRATE
-// A scan with no sphere in it: sphere_calibrate says so (code 4), and analogy_render too when
-// given such a style without --disc.
+// A scan with no sphere in it: sphere_calibrate says so (code 4), and analogy_render too (code 4)
+// when given such a style without --disc.
 TEST_F(Hostile, ScanWithoutSphere) {
   // (Pure uniform noise is not here: the calibrator currently finds a "sphere" in it; see the report.)
   cv::Mat blank(300, 400, CV_8UC3, cv::Scalar(236, 232, 224));
@@ -510,7 +510,7 @@ TEST_F(Hostile, ScanWithoutSphere) {
     expect_refused(run(dir, {SPHERE_CALIBRATE, dir.file(name), "--out", atlas_out}), name, atlas_out, dir, 4);
     EXPECT_FALSE(std::filesystem::exists(dir.file("out/atlas.png")));
     expect_refused(run(dir, {ANALOGY_RENDER, "--style", dir.file(name), "--normals", good.normals, "--out", out}),
-                   name, out, dir);
+                   name, out, dir, ss::exit_code::nothing_found);
   }
 }
 
