@@ -1,4 +1,9 @@
 // Bindings of ss::core: Atlas (StyleAtlas), GBuffer, lit_sphere, image files.
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -19,9 +24,44 @@ cv::Vec3b to_vec3b(const std::tuple<int, int, int>& t, const char* name) {
   return {std::uint8_t(std::get<0>(t)), std::uint8_t(std::get<1>(t)), std::uint8_t(std::get<2>(t))};
 }
 
+bool has_extension(const std::string& path, const std::string& lower_ext) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == lower_ext;
+}
+
+// stylespheres.MissingFileError: a FileNotFoundError, as Python's own open() raises for a missing file,
+// and a ValueError, as every other refusal of a file is, so that code catching either works.
+PyObject* missing_file_error = nullptr;
+
+// Runs `read` (core's loader, with its refusals) without the GIL. When core refuses the input and
+// one of `paths` does not exist, the refusal was a missing file: raise MissingFileError naming it.
+template <class Read>
+auto read_file_or_raise(std::initializer_list<std::string> paths, Read read) {
+  try {
+    py::gil_scoped_release release;
+    return read();
+  } catch (const InputError&) {
+    for (const std::string& path : paths) {
+      std::error_code ec;
+      if (path.empty() || std::filesystem::exists(path, ec)) continue;
+      PyErr_SetObject(missing_file_error, py::make_tuple(ENOENT, std::strerror(ENOENT), path).ptr());
+      throw py::error_already_set();
+    }
+    throw;
+  }
+}
+
 }  // namespace
 
 void bind_core(py::module_& m) {
+  py::tuple bases = py::make_tuple(py::handle(PyExc_FileNotFoundError), py::handle(PyExc_ValueError));
+  missing_file_error = PyErr_NewExceptionWithDoc("stylespheres.MissingFileError",
+                                                 "A file to read does not exist (a FileNotFoundError and a ValueError).",
+                                                 bases.ptr(), nullptr);
+  if (!missing_file_error) throw py::error_already_set();
+  m.attr("MissingFileError") = py::handle(missing_file_error);
+
   py::class_<StyleAtlas>(m, "Atlas", "A rectified image of a drawn sphere, indexed by camera-space normal (ss::StyleAtlas).")
       .def(py::init<>())
       .def_static(
@@ -41,10 +81,9 @@ void bind_core(py::module_& m) {
       .def_static(
           "load",
           [](const std::string& path, bool allow_image_outside_folder) {
-            py::gil_scoped_release release;
             AtlasLoadOptions o;
             o.allow_image_outside_folder = allow_image_outside_folder;
-            return load_atlas(path, o);
+            return read_file_or_raise({path}, [&] { return load_atlas(path, o); });
           },
           py::arg("path"), py::arg("allow_image_outside_folder") = false, "Reads an atlas JSON and its PNG.")
       .def(
@@ -112,8 +151,8 @@ void bind_core(py::module_& m) {
       .def_static(
           "load",
           [](const std::string& normals_path, const std::string& mask_path, int band) {
-            py::gil_scoped_release release;
-            return load_gbuffer(normals_path, mask_path, band);
+            return read_file_or_raise({normals_path, mask_path},
+                                      [&] { return load_gbuffer(normals_path, mask_path, band); });
           },
           py::arg("normals_path"), py::arg("mask_path") = "", py::arg("band") = kDefaultBand)
       .def("check", &GBuffer::check)
@@ -142,32 +181,30 @@ void bind_core(py::module_& m) {
       py::arg("atlas"), py::arg("gb"), py::arg("inset") = 0.97, py::arg("background") = py::none(),
       "The Lit Sphere image: every object pixel takes the atlas colour at its normal (HxWx3 uint8).");
 
-  m.def(
-      "load_image",
-      [](const std::string& path, const std::string& dtype) {
-        check_arg(dtype == "uint8" || dtype == "float32", "dtype", dtype, "'uint8' or 'float32'");
-        cv::Mat img;
-        {
-          py::gil_scoped_release release;
-          img = dtype == "uint8" ? load_rgb8(path) : load_rgb32f(path);
-        }
-        return to_array(img);
-      },
-      py::arg("path"), py::arg("dtype") = "uint8", "An image file as HxWx3 RGB (uint8, or float32 in [0, 1]).");
+  // read_image is the name that pairs with write_image; load_image, the same function, stays for
+  // the scripts that call it.
+  const auto read_image = [](const std::string& path, const std::string& dtype) {
+    check_arg(dtype == "uint8" || dtype == "float32", "dtype", dtype, "'uint8' or 'float32'");
+    return to_array(read_file_or_raise({path}, [&] { return dtype == "uint8" ? load_rgb8(path) : load_rgb32f(path); }));
+  };
+  const char* read_image_doc =
+      "An image file (PNG, JPEG, BMP; EXR as float32) as HxWx3 RGB, uint8 or float32 in [0, 1]: grey is "
+      "replicated, alpha dropped, 16-bit scaled. A missing file raises MissingFileError (a FileNotFoundError); "
+      "an empty, truncated, undecodable or over-large one ValueError naming the file.";
+  m.def("read_image", read_image, py::arg("path"), py::arg("dtype") = "uint8", read_image_doc);
+  m.def("load_image", read_image, py::arg("path"), py::arg("dtype") = "uint8", read_image_doc);
   m.def(
       "load_mask",
       [](const std::string& path) {
-        cv::Mat img;
-        {
-          py::gil_scoped_release release;
-          img = load_gray8(path);
-        }
-        return mask_to_bool(img);
+        return mask_to_bool(read_file_or_raise({path}, [&] { return load_gray8(path); }));
       },
-      py::arg("path"), "A mask image as HxW bool (non-zero = inside).");
+      py::arg("path"), "A mask image as HxW bool (non-zero = inside); a missing file raises MissingFileError.");
   m.def(
       "write_image",
-      [](const std::string& path, const py::object& img) {
+      [](const std::string& path, const py::object& given) {
+        // A SynthResult (or an Atlas) stands for its image, as in metrics.compare.
+        const bool holds_image = py::hasattr(given, "rgb") && !py::isinstance<py::array>(given);
+        const py::object img = holds_image ? given.attr("rgb") : given;
         py::object keep;
         cv::Mat mat;
         if (py::isinstance<py::array>(img) && py::reinterpret_borrow<py::array>(img).ndim() == 2) {
@@ -177,10 +214,14 @@ void bind_core(py::module_& m) {
           mat = rgb_in(img, "img", keep);
         }
         py::gil_scoped_release release;
+        // An 8-bit format would truncate [0, 1] floats to 0 and 1: scale them as read_image does.
+        if (mat.depth() == CV_32F && !has_extension(path, ".exr")) mat.convertTo(mat, CV_8U, 255.0);
         write_image(path, mat);
       },
       py::arg("path"), py::arg("img"),
-      "Writes HxWx3 RGB (uint8 as PNG/JPEG, float32 as EXR) or an HxW mask, atomically.");
+      "Writes HxWx3 RGB, an HxW bool/uint8 mask or a SynthResult's image, atomically (a complete file or "
+      "none), in the format of the extension: .png, .jpg, .bmp (float32 in [0, 1] scaled to 8 bits) or .exr "
+      "(float32 as is). The image's folder must exist.");
   m.attr("DEFAULT_BAND") = kDefaultBand;
 }
 
