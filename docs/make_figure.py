@@ -1,8 +1,11 @@
 #!/usr/bin/python3
-"""Puts a style sphere beside renders made from it, for the README.
+"""Puts pictures side by side, each with its label above it, for the READMEs.
 
-Usage: make_figure.py OUT.png ATLAS.png LABEL=RENDER.png [LABEL=RENDER.png ...]
-Every panel is shown at the same size, with its label above it.
+Usage: make_figure.py OUT.png [--width INCHES] LABEL=IMAGE[@X0,Y0,X1,Y1] [LABEL=IMAGE ...]
+
+Every panel is shown at the same size; @X0,Y0,X1,Y1 crops a panel's image to that box (pixels)
+first. --width is each panel's width in inches at 100 dpi (default 3.4). docs/make_figures.sh
+makes the README's pictures with it.
 """
 import sys
 
@@ -13,17 +16,34 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.image as mpimg  # noqa: E402
 
 
+def panel(spec):
+    label, sep, rest = spec.partition("=")
+    if not sep or not label or not rest:
+        raise ValueError(f"panel {spec!r}: expected LABEL=IMAGE[@X0,Y0,X1,Y1]")
+    path, _, box = rest.partition("@")
+    img = mpimg.imread(path)
+    if box:
+        x0, y0, x1, y1 = (int(round(float(v))) for v in box.split(","))
+        h, w = img.shape[:2]
+        x0, y0, x1, y1 = max(0, x0), max(0, y0), min(w, x1), min(h, y1)
+        if x1 <= x0 or y1 <= y0:
+            raise ValueError(f"panel {spec!r}: the box is empty inside a {w}x{h} image")
+        img = img[y0:y1, x0:x1]
+    return label, img
+
+
 def main(argv):
-    if len(argv) < 4:
+    args = argv[1:]
+    width = 3.4
+    if len(args) >= 2 and args[1] == "--width":
+        width = float(args[2])
+        del args[1:3]
+    if len(args) < 2:
         sys.stderr.write(__doc__)
         return 2
-    out, atlas_path, panels = argv[1], argv[2], argv[3:]
-    images = [("style sphere", mpimg.imread(atlas_path))]
-    for p in panels:
-        label, _, path = p.partition("=")
-        images.append((label, mpimg.imread(path)))
-    fig, axes = plt.subplots(1, len(images), figsize=(len(images) * 3.4, 3.7))
-    for ax, (label, img) in zip(axes, images):
+    out, panels = args[0], [panel(p) for p in args[1:]]
+    fig, axes = plt.subplots(1, len(panels), figsize=(len(panels) * width, width + 0.3), squeeze=False)
+    for ax, (label, img) in zip(axes[0], panels):
         ax.imshow(img, interpolation="lanczos")
         ax.set_title(label, fontsize=10)
         ax.axis("off")
