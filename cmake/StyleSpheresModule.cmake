@@ -18,8 +18,8 @@ function(ss_warnings target)
   endif()
 endfunction()
 
-# Measured 2026-12-13 on the 2-core box (Release): hostile_test.cpp 20.0 s CPU at -O3, 10.7 s at -O1;
-# make_style's cli.cpp 14.6 s and 10.1 s. The libraries they call keep the build type's flags.
+# Test programs and the apps' CLI11 parsers spend their run time in the libraries they call, which
+# keep the build type's flags; -O3 would cost them up to twice the compile CPU (docs/results.md).
 set(SS_COMPILE_BOUND_OPT "-O1" CACHE STRING "Optimisation flag for test programs and CLI parsers")
 function(ss_compile_bound target)
   if(SS_COMPILE_BOUND_OPT)

@@ -38,7 +38,7 @@ ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const 
   app.add_flag("--no-refine", no_refine, "skip the Ceres refinement: the OpenCV fit is final");
   return ss::apps::parse_command_line<SphereCalibrateArgs>(app, argc, argv, [&] {
     // CLI11 takes "" as given; an empty path is a usage error here, not a file to fail on later
-    // (fuzz finding, fuzz/regressions/sphere_calibrate_args/crash-5ba93c9...).
+    // (the fuzzer's input is kept in fuzz/regressions/sphere_calibrate_args/).
     if (a.scan.empty()) throw ss::UsageError("scan: an empty path; expected the scanned drawing");
     if (a.out.empty()) throw ss::UsageError("--out: an empty path; expected the atlas JSON to write");
     opt.shape = ss::calib::parse_shape(shape);

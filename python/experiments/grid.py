@@ -33,7 +33,7 @@ FLOOR_SEED = 2
 
 # name -> (preset, SynthOptions keywords over it, AnalogyOptions keywords or None, group).
 # "targeted" is the paper preset; the ablations change one field of it each; "coherent" is the
-# beyond-the-paper mode (issue 10) with its own preset.
+# default mode, beyond the paper, with its own preset.
 STRATEGIES = {
     "targeted": ("paper", {}, None, "main"),
     "envmap": ("paper", {"search": "envmap"}, None, "main"),

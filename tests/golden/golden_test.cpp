@@ -82,8 +82,8 @@ std::string stderr_of(const TempDir& dir) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// The table: one row per output. Filled by SS_GOLDEN_PRINT=1 on the code as it stood before the
-// refactor of issue 18 (synthesis split, options registry); every later change compares against it.
+// The table: one row per output, the bytes the code must keep making. SS_GOLDEN_PRINT=1 prints
+// it as the code makes it; only a change meant to alter an output regenerates that output's row.
 const std::map<std::string, std::string> kExpected = {
 #include "golden_hashes.inc"
 };

@@ -62,9 +62,8 @@ Outcome run(sp::StyleKind kind, const sp::TargetOptions& t = large_sphere(), int
 
 TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
   const Outcome o = run(sp::StyleKind::Hatching);
-  // measured 0.818 with the seeds round's defaults (0.727 with the rim anchor
-  // alone, 0.801 before it: the anchor costs this 128 px atlas's hatching some strokes in the
-  // outermost px)
+  // measured 0.818; the rim anchor costs this 128 px atlas's hatching some strokes in the
+  // outermost px
   EXPECT_GT(o.gap_coherent, 0.78);
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
@@ -73,7 +72,7 @@ TEST(Beyond, CoherentClosesMostOfTheHatchingGap) {
 
 TEST(Beyond, CoherentClosesMostOfTheStippleGap) {
   const Outcome o = run(sp::StyleKind::Stipple);
-  EXPECT_GT(o.gap_coherent, 0.84);  // measured 0.870 (0.812 with the rim anchor alone, 0.847 before it)
+  EXPECT_GT(o.gap_coherent, 0.84);  // measured 0.870
   EXPECT_GT(o.gap_coherent, o.gap_paper + 0.2);
   EXPECT_LT(o.tone_ratio, 1.2);
   EXPECT_LE(o.seam_coherent, o.seam_paper);
@@ -96,9 +95,9 @@ sp::TargetOptions small_torus() {
 
 TEST(Beyond, CoherentKeepsTheToneOnATargetSmallerThanTheAtlas) {
   const Outcome grain = run(sp::StyleKind::Grain, small_torus(), 256);
-  EXPECT_LT(grain.tone_ratio, 1.25);  // measured 1.191 (1.154 with the rim anchor alone, 1.122 before)
+  EXPECT_LT(grain.tone_ratio, 1.25);  // measured 1.191
   const Outcome outlined = run(sp::StyleKind::Outlined, small_torus(), 256);
-  EXPECT_LT(outlined.tone_ratio, 1.25);  // measured 1.134 (1.191 with the rim anchor alone, 1.087 before)
+  EXPECT_LT(outlined.tone_ratio, 1.25);  // measured 1.134
   Options off;  // the tone balance alone holds some of it: 2.09 without the ramp, 7.3 without both
   off.shift_speed = 0;
   EXPECT_GT(run(sp::StyleKind::Grain, small_torus(), 256, off).tone_ratio, 1.4);  // measured 2.093
@@ -113,13 +112,13 @@ TEST(Beyond, CoherentKeepsTheToneOnATargetSmallerThanTheAtlas) {
 // (tone_inset 1), grain's and hatching's tone errors fall (grain's texture: below).
 TEST(Beyond, CoherentsToneBalanceTakesBackTheChunksDrift) {
   Options on;
-  on.rim_anchor = 0;  // the balance alone, as it was measured
+  on.rim_anchor = 0;  // every window at c_q, so that the drift taken back is the chunks' alone
   Options off = on;
   off.tone_balance = 0;
   off.tone_inset = off.inset;
   const Outcome without = run(sp::StyleKind::Grain, large_sphere(), 128, off);
   const Outcome with = run(sp::StyleKind::Grain, large_sphere(), 128, on);
-  EXPECT_LT(with.tone_ratio, without.tone_ratio - 0.1);  // measured 0.941 against 1.523 (0.911, 1.119 at factor 0.8)
+  EXPECT_LT(with.tone_ratio, without.tone_ratio - 0.1);  // measured 0.941 against 1.523
   EXPECT_LT(with.tone_ratio, 1.0);
   // Grain's texture gap is not closed at this scale (128 px atlas) either way (0.05 without, -1.0
   // with): its fine grain is too weak in both; beyond_eval's 800 px scene from the 256 px atlas

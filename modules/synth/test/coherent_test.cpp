@@ -354,7 +354,7 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   o.weighting = Weighting::Uniform;
   expect_same(o, 9, "feedback on the tone guide, uniform weights");
   o = base();
-  o.tone_balance = 0;  // the mode before the tone balance
+  o.tone_balance = 0;  // the balance off, the tone read at the search's inset
   o.tone_inset = o.inset;
   expect_same(o, 13, "no tone balance, tone read at the search's inset");
   o = base();
@@ -372,7 +372,7 @@ TEST(Coherent, EveryTermMatchesTheDefinition) {
   o.tone_balance = 3;
   expect_same(o, 16, "tone balance, two passes");
   o = base();
-  o.rim_anchor = 0;  // the mode before the rim anchor
+  o.rim_anchor = 0;  // the anchor off: every window at c_q
   expect_same(o, 17, "rim anchor off");
   o = base();
   o.rim_anchor = 2.5;  // a shorter anchor, with a deeper inset (it moves c_q further out)
@@ -398,7 +398,10 @@ TEST(Coherent, ToneBalanceDoesNotFeedOnItself) {
   const GBuffer gb = fixture(false);
   auto clipped = [&](double b) {
     Options o = base();
-    o.coherence_factor = 0.8;  // the settings the review's failing form was measured with
+    // Long chunks held loosely (factor 0.8, feedback 1) give the balance the most to take back: at
+    // these settings a balance that fed on itself saturates the output, and a correct one clips at
+    // most 1% more of the object's pixels than no balance.
+    o.coherence_factor = 0.8;
     o.tone_feedback = 1.0;
     o.tone_shift = 0.5;
     o.tone_balance = b;
