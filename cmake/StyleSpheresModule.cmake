@@ -1,5 +1,7 @@
 # ss_add_module(NAME <name> SOURCES <src...> [DEPS <targets...>])
 #   A library target ss_<name>, alias ss::<name>, with public headers in include/ss/<name>/.
+#   It is installed as stylespheres::<name> (cmake/StyleSpheresInstall.cmake), the name a project
+#   that adds this tree as a subfolder can use too.
 # ss_add_test(<module> SOURCES <src...> [DEPS <targets...>])
 #   A GoogleTest program whose tests CTest lists as <module>.<Suite>.<Test> (ctest -R <module>).
 # ss_add_benchmark(<module> <name> SOURCES <src...> [DEPS <targets...>])
@@ -42,6 +44,9 @@ function(ss_add_module)
   cmake_parse_arguments(M "" "NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(ss_${M_NAME} STATIC ${M_SOURCES})
   add_library(ss::${M_NAME} ALIAS ss_${M_NAME})
+  add_library(stylespheres::${M_NAME} ALIAS ss_${M_NAME})
+  set_target_properties(ss_${M_NAME} PROPERTIES EXPORT_NAME ${M_NAME})
+  set_property(GLOBAL APPEND PROPERTY SS_MODULES ${M_NAME})
   target_include_directories(ss_${M_NAME} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(ss_${M_NAME} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})

@@ -1,0 +1,20 @@
+# What the stylespheres libraries link, declared once. This build includes the file (from
+# StyleSpheresDependencies.cmake), and so does the installed package's stylespheresConfig.cmake:
+# the libraries are static, so their private links (Ceres, FLANN, OpenMesh, OSMesa) reach the
+# link line of a project that uses them. The includer defines the two macros:
+#   ss_dependency(<find_package arguments>)  find_package(... REQUIRED) or find_dependency(...)
+#   ss_pkg_dependency(<prefix> <module spec>) the imported target PkgConfig::<prefix>
+# scripts/setup.sh installs every one of them from Debian.
+
+ss_dependency(OpenCV 4.6 COMPONENTS core imgproc imgcodecs calib3d features2d)
+ss_dependency(Eigen3 3.4 NO_MODULE)
+ss_dependency(nlohmann_json 3.11)
+ss_dependency(Ceres 2.1)
+ss_dependency(Threads)
+# OpenMesh's config (Debian's libopenmesh-dev, version 9) has no version file: targets
+# OpenMeshCore and OpenMeshTools.
+ss_dependency(OpenMesh CONFIG)
+
+ss_pkg_dependency(FLANN flann>=1.9)
+# osmesa.pc carries the OSMesa API version (8.0 for Mesa 22); Mesa's own version comes from dri.pc.
+ss_pkg_dependency(OSMESA osmesa>=8)
