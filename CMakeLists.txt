@@ -37,3 +37,6 @@ foreach(dir
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# cmake --install (what lands where: cmake/StyleSpheresInstall.cmake).
+include(StyleSpheresInstall)
