@@ -49,11 +49,14 @@ double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-// STYLE: an atlas JSON, or a plain image with --disc, or a plain image whose disc the calibrator
-// finds (inscribed in the image when this build has no calibrator).
+// STYLE: an atlas JSON, a bundled style's name (ss/core/data_paths.hpp), or a plain image with
+// --disc, or a plain image whose disc the calibrator finds (inscribed in the image when this build
+// has no calibrator).
 ss::StyleAtlas load_style(const AnalogyRenderArgs& a, std::string& how) {
-  const std::string& style = a.style;
-  if (a.style_is_atlas) {
+  const std::optional<fs::path> bundled = ss::find_bundled_style(a.style);
+  if (bundled && a.has_disc) throw UsageError("--disc is for plain-image styles; '" + a.style + "' is a bundled atlas");
+  const std::string style = bundled ? bundled->string() : a.style;
+  if (a.style_is_atlas || bundled) {
     how = "atlas";
     ss::AtlasLoadOptions lo;
     lo.allow_image_outside_folder = a.allow_atlas_outside;

@@ -4,6 +4,7 @@
 #include "ss/core/atlas.hpp"
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
+#include "ss/core/data_paths.hpp"
 #include "ss/core/file_io.hpp"
 #include "ss/core/gbuffer.hpp"
 #include "ss/core/image.hpp"
