@@ -38,5 +38,7 @@ foreach(dir
   endif()
 endforeach()
 
-# cmake --install (what lands where: cmake/StyleSpheresInstall.cmake).
+# cmake --install (what lands where: cmake/StyleSpheresInstall.cmake) and the Debian packages
+# (cpack -G DEB: cmake/StyleSpheresPackage.cmake).
 include(StyleSpheresInstall)
+include(StyleSpheresPackage)
