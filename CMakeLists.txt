@@ -37,3 +37,8 @@ foreach(dir
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# cmake --install (what lands where: cmake/StyleSpheresInstall.cmake) and the Debian packages
+# (cpack -G DEB: cmake/StyleSpheresPackage.cmake).
+include(StyleSpheresInstall)
+include(StyleSpheresPackage)

@@ -3,7 +3,9 @@
 Every fenced block of README.md (sh or python) runs verbatim, in order, in a temporary folder that
 holds a copy of data/ and a link to this build (the README's paths are build/apps/... and
 build/python); a block that exits non-zero fails the test. The quick start's block is left out:
-its two commands install, build and run every test, which CI does itself.
+its two commands install, build and run every test, which CI does itself. A cmake block is a
+consumer project's lines: it is built against the prefix `P` that the install block wrote, around
+a program that includes a public header, and the program is run.
 """
 import os
 import re
@@ -20,7 +22,7 @@ REPO = Path(__file__).resolve().parents[2]
 # The module sits in <build>/python/, so its folder's parent is the build the README's paths name.
 BUILD = Path(ss.__file__).resolve().parent.parent
 QUICK_START = ["bash scripts/demo.sh", "bash scripts/test.sh"]
-LANGUAGES = {"sh", "python"}
+LANGUAGES = {"sh", "python", "cmake"}
 BLOCK_SECONDS = 300
 
 
@@ -51,6 +53,24 @@ def python_command(text):
     return program, env
 
 
+def cmake_consumer(text, cwd):
+    """A shell script that builds the cmake block as a project against the prefix P and runs it."""
+    project = cwd / "readme_consumer"
+    project.mkdir(exist_ok=True)
+    (project / "main.cpp").write_text(
+        '#include "ss/synth/synth.hpp"\nint main() { ss::synth::Options{}.check(); return 0; }\n'
+    )
+    (project / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.25)\nproject(readme_consumer LANGUAGES CXX)\n"
+        "set(CMAKE_CXX_STANDARD 20)\nadd_executable(app main.cpp)\n" + text
+    )
+    build = project / "build"
+    return (
+        f"cmake -S {shlex.quote(str(project))} -B {shlex.quote(str(build))} -DCMAKE_PREFIX_PATH={shlex.quote(str(cwd / 'P'))}"
+        f" -DCMAKE_BUILD_TYPE=Release >/dev/null\ncmake --build {shlex.quote(str(build))} >/dev/null\n{shlex.quote(str(build / 'app'))}\n"
+    )
+
+
 def run_block(language, text, cwd):
     """Runs one block in `cwd`; returns the CompletedProcess (returncode, stdout, stderr)."""
     env = dict(os.environ)
@@ -60,8 +80,10 @@ def run_block(language, text, cwd):
         program, extra = python_command(text)
         env.update(extra)
         argv = program + ["-c", text]
+    elif language == "cmake":
+        argv = ["bash", "-e", "-o", "pipefail", "-c", cmake_consumer(text, Path(cwd))]
     else:
-        raise AssertionError(f"a {language!r} block: the test runs sh and python blocks only")
+        raise AssertionError(f"a {language!r} block: the test runs sh, python and cmake blocks only")
     return subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True, timeout=BLOCK_SECONDS)
 
 
@@ -83,6 +105,10 @@ def test_every_block_is_run_except_the_quick_start():
     skipped = [text for _, text in blocks if is_quick_start(text)]
     assert len(skipped) == 1, "the quick start's two commands should be one block of their own"
     assert "python" in languages and languages.count("sh") >= 4
+    # a cmake block builds against the prefix an earlier sh block installed
+    if "cmake" in languages:
+        first_cmake = languages.index("cmake")
+        assert any("cmake --install" in t for _, t in blocks[:first_cmake]), "install before the cmake block"
 
 
 def test_readme_blocks_run_as_written(tmp_path):
