@@ -1,7 +1,10 @@
 // G-buffer rendering speed at 800x800: a bunny-sized mesh (about 70k triangles) and a 1M-triangle
 // mesh, both closed torus knots generated here, with the context kept (the normal case) and with a
 // new context per render. The 1M-triangle case also runs open (back faces not culled), and the
-// bundled bunny, when data/meshes/bunny.obj is present. Times are wall-clock milliseconds.
+// bundled bunny, when data/meshes/bunny.obj is present. The surface-map render (the G-buffer with
+// the triangle index and barycentric coordinates per pixel) and the exact motion between two views
+// one degree apart (compute_motion alone, both surface maps rendered beforehand) run on the same
+// meshes. Times are wall-clock milliseconds.
 //   build/modules/render/render_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -10,6 +13,7 @@
 #include <map>
 
 #include "ss/mesh/generate.hpp"
+#include "ss/render/motion.hpp"
 #include "ss/render/renderer.hpp"
 
 namespace {
@@ -73,6 +77,35 @@ void render_new_context(benchmark::State& state, const ss::mesh::Mesh& m) {
   report(state, m, process_cpu_ms() - cpu0);
 }
 
+void render_with_surface(benchmark::State& state, const ss::mesh::Mesh& m) {
+  ss::render::Renderer r;
+  const ss::render::Camera cam = ss::render::frame(m.bounding_sphere(), {});
+  ss::render::SurfaceMap surface;
+  (void)r.render(m, cam, ss::kDefaultBand, surface);
+  const double cpu0 = process_cpu_ms();
+  for (auto _ : state) {
+    ss::GBuffer gb = r.render(m, cam, ss::kDefaultBand, surface);
+    benchmark::DoNotOptimize(surface.barycentric.data);
+  }
+  report(state, m, process_cpu_ms() - cpu0);
+}
+
+void motion_one_degree(benchmark::State& state, const ss::mesh::Mesh& m) {
+  ss::render::Renderer r;
+  ss::render::CameraOptions o;
+  ss::render::SurfaceMap here, there;
+  r.render(m, ss::render::frame(m.bounding_sphere(), o), 0, here);
+  o.azimuth = 1;
+  r.render(m, ss::render::frame(m.bounding_sphere(), o), 0, there);
+  ss::motion::MotionField field;
+  const double cpu0 = process_cpu_ms();
+  for (auto _ : state) {
+    ss::render::compute_motion(here, m, there, m, field);
+    benchmark::DoNotOptimize(field.motion.data);
+  }
+  report(state, m, process_cpu_ms() - cpu0);
+}
+
 void BM_Render70k(benchmark::State& s) { render_kept(s, knot(1100, 32, false)); }
 void BM_Render1M(benchmark::State& s) { render_kept(s, knot(8192, 64, false)); }
 void BM_Render1M_Open(benchmark::State& s) { render_kept(s, knot(8192, 64, true)); }
@@ -85,6 +118,10 @@ void BM_RenderBunny(benchmark::State& s) {
   }
   render_kept(s, *bunny());
 }
+void BM_RenderWithSurface70k(benchmark::State& s) { render_with_surface(s, knot(1100, 32, false)); }
+void BM_RenderWithSurface1M(benchmark::State& s) { render_with_surface(s, knot(8192, 64, false)); }
+void BM_Motion70k(benchmark::State& s) { motion_one_degree(s, knot(1100, 32, false)); }
+void BM_Motion1M(benchmark::State& s) { motion_one_degree(s, knot(8192, 64, false)); }
 void BM_ContextOnly(benchmark::State& state) {
   for (auto _ : state) {
     ss::render::Renderer r;
@@ -98,6 +135,10 @@ BENCHMARK(BM_Render1M_Open)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderBunny)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderWithContext70k)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderWithContext1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderWithSurface70k)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderWithSurface1M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Motion70k)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Motion1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ContextOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

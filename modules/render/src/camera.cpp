@@ -33,6 +33,12 @@ Eigen::Vector2d Camera::project(const Eigen::Vector3d& world) const {
   return {(width - 1) / 2.0 + focal * sx, (height - 1) / 2.0 - focal * sy};
 }
 
+Ray Camera::ray(double x, double y) const {
+  const double sx = (x - (width - 1) / 2.0) / focal, sy = ((height - 1) / 2.0 - y) / focal;
+  if (ortho) return {eye + sx * right + sy * up, -back};
+  return {eye, sx * right + sy * up - back};
+}
+
 Camera frame(const mesh::Sphere& bounds, const CameraOptions& o) {
   o.check();
   check_arg(std::isfinite(bounds.radius) && bounds.radius > 0 && bounds.center.allFinite(), "bounding sphere radius",

@@ -1,6 +1,7 @@
 #include "ss/render/renderer.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include <GL/glext.h>
 
 #include "ss/core/check.hpp"
+#include "surface_fill.hpp"
 
 namespace ss::render {
 
@@ -18,7 +20,7 @@ namespace {
 // context's implementation even if another libGL is loaded in the process.
 #define SS_GL_FUNCTIONS(X)                                                                          \
   X(glGetError) X(glGetString) X(glGetIntegerv) X(glViewport) X(glEnable) X(glDisable) X(glCullFace) X(glFrontFace) X(glDepthFunc) \
-  X(glFinish) X(glPixelStorei) X(glReadPixels) X(glReadBuffer) X(glDrawBuffers) X(glClearBufferfv)  \
+  X(glFinish) X(glPixelStorei) X(glReadPixels) X(glReadBuffer) X(glDrawBuffers) X(glClearBufferfv) X(glClearBufferiv)  \
   X(glGenFramebuffers) X(glBindFramebuffer) X(glDeleteFramebuffers) X(glCheckFramebufferStatus)      \
   X(glGenRenderbuffers) X(glBindRenderbuffer) X(glDeleteRenderbuffers) X(glRenderbufferStorage)      \
   X(glFramebufferRenderbuffer) X(glCreateShader) X(glShaderSource) X(glCompileShader)              \
@@ -48,12 +50,15 @@ void main() {
 
 // rgb: the camera-space normal (renormalised on readback); a: eye-space depth, > 0 wherever
 // something was drawn. One varying only: llvmpipe's triangle setup cost grows with each one.
+// triangle: the index of the triangle drawn (the surface map's; discarded unless asked for).
 const char* kFragmentShader = R"(#version 450 core
 in vec3 eye_normal;
 uniform vec3 depth_from_window;  // perspective: (2 f n, f + n, f - n); orthographic: (0, n, f - n)
 uniform bool ortho;
 layout(location = 0) out vec4 result;
+layout(location = 1) out int triangle;
 void main() {
+  triangle = gl_PrimitiveID;
   float zn = 2.0 * gl_FragCoord.z - 1.0;
   float depth = ortho ? depth_from_window.y + gl_FragCoord.z * depth_from_window.z
                       : depth_from_window.x / (depth_from_window.y - zn * depth_from_window.z);
@@ -70,11 +75,13 @@ struct Renderer::Impl {
   Gl gl;
   std::string description;
   GLuint program = 0, vao = 0, positions = 0, normals = 0, indices = 0;
-  GLuint fbo = 0, colour = 0, depth = 0;
+  GLuint fbo = 0, colour = 0, depth = 0, triangles = 0;
   GLint view_loc = -1, projection_loc = -1, depth_loc = -1, ortho_loc = -1;
   int fb_width = 0, fb_height = 0;
+  bool triangles_attached = false;  // the triangle-index buffer has storage at the framebuffer's size
   std::size_t buffer_bytes[3] = {};  // sizes of the positions, normals and indices buffers
   std::vector<float> pixels;
+  std::vector<int> triangle_pixels;
   GBuffer pool;  // the last result's buffers, reused once the caller has let go of them
 
   Impl() {
@@ -109,6 +116,7 @@ struct Renderer::Impl {
       gl.glGenFramebuffers(1, &fbo);
       gl.glGenRenderbuffers(1, &colour);
       gl.glGenRenderbuffers(1, &depth);
+      gl.glGenRenderbuffers(1, &triangles);
       check_gl("context setup");
     } catch (...) {
       OSMesaDestroyContext(ctx);
@@ -122,6 +130,7 @@ struct Renderer::Impl {
       gl.glDeleteFramebuffers(1, &fbo);
       gl.glDeleteRenderbuffers(1, &colour);
       gl.glDeleteRenderbuffers(1, &depth);
+      gl.glDeleteRenderbuffers(1, &triangles);
       gl.glDeleteBuffers(1, &positions);
       gl.glDeleteBuffers(1, &normals);
       gl.glDeleteBuffers(1, &indices);
@@ -176,9 +185,34 @@ struct Renderer::Impl {
     ortho_loc = gl.glGetUniformLocation(program, "ortho");
   }
 
-  void ensure_framebuffer(int w, int h) {
+  void ensure_framebuffer(int w, int h, bool with_triangles) {
     gl.glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    if (w == fb_width && h == fb_height) return;
+    if (w != fb_width || h != fb_height) allocate_framebuffer(w, h);
+    if (with_triangles && !triangles_attached) {
+      gl.glBindRenderbuffer(GL_RENDERBUFFER, triangles);
+      gl.glRenderbufferStorage(GL_RENDERBUFFER, GL_R32I, w, h);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, triangles);
+      triangles_attached = true;
+      check_complete(w, h);
+    }
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    gl.glDrawBuffers(with_triangles ? 2 : 1, buffers);
+  }
+
+  void check_complete(int w, int h) {
+    const GLenum status = gl.glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      fb_width = fb_height = 0;
+      throw std::runtime_error("OpenGL: float framebuffer of " + std::to_string(w) + "x" + std::to_string(h) +
+                               " is incomplete (status " + std::to_string(status) + ")");
+    }
+  }
+
+  void allocate_framebuffer(int w, int h) {
+    if (triangles_attached) {  // re-made at the new size when next asked for
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, 0);
+      triangles_attached = false;
+    }
     gl.glBindRenderbuffer(GL_RENDERBUFFER, colour);
     gl.glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, w, h);
     gl.glBindRenderbuffer(GL_RENDERBUFFER, depth);
@@ -187,13 +221,7 @@ struct Renderer::Impl {
     gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
     const GLenum buffers[] = {GL_COLOR_ATTACHMENT0};
     gl.glDrawBuffers(1, buffers);
-    gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
-    const GLenum status = gl.glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE) {
-      fb_width = fb_height = 0;
-      throw std::runtime_error("OpenGL: float framebuffer of " + std::to_string(w) + "x" + std::to_string(h) +
-                               " is incomplete (status " + std::to_string(status) + ")");
-    }
+    check_complete(w, h);
     fb_width = w;
     fb_height = h;
   }
@@ -209,14 +237,18 @@ struct Renderer::Impl {
     }
   }
 
-  void draw(const mesh::Mesh& mesh, const Camera& cam) {
+  void draw(const mesh::Mesh& mesh, const Camera& cam, bool with_triangles) {
     make_current();
-    ensure_framebuffer(cam.width, cam.height);
+    ensure_framebuffer(cam.width, cam.height, with_triangles);
     gl.glViewport(0, 0, cam.width, cam.height);
     const float clear_colour[4] = {0, 0, 0, 0};
     const float clear_depth = 1;
     gl.glClearBufferfv(GL_COLOR, 0, clear_colour);
     gl.glClearBufferfv(GL_DEPTH, 0, &clear_depth);
+    if (with_triangles) {
+      const GLint none[4] = {-1, -1, -1, -1};
+      gl.glClearBufferiv(GL_COLOR, 1, none);
+    }
     gl.glEnable(GL_DEPTH_TEST);
     gl.glDepthFunc(GL_LESS);
     // A closed, outward-oriented mesh seen from outside shows front faces only; skipping the back
@@ -241,7 +273,13 @@ struct Renderer::Impl {
     gl.glBindVertexArray(0);
     pixels.resize(std::size_t(cam.width) * cam.height * 4);
     gl.glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
     gl.glReadPixels(0, 0, cam.width, cam.height, GL_RGBA, GL_FLOAT, pixels.data());
+    if (with_triangles) {
+      triangle_pixels.resize(std::size_t(cam.width) * cam.height);
+      gl.glReadBuffer(GL_COLOR_ATTACHMENT1);
+      gl.glReadPixels(0, 0, cam.width, cam.height, GL_RED_INTEGER, GL_INT, triangle_pixels.data());
+    }
     check_gl("render");
   }
 };
@@ -257,19 +295,31 @@ GBuffer Renderer::render(const mesh::Mesh& mesh, const CameraOptions& options, i
   options.check();
   check_arg(band >= 0 && band <= 256, "band", band, "0 to 256 px");
   mesh.check();  // indices in range: OpenGL would read past the arrays otherwise
-  return draw_checked(mesh, frame(mesh.bounding_sphere(), options), band);
+  return draw_checked(mesh, frame(mesh.bounding_sphere(), options), band, nullptr);
 }
 
 GBuffer Renderer::render(const mesh::Mesh& mesh, const Camera& cam, int band) {
+  check_camera(cam, band);
+  mesh.check();
+  return draw_checked(mesh, cam, band, nullptr);
+}
+
+GBuffer Renderer::render(const mesh::Mesh& mesh, const Camera& cam, int band, SurfaceMap& surface) {
+  check_camera(cam, band);
+  mesh.check();
+  check_arg(mesh.triangles.size() <= std::size_t(std::numeric_limits<int>::max()), "mesh triangles",
+            mesh.triangles.size(), "at most 2^31 - 1 for a surface map");
+  return draw_checked(mesh, cam, band, &surface);
+}
+
+void Renderer::check_camera(const Camera& cam, int band) {
   check_arg(band >= 0 && band <= 256, "band", band, "0 to 256 px");
   check_arg(cam.width >= 1 && cam.width <= 8192 && cam.height >= 1 && cam.height <= 8192, "camera size",
             std::to_string(cam.width) + "x" + std::to_string(cam.height), "1 to 8192 px each way");
-  mesh.check();
-  return draw_checked(mesh, cam, band);
 }
 
-GBuffer Renderer::draw_checked(const mesh::Mesh& mesh, const Camera& cam, int band) {
-  impl_->draw(mesh, cam);
+GBuffer Renderer::draw_checked(const mesh::Mesh& mesh, const Camera& cam, int band, SurfaceMap* surface) {
+  impl_->draw(mesh, cam, surface != nullptr);
 
   const int W = cam.width, H = cam.height;
   GBuffer& gb = impl_->pool;
@@ -296,6 +346,7 @@ GBuffer Renderer::draw_checked(const mesh::Mesh& mesh, const Camera& cam, int ba
     }
   }
   compute_silhouette_band(gb, band);
+  if (surface) detail::fill_surface_map(impl_->triangle_pixels, gb.mask, mesh, cam, *surface);
   return gb;  // a copy that shares the buffers; the pool reuses them only once this copy is gone
 }
 

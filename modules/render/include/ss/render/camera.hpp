@@ -25,6 +25,11 @@ struct CameraOptions {
   void check() const;
 };
 
+// A half-line in world space: origin + t * direction, t >= 0.
+struct Ray {
+  Eigen::Vector3d origin, direction;
+};
+
 // A camera placed for one mesh: matrices for OpenGL and the maths to project points.
 struct Camera {
   int width = 0, height = 0;
@@ -41,6 +46,11 @@ struct Camera {
   Eigen::Vector3d direction_to_camera(const Eigen::Vector3d& world) const;
   // World point to pixel coordinates: x right, y down, pixel centres at integers.
   Eigen::Vector2d project(const Eigen::Vector3d& world) const;
+  // Eye-space depth (distance along the view axis, as GBuffer::depth) of a world point.
+  double depth(const Eigen::Vector3d& world) const { return (eye - world).dot(back); }
+  // The ray that project() maps to pixel (x, y): from the eye (perspective) or from the eye's plane
+  // (orthographic), with a direction scaled so that t is the depth of the point at t.
+  Ray ray(double x, double y) const;
 };
 
 // Frames `bounds` as `options` say: the sphere's image is centred and its radius is

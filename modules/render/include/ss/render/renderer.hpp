@@ -11,6 +11,7 @@
 #include "ss/core/gbuffer.hpp"
 #include "ss/mesh/mesh.hpp"
 #include "ss/render/camera.hpp"
+#include "ss/render/surface.hpp"
 
 namespace ss::render {
 
@@ -33,12 +34,18 @@ class Renderer {
   GBuffer render(const mesh::Mesh& mesh, const CameraOptions& options = {}, int band = kDefaultBand);
   // The same with a camera placed by the caller (see frame()).
   GBuffer render(const mesh::Mesh& mesh, const Camera& camera, int band = kDefaultBand);
+  // The same, and in `surface` which triangle each pixel centre shows and where on it: what the
+  // exact motion to another view or vertex set is computed from (ss/render/motion.hpp). The
+  // G-buffer is the same as without it. `surface`'s buffers are reused when no other cv::Mat shares
+  // them, so a sequence keeps one SurfaceMap per frame it holds.
+  GBuffer render(const mesh::Mesh& mesh, const Camera& camera, int band, SurfaceMap& surface);
 
   // GL_RENDERER and GL_VERSION of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits); 4.5 (Core Profile) Mesa 22.3.6".
   std::string description() const;
 
  private:
-  GBuffer draw_checked(const mesh::Mesh& mesh, const Camera& camera, int band);
+  static void check_camera(const Camera& camera, int band);
+  GBuffer draw_checked(const mesh::Mesh& mesh, const Camera& camera, int band, SurfaceMap* surface);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
