@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "ss/apps/command_line.hpp"
+#include "ss/apps/motion_steps.hpp"
 
 namespace fs = std::filesystem;
 
@@ -108,7 +109,9 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   app.add_option("--mask", a.mask, "object mask for --normals (non-zero = inside)")->needs(normals_opt);
   mesh_opt->excludes(normals_opt);
   app.add_option("--out", a.out, "output image (.png, .jpg, .bmp or .exr; written atomically)")->required();
-  app.add_option("--dump", a.dump, "folder for normals.png, mask.png, envmap.png, source.png");
+  app.add_option("--dump", a.dump,
+                 "folder for normals.png, mask.png, envmap.png, source.png (and motion_next.exr, motion_prev.exr "
+                 "with --azimuth-step or --elevation-step)");
   app.add_option("--stats", a.stats, "JSON file: parameters, seed, pixel counts, timings_ms");
   app.add_option("--background", a.background_text, "paper (the atlas's), transparent, R,G,B or #rrggbb")->capture_default_str();
   app.add_option("--preset", preset_flag,
@@ -172,6 +175,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   app.add_option("--elevation", cam.elevation, "camera elevation, degrees")->capture_default_str();
   app.add_option("--fov", cam.fov, "perspective field of view, degrees")->capture_default_str();
   app.add_flag("--ortho", cam.ortho, "orthographic camera");
+  ss::apps::add_motion_step_flags(app, a.azimuth_step, a.elevation_step);
 #endif
 #if SS_HAVE_ANALOGY
   ss::analogy::Options& ao = a.analogy;
@@ -226,6 +230,10 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
 #endif
 #if SS_HAVE_RENDER && SS_HAVE_MESH
     if (!a.mesh.empty()) a.camera.check();
+    if (a.azimuth_step != 0 || a.elevation_step != 0) {
+      if (a.mesh.empty() || a.dump.empty()) throw ss::UsageError("--azimuth-step/--elevation-step: the motion is written by --dump of a --mesh render");
+      ss::apps::check_motion_steps(a.azimuth_step, a.elevation_step, a.camera.elevation);
+    }
 #else
     if (!a.mesh.empty()) throw ss::UsageError("--mesh: this build has no renderer (modules/render); use --normals");
 #endif

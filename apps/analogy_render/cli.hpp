@@ -41,6 +41,7 @@ struct AnalogyRenderArgs {
   bool allow_atlas_outside = false;  // an atlas JSON may name an image outside its own folder
 #if SS_HAVE_RENDER && SS_HAVE_MESH
   ss::render::CameraOptions camera;  // checked
+  double azimuth_step = 0, elevation_step = 0;  // --dump's motion to the neighbouring frames; checked
 #endif
 #if SS_HAVE_ANALOGY
   ss::analogy::Options analogy;  // checked

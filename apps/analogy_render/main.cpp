@@ -27,6 +27,7 @@
 
 #if SS_HAVE_RENDER && SS_HAVE_MESH
 #include "ss/mesh/mesh.hpp"
+#include "ss/render/motion.hpp"
 #include "ss/render/renderer.hpp"
 #endif
 #if SS_HAVE_CALIB
@@ -147,6 +148,9 @@ int run(int argc, char** argv) {
   ss::GBuffer gb;
   double render_ms = 0;
 #if SS_HAVE_RENDER && SS_HAVE_MESH
+  std::optional<ss::render::NeighbourMotion> motion;  // for --dump, with --azimuth-step or --elevation-step
+#endif
+#if SS_HAVE_RENDER && SS_HAVE_MESH
   std::optional<ss::mesh::Mesh> mesh;
   if (!mesh_path.empty()) mesh = ss::mesh::load(mesh_path);
 #endif
@@ -156,7 +160,13 @@ int run(int argc, char** argv) {
 #if SS_HAVE_RENDER && SS_HAVE_MESH
   if (mesh) {
     ss::render::Renderer renderer;
-    gb = renderer.render(*mesh, cam, o.band);
+    if (a.azimuth_step == 0 && a.elevation_step == 0) {
+      gb = renderer.render(*mesh, cam, o.band);
+    } else {  // the same G-buffer, with the surface map the motion is computed from
+      ss::render::SurfaceMap surface;
+      gb = renderer.render(*mesh, ss::render::frame(mesh->bounding_sphere(), cam), o.band, surface);
+      motion = ss::render::motion_to_neighbours(renderer, surface, *mesh, cam, a.azimuth_step, a.elevation_step);
+    }
     render_ms = ms(t_load1, Clock::now());
   }
 #endif
@@ -191,6 +201,12 @@ int run(int argc, char** argv) {
     ss::write_image((d / "mask.png").string(), gb.mask);
     ss::write_image((d / "envmap.png").string(), res.initial);
     ss::write_image((d / "source.png").string(), encode_source(res.source));
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+    if (motion) {
+      ss::motion::write_motion((d / "motion_next.exr").string(), motion->next);
+      ss::motion::write_motion((d / "motion_prev.exr").string(), motion->previous);
+    }
+#endif
   }
   const auto t_end = Clock::now();
 

@@ -1,11 +1,13 @@
 #include "cli.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
 
 #include <CLI/CLI.hpp>
 
 #include "ss/apps/command_line.hpp"
+#include "ss/apps/motion_steps.hpp"
 
 #include "ss/core/gbuffer.hpp"
 
@@ -24,6 +26,9 @@ ss::ParsedArgs<RenderGbufferArgs> parse_render_gbuffer_args(int argc, const char
   app.add_option("--mask", a.mask, "mask PNG (255 inside)");
   app.add_option("--depth", a.depth, "eye-space depth EXR (float, +inf outside)");
   app.add_option("--report", a.report, "JSON with the mesh report and the camera");
+  app.add_option("--motion-next", a.motion_next, "EXR: motion to the next frame (R, G = dx, dy px; B = 1 disoccluded)");
+  app.add_option("--motion-prev", a.motion_prev, "EXR: motion to the previous frame, the same way");
+  ss::apps::add_motion_step_flags(app, a.azimuth_step, a.elevation_step);
   app.add_option("--band", a.band, "silhouette band, px")->capture_default_str();
   app.add_option("--width", cam.width, "image width, px")->capture_default_str();
   app.add_option("--height", cam.height, "image height, px")->capture_default_str();
@@ -45,10 +50,27 @@ ss::ParsedArgs<RenderGbufferArgs> parse_render_gbuffer_args(int argc, const char
     lo.check();
     cam.check();
     ss::check_arg(a.band >= 0 && a.band <= 256, "band", a.band, "0 to 256 px");
+    ss::apps::check_motion_steps(a.azimuth_step, a.elevation_step, cam.elevation);
+    const bool motion = !a.motion_next.empty() || !a.motion_prev.empty();
+    const bool steps = a.azimuth_step != 0 || a.elevation_step != 0;
+    if (motion && !steps) {
+      throw ss::UsageError("--motion-next/--motion-prev: give --azimuth-step or --elevation-step (the neighbouring frames)");
+    }
+    if (!motion && steps) {
+      throw ss::UsageError("--azimuth-step/--elevation-step: give --motion-next or --motion-prev (they only place the motion's frames)");
+    }
+    for (const auto& [flag, path] : {std::pair<const char*, const std::string*>{"--motion-next", &a.motion_next},
+                                     {"--motion-prev", &a.motion_prev}}) {
+      const std::string ext = std::filesystem::path(*path).extension().string();
+      if (!path->empty() && ext != ".exr" && ext != ".EXR") {
+        throw ss::UsageError(std::string(flag) + " '" + *path + "': expected a .exr file");
+      }
+    }
     // Two outputs naming one file would overwrite each other; the input is never an output.
     std::set<std::string> seen{a.mesh};
     for (const auto& [flag, path] : {std::pair<const char*, const std::string*>{"--out", &a.out}, {"--mask", &a.mask},
-                                     {"--depth", &a.depth}, {"--report", &a.report}}) {
+                                     {"--depth", &a.depth}, {"--report", &a.report},
+                                     {"--motion-next", &a.motion_next}, {"--motion-prev", &a.motion_prev}}) {
       if (path->empty()) continue;
       if (!seen.insert(*path).second) throw ss::UsageError(std::string(flag) + " '" + *path + "': names a file already named by another flag");
     }

@@ -12,6 +12,8 @@ namespace ss::apps {
 
 struct RenderGbufferArgs {
   std::string mesh, out, mask, depth, report;
+  std::string motion_next, motion_prev;  // EXR: motion to the neighbouring frames (--azimuth-step)
+  double azimuth_step = 0, elevation_step = 0;  // degrees a frame to the neighbouring frames; checked
   int band = 0;                      // checked, 0..256
   ss::mesh::LoadOptions load;        // checked
   ss::render::CameraOptions camera;  // checked

@@ -15,6 +15,10 @@
 
 #include "ss/core/core.hpp"
 #include "ss/synth/synth.hpp"
+#if SS_APP_HAS_MESH
+#include "ss/mesh/mesh.hpp"
+#include "ss/render/motion.hpp"
+#endif
 #include "ss_testing/temp_dir.hpp"
 
 namespace {
@@ -287,6 +291,40 @@ TEST(AnalogyRender, RendersAMesh) {
   ASSERT_EQ(run(dir, "--style " + in.atlas + " --normals " + dir.file("d/normals.png") + " --mask " +
                          dir.file("d/mask.png") + " --out " + dir.file("n.png")).code, 0);
   EXPECT_LT(cv::norm(out, ss::load_rgb8(dir.file("n.png")), cv::NORM_L1) / (96.0 * 64 * 3), 8.0);
+}
+
+TEST(AnalogyRender, DumpWritesTheMotionToTheNeighbouringFrames) {
+  TempDir dir;
+  const Inputs in = make_inputs(dir);
+  const std::string obj = dir.write("ball.obj", icosphere_obj());
+  const std::string common = "--style " + in.atlas + " --mesh " + obj + " --width 96 --height 64 --azimuth 10 --elevation 5 ";
+  const Outcome r = run(dir, common + "--out " + dir.file("m.png") + " --dump " + dir.file("d") +
+                                 " --azimuth-step 3 --elevation-step -1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const ss::mesh::Mesh mesh = ss::mesh::load(obj);
+  ss::render::CameraOptions cam;
+  cam.width = 96;
+  cam.height = 64;
+  cam.azimuth = 10;
+  cam.elevation = 5;
+  ss::render::Renderer renderer;
+  ss::render::SurfaceMap surface;
+  renderer.render(mesh, ss::render::frame(mesh.bounding_sphere(), cam), ss::kDefaultBand, surface);
+  const auto lib = ss::render::motion_to_neighbours(renderer, surface, mesh, cam, 3, -1);
+  for (const auto& [name, field] : {std::pair<const char*, const ss::motion::MotionField*>{"d/motion_next.exr", &lib.next},
+                                    {"d/motion_prev.exr", &lib.previous}}) {
+    const ss::motion::MotionField file = ss::motion::read_motion(dir.file(name));
+    EXPECT_EQ(cv::norm(file.motion, field->motion, cv::NORM_INF), 0) << name;
+    EXPECT_EQ(cv::norm(file.disocclusion, field->disocclusion, cv::NORM_INF), 0) << name;
+  }
+  EXPECT_GT(cv::countNonZero(lib.next.disocclusion), 0);
+  // The stylised picture is the one rendered without the motion.
+  ASSERT_EQ(run(dir, common + "--out " + dir.file("plain.png")).code, 0);
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("m.png")), ss::load_rgb8(dir.file("plain.png")), cv::NORM_INF), 0);
+  // The steps only move the dump's neighbouring frames: refused without --dump, and past the pole.
+  EXPECT_EQ(run(dir, common + "--out " + dir.file("x.png") + " --azimuth-step 3").code, 2);
+  EXPECT_EQ(run(dir, common + "--out " + dir.file("x.png") + " --dump " + dir.file("e") + " --elevation-step 86").code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
 }
 #endif
 

@@ -7,6 +7,8 @@
 
 #include "ss/core/gbuffer.hpp"
 #include "ss/mesh/mesh.hpp"
+#include "ss/motion/motion.hpp"
+#include "ss/render/motion.hpp"
 #include "ss/render/renderer.hpp"
 #include "ss_testing/temp_dir.hpp"
 
@@ -72,6 +74,45 @@ TEST(RenderE2E, ToolFilesReadBackAsTheLibrarysGBuffer) {
   EXPECT_EQ(cv::norm(load_gbuffer(dir.file("n.png")).mask, lib.mask, cv::NORM_INF), 0);
   EXPECT_TRUE(std::filesystem::exists(dir.file("d.exr")));
   EXPECT_TRUE(std::filesystem::exists(dir.file("r.json")));
+}
+
+TEST(RenderE2E, ToolWritesTheLibrarysMotion) {
+  testing::TempDir dir;
+  const std::string mesh = kData + "bunny.obj";
+  ASSERT_EQ(run("--mesh " + mesh + " --width 200 --height 160 --ortho --azimuth 30 --azimuth-step 4 --out " + dir.file("n.png") +
+                " --motion-next " + dir.file("next.exr") + " --motion-prev " + dir.file("prev.exr")),
+            0);
+  const mesh::Mesh m = mesh::load(mesh);
+  render::CameraOptions o;
+  o.width = 200;
+  o.height = 160;
+  o.ortho = true;
+  o.azimuth = 30;
+  render::Renderer r;
+  render::SurfaceMap surface;
+  const GBuffer gb = r.render(m, render::frame(m.bounding_sphere(), o), kDefaultBand, surface);
+  EXPECT_EQ(cv::norm(load_gbuffer(dir.file("n.png")).mask, gb.mask, cv::NORM_INF), 0);
+  const auto lib = render::motion_to_neighbours(r, surface, m, o, 4, 0);
+  for (const auto& [name, field] : {std::pair<const char*, const motion::MotionField*>{"next.exr", &lib.next},
+                                    {"prev.exr", &lib.previous}}) {
+    const motion::MotionField file = motion::read_motion(dir.file(name));
+    EXPECT_EQ(cv::norm(file.motion, field->motion, cv::NORM_INF), 0) << name;
+    EXPECT_EQ(cv::norm(file.disocclusion, field->disocclusion, cv::NORM_INF), 0) << name;
+  }
+  // A turntable step moves the bunny's front one way and its back the other: both directions show.
+  double lo, hi;
+  cv::minMaxLoc(lib.next.motion.reshape(1, 0), &lo, &hi);
+  EXPECT_LT(lo, -1);
+  EXPECT_GT(hi, 1);
+  // Motion outputs need a step, steps need an output, outputs are EXR, neighbours stay off the poles.
+  const std::string base = "--mesh " + mesh + " --out " + dir.file("x.png");
+  EXPECT_EQ(run(base + " --motion-next " + dir.file("x.exr")), 2);
+  EXPECT_EQ(run(base + " --azimuth-step 2"), 2);
+  EXPECT_EQ(run(base + " --azimuth-step 2 --motion-next " + dir.file("x.png.png")), 2);
+  EXPECT_EQ(run(base + " --elevation 80 --elevation-step 11 --motion-prev " + dir.file("x.exr")), 2);
+  EXPECT_EQ(run(base + " --azimuth-step 2 --motion-next " + dir.file("x.png")), 2);  // names --out's file
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.exr")));
 }
 
 TEST(RenderE2E, ToolExitCodesTellBadFlagsFromBadFiles) {
