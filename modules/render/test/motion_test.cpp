@@ -136,7 +136,7 @@ TEST(Motion, CubeOnATurntableMatchesTheClosedForm) {
     for (const double step : {1.0, 15.0}) {
       SCOPED_TRACE(std::string(ortho ? "ortho" : "perspective") + ", step " + std::to_string(step));
       const Agreement g = compare(cube, view(30, 20, ortho), view(30 + step, 20, ortho), on_box, first_hit);
-      std::printf("[ cube %s step %.0f ] worst motion error %.5f px over %d pixels; %d + %d disagree on visibility\n",
+      std::printf("[ cube %s step %.0f ] worst motion error %.2g px over %d pixels; %d + %d disagree on visibility\n",
                   ortho ? "ortho" : "persp", step, g.worst, g.matched, g.hidden_missed, g.visible_dropped);
       EXPECT_GT(g.matched, 20000);
       EXPECT_LT(g.worst, 0.05);
@@ -180,7 +180,7 @@ TEST(Motion, AMeshSequenceMovesWithItsVertices) {
         ++matched;
       }
     }
-    std::printf("[ sequence %s ] worst motion error %.5f px over %d pixels, %d disoccluded\n", ortho ? "ortho" : "persp",
+    std::printf("[ sequence %s ] worst motion error %.2g px over %d pixels, %d disoccluded\n", ortho ? "ortho" : "persp",
                 worst, matched, dropped);
     EXPECT_LT(worst, 0.01);
     EXPECT_GT(matched, 15000);
