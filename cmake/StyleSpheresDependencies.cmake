@@ -15,6 +15,8 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa>=8)
 # OpenMesh's config (Debian's libopenmesh-dev, version 9) has no version file: targets
 # OpenMeshCore and OpenMeshTools.
 find_package(OpenMesh REQUIRED CONFIG)
+# assimp (Debian's libassimp-dev, 5.2) reads glTF 2.0, FBX and COLLADA beside OpenMesh's formats.
+find_package(assimp 5.2 REQUIRED CONFIG)
 
 if(SS_BUILD_TESTS)
   find_package(GTest 1.12 REQUIRED)

@@ -7,7 +7,7 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
   # the named components and their CMake/pkg-config files
-  libopencv-dev libflann-dev liblz4-dev libopenmesh-dev libceres-dev libosmesa6-dev mesa-common-dev
+  libopencv-dev libflann-dev liblz4-dev libopenmesh-dev libassimp-dev libceres-dev libosmesa6-dev mesa-common-dev
   libeigen3-dev libcli11-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -1,11 +1,11 @@
 ss_add_module(NAME mesh
-  SOURCES src/build.cpp src/generate.cpp src/load.cpp src/save.cpp
+  SOURCES src/assimp_read.cpp src/build.cpp src/generate.cpp src/gltf_check.cpp src/load.cpp src/save.cpp
   DEPS ss::core Eigen3::Eigen
-  PRIVATE_DEPS OpenMeshCore)
+  PRIVATE_DEPS OpenMeshCore assimp::assimp nlohmann_json::nlohmann_json)
 
 ss_add_test(mesh
-  SOURCES test/build_test.cpp test/generate_test.cpp test/load_test.cpp
-  DEPS ss::mesh OpenMeshCore)
+  SOURCES test/build_test.cpp test/generate_test.cpp test/load_test.cpp test/scene_formats_test.cpp
+  DEPS ss::mesh OpenMeshCore assimp::assimp nlohmann_json::nlohmann_json)
 
 # Writes the meshes our own code generates (data/scripts/make_meshes.sh runs it).
 add_executable(mesh_generate tools/mesh_generate.cpp)

@@ -168,6 +168,15 @@ void LoadOptions::check() const {
             crease_angle_deg, "degrees in (0, 180]; 180 keeps every edge smooth");
   check_arg(normals == NormalMode::Angle || normals == NormalMode::Area || normals == NormalMode::Face, "normals",
             int(normals), "angle, area or face");
+  check_arg(up_axis == UpAxis::Y || up_axis == UpAxis::Z, "up_axis", int(up_axis), "y or z");
+}
+
+std::string_view to_string(UpAxis a) { return a == UpAxis::Z ? "z" : "y"; }
+
+UpAxis parse_up_axis(std::string_view s, std::string_view field) {
+  if (s == "y") return UpAxis::Y;
+  if (s == "z") return UpAxis::Z;
+  fail_arg(field, to_display(s), "y or z");
 }
 
 std::string MeshReport::summary() const {
@@ -464,6 +473,10 @@ Mesh build(const PolygonSoup& soup, const LoadOptions& options, const std::strin
     m.triangles.resize(T);
     for (std::size_t t = 0; t < T; ++t)
       for (int k = 0; k < 3; ++k) m.triangles[t][k] = group[3 * t + k];
+  }
+  if (options.up_axis == UpAxis::Z) {  // a proper rotation: orientation, volume and normals keep their meaning
+    for (auto* v : {&m.positions, &m.normals})
+      for (Eigen::Vector3f& p : *v) p = Eigen::Vector3f(p.x(), p.z(), -p.y());
   }
   rep.render_vertices = m.positions.size();
   m.report = rep;

@@ -26,6 +26,7 @@
 #include "ss/core/check.hpp"
 #include "ss/core/file_io.hpp"
 #include "ss/mesh/mesh.hpp"
+#include "formats.hpp"
 #include "openmesh_log.hpp"
 
 namespace ss::mesh {
@@ -277,7 +278,7 @@ TextCounts scan_text(const std::vector<unsigned char>& bytes, const std::string&
 }  // namespace
 
 const std::vector<std::string>& supported_extensions() {
-  static const std::vector<std::string> exts = {"obj", "off", "ply", "stl", "om"};
+  static const std::vector<std::string> exts = {"obj", "off", "ply", "stl", "om", "gltf", "glb", "fbx", "dae"};
   return exts;
 }
 
@@ -285,12 +286,16 @@ PolygonSoup read_soup(const std::string& path) {
   const std::string ext = lower_extension(path);
   const auto& exts = supported_extensions();
   if (std::find(exts.begin(), exts.end(), ext) == exts.end()) {
-    fail_input("mesh", path,
-               ext.empty() ? "has no extension; expected .obj, .off, .ply, .stl or .om"
-                           : "unknown format '." + ext + "'; expected .obj, .off, .ply, .stl or .om");
+    std::string expected = "expected ";
+    for (std::size_t i = 0; i < exts.size(); ++i) expected += (i ? i + 1 == exts.size() ? " or ." : ", ." : ".") + exts[i];
+    fail_input("mesh", path, (ext.empty() ? "has no extension; " : "unknown format '." + ext + "'; ") + expected);
   }
   if (std::filesystem::is_directory(path)) fail_input("mesh", path, "is a directory, not a file");
-  const std::vector<unsigned char> bytes = read_file(path, "mesh");  // missing, unreadable, empty
+  const std::vector<unsigned char> bytes = read_file(path, "mesh");  // missing, unreadable, empty, over 1 GiB
+  if (detail::read_by_assimp(ext)) {
+    if (ext == "gltf" || ext == "glb") detail::check_gltf(bytes, ext, path);
+    return detail::read_with_assimp(path, ext);
+  }
   check_declared_counts(bytes, ext, path);
   const TextCounts counts = scan_text(bytes, ext, path);
   check_count(counts.vertex_lines, kMaxMeshVertices, "vertices", path);

@@ -1,5 +1,6 @@
 // A triangle mesh ready to render: positions, unit vertex normals and triangles, plus a report of
-// what loading found. Files are parsed by OpenMesh (OBJ, OFF, PLY, STL, OM); the checks,
+// what loading found. Files are parsed by OpenMesh (OBJ, OFF, PLY, STL, OM) or assimp (glTF 2.0,
+// GLB, FBX, COLLADA); the checks,
 // triangulation, welding, edge statistics and normals are ours (see modules/mesh/README.md).
 #pragma once
 
@@ -24,12 +25,22 @@ std::string_view to_string(NormalMode m);
 // "angle", "area" or "face"; throws std::invalid_argument naming `field` otherwise.
 NormalMode parse_normal_mode(std::string_view s, std::string_view field = "normals");
 
+// Which of the file's axes points up. Our world is y-up (the camera's elevation is about y), as
+// OBJ, PLY and glTF files usually are; CAD, STL and Blender exports are often z-up.
+enum class UpAxis { Y, Z };
+
+std::string_view to_string(UpAxis a);
+// "y" or "z"; throws std::invalid_argument naming `field` otherwise.
+UpAxis parse_up_axis(std::string_view s, std::string_view field = "up_axis");
+
 struct LoadOptions {
   bool weld = false;              // merge vertices closer than weld_tolerance (a file's split seams)
   double weld_tolerance = 1e-6;   // fraction of the bounding-box diagonal, in [0, 0.01]
   NormalMode normals = NormalMode::Angle;
   double crease_angle_deg = 180;  // faces meeting at more than this many degrees get separate
                                   // normals along their edge; in (0, 180], 180 = smooth everywhere
+  UpAxis up_axis = UpAxis::Y;     // z: the mesh is turned so that the file's +z points up (+y) and its
+                                  // -y towards the default camera (+z); nothing else changes
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
@@ -97,15 +108,19 @@ struct PolygonSoup {
 inline constexpr std::size_t kMaxMeshVertices = 20'000'000;
 inline constexpr std::size_t kMaxMeshFaces = 20'000'000;
 
-// Extensions load() reads: obj, off, ply, stl, om (any case).
+// Extensions load() reads (any case): obj, off, ply, stl, om through OpenMesh; gltf, glb, fbx, dae
+// through assimp.
 const std::vector<std::string>& supported_extensions();
 
-// Reads a mesh through OpenMesh and builds it. Throws ss::InputError naming the file for a missing,
-// unreadable or empty file, an unknown format, a file OpenMesh cannot parse, non-finite
-// coordinates, out-of-range indices and a mesh with no faces left.
+// Reads a mesh through OpenMesh or assimp and builds it. Throws ss::InputError naming the file for a
+// missing, unreadable or empty file, an unknown format, a file the parser cannot read, a glTF whose
+// declared counts or byte ranges do not fit it, a scene over the limits, non-finite coordinates,
+// out-of-range indices and a mesh with no faces left. A scene's meshes are flattened into one,
+// each node's transforms applied.
 Mesh load(const std::string& path, const LoadOptions& options = {});
 
-// Reads the raw vertices and polygons through OpenMesh (no checks beyond the file's).
+// Reads the raw vertices and polygons (no checks beyond the file's, the size limits and, for glTF,
+// the declared byte ranges).
 PolygonSoup read_soup(const std::string& path);
 
 // Checks, triangulates (fan), welds, drops degenerate triangles, counts edges and computes normals.
