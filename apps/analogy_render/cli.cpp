@@ -104,7 +104,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   app.add_option("--disc", disc, "cx,cy,r: the sphere's disc in the style image (pixel centres at integers)");
   app.add_flag("--allow-atlas-outside", a.allow_atlas_outside,
                "let the atlas JSON name an image outside its own folder (refused otherwise)");
-  auto* mesh_opt = app.add_option("--mesh", a.mesh, "mesh to render (obj, off, ply, stl, om)");
+  auto* mesh_opt = app.add_option("--mesh", a.mesh, "mesh to render (obj, off, ply, stl, om, gltf, glb, fbx, dae)");
   auto* normals_opt = app.add_option("--normals", a.normals, "normal map (PNG n*0.5+0.5, or EXR)");
   app.add_option("--mask", a.mask, "object mask for --normals (non-zero = inside)")->needs(normals_opt);
   mesh_opt->excludes(normals_opt);

@@ -21,7 +21,7 @@ ss::ParsedArgs<RenderGbufferArgs> parse_render_gbuffer_args(int argc, const char
   std::string normals_mode = "angle";
   ss::mesh::LoadOptions& lo = a.load;
   ss::render::CameraOptions& cam = a.camera;
-  app.add_option("--mesh", a.mesh, "mesh file: .obj .off .ply .stl .om")->required();
+  app.add_option("--mesh", a.mesh, "mesh file: .obj .off .ply .stl .om .gltf .glb .fbx .dae")->required();
   app.add_option("--out", a.out, "normal map PNG (16-bit, n * 0.5 + 0.5)")->required();
   app.add_option("--mask", a.mask, "mask PNG (255 inside)");
   app.add_option("--depth", a.depth, "eye-space depth EXR (float, +inf outside)");

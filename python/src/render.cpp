@@ -16,15 +16,17 @@ void bind_render(py::module_& m) {
   using ss::render::CameraOptions;
   auto cam = py::class_<CameraOptions>(m, "Camera",
                                        "ss::render::CameraOptions: image size, azimuth/elevation in degrees, fov, "
-                                       "ortho, fill (the bounding sphere's share of half the smaller side).");
+                                       "ortho, fill (the bounding sphere's share of half the smaller side), roll "
+                                       "(degrees the picture turns counter-clockwise).");
   cam.def_readwrite("width", &CameraOptions::width)
       .def_readwrite("height", &CameraOptions::height)
       .def_readwrite("azimuth", &CameraOptions::azimuth)
       .def_readwrite("elevation", &CameraOptions::elevation)
       .def_readwrite("fov", &CameraOptions::fov)
       .def_readwrite("ortho", &CameraOptions::ortho)
-      .def_readwrite("fill", &CameraOptions::fill);
-  def_options(cam, "Camera", {"width", "height", "azimuth", "elevation", "fov", "ortho", "fill"});
+      .def_readwrite("fill", &CameraOptions::fill)
+      .def_readwrite("roll", &CameraOptions::roll);
+  def_options(cam, "Camera", {"width", "height", "azimuth", "elevation", "fov", "ortho", "fill", "roll"});
 
   m.def(
       "render",
@@ -37,7 +39,7 @@ void bind_render(py::module_& m) {
         return renderer.render(mesh, c, band);
       },
       py::arg("mesh_path"), py::arg("camera") = py::none(), py::arg("band") = kDefaultBand,
-      "Loads a mesh file (obj, off, ply, stl, om) and renders its GBuffer (normals, mask, depth, band) "
+      "Loads a mesh file (obj, off, ply, stl, om, gltf, glb, fbx, dae) and renders its GBuffer (normals, mask, depth, band) "
       "with OSMesa, as render_gbuffer does.");
 }
 

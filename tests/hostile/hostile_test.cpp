@@ -33,6 +33,7 @@
 
 #include "ss/core/core.hpp"
 #include "ss/core/exit_codes.hpp"
+#include "ss_testing/gltf_writer.hpp"
 #include "ss_testing/temp_dir.hpp"
 
 namespace {
@@ -351,7 +352,8 @@ TEST_F(Hostile, BadNormalMaps) {
 
 #ifdef SS_APP_HAS_MESH
 // Empty meshes, no faces, lying face counts, OBJ indices out of range or negative, non-finite
-// coordinates, a million degenerate faces, an unknown format.
+// coordinates, a million degenerate faces, an unknown format; and the hostile glTF, FBX and COLLADA
+// files of ss_testing/gltf_writer.hpp.
 std::vector<FileCase> bad_meshes() {
   std::string stl(80, ' ');
   const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
@@ -364,7 +366,7 @@ std::vector<FileCase> bad_meshes() {
   std::string degenerate = "v 0 0 0\nv 1 0 0\nv 2 0 0\n";
   degenerate.reserve(degenerate.size() + 12'000'000);
   for (int i = 0; i < 1'000'000; ++i) degenerate += "f 1 2 3\n";  // collinear: zero area
-  return {
+  std::vector<FileCase> cases = {
       {"empty.obj", ""},
       {"empty.stl", ""},
       {"no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
@@ -386,6 +388,8 @@ std::vector<FileCase> bad_meshes() {
       {"million_degenerate.obj", degenerate},
       {"unknown.xyz", "1 2 3\n"},
   };
+  for (const auto& [name, bytes] : ss::testing::hostile_gltf_files()) cases.push_back({name, bytes});
+  return cases;
 }
 
 TEST_F(Hostile, BadMeshes) {

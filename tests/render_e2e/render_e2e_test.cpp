@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include "ss/core/gbuffer.hpp"
@@ -10,6 +11,9 @@
 #include "ss/motion/motion.hpp"
 #include "ss/render/motion.hpp"
 #include "ss/render/renderer.hpp"
+#include "ss/core/image_io.hpp"
+#include "ss/mesh/generate.hpp"
+#include "ss_testing/gltf_writer.hpp"
 #include "ss_testing/temp_dir.hpp"
 
 namespace ss {
@@ -113,6 +117,54 @@ TEST(RenderE2E, ToolWritesTheLibrarysMotion) {
   EXPECT_EQ(run(base + " --azimuth-step 2 --motion-next " + dir.file("x.png")), 2);  // names --out's file
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.exr")));
+}
+
+TEST(RenderE2E, TheSameMeshAsObjGlbAndGltfRendersTheSameMask) {
+  // A torus knot made here, written as OBJ (every float to round-trip), GLB and .gltf with a .bin,
+  // through render_gbuffer.
+  testing::TempDir dir;
+  mesh::TorusKnotOptions o;
+  o.segments = 200;
+  o.sides = 16;
+  const mesh::Mesh knot = mesh::build(mesh::torus_knot(o));
+  testing::GltfMesh g;
+  std::ostringstream obj;
+  obj.precision(9);
+  for (const auto& p : knot.positions) {
+    g.positions.push_back({p.x(), p.y(), p.z()});
+    obj << "v " << p.x() << " " << p.y() << " " << p.z() << "\n";
+  }
+  for (const auto& t : knot.triangles) {
+    g.indices.insert(g.indices.end(), t.begin(), t.end());
+    obj << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+  }
+  testing::GltfScene scene;
+  scene.meshes = {g};
+  scene.nodes.resize(1);
+  scene.nodes[0].mesh = 0;
+  scene.roots = {0};
+  dir.write("knot.obj", obj.str());
+  dir.write("knot.glb", testing::glb_bytes(scene));
+  testing::GltfFiles files = testing::gltf_files(scene);
+  dir.write("knot.gltf", testing::gltf_text(files, "knot.bin"));
+  dir.write("knot.bin", files.bin);
+  const std::string camera = " --width 240 --height 200 --azimuth 35 --elevation 20";
+  cv::Mat obj_mask, obj_normals;
+  for (const std::string name : {"knot.obj", "knot.glb", "knot.gltf"}) {
+    SCOPED_TRACE(name);
+    ASSERT_EQ(run("--mesh " + dir.file(name) + camera + " --out " + dir.file(name + ".n.png") + " --mask " +
+                  dir.file(name + ".m.png")),
+              0);
+    const cv::Mat mask = load_gray8(dir.file(name + ".m.png")), normals = load_rgb8(dir.file(name + ".n.png"));
+    EXPECT_GT(cv::countNonZero(mask), 5000);
+    if (obj_mask.empty()) {
+      obj_mask = mask;
+      obj_normals = normals;
+      continue;
+    }
+    EXPECT_EQ(cv::norm(mask, obj_mask, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(normals, obj_normals, cv::NORM_INF), 0);
+  }
 }
 
 TEST(RenderE2E, ToolExitCodesTellBadFlagsFromBadFiles) {

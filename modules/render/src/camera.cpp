@@ -16,6 +16,7 @@ void CameraOptions::check() const {
   check_arg(std::isfinite(elevation) && elevation >= -90 && elevation <= 90, "elevation", elevation, "degrees from -90 to 90");
   check_arg(std::isfinite(fov) && fov >= 1 && fov <= 150, "fov", fov, "degrees from 1 to 150");
   check_arg(std::isfinite(fill) && fill > 0 && fill <= 1, "fill", fill, "a fraction in (0, 1]");
+  check_arg(std::isfinite(roll), "roll", roll, "a finite angle in degrees");
 }
 
 Eigen::Vector3d Camera::to_camera(const Eigen::Vector3d& w) const {
@@ -53,6 +54,12 @@ Camera frame(const mesh::Sphere& bounds, const CameraOptions& o) {
   cam.back = Eigen::Vector3d(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el));
   cam.right = Eigen::Vector3d(std::cos(az), 0, -std::sin(az));
   cam.up = cam.back.cross(cam.right);
+  if (o.roll != 0) {  // turn the image axes clockwise, so that the picture turns counter-clockwise
+    const double r = o.roll * M_PI / 180;
+    const Eigen::Vector3d right = cam.right, up = cam.up;
+    cam.right = std::cos(r) * right - std::sin(r) * up;
+    cam.up = std::sin(r) * right + std::cos(r) * up;
+  }
 
   const double half = std::min(o.width, o.height) / 2.0;  // px
   double dist;

@@ -61,6 +61,7 @@ TEST(Camera, MatricesAgreeWithProject) {
     o.azimuth = 123;
     o.elevation = -33;
     o.ortho = ortho;
+    o.roll = ortho ? 0 : 25;
     const Camera c = frame(s, o);
     for (const Eigen::Vector3d& w : {Eigen::Vector3d(0.5, -1, 2), Eigen::Vector3d(1.2, -0.3, 2.4), Eigen::Vector3d(-0.4, -1.9, 1.1)}) {
       const Eigen::Vector4d clip = c.projection.cast<double>() * c.view.cast<double>() * w.homogeneous();
@@ -73,6 +74,23 @@ TEST(Camera, MatricesAgreeWithProject) {
       EXPECT_LT(ndc.z(), 1);
     }
   }
+}
+
+TEST(Camera, RollTurnsThePictureCounterClockwise) {
+  mesh::Sphere s;
+  s.radius = 1;
+  CameraOptions o;
+  o.width = o.height = 101;
+  o.ortho = true;
+  const Eigen::Vector2d plain = frame(s, o).project({1, 0, 0});  // right of the centre
+  o.roll = 90;
+  const Camera c = frame(s, o);
+  const Eigen::Vector2d turned = c.project({1, 0, 0});  // above it
+  EXPECT_NEAR(turned.x(), 50, 1e-9);
+  EXPECT_NEAR(turned.y(), 50 - (plain.x() - 50), 1e-9);
+  EXPECT_NEAR(c.right.cross(c.up).dot(c.back), 1, 1e-12);  // still a right-handed frame
+  o.roll = std::nan("");
+  EXPECT_THROW(o.check(), std::invalid_argument);
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 // World axes are the mesh file's: y up. At azimuth 0 and elevation 0 the camera looks down -z
 // from the +z side, so camera space equals world space (x right, y up, z toward the viewer).
 // Positive azimuth swings the camera counter-clockwise seen from above (towards +x: at 90 it
-// looks at the mesh's +x side); positive elevation raises it (at 90 it looks straight down).
+// looks at the mesh's +x side); positive elevation raises it (at 90 it looks straight down);
+// positive roll turns the picture counter-clockwise (at 90 the mesh's +x points up).
 #pragma once
 
 #include <Eigen/Core>
@@ -20,6 +21,8 @@ struct CameraOptions {
   double fov = 30;         // perspective field of view across the smaller image side, degrees, 1 to 150
   bool ortho = false;      // orthographic instead of perspective (fov is then unused)
   double fill = 0.9;       // bounding sphere's image radius / half the smaller image side, (0, 1]
+  double roll = 0;         // degrees the picture turns counter-clockwise about its centre (the camera
+                           // about its view axis), any finite value
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
