@@ -1,13 +1,16 @@
 // Bindings of ss::render and ss::mesh: Camera (ss::render::CameraOptions, the same fields, defaults
-// and validation) and render(mesh_path, camera, band), the G-buffer of a mesh file drawn by OSMesa.
+// and validation), render(mesh_path, camera, band), the G-buffer of a mesh file drawn by OSMesa, and
+// render_motion, its exact motion to the neighbouring frames of a camera step.
 #include <optional>
 #include <string>
 
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "ndarray.hpp"
 #include "options.hpp"
 #include "ss/mesh/mesh.hpp"
+#include "ss/render/motion.hpp"
 #include "ss/render/renderer.hpp"
 
 namespace ss::py_bind {
@@ -41,6 +44,38 @@ void bind_render(py::module_& m) {
       py::arg("mesh_path"), py::arg("camera") = py::none(), py::arg("band") = kDefaultBand,
       "Loads a mesh file (obj, off, ply, stl, om, gltf, glb, fbx, dae) and renders its GBuffer (normals, mask, depth, band) "
       "with OSMesa, as render_gbuffer does.");
+
+  m.def(
+      "render_motion",
+      [](const std::string& mesh_path, const std::optional<CameraOptions>& camera, double azimuth_step,
+         double elevation_step) {
+        const CameraOptions c = camera.value_or(CameraOptions{});
+        c.check();
+        ss::render::NeighbourMotion motion;
+        {
+          py::gil_scoped_release release;
+          const ss::mesh::Mesh mesh = ss::mesh::load(mesh_path);
+          ss::render::Renderer renderer;
+          ss::render::SurfaceMap surface;
+          renderer.render(mesh, ss::render::frame(mesh.bounding_sphere(), c), 0, surface);
+          motion = ss::render::motion_to_neighbours(renderer, surface, mesh, c, azimuth_step, elevation_step);
+        }
+        const auto field = [](const ss::motion::MotionField& f) {
+          py::dict d;
+          d["motion"] = to_array(f.motion);
+          d["disocclusion"] = mask_to_bool(f.disocclusion);
+          return d;
+        };
+        py::dict out;
+        out["previous"] = field(motion.previous);
+        out["next"] = field(motion.next);
+        return out;
+      },
+      py::arg("mesh_path"), py::arg("camera") = py::none(), py::arg("azimuth_step") = 0.0,
+      py::arg("elevation_step") = 0.0,
+      "The exact motion of each pixel of the mesh's view to the frames azimuth_step and elevation_step degrees on "
+      "('next') and back ('previous'): {'next': {'motion': HxWx2 float32 (dx, dy) px, 'disocclusion': HxW bool}, "
+      "'previous': ...}, as render_gbuffer --motion-next/--motion-prev writes them.");
 }
 
 }  // namespace ss::py_bind

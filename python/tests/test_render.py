@@ -34,3 +34,22 @@ def test_render_bunny_gbuffer():
     assert not m[0].any() and not m[-1].any() and not m[:, 0].any() and not m[:, -1].any()
     with pytest.raises(ValueError, match="nope.obj"):
         ss.render(os.path.join(REPO, "nope.obj"))
+
+
+def test_render_motion_of_a_turntable_step():
+    cam = ss.Camera(width=96, height=80, ortho=True, azimuth=30)
+    m = ss.render_motion(BUNNY, cam, azimuth_step=3)
+    gb = ss.render(BUNNY, cam)
+    nxt, prev = m["next"], m["previous"]
+    assert nxt["motion"].shape == (80, 96, 2) and nxt["motion"].dtype == np.float32
+    assert nxt["disocclusion"].dtype == bool
+    both = gb.mask & ~nxt["disocclusion"] & ~prev["disocclusion"]
+    assert both.sum() > 0.9 * gb.mask.sum()
+    # One step on and one back move a point by opposite amounts, to first order in the step.
+    step = np.abs(nxt["motion"][both]).max()
+    assert step > 0.5
+    assert np.abs(nxt["motion"][both] + prev["motion"][both]).max() < 0.1 * step
+    # The backdrop stays on screen.
+    assert np.all(nxt["motion"][~gb.mask] == 0)
+    with pytest.raises(ValueError, match="elevation"):
+        ss.render_motion(BUNNY, ss.Camera(elevation=80), elevation_step=20)
