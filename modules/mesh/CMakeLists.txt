@@ -1,5 +1,5 @@
 ss_add_module(NAME mesh
-  SOURCES src/assimp_read.cpp src/build.cpp src/generate.cpp src/gltf_check.cpp src/load.cpp src/save.cpp
+  SOURCES src/assimp_read.cpp src/build.cpp src/generate.cpp src/gltf_check.cpp src/load.cpp src/nesting_check.cpp src/save.cpp
   DEPS ss::core Eigen3::Eigen
   PRIVATE_DEPS OpenMeshCore assimp::assimp nlohmann_json::nlohmann_json)
 

@@ -388,7 +388,7 @@ std::vector<FileCase> bad_meshes() {
       {"million_degenerate.obj", degenerate},
       {"unknown.xyz", "1 2 3\n"},
   };
-  for (const auto& [name, bytes] : ss::testing::hostile_gltf_files()) cases.push_back({name, bytes});
+  for (const auto& [name, bytes] : ss::testing::hostile_scene_files()) cases.push_back({name, bytes});
   return cases;
 }
 

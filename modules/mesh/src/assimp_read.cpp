@@ -57,7 +57,9 @@ class LogCapture {
 // Vertices and faces the scene would give with every node's instances, counted before copying.
 void count_instances(const aiScene& scene, const aiNode& node, std::uint64_t& vertices, std::uint64_t& faces, int depth,
                      const std::string& path) {
-  if (depth > 1000) fail_input("mesh", path, "the scene's node hierarchy is over 1000 levels deep");
+  if (depth > int(kMaxSceneDepth)) {  // the files were checked; this guards assimp's own tree
+    fail_input("mesh", path, "the scene's node tree is more than " + std::to_string(kMaxSceneDepth) + " levels deep");
+  }
   for (unsigned i = 0; i < node.mNumMeshes; ++i) {
     const aiMesh& m = *scene.mMeshes[node.mMeshes[i]];
     vertices += m.mNumVertices;

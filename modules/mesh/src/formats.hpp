@@ -9,6 +9,11 @@
 
 namespace ss::mesh::detail {
 
+// The deepest node tree (or, in COLLADA and FBX, nesting of elements or records) accepted: assimp
+// follows scenes by recursion, so a file nested a few hundred thousand levels would overflow the
+// stack. Legitimate scenes nest a few levels.
+inline constexpr std::size_t kMaxSceneDepth = 1000;
+
 // Whether assimp reads files with this (lower-case) extension.
 bool read_by_assimp(const std::string& ext);
 
@@ -16,6 +21,10 @@ bool read_by_assimp(const std::string& ext);
 // buffer views and accessors (counts within the limits, every byte range inside its buffer), and
 // external buffers (inside the file's folder, as long as they declare). Throws ss::InputError.
 void check_gltf(const std::vector<unsigned char>& bytes, const std::string& ext, const std::string& path);
+
+// COLLADA and FBX (ASCII and binary) refused when nested deeper than kMaxSceneDepth; glTF's node
+// tree is checked by check_gltf. Throws ss::InputError.
+void check_nesting(const std::vector<unsigned char>& bytes, const std::string& ext, const std::string& path);
 
 // The scene flattened into one soup: every node's meshes with the node's transforms applied (a mesh
 // used by several nodes appears once per node). Refuses a scene that instances more vertices or

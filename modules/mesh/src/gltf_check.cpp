@@ -58,6 +58,7 @@ class GltfChecker {
     check_views(array(doc, "bufferViews"));
     check_accessors(array(doc, "accessors"));
     check_meshes(array(doc, "meshes"));
+    check_nodes(array(doc, "nodes"));
   }
 
  private:
@@ -138,6 +139,7 @@ class GltfChecker {
                              : type == "MAT3" ? 9 : type == "MAT4" ? 16 : 0;
       if (components == 0) fail(where + ": unknown type '" + type + "'");
       counts_.push_back(n);
+      if (a.contains("sparse")) check_sparse(a["sparse"], n, std::uint64_t(size) * components, where);
       if (!a.contains("bufferView") || n == 0) continue;  // all zeros (or sparse on zeros)
       const std::uint64_t view = count(a, "bufferView", where);
       if (view >= views_.size()) fail(where + " names bufferView " + std::to_string(view) + ", which does not exist");
@@ -147,6 +149,25 @@ class GltfChecker {
       if (needed > views_[view].length) {
         fail(where + " needs " + std::to_string(needed) + " bytes but bufferView " + std::to_string(view) + " has " +
              std::to_string(views_[view].length));
+      }
+    }
+  }
+
+  // Sparse values: at most the accessor's count, their indices and values inside their views.
+  void check_sparse(const Json& sparse, std::uint64_t n, std::uint64_t element, const std::string& accessor) {
+    const std::string where = accessor + " (sparse)";
+    if (!sparse.is_object()) fail(where + " is not an object");
+    const std::uint64_t k = count(sparse, "count", where);
+    if (k > n) fail(where + " replaces " + std::to_string(k) + " of " + std::to_string(n) + " elements");
+    for (const char* part : {"indices", "values"}) {
+      if (!sparse.contains(part) || !sparse[part].is_object()) fail(where + " has no '" + part + "'");
+      const Json& p = sparse[part];
+      const std::uint64_t view = count(p, "bufferView", where, ~0ull);
+      if (view >= views_.size()) fail(where + " names bufferView " + std::to_string(view) + ", which does not exist");
+      const int component = p.contains("componentType") && p["componentType"].is_number_integer() ? p["componentType"].get<int>() : 4;
+      const std::uint64_t each = std::string(part) == "values" ? element : component == 5121 ? 1 : component == 5123 ? 2 : 4;
+      if (count(p, "byteOffset", where) + k * each > views_[view].length) {
+        fail(where + "'s " + part + " run past bufferView " + std::to_string(view));
       }
     }
   }
@@ -171,6 +192,40 @@ class GltfChecker {
     }
     if (vertices > kMaxMeshVertices) fail("declares " + std::to_string(vertices) + " vertices; the limit is " + std::to_string(kMaxMeshVertices));
     if (faces > kMaxMeshFaces) fail("declares " + std::to_string(faces) + " faces; the limit is " + std::to_string(kMaxMeshFaces));
+  }
+
+  // The node tree: children that exist, one parent each, no cycle, at most kMaxSceneDepth deep
+  // (assimp follows it by recursion). Walked without recursion here.
+  void check_nodes(const Json& nodes) {
+    const std::size_t n = nodes.size();
+    std::vector<std::size_t> parent(n, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!nodes[i].is_object() || !nodes[i].contains("children")) continue;
+      const Json& children = nodes[i]["children"];
+      if (!children.is_array()) fail("node " + std::to_string(i) + ": 'children' must be an array");
+      for (const Json& c : children) {
+        if (!c.is_number_unsigned() || c.get<std::uint64_t>() >= n) fail("node " + std::to_string(i) + " has a child that does not exist");
+        const std::size_t k = c.get<std::size_t>();
+        if (k == i) fail("node " + std::to_string(i) + " is its own child");
+        if (parent[k] != n) fail("node " + std::to_string(k) + " has more than one parent (the nodes must form trees)");
+        parent[k] = i;
+      }
+    }
+    std::vector<std::size_t> depth(n, 0);  // 1 for a root; 0: not known yet
+    std::vector<std::size_t> path;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t k = i;
+      path.clear();
+      while (depth[k] == 0) {  // up to a root or to a node whose depth is known
+        path.push_back(k);
+        if (path.size() > n) fail("the nodes' children form a cycle");
+        if (parent[k] == n) break;
+        k = parent[k];
+      }
+      std::size_t d = depth[k];  // 0 when the walk ended on a root (then the root is path's last)
+      for (std::size_t j = path.size(); j-- > 0;) depth[path[j]] = ++d;
+      if (d > kMaxSceneDepth) fail("the node tree is more than " + std::to_string(kMaxSceneDepth) + " levels deep");
+    }
   }
 
   struct View {

@@ -294,6 +294,7 @@ PolygonSoup read_soup(const std::string& path) {
   const std::vector<unsigned char> bytes = read_file(path, "mesh");  // missing, unreadable, empty, over 1 GiB
   if (detail::read_by_assimp(ext)) {
     if (ext == "gltf" || ext == "glb") detail::check_gltf(bytes, ext, path);
+    else detail::check_nesting(bytes, ext, path);
     return detail::read_with_assimp(path, ext);
   }
   check_declared_counts(bytes, ext, path);

@@ -162,7 +162,7 @@ TEST(SceneFormats, NodeTransformsAreAppliedDownTheTree) {
 
 TEST(SceneFormats, HostileFilesAreRefusedWithOneLine) {
   testing::TempDir dir;
-  for (const auto& [name, bytes] : ss::testing::hostile_gltf_files()) {
+  for (const auto& [name, bytes] : ss::testing::hostile_scene_files()) {
     SCOPED_TRACE(name);
     const std::string path = dir.write(name, bytes);
     std::string message;
@@ -181,7 +181,7 @@ TEST(SceneFormats, HostileFilesAreRefusedWithOneLine) {
 TEST(SceneFormats, LimitsAndRefusalsSayWhat) {
   testing::TempDir dir;
   const auto refusal = [&](const std::string& name) {
-    for (const auto& [n, bytes] : ss::testing::hostile_gltf_files()) {
+    for (const auto& [n, bytes] : ss::testing::hostile_scene_files()) {
       if (n != name) continue;
       try {
         load(dir.write(n, bytes));
@@ -216,7 +216,7 @@ TEST(SceneFormats, NothingReachesStdout) {
   const int file = ::open(dir.file("stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   ::dup2(file, 1);
   (void)load(good);
-  for (const auto& [name, bytes] : ss::testing::hostile_gltf_files()) {
+  for (const auto& [name, bytes] : ss::testing::hostile_scene_files()) {
     try {
       (void)load(dir.write(name, bytes));
     } catch (const InputError&) {

@@ -130,11 +130,29 @@ inline GltfMesh gltf_grid(int n) {
   return m;
 }
 
-// Broken and hostile glTF files, each to be refused with one line naming it: a truncated GLB, wrong
-// magic and version, JSON that does not parse, counts and byte ranges the file cannot hold, a
-// buffer outside the file's folder or missing, and a node tree instancing one small mesh past the
-// vertex limit (a small file that would flatten to over 20 million vertices).
-inline std::vector<std::pair<std::string, std::string>> hostile_gltf_files() {
+// A binary FBX of `depth` records nested in one another (and nothing else).
+inline std::string fbx_nested_binary(int depth) {
+  const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  std::string out = std::string("Kaydara FBX Binary  \0\x1a\0", 23) + u32(7400);
+  std::vector<std::size_t> starts;
+  for (int d = 0; d < depth; ++d) {  // each: end offset (filled below), 0 properties, 0 bytes, name "N"
+    starts.push_back(out.size());
+    out += u32(0) + u32(0) + u32(0) + std::string("\x01N", 2);
+  }
+  for (int d = depth; d-- > 0;) {
+    out += std::string(13, '\0');  // the null record that ends its nested list
+    const std::uint32_t end = std::uint32_t(out.size());
+    std::memcpy(&out[starts[std::size_t(d)]], &end, 4);
+  }
+  return out + std::string(13, '\0');
+}
+
+// Broken and hostile scene files, each to be refused with one line naming it: a truncated GLB,
+// wrong magic and version, JSON that does not parse, counts and byte ranges the file cannot hold,
+// a buffer outside the file's folder or missing, a node tree instancing one small mesh past the
+// vertex limit (a small file that would flatten to over 20 million vertices), scenes nested 2,000
+// levels deep (glTF, COLLADA, ASCII and binary FBX: assimp would recurse through them), garbage.
+inline std::vector<std::pair<std::string, std::string>> hostile_scene_files() {
   GltfScene one;
   one.meshes.push_back(gltf_grid(4));
   one.nodes.push_back({});
@@ -163,6 +181,19 @@ inline std::vector<std::pair<std::string, std::string>> hostile_gltf_files() {
     bomb.nodes[0].children.push_back(i);
   }
   bomb.roots = {0};
+  GltfScene deep;
+  deep.meshes.push_back(gltf_grid(1));
+  deep.nodes.resize(2000);
+  for (int i = 0; i + 1 < 2000; ++i) deep.nodes[std::size_t(i)].children = {i + 1};
+  deep.nodes.back().mesh = 0;
+  deep.roots = {0};
+  std::string dae = "<?xml version=\"1.0\"?><COLLADA version=\"1.4.1\"><library_visual_scenes><visual_scene id=\"s\">";
+  for (int i = 0; i < 2000; ++i) dae += "<node>";
+  for (int i = 0; i < 2000; ++i) dae += "</node>";
+  dae += "</visual_scene></library_visual_scenes></COLLADA>";
+  std::string fbx_text = "; FBX 7.4.0 project file\nObjects: ";
+  for (int i = 0; i < 2000; ++i) fbx_text += "{ Model: ";
+  fbx_text += std::string(2000, '}');
   return {
       {"truncated.glb", glb.substr(0, glb.size() * 7 / 10)},
       {"bad_magic.glb", bad_magic},
@@ -183,6 +214,11 @@ inline std::vector<std::pair<std::string, std::string>> hostile_gltf_files() {
          return j.dump();
        }()},
       {"instancing_bomb.glb", glb_bytes(bomb)},
+      {"deep_nodes.glb", glb_bytes(deep)},
+      {"cyclic_nodes.glb", edited([](nlohmann::json& j) { j["nodes"][0]["children"] = {0}; })},
+      {"deep_nodes.dae", dae},
+      {"deep_records.fbx", fbx_text},
+      {"deep_binary_records.fbx", fbx_nested_binary(2000)},
       {"garbage.fbx", std::string("Kaydara FBX Binary  \0\x1a\0garbage", 31)},
       {"garbage.dae", "<?xml version=\"1.0\"?><COLLADA><library_geometries><geometry"},
   };
