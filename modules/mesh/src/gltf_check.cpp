@@ -18,6 +18,26 @@ namespace {
 
 using Json = nlohmann::json;
 
+// Bytes of one component (glTF's componentType codes), 0 for none or an unknown code.
+int component_bytes(const Json& j) {
+  if (!j.contains("componentType") || !j["componentType"].is_number_integer()) return 0;
+  switch (j["componentType"].get<int>()) {
+    case 5120: case 5121: return 1;  // byte, unsigned byte
+    case 5122: case 5123: return 2;  // short, unsigned short
+    case 5125: case 5126: return 4;  // unsigned int, float
+    default: return 0;
+  }
+}
+
+// Components of one element of an accessor type, 0 for an unknown type.
+int type_components(const std::string& type) {
+  for (const auto& [name, n] : {std::pair<const char*, int>{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
+                                {"MAT2", 4}, {"MAT3", 9}, {"MAT4", 16}}) {
+    if (type == name) return n;
+  }
+  return 0;
+}
+
 std::uint32_t u32_at(const std::vector<unsigned char>& b, std::size_t at) {
   std::uint32_t v;
   std::memcpy(&v, &b[at], 4);
@@ -83,7 +103,9 @@ class GltfChecker {
       if (uri.rfind("data:", 0) == 0) {
         const std::size_t comma = uri.find(',');
         const std::uint64_t decoded = comma == std::string::npos ? 0 : (uri.size() - comma - 1) / 4 * 3;
-        if (decoded + 2 < length) fail(where + "'s data URI holds fewer bytes than the " + std::to_string(length) + " it declares");
+        if (decoded + 2 < length) {
+          fail(where + "'s data URI holds fewer bytes than the " + std::to_string(length) + " it declares");
+        }
         continue;
       }
       check_external(uri, length, where);
@@ -130,13 +152,10 @@ class GltfChecker {
       const std::uint64_t n = count(a, "count", where);
       const std::size_t limit = 3 * kMaxMeshFaces;  // the most any accessor of a mesh we accept can hold
       if (n > limit) fail(where + " declares " + std::to_string(n) + " elements; the limit is " + std::to_string(limit));
-      const int component = a.contains("componentType") && a["componentType"].is_number_integer() ? a["componentType"].get<int>() : 0;
-      const int size = component == 5120 || component == 5121 ? 1 : component == 5122 || component == 5123 ? 2
-                       : component == 5125 || component == 5126 ? 4 : 0;
+      const int size = component_bytes(a);
       if (size == 0) fail(where + ": unknown componentType");
       const std::string type = a.contains("type") && a["type"].is_string() ? a["type"].get<std::string>() : "";
-      const int components = type == "SCALAR" ? 1 : type == "VEC2" ? 2 : type == "VEC3" ? 3 : type == "VEC4" || type == "MAT2" ? 4
-                             : type == "MAT3" ? 9 : type == "MAT4" ? 16 : 0;
+      const int components = type_components(type);
       if (components == 0) fail(where + ": unknown type '" + type + "'");
       counts_.push_back(n);
       if (a.contains("sparse")) check_sparse(a["sparse"], n, std::uint64_t(size) * components, where);
@@ -164,8 +183,8 @@ class GltfChecker {
       const Json& p = sparse[part];
       const std::uint64_t view = count(p, "bufferView", where, ~0ull);
       if (view >= views_.size()) fail(where + " names bufferView " + std::to_string(view) + ", which does not exist");
-      const int component = p.contains("componentType") && p["componentType"].is_number_integer() ? p["componentType"].get<int>() : 4;
-      const std::uint64_t each = std::string(part) == "values" ? element : component == 5121 ? 1 : component == 5123 ? 2 : 4;
+      const std::uint64_t each = std::string(part) == "values" ? element : std::uint64_t(component_bytes(p));
+      if (each == 0) fail(where + ": unknown componentType");
       if (count(p, "byteOffset", where) + k * each > views_[view].length) {
         fail(where + "'s " + part + " run past bufferView " + std::to_string(view));
       }
@@ -186,12 +205,18 @@ class GltfChecker {
         if (position >= counts_.size()) fail(where + " names accessor " + std::to_string(position) + ", which does not exist");
         vertices += counts_[position];
         const std::uint64_t indices = count(p, "indices", where, ~0ull);
-        if (indices != ~0ull && indices >= counts_.size()) fail(where + " names accessor " + std::to_string(indices) + ", which does not exist");
+        if (indices != ~0ull && indices >= counts_.size()) {
+          fail(where + " names accessor " + std::to_string(indices) + ", which does not exist");
+        }
         faces += (indices == ~0ull ? counts_[position] : counts_[indices]) / 3;
       }
     }
-    if (vertices > kMaxMeshVertices) fail("declares " + std::to_string(vertices) + " vertices; the limit is " + std::to_string(kMaxMeshVertices));
-    if (faces > kMaxMeshFaces) fail("declares " + std::to_string(faces) + " faces; the limit is " + std::to_string(kMaxMeshFaces));
+    if (vertices > kMaxMeshVertices) {
+      fail("declares " + std::to_string(vertices) + " vertices; the limit is " + std::to_string(kMaxMeshVertices));
+    }
+    if (faces > kMaxMeshFaces) {
+      fail("declares " + std::to_string(faces) + " faces; the limit is " + std::to_string(kMaxMeshFaces));
+    }
   }
 
   // The node tree: children that exist, one parent each, no cycle, at most kMaxSceneDepth deep
@@ -204,7 +229,8 @@ class GltfChecker {
       const Json& children = nodes[i]["children"];
       if (!children.is_array()) fail("node " + std::to_string(i) + ": 'children' must be an array");
       for (const Json& c : children) {
-        if (!c.is_number_unsigned() || c.get<std::uint64_t>() >= n) fail("node " + std::to_string(i) + " has a child that does not exist");
+        if (!c.is_number_unsigned() || c.get<std::uint64_t>() >= n)
+          fail("node " + std::to_string(i) + " has a child that does not exist");
         const std::size_t k = c.get<std::size_t>();
         if (k == i) fail("node " + std::to_string(i) + " is its own child");
         if (parent[k] != n) fail("node " + std::to_string(k) + " has more than one parent (the nodes must form trees)");

@@ -51,7 +51,8 @@ void expect_same_mesh(const Mesh& a, const Mesh& b, double tolerance) {
   ASSERT_EQ(a.positions.size(), b.positions.size());
   EXPECT_EQ(a.triangles, b.triangles);
   double worst = 0;
-  for (std::size_t i = 0; i < a.positions.size(); ++i) worst = std::max(worst, double((a.positions[i] - b.positions[i]).norm()));
+  for (std::size_t i = 0; i < a.positions.size(); ++i)
+    worst = std::max(worst, double((a.positions[i] - b.positions[i]).norm()));
   EXPECT_LE(worst, tolerance);
   EXPECT_EQ(a.report.closed, b.report.closed);
 }
@@ -64,7 +65,8 @@ TEST(SceneFormats, GlbAndGltfWithItsBinReadAsTheObj) {
   const GltfMesh knot = to_gltf(torus_knot(o));
   PolygonSoup soup;
   for (const auto& p : knot.positions) soup.points.emplace_back(p[0], p[1], p[2]);
-  for (std::size_t i = 0; i < knot.indices.size(); i += 3) soup.add_triangle(knot.indices[i], knot.indices[i + 1], knot.indices[i + 2]);
+  for (std::size_t i = 0; i < knot.indices.size(); i += 3)
+    soup.add_triangle(knot.indices[i], knot.indices[i + 1], knot.indices[i + 2]);
   save(soup, dir.file("knot.obj"));
   dir.write("knot.glb", testing::glb_bytes(single(knot)));
   testing::GltfFiles files = testing::gltf_files(single(knot));
@@ -155,7 +157,8 @@ TEST(SceneFormats, NodeTransformsAreAppliedDownTheTree) {
   for (const auto& p : soup.points) got.push_back(p.cast<double>());
   ASSERT_EQ(got.size(), want.size());
   const auto a = sorted(got), b = sorted(want);
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT((a[i] - b[i]).norm(), 1e-5) << a[i].transpose() << " vs " << b[i].transpose();
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_LT((a[i] - b[i]).norm(), 1e-5) << a[i].transpose() << " vs " << b[i].transpose();
   EXPECT_EQ(soup.face_count(), 1 + 1 + 8u);
   EXPECT_EQ(build(soup).report.faces, 10u);
 }
