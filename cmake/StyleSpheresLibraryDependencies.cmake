@@ -1,6 +1,6 @@
 # What the stylespheres libraries link, declared once. This build includes the file (from
 # StyleSpheresDependencies.cmake), and so does the installed package's stylespheresConfig.cmake:
-# the libraries are static, so their private links (Ceres, FLANN, OpenMesh, OSMesa) reach the
+# the libraries are static, so their private links (Ceres, FLANN, OpenMesh, assimp, OSMesa) reach the
 # link line of a project that uses them. The includer defines the two macros:
 #   ss_dependency(<find_package arguments>)  find_package(... REQUIRED) or find_dependency(...)
 #   ss_pkg_dependency(<prefix> <module spec>) the imported target PkgConfig::<prefix>
@@ -14,6 +14,8 @@ ss_dependency(Threads)
 # OpenMesh's config (Debian's libopenmesh-dev, version 9) has no version file: targets
 # OpenMeshCore and OpenMeshTools.
 ss_dependency(OpenMesh CONFIG)
+# assimp (Debian's libassimp-dev, 5.2) reads glTF 2.0, FBX and COLLADA beside OpenMesh's formats.
+ss_dependency(assimp 5.2 CONFIG)
 
 ss_pkg_dependency(FLANN flann>=1.9)
 # osmesa.pc carries the OSMesa API version (8.0 for Mesa 22); Mesa's own version comes from dri.pc.
