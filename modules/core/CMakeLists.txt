@@ -3,6 +3,6 @@ ss_add_module(NAME core
   DEPS opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 
 ss_add_test(core
-  SOURCES test/atlas_test.cpp test/check_test.cpp test/gbuffer_test.cpp test/image_io_test.cpp
+  SOURCES test/atlas_test.cpp test/bilinear_test.cpp test/check_test.cpp test/gbuffer_test.cpp test/image_io_test.cpp
           test/image_test.cpp test/lit_sphere_test.cpp test/rng_test.cpp test/file_io_test.cpp test/round_test.cpp
   DEPS ss::core)

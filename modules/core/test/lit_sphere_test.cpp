@@ -7,17 +7,6 @@
 namespace ss {
 namespace {
 
-TEST(LitSphere, BilinearInterpolatesAndClamps) {
-  cv::Mat img(2, 2, CV_8UC3);
-  img.at<cv::Vec3b>(0, 0) = {0, 0, 0};
-  img.at<cv::Vec3b>(0, 1) = {100, 0, 0};
-  img.at<cv::Vec3b>(1, 0) = {0, 100, 0};
-  img.at<cv::Vec3b>(1, 1) = {100, 100, 200};
-  EXPECT_EQ(sample_bilinear(img, {0.5, 0.5}), cv::Vec3b(50, 50, 50));
-  EXPECT_EQ(sample_bilinear(img, {1.0, 0.0}), cv::Vec3b(100, 0, 0));
-  EXPECT_EQ(sample_bilinear(img, {-5, 9}), cv::Vec3b(0, 100, 0));
-}
-
 TEST(LitSphere, SphereTargetReproducesTheAtlasAtIntegerPositions) {
   // An atlas whose disc has radius 20; a target sphere of the same radius at inset 1 maps each
   // target pixel exactly onto an atlas pixel, so the lit sphere is a copy of the disc.

@@ -91,6 +91,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "ss/core/bilinear.hpp"
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
@@ -815,7 +816,7 @@ class Coherent {
     // The tone is read where the normal lies on the drawn sphere (tone_inset), not inset as the window.
     const cv::Point2d ct(atlas_.center.x + n2t_ * nq[0], atlas_.center.y - n2t_ * nq[1]);
     const Bilinear at_ct(guide_.cols, guide_.rows, ct);
-    const float gq = at_ct.of(guide_);
+    const float gq = at_ct.read_float(guide_);
     float tq = gq;  // the target tone: G_a(ct), less the box's mean tone error with tone_balance
     // The compared neighbours: as a list in `offs` order (decreasing weight) for the coherence
     // candidates, and their weights as lanes (lw_: row dy + P, lane dx + P; offsets not compared
@@ -866,7 +867,7 @@ class Coherent {
       if (feedback_) {
         const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
         fb = static_cast<float>(o_.tone_feedback);
-        fa = static_cast<float>(S - static_cast<double>(at_ct.of(fguide_)) * (N + 1.0));
+        fa = static_cast<float>(S - static_cast<double>(at_ct.read_float(fguide_)) * (N + 1.0));
         finv = static_cast<float>(1.0 / (N + 1.0));
       }
       if (balance_ && N > 0) {  // tone balance: take back the box's mean tone error

@@ -29,6 +29,7 @@
 #include <unistd.h>
 #endif
 
+#include "ss/core/bilinear.hpp"
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"

@@ -1,7 +1,7 @@
 // The coherent mode's object sweep (coherent.cpp, the default mode) against a plain reference
 // written here from the definition at the top of coherent.cpp: every candidate's score computed in
 // full, in the defined order, on the AVX2 lane sums and on the portable ones (SS_SYNTH_SIMD). The
-// tone guide and the bilinear read are the library's, tested on their own first.
+// tone guide is the library's, tested on its own first; the bilinear read is core's (ss/core/bilinear.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,8 +13,9 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "../src/coherent.hpp"  // tone_guide and Bilinear, tested below and used by the reference
+#include "../src/coherent.hpp"  // tone_guide, tested below and used by the reference
 #include "fixtures.hpp"
+#include "ss/core/bilinear.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
@@ -26,11 +27,10 @@ namespace {
 using testing::atlas_from;
 using testing::ellipsoid;
 
-using detail::Bilinear;
 using detail::tone_guide;
 using testing::ScopedEnv;
 
-float bilinear(const cv::Mat& f, cv::Point2d p) { return Bilinear(f.cols, f.rows, p).of(f); }
+float bilinear(const cv::Mat& f, cv::Point2d p) { return Bilinear(f.cols, f.rows, p).read_float(f); }
 
 struct Sweep {
   cv::Mat rgb, source;
@@ -296,17 +296,6 @@ TEST(Coherent, ToneGuideIsTheDiscsToneUpToTheRim) {
   EXPECT_GT(g.at<float>(24, 22), 60.f);           // the edge is blurred
   EXPECT_LT(g.at<float>(24, 22), 100.f);
   EXPECT_EQ(g.at<float>(0, 0), 0.f);              // far outside the disc
-}
-
-TEST(Coherent, BilinearReadsCornersMidpointsAndClamps) {
-  cv::Mat f = (cv::Mat_<float>(2, 3) << 0, 10, 20, 30, 40, 50);
-  EXPECT_FLOAT_EQ(bilinear(f, {2, 1}), 50.f);
-  EXPECT_FLOAT_EQ(bilinear(f, {0.5, 0.5}), 20.f);
-  EXPECT_FLOAT_EQ(bilinear(f, {1.25, 0}), 12.5f);
-  EXPECT_FLOAT_EQ(bilinear(f, {-3, 7}), 30.f);   // clamped to the bottom-left corner
-  EXPECT_FLOAT_EQ(bilinear(f, {9, -1}), 20.f);   // top-right
-  const cv::Mat one = (cv::Mat_<float>(1, 1) << 7);
-  EXPECT_FLOAT_EQ(bilinear(one, {0.3, 0.8}), 7.f);
 }
 
 TEST(Coherent, DefaultMatchesTheDefinition) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fixtures.hpp"
+#include "ss/core/bilinear.hpp"
 #include "ss/core/cancel.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/lit_sphere.hpp"

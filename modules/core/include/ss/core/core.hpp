@@ -2,6 +2,7 @@
 #pragma once
 
 #include "ss/core/atlas.hpp"
+#include "ss/core/bilinear.hpp"
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/file_io.hpp"

@@ -9,9 +9,6 @@
 
 namespace ss {
 
-// Bilinear sample of an RGB8 image at a sub-pixel position, clamped to the image.
-cv::Vec3b sample_bilinear(const cv::Mat& rgb8, cv::Point2d p);
-
 // CV_8UC3: object pixels from the atlas at normal_to_pixel(n, inset), others `background`.
 cv::Mat lit_sphere(const StyleAtlas& atlas, const GBuffer& gb, double inset, cv::Vec3b background);
 
