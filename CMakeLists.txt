@@ -32,7 +32,7 @@ endif()
 # A folder joins the build as soon as it has a CMakeLists.txt.
 foreach(dir
     modules/core modules/procedural modules/mesh modules/render modules/metrics modules/synth modules/analogy
-    calib apps tests python fuzz)
+    calib apps tests python bench fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

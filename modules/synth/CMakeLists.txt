@@ -22,20 +22,3 @@ if(TARGET ss_procedural AND TARGET ss_metrics)
 endif()
 
 ss_add_benchmark(synth synth_bench SOURCES perf/synth_bench.cpp DEPS ss::synth)
-
-# Beyond the paper: the coherent mode against the lit sphere, the paper preset and the floor on the
-# procedural styles (a plain program that prints a table; see the README).
-if(SS_BUILD_BENCHMARKS AND TARGET ss_procedural AND TARGET ss_metrics)
-  add_executable(beyond_eval perf/beyond_eval.cpp)
-  target_link_libraries(beyond_eval PRIVATE ss::synth ss::procedural ss::metrics)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/modules/analogy/CMakeLists.txt)
-    target_link_libraries(beyond_eval PRIVATE ss::analogy)
-    target_compile_definitions(beyond_eval PRIVATE SS_EVAL_ANALOGY=1)
-  endif()
-  # --mesh: a mesh target rendered by OSMesa.
-  if(TARGET ss_mesh AND TARGET ss_render)
-    target_link_libraries(beyond_eval PRIVATE ss::mesh ss::render)
-    target_compile_definitions(beyond_eval PRIVATE SS_EVAL_MESH=1)
-  endif()
-  ss_warnings(beyond_eval)
-endif()
