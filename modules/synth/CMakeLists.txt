@@ -1,14 +1,16 @@
 find_package(Threads REQUIRED)
 
 ss_add_module(NAME synth
-  SOURCES src/options.cpp src/synth.cpp src/coherent.cpp
+  SOURCES src/options.cpp src/synth.cpp src/coherent.cpp src/simd.cpp
+          src/coherent_kernels.dispatch.cpp src/matcher_kernels.dispatch.cpp
   DEPS ss::core Threads::Threads)
-# The vectorised distances must round exactly as the scalar definition: no fused multiply-adds.
+# The vector kernels (src/*.simd.hpp) must round exactly as the scalar definitions, and so must the
+# sweeps around them: no fused multiply-adds anywhere in the module.
 target_compile_options(ss_synth PRIVATE -ffp-contract=off)
 # GCC 12 with the sanitizers reports a false -Wmaybe-uninitialized inside its own AVX-512 headers
 # (_mm512_undefined_ps is a self-initialised `__m512 __Y = __Y`, inlined into our kernels).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND SS_SANITIZE)
-  set_source_files_properties(src/synth.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  set_source_files_properties(src/matcher_kernels.dispatch.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
 ss_add_test(synth

@@ -98,12 +98,7 @@
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/round.hpp"
 #include "ss/synth/synth.hpp"
-#include "simd.hpp"
-
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#define SS_COHERENT_X86 1
-#endif
+#include "coherent_kernels.hpp"
 
 namespace ss::synth::detail {
 
@@ -139,7 +134,6 @@ double ms_since(Clock::time_point t0) {
 
 // One float per pixel, padded by `pad` on every side with `fill`, and `kLanes` more floats at the
 // end: the lane sums read a patch row in whole 8-lane chunks, up to 7 floats past its last pixel.
-constexpr int kLanes = 8;
 struct Padded {
   int w = 0, h = 0, pad = 0;
   std::vector<float> v;
@@ -154,233 +148,6 @@ struct Offset {
   int dx, dy;
   double w;
 };
-
-// The lane sums read the output's neighbourhood Y_o(q - P .. q + P) in place: `t` its top-left,
-// rows `tstride` apart, each row's 8-lane chunks left to right (the lanes past the patch and those
-// not compared carry weight 0, so any finite value there adds exactly +0); `w` the weights w' in
-// `rows` x `chunks` chunks of 8 lanes. A candidate's Y_a window starts at `ai` (Y_a at
-// (k.x - P, k.y - P)), rows `stride` apart, shifted by `sh`.
-struct Lanes {
-  const float* t;
-  std::ptrdiff_t tstride;
-  const float* w;
-  int rows, chunks;
-};
-
-inline float lane_sum_scalar(const float* ai, std::ptrdiff_t stride, float sh, const Lanes& l) {
-  float acc[kLanes] = {};
-  for (int r = 0; r < l.rows; ++r) {
-    for (int j = 0; j < l.chunks; ++j) {
-      const float* ar = ai + r * stride + j * kLanes;
-      const float* tr = l.t + r * l.tstride + j * kLanes;
-      const float* wr = l.w + (r * l.chunks + j) * kLanes;
-      for (int c = 0; c < kLanes; ++c) {
-        const float d = (ar[c] + sh) - tr[c];
-        acc[c] = acc[c] + wr[c] * (d * d);
-      }
-    }
-  }
-  return ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
-}
-
-#ifdef SS_COHERENT_X86
-// ROWS > 0: one chunk per row and ROWS rows known at compile time (patches up to 7, unrolled);
-// ROWS = 0: any `rows` x `chunks`.
-template <int ROWS, bool SHIFT = true>
-__attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const float* ai, std::ptrdiff_t stride,
-                                                                           float sh, const Lanes& l) {
-  constexpr bool kFixed = ROWS > 0;
-  const int R = kFixed ? ROWS : l.rows, C = kFixed ? 1 : l.chunks;
-  // acc starts at +0; w (d d) >= +0, so the first chunk's products stand for 0 + w (d d).
-  __m256 acc = _mm256_setzero_ps();
-  const __m256 shv = _mm256_set1_ps(sh);
-  for (int r = 0; r < R; ++r) {
-    for (int j = 0; j < C; ++j) {
-      const __m256 ar = _mm256_loadu_ps(ai + r * stride + j * kLanes);
-      const __m256 d = _mm256_sub_ps(SHIFT ? _mm256_add_ps(ar, shv) : ar, _mm256_loadu_ps(l.t + r * l.tstride + j * kLanes));
-      const __m256 v = _mm256_mul_ps(_mm256_loadu_ps(l.w + (r * C + j) * kLanes), _mm256_mul_ps(d, d));
-      acc = r == 0 && j == 0 ? v : _mm256_add_ps(acc, v);
-    }
-  }
-  // ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)), as lane_sum_scalar.
-  const __m128 s = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
-  const __m128 u = _mm_add_ps(s, _mm_movehl_ps(s, s));
-  return _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
-}
-#endif
-
-// N(k) for `n` candidates, candidate i's window at a + off[i] with shift sh[i]: writes out[i].
-using LaneSumsFn = void (*)(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh,
-                            int n, const Lanes& l, float* out);
-
-void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh, int n,
-                      const Lanes& l, float* out) {
-  for (int i = 0; i < n; ++i) out[i] = lane_sum_scalar(a + off[i], stride, sh[i], l);
-}
-
-// The winner among the object candidates, in order: candidate i has T(k) = ce[i], its window at
-// a + off[i] - pad, shift sh[i] and factor cf for i < nc (coherence), 1 after (the window). As the
-// definition: the first is the first best, another replaces it only when E(k) < best / f, best =
-// E * f, with best / f kept for the two factors (only best / cf is read among the coherence
-// candidates, only best after them). N(k) >= 0 and float addition is monotonic, so T(k) + N(k) >=
-// T(k): a candidate with T(k) >= best / f cannot replace the best and its lane sums are skipped
-// (exact). SHIFT = false when every shift is +-0 (the pixel's t_q is 0): Y_a + s = Y_a, the add is
-// skipped.
-// Returns the winner's index, or -1 when there is no candidate.
-struct Pick {
-  const float* a;
-  std::ptrdiff_t stride, pad;
-  const std::ptrdiff_t* off;
-  const float *sh, *ce;
-  int n, nc;
-  float cf;
-  float* e;  // room for n floats
-};
-using PickFn = int (*)(const Pick& p, const Lanes& l);
-
-template <bool SHIFT>
-int pick_scalar(const Pick& p, const Lanes& l) {
-  const float *a = p.a, *ce = p.ce, *sh = p.sh;
-  const std::ptrdiff_t* off = p.off;
-  const std::ptrdiff_t stride = p.stride, pad = p.pad;
-  const float cf = p.cf;
-  const int n = p.n, nc = p.nc;
-  auto sum = [&](int i) { return lane_sum_scalar(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, l); };
-  float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
-  int b = -1;
-  for (int i = 0; i < nc; ++i) {
-    if (!(ce[i] < limc)) continue;
-    const float e = ce[i] + sum(i);
-    if (e < limc) {
-      lim1 = e * cf;
-      limc = lim1 / cf;
-      b = i;
-    }
-  }
-  for (int i = nc; i < n; ++i) {
-    if (!(ce[i] < lim1)) continue;
-    const float e = ce[i] + sum(i);
-    if (e < lim1) {
-      lim1 = e;
-      b = i;
-    }
-  }
-  return b;
-}
-
-#ifdef SS_COHERENT_X86
-template <int ROWS>
-__attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
-                                                    const float* sh, int n, const Lanes& l, float* out) {
-  for (int i = 0; i < n; ++i) out[i] = lane_sum_avx2<ROWS>(a + off[i], stride, sh[i], l);
-}
-
-// pick_scalar's choice with the AVX2 lane sums. Here every candidate's E(k) is summed first
-// (independent sums, no branch on the limits) and the choice runs without branches on the float
-// compares (the replacements are unpredictable); the same compares and values as pick_scalar, so
-// the same winner (a candidate pick_scalar skips, T(k) >= best / f, fails E(k) < best / f too).
-template <int ROWS, bool SHIFT>
-__attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
-  const float *a = p.a, *ce = p.ce, *sh = p.sh;
-  const std::ptrdiff_t* off = p.off;
-  const std::ptrdiff_t stride = p.stride, pad = p.pad;
-  const int n = p.n, nc = p.nc;
-  const Lanes lanes = l;
-  float* en = p.e;
-  for (int i = 0; i < n; ++i) {
-    en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
-  }
-  const __m128 cf = _mm_set_ss(p.cf);
-  __m128 lim1 = _mm_set_ss(std::numeric_limits<float>::infinity()), limc = lim1;
-  int b = -1;
-  for (int i = 0; i < nc; ++i) {  // only best / cf is read here; best = E(winner) cf after
-    const __m128 e = _mm_load_ss(en + i);
-    const __m128 r = _mm_cmplt_ss(e, limc);
-    limc = _mm_blendv_ps(limc, _mm_div_ss(_mm_mul_ss(e, cf), cf), r);
-    b = _mm_movemask_ps(r) & 1 ? i : b;
-  }
-  if (b >= 0) lim1 = _mm_mul_ss(_mm_load_ss(en + b), cf);
-  for (int i = nc; i < n; ++i) {
-    const __m128 e = _mm_load_ss(en + i);
-    const __m128 r = _mm_cmplt_ss(e, lim1);
-    lim1 = _mm_blendv_ps(lim1, e, r);
-    b = _mm_movemask_ps(r) & 1 ? i : b;
-  }
-  return b;
-}
-#endif
-
-// T(k) and the shift s of candidates 0 .. n-1 with position_weight 0 (pw |k - c_q|^2 = +0 then,
-// which adds nothing), gy = their (G_a(k), Y_a(k)) pairs: g = G_a(k) - tau_q, s = -t_q g,
-// f = (fa + Y_a(k) + s) finv, T = tone_weight g g + fb f f, in that order. The AVX2 kernel fills
-// whole 8-lane blocks: gy, ce and sh have room for n rounded up to 8 (finite values past n).
-struct Tone {
-  float tq, ts, tw, fb, fa, finv;
-};
-using ToneFn = void (*)(const Tone& t, const float* gy, int n, float* ce, float* sh);
-
-void tone_scalar(const Tone& t, const float* gy, int n, float* ce, float* sh) {
-  for (int i = 0; i < n; ++i) {
-    const float g = gy[2 * i] - t.tq;
-    const float s = -t.ts * g;
-    const float f = (t.fa + gy[2 * i + 1] + s) * t.finv;
-    ce[i] = t.tw * g * g + t.fb * (f * f);
-    sh[i] = s;
-  }
-}
-
-#ifdef SS_COHERENT_X86
-__attribute__((target("avx2"))) void tone_avx2(const Tone& t, const float* gy, int n, float* ce, float* sh) {
-  const __m256 tq = _mm256_set1_ps(t.tq), nts = _mm256_set1_ps(-t.ts), tw = _mm256_set1_ps(t.tw);
-  const __m256 fb = _mm256_set1_ps(t.fb), fa = _mm256_set1_ps(t.fa), finv = _mm256_set1_ps(t.finv);
-  for (int i = 0; i < n; i += kLanes) {
-    // Candidates 0-3 and 4-7 as pairs; the even (G_a) and odd (Y_a) floats come out in the order
-    // 0 1 4 5 2 3 6 7, put back by the 64-bit permute.
-    const __m256 v0 = _mm256_loadu_ps(gy + 2 * i), v1 = _mm256_loadu_ps(gy + 2 * i + 8);
-    const __m256 gk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0x88)), 0xd8));
-    const __m256 yk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0xdd)), 0xd8));
-    const __m256 g = _mm256_sub_ps(gk, tq);
-    const __m256 s = _mm256_mul_ps(nts, g);
-    const __m256 f = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(fa, yk), s), finv);
-    _mm256_storeu_ps(ce + i, _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(tw, g), g), _mm256_mul_ps(fb, _mm256_mul_ps(f, f))));
-    _mm256_storeu_ps(sh + i, s);
-  }
-}
-#endif
-
-// The kernels for `rows` x `chunks` (rows of one chunk, up to 7, get unrolled ones); `shift`:
-// some candidate shift may be other than +-0.
-struct Kernels {
-  LaneSumsFn sums;
-  PickFn pick;
-  ToneFn tone;
-};
-template <bool SHIFT>
-Kernels pick_kernels_for(int rows, int chunks) {
-#ifdef SS_COHERENT_X86
-  if (pick_simd() != Simd::Scalar) {
-    if (chunks == 1) {
-      switch (rows) {
-        case 1: return {&lane_sums_avx2<1>, &pick_avx2<1, SHIFT>, &tone_avx2};
-        case 2: return {&lane_sums_avx2<2>, &pick_avx2<2, SHIFT>, &tone_avx2};
-        case 3: return {&lane_sums_avx2<3>, &pick_avx2<3, SHIFT>, &tone_avx2};
-        case 4: return {&lane_sums_avx2<4>, &pick_avx2<4, SHIFT>, &tone_avx2};
-        case 5: return {&lane_sums_avx2<5>, &pick_avx2<5, SHIFT>, &tone_avx2};
-        case 6: return {&lane_sums_avx2<6>, &pick_avx2<6, SHIFT>, &tone_avx2};
-        case 7: return {&lane_sums_avx2<7>, &pick_avx2<7, SHIFT>, &tone_avx2};
-        default: break;
-      }
-    }
-    return {&lane_sums_avx2<0>, &pick_avx2<0, SHIFT>, &tone_avx2};
-  }
-#endif
-  (void)rows;
-  (void)chunks;
-  return {&lane_sums_scalar, &pick_scalar<SHIFT>, &tone_scalar};
-}
-Kernels pick_kernels(int rows, int chunks, bool shift) {
-  return shift ? pick_kernels_for<true>(rows, chunks) : pick_kernels_for<false>(rows, chunks);
-}
 
 // The pixels of one kind (a predicate `in`) with a pixel of the other kind among their 4
 // neighbours, as columns in row-major order (at[r] the first of row r). The pixel of the other kind
@@ -919,7 +686,7 @@ class Coherent {
     const float* cp = cgy;  // (G_a(k), Y_a(k)) of candidate i at 2i
     float *csh = csh_.data(), *ce = ce_.data();
     if (pw == 0.f) {
-      kn.tone(Tone{tq, ts, tw, fb, fa, finv}, cp, nk, ce, csh);
+      kn.tone(ToneTerms{tq, ts, tw, fb, fa, finv}, cp, nk, ce, csh);
     } else {
       for (int i = 0; i < nk; ++i) {
         const std::ptrdiff_t ki = ck[i];
@@ -932,7 +699,7 @@ class Coherent {
       }
     }
     const float cf = static_cast<float>(o_.coherence_factor);
-    const Pick pk{ya, astride, pad, ck, csh, ce, nk, nc, cf, cn_.data()};
+    const Candidates pk{ya, astride, pad, ck, csh, ce, nk, nc, cf, cn_.data()};
     const float* yq = &yo_.at(x, y);
     const Lanes lanes{yq - ph_ * (yo_.w + 2 * ph_) - ph_, yo_.w + 2 * ph_, lw, rows_, chunks_};
     const int b = kn.pick(pk, lanes);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
-#include <string_view>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -14,12 +13,8 @@
 #include <utility>
 
 #if defined(__x86_64__) || defined(__i386__)
-// GCC 12's AVX-512 intrinsics initialise their "undefined" operands from themselves, which
-// -Wuninitialized reports at the header's lines once inlined (GCC bug 105593).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include <immintrin.h>
-#pragma GCC diagnostic pop
+#include <immintrin.h>  // _mm_pause
+#define SS_SYNTH_X86 1
 #endif
 
 #ifdef __linux__
@@ -37,46 +32,22 @@
 #include "ss/core/rng.hpp"
 #include "ss/core/round.hpp"
 #include "coherent.hpp"
-#include "simd.hpp"
+#include "matcher_kernels.hpp"
+#include "plane.hpp"
 
 namespace ss::synth {
 
 namespace {
 
+using detail::LaneAtlas;
+using detail::LumBestFn;
+using detail::Plane;
+using detail::pick_lum_kernel;
+
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
-
-// C floats per pixel, padded by `pad` pixels on every side so that a patch around any image pixel
-// can be read without bounds checks.
-struct Plane {
-  int w = 0, h = 0, pad = 0, C = 1;
-  std::size_t row = 0;  // floats per padded row
-  std::vector<float> data;
-
-  // Rows are rounded up to whole 64-byte lines (so that threads drawing neighbouring rows share
-  // no line but at its ends).
-  Plane(int w_, int h_, int pad_, int C_, const float* fill)
-      : w(w_), h(h_), pad(pad_), C(C_), row((static_cast<std::size_t>(w_ + 2 * pad_) * C_ + 15) / 16 * 16) {
-    // Slack at the end: the portable luminance lanes read up to 7 floats past a window row (lanes
-    // they then ignore), which at the last row would leave the array.
-    data.resize(row * static_cast<std::size_t>(h + 2 * pad) + 8);
-    std::fill(data.begin(), data.end(), fill[0]);
-    if (C > 1) {
-      for (int y = 0; y < h + 2 * pad; ++y) {
-        float* r = data.data() + static_cast<std::size_t>(y) * row;
-        for (int x = 0; x < w + 2 * pad; ++x) std::copy_n(fill, C, r + static_cast<std::size_t>(x) * C);
-      }
-    }
-  }
-  float* at(int x, int y) {
-    return data.data() + static_cast<std::size_t>(y + pad) * row + static_cast<std::size_t>(x + pad) * C;
-  }
-  const float* at(int x, int y) const {
-    return data.data() + static_cast<std::size_t>(y + pad) * row + static_cast<std::size_t>(x + pad) * C;
-  }
-};
 
 template <int C>
 void feature_of(const cv::Vec3b& p, float* f) {
@@ -96,311 +67,6 @@ void fill_plane(Plane& plane, const cv::Mat& rgb) {
     float* dst = plane.at(0, y);
     for (int x = 0; x < rgb.cols; ++x) feature_of<C>(src[x], dst + x * C);
   }
-}
-
-
-// ---- Vectorised luminance distances (x86: AVX-512F or AVX2, chosen at run time) ----
-//
-// Lanes are window candidates. For a window of W x W candidates (W = 3, 5 or 7) a lane group holds
-// R = 16 / W whole window rows, lane l = (candidate row within the group) * W + column, so that the
-// G = ceil(W / R) groups hold the W * W candidates in row-major order: candidate k = (row * W +
-// column) is lane k % (R * W) of group k / (R * W). For W = 5: 15 candidates per group, 2 groups (the
-// old layout, one 8-lane vector per window row, needed 5 vectors and left 3 of 8 lanes idle).
-//
-// A candidate group reads, at patch tap (r, i), the atlas pixels of R * W different positions; the
-// LaneAtlas stores them next to each other: for every padded-plane position (x, y), 16 floats =
-// the plane at (x + l % W, y + l / W), l < R * W (then paper colour). So every group load is one
-// aligned 64-byte load. Every lane accumulates its candidate's sum in exactly the order of the
-// definition (patch offsets row-major, sum += w * (d * d), separate roundings: the module is built
-// with -ffp-contract=off so that no multiply-add is fused), so the distances are bit-identical to
-// the scalar ones and so is the choice: the minimum m; the centre if it scores m, else the first
-// candidate (row-major) that scores m; with no NaN among the distances that is the definition's
-// "centre first, replaced only when strictly closer".
-struct LaneAtlas {
-  static constexpr int kLanes = 16;
-  int W = 0, R = 0, G = 0;
-  int wp = 0, hp = 0;      // positions: the padded plane's size
-  std::size_t row = 0;     // floats per row of positions
-  std::vector<float> buf;  // with room to align `base` to 64 bytes
-  float* base = nullptr;
-
-  LaneAtlas() = default;
-  LaneAtlas(const Plane& p, int window, float fill) : W(window), R(kLanes / window), G((window + R - 1) / R) {
-    wp = p.w + 2 * p.pad;
-    hp = p.h + 2 * p.pad;
-    row = static_cast<std::size_t>(wp) * kLanes;
-    buf.resize(row * static_cast<std::size_t>(hp) + kLanes);
-    auto addr = reinterpret_cast<std::uintptr_t>(buf.data());
-    base = buf.data() + ((64 - addr % 64) % 64) / sizeof(float);
-    std::fill(buf.begin(), buf.end(), fill);
-    const float* src = p.data.data();  // padded plane, C = 1, row stride p.row
-    for (int y = 0; y < hp; ++y) {
-      for (int dy = 0; dy < R && y + dy < hp; ++dy) {
-        const float* s = src + static_cast<std::size_t>(y + dy) * p.row;
-        float* d = base + static_cast<std::size_t>(y) * row + static_cast<std::size_t>(dy) * W;
-        for (int x = 0; x < wp; ++x, d += kLanes) {
-          const int n = std::min(W, wp - x);
-          for (int dx = 0; dx < n; ++dx) d[dx] = s[x + dx];
-        }
-      }
-    }
-  }
-  // Position (x, y) in image coordinates of the plane (x, y >= -pad).
-  const float* at(int x, int y, int pad) const {
-    return base + static_cast<std::size_t>(y + pad) * row + static_cast<std::size_t>(x + pad) * kLanes;
-  }
-};
-
-// Kernel arguments: `l0` = the LaneAtlas at the window's top-left candidate minus the patch
-// half-size, `lrow` its row stride; `o0` = the output plane at the pixel minus the patch half-size,
-// `orow` its row stride; `w` the P * P weights. Returns the chosen candidate k = row * W + column.
-// kEarly: the centre's group is summed first; every other group stops as soon as all its
-// candidates' partial sums exceed the best distance of the centre's group (sums of non-negative
-// terms never decrease, so such a candidate cannot score the minimum; the choice is unchanged).
-using LumBestFn = int (*)(const float*, std::size_t, const float*, std::size_t, const float*, int);
-
-template <int W>
-struct LaneShape {
-  static constexpr int R = LaneAtlas::kLanes / W, G = (W + R - 1) / R, K = W * W;
-  static constexpr int KC = (W / 2) * W + W / 2, GC = KC / (R * W), LC = KC % (R * W);
-  static constexpr int valid(int g) { return std::min(R * W, K - g * R * W); }  // lanes of group g
-};
-
-#if defined(__x86_64__) || defined(__i386__)
-#define SS_SYNTH_X86 1
-#define SS_AVX512 __attribute__((target("avx512f"), always_inline)) inline
-#define SS_AVX2 __attribute__((target("avx2"), always_inline)) inline
-
-// The choice among the candidates scoring the minimum (bit k of eq, row-major, not all zero): the
-// centre if it is one of them, else the first. Branch-free: which it is varies from pixel to pixel.
-template <int W>
-inline int pick_first_or_centre(std::uint64_t eq) {
-  constexpr int kc = LaneShape<W>::KC;
-  const int first = __builtin_ctzll(eq);
-  return (eq >> kc) & 1u ? kc : first;
-}
-
-SS_AVX2 float hmin_avx2(__m256 v) {
-  v = _mm256_min_ps(v, _mm256_permute2f128_ps(v, v, 1));
-  v = _mm256_min_ps(v, _mm256_shuffle_ps(v, v, 0x4E));
-  v = _mm256_min_ps(v, _mm256_shuffle_ps(v, v, 0xB1));
-  return _mm256_cvtss_f32(v);
-}
-
-// The minimum of v's lanes in `mask` (the others count as +inf).
-SS_AVX512 float hmin512(__mmask16 mask, __m512 v) {
-  v = _mm512_mask_blend_ps(mask, _mm512_set1_ps(std::numeric_limits<float>::infinity()), v);
-  v = _mm512_min_ps(v, _mm512_shuffle_f32x4(v, v, 0x4E));  // the two 256-bit halves swapped
-  return hmin_avx2(_mm512_castps512_ps256(v));
-}
-
-template <int W>
-constexpr __mmask16 lane_mask(int g) {
-  return static_cast<__mmask16>((1u << LaneShape<W>::valid(g)) - 1u);
-}
-
-// Group g's sums over patch rows [r0, r1) added to `a`.
-template <int W>
-SS_AVX512 __m512 group512(__m512 a, int g, int r0, int r1, const float* l0, std::size_t lrow, const float* o0,
-                          std::size_t orow, const float* w, int P) {
-  const float* lg = l0 + static_cast<std::size_t>(g * LaneShape<W>::R) * lrow;
-  for (int r = r0; r < r1; ++r) {
-    const float* lr = lg + static_cast<std::size_t>(r) * lrow;
-    const float* orr = o0 + static_cast<std::size_t>(r) * orow;
-    for (int i = 0; i < P; ++i) {
-      const __m512 d = _mm512_sub_ps(_mm512_load_ps(lr + 16 * i), _mm512_set1_ps(orr[i]));
-      a = _mm512_add_ps(a, _mm512_mul_ps(_mm512_set1_ps(w[r * P + i]), _mm512_mul_ps(d, d)));
-    }
-  }
-  return a;
-}
-
-template <int W, bool kEarly, int PT>
-__attribute__((target("avx512f"))) int lum_best_avx512(const float* l0, std::size_t lrow, const float* o0,
-                                                       std::size_t orow, const float* w, int P_) {
-  const int P = PT > 0 ? PT : P_;  // PT > 0: the patch size known at compile time
-  using S = LaneShape<W>;
-  constexpr int G = S::G, R = S::R;
-  const float kInf = std::numeric_limits<float>::infinity();
-  __m512 acc[G];
-  for (int g = 0; g < G; ++g) acc[g] = _mm512_setzero_ps();
-  if constexpr (!kEarly || G == 1) {
-    for (int r = 0; r < P; ++r) {
-      const float* lr = l0 + static_cast<std::size_t>(r) * lrow;
-      const float* orr = o0 + static_cast<std::size_t>(r) * orow;
-      for (int i = 0; i < P; ++i) {
-        const __m512 wv = _mm512_set1_ps(w[r * P + i]), vv = _mm512_set1_ps(orr[i]);
-        for (int g = 0; g < G; ++g) {
-          const __m512 d =
-              _mm512_sub_ps(_mm512_load_ps(lr + static_cast<std::size_t>(g * R) * lrow + 16 * i), vv);
-          acc[g] = _mm512_add_ps(acc[g], _mm512_mul_ps(wv, _mm512_mul_ps(d, d)));
-        }
-      }
-    }
-  } else {
-    acc[S::GC] = group512<W>(acc[S::GC], S::GC, 0, P, l0, lrow, o0, orow, w, P);
-    const __m512 bv = _mm512_set1_ps(hmin512(lane_mask<W>(S::GC), acc[S::GC]));
-    for (int g = 0; g < G; ++g) {
-      if (g == S::GC) continue;
-      for (int r = 0; r < P; ++r) {
-        acc[g] = group512<W>(acc[g], g, r, r + 1, l0, lrow, o0, orow, w, P);
-        if (_mm512_mask_cmp_ps_mask(lane_mask<W>(g), acc[g], bv, _CMP_GT_OQ) == lane_mask<W>(g)) {
-          acc[g] = _mm512_set1_ps(kInf);  // every candidate of the group already above the bound
-          break;
-        }
-      }
-    }
-  }
-  float m = kInf;
-  for (int g = 0; g < G; ++g) m = std::min(m, hmin512(lane_mask<W>(g), acc[g]));
-  const __m512 mv = _mm512_set1_ps(m);
-  std::uint64_t eq = 0;  // bit k: candidate k scores the minimum (some candidate does)
-  for (int g = 0; g < G; ++g) {
-    eq |= std::uint64_t{_mm512_mask_cmp_ps_mask(lane_mask<W>(g), acc[g], mv, _CMP_EQ_OQ)} << (g * R * W);
-  }
-  return pick_first_or_centre<W>(eq);
-}
-
-// The same with 8-lane vectors: every group is two halves h = 2 g, 2 g + 1 (lanes 0-7, 8-15); a
-// half without candidates is skipped.
-template <int W>
-constexpr int half_lanes(int h) {
-  return std::clamp(LaneShape<W>::valid(h / 2) - 8 * (h % 2), 0, 8);
-}
-
-
-SS_AVX2 __m256 valid_avx2(int lanes) {
-  return _mm256_castsi256_ps(
-      _mm256_cmpgt_epi32(_mm256_set1_epi32(lanes), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
-}
-
-// Group g's sums (both halves) over patch rows [r0, r1).
-template <int W>
-SS_AVX2 void group256(__m256* acc, int g, int r0, int r1, const float* l0, std::size_t lrow, const float* o0,
-                      std::size_t orow, const float* w, int P) {
-  const float* lg = l0 + static_cast<std::size_t>(g * LaneShape<W>::R) * lrow;
-  const bool second = half_lanes<W>(2 * g + 1) > 0;
-  for (int r = r0; r < r1; ++r) {
-    const float* lr = lg + static_cast<std::size_t>(r) * lrow;
-    const float* orr = o0 + static_cast<std::size_t>(r) * orow;
-    for (int i = 0; i < P; ++i) {
-      const __m256 wv = _mm256_broadcast_ss(w + r * P + i), vv = _mm256_broadcast_ss(orr + i);
-      const __m256 d0 = _mm256_sub_ps(_mm256_load_ps(lr + 16 * i), vv);
-      acc[0] = _mm256_add_ps(acc[0], _mm256_mul_ps(wv, _mm256_mul_ps(d0, d0)));
-      if (second) {
-        const __m256 d1 = _mm256_sub_ps(_mm256_load_ps(lr + 16 * i + 8), vv);
-        acc[1] = _mm256_add_ps(acc[1], _mm256_mul_ps(wv, _mm256_mul_ps(d1, d1)));
-      }
-    }
-  }
-}
-
-template <int W, bool kEarly, int PT>
-__attribute__((target("avx2"))) int lum_best_avx2(const float* l0, std::size_t lrow, const float* o0,
-                                                 std::size_t orow, const float* w, int P_) {
-  const int P = PT > 0 ? PT : P_;  // PT > 0: the patch size known at compile time
-  using S = LaneShape<W>;
-  constexpr int G = S::G, R = S::R, H = 2 * G;
-  const __m256 inf = _mm256_set1_ps(std::numeric_limits<float>::infinity());
-  __m256 acc[H];
-  for (int h = 0; h < H; ++h) acc[h] = _mm256_setzero_ps();
-  if constexpr (!kEarly || G == 1) {
-    for (int r = 0; r < P; ++r) {
-      const float* lr = l0 + static_cast<std::size_t>(r) * lrow;
-      const float* orr = o0 + static_cast<std::size_t>(r) * orow;
-      for (int i = 0; i < P; ++i) {
-        const __m256 wv = _mm256_broadcast_ss(w + r * P + i), vv = _mm256_broadcast_ss(orr + i);
-        for (int h = 0; h < H; ++h) {
-          if (half_lanes<W>(h) == 0) continue;
-          const float* p = lr + static_cast<std::size_t>((h / 2) * R) * lrow + 16 * i + 8 * (h % 2);
-          const __m256 d = _mm256_sub_ps(_mm256_load_ps(p), vv);
-          acc[h] = _mm256_add_ps(acc[h], _mm256_mul_ps(wv, _mm256_mul_ps(d, d)));
-        }
-      }
-    }
-  } else {
-    group256<W>(acc + 2 * S::GC, S::GC, 0, P, l0, lrow, o0, orow, w, P);
-    float bound = hmin_avx2(_mm256_blendv_ps(inf, acc[2 * S::GC], valid_avx2(half_lanes<W>(2 * S::GC))));
-    if (half_lanes<W>(2 * S::GC + 1) > 0) {
-      bound = std::min(bound, hmin_avx2(_mm256_blendv_ps(inf, acc[2 * S::GC + 1],
-                                                         valid_avx2(half_lanes<W>(2 * S::GC + 1)))));
-    }
-    const __m256 bv = _mm256_set1_ps(bound);
-    for (int g = 0; g < G; ++g) {
-      if (g == S::GC) continue;
-      for (int r = 0; r < P; ++r) {
-        group256<W>(acc + 2 * g, g, r, r + 1, l0, lrow, o0, orow, w, P);
-        bool above = true;
-        for (int h = 2 * g; h < 2 * g + 2; ++h) {
-          const int n = half_lanes<W>(h);
-          if (n == 0) continue;
-          const int gt = _mm256_movemask_ps(_mm256_cmp_ps(acc[h], bv, _CMP_GT_OQ));
-          above = above && (gt & ((1 << n) - 1)) == (1 << n) - 1;
-        }
-        if (above) {  // every candidate of the group already above the bound
-          acc[2 * g] = acc[2 * g + 1] = inf;
-          break;
-        }
-      }
-    }
-  }
-  __m256 mv = inf;
-  for (int h = 0; h < H; ++h) {
-    if (half_lanes<W>(h) == 0) continue;
-    acc[h] = _mm256_blendv_ps(inf, acc[h], valid_avx2(half_lanes<W>(h)));
-    mv = _mm256_min_ps(mv, acc[h]);
-  }
-  mv = _mm256_set1_ps(hmin_avx2(mv));
-  std::uint64_t eq = 0;  // bit k: candidate k scores the minimum (lanes without one hold +inf)
-  for (int h = 0; h < H; ++h) {
-    if (half_lanes<W>(h) == 0) continue;
-    const auto bits = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(acc[h], mv, _CMP_EQ_OQ)));
-    eq |= std::uint64_t{bits} << ((h / 2) * R * W + 8 * (h % 2));
-  }
-  return pick_first_or_centre<W>(eq);
-}
-#endif
-
-// Which matcher runs: detail::pick_simd() (simd.hpp, defined at the end of this file).
-// SS_SYNTH_EARLY=0/1 chooses the vector kernels without/with early termination (default: see
-// kEarlyDefault and the README's measurement).
-using detail::Simd;
-using detail::pick_simd;
-
-// The paper's 5 x 5 patch gets kernels with the patch size known at compile time (unrolled).
-template <bool kEarly>
-LumBestFn lum_kernel_for([[maybe_unused]] Simd simd, [[maybe_unused]] int win, [[maybe_unused]] int patch) {
-#ifdef SS_SYNTH_X86
-  const bool p5 = patch == 5;
-  if (simd == Simd::Avx512) {
-    switch (win) {
-      case 3: return p5 ? &lum_best_avx512<3, kEarly, 5> : &lum_best_avx512<3, kEarly, 0>;
-      case 5: return p5 ? &lum_best_avx512<5, kEarly, 5> : &lum_best_avx512<5, kEarly, 0>;
-      case 7: return p5 ? &lum_best_avx512<7, kEarly, 5> : &lum_best_avx512<7, kEarly, 0>;
-      default: return nullptr;
-    }
-  }
-  if (simd == Simd::Avx2) {
-    switch (win) {
-      case 3: return p5 ? &lum_best_avx2<3, kEarly, 5> : &lum_best_avx2<3, kEarly, 0>;
-      case 5: return p5 ? &lum_best_avx2<5, kEarly, 5> : &lum_best_avx2<5, kEarly, 0>;
-      case 7: return p5 ? &lum_best_avx2<7, kEarly, 5> : &lum_best_avx2<7, kEarly, 0>;
-      default: return nullptr;
-    }
-  }
-#endif
-  return nullptr;
-}
-
-constexpr bool kEarlyDefault = false;
-
-// The vectorised luminance matcher for a window of `win` (odd) candidates per side, or nullptr
-// (then the portable lane code runs, with the same result): windows 3, 5 and 7 on AVX2 or AVX-512F.
-LumBestFn pick_lum_kernel(int win, int patch) {
-  const Simd simd = pick_simd();
-  const char* e = std::getenv("SS_SYNTH_EARLY");
-  const bool early = e ? std::string_view(e) == "1" : kEarlyDefault;
-  return early ? lum_kernel_for<true>(simd, win, patch) : lum_kernel_for<false>(simd, win, patch);
 }
 
 inline void cpu_relax() {
@@ -867,17 +533,6 @@ Result synthesize(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& 
     run_synthesis<3>(atlas, gb, o, res, band, starts);
   }
   return res;
-}
-
-Simd detail::pick_simd() {
-  const char* force = std::getenv("SS_SYNTH_SIMD");
-  const std::string_view f = force ? force : "";
-#ifdef SS_SYNTH_X86
-  if (f == "scalar") return Simd::Scalar;
-  if (f != "avx2" && __builtin_cpu_supports("avx512f")) return Simd::Avx512;
-  if (__builtin_cpu_supports("avx2")) return Simd::Avx2;
-#endif
-  return Simd::Scalar;
 }
 
 }  // namespace ss::synth

@@ -1,0 +1,182 @@
+// The coherent search's kernels, portable and AVX2 (included by coherent_kernels.dispatch.cpp
+// only). Every AVX2 kernel rounds as its portable twin: the same float operations in the same
+// order, no fused multiply-adds (the module is built with -ffp-contract=off).
+#pragma once
+
+#include <limits>
+
+#include "coherent_kernels.hpp"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define SS_COHERENT_X86 1
+#endif
+
+namespace ss::synth::detail {
+
+// ---- N(k): the lane sums ----
+// acc_l += w' (d d) over the rows top to bottom, then the row's chunks left to right; then
+// N = ((acc_0 + acc_4) + (acc_2 + acc_6)) + ((acc_1 + acc_5) + (acc_3 + acc_7)).
+
+inline float lane_sum_scalar(const float* ai, std::ptrdiff_t stride, float sh, const Lanes& l) {
+  float acc[kLanes] = {};
+  for (int r = 0; r < l.rows; ++r) {
+    for (int j = 0; j < l.chunks; ++j) {
+      const float* ar = ai + r * stride + j * kLanes;
+      const float* tr = l.output + r * l.output_stride + j * kLanes;
+      const float* wr = l.weights + (r * l.chunks + j) * kLanes;
+      for (int c = 0; c < kLanes; ++c) {
+        const float d = (ar[c] + sh) - tr[c];
+        acc[c] = acc[c] + wr[c] * (d * d);
+      }
+    }
+  }
+  return ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
+}
+
+inline void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh, int n,
+                             const Lanes& l, float* out) {
+  for (int i = 0; i < n; ++i) out[i] = lane_sum_scalar(a + off[i], stride, sh[i], l);
+}
+
+#ifdef SS_COHERENT_X86
+// ROWS > 0: one chunk per row and ROWS rows known at compile time (patches up to 7, unrolled);
+// ROWS = 0: any `rows` x `chunks`.
+template <int ROWS, bool SHIFT = true>
+__attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const float* ai, std::ptrdiff_t stride,
+                                                                           float sh, const Lanes& l) {
+  constexpr bool kFixed = ROWS > 0;
+  const int R = kFixed ? ROWS : l.rows, C = kFixed ? 1 : l.chunks;
+  // acc starts at +0; w (d d) >= +0, so the first chunk's products stand for 0 + w (d d).
+  __m256 acc = _mm256_setzero_ps();
+  const __m256 shv = _mm256_set1_ps(sh);
+  for (int r = 0; r < R; ++r) {
+    for (int j = 0; j < C; ++j) {
+      const __m256 ar = _mm256_loadu_ps(ai + r * stride + j * kLanes);
+      const __m256 d = _mm256_sub_ps(SHIFT ? _mm256_add_ps(ar, shv) : ar,
+                                     _mm256_loadu_ps(l.output + r * l.output_stride + j * kLanes));
+      const __m256 v = _mm256_mul_ps(_mm256_loadu_ps(l.weights + (r * C + j) * kLanes), _mm256_mul_ps(d, d));
+      acc = r == 0 && j == 0 ? v : _mm256_add_ps(acc, v);
+    }
+  }
+  // ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)), as lane_sum_scalar.
+  const __m128 s = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
+  const __m128 u = _mm_add_ps(s, _mm_movehl_ps(s, s));
+  return _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
+}
+
+template <int ROWS>
+__attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
+                                                    const float* sh, int n, const Lanes& l, float* out) {
+  for (int i = 0; i < n; ++i) out[i] = lane_sum_avx2<ROWS>(a + off[i], stride, sh[i], l);
+}
+#endif
+
+// ---- The winner among the object candidates ----
+// As the definition: the first is the first best, another replaces it only when E(k) < best / f,
+// best = E * f, with best / f kept for the two factors (only best / cf is read among the coherence
+// candidates, only best after them). N(k) >= 0 and float addition is monotonic, so T(k) + N(k) >=
+// T(k): a candidate with T(k) >= best / f cannot replace the best and its lane sums are skipped
+// (exact). SHIFT = false when every shift is +-0 (the pixel's t_q is 0): Y_a + s = Y_a, the add is
+// skipped.
+
+template <bool SHIFT>
+int pick_scalar(const Candidates& p, const Lanes& l) {
+  const float *a = p.atlas, *ce = p.tone_costs, *sh = p.shifts;
+  const std::ptrdiff_t* off = p.offsets;
+  const std::ptrdiff_t stride = p.stride, pad = p.origin;
+  const float cf = p.coherence_factor;
+  const int n = p.count, nc = p.coherence_count;
+  auto sum = [&](int i) { return lane_sum_scalar(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, l); };
+  float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
+  int b = -1;
+  for (int i = 0; i < nc; ++i) {
+    if (!(ce[i] < limc)) continue;
+    const float e = ce[i] + sum(i);
+    if (e < limc) {
+      lim1 = e * cf;
+      limc = lim1 / cf;
+      b = i;
+    }
+  }
+  for (int i = nc; i < n; ++i) {
+    if (!(ce[i] < lim1)) continue;
+    const float e = ce[i] + sum(i);
+    if (e < lim1) {
+      lim1 = e;
+      b = i;
+    }
+  }
+  return b;
+}
+
+#ifdef SS_COHERENT_X86
+// pick_scalar's choice with the AVX2 lane sums. Here every candidate's E(k) is summed first
+// (independent sums, no branch on the limits) and the choice runs without branches on the float
+// compares (the replacements are unpredictable); the same compares and values as pick_scalar, so
+// the same winner (a candidate pick_scalar skips, T(k) >= best / f, fails E(k) < best / f too).
+template <int ROWS, bool SHIFT>
+__attribute__((target("avx2"))) int pick_avx2(const Candidates& p, const Lanes& l) {
+  const float *a = p.atlas, *ce = p.tone_costs, *sh = p.shifts;
+  const std::ptrdiff_t* off = p.offsets;
+  const std::ptrdiff_t stride = p.stride, pad = p.origin;
+  const int n = p.count, nc = p.coherence_count;
+  const Lanes lanes = l;
+  float* en = p.scores;
+  for (int i = 0; i < n; ++i) {
+    en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
+  }
+  const __m128 cf = _mm_set_ss(p.coherence_factor);
+  __m128 lim1 = _mm_set_ss(std::numeric_limits<float>::infinity()), limc = lim1;
+  int b = -1;
+  for (int i = 0; i < nc; ++i) {  // only best / cf is read here; best = E(winner) cf after
+    const __m128 e = _mm_load_ss(en + i);
+    const __m128 r = _mm_cmplt_ss(e, limc);
+    limc = _mm_blendv_ps(limc, _mm_div_ss(_mm_mul_ss(e, cf), cf), r);
+    b = _mm_movemask_ps(r) & 1 ? i : b;
+  }
+  if (b >= 0) lim1 = _mm_mul_ss(_mm_load_ss(en + b), cf);
+  for (int i = nc; i < n; ++i) {
+    const __m128 e = _mm_load_ss(en + i);
+    const __m128 r = _mm_cmplt_ss(e, lim1);
+    lim1 = _mm_blendv_ps(lim1, e, r);
+    b = _mm_movemask_ps(r) & 1 ? i : b;
+  }
+  return b;
+}
+#endif
+
+// ---- T(k) and the tone shift ----
+
+inline void tone_scalar(const ToneTerms& t, const float* gy, int n, float* ce, float* sh) {
+  for (int i = 0; i < n; ++i) {
+    const float g = gy[2 * i] - t.target_tone;
+    const float s = -t.shift_fraction * g;
+    const float f = (t.feedback_offset + gy[2 * i + 1] + s) * t.feedback_scale;
+    ce[i] = t.tone_weight * g * g + t.feedback_weight * (f * f);
+    sh[i] = s;
+  }
+}
+
+#ifdef SS_COHERENT_X86
+__attribute__((target("avx2"))) inline void tone_avx2(const ToneTerms& t, const float* gy, int n, float* ce,
+                                                      float* sh) {
+  const __m256 tq = _mm256_set1_ps(t.target_tone), nts = _mm256_set1_ps(-t.shift_fraction);
+  const __m256 tw = _mm256_set1_ps(t.tone_weight), fb = _mm256_set1_ps(t.feedback_weight);
+  const __m256 fa = _mm256_set1_ps(t.feedback_offset), finv = _mm256_set1_ps(t.feedback_scale);
+  for (int i = 0; i < n; i += kLanes) {
+    // Candidates 0-3 and 4-7 as pairs; the even (G_a) and odd (Y_a) floats come out in the order
+    // 0 1 4 5 2 3 6 7, put back by the 64-bit permute.
+    const __m256 v0 = _mm256_loadu_ps(gy + 2 * i), v1 = _mm256_loadu_ps(gy + 2 * i + 8);
+    const __m256 gk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0x88)), 0xd8));
+    const __m256 yk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0xdd)), 0xd8));
+    const __m256 g = _mm256_sub_ps(gk, tq);
+    const __m256 s = _mm256_mul_ps(nts, g);
+    const __m256 f = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(fa, yk), s), finv);
+    _mm256_storeu_ps(ce + i, _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(tw, g), g), _mm256_mul_ps(fb, _mm256_mul_ps(f, f))));
+    _mm256_storeu_ps(sh + i, s);
+  }
+}
+#endif
+
+}  // namespace ss::synth::detail
