@@ -99,6 +99,8 @@
 #include "ss/core/round.hpp"
 #include "ss/synth/synth.hpp"
 #include "coherent_kernels.hpp"
+#include "edge_distance.hpp"
+#include "object_rows.hpp"
 
 namespace ss::synth::detail {
 
@@ -149,44 +151,6 @@ struct Offset {
   double w;
 };
 
-// The pixels of one kind (a predicate `in`) with a pixel of the other kind among their 4
-// neighbours, as columns in row-major order (at[r] the first of row r). The pixel of the other kind
-// nearest a pixel q is one of them (its neighbour toward q is nearer q), so stamping squared
-// distances from them gives exact Euclidean distances: the rim anchor (outside pixels beside the
-// object, stamped on the object) and the band guide (disc pixels beside the outside, stamped
-// outside the disc). One thread: cv::distanceTransform ran on OpenCV's pool and cost more CPU
-// than the sweep's use of it.
-struct EdgeList {
-  std::vector<int> px, at;
-  // cols(y) = [lo, hi], the columns of row y that may hold an edge pixel.
-  template <class In, class Cols>
-  EdgeList(int H, In in, Cols cols) : at(H + 1, 0) {
-    for (int y = 0; y < H; ++y) {
-      at[y] = static_cast<int>(px.size());
-      const auto [lo, hi] = cols(y);
-      for (int x = lo; x <= hi; ++x) {
-        if (in(x, y) && !(in(x - 1, y) && in(x + 1, y) && in(x, y - 1) && in(x, y + 1))) px.push_back(x);
-      }
-    }
-    at[H] = static_cast<int>(px.size());
-  }
-  // row[x] = min(row[x], e) for x in [lo, hi] and every edge pixel in rows y-D..y+D within D
-  // columns, e its squared distance, where e <= kmax.
-  void stamp_row(int y, int lo, int hi, int D, int kmax, int* row) const {
-    const int H = static_cast<int>(at.size()) - 1;
-    for (int r = std::max(0, y - D); r <= std::min(H - 1, y + D); ++r) {
-      const int dy2 = (r - y) * (r - y);
-      for (int i = at[r]; i < at[r + 1]; ++i) {
-        const int bx = px[i];
-        for (int x = std::max(lo, bx - D); x <= std::min(hi, bx + D); ++x) {
-          const int e = dy2 + (x - bx) * (x - bx);
-          if (e <= kmax && e < row[x]) row[x] = e;
-        }
-      }
-    }
-  }
-};
-
 class Coherent {
  public:
   Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res, const std::vector<cv::Point>& band)
@@ -201,14 +165,7 @@ class Coherent {
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
     }
-    rows_x_.assign(gb.mask.rows, {0, -1});
-    for (int y = 0; y < gb.mask.rows; ++y) {
-      const std::uint8_t* m = gb.mask.ptr<std::uint8_t>(y);
-      int lo = 0, hi = gb.mask.cols - 1;
-      while (lo <= hi && !m[lo]) ++lo;
-      while (hi >= lo && !m[hi]) --hi;
-      rows_x_[y] = {lo, hi};
-    }
+    rows_x_ = object_rows(gb.mask);
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
     for (const cv::Point& q : band) yo_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
@@ -247,8 +204,12 @@ class Coherent {
       }
     }
     shift_fractions();
-    edge_pixels();
-    if (o.silhouette && o.band_guide > 0 && !band.empty()) atlas_band_ = atlas_band_distance();
+    // The rim anchor's e_q: no object pixel is nearer than 1 to an outside one.
+    if (o.rim_anchor >= 1) rim_edges_.emplace(gb.mask, rows_x_, static_cast<int>(std::floor(o.rim_anchor)), rim_k_);
+    if (o.silhouette && o.band_guide > 0 && !band.empty()) {
+      // Candidates lie within the band + sqrt(2) (window - 1) / 2 + 1.6 px of the disc: never at far.
+      atlas_band_ = distance_outside_disc(atlas, o.band + static_cast<int>(std::ceil(std::sqrt(2.0) * wh_)) + 3);
+    }
   }
 
   [[gnu::noinline]] void sweep(int pass) {
@@ -313,9 +274,9 @@ class Coherent {
     auto ring_row = [&](int r) { return terr_.data() + static_cast<std::size_t>(r % (R + 2)) * W; };  // balance_
     for (int y = 0; y < H; ++y) {
       throw_if_cancelled();
-      const int rlo = rows_x_[y].first, rhi = rows_x_[y].second;
+      const int rlo = rows_x_[y].first, rhi = rows_x_[y].last;
       const int A = std::max(0, rlo - R), B = std::min(W, rhi + R + 1);  // the indices row y reads
-      edge_row(y);
+      rim_row_ = rim_edges_ ? rim_edges_->row(y) : nullptr;
       if (box_) {
         // colsum_ / colcnt_ / colres_: drawn object luminance, count and tone errors r_p (in
         // 1/4096 levels, so that the sums are exact in any order) in rows y-R .. y-1, per column.
@@ -323,7 +284,7 @@ class Coherent {
           if (r < 0) return;
           const std::uint8_t* d = drawn_.data() + static_cast<std::size_t>(r) * W;
           const std::int32_t* rs = balance_ ? ring_row(r) : nullptr;
-          for (int x = rows_x_[r].first; x <= rows_x_[r].second; ++x) {
+          for (int x = rows_x_[r].first; x <= rows_x_[r].last; ++x) {
             if (d[x]) {
               colsum_[x] += sign * yo_.at(x, r);
               colcnt_[x] += step;
@@ -333,9 +294,9 @@ class Coherent {
         };
         add_row(y - 1, 1.0, 1);
         add_row(y - 1 - R, -1.0, -1);
-        if (y > 0 && rows_x_[y - 1].first <= rows_x_[y - 1].second) {
+        if (y > 0 && !rows_x_[y - 1].empty()) {
           tlo = std::min(tlo, rows_x_[y - 1].first);
-          thi = std::max(thi, rows_x_[y - 1].second);
+          thi = std::max(thi, rows_x_[y - 1].last);
         }
         if (rlo <= rhi) {
           for (int i = A; i <= std::min(B, tlo); ++i) cp_[i] = 0.0, cc_[i] = 0, cr_[i] = 0;
@@ -450,7 +411,7 @@ class Coherent {
     const double slow2 = o_.shift_speed * o_.shift_speed * (1.0 - 1e-9);  // below shift_speed^2, safely
     for (int y = 0; y < H; ++y) {
       const auto* m = gb_.mask.ptr<std::uint8_t>(y);
-      for (int x = rows_x_[y].first; x <= rows_x_[y].second; ++x) {
+      for (int x = rows_x_[y].first; x <= rows_x_[y].last; ++x) {
         if (!m[x]) continue;
         const cv::Vec2d jx = diff(x, y, 1, 0), jy = diff(x, y, 0, 1);
         // The larger singular value of [jx jy]: sqrt((F + sqrt(F^2 - 4 det^2)) / 2), F = |J|^2.
@@ -509,66 +470,11 @@ class Coherent {
     return true;
   }
 
-  // B_a of the band guide (see the top): each atlas pixel's distance outside the disc.
-  cv::Mat atlas_band_distance() const {
-    // Candidates lie within the band + sqrt(2) (window - 1) / 2 + 1.6 px of the disc: never at far.
-    const int W = atlas_.rgb.cols, H = atlas_.rgb.rows;
-    const int reach = o_.band + static_cast<int>(std::ceil(std::sqrt(2.0) * wh_)) + 3;
-    std::vector<std::uint8_t> disc(static_cast<std::size_t>(W) * H);
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x)
-        disc[static_cast<std::size_t>(y) * W + x] = std::hypot(x - atlas_.center.x, y - atlas_.center.y) <= atlas_.radius;
-    auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && disc[static_cast<std::size_t>(y) * W + x]; };
-    const EdgeList edge(H, in, [&](int) { return std::pair{0, W - 1}; });
-    cv::Mat b(H, W, CV_32F);
-    const float far = static_cast<float>(reach + 1);
-    std::vector<int> e(W);
-    for (int y = 0; y < H; ++y) {
-      std::fill(e.begin(), e.end(), kFar);
-      edge.stamp_row(y, 0, W - 1, reach, reach * reach, e.data());
-      for (int x = 0; x < W; ++x) {
-        b.at<float>(y, x) = in(x, y) ? 0.f : e[x] != kFar ? static_cast<float>(std::sqrt(static_cast<double>(e[x]))) : far;
-      }
-    }
-    return b;
-  }
-
-  // The rim anchor's edge: the outside pixels beside the object (EdgeList), in rows' object
-  // columns widened by one (rows y-1..y+1).
-  void edge_pixels() {
-    if (o_.rim_anchor < 1) return;  // no object pixel is nearer than 1 to an outside one
-    const int W = gb_.mask.cols, H = gb_.mask.rows;
-    auto out = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && !gb_.mask.at<std::uint8_t>(y, x); };
-    auto cols = [&](int y) {
-      int lo = W, hi = -1;
-      for (int r = std::max(0, y - 1); r <= std::min(H - 1, y + 1); ++r) {
-        if (rows_x_[r].first > rows_x_[r].second) continue;
-        lo = std::min(lo, rows_x_[r].first - 1);
-        hi = std::max(hi, rows_x_[r].second + 1);
-      }
-      return std::pair{std::max(0, lo), std::min(W - 1, hi)};
-    };
-    // Pixels beyond the image count as outside here, so that the image border is no edge.
-    auto outside = [&](int x, int y) { return x < 0 || y < 0 || x >= W || y >= H || out(x, y); };
-    edge_.emplace(H, outside, cols);
-    edge_row_.assign(W, 0);
-  }
-
-  // e_q on row y's object columns (kFar where e_q > K), from the edge pixels in rows y-D..y+D
-  // (D = floor(rim_anchor)): O(edge pixels x rim_anchor^2) per sweep; memory: the edge list and
-  // one row.
-  void edge_row(int y) {
-    const int lo = rows_x_[y].first, hi = rows_x_[y].second;
-    if (!edge_ || lo > hi) return;
-    std::fill(edge_row_.begin() + lo, edge_row_.begin() + hi + 1, kFar);
-    edge_->stamp_row(y, lo, hi, static_cast<int>(std::floor(o_.rim_anchor)), rim_k_, edge_row_.data());
-  }
-
   // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
   cv::Point2d window_centre(int x, const cv::Vec3f& nq) const {  // x in the sweep's row
     const cv::Point2d c(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);
-    if (!edge_ || edge_row_[x] > rim_k_) return c;
-    const double d = std::sqrt(static_cast<double>(edge_row_[x]));
+    if (!rim_row_ || rim_row_[x] > rim_k_) return c;
+    const double d = std::sqrt(static_cast<double>(rim_row_[x]));
     const double s = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
     const double rn = n2p_ * s, ra = atlas_.radius - (d - 0.5), g = ra - rn;
     if (s <= 0 || g <= 0 || g > rim_reach_) return c;
@@ -734,9 +640,8 @@ class Coherent {
   double max_r2_ = 0;
   double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
   cv::Mat atlas_band_;  // band guide: B_a, CV_32F, the atlas's size (empty when off)
-  std::optional<EdgeList> edge_;  // rim anchor: the outside pixels beside the object (edge_pixels)
-  std::vector<int> edge_row_;  // rim anchor: the sweep's row's e_q (edge_row)
-  static constexpr int kFar = std::numeric_limits<int>::max();  // e_q beyond K
+  std::optional<ObjectEdgeDistance> rim_edges_;  // rim anchor: e_q row by row (rim_anchor >= 1)
+  const int* rim_row_ = nullptr;                  // the sweep's row's e_q (kFar beyond K)
   int rim_k_ = static_cast<int>(std::floor(o_.rim_anchor * o_.rim_anchor));  // K (rim_anchor <= 16)
   double rim_reach_ = (1 - o_.inset) * atlas_.radius + 2.0;  // the anchor moves c_q out this far at most
   double n2t_ = o_.tone_inset * atlas_.radius;  // the same for the tone's place
@@ -775,7 +680,7 @@ class Coherent {
   std::vector<std::int32_t> terr_;              // r_q of the object pixels drawn, rows y-R-1 .. y (ring)
   std::int32_t* terr_row_ = nullptr;            // row y's in terr_
   static constexpr double kResUnit = 4096.0;
-  std::vector<std::pair<int, int>> rows_x_;  // per row: first and last object column (first > last: none)
+  std::vector<RowSpan> rows_x_;  // per row: first and last object column
 };
 
 }  // namespace
