@@ -2,7 +2,7 @@ find_package(Threads REQUIRED)
 
 ss_add_module(NAME synth
   SOURCES src/options.cpp src/synth.cpp src/coherent.cpp src/simd.cpp
-          src/coherent_kernels.dispatch.cpp src/matcher_kernels.dispatch.cpp src/edge_distance.cpp
+          src/coherent_kernels.dispatch.cpp src/matcher_kernels.dispatch.cpp src/edge_distance.cpp src/tone_box.cpp
   DEPS ss::core Threads::Threads)
 # The vector kernels (src/*.simd.hpp) must round exactly as the scalar definitions, and so must the
 # sweeps around them: no fused multiply-adds anywhere in the module.
@@ -15,7 +15,7 @@ endif()
 
 ss_add_test(synth
   SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp test/speed_test.cpp test/coherent_test.cpp
-          test/edge_distance_test.cpp
+          test/edge_distance_test.cpp test/tone_box_test.cpp
   DEPS ss::synth)
 # The reference sweeps in the tests are compared byte for byte with the library: the same rule.
 target_compile_options(synth_test PRIVATE -ffp-contract=off)

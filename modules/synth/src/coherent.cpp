@@ -101,6 +101,7 @@
 #include "coherent_kernels.hpp"
 #include "edge_distance.hpp"
 #include "object_rows.hpp"
+#include "tone_box.hpp"
 
 namespace ss::synth::detail {
 
@@ -254,87 +255,23 @@ class Coherent {
     }
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     balance_ = pass == 0 && o_.tone_balance > 0;
-    box_ = feedback_ || balance_;
-    if (box_) {
-      colsum_.assign(W, 0.0);
-      colcnt_.assign(W, 0);
-      cp_.assign(W + 1, 0.0);
-      cc_.assign(W + 1, 0);
-      rp_.assign(W + 1, 0.0);
-      rc_.assign(W + 1, 0);
-      colres_.assign(W, 0);
-      cr_.assign(W + 1, 0);
-      rr_.assign(W + 1, 0);
-      if (balance_) terr_.assign(static_cast<std::size_t>(R + 2) * W, 0);  // rows y-R-1 .. y, a ring
-    }
-    // The rows' loops run over each row's object columns only (rows_x_): the prefix sums are
-    // written where draw_object reads them, with the values the sums over whole rows take there
-    // (exactly +0 left of every column drawn so far, constant right of them).
-    int tlo = W, thi = -1;  // the columns drawn in rows < y: colsum_ and colcnt_ are 0 elsewhere
-    auto ring_row = [&](int r) { return terr_.data() + static_cast<std::size_t>(r % (R + 2)) * W; };  // balance_
+    box_.reset();
+    if (feedback_ || balance_) box_.emplace(W, R, balance_);
+    // A row of the output as the box reads it (none above the image).
+    auto drawn_row = [&](int r) {
+      if (r < 0) return ToneBox::Row{};
+      return ToneBox::Row{drawn_.data() + static_cast<std::size_t>(r) * W, &yo_.at(0, r), rows_x_[r]};
+    };
     for (int y = 0; y < H; ++y) {
       throw_if_cancelled();
       const int rlo = rows_x_[y].first, rhi = rows_x_[y].last;
-      const int A = std::max(0, rlo - R), B = std::min(W, rhi + R + 1);  // the indices row y reads
       rim_row_ = rim_edges_ ? rim_edges_->row(y) : nullptr;
-      if (box_) {
-        // colsum_ / colcnt_ / colres_: drawn object luminance, count and tone errors r_p (in
-        // 1/4096 levels, so that the sums are exact in any order) in rows y-R .. y-1, per column.
-        auto add_row = [&](int r, double sign, int step) {
-          if (r < 0) return;
-          const std::uint8_t* d = drawn_.data() + static_cast<std::size_t>(r) * W;
-          const std::int32_t* rs = balance_ ? ring_row(r) : nullptr;
-          for (int x = rows_x_[r].first; x <= rows_x_[r].last; ++x) {
-            if (d[x]) {
-              colsum_[x] += sign * yo_.at(x, r);
-              colcnt_[x] += step;
-              if (rs) colres_[x] += step * static_cast<std::int64_t>(rs[x]);
-            }
-          }
-        };
-        add_row(y - 1, 1.0, 1);
-        add_row(y - 1 - R, -1.0, -1);
-        if (y > 0 && !rows_x_[y - 1].empty()) {
-          tlo = std::min(tlo, rows_x_[y - 1].first);
-          thi = std::max(thi, rows_x_[y - 1].last);
-        }
-        if (rlo <= rhi) {
-          for (int i = A; i <= std::min(B, tlo); ++i) cp_[i] = 0.0, cc_[i] = 0, cr_[i] = 0;
-          if (tlo <= thi && B > tlo) {
-            const int e = std::min(B, thi + 1);
-            double sum = 0.0;  // cp_[tlo]: +0
-            int cnt = 0;
-            std::int64_t res = 0;
-            for (int x = tlo; x < e; ++x) {
-              sum = sum + colsum_[x];
-              cnt += colcnt_[x];
-              res += colres_[x];
-              cp_[x + 1] = sum;
-              cc_[x + 1] = cnt;
-              cr_[x + 1] = res;
-            }
-            for (int i = e + 1; i <= B; ++i) cp_[i] = sum, cc_[i] = cnt, cr_[i] = res;
-          }
-        }
-      }
       const auto* m = gb_.mask.ptr<std::uint8_t>(y);
       if (box_) {
-        for (int i = A; i <= rlo; ++i) rp_[i] = 0.0, rc_[i] = 0, rr_[i] = 0;
-        double sum = 0.0;
-        int cnt = 0;
-        std::int64_t res = 0;
-        terr_row_ = balance_ ? ring_row(y) : nullptr;  // draw_object writes r_q there
-        const std::int32_t* rs = terr_row_;
+        box_->begin_row(y, rows_x_[y], drawn_row(y - 1), drawn_row(y - 1 - R));
         for (int x = rlo; x <= rhi; ++x) {
-          if (m[x]) {
-            draw_object(x, y);
-            sum = sum + static_cast<double>(yo_.at(x, y));
-            ++cnt;
-            if (rs) res += rs[x];
-          }
-          rp_[x + 1] = sum;
-          rc_[x + 1] = cnt;
-          rr_[x + 1] = res;
+          if (m[x]) draw_object(x, y);  // writes r_q to box_->errors() with the balance
+          box_->step(x, m[x] != 0, yo_.at(x, y));
         }
       } else {
         for (int x = rlo; x <= rhi; ++x) {
@@ -534,18 +471,16 @@ class Coherent {
     // left part) with the candidate added, against G_f(c'_q): fb * ((A + Y_a(k)) inv)^2.
     float fb = 0.f, fa = 0.f, finv = 0.f;
     if (box_) {
-      const int R = o_.feedback_radius;
-      const int x0 = std::max(0, x - R), x1 = std::min(W - 1, x + R);
-      const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];  // counts: exact in int
+      const double N = box_->count(x);  // counts: exact in int
       if (feedback_) {
-        const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
+        const double S = box_->luminance_sum(x);
         fb = static_cast<float>(o_.tone_feedback);
         fa = static_cast<float>(S - static_cast<double>(at_ct.read_float(fguide_)) * (N + 1.0));
         finv = static_cast<float>(1.0 / (N + 1.0));
       }
       if (balance_ && N > 0) {  // tone balance: take back the box's mean tone error
-        const std::int64_t Sr = cr_[x1 + 1] - cr_[x0] + rr_[x] - rr_[x0];
-        tq = static_cast<float>(static_cast<double>(gq) - o_.tone_balance * (static_cast<double>(Sr) / (kResUnit * N)));
+        const std::int64_t Sr = box_->error_sum(x);
+        tq = static_cast<float>(static_cast<double>(gq) - o_.tone_balance * (static_cast<double>(Sr) / (ToneBox::kErrorUnit * N)));
       }
     }
     // The candidates in order (first occurrence, inside the disc) as Y_a indices: the coherence
@@ -615,9 +550,9 @@ class Coherent {
     const float shift = b < 0 ? 0.f : csh[b];                               // the disc (tiny atlases): c
     sk_[qi] = static_cast<std::uint32_t>(ki);
     put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, shift);
-    if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kResUnit levels; 0 without a candidate
+    if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
       const float r = b < 0 ? 0.f : (1.f - ts) * (cp[2 * b] - gq);
-      terr_row_[x] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * kResUnit));
+      box_->errors()[x] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * ToneBox::kErrorUnit));
     }
     if (shift == 0.f) yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote
     drawn_[qi] = 1;
@@ -673,13 +608,8 @@ class Coherent {
   std::vector<float> gy_;     // (G_a, Y_a) pairs in Y_a's padded layout (0 beyond the atlas)
   std::vector<float> cgy_;    // those of the candidates
   std::vector<float> shift_;         // t_q per output pixel (W x H), empty when it is tone_shift everywhere
-  bool feedback_ = false, balance_ = false, box_ = false;  // this sweep's terms; box_: their box sums
-  std::vector<double> colsum_, cp_, rp_;  // drawn luminance: per column, prefix over the columns, over row y
-  std::vector<int> colcnt_, cc_, rc_;     // the same counts
-  std::vector<std::int64_t> colres_, cr_, rr_;  // and the tone errors r_p, in 1/kResUnit levels
-  std::vector<std::int32_t> terr_;              // r_q of the object pixels drawn, rows y-R-1 .. y (ring)
-  std::int32_t* terr_row_ = nullptr;            // row y's in terr_
-  static constexpr double kResUnit = 4096.0;
+  bool feedback_ = false, balance_ = false;  // this sweep's terms
+  std::optional<ToneBox> box_;               // their box sums (either term on)
   std::vector<RowSpan> rows_x_;  // per row: first and last object column
 };
 

@@ -9,36 +9,14 @@
 #include <cmath>
 #include <string>
 
-#include <opencv2/imgproc.hpp>
-
+#include "fixtures.hpp"
 #include "ss/core/rng.hpp"
 
 namespace ss::synth {
 namespace {
 
 using detail::kFar;
-
-// A random object: a few ellipses (some reaching past the image's edges), with round holes,
-// one-pixel slits and specks punched out and specks added.
-cv::Mat random_mask(Rng& rng, int W, int H) {
-  cv::Mat m(H, W, CV_8UC1, cv::Scalar(0));
-  const int blobs = 1 + static_cast<int>(rng.below(3));
-  for (int i = 0; i < blobs; ++i) {
-    const cv::Point c(static_cast<int>(rng.below(W)), static_cast<int>(rng.below(H)));
-    const cv::Size axes(3 + static_cast<int>(rng.below(W / 2)), 3 + static_cast<int>(rng.below(H / 2)));
-    cv::ellipse(m, c, axes, rng.uniform(0, 180), 0, 360, cv::Scalar(255), cv::FILLED);
-  }
-  for (int i = 0; i < 3; ++i) {
-    cv::circle(m, {static_cast<int>(rng.below(W)), static_cast<int>(rng.below(H))},
-               static_cast<int>(rng.below(4)), cv::Scalar(0), cv::FILLED);
-  }
-  const int sx = static_cast<int>(rng.below(W));
-  for (int y = static_cast<int>(rng.below(H)), n = 0; y < H && n < 12; ++y, ++n) m.at<uchar>(y, sx) = 0;
-  for (int i = 0; i < 6; ++i) {
-    m.at<uchar>(static_cast<int>(rng.below(H)), static_cast<int>(rng.below(W))) = i % 2 ? 255 : 0;
-  }
-  return m;
-}
+using testing::random_mask;
 
 // e_q by search: the smallest squared distance to an image pixel outside the object, kFar above
 // max_squared (or with no such pixel).
