@@ -81,7 +81,6 @@
 #include "coherent.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
 #include <cmath>
 #include <cstring>
@@ -95,12 +94,12 @@
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
-#include "ss/core/lit_sphere.hpp"
 #include "ss/core/round.hpp"
-#include "ss/synth/synth.hpp"
 #include "coherent_kernels.hpp"
 #include "edge_distance.hpp"
 #include "object_rows.hpp"
+#include "plane.hpp"
+#include "sweep_setup.hpp"
 #include "tone_box.hpp"
 
 namespace ss::synth::detail {
@@ -130,23 +129,6 @@ cv::Mat tone_guide(const StyleAtlas& atlas, double sigma) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-// One float per pixel, padded by `pad` on every side with `fill`, and `kLanes` more floats at the
-// end: the lane sums read a patch row in whole 8-lane chunks, up to 7 floats past its last pixel.
-struct Padded {
-  int w = 0, h = 0, pad = 0;
-  std::vector<float> v;
-  Padded(int w_, int h_, int pad_, float fill)
-      : w(w_), h(h_), pad(pad_), v(static_cast<std::size_t>(w_ + 2 * pad_) * (h_ + 2 * pad_) + kLanes, fill) {}
-  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad); }
-  float& at(int x, int y) { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
-  float at(int x, int y) const { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
-};
-
 struct Offset {
   int dx, dy;
   double w;
@@ -156,25 +138,25 @@ class Coherent {
  public:
   Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res, const std::vector<cv::Point>& band)
       : atlas_(atlas), gb_(gb), o_(o), res_(res), ph_(o.patch / 2), wh_(o.window / 2),
-        ya_(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, luminance(atlas.background)),
-        yo_(gb.size().width, gb.size().height, o.patch / 2, luminance(atlas.background)),
+        paper_(luminance(atlas.background)), ya_(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, 1, &paper_),
+        yo_(gb.size().width, gb.size().height, o.patch / 2, 1, &paper_),
         guide_(tone_guide(atlas, o.tone_sigma)),
         fguide_(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : guide_),
-        stamp_(ya_.v.size(), kOutside),
+        stamp_(ya_.data.size(), kOutside),
         drawn_(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0),
         sk_(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows, 0) {
     for (int y = 0; y < atlas.rgb.rows; ++y) {
-      for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
+      for (int x = 0; x < atlas.rgb.cols; ++x) *ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
     }
     rows_x_ = object_rows(gb.mask);
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
-    for (const cv::Point& q : band) yo_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
+    for (const cv::Point& q : band) *yo_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
     const double rr = atlas.radius - 0.5;
     max_r2_ = rr * rr;
     for (int dy = -ph_; dy <= ph_; ++dy) {
       for (int dx = -ph_; dx <= ph_; ++dx) {
-        const double w = o.weighting == Weighting::Uniform ? 1.0 : std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma));
+        const double w = patch_weight(o, dx, dy);
         full_.push_back({dx, dy, w});
         if (dy < 0 || (dy == 0 && dx < 0)) causal_.push_back({dx, dy, w});
       }
@@ -195,12 +177,12 @@ class Coherent {
     // stamp_ and gy_ in Y_a's padded layout, so that one index serves a candidate's test and
     // reads; pixels outside radius - 0.5 (coherence candidates lie up to P px outside the atlas)
     // keep the stamp kOutside, which no tick reaches, so that one test rejects them and repeats.
-    gy_.assign(2 * ya_.v.size(), 0.f);
+    gy_.assign(2 * ya_.data.size(), 0.f);
     for (int y = 0; y < atlas.rgb.rows; ++y) {
       for (int x = 0; x < atlas.rgb.cols; ++x) {
         const double dx = x - atlas.center.x, dy = y - atlas.center.y;
         if (dx * dx + dy * dy <= max_r2_) stamp_[ya_.index(x, y)] = 0;
-        const float pair[2] = {guide_.at<float>(y, x), ya_.at(x, y)};
+        const float pair[2] = {guide_.at<float>(y, x), *ya_.at(x, y)};
         std::memcpy(&gy_[2 * ya_.index(x, y)], pair, sizeof pair);
       }
     }
@@ -226,7 +208,7 @@ class Coherent {
       for (const Offset& of : offs) lw_all_[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w) * (1.f / wsum);
     }
     const int W = gb_.mask.cols, H = gb_.mask.rows, R = o_.feedback_radius;
-    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
+    const std::ptrdiff_t astride = static_cast<std::ptrdiff_t>(ya_.row);
     taps_.clear();
     for (const Offset& of : offs) {
       taps_.push_back({of.dx, of.dy, static_cast<float>(of.w), (of.dy + ph_) * chunks_ * kLanes + of.dx + ph_,
@@ -260,7 +242,7 @@ class Coherent {
     // A row of the output as the box reads it (none above the image).
     auto drawn_row = [&](int r) {
       if (r < 0) return ToneBox::Row{};
-      return ToneBox::Row{drawn_.data() + static_cast<std::size_t>(r) * W, &yo_.at(0, r), rows_x_[r]};
+      return ToneBox::Row{drawn_.data() + static_cast<std::size_t>(r) * W, yo_.at(0, r), rows_x_[r]};
     };
     for (int y = 0; y < H; ++y) {
       throw_if_cancelled();
@@ -271,7 +253,7 @@ class Coherent {
         box_->begin_row(y, rows_x_[y], drawn_row(y - 1), drawn_row(y - 1 - R));
         for (int x = rlo; x <= rhi; ++x) {
           if (m[x]) draw_object(x, y);  // writes r_q to box_->errors() with the balance
-          box_->step(x, m[x] != 0, yo_.at(x, y));
+          box_->step(x, m[x] != 0, *yo_.at(x, y));
         }
       } else {
         for (int x = rlo; x <= rhi; ++x) {
@@ -289,12 +271,12 @@ class Coherent {
     const LaneSumsFn sums = pick_kernels(o_.patch, chunks_, false).sums;
     std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
     for (const Offset& of : full_) w[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w);
-    const std::ptrdiff_t astride = ya_.w + 2 * ph_, ostride = yo_.w + 2 * ph_;
-    const std::ptrdiff_t a00 = &ya_.at(-ph_, -ph_) - ya_.v.data();
+    const auto astride = static_cast<std::ptrdiff_t>(ya_.row), ostride = static_cast<std::ptrdiff_t>(yo_.row);
+    const auto a00 = static_cast<std::ptrdiff_t>(ya_.index(-ph_, -ph_));
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
-      const cv::Point c = clamp_centre(starts[i]);
+      const cv::Point c = clamp_centre(starts[i], wh_, atlas_.rgb.size());
       // The centre first, then the window row-major.
       int nk = 0;
       ck_[nk++] = c;
@@ -307,8 +289,8 @@ class Coherent {
         coff_[j] = a00 + ck_[j].y * astride + ck_[j].x;
         csh_[j] = 0.f;
       }
-      const Lanes lanes{&yo_.at(q.x - ph_, q.y - ph_), ostride, w.data(), o_.patch, chunks_};
-      sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lanes, cn_.data());
+      const Lanes lanes{yo_.at(q.x - ph_, q.y - ph_), ostride, w.data(), o_.patch, chunks_};
+      sums(ya_.data.data(), astride, coff_.data(), csh_.data(), nk, lanes, cn_.data());
       if (!atlas_band_.empty()) {  // the band guide
         const float bq = gb_.band_distance.at<float>(q.y, q.x), g = static_cast<float>(o_.band_guide);
         for (int j = 0; j < nk; ++j) {
@@ -374,12 +356,6 @@ class Coherent {
     return others_;
   }
 
-  cv::Point clamp_centre(cv::Point2d p) const {
-    const long x = round_half_away(p.x), y = round_half_away(p.y);
-    return {static_cast<int>(std::clamp<long>(x, wh_, atlas_.rgb.cols - 1 - wh_)),
-            static_cast<int>(std::clamp<long>(y, wh_, atlas_.rgb.rows - 1 - wh_))};
-  }
-
   void put(int x, int y, cv::Point k, float shift = 0.f) {
     cv::Vec3b p = atlas_.rgb.at<cv::Vec3b>(k.y, k.x);
     if (shift != 0.f) {
@@ -387,7 +363,7 @@ class Coherent {
     }
     res_.rgb.at<cv::Vec3b>(y, x) = p;
     res_.source.at<cv::Vec2i>(y, x) = {k.x, k.y};
-    yo_.at(x, y) = luminance(p);
+    *yo_.at(x, y) = luminance(p);
   }
 
   // Every span of the sweep drawn at q (interior q only: the spans stay inside the image).
@@ -486,7 +462,7 @@ class Coherent {
     // The candidates in order (first occurrence, inside the disc) as Y_a indices: the coherence
     // candidates first (nc of them), then the window. Locals for what the loops read and write (the
     // stores through the members would otherwise make the compiler reload them after each one).
-    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
+    const std::ptrdiff_t astride = static_cast<std::ptrdiff_t>(ya_.row);
     const std::ptrdiff_t pad = static_cast<std::ptrdiff_t>(ph_) * astride + ph_;  // Y_a index of (0, 0)
     std::uint32_t* stamp = stamp_.data();
     const std::uint32_t tick = tick_;
@@ -512,7 +488,7 @@ class Coherent {
       }
     }
     const int nc = nk;
-    const cv::Point c = clamp_centre(cq);
+    const cv::Point c = clamp_centre(cq, wh_, atlas_.rgb.size());
     const int wh = wh_;
     const std::ptrdiff_t c0 = (c.y - wh) * astride + (c.x - wh) + pad;
     for (int dy = 0; dy <= 2 * wh; ++dy) {
@@ -523,7 +499,7 @@ class Coherent {
     const Kernels& kn = ts != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
     const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
     const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
-    const float* ya = ya_.v.data();
+    const float* ya = ya_.data.data();
     const float* cp = cgy;  // (G_a(k), Y_a(k)) of candidate i at 2i
     float *csh = csh_.data(), *ce = ce_.data();
     if (pw == 0.f) {
@@ -541,8 +517,7 @@ class Coherent {
     }
     const float cf = static_cast<float>(o_.coherence_factor);
     const Candidates pk{ya, astride, pad, ck, csh, ce, nk, nc, cf, cn_.data()};
-    const float* yq = &yo_.at(x, y);
-    const Lanes lanes{yq - ph_ * (yo_.w + 2 * ph_) - ph_, yo_.w + 2 * ph_, lw, rows_, chunks_};
+    const Lanes lanes{yo_.at(x - ph_, y - ph_), static_cast<std::ptrdiff_t>(yo_.row), lw, rows_, chunks_};
     const int b = kn.pick(pk, lanes);
     // The winner's Y_a index goes to sk_ and, without a shift, its Y_a to Y_o, so that the next
     // pixels' reads do not wait for the division that finds its atlas pixel.
@@ -554,7 +529,7 @@ class Coherent {
       const float r = b < 0 ? 0.f : (1.f - ts) * (cp[2 * b] - gq);
       box_->errors()[x] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * ToneBox::kErrorUnit));
     }
-    if (shift == 0.f) yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote
+    if (shift == 0.f) *yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote
     drawn_[qi] = 1;
   }
 
@@ -563,7 +538,8 @@ class Coherent {
   const Options& o_;
   Result& res_;
   int ph_, wh_;
-  Padded ya_, yo_;
+  float paper_;  // the paper's luminance
+  Plane ya_, yo_;
   cv::Mat guide_, fguide_;
   // In Y_a's padded layout: the pixel (tick) that last took each atlas pixel as a candidate, or
   // kOutside beyond radius - 0.5 of the disc centre.
@@ -616,47 +592,26 @@ class Coherent {
 }  // namespace
 
 Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o) {
-  const auto t_init = Clock::now();
+  const Stopwatch init;
   // The sweep keeps sources as Y_a indices in 32 bits: refuse before anything is allocated.
-  const std::size_t ph = static_cast<std::size_t>(o.patch / 2);
-  const std::size_t padded = (atlas.rgb.cols + 2 * ph) * (atlas.rgb.rows + 2 * ph) + kLanes;  // Padded's size
+  const std::size_t padded = Plane::floats(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, 1);  // Y_a's size
   check_arg(padded < (std::size_t{1} << 32), "atlas size", static_cast<double>(padded),
             "fewer than 2^32 pixels padded by patch / 2");
-  GBuffer gb_local;
-  const GBuffer* gbp = &gb_in;
-  if (o.silhouette && (gb_in.nearest.empty() || gb_in.band != o.band)) {
-    gb_local = gb_in;
-    compute_silhouette_band(gb_local, o.band);
-    gbp = &gb_local;
-  }
-  const GBuffer& gb = *gbp;
   Result res;
-  res.object_pixels = cv::countNonZero(gb.mask);
-  const std::vector<cv::Point> band = o.silhouette ? band_order(gb) : std::vector<cv::Point>{};
-  const cv::Vec3b bg = atlas.background;
   // The initial image only feeds the band's neighbourhoods (the object's own search reads finished
   // pixels): the lit sphere on the object, the atlas at the silhouette start on the band.
-  res.initial = lit_sphere(atlas, gb, o.inset, bg);
-  std::vector<cv::Point2d> starts(band.size());  // silhouette starts, computed once
-  for (std::size_t i = 0; i < band.size(); ++i) {
-    starts[i] = silhouette_start(atlas, gb, band[i].x, band[i].y);
-    res.initial.at<cv::Vec3b>(band[i]) = sample_bilinear(atlas.rgb, starts[i]);
-  }
-  res.coverage = gb.mask.clone();
-  for (const cv::Point& q : band) res.coverage.at<std::uint8_t>(q) = 255;
-  res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
-  res.rgb = res.initial.clone();
-  Coherent run(atlas, gb, o, res, band);
-  res.init_ms = ms_since(t_init);
+  const SweepSetup setup = set_up_sweep(atlas, gb_in, o, o.silhouette, Init::Envmap, res);
+  Coherent run(atlas, setup.gb(), o, res, setup.band);
+  res.init_ms = init.ms();
   for (int pass = 0; pass < o.passes; ++pass) {
-    auto t0 = Clock::now();
+    const Stopwatch sweep;
     run.sweep(pass);
-    res.synthesis_ms += ms_since(t0);
+    res.synthesis_ms += sweep.ms();
     if (o.silhouette) {
-      t0 = Clock::now();
-      run.silhouette(band, starts);
-      res.band_pixels = static_cast<std::int64_t>(band.size());
-      res.silhouette_ms += ms_since(t0);
+      const Stopwatch band;
+      run.silhouette(setup.band, setup.starts);
+      res.band_pixels = static_cast<std::int64_t>(setup.band.size());
+      res.silhouette_ms += band.ms();
     }
   }
   return res;

@@ -1,0 +1,102 @@
+#include "sweep_setup.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+#include "ss/core/bilinear.hpp"
+#include "ss/core/lit_sphere.hpp"
+#include "ss/core/rng.hpp"
+#include "ss/synth/synth.hpp"
+
+namespace ss::synth {
+
+cv::Point2d silhouette_start(const StyleAtlas& atlas, const GBuffer& gb, int x, int y) {
+  const cv::Vec2i s = gb.nearest.at<cv::Vec2i>(y, x);
+  const cv::Vec3f n = gb.normals.at<cv::Vec3f>(s[1], s[0]);
+  double dx = n[0], dy = -n[1];  // screen direction, y down
+  double len = std::hypot(dx, dy);
+  if (len < 1e-6) {  // a silhouette pixel facing the viewer (one-pixel objects): use the band offset
+    dx = x - s[0];
+    dy = y - s[1];
+    len = std::hypot(dx, dy);
+  }
+  dx /= len;
+  dy /= len;
+  const double rr = atlas.radius - 0.5;
+  return {atlas.center.x + rr * dx + (x - s[0]), atlas.center.y + rr * dy + (y - s[1])};
+}
+
+std::vector<cv::Point> band_order(const GBuffer& gb) {
+  std::vector<cv::Point> pts;
+  for (int y = 0; y < gb.mask.rows; ++y) {
+    const auto* near = gb.nearest.ptr<cv::Vec2i>(y);
+    for (int x = 0; x < gb.mask.cols; ++x) {
+      if (near[x][0] >= 0) pts.emplace_back(x, y);
+    }
+  }
+  std::stable_sort(pts.begin(), pts.end(), [&](const cv::Point& a, const cv::Point& b) {
+    return gb.band_distance.at<float>(a.y, a.x) < gb.band_distance.at<float>(b.y, b.x);
+  });
+  return pts;
+}
+
+namespace detail {
+
+double patch_weight(const Options& o, int dx, int dy) {
+  return o.weighting == Weighting::Uniform ? 1.0 : std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma));
+}
+
+namespace {
+
+// Wei and Levoy's start: every pixel to be drawn holds a random atlas pixel.
+cv::Mat noise_image(const StyleAtlas& atlas, const GBuffer& gb, const std::vector<cv::Point>& band,
+                    std::uint64_t seed) {
+  const cv::Vec3b bg = atlas.background;
+  cv::Mat img(gb.size(), CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
+  Rng rng(seed);
+  auto random_pixel = [&] {
+    const auto x = static_cast<int>(rng.below(static_cast<std::uint64_t>(atlas.rgb.cols)));
+    const auto y = static_cast<int>(rng.below(static_cast<std::uint64_t>(atlas.rgb.rows)));
+    return atlas.rgb.at<cv::Vec3b>(y, x);
+  };
+  for (int y = 0; y < gb.mask.rows; ++y) {
+    for (int x = 0; x < gb.mask.cols; ++x) {
+      if (gb.mask.at<std::uint8_t>(y, x)) img.at<cv::Vec3b>(y, x) = random_pixel();
+    }
+  }
+  for (const cv::Point& q : band) img.at<cv::Vec3b>(q) = random_pixel();
+  return img;
+}
+
+}  // namespace
+
+SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o, bool draw_band, Init init,
+                        Result& res) {
+  SweepSetup s;
+  s.input = &gb_in;
+  if (draw_band && (gb_in.nearest.empty() || gb_in.band != o.band)) {
+    s.recomputed = gb_in;
+    compute_silhouette_band(s.recomputed, o.band);
+  }
+  const GBuffer& gb = s.gb();
+  res.object_pixels = cv::countNonZero(gb.mask);
+  if (draw_band) s.band = band_order(gb);
+  s.starts.resize(s.band.size());  // computed once for every pass
+  for (std::size_t i = 0; i < s.band.size(); ++i) s.starts[i] = silhouette_start(atlas, gb, s.band[i].x, s.band[i].y);
+  if (init == Init::Envmap) {
+    res.initial = lit_sphere(atlas, gb, o.inset, atlas.background);
+    for (std::size_t i = 0; i < s.band.size(); ++i) {
+      res.initial.at<cv::Vec3b>(s.band[i]) = sample_bilinear(atlas.rgb, s.starts[i]);
+    }
+  } else {
+    res.initial = noise_image(atlas, gb, s.band, o.seed);
+  }
+  res.coverage = gb.mask.clone();
+  for (const cv::Point& q : s.band) res.coverage.at<std::uint8_t>(q) = 255;
+  res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
+  res.rgb = res.initial.clone();
+  return s;
+}
+
+}  // namespace detail
+}  // namespace ss::synth
