@@ -1,7 +1,8 @@
 find_package(Threads REQUIRED)
 
 ss_add_module(NAME synth
-  SOURCES src/options.cpp src/synth.cpp src/sweep_setup.cpp src/targeted.cpp src/wavefront.cpp src/coherent.cpp src/simd.cpp
+  SOURCES src/options.cpp src/synth.cpp src/sweep_setup.cpp src/targeted.cpp src/wavefront.cpp src/coherent.cpp src/coherent_atlas.cpp
+          src/coherent_neighbourhood.cpp src/shift_speed.cpp src/simd.cpp
           src/coherent_kernels.dispatch.cpp src/matcher_kernels.dispatch.cpp src/edge_distance.cpp src/tone_box.cpp
   DEPS ss::core Threads::Threads)
 # The vector kernels (src/*.simd.hpp) must round exactly as the scalar definitions, and so must the

@@ -36,6 +36,9 @@ struct Plane {
     }
   }
 
+  // One channel.
+  Plane(int width_, int height_, int pad_, float fill) : Plane(width_, height_, pad_, 1, &fill) {}
+
   // Index of pixel (x, y)'s first channel, x and y from -pad.
   std::size_t index(int x, int y) const {
     return static_cast<std::size_t>(y + pad) * row + static_cast<std::size_t>(x + pad) * channels;

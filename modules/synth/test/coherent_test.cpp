@@ -13,7 +13,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "../src/coherent.hpp"  // tone_guide, tested below and used by the reference
+#include "../src/coherent_atlas.hpp"  // tone_guide, tested below and used by the reference
 #include "fixtures.hpp"
 #include "ss/core/bilinear.hpp"
 #include "ss/core/image.hpp"

@@ -1,0 +1,71 @@
+#include "coherent_atlas.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include <opencv2/imgproc.hpp>
+
+#include "ss/core/image.hpp"
+#include "edge_distance.hpp"
+
+namespace ss::synth::detail {
+
+cv::Mat tone_guide(const StyleAtlas& atlas, double sigma) {
+  cv::Mat y(atlas.rgb.size(), CV_32F), m(atlas.rgb.size(), CV_32F);
+  for (int r = 0; r < y.rows; ++r) {
+    for (int c = 0; c < y.cols; ++c) {
+      const double d = std::hypot(c - atlas.center.x, r - atlas.center.y);
+      const bool in = d <= atlas.radius;
+      m.at<float>(r, c) = in ? 1.f : 0.f;
+      y.at<float>(r, c) = in ? luminance(atlas.rgb.at<cv::Vec3b>(r, c)) : 0.f;
+    }
+  }
+  cv::Mat by, bm;
+  cv::GaussianBlur(y, by, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
+  cv::GaussianBlur(m, bm, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
+  cv::Mat g(y.size(), CV_32F);
+  for (int r = 0; r < y.rows; ++r) {
+    for (int c = 0; c < y.cols; ++c) {
+      const float mm = bm.at<float>(r, c);
+      g.at<float>(r, c) = mm > 1e-4f ? by.at<float>(r, c) / mm : 0.f;
+    }
+  }
+  return g;
+}
+
+AtlasTables::AtlasTables(const StyleAtlas& atlas, const Options& o, bool band_guide)
+    : luminance(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, ss::luminance(atlas.background)),
+      tone(tone_guide(atlas, o.tone_sigma)),
+      feedback_tone(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : tone),
+      tone_and_luminance(2 * luminance.data.size(), 0.f), stride(static_cast<std::ptrdiff_t>(luminance.row)),
+      origin(static_cast<std::ptrdiff_t>(luminance.index(0, 0))) {
+  for (int y = 0; y < atlas.rgb.rows; ++y) {
+    for (int x = 0; x < atlas.rgb.cols; ++x) {
+      *luminance.at(x, y) = ss::luminance(atlas.rgb.at<cv::Vec3b>(y, x));
+      const float pair[2] = {tone.at<float>(y, x), *luminance.at(x, y)};
+      std::memcpy(&tone_and_luminance[2 * luminance.index(x, y)], pair, sizeof pair);
+    }
+  }
+  if (band_guide) {
+    // Candidates lie within the band + sqrt(2) (window - 1) / 2 + 1.6 px of the disc: never at far.
+    band_distance = distance_outside_disc(atlas, o.band + static_cast<int>(std::ceil(std::sqrt(2.0) * (o.window / 2))) + 3);
+  }
+}
+
+CandidateStamps::CandidateStamps(const StyleAtlas& atlas, const Plane& luminance)
+    : stamps_(luminance.data.size(), kOutside) {
+  const double rr = atlas.radius - 0.5, max_r2 = rr * rr;
+  for (int y = 0; y < atlas.rgb.rows; ++y) {
+    for (int x = 0; x < atlas.rgb.cols; ++x) {
+      const double dx = x - atlas.center.x, dy = y - atlas.center.y;
+      if (dx * dx + dy * dy <= max_r2) stamps_[luminance.index(x, y)] = 0;
+    }
+  }
+}
+
+void CandidateStamps::restart() {
+  for (std::uint32_t& s : stamps_) s = s == kOutside ? kOutside : 0u;
+  tick_ = 1;
+}
+
+}  // namespace ss::synth::detail
