@@ -74,8 +74,8 @@
 //    guide float(g) * (e * e), e = B_a(k) - b_q in float: b_q = gb.band_distance at q, B_a(k) the
 //    distance from k to the nearest disc pixel (hypot in double <= radius), float(sqrt) of the
 //    integer squared distance: 0 inside the disc, and beyond reach = band + ceil(sqrt(2) (window -
-//    1) / 2) + 3 px (where no candidate lies), reach + 1. An outline drawn in screen space (ink a few px wide just outside the silhouette)
-//    lies at the same distance outside both; the paper's pass copies it up to a window's half
+//    1) / 2) + 3 px (where no candidate lies), reach + 1. An outline drawn in screen space (ink a
+//    few px wide just outside the silhouette) lies at the same distance outside both; the paper's pass copies it up to a window's half
 //    width inward or outward (the 800 px sphere's outline came out 0.2 px wider, with gaps), and
 //    the guide holds each copy to its own distance.
 //
@@ -126,9 +126,12 @@ class Coherent {
     for (const cv::Point& q : band) *output_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
     shift_ = shift_fractions(gb, o, normal_scale_, rows_);
     // The rim anchor's e_q: no object pixel is nearer than 1 to an outside one.
-    if (o.rim_anchor >= 1) rim_edges_.emplace(gb.mask, rows_, static_cast<int>(std::floor(o.rim_anchor)), rim_max_squared_);
+    if (o.rim_anchor >= 1) {
+      rim_edges_.emplace(gb.mask, rows_, static_cast<int>(std::floor(o.rim_anchor)), rim_max_squared_);
+    }
     // Room for every candidate tried (coherence and window), rounded up to whole lane chunks.
-    const std::size_t most = static_cast<std::size_t>(o.patch) * o.patch + static_cast<std::size_t>(o.window) * o.window + kLanes;
+    const std::size_t most =
+        static_cast<std::size_t>(o.patch) * o.patch + static_cast<std::size_t>(o.window) * o.window + kLanes;
     band_candidates_.resize(most);
     candidate_offsets_.resize(most, 0);
     candidate_pairs_.resize(2 * most, 0.f);
@@ -159,7 +162,9 @@ class Coherent {
     const LaneSumsFn sums = pick_kernels(o_.patch, chunks_, false).sums;
     std::vector<float> weights(static_cast<std::size_t>(o_.patch) * lanes_per_row, 0.f);
     for (int dy = -P; dy <= P; ++dy) {
-      for (int dx = -P; dx <= P; ++dx) weights[(dy + P) * lanes_per_row + dx + P] = static_cast<float>(patch_weight(o_, dx, dy));
+      for (int dx = -P; dx <= P; ++dx) {
+        weights[(dy + P) * lanes_per_row + dx + P] = static_cast<float>(patch_weight(o_, dx, dy));
+      }
     }
     const auto output_stride = static_cast<std::ptrdiff_t>(output_.row);
     for (std::size_t i = 0; i < band.size(); ++i) {
@@ -275,12 +280,14 @@ class Coherent {
     if (feedback_) {
       const double sum = box_->luminance_sum(x);
       t.feedback_weight = static_cast<float>(o_.tone_feedback);
-      t.feedback_offset = static_cast<float>(sum - static_cast<double>(tone_taps.read_float(tables_.feedback_tone)) * (count + 1.0));
+      const auto feedback_tone = static_cast<double>(tone_taps.read_float(tables_.feedback_tone));  // G_f(c'_q)
+      t.feedback_offset = static_cast<float>(sum - feedback_tone * (count + 1.0));
       t.feedback_scale = static_cast<float>(1.0 / (count + 1.0));
     }
     if (balance_ && count > 0) {
       const auto errors = static_cast<double>(box_->error_sum(x));
-      t.target_tone = static_cast<float>(static_cast<double>(guide_tone) - o_.tone_balance * (errors / (ToneBox::kErrorUnit * count)));
+      const double mean_error = errors / (ToneBox::kErrorUnit * count);
+      t.target_tone = static_cast<float>(static_cast<double>(guide_tone) - o_.tone_balance * mean_error);
     }
     return t;
   }

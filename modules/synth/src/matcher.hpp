@@ -22,15 +22,16 @@ template <int C>
 class Matcher {
  public:
   Matcher(const Plane& atlas, const Plane& out, int patch, int window, std::vector<float> weights)
-      : atlas_(atlas), out_(out), P_(patch), ph_(patch / 2), wh_(window / 2), w_(std::move(weights)),
+      : atlas_(atlas), output_(out), patch_(patch), patch_half_(patch / 2), window_half_(window / 2),
+        weights_(std::move(weights)),
         lum_kernel_(C == 1 ? pick_lum_kernel(window, patch) : nullptr) {}
 
   // Once the atlas plane holds the atlas: its copy in the vector kernels' layout.
   void prepare(float fill) {
     if (!lum_kernel_) return;
-    const int win = 2 * wh_ + 1;
-    lanes_ = LaneAtlas(atlas_, win, fill);
-    for (int k = 0; k < win * win; ++k) koff_.emplace_back(k % win, k / win);
+    const int win = 2 * window_half_ + 1;
+    lane_atlas_ = LaneAtlas(atlas_, win, fill);
+    for (int k = 0; k < win * win; ++k) window_offsets_.emplace_back(k % win, k / win);
   }
 
   // Best atlas pixel for output pixel (qx, qy), window centred at atlas pixel (cx, cy) (already
@@ -39,9 +40,9 @@ class Matcher {
     if constexpr (C == 1) {
       if (lum_kernel_) return best_by_kernel(qx, qy, cx, cy);
     }
-    const std::size_t prow = static_cast<std::size_t>(P_) * C;
-    for (int r = 0; r < P_; ++r) {
-      const float* src = out_.at(qx - ph_, qy - ph_ + r);
+    const std::size_t prow = static_cast<std::size_t>(patch_) * C;
+    for (int r = 0; r < patch_; ++r) {
+      const float* src = output_.at(qx - patch_half_, qy - patch_half_ + r);
       std::copy(src, src + prow, nb + r * prow);
     }
     if constexpr (C == 1) {
@@ -49,8 +50,8 @@ class Matcher {
     } else {
       float best = distance(cx, cy, nb, std::numeric_limits<float>::infinity());
       cv::Point b(cx, cy);
-      for (int dy = -wh_; dy <= wh_; ++dy) {
-        for (int dx = -wh_; dx <= wh_; ++dx) {
+      for (int dy = -window_half_; dy <= window_half_; ++dy) {
+        for (int dx = -window_half_; dx <= window_half_; ++dx) {
           if (dx == 0 && dy == 0) continue;
           const float d = distance(cx + dx, cy + dy, nb, best);
           if (d < best) {
@@ -65,15 +66,17 @@ class Matcher {
 
   static constexpr int kLanes = 8;  // candidates of one window row evaluated together
   std::size_t scratch_size() const {
-    return static_cast<std::size_t>(P_ * P_ * C + (2 * wh_ + 1) * (2 * wh_ + 1));
+    return static_cast<std::size_t>(patch_ * patch_ * C + (2 * window_half_ + 1) * (2 * window_half_ + 1));
   }
 
  private:
   // The run-time chosen kernel reads the atlas and output planes in place.
   cv::Point best_by_kernel(int qx, int qy, int cx, int cy) const {
-    const int k = lum_kernel_(lanes_.at(cx - wh_ - ph_, cy - wh_ - ph_, ph_), lanes_.row, out_.at(qx - ph_, qy - ph_),
-                              out_.row, w_.data(), P_);
-    return {cx - wh_ + koff_[static_cast<std::size_t>(k)].x, cy - wh_ + koff_[static_cast<std::size_t>(k)].y};
+    const int x0 = cx - window_half_, y0 = cy - window_half_;  // the window's top-left candidate
+    const int k = lum_kernel_(lane_atlas_.at(x0 - patch_half_, y0 - patch_half_, patch_half_), lane_atlas_.row,
+                              output_.at(qx - patch_half_, qy - patch_half_), output_.row, weights_.data(), patch_);
+    const cv::Point offset = window_offsets_[static_cast<std::size_t>(k)];
+    return {x0 + offset.x, y0 + offset.y};
   }
 
   // Luminance: the distances of all window candidates, kLanes neighbouring candidates of a window
@@ -81,16 +84,16 @@ class Matcher {
   // result is bit-identical; the compiler vectorises across lanes), then the same selection as
   // the scalar path: the centre first, then strictly smaller distances in row-major order.
   cv::Point best_by_lanes(int cx, int cy, float* nb) const {
-    const int win = 2 * wh_ + 1;
-    float* dist = nb + P_ * P_;  // the rest of the caller's scratch
-    for (int dy = -wh_; dy <= wh_; ++dy) {
+    const int win = 2 * window_half_ + 1;
+    float* dist = nb + patch_ * patch_;  // the rest of the caller's scratch
+    for (int dy = -window_half_; dy <= window_half_; ++dy) {
       for (int x0 = 0; x0 < win; x0 += kLanes) {
         float acc[kLanes] = {};
-        const float* w = w_.data();
+        const float* w = weights_.data();
         const float* v = nb;
-        for (int r = 0; r < P_; ++r) {
-          const float* a = atlas_.at(cx - wh_ + x0 - ph_, cy + dy - ph_ + r);
-          for (int i = 0; i < P_; ++i, ++w, ++v) {
+        for (int r = 0; r < patch_; ++r) {
+          const float* a = atlas_.at(cx - window_half_ + x0 - patch_half_, cy + dy - patch_half_ + r);
+          for (int i = 0; i < patch_; ++i, ++w, ++v) {
             const float wi = *w, vi = *v;
             for (int j = 0; j < kLanes; ++j) {
               const float d = a[i + j] - vi;
@@ -99,15 +102,15 @@ class Matcher {
           }
         }
         const int n = std::min(kLanes, win - x0);
-        for (int j = 0; j < n; ++j) dist[(dy + wh_) * win + x0 + j] = acc[j];
+        for (int j = 0; j < n; ++j) dist[(dy + window_half_) * win + x0 + j] = acc[j];
       }
     }
-    float best = dist[wh_ * win + wh_];
+    float best = dist[window_half_ * win + window_half_];
     cv::Point b(cx, cy);
     for (int k = 0; k < win * win; ++k) {
       if (dist[k] < best) {
         best = dist[k];
-        b = {cx - wh_ + k % win, cy - wh_ + k / win};
+        b = {cx - window_half_ + k % win, cy - window_half_ + k / win};
       }
     }
     return b;
@@ -117,10 +120,10 @@ class Matcher {
   // float sums of non-negative terms never decrease).
   float distance(int kx, int ky, const float* nb, float limit) const {
     float sum = 0.f;
-    const float* w = w_.data();
-    for (int r = 0; r < P_; ++r) {
-      const float* a = atlas_.at(kx - ph_, ky - ph_ + r);
-      for (int i = 0; i < P_; ++i, ++w, a += C, nb += C) {
+    const float* w = weights_.data();
+    for (int r = 0; r < patch_; ++r) {
+      const float* a = atlas_.at(kx - patch_half_, ky - patch_half_ + r);
+      for (int i = 0; i < patch_; ++i, ++w, a += C, nb += C) {
         if constexpr (C == 1) {
           const float d = a[0] - nb[0];
           sum += *w * (d * d);
@@ -135,12 +138,12 @@ class Matcher {
   }
 
   const Plane& atlas_;
-  const Plane& out_;
-  int P_, ph_, wh_;
-  std::vector<float> w_;  // patch weights, row-major
+  const Plane& output_;
+  int patch_, patch_half_, window_half_;
+  std::vector<float> weights_;  // float(w(o)), row-major
   LumBestFn lum_kernel_;  // vectorised luminance matcher, or nullptr
-  LaneAtlas lanes_;       // the atlas in the vector kernels' layout (with lum_kernel_ only)
-  std::vector<cv::Point> koff_;  // candidate k's (column, row) in the window
+  LaneAtlas lane_atlas_;       // the atlas in the vector kernels' layout (with lum_kernel_ only)
+  std::vector<cv::Point> window_offsets_;  // candidate k's (column, row) in the window
 };
 
 }  // namespace ss::synth::detail

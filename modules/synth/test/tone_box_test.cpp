@@ -91,7 +91,9 @@ TEST(ToneBox, MatchesDirectSumsOnRandomMasks) {
     const int W = 10 + static_cast<int>(rng.below(50)), H = 10 + static_cast<int>(rng.below(50));
     const cv::Mat mask = testing::random_mask(rng, W, H);
     for (int radius : {1, 2, 3, 7}) {
-      for (bool errors : {false, true}) checked += sweep_and_compare(mask, radius, errors, rng, "trial " + std::to_string(trial));
+      for (bool errors : {false, true}) {
+        checked += sweep_and_compare(mask, radius, errors, rng, "trial " + std::to_string(trial));
+      }
     }
   }
   EXPECT_GT(checked, 10000);
