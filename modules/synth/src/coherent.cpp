@@ -75,9 +75,9 @@
 //    distance from k to the nearest disc pixel (hypot in double <= radius), float(sqrt) of the
 //    integer squared distance: 0 inside the disc, and beyond reach = band + ceil(sqrt(2) (window -
 //    1) / 2) + 3 px (where no candidate lies), reach + 1. An outline drawn in screen space (ink a
-//    few px wide just outside the silhouette) lies at the same distance outside both; the paper's pass copies it up to a window's half
-//    width inward or outward (the 800 px sphere's outline came out 0.2 px wider, with gaps), and
-//    the guide holds each copy to its own distance.
+//    few px wide just outside the silhouette) lies at the same distance outside both; the paper's
+//    pass copies it up to a window's half width inward or outward (the 800 px sphere's outline
+//    came out 0.2 px wider, with gaps), and the guide holds each copy to its own distance.
 //
 // The parts: the atlas's tables (coherent_atlas), the compared neighbourhood
 // (coherent_neighbourhood), the kernels (coherent_kernels), the edge distances (edge_distance),
