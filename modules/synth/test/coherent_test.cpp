@@ -1,7 +1,8 @@
 // The coherent mode's object sweep (coherent.cpp, the default mode) against a plain reference
 // written here from the definition at the top of coherent.cpp: every candidate's score computed in
 // full, in the defined order, on the AVX2 lane sums and on the portable ones (SS_SYNTH_SIMD). The
-// tone guide is the library's, tested on its own first; the bilinear read is core's (ss/core/bilinear.hpp).
+// tone guide is the library's, tested on its own first; the bilinear read is core's
+// (ss/core/bilinear.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
