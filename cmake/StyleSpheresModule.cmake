@@ -1,5 +1,7 @@
 # ss_add_module(NAME <name> SOURCES <src...> [DEPS <targets...>])
 #   A library target ss_<name>, alias ss::<name>, with public headers in include/ss/<name>/.
+#   It is installed as stylespheres::<name> (cmake/StyleSpheresInstall.cmake), the name a project
+#   that adds this tree as a subfolder can use too.
 # ss_add_test(<module> SOURCES <src...> [DEPS <targets...>])
 #   A GoogleTest program whose tests CTest lists as <module>.<Suite>.<Test> (ctest -R <module>).
 # ss_add_benchmark(<module> <name> SOURCES <src...> [DEPS <targets...>])
@@ -18,8 +20,8 @@ function(ss_warnings target)
   endif()
 endfunction()
 
-# Measured 2026-12-13 on the 2-core box (Release): hostile_test.cpp 20.0 s CPU at -O3, 10.7 s at -O1;
-# make_style's cli.cpp 14.6 s and 10.1 s. The libraries they call keep the build type's flags.
+# Test programs and the apps' CLI11 parsers spend their run time in the libraries they call, which
+# keep the build type's flags; -O3 would cost them up to twice the compile CPU (docs/results.md).
 set(SS_COMPILE_BOUND_OPT "-O1" CACHE STRING "Optimisation flag for test programs and CLI parsers")
 function(ss_compile_bound target)
   if(SS_COMPILE_BOUND_OPT)
@@ -42,6 +44,9 @@ function(ss_add_module)
   cmake_parse_arguments(M "" "NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(ss_${M_NAME} STATIC ${M_SOURCES})
   add_library(ss::${M_NAME} ALIAS ss_${M_NAME})
+  add_library(stylespheres::${M_NAME} ALIAS ss_${M_NAME})
+  set_target_properties(ss_${M_NAME} PROPERTIES EXPORT_NAME ${M_NAME})
+  set_property(GLOBAL APPEND PROPERTY SS_MODULES ${M_NAME})
   target_include_directories(ss_${M_NAME} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
   target_link_libraries(ss_${M_NAME} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})

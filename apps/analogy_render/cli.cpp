@@ -6,6 +6,7 @@
 
 #include "batch.hpp"
 #include "ss/apps/command_line.hpp"
+#include "ss/apps/motion_steps.hpp"
 #include "ss/apps/outputs.hpp"
 
 #if SS_HAVE_RENDER && SS_HAVE_MESH
@@ -98,7 +99,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   cli.input("--style", a.style, "STYLE", "atlas JSON (sphere_calibrate, make_style), or an image of a sphere", true);
   cli.text("--disc", disc, "CX,CY,R", "the sphere's disc in a plain-image style (pixel centres at integers)");
   cli.flag("--allow-atlas-outside", a.allow_atlas_outside, "let the atlas JSON name an image outside its own folder");
-  cli.inputs("--mesh", a.meshes, "MESH", "mesh to render (obj, off, ply, stl, om)");
+  cli.inputs("--mesh", a.meshes, "MESH", "mesh to render (obj, off, ply, stl, om, gltf, glb, fbx, dae)");
   cli.input("--normals", a.normals, "N.png", "normal map to render instead (PNG n*0.5+0.5, or EXR)");
   cli.input("--mask", a.mask, "M.png", "object mask for --normals (non-zero = inside)");
 #if SS_HAVE_RENDER && SS_HAVE_MESH
@@ -107,6 +108,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   cli.fields(ss::render::camera_fields(), a.camera, ss::render::kMeshGroup);
   cli.group("Camera (for --mesh; several azimuths or elevations render one image each)");
   cli.fields(ss::render::camera_fields(), a.camera, ss::render::kCameraGroup, {"azimuth", "elevation"});
+  add_motion_step_flags(cli, a.azimuth_step, a.elevation_step);
 #endif
   cli.group("Style and search");
   cli.text("--preset", preset_flag, "coherent|paper",
@@ -135,7 +137,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
              {".png", ".jpg", ".jpeg", ".bmp", ".exr"}, true, true);
   cli.output("--stats", a.stats, "FILE.json", "JSON: parameters, seed, pixel counts, timings_ms (a pattern too)", {},
              false, true);
-  cli.output("--dump", a.dump, "FOLDER", "folder for normals.png, mask.png, envmap.png, source.png (a pattern too)",
+  cli.output("--dump", a.dump, "FOLDER", "folder for normals.png, mask.png, envmap.png, source.png, and with --azimuth-step or --elevation-step motion_next.exr and motion_prev.exr (a pattern too)",
              {}, false, true);
   cli.output("--manifest", a.manifest, "FILE.json", "JSON list of every file this call wrote", {".json"}, false, true);
   cli.text("--background", a.background_text, "paper|transparent|R,G,B|#rrggbb",
@@ -175,6 +177,12 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
       a.load.check();
     } else if (a.azimuths.size() > 1 || a.elevations.size() > 1) {
       throw ss::UsageError("--azimuth, --elevation: several views need --mesh");
+    }
+    if (has_motion_steps(a.azimuth_step, a.elevation_step)) {
+      if (a.meshes.empty() || a.dump.empty()) {
+        throw ss::UsageError("--azimuth-step/--elevation-step: the motion is written by --dump of a --mesh render");
+      }
+      for (const double e : a.elevations) check_motion_steps(a.elevation_step, e);
     }
 #else
     if (!a.meshes.empty()) throw ss::UsageError("--mesh: this build has no renderer (modules/render); use --normals");

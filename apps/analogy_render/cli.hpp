@@ -56,6 +56,7 @@ struct AnalogyRenderArgs {
 #if SS_HAVE_RENDER && SS_HAVE_MESH
   ss::render::CameraOptions camera;  // checked; azimuth and elevation are each job's
   ss::mesh::LoadOptions load;        // checked
+  double azimuth_step = 0, elevation_step = 0;  // --dump's motion to the neighbouring frames; checked
 #endif
 #if SS_HAVE_ANALOGY
   ss::analogy::Options analogy;  // checked

@@ -24,6 +24,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "cli.hpp"
+#include "ss/apps/motion_steps.hpp"
 #include "stats.hpp"
 #include "ss/core/core.hpp"
 #include "ss/core/exit_codes.hpp"
@@ -31,6 +32,7 @@
 
 #if SS_HAVE_RENDER && SS_HAVE_MESH
 #include "ss/mesh/mesh.hpp"
+#include "ss/render/motion.hpp"
 #include "ss/render/renderer.hpp"
 #endif
 #if SS_HAVE_CALIB
@@ -53,11 +55,14 @@ double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-// STYLE: an atlas JSON, or a plain image with --disc, or a plain image whose disc the calibrator
-// finds (inscribed in the image when this build has no calibrator).
+// STYLE: an atlas JSON, a bundled style's name (ss/core/data_paths.hpp), or a plain image with
+// --disc, or a plain image whose disc the calibrator finds (inscribed in the image when this build
+// has no calibrator).
 ss::StyleAtlas load_style(const AnalogyRenderArgs& a, std::string& how) {
-  const std::string& style = a.style;
-  if (a.style_is_atlas) {
+  const std::optional<fs::path> bundled = ss::find_bundled_style(a.style);
+  if (bundled && a.has_disc) throw UsageError("--disc is for plain-image styles; '" + a.style + "' is a bundled atlas");
+  const std::string style = bundled ? bundled->string() : a.style;
+  if (a.style_is_atlas || bundled) {
     how = "atlas";
     ss::AtlasLoadOptions lo;
     lo.allow_image_outside_folder = a.allow_atlas_outside;
@@ -153,6 +158,9 @@ int run(int argc, char** argv) {
   std::string mesh_path;  // the mesh loaded now
 #endif
   ss::GBuffer gb;
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+  std::optional<ss::render::NeighbourMotion> motion;  // for --dump, with --azimuth-step or --elevation-step
+#endif
   std::vector<ss::apps::Job> done;
   std::vector<std::string> files;
   for (const ss::apps::Job& job : a.jobs) {
@@ -178,7 +186,13 @@ int run(int argc, char** argv) {
       ss::render::CameraOptions cam = a.camera;
       cam.azimuth = job.azimuth;
       cam.elevation = job.elevation;
-      gb = renderer->render(*mesh, cam, o.band);
+      if (!ss::apps::has_motion_steps(a.azimuth_step, a.elevation_step)) {
+        gb = renderer->render(*mesh, cam, o.band);
+      } else {  // the same G-buffer, with the surface map the motion is computed from
+        ss::render::SurfaceMap surface;
+        gb = renderer->render(*mesh, ss::render::frame(mesh->bounding_sphere(), cam), o.band, surface);
+        motion = ss::render::motion_to_neighbours(*renderer, surface, *mesh, cam, a.azimuth_step, a.elevation_step);
+      }
       t.render = ms(t_render, Clock::now());
     }
 #endif
@@ -208,6 +222,15 @@ int run(int argc, char** argv) {
         ss::write_image((d / name).string(), image);
         files.push_back((d / name).string());
       }
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+      if (motion) {
+        for (const auto& [name, field] : {std::pair<const char*, const ss::motion::MotionField*>{"motion_next.exr", &motion->next},
+                                          {"motion_prev.exr", &motion->previous}}) {
+          ss::motion::write_motion((d / name).string(), *field);
+          files.push_back((d / name).string());
+        }
+      }
+#endif
     }
     const auto t_end = Clock::now();
     t.write = ms(t_write0, t_end);

@@ -74,644 +74,308 @@
 //    guide float(g) * (e * e), e = B_a(k) - b_q in float: b_q = gb.band_distance at q, B_a(k) the
 //    distance from k to the nearest disc pixel (hypot in double <= radius), float(sqrt) of the
 //    integer squared distance: 0 inside the disc, and beyond reach = band + ceil(sqrt(2) (window -
-//    1) / 2) + 3 px (where no candidate lies), reach + 1. An outline drawn in screen space (ink a few px wide just outside the silhouette)
-//    lies at the same distance outside both; the paper's pass copies it up to a window's half
-//    width inward or outward (the 800 px sphere's outline came out 0.2 px wider, with gaps), and
-//    the guide holds each copy to its own distance.
+//    1) / 2) + 3 px (where no candidate lies), reach + 1. An outline drawn in screen space (ink a
+//    few px wide just outside the silhouette) lies at the same distance outside both; the paper's
+//    pass copies it up to a window's half width inward or outward (the 800 px sphere's outline
+//    came out 0.2 px wider, with gaps), and the guide holds each copy to its own distance.
+//
+// The parts: the atlas's tables (coherent_atlas), the compared neighbourhood
+// (coherent_neighbourhood), the kernels (coherent_kernels), the edge distances (edge_distance),
+// the tone box (tone_box) and t_q (shift_speed); this file is the sweeps.
 #include "coherent.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
-#include <limits>
 #include <optional>
 #include <vector>
 
-#include <opencv2/imgproc.hpp>
-
+#include "ss/core/bilinear.hpp"
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
-#include "ss/core/lit_sphere.hpp"
 #include "ss/core/round.hpp"
-#include "ss/synth/synth.hpp"
-#include "simd.hpp"
-
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#define SS_COHERENT_X86 1
-#endif
+#include "coherent_atlas.hpp"
+#include "coherent_kernels.hpp"
+#include "coherent_neighbourhood.hpp"
+#include "edge_distance.hpp"
+#include "object_rows.hpp"
+#include "plane.hpp"
+#include "shift_speed.hpp"
+#include "sweep_setup.hpp"
+#include "tone_box.hpp"
 
 namespace ss::synth::detail {
-
-cv::Mat tone_guide(const StyleAtlas& atlas, double sigma) {
-  cv::Mat y(atlas.rgb.size(), CV_32F), m(atlas.rgb.size(), CV_32F);
-  for (int r = 0; r < y.rows; ++r) {
-    for (int c = 0; c < y.cols; ++c) {
-      const double d = std::hypot(c - atlas.center.x, r - atlas.center.y);
-      const bool in = d <= atlas.radius;
-      m.at<float>(r, c) = in ? 1.f : 0.f;
-      y.at<float>(r, c) = in ? luminance(atlas.rgb.at<cv::Vec3b>(r, c)) : 0.f;
-    }
-  }
-  cv::Mat by, bm;
-  cv::GaussianBlur(y, by, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
-  cv::GaussianBlur(m, bm, cv::Size(), sigma, sigma, cv::BORDER_CONSTANT);
-  cv::Mat g(y.size(), CV_32F);
-  for (int r = 0; r < y.rows; ++r) {
-    for (int c = 0; c < y.cols; ++c) {
-      const float mm = bm.at<float>(r, c);
-      g.at<float>(r, c) = mm > 1e-4f ? by.at<float>(r, c) / mm : 0.f;
-    }
-  }
-  return g;
-}
-
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-// One float per pixel, padded by `pad` on every side with `fill`, and `kLanes` more floats at the
-// end: the lane sums read a patch row in whole 8-lane chunks, up to 7 floats past its last pixel.
-constexpr int kLanes = 8;
-struct Padded {
-  int w = 0, h = 0, pad = 0;
-  std::vector<float> v;
-  Padded(int w_, int h_, int pad_, float fill)
-      : w(w_), h(h_), pad(pad_), v(static_cast<std::size_t>(w_ + 2 * pad_) * (h_ + 2 * pad_) + kLanes, fill) {}
-  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad); }
-  float& at(int x, int y) { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
-  float at(int x, int y) const { return v[static_cast<std::size_t>(y + pad) * (w + 2 * pad) + (x + pad)]; }
-};
-
-struct Offset {
-  int dx, dy;
-  double w;
-};
-
-// The lane sums read the output's neighbourhood Y_o(q - P .. q + P) in place: `t` its top-left,
-// rows `tstride` apart, each row's 8-lane chunks left to right (the lanes past the patch and those
-// not compared carry weight 0, so any finite value there adds exactly +0); `w` the weights w' in
-// `rows` x `chunks` chunks of 8 lanes. A candidate's Y_a window starts at `ai` (Y_a at
-// (k.x - P, k.y - P)), rows `stride` apart, shifted by `sh`.
-struct Lanes {
-  const float* t;
-  std::ptrdiff_t tstride;
-  const float* w;
-  int rows, chunks;
-};
-
-inline float lane_sum_scalar(const float* ai, std::ptrdiff_t stride, float sh, const Lanes& l) {
-  float acc[kLanes] = {};
-  for (int r = 0; r < l.rows; ++r) {
-    for (int j = 0; j < l.chunks; ++j) {
-      const float* ar = ai + r * stride + j * kLanes;
-      const float* tr = l.t + r * l.tstride + j * kLanes;
-      const float* wr = l.w + (r * l.chunks + j) * kLanes;
-      for (int c = 0; c < kLanes; ++c) {
-        const float d = (ar[c] + sh) - tr[c];
-        acc[c] = acc[c] + wr[c] * (d * d);
-      }
-    }
-  }
-  return ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
-}
-
-#ifdef SS_COHERENT_X86
-// ROWS > 0: one chunk per row and ROWS rows known at compile time (patches up to 7, unrolled);
-// ROWS = 0: any `rows` x `chunks`.
-template <int ROWS, bool SHIFT = true>
-__attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const float* ai, std::ptrdiff_t stride,
-                                                                           float sh, const Lanes& l) {
-  constexpr bool kFixed = ROWS > 0;
-  const int R = kFixed ? ROWS : l.rows, C = kFixed ? 1 : l.chunks;
-  // acc starts at +0; w (d d) >= +0, so the first chunk's products stand for 0 + w (d d).
-  __m256 acc = _mm256_setzero_ps();
-  const __m256 shv = _mm256_set1_ps(sh);
-  for (int r = 0; r < R; ++r) {
-    for (int j = 0; j < C; ++j) {
-      const __m256 ar = _mm256_loadu_ps(ai + r * stride + j * kLanes);
-      const __m256 d = _mm256_sub_ps(SHIFT ? _mm256_add_ps(ar, shv) : ar, _mm256_loadu_ps(l.t + r * l.tstride + j * kLanes));
-      const __m256 v = _mm256_mul_ps(_mm256_loadu_ps(l.w + (r * C + j) * kLanes), _mm256_mul_ps(d, d));
-      acc = r == 0 && j == 0 ? v : _mm256_add_ps(acc, v);
-    }
-  }
-  // ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)), as lane_sum_scalar.
-  const __m128 s = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
-  const __m128 u = _mm_add_ps(s, _mm_movehl_ps(s, s));
-  return _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
-}
-#endif
-
-// N(k) for `n` candidates, candidate i's window at a + off[i] with shift sh[i]: writes out[i].
-using LaneSumsFn = void (*)(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh,
-                            int n, const Lanes& l, float* out);
-
-void lane_sums_scalar(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off, const float* sh, int n,
-                      const Lanes& l, float* out) {
-  for (int i = 0; i < n; ++i) out[i] = lane_sum_scalar(a + off[i], stride, sh[i], l);
-}
-
-// The winner among the object candidates, in order: candidate i has T(k) = ce[i], its window at
-// a + off[i] - pad, shift sh[i] and factor cf for i < nc (coherence), 1 after (the window). As the
-// definition: the first is the first best, another replaces it only when E(k) < best / f, best =
-// E * f, with best / f kept for the two factors (only best / cf is read among the coherence
-// candidates, only best after them). N(k) >= 0 and float addition is monotonic, so T(k) + N(k) >=
-// T(k): a candidate with T(k) >= best / f cannot replace the best and its lane sums are skipped
-// (exact). SHIFT = false when every shift is +-0 (the pixel's t_q is 0): Y_a + s = Y_a, the add is
-// skipped.
-// Returns the winner's index, or -1 when there is no candidate.
-struct Pick {
-  const float* a;
-  std::ptrdiff_t stride, pad;
-  const std::ptrdiff_t* off;
-  const float *sh, *ce;
-  int n, nc;
-  float cf;
-  float* e;  // room for n floats
-};
-using PickFn = int (*)(const Pick& p, const Lanes& l);
-
-template <bool SHIFT>
-int pick_scalar(const Pick& p, const Lanes& l) {
-  const float *a = p.a, *ce = p.ce, *sh = p.sh;
-  const std::ptrdiff_t* off = p.off;
-  const std::ptrdiff_t stride = p.stride, pad = p.pad;
-  const float cf = p.cf;
-  const int n = p.n, nc = p.nc;
-  auto sum = [&](int i) { return lane_sum_scalar(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, l); };
-  float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
-  int b = -1;
-  for (int i = 0; i < nc; ++i) {
-    if (!(ce[i] < limc)) continue;
-    const float e = ce[i] + sum(i);
-    if (e < limc) {
-      lim1 = e * cf;
-      limc = lim1 / cf;
-      b = i;
-    }
-  }
-  for (int i = nc; i < n; ++i) {
-    if (!(ce[i] < lim1)) continue;
-    const float e = ce[i] + sum(i);
-    if (e < lim1) {
-      lim1 = e;
-      b = i;
-    }
-  }
-  return b;
-}
-
-#ifdef SS_COHERENT_X86
-template <int ROWS>
-__attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
-                                                    const float* sh, int n, const Lanes& l, float* out) {
-  for (int i = 0; i < n; ++i) out[i] = lane_sum_avx2<ROWS>(a + off[i], stride, sh[i], l);
-}
-
-// pick_scalar's choice with the AVX2 lane sums. Here every candidate's E(k) is summed first
-// (independent sums, no branch on the limits) and the choice runs without branches on the float
-// compares (the replacements are unpredictable); the same compares and values as pick_scalar, so
-// the same winner (a candidate pick_scalar skips, T(k) >= best / f, fails E(k) < best / f too).
-template <int ROWS, bool SHIFT>
-__attribute__((target("avx2"))) int pick_avx2(const Pick& p, const Lanes& l) {
-  const float *a = p.a, *ce = p.ce, *sh = p.sh;
-  const std::ptrdiff_t* off = p.off;
-  const std::ptrdiff_t stride = p.stride, pad = p.pad;
-  const int n = p.n, nc = p.nc;
-  const Lanes lanes = l;
-  float* en = p.e;
-  for (int i = 0; i < n; ++i) {
-    en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
-  }
-  const __m128 cf = _mm_set_ss(p.cf);
-  __m128 lim1 = _mm_set_ss(std::numeric_limits<float>::infinity()), limc = lim1;
-  int b = -1;
-  for (int i = 0; i < nc; ++i) {  // only best / cf is read here; best = E(winner) cf after
-    const __m128 e = _mm_load_ss(en + i);
-    const __m128 r = _mm_cmplt_ss(e, limc);
-    limc = _mm_blendv_ps(limc, _mm_div_ss(_mm_mul_ss(e, cf), cf), r);
-    b = _mm_movemask_ps(r) & 1 ? i : b;
-  }
-  if (b >= 0) lim1 = _mm_mul_ss(_mm_load_ss(en + b), cf);
-  for (int i = nc; i < n; ++i) {
-    const __m128 e = _mm_load_ss(en + i);
-    const __m128 r = _mm_cmplt_ss(e, lim1);
-    lim1 = _mm_blendv_ps(lim1, e, r);
-    b = _mm_movemask_ps(r) & 1 ? i : b;
-  }
-  return b;
-}
-#endif
-
-// T(k) and the shift s of candidates 0 .. n-1 with position_weight 0 (pw |k - c_q|^2 = +0 then,
-// which adds nothing), gy = their (G_a(k), Y_a(k)) pairs: g = G_a(k) - tau_q, s = -t_q g,
-// f = (fa + Y_a(k) + s) finv, T = tone_weight g g + fb f f, in that order. The AVX2 kernel fills
-// whole 8-lane blocks: gy, ce and sh have room for n rounded up to 8 (finite values past n).
-struct Tone {
-  float tq, ts, tw, fb, fa, finv;
-};
-using ToneFn = void (*)(const Tone& t, const float* gy, int n, float* ce, float* sh);
-
-void tone_scalar(const Tone& t, const float* gy, int n, float* ce, float* sh) {
-  for (int i = 0; i < n; ++i) {
-    const float g = gy[2 * i] - t.tq;
-    const float s = -t.ts * g;
-    const float f = (t.fa + gy[2 * i + 1] + s) * t.finv;
-    ce[i] = t.tw * g * g + t.fb * (f * f);
-    sh[i] = s;
-  }
-}
-
-#ifdef SS_COHERENT_X86
-__attribute__((target("avx2"))) void tone_avx2(const Tone& t, const float* gy, int n, float* ce, float* sh) {
-  const __m256 tq = _mm256_set1_ps(t.tq), nts = _mm256_set1_ps(-t.ts), tw = _mm256_set1_ps(t.tw);
-  const __m256 fb = _mm256_set1_ps(t.fb), fa = _mm256_set1_ps(t.fa), finv = _mm256_set1_ps(t.finv);
-  for (int i = 0; i < n; i += kLanes) {
-    // Candidates 0-3 and 4-7 as pairs; the even (G_a) and odd (Y_a) floats come out in the order
-    // 0 1 4 5 2 3 6 7, put back by the 64-bit permute.
-    const __m256 v0 = _mm256_loadu_ps(gy + 2 * i), v1 = _mm256_loadu_ps(gy + 2 * i + 8);
-    const __m256 gk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0x88)), 0xd8));
-    const __m256 yk = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(v0, v1, 0xdd)), 0xd8));
-    const __m256 g = _mm256_sub_ps(gk, tq);
-    const __m256 s = _mm256_mul_ps(nts, g);
-    const __m256 f = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(fa, yk), s), finv);
-    _mm256_storeu_ps(ce + i, _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(tw, g), g), _mm256_mul_ps(fb, _mm256_mul_ps(f, f))));
-    _mm256_storeu_ps(sh + i, s);
-  }
-}
-#endif
-
-// The kernels for `rows` x `chunks` (rows of one chunk, up to 7, get unrolled ones); `shift`:
-// some candidate shift may be other than +-0.
-struct Kernels {
-  LaneSumsFn sums;
-  PickFn pick;
-  ToneFn tone;
-};
-template <bool SHIFT>
-Kernels pick_kernels_for(int rows, int chunks) {
-#ifdef SS_COHERENT_X86
-  if (pick_simd() != Simd::Scalar) {
-    if (chunks == 1) {
-      switch (rows) {
-        case 1: return {&lane_sums_avx2<1>, &pick_avx2<1, SHIFT>, &tone_avx2};
-        case 2: return {&lane_sums_avx2<2>, &pick_avx2<2, SHIFT>, &tone_avx2};
-        case 3: return {&lane_sums_avx2<3>, &pick_avx2<3, SHIFT>, &tone_avx2};
-        case 4: return {&lane_sums_avx2<4>, &pick_avx2<4, SHIFT>, &tone_avx2};
-        case 5: return {&lane_sums_avx2<5>, &pick_avx2<5, SHIFT>, &tone_avx2};
-        case 6: return {&lane_sums_avx2<6>, &pick_avx2<6, SHIFT>, &tone_avx2};
-        case 7: return {&lane_sums_avx2<7>, &pick_avx2<7, SHIFT>, &tone_avx2};
-        default: break;
-      }
-    }
-    return {&lane_sums_avx2<0>, &pick_avx2<0, SHIFT>, &tone_avx2};
-  }
-#endif
-  (void)rows;
-  (void)chunks;
-  return {&lane_sums_scalar, &pick_scalar<SHIFT>, &tone_scalar};
-}
-Kernels pick_kernels(int rows, int chunks, bool shift) {
-  return shift ? pick_kernels_for<true>(rows, chunks) : pick_kernels_for<false>(rows, chunks);
-}
-
-// The pixels of one kind (a predicate `in`) with a pixel of the other kind among their 4
-// neighbours, as columns in row-major order (at[r] the first of row r). The pixel of the other kind
-// nearest a pixel q is one of them (its neighbour toward q is nearer q), so stamping squared
-// distances from them gives exact Euclidean distances: the rim anchor (outside pixels beside the
-// object, stamped on the object) and the band guide (disc pixels beside the outside, stamped
-// outside the disc). One thread: cv::distanceTransform ran on OpenCV's pool and cost more CPU
-// than the sweep's use of it.
-struct EdgeList {
-  std::vector<int> px, at;
-  // cols(y) = [lo, hi], the columns of row y that may hold an edge pixel.
-  template <class In, class Cols>
-  EdgeList(int H, In in, Cols cols) : at(H + 1, 0) {
-    for (int y = 0; y < H; ++y) {
-      at[y] = static_cast<int>(px.size());
-      const auto [lo, hi] = cols(y);
-      for (int x = lo; x <= hi; ++x) {
-        if (in(x, y) && !(in(x - 1, y) && in(x + 1, y) && in(x, y - 1) && in(x, y + 1))) px.push_back(x);
-      }
-    }
-    at[H] = static_cast<int>(px.size());
-  }
-  // row[x] = min(row[x], e) for x in [lo, hi] and every edge pixel in rows y-D..y+D within D
-  // columns, e its squared distance, where e <= kmax.
-  void stamp_row(int y, int lo, int hi, int D, int kmax, int* row) const {
-    const int H = static_cast<int>(at.size()) - 1;
-    for (int r = std::max(0, y - D); r <= std::min(H - 1, y + D); ++r) {
-      const int dy2 = (r - y) * (r - y);
-      for (int i = at[r]; i < at[r + 1]; ++i) {
-        const int bx = px[i];
-        for (int x = std::max(lo, bx - D); x <= std::min(hi, bx + D); ++x) {
-          const int e = dy2 + (x - bx) * (x - bx);
-          if (e <= kmax && e < row[x]) row[x] = e;
-        }
-      }
-    }
-  }
-};
 
 class Coherent {
  public:
   Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res, const std::vector<cv::Point>& band)
-      : atlas_(atlas), gb_(gb), o_(o), res_(res), ph_(o.patch / 2), wh_(o.window / 2),
-        ya_(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, luminance(atlas.background)),
-        yo_(gb.size().width, gb.size().height, o.patch / 2, luminance(atlas.background)),
-        guide_(tone_guide(atlas, o.tone_sigma)),
-        fguide_(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : guide_),
-        stamp_(ya_.v.size(), kOutside),
-        drawn_(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0),
-        sk_(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows, 0) {
-    for (int y = 0; y < atlas.rgb.rows; ++y) {
-      for (int x = 0; x < atlas.rgb.cols; ++x) ya_.at(x, y) = luminance(atlas.rgb.at<cv::Vec3b>(y, x));
-    }
-    rows_x_.assign(gb.mask.rows, {0, -1});
-    for (int y = 0; y < gb.mask.rows; ++y) {
-      const std::uint8_t* m = gb.mask.ptr<std::uint8_t>(y);
-      int lo = 0, hi = gb.mask.cols - 1;
-      while (lo <= hi && !m[lo]) ++lo;
-      while (hi >= lo && !m[hi]) --hi;
-      rows_x_[y] = {lo, hi};
-    }
+      : atlas_(atlas), gb_(gb), o_(o), res_(res), width_(gb.mask.cols), height_(gb.mask.rows),
+        patch_half_(o.patch / 2), window_half_(o.window / 2), chunks_((o.patch + kLanes - 1) / kLanes),
+        tables_(atlas, o, o.silhouette && o.band_guide > 0 && !band.empty()),
+        output_(width_, height_, patch_half_, luminance(atlas.background)), stamps_(atlas, tables_.luminance),
+        drawn_(static_cast<std::size_t>(width_) * height_ + kLanes, 0),
+        sources_(static_cast<std::size_t>(width_) * height_, 0), rows_(object_rows(gb.mask)),
+        normal_scale_(o.inset * atlas.radius), tone_scale_(o.tone_inset * atlas.radius),
+        rim_max_squared_(static_cast<int>(std::floor(o.rim_anchor * o.rim_anchor))),
+        rim_reach_((1 - o.inset) * atlas.radius + 2.0) {
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
-    for (const cv::Point& q : band) yo_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
-    const double rr = atlas.radius - 0.5;
-    max_r2_ = rr * rr;
-    for (int dy = -ph_; dy <= ph_; ++dy) {
-      for (int dx = -ph_; dx <= ph_; ++dx) {
-        const double w = o.weighting == Weighting::Uniform ? 1.0 : std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma));
-        full_.push_back({dx, dy, w});
-        if (dy < 0 || (dy == 0 && dx < 0)) causal_.push_back({dx, dy, w});
-      }
+    for (const cv::Point& q : band) *output_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
+    shift_ = shift_fractions(gb, o, normal_scale_, rows_);
+    // The rim anchor's e_q: no object pixel is nearer than 1 to an outside one.
+    if (o.rim_anchor >= 1) {
+      rim_edges_.emplace(gb.mask, rows_, static_cast<int>(std::floor(o.rim_anchor)), rim_max_squared_);
     }
-    auto by_weight = [](const Offset& a, const Offset& b) { return a.w > b.w; };
-    std::stable_sort(causal_.begin(), causal_.end(), by_weight);
-    nb_.resize(full_.size());
-    all_.resize(full_.size());
-    for (std::size_t i = 0; i < all_.size(); ++i) all_[i] = static_cast<int>(i);
-    chunks_ = (o.patch + kLanes - 1) / kLanes;
-    lw_.assign(static_cast<std::size_t>(o.patch) * chunks_ * kLanes, 0.f);
-    // Room for every candidate tried (coherence and window), rounded up to whole 8-lane blocks.
-    const std::size_t max_candidates = full_.size() + static_cast<std::size_t>(o.window) * o.window + kLanes;
-    ck_.resize(max_candidates);
-    coff_.resize(max_candidates, 0);
-    for (auto* v : {&csh_, &ce_, &cn_}) v->resize(max_candidates);
-    cgy_.resize(2 * max_candidates, 0.f);
-    // stamp_ and gy_ in Y_a's padded layout, so that one index serves a candidate's test and
-    // reads; pixels outside radius - 0.5 (coherence candidates lie up to P px outside the atlas)
-    // keep the stamp kOutside, which no tick reaches, so that one test rejects them and repeats.
-    gy_.assign(2 * ya_.v.size(), 0.f);
-    for (int y = 0; y < atlas.rgb.rows; ++y) {
-      for (int x = 0; x < atlas.rgb.cols; ++x) {
-        const double dx = x - atlas.center.x, dy = y - atlas.center.y;
-        if (dx * dx + dy * dy <= max_r2_) stamp_[ya_.index(x, y)] = 0;
-        const float pair[2] = {guide_.at<float>(y, x), ya_.at(x, y)};
-        std::memcpy(&gy_[2 * ya_.index(x, y)], pair, sizeof pair);
-      }
-    }
-    shift_fractions();
-    edge_pixels();
-    if (o.silhouette && o.band_guide > 0 && !band.empty()) atlas_band_ = atlas_band_distance();
+    // Room for every candidate tried (coherence and window), rounded up to whole lane chunks.
+    const std::size_t most =
+        static_cast<std::size_t>(o.patch) * o.patch + static_cast<std::size_t>(o.window) * o.window + kLanes;
+    band_candidates_.resize(most);
+    candidate_offsets_.resize(most, 0);
+    candidate_pairs_.resize(2 * most, 0.f);
+    for (auto* v : {&candidate_shifts_, &candidate_costs_, &candidate_scores_}) v->resize(most);
   }
 
+  // One sweep over the object in scan-line order.
   [[gnu::noinline]] void sweep(int pass) {
-    const std::vector<Offset>& offs = pass == 0 ? causal_ : without_centre();
-    rows_ = pass == 0 ? ph_ + 1 : o_.patch;  // the finished half has no rows below q
-    kernels_ = pick_kernels(rows_, chunks_, true);
-    kernels_unshifted_ = pick_kernels(rows_, chunks_, false);  // for the pixels whose t_q is 0
-    {
-      const int L = chunks_ * kLanes;
-      float wsum = 0;
-      for (const Offset& of : offs) wsum += static_cast<float>(of.w);
-      lw_all_.assign(lw_.size(), 0.f);
-      for (const Offset& of : offs) lw_all_[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w) * (1.f / wsum);
-    }
-    const int W = gb_.mask.cols, H = gb_.mask.rows, R = o_.feedback_radius;
-    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
-    taps_.clear();
-    for (const Offset& of : offs) {
-      taps_.push_back({of.dx, of.dy, static_cast<float>(of.w), (of.dy + ph_) * chunks_ * kLanes + of.dx + ph_,
-                       static_cast<std::ptrdiff_t>(of.dy) * W + of.dx,
-                       static_cast<std::ptrdiff_t>(of.dy) * astride + of.dx});
-    }
-    tap_dmap_.clear();
-    tap_kstep_.clear();
-    for (const Tap& t : taps_) {
-      tap_dmap_.push_back(t.dmap);
-      tap_kstep_.push_back(t.kstep);
-    }
-    // The drawn_ spans that hold every offset of the sweep (pass 0: the rows above q and q's left;
-    // later: the whole patch, q included, drawn since pass 0): all drawn => every offset compared.
-    spans_.clear();
-    for (int dy = -ph_; dy <= (pass == 0 ? 0 : ph_); ++dy) {
-      const int len = pass == 0 && dy == 0 ? ph_ : o_.patch;
-      if (len == 0) continue;
-      Span s{static_cast<std::ptrdiff_t>(dy) * W - ph_, len, 0};
-      if (len <= 8) {
-        std::uint8_t ones[8] = {};
-        std::fill_n(ones, len, std::uint8_t{1});
-        std::memcpy(&s.ones, ones, 8);
-      }
-      spans_.push_back(s);
-    }
+    neighbourhood_.emplace(o_, pass, width_, height_, tables_.stride);
+    kernels_ = pick_kernels(neighbourhood_->rows(), chunks_, true);
+    kernels_unshifted_ = pick_kernels(neighbourhood_->rows(), chunks_, false);  // for the pixels whose t_q is 0
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     balance_ = pass == 0 && o_.tone_balance > 0;
-    box_ = feedback_ || balance_;
-    if (box_) {
-      colsum_.assign(W, 0.0);
-      colcnt_.assign(W, 0);
-      cp_.assign(W + 1, 0.0);
-      cc_.assign(W + 1, 0);
-      rp_.assign(W + 1, 0.0);
-      rc_.assign(W + 1, 0);
-      colres_.assign(W, 0);
-      cr_.assign(W + 1, 0);
-      rr_.assign(W + 1, 0);
-      if (balance_) terr_.assign(static_cast<std::size_t>(R + 2) * W, 0);  // rows y-R-1 .. y, a ring
-    }
-    // The rows' loops run over each row's object columns only (rows_x_): the prefix sums are
-    // written where draw_object reads them, with the values the sums over whole rows take there
-    // (exactly +0 left of every column drawn so far, constant right of them).
-    int tlo = W, thi = -1;  // the columns drawn in rows < y: colsum_ and colcnt_ are 0 elsewhere
-    auto ring_row = [&](int r) { return terr_.data() + static_cast<std::size_t>(r % (R + 2)) * W; };  // balance_
-    for (int y = 0; y < H; ++y) {
+    box_.reset();
+    if (feedback_ || balance_) box_.emplace(width_, o_.feedback_radius, balance_);
+    for (int y = 0; y < height_; ++y) {
       throw_if_cancelled();
-      const int rlo = rows_x_[y].first, rhi = rows_x_[y].second;
-      const int A = std::max(0, rlo - R), B = std::min(W, rhi + R + 1);  // the indices row y reads
-      edge_row(y);
-      if (box_) {
-        // colsum_ / colcnt_ / colres_: drawn object luminance, count and tone errors r_p (in
-        // 1/4096 levels, so that the sums are exact in any order) in rows y-R .. y-1, per column.
-        auto add_row = [&](int r, double sign, int step) {
-          if (r < 0) return;
-          const std::uint8_t* d = drawn_.data() + static_cast<std::size_t>(r) * W;
-          const std::int32_t* rs = balance_ ? ring_row(r) : nullptr;
-          for (int x = rows_x_[r].first; x <= rows_x_[r].second; ++x) {
-            if (d[x]) {
-              colsum_[x] += sign * yo_.at(x, r);
-              colcnt_[x] += step;
-              if (rs) colres_[x] += step * static_cast<std::int64_t>(rs[x]);
-            }
-          }
-        };
-        add_row(y - 1, 1.0, 1);
-        add_row(y - 1 - R, -1.0, -1);
-        if (y > 0 && rows_x_[y - 1].first <= rows_x_[y - 1].second) {
-          tlo = std::min(tlo, rows_x_[y - 1].first);
-          thi = std::max(thi, rows_x_[y - 1].second);
-        }
-        if (rlo <= rhi) {
-          for (int i = A; i <= std::min(B, tlo); ++i) cp_[i] = 0.0, cc_[i] = 0, cr_[i] = 0;
-          if (tlo <= thi && B > tlo) {
-            const int e = std::min(B, thi + 1);
-            double sum = 0.0;  // cp_[tlo]: +0
-            int cnt = 0;
-            std::int64_t res = 0;
-            for (int x = tlo; x < e; ++x) {
-              sum = sum + colsum_[x];
-              cnt += colcnt_[x];
-              res += colres_[x];
-              cp_[x + 1] = sum;
-              cc_[x + 1] = cnt;
-              cr_[x + 1] = res;
-            }
-            for (int i = e + 1; i <= B; ++i) cp_[i] = sum, cc_[i] = cnt, cr_[i] = res;
-          }
-        }
-      }
-      const auto* m = gb_.mask.ptr<std::uint8_t>(y);
-      if (box_) {
-        for (int i = A; i <= rlo; ++i) rp_[i] = 0.0, rc_[i] = 0, rr_[i] = 0;
-        double sum = 0.0;
-        int cnt = 0;
-        std::int64_t res = 0;
-        terr_row_ = balance_ ? ring_row(y) : nullptr;  // draw_object writes r_q there
-        const std::int32_t* rs = terr_row_;
-        for (int x = rlo; x <= rhi; ++x) {
-          if (m[x]) {
-            draw_object(x, y);
-            sum = sum + static_cast<double>(yo_.at(x, y));
-            ++cnt;
-            if (rs) res += rs[x];
-          }
-          rp_[x + 1] = sum;
-          rc_[x + 1] = cnt;
-          rr_[x + 1] = res;
-        }
-      } else {
-        for (int x = rlo; x <= rhi; ++x) {
-          if (m[x]) draw_object(x, y);
-        }
-      }
+      rim_row_ = rim_edges_ ? rim_edges_->row(y) : nullptr;
+      draw_row(y);
     }
   }
 
-  // The targeted search's silhouette pass: complete neighbourhood, window around the start; the
-  // sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2 (weights not normalised) in the lanes of N(k),
+  // The targeted search's silhouette pass: the window around each band pixel's start, the centre
+  // first and replaced only by a strictly smaller score; the sums with the weights not normalised,
   // plus the band guide (see the top).
   [[gnu::noinline]] void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
-    const int L = chunks_ * kLanes;
+    const int P = patch_half_, lanes_per_row = chunks_ * kLanes;
     const LaneSumsFn sums = pick_kernels(o_.patch, chunks_, false).sums;
-    std::vector<float> w(static_cast<std::size_t>(o_.patch) * L, 0.f);
-    for (const Offset& of : full_) w[(of.dy + ph_) * L + of.dx + ph_] = static_cast<float>(of.w);
-    const std::ptrdiff_t astride = ya_.w + 2 * ph_, ostride = yo_.w + 2 * ph_;
-    const std::ptrdiff_t a00 = &ya_.at(-ph_, -ph_) - ya_.v.data();
+    std::vector<float> weights(static_cast<std::size_t>(o_.patch) * lanes_per_row, 0.f);
+    for (int dy = -P; dy <= P; ++dy) {
+      for (int dx = -P; dx <= P; ++dx) {
+        weights[(dy + P) * lanes_per_row + dx + P] = static_cast<float>(patch_weight(o_, dx, dy));
+      }
+    }
+    const auto output_stride = static_cast<std::ptrdiff_t>(output_.row);
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
-      const cv::Point c = clamp_centre(starts[i]);
-      // The centre first, then the window row-major.
-      int nk = 0;
-      ck_[nk++] = c;
-      for (int dy = -wh_; dy <= wh_; ++dy) {
-        for (int dx = -wh_; dx <= wh_; ++dx) {
-          if (dx != 0 || dy != 0) ck_[nk++] = {c.x + dx, c.y + dy};
+      const int count = band_window(clamp_centre(starts[i], window_half_, atlas_.rgb.size()));
+      const Lanes lanes{output_.at(q.x - P, q.y - P), output_stride, weights.data(), o_.patch, chunks_};
+      sums(tables_.luminance.data.data(), tables_.stride, candidate_offsets_.data(), candidate_shifts_.data(), count,
+           lanes, candidate_scores_.data());
+      if (!tables_.band_distance.empty()) {  // the band guide
+        const float bq = gb_.band_distance.at<float>(q.y, q.x), guide = static_cast<float>(o_.band_guide);
+        for (int j = 0; j < count; ++j) {
+          const float e = tables_.band_distance.at<float>(band_candidates_[j].y, band_candidates_[j].x) - bq;
+          candidate_scores_[j] += guide * (e * e);
         }
       }
-      for (int j = 0; j < nk; ++j) {
-        coff_[j] = a00 + ck_[j].y * astride + ck_[j].x;
-        csh_[j] = 0.f;
+      int best = 0;
+      for (int j = 1; j < count; ++j) {
+        if (candidate_scores_[j] < candidate_scores_[best]) best = j;
       }
-      const Lanes lanes{&yo_.at(q.x - ph_, q.y - ph_), ostride, w.data(), o_.patch, chunks_};
-      sums(ya_.v.data(), astride, coff_.data(), csh_.data(), nk, lanes, cn_.data());
-      if (!atlas_band_.empty()) {  // the band guide
-        const float bq = gb_.band_distance.at<float>(q.y, q.x), g = static_cast<float>(o_.band_guide);
-        for (int j = 0; j < nk; ++j) {
-          const float e = atlas_band_.at<float>(ck_[j].y, ck_[j].x) - bq;
-          cn_[j] += g * (e * e);
-        }
-      }
-      int b = 0;
-      for (int j = 1; j < nk; ++j) {
-        if (cn_[j] < cn_[b]) b = j;
-      }
-      put(q.x, q.y, ck_[b]);
+      put(q.x, q.y, band_candidates_[best]);
     }
   }
 
  private:
-  // t_q of the definition per object pixel (shift_), or the constant tone_shift (shift_ empty)
-  // when shift_speed is 0 or no pixel's c_q moves faster than shift_speed.
-  void shift_fractions() {
-    const double t0 = o_.tone_shift;
-    if (o_.shift_speed <= 0) return;
-    const int W = gb_.mask.cols, H = gb_.mask.rows;
-    const double k = n2p_;  // c_q = centre + k (n_x, -n_y)
-    auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && gb_.mask.at<std::uint8_t>(y, x) != 0; };
-    auto c = [&](int x, int y) {
-      const cv::Vec3f n = gb_.normals.at<cv::Vec3f>(y, x);
-      return cv::Vec2d(k * n[0], -k * n[1]);
+  // The band pixel's candidates: the window's centre first, then the window row-major, unshifted.
+  int band_window(cv::Point centre) {
+    int count = 0;
+    band_candidates_[count++] = centre;
+    for (int dy = -window_half_; dy <= window_half_; ++dy) {
+      for (int dx = -window_half_; dx <= window_half_; ++dx) {
+        if (dx != 0 || dy != 0) band_candidates_[count++] = {centre.x + dx, centre.y + dy};
+      }
+    }
+    const auto corner = static_cast<std::ptrdiff_t>(tables_.luminance.index(-patch_half_, -patch_half_));
+    for (int j = 0; j < count; ++j) {
+      candidate_offsets_[j] = corner + band_candidates_[j].y * tables_.stride + band_candidates_[j].x;
+      candidate_shifts_[j] = 0.f;
+    }
+    return count;
+  }
+
+  // A row of the output as the tone box reads it (none above the image).
+  ToneBox::Row drawn_row(int r) const {
+    if (r < 0) return {};
+    return {drawn_.data() + static_cast<std::size_t>(r) * width_, output_.at(0, r), rows_[r]};
+  }
+
+  // Row y's object pixels left to right, the tone box kept up to date around each.
+  void draw_row(int y) {
+    const RowSpan span = rows_[y];
+    const auto* mask = gb_.mask.ptr<std::uint8_t>(y);
+    if (!box_) {
+      for (int x = span.first; x <= span.last; ++x) {
+        if (mask[x]) draw_object(x, y);
+      }
+      return;
+    }
+    box_->begin_row(y, span, drawn_row(y - 1), drawn_row(y - 1 - o_.feedback_radius));
+    for (int x = span.first; x <= span.last; ++x) {
+      if (mask[x]) draw_object(x, y);  // writes r_q to box_->errors() with the balance
+      box_->step(x, mask[x] != 0, *output_.at(x, y));
+    }
+  }
+
+  // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
+  cv::Point2d window_centre(int x, const cv::Vec3f& nq) const {  // x in the sweep's row
+    const cv::Point2d c(atlas_.center.x + normal_scale_ * nq[0], atlas_.center.y - normal_scale_ * nq[1]);
+    if (!rim_row_ || rim_row_[x] > rim_max_squared_) return c;
+    const double d = std::sqrt(static_cast<double>(rim_row_[x]));
+    const double s = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
+    const double rn = normal_scale_ * s, ra = atlas_.radius - (d - 0.5), g = ra - rn;
+    if (s <= 0 || g <= 0 || g > rim_reach_) return c;
+    const double f = std::min(1.0, (rim_reach_ - g) / 2.0) * std::min(1.0, o_.rim_anchor - d);
+    const double r = f >= 1.0 ? ra : rn + g * f;
+    return {atlas_.center.x + r * (nq[0] / s), atlas_.center.y - r * (nq[1] / s)};
+  }
+
+  // One object pixel: its window centre and tone, its candidates, their scores, the winner.
+  void draw_object(int x, int y) {
+    const cv::Vec3f normal = gb_.normals.at<cv::Vec3f>(y, x);
+    const cv::Point2d centre = window_centre(x, normal);
+    // The tone is read where the normal lies on the drawn sphere (tone_inset), not inset as the window.
+    const cv::Point2d tone_at(atlas_.center.x + tone_scale_ * normal[0], atlas_.center.y - tone_scale_ * normal[1]);
+    const Bilinear tone_taps(tables_.tone.cols, tables_.tone.rows, tone_at);
+    const float guide_tone = tone_taps.read_float(tables_.tone);
+    const std::size_t q = static_cast<std::size_t>(y) * width_ + x;
+    const float shift_fraction = shift_.empty() ? static_cast<float>(o_.tone_shift) : shift_[q];
+    const Neighbourhood::Compared compared = neighbourhood_->compared_at(x, y, drawn_.data() + q);
+    const ToneTerms terms = tone_terms(x, tone_taps, guide_tone, shift_fraction);
+    const cv::Point window = clamp_centre(centre, window_half_, atlas_.rgb.size());
+    int coherence_count = 0;
+    const int count = gather_candidates(q, compared, window, coherence_count);
+    const Kernels& kernels = shift_fraction != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
+    score_tones(kernels, terms, count, centre);
+    const Candidates candidates{tables_.luminance.data.data(), tables_.stride, tables_.origin, candidate_offsets_.data(),
+                                candidate_shifts_.data(), candidate_costs_.data(), count, coherence_count,
+                                static_cast<float>(o_.coherence_factor), candidate_scores_.data()};
+    const Lanes lanes{output_.at(x - patch_half_, y - patch_half_), static_cast<std::ptrdiff_t>(output_.row),
+                      compared.weights, neighbourhood_->rows(), chunks_};
+    const int best = kernels.pick(candidates, lanes);
+    draw_winner(x, y, best, window, guide_tone, shift_fraction);
+  }
+
+  // The tone feedback's terms and the target tone tau_q at pixel x of the sweep's row: the finished
+  // output's mean over the box with the candidate added, against G_f(c'_q), and g_q less the box's
+  // mean tone error with the tone balance.
+  [[gnu::always_inline]] ToneTerms tone_terms(int x, const Bilinear& tone_taps, float guide_tone,
+                                              float shift_fraction) const {
+    ToneTerms t{guide_tone, shift_fraction, static_cast<float>(o_.tone_weight), 0.f, 0.f, 0.f};
+    if (!box_) return t;
+    const double count = box_->count(x);  // counts: exact in int
+    if (feedback_) {
+      const double sum = box_->luminance_sum(x);
+      t.feedback_weight = static_cast<float>(o_.tone_feedback);
+      const auto feedback_tone = static_cast<double>(tone_taps.read_float(tables_.feedback_tone));  // G_f(c'_q)
+      t.feedback_offset = static_cast<float>(sum - feedback_tone * (count + 1.0));
+      t.feedback_scale = static_cast<float>(1.0 / (count + 1.0));
+    }
+    if (balance_ && count > 0) {
+      const auto errors = static_cast<double>(box_->error_sum(x));
+      const double mean_error = errors / (ToneBox::kErrorUnit * count);
+      t.target_tone = static_cast<float>(static_cast<double>(guide_tone) - o_.tone_balance * mean_error);
+    }
+    return t;
+  }
+
+  // The candidates in order, first occurrences inside the disc, as Y_a indices with their (G_a, Y_a)
+  // pairs: with coherence, source(q + o) - o for the compared taps; then the window around
+  // `window`, row-major. Returns their count and, in `coherence_count`, the first kind's.
+  [[gnu::always_inline]] int gather_candidates(std::size_t q, const Neighbourhood::Compared& compared, cv::Point window,
+                                               int& coherence_count) {
+    // Locals for what the loops read and write (stores through the members would make the
+    // compiler reload them after each one).
+    std::uint32_t* stamps = stamps_.data();
+    const std::uint32_t tick = stamps_.next();
+    std::ptrdiff_t* offsets = candidate_offsets_.data();
+    const float* pairs = tables_.tone_and_luminance.data();
+    float* candidate_pairs = candidate_pairs_.data();
+    int count = 0;
+    auto add = [&](std::ptrdiff_t k) {  // k within P px of the atlas
+      // Kept unless outside the disc (kOutside) or taken already; without a branch (unpredictable).
+      const std::uint32_t stamp = stamps[k];
+      stamps[k] = std::max(stamp, tick);
+      offsets[count] = k;
+      std::memcpy(candidate_pairs + 2 * count, pairs + 2 * k, 2 * sizeof(float));  // one 64-bit move
+      count += stamp < tick ? 1 : 0;
     };
-    // d c_q along (dx, dy): central where both neighbours are object pixels, one-sided, or 0.
-    auto diff = [&](int x, int y, int dx, int dy) {
-      const bool p = in(x + dx, y + dy), m = in(x - dx, y - dy);
-      if (p && m) return 0.5 * (c(x + dx, y + dy) - c(x - dx, y - dy));
-      if (p) return c(x + dx, y + dy) - c(x, y);
-      if (m) return c(x, y) - c(x - dx, y - dy);
-      return cv::Vec2d(0, 0);
-    };
-    const double slow2 = o_.shift_speed * o_.shift_speed * (1.0 - 1e-9);  // below shift_speed^2, safely
-    for (int y = 0; y < H; ++y) {
-      const auto* m = gb_.mask.ptr<std::uint8_t>(y);
-      for (int x = rows_x_[y].first; x <= rows_x_[y].second; ++x) {
-        if (!m[x]) continue;
-        const cv::Vec2d jx = diff(x, y, 1, 0), jy = diff(x, y, 0, 1);
-        // The larger singular value of [jx jy]: sqrt((F + sqrt(F^2 - 4 det^2)) / 2), F = |J|^2.
-        const double f = jx.dot(jx) + jy.dot(jy), det = jx[0] * jy[1] - jy[0] * jx[1];
-        if (f < slow2) continue;  // v^2 <= F < shift_speed^2: r = 0 (the square roots skipped)
-        const double v = std::sqrt(0.5 * (f + std::sqrt(std::max(0.0, f * f - 4.0 * det * det))));
-        const double r = std::clamp((v - o_.shift_speed) / o_.shift_speed_span, 0.0, 1.0);
-        if (r > 0) {
-          if (shift_.empty()) shift_.assign(static_cast<std::size_t>(W) * H, static_cast<float>(t0));
-          shift_[static_cast<std::size_t>(y) * W + x] = static_cast<float>(t0 + (1.0 - t0) * r);
+    if (o_.coherence) {
+      const std::uint32_t* sources = sources_.data() + q;
+      const std::ptrdiff_t *drawn_steps = neighbourhood_->drawn_steps(), *source_steps = neighbourhood_->source_steps();
+      const int T = neighbourhood_->tap_count();
+      if (compared.count == T) {  // every tap
+        for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
+      } else {
+        for (int i = 0; i < compared.count; ++i) {
+          const int j = compared.taps[i];
+          add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
         }
       }
     }
-  }
-
-  const std::vector<Offset>& without_centre() {
-    if (others_.empty()) {
-      for (const Offset& of : full_) {
-        if (of.dx != 0 || of.dy != 0) others_.push_back(of);
-      }
-      std::stable_sort(others_.begin(), others_.end(), [](const Offset& a, const Offset& b) { return a.w > b.w; });
+    coherence_count = count;
+    const std::ptrdiff_t stride = tables_.stride, wh = window_half_;
+    const std::ptrdiff_t corner = (window.y - wh) * stride + (window.x - wh) + tables_.origin;
+    for (int dy = 0; dy <= 2 * wh; ++dy) {
+      for (int dx = 0; dx <= 2 * wh; ++dx) add(corner + dy * stride + dx);
     }
-    return others_;
+    return count;
   }
 
-  cv::Point clamp_centre(cv::Point2d p) const {
-    const long x = round_half_away(p.x), y = round_half_away(p.y);
-    return {static_cast<int>(std::clamp<long>(x, wh_, atlas_.rgb.cols - 1 - wh_)),
-            static_cast<int>(std::clamp<long>(y, wh_, atlas_.rgb.rows - 1 - wh_))};
+  // T(k) and the shift of each candidate: in the kernel when position_weight is 0, here with the
+  // position term |k - c_q|^2.
+  [[gnu::always_inline]] void score_tones(const Kernels& kernels, const ToneTerms& t, int count, cv::Point2d centre) {
+    const float* pairs = candidate_pairs_.data();  // (G_a(k), Y_a(k)) of candidate i at 2i
+    float *costs = candidate_costs_.data(), *shifts = candidate_shifts_.data();
+    const float position_weight = static_cast<float>(o_.position_weight);
+    if (position_weight == 0.f) {
+      kernels.tone(t, pairs, count, costs, shifts);
+      return;
+    }
+    const std::ptrdiff_t stride = tables_.stride, P = patch_half_, *offsets = candidate_offsets_.data();
+    const float cx = static_cast<float>(centre.x), cy = static_cast<float>(centre.y);
+    for (int i = 0; i < count; ++i) {
+      const std::ptrdiff_t k = offsets[i];
+      const float g = pairs[2 * i] - t.target_tone;
+      const float s = -t.shift_fraction * g;  // the copied luminance's shift toward q's tone
+      const float f = (t.feedback_offset + pairs[2 * i + 1] + s) * t.feedback_scale;
+      const float px = static_cast<float>(k % stride - P) - cx, py = static_cast<float>(k / stride - P) - cy;
+      costs[i] = t.tone_weight * g * g + position_weight * (px * px + py * py) + t.feedback_weight * (f * f);
+      shifts[i] = s;
+    }
+  }
+
+  // Copies the winner `best` (the window centre when every candidate was outside the disc: tiny
+  // atlases) to q, with the tone balance's r_q. Its Y_a index goes to the source map and, without a
+  // shift, its Y_a to Y_o, so that the next pixels' reads do not wait for the division that finds
+  // its atlas pixel.
+  [[gnu::always_inline]] void draw_winner(int x, int y, int best, cv::Point window, float guide_tone,
+                                          float shift_fraction) {
+    const std::size_t q = static_cast<std::size_t>(y) * width_ + x;
+    const std::ptrdiff_t stride = tables_.stride, P = patch_half_;
+    const std::ptrdiff_t k = best < 0 ? window.y * stride + window.x + tables_.origin : candidate_offsets_[best];
+    const float shift = best < 0 ? 0.f : candidate_shifts_[best];
+    sources_[q] = static_cast<std::uint32_t>(k);
+    put(x, y, {static_cast<int>(k % stride - P), static_cast<int>(k / stride - P)}, shift);
+    if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
+      const float r = best < 0 ? 0.f : (1.f - shift_fraction) * (candidate_pairs_[2 * best] - guide_tone);
+      box_->errors()[x] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * ToneBox::kErrorUnit));
+    }
+    if (shift == 0.f) *output_.at(x, y) = tables_.luminance.data[k];  // = luminance of the atlas pixel, as put() wrote
+    drawn_[q] = 1;
   }
 
   void put(int x, int y, cv::Point k, float shift = 0.f) {
@@ -721,339 +385,66 @@ class Coherent {
     }
     res_.rgb.at<cv::Vec3b>(y, x) = p;
     res_.source.at<cv::Vec2i>(y, x) = {k.x, k.y};
-    yo_.at(x, y) = luminance(p);
-  }
-
-  // Every span of the sweep drawn at q (interior q only: the spans stay inside the image).
-  bool all_drawn(const std::uint8_t* dq) const {
-    for (const Span& s : spans_) {
-      const std::uint8_t* p = dq + s.off;
-      if (s.len <= 8) {  // drawn_ holds 0 or 1 (and kLanes bytes of slack at its end)
-        std::uint64_t v;
-        std::memcpy(&v, p, 8);
-        if ((v & s.ones) != s.ones) return false;
-      } else {
-        for (int i = 0; i < s.len; ++i) {
-          if (!p[i]) return false;
-        }
-      }
-    }
-    return true;
-  }
-
-  // B_a of the band guide (see the top): each atlas pixel's distance outside the disc.
-  cv::Mat atlas_band_distance() const {
-    // Candidates lie within the band + sqrt(2) (window - 1) / 2 + 1.6 px of the disc: never at far.
-    const int W = atlas_.rgb.cols, H = atlas_.rgb.rows;
-    const int reach = o_.band + static_cast<int>(std::ceil(std::sqrt(2.0) * wh_)) + 3;
-    std::vector<std::uint8_t> disc(static_cast<std::size_t>(W) * H);
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x)
-        disc[static_cast<std::size_t>(y) * W + x] = std::hypot(x - atlas_.center.x, y - atlas_.center.y) <= atlas_.radius;
-    auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && disc[static_cast<std::size_t>(y) * W + x]; };
-    const EdgeList edge(H, in, [&](int) { return std::pair{0, W - 1}; });
-    cv::Mat b(H, W, CV_32F);
-    const float far = static_cast<float>(reach + 1);
-    std::vector<int> e(W);
-    for (int y = 0; y < H; ++y) {
-      std::fill(e.begin(), e.end(), kFar);
-      edge.stamp_row(y, 0, W - 1, reach, reach * reach, e.data());
-      for (int x = 0; x < W; ++x) {
-        b.at<float>(y, x) = in(x, y) ? 0.f : e[x] != kFar ? static_cast<float>(std::sqrt(static_cast<double>(e[x]))) : far;
-      }
-    }
-    return b;
-  }
-
-  // The rim anchor's edge: the outside pixels beside the object (EdgeList), in rows' object
-  // columns widened by one (rows y-1..y+1).
-  void edge_pixels() {
-    if (o_.rim_anchor < 1) return;  // no object pixel is nearer than 1 to an outside one
-    const int W = gb_.mask.cols, H = gb_.mask.rows;
-    auto out = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && !gb_.mask.at<std::uint8_t>(y, x); };
-    auto cols = [&](int y) {
-      int lo = W, hi = -1;
-      for (int r = std::max(0, y - 1); r <= std::min(H - 1, y + 1); ++r) {
-        if (rows_x_[r].first > rows_x_[r].second) continue;
-        lo = std::min(lo, rows_x_[r].first - 1);
-        hi = std::max(hi, rows_x_[r].second + 1);
-      }
-      return std::pair{std::max(0, lo), std::min(W - 1, hi)};
-    };
-    // Pixels beyond the image count as outside here, so that the image border is no edge.
-    auto outside = [&](int x, int y) { return x < 0 || y < 0 || x >= W || y >= H || out(x, y); };
-    edge_.emplace(H, outside, cols);
-    edge_row_.assign(W, 0);
-  }
-
-  // e_q on row y's object columns (kFar where e_q > K), from the edge pixels in rows y-D..y+D
-  // (D = floor(rim_anchor)): O(edge pixels x rim_anchor^2) per sweep; memory: the edge list and
-  // one row.
-  void edge_row(int y) {
-    const int lo = rows_x_[y].first, hi = rows_x_[y].second;
-    if (!edge_ || lo > hi) return;
-    std::fill(edge_row_.begin() + lo, edge_row_.begin() + hi + 1, kFar);
-    edge_->stamp_row(y, lo, hi, static_cast<int>(std::floor(o_.rim_anchor)), rim_k_, edge_row_.data());
-  }
-
-  // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
-  cv::Point2d window_centre(int x, const cv::Vec3f& nq) const {  // x in the sweep's row
-    const cv::Point2d c(atlas_.center.x + n2p_ * nq[0], atlas_.center.y - n2p_ * nq[1]);
-    if (!edge_ || edge_row_[x] > rim_k_) return c;
-    const double d = std::sqrt(static_cast<double>(edge_row_[x]));
-    const double s = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
-    const double rn = n2p_ * s, ra = atlas_.radius - (d - 0.5), g = ra - rn;
-    if (s <= 0 || g <= 0 || g > rim_reach_) return c;
-    const double f = std::min(1.0, (rim_reach_ - g) / 2.0) * std::min(1.0, o_.rim_anchor - d);
-    const double r = f >= 1.0 ? ra : rn + g * f;
-    return {atlas_.center.x + r * (nq[0] / s), atlas_.center.y - r * (nq[1] / s)};
-  }
-
-  void draw_object(int x, int y) {
-    const cv::Vec3f nq = gb_.normals.at<cv::Vec3f>(y, x);
-    const cv::Point2d cq = window_centre(x, nq);
-    // The tone is read where the normal lies on the drawn sphere (tone_inset), not inset as the window.
-    const cv::Point2d ct(atlas_.center.x + n2t_ * nq[0], atlas_.center.y - n2t_ * nq[1]);
-    const Bilinear at_ct(guide_.cols, guide_.rows, ct);
-    const float gq = at_ct.of(guide_);
-    float tq = gq;  // the target tone: G_a(ct), less the box's mean tone error with tone_balance
-    // The compared neighbours: as a list in `offs` order (decreasing weight) for the coherence
-    // candidates, and their weights as lanes (lw_: row dy + P, lane dx + P; offsets not compared
-    // weigh 0) for the sums, which read Y_o in place. Inside the object every offset is compared
-    // (all_, lw_all_); the test per offset runs only where a span is not drawn.
-    const int W = gb_.mask.cols, H = gb_.mask.rows, T = static_cast<int>(taps_.size());
-    const std::size_t qi = static_cast<std::size_t>(y) * W + x;
-    const std::uint8_t* dq = drawn_.data() + qi;
-    const bool interior = x >= ph_ && y >= ph_ && x + ph_ < W && y + ph_ < H;
-    const Tap* taps = taps_.data();
-    const int* nb = all_.data();
-    int n = T;
-    const float* lw = lw_all_.data();
-    if (!interior || !all_drawn(dq)) {
-      int* nbw = nb_.data();
-      n = 0;
-      for (int j = 0; j < T; ++j) {
-        const Tap& t = taps[j];
-        if (!interior) {
-          const int nx = x + t.dx, ny = y + t.dy;
-          if (nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
-        }
-        if (!dq[t.dmap]) continue;
-        nbw[n++] = j;
-      }
-      nb = nbw;
-      if (n != T) {
-        const int nl = rows_ * chunks_ * kLanes;
-        std::fill_n(lw_.begin(), nl, 0.f);
-        float wsum = 0;
-        for (int i = 0; i < n; ++i) wsum += taps[nb[i]].w;
-        const float inv = wsum > 0 ? 1.f / wsum : 0.f;
-        for (int i = 0; i < n; ++i) lw_[taps[nb[i]].lane] = taps[nb[i]].w * inv;
-        lw = lw_.data();
-      }
-    }
-    if (++tick_ == kOutside) {  // 2^32 - 1 pixels drawn (100 MP x 43 passes): start the stamps again
-      for (std::uint32_t& s : stamp_) s = s == kOutside ? kOutside : 0u;
-      tick_ = 1;
-    }
-    // Tone feedback: the finished output's mean over the box (2R+1 wide, R rows above, the row's
-    // left part) with the candidate added, against G_f(c'_q): fb * ((A + Y_a(k)) inv)^2.
-    float fb = 0.f, fa = 0.f, finv = 0.f;
-    if (box_) {
-      const int R = o_.feedback_radius;
-      const int x0 = std::max(0, x - R), x1 = std::min(W - 1, x + R);
-      const double N = cc_[x1 + 1] - cc_[x0] + rc_[x] - rc_[x0];  // counts: exact in int
-      if (feedback_) {
-        const double S = cp_[x1 + 1] - cp_[x0] + rp_[x] - rp_[x0];
-        fb = static_cast<float>(o_.tone_feedback);
-        fa = static_cast<float>(S - static_cast<double>(at_ct.of(fguide_)) * (N + 1.0));
-        finv = static_cast<float>(1.0 / (N + 1.0));
-      }
-      if (balance_ && N > 0) {  // tone balance: take back the box's mean tone error
-        const std::int64_t Sr = cr_[x1 + 1] - cr_[x0] + rr_[x] - rr_[x0];
-        tq = static_cast<float>(static_cast<double>(gq) - o_.tone_balance * (static_cast<double>(Sr) / (kResUnit * N)));
-      }
-    }
-    // The candidates in order (first occurrence, inside the disc) as Y_a indices: the coherence
-    // candidates first (nc of them), then the window. Locals for what the loops read and write (the
-    // stores through the members would otherwise make the compiler reload them after each one).
-    const std::ptrdiff_t astride = ya_.w + 2 * ph_;
-    const std::ptrdiff_t pad = static_cast<std::ptrdiff_t>(ph_) * astride + ph_;  // Y_a index of (0, 0)
-    std::uint32_t* stamp = stamp_.data();
-    const std::uint32_t tick = tick_;
-    std::ptrdiff_t* ck = coff_.data();
-    const float* gy = gy_.data();
-    float* cgy = cgy_.data();
-    int nk = 0;
-    auto add = [&](std::ptrdiff_t ki) {  // ki within P px of the atlas
-      // Kept unless outside the disc (kOutside) or taken already; without a branch (unpredictable).
-      const std::uint32_t st = stamp[ki];
-      stamp[ki] = std::max(st, tick);
-      ck[nk] = ki;
-      std::memcpy(cgy + 2 * nk, gy + 2 * ki, 2 * sizeof(float));  // one 64-bit move
-      nk += st < tick ? 1 : 0;
-    };
-    if (o_.coherence) {
-      const std::uint32_t* sq = sk_.data() + qi;
-      const std::ptrdiff_t *dmap = tap_dmap_.data(), *kstep = tap_kstep_.data();
-      if (n == T) {  // every tap
-        for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(sq[dmap[j]]) - kstep[j]);  // source(q + o) - o
-      } else {
-        for (int i = 0; i < n; ++i) add(static_cast<std::ptrdiff_t>(sq[dmap[nb[i]]]) - kstep[nb[i]]);
-      }
-    }
-    const int nc = nk;
-    const cv::Point c = clamp_centre(cq);
-    const int wh = wh_;
-    const std::ptrdiff_t c0 = (c.y - wh) * astride + (c.x - wh) + pad;
-    for (int dy = 0; dy <= 2 * wh; ++dy) {
-      for (int dx = 0; dx <= 2 * wh; ++dx) add(c0 + dy * astride + dx);
-    }
-    // T(k) of each candidate and its shift.
-    const float ts = shift_.empty() ? static_cast<float>(o_.tone_shift) : shift_[qi];
-    const Kernels& kn = ts != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
-    const float tw = static_cast<float>(o_.tone_weight), pw = static_cast<float>(o_.position_weight);
-    const float cqx = static_cast<float>(cq.x), cqy = static_cast<float>(cq.y);
-    const float* ya = ya_.v.data();
-    const float* cp = cgy;  // (G_a(k), Y_a(k)) of candidate i at 2i
-    float *csh = csh_.data(), *ce = ce_.data();
-    if (pw == 0.f) {
-      kn.tone(Tone{tq, ts, tw, fb, fa, finv}, cp, nk, ce, csh);
-    } else {
-      for (int i = 0; i < nk; ++i) {
-        const std::ptrdiff_t ki = ck[i];
-        const float g = cp[2 * i] - tq;
-        const float sh = -ts * g;  // the copied luminance's shift toward q's tone
-        const float f = (fa + cp[2 * i + 1] + sh) * finv;
-        const float px = static_cast<float>(ki % astride - ph_) - cqx, py = static_cast<float>(ki / astride - ph_) - cqy;
-        ce[i] = tw * g * g + pw * (px * px + py * py) + fb * (f * f);
-        csh[i] = sh;
-      }
-    }
-    const float cf = static_cast<float>(o_.coherence_factor);
-    const Pick pk{ya, astride, pad, ck, csh, ce, nk, nc, cf, cn_.data()};
-    const float* yq = &yo_.at(x, y);
-    const Lanes lanes{yq - ph_ * (yo_.w + 2 * ph_) - ph_, yo_.w + 2 * ph_, lw, rows_, chunks_};
-    const int b = kn.pick(pk, lanes);
-    // The winner's Y_a index goes to sk_ and, without a shift, its Y_a to Y_o, so that the next
-    // pixels' reads do not wait for the division that finds its atlas pixel.
-    const std::ptrdiff_t ki = b < 0 ? c.y * astride + c.x + pad : ck[b];  // b < 0: every candidate outside
-    const float shift = b < 0 ? 0.f : csh[b];                               // the disc (tiny atlases): c
-    sk_[qi] = static_cast<std::uint32_t>(ki);
-    put(x, y, {static_cast<int>(ki % astride - ph_), static_cast<int>(ki / astride - ph_)}, shift);
-    if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kResUnit levels; 0 without a candidate
-      const float r = b < 0 ? 0.f : (1.f - ts) * (cp[2 * b] - gq);
-      terr_row_[x] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * kResUnit));
-    }
-    if (shift == 0.f) yo_.at(x, y) = ya[ki];  // = luminance of the atlas pixel, as put() wrote
-    drawn_[qi] = 1;
+    *output_.at(x, y) = luminance(p);
   }
 
   const StyleAtlas& atlas_;
   const GBuffer& gb_;
   const Options& o_;
   Result& res_;
-  int ph_, wh_;
-  Padded ya_, yo_;
-  cv::Mat guide_, fguide_;
-  // In Y_a's padded layout: the pixel (tick) that last took each atlas pixel as a candidate, or
-  // kOutside beyond radius - 0.5 of the disc centre.
-  static constexpr std::uint32_t kOutside = 0xffffffffu;
-  std::vector<std::uint32_t> stamp_;
-  std::uint32_t tick_ = 0;
-  std::vector<std::uint8_t> drawn_;  // W x H, 1 once drawn, and kLanes bytes of slack
-  std::vector<std::uint32_t> sk_;    // W x H: Y_a index of source(q), for the object pixels drawn
-  double max_r2_ = 0;
-  double n2p_ = o_.inset * atlas_.radius;  // StyleAtlas::normal_to_pixel's scale
-  cv::Mat atlas_band_;  // band guide: B_a, CV_32F, the atlas's size (empty when off)
-  std::optional<EdgeList> edge_;  // rim anchor: the outside pixels beside the object (edge_pixels)
-  std::vector<int> edge_row_;  // rim anchor: the sweep's row's e_q (edge_row)
-  static constexpr int kFar = std::numeric_limits<int>::max();  // e_q beyond K
-  int rim_k_ = static_cast<int>(std::floor(o_.rim_anchor * o_.rim_anchor));  // K (rim_anchor <= 16)
-  double rim_reach_ = (1 - o_.inset) * atlas_.radius + 2.0;  // the anchor moves c_q out this far at most
-  double n2t_ = o_.tone_inset * atlas_.radius;  // the same for the tone's place
-  // The sweep's offsets in `offs` order, with their lane and their steps in the output maps.
-  struct Tap {
-    int dx, dy;
-    float w;               // float(w(o))
-    int lane;              // (dy + P) * lanes per row + dx + P
-    std::ptrdiff_t dmap;   // dy * W + dx: drawn_ and sk_ (W x H)
-    std::ptrdiff_t kstep;  // dy * (Y_a's stride) + dx: Y_a index of source(q + o) - o = sk_[q + o] - kstep
-  };
-  struct Span {
-    std::ptrdiff_t off;  // from q in drawn_
-    int len;
-    std::uint64_t ones;  // len <= 8: bytes 1 over the span, as read from memory
-  };
-  std::vector<Offset> full_, causal_, others_;
-  std::vector<Tap> taps_;
-  std::vector<std::ptrdiff_t> tap_dmap_, tap_kstep_;  // the taps' dmap and kstep, contiguous
-  std::vector<Span> spans_;
-  std::vector<int> nb_, all_;      // the compared taps of the current pixel; 0, 1, ... (all compared)
-  Kernels kernels_{}, kernels_unshifted_{};  // for the current sweep's rows and chunks, with and without shifts
-  int rows_ = 0, chunks_ = 0;      // the lanes of the current sweep: patch rows, 8-lane chunks per row
-  std::vector<float> lw_;          // w'(o) of the compared neighbourhood, as lanes
-  std::vector<float> lw_all_;      // w'(o) when every offset of the sweep is compared
-  std::vector<cv::Point> ck_;      // the silhouette's candidates: atlas pixel,
-  std::vector<std::ptrdiff_t> coff_;  // Y_a index of (k.x - P, k.y - P) (object candidates: of k),
-  std::vector<float> csh_, ce_, cn_;  // shift, T(k), N(k)
-  std::vector<float> gy_;     // (G_a, Y_a) pairs in Y_a's padded layout (0 beyond the atlas)
-  std::vector<float> cgy_;    // those of the candidates
-  std::vector<float> shift_;         // t_q per output pixel (W x H), empty when it is tone_shift everywhere
-  bool feedback_ = false, balance_ = false, box_ = false;  // this sweep's terms; box_: their box sums
-  std::vector<double> colsum_, cp_, rp_;  // drawn luminance: per column, prefix over the columns, over row y
-  std::vector<int> colcnt_, cc_, rc_;     // the same counts
-  std::vector<std::int64_t> colres_, cr_, rr_;  // and the tone errors r_p, in 1/kResUnit levels
-  std::vector<std::int32_t> terr_;              // r_q of the object pixels drawn, rows y-R-1 .. y (ring)
-  std::int32_t* terr_row_ = nullptr;            // row y's in terr_
-  static constexpr double kResUnit = 4096.0;
-  std::vector<std::pair<int, int>> rows_x_;  // per row: first and last object column (first > last: none)
+  const int width_, height_, patch_half_, window_half_;
+  const int chunks_;                    // lane chunks per patch row
+  AtlasTables tables_;                  // Y_a, G_a, G_f, the (G_a, Y_a) pairs, B_a
+  Plane output_;                        // Y_o
+  CandidateStamps stamps_;
+  std::vector<std::uint8_t> drawn_;     // width x height, 1 once drawn, and kLanes bytes of slack
+  std::vector<std::uint32_t> sources_;  // width x height: Y_a index of source(q), for the object pixels drawn
+  std::vector<RowSpan> rows_;           // each row's object columns
+  std::vector<float> shift_;            // t_q per output pixel, empty when it is tone_shift everywhere
+  const double normal_scale_;           // inset * radius: StyleAtlas::normal_to_pixel's scale
+  const double tone_scale_;             // the same for the tone's place, tone_inset * radius
+  // The rim anchor: e_q row by row (rim_anchor >= 1), the sweep's row, K, and how far out it moves
+  // c_q at most.
+  std::optional<ObjectEdgeDistance> rim_edges_;
+  const int* rim_row_ = nullptr;
+  const int rim_max_squared_;
+  const double rim_reach_;
+  // This sweep: its neighbourhood, kernels (with and without shifts) and terms, and the tone box
+  // (either term on).
+  std::optional<Neighbourhood> neighbourhood_;
+  Kernels kernels_{}, kernels_unshifted_{};
+  bool feedback_ = false, balance_ = false;
+  std::optional<ToneBox> box_;
+  // One pixel's candidates: the band's atlas pixels; the Y_a index of k (band: of (k.x - P, k.y - P));
+  // (G_a, Y_a) pairs, shift, T(k) and score.
+  std::vector<cv::Point> band_candidates_;
+  std::vector<std::ptrdiff_t> candidate_offsets_;
+  std::vector<float> candidate_pairs_, candidate_shifts_, candidate_costs_, candidate_scores_;
 };
 
 }  // namespace
 
 Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o) {
-  const auto t_init = Clock::now();
+  const Stopwatch init;
   // The sweep keeps sources as Y_a indices in 32 bits: refuse before anything is allocated.
-  const std::size_t ph = static_cast<std::size_t>(o.patch / 2);
-  const std::size_t padded = (atlas.rgb.cols + 2 * ph) * (atlas.rgb.rows + 2 * ph) + kLanes;  // Padded's size
+  const std::size_t padded = Plane::floats(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, 1);  // Y_a's size
   check_arg(padded < (std::size_t{1} << 32), "atlas size", static_cast<double>(padded),
             "fewer than 2^32 pixels padded by patch / 2");
-  GBuffer gb_local;
-  const GBuffer* gbp = &gb_in;
-  if (o.silhouette && (gb_in.nearest.empty() || gb_in.band != o.band)) {
-    gb_local = gb_in;
-    compute_silhouette_band(gb_local, o.band);
-    gbp = &gb_local;
-  }
-  const GBuffer& gb = *gbp;
   Result res;
-  res.object_pixels = cv::countNonZero(gb.mask);
-  const std::vector<cv::Point> band = o.silhouette ? band_order(gb) : std::vector<cv::Point>{};
-  const cv::Vec3b bg = atlas.background;
   // The initial image only feeds the band's neighbourhoods (the object's own search reads finished
   // pixels): the lit sphere on the object, the atlas at the silhouette start on the band.
-  res.initial = lit_sphere(atlas, gb, o.inset, bg);
-  std::vector<cv::Point2d> starts(band.size());  // silhouette starts, computed once
-  for (std::size_t i = 0; i < band.size(); ++i) {
-    starts[i] = silhouette_start(atlas, gb, band[i].x, band[i].y);
-    res.initial.at<cv::Vec3b>(band[i]) = sample_bilinear(atlas.rgb, starts[i]);
-  }
-  res.coverage = gb.mask.clone();
-  for (const cv::Point& q : band) res.coverage.at<std::uint8_t>(q) = 255;
-  res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
-  res.rgb = res.initial.clone();
-  Coherent run(atlas, gb, o, res, band);
-  res.init_ms = ms_since(t_init);
+  const SweepSetup setup = set_up_sweep(atlas, gb_in, o, o.silhouette, Init::Envmap, res);
+  Coherent run(atlas, setup.gb(), o, res, setup.band);
+  res.init_ms = init.ms();
   for (int pass = 0; pass < o.passes; ++pass) {
-    auto t0 = Clock::now();
+    const Stopwatch sweep;
     run.sweep(pass);
-    res.synthesis_ms += ms_since(t0);
+    res.synthesis_ms += sweep.ms();
     if (o.silhouette) {
-      t0 = Clock::now();
-      run.silhouette(band, starts);
-      res.band_pixels = static_cast<std::int64_t>(band.size());
-      res.silhouette_ms += ms_since(t0);
+      const Stopwatch band;
+      run.silhouette(setup.band, setup.starts);
+      res.band_pixels = static_cast<std::int64_t>(setup.band.size());
+      res.silhouette_ms += band.ms();
     }
   }
   return res;

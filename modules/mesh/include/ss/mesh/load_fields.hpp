@@ -15,6 +15,7 @@ namespace ss::mesh {
 
 inline constexpr std::string_view kLoadGroup = "mesh";
 inline constexpr std::array<std::string_view, 3> kNormalModeNames{"angle", "area", "face"};
+inline constexpr std::array<std::string_view, 2> kUpAxisNames{"y", "z"};
 
 inline constexpr std::array kLoadFields{
     ss::fields::field<&LoadOptions::weld>({.name = "weld", .group = kLoadGroup,
@@ -30,6 +31,9 @@ inline constexpr std::array kLoadFields{
                                                        .help = "split the normals where faces meet at more than this angle",
                                                        .expected = "degrees in (0, 180]; 180 keeps every edge smooth",
                                                        .range = {.min = 0, .max = 180, .min_open = true}}),
+    ss::fields::field<&LoadOptions::up_axis>({.name = "up_axis", .group = kLoadGroup,
+                                              .help = "the file's axis that points up (z: CAD, STL and Blender exports)",
+                                              .choices = kUpAxisNames}),
 };
 
 inline constexpr std::span<const ss::fields::Field<LoadOptions>> load_fields() { return kLoadFields; }
