@@ -7,7 +7,7 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
   # the named components and their CMake/pkg-config files
-  libopencv-dev libflann-dev liblz4-dev libopenmesh-dev libceres-dev libosmesa6-dev mesa-common-dev
+  libopencv-dev libflann-dev liblz4-dev libopenmesh-dev libassimp-dev libceres-dev libosmesa6-dev mesa-common-dev
   libeigen3-dev libcli11-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -17,6 +17,8 @@ PACKAGES=(
   libjpeg62-turbo-dev
   # Python bindings and experiments (Debian's /usr/bin/python3)
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-distributed
+  # man pages and the Debian packages (cpack -G DEB: dpkg-shlibdeps, and file to find the binaries)
+  help2man dpkg-dev file
 )
 
 missing=()

@@ -1,19 +1,22 @@
 find_package(Threads REQUIRED)
 
 ss_add_module(NAME synth
-  SOURCES src/options.cpp src/synth.cpp src/coherent.cpp
+  SOURCES src/options.cpp src/synth.cpp src/sweep_setup.cpp src/targeted.cpp src/wavefront.cpp src/coherent.cpp src/coherent_atlas.cpp
+          src/coherent_neighbourhood.cpp src/shift_speed.cpp src/simd.cpp
+          src/coherent_kernels.dispatch.cpp src/matcher_kernels.dispatch.cpp src/edge_distance.cpp src/tone_box.cpp
   DEPS ss::core Threads::Threads)
-# The vectorised distances must round exactly as the scalar definition: no fused multiply-adds.
+# The vector kernels (src/*.simd.hpp) must round exactly as the scalar definitions, and so must the
+# sweeps around them: no fused multiply-adds anywhere in the module.
 target_compile_options(ss_synth PRIVATE -ffp-contract=off)
 # GCC 12 with the sanitizers reports a false -Wmaybe-uninitialized inside its own AVX-512 headers
 # (_mm512_undefined_ps is a self-initialised `__m512 __Y = __Y`, inlined into our kernels).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND SS_SANITIZE)
-  set_source_files_properties(src/synth.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  set_source_files_properties(src/matcher_kernels.dispatch.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
 
 ss_add_test(synth
   SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp test/speed_test.cpp test/coherent_test.cpp
-          test/coherent_band_test.cpp
+          test/coherent_band_test.cpp test/edge_distance_test.cpp test/tone_box_test.cpp
   DEPS ss::synth ss::metrics)  # metrics: the quality test's tone error and patch distance
 # The reference sweeps in the tests are compared byte for byte with the library: the same rule.
 target_compile_options(synth_test PRIVATE -ffp-contract=off)
@@ -23,20 +26,3 @@ if(TARGET ss_procedural AND TARGET ss_metrics)
 endif()
 
 ss_add_benchmark(synth synth_bench SOURCES perf/synth_bench.cpp DEPS ss::synth)
-
-# Beyond the paper: the coherent mode against the lit sphere, the paper preset and the floor on the
-# procedural styles (a plain program that prints a table; see the README).
-if(SS_BUILD_BENCHMARKS AND TARGET ss_procedural AND TARGET ss_metrics)
-  add_executable(beyond_eval perf/beyond_eval.cpp)
-  target_link_libraries(beyond_eval PRIVATE ss::synth ss::procedural ss::metrics)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/modules/analogy/CMakeLists.txt)
-    target_link_libraries(beyond_eval PRIVATE ss::analogy)
-    target_compile_definitions(beyond_eval PRIVATE SS_EVAL_ANALOGY=1)
-  endif()
-  # --mesh: a mesh target rendered by OSMesa.
-  if(TARGET ss_mesh AND TARGET ss_render)
-    target_link_libraries(beyond_eval PRIVATE ss::mesh ss::render)
-    target_compile_definitions(beyond_eval PRIVATE SS_EVAL_MESH=1)
-  endif()
-  ss_warnings(beyond_eval)
-endif()

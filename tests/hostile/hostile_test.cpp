@@ -33,6 +33,7 @@
 
 #include "ss/core/core.hpp"
 #include "ss/core/exit_codes.hpp"
+#include "ss_testing/gltf_writer.hpp"
 #include "ss_testing/temp_dir.hpp"
 
 namespace {
@@ -365,7 +366,8 @@ TEST_F(Hostile, BadNormalMaps) {
 
 #ifdef SS_APP_HAS_MESH
 // Empty meshes, no faces, lying face counts, OBJ indices out of range or negative, non-finite
-// coordinates, a million degenerate faces, an unknown format.
+// coordinates, a million degenerate faces, an unknown format; and the hostile glTF, FBX and COLLADA
+// files of ss_testing/gltf_writer.hpp.
 std::vector<FileCase> bad_meshes() {
   std::string stl(80, ' ');
   const auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
@@ -378,7 +380,7 @@ std::vector<FileCase> bad_meshes() {
   std::string degenerate = "v 0 0 0\nv 1 0 0\nv 2 0 0\n";
   degenerate.reserve(degenerate.size() + 12'000'000);
   for (int i = 0; i < 1'000'000; ++i) degenerate += "f 1 2 3\n";  // collinear: zero area
-  return {
+  std::vector<FileCase> cases = {
       {"empty.obj", ""},
       {"empty.stl", ""},
       {"no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
@@ -400,6 +402,8 @@ std::vector<FileCase> bad_meshes() {
       {"million_degenerate.obj", degenerate},
       {"unknown.xyz", "1 2 3\n"},
   };
+  for (const auto& [name, bytes] : ss::testing::hostile_scene_files()) cases.push_back({name, bytes});
+  return cases;
 }
 
 TEST_F(Hostile, BadMeshes) {
@@ -509,8 +513,8 @@ TEST_F(Hostile, BadFlags) {
 }
 
 #ifdef SPHERE_CALIBRATE
-// A scan with no sphere in it: sphere_calibrate says so (code 4), and analogy_render too when
-// given such a style without --disc.
+// A scan with no sphere in it: sphere_calibrate says so (code 4), and analogy_render too (code 4)
+// when given such a style without --disc.
 TEST_F(Hostile, ScanWithoutSphere) {
   // (Pure uniform noise is not here: the calibrator currently finds a "sphere" in it; see the report.)
   cv::Mat blank(300, 400, CV_8UC3, cv::Scalar(236, 232, 224));
@@ -524,7 +528,7 @@ TEST_F(Hostile, ScanWithoutSphere) {
     expect_refused(run(dir, {SPHERE_CALIBRATE, dir.file(name), "--out", atlas_out}), name, atlas_out, dir, 4);
     EXPECT_FALSE(std::filesystem::exists(dir.file("out/atlas.png")));
     expect_refused(run(dir, {ANALOGY_RENDER, "--style", dir.file(name), "--normals", good.normals, "--out", out}),
-                   name, out, dir);
+                   name, out, dir, ss::exit_code::nothing_found);
   }
 }
 
@@ -685,10 +689,11 @@ TEST_F(Hostile, MakeStyleRefusals) {
   const std::vector<ArgCase> cases = {
       {{"--kind", "crayon", "--out", json}, "kind", U},
       {{"--hatch_spacing", "0.5", "--out", json}, "hatch_spacing", U},
-      {{"--hatch_spacing", "nan", "--out", json}, "hatch_spacing", U},
+      {{"--hatch_spacing", "nan", "--out", json}, "--hatch-spacing", U},
       {{"--ambient", "5", "--out", json}, "ambient", U},
-      {{"--size", "5", "--out", json}, "size", U},
-      {{"--size", "99999999999", "--out", json}, "--size", U},
+      {{"--image-size", "5", "--out", json}, "--image-size", U},
+      {{"--image-size", "99999999999", "--out", json}, "--image-size", U},
+      {{"--size", "64", "--out", json}, "--image-size", U},  // renamed: sphere_calibrate's --size differs
       {{"--margin", "300", "--out", json}, "margin", U},
       {{"--light", "1,2", "--out", json}, "--light", U},
       {{"--paper", "300,0,0", "--out", json}, "paper", U},
@@ -698,8 +703,9 @@ TEST_F(Hostile, MakeStyleRefusals) {
       {{"--bogus", "--out", json}, "--bogus", U},
       {{"--kind", "stipple"}, "--out", U},  // nothing to write
       {{"--from", json, "--out", json}, "--from", U},
-      {{"--shape", "torus", "--radius", "10", "--minor_radius", "20", "--truth", truth}, "minor_radius", U},
-      {{"--shape", "cube", "--truth", truth}, "shape", U},
+      {{"--target-shape", "torus", "--radius", "10", "--minor_radius", "20", "--truth", truth}, "minor_radius", U},
+      {{"--target-shape", "cube", "--truth", truth}, "--target-shape", U},
+      {{"--shape", "torus", "--truth", truth}, "--target-shape", U},  // renamed: sphere_calibrate's --shape differs
       {{"--width", "0", "--truth", truth}, "width", U},
       {{"--rotation", "nan,0,0", "--truth", truth}, "rotation", U},
       {{"--from", from_none, "--out", json}, "no_procedural.json", I},
@@ -709,11 +715,12 @@ TEST_F(Hostile, MakeStyleRefusals) {
       {{"--from", dir.file("missing.json"), "--out", json}, "missing.json", I},
   };
   expect_all_refused(dir, MAKE_STYLE, cases, {json, png, truth});
-  // An output folder that does not exist: an output that cannot be written (code 1).
+  // An output folder that does not exist: refused before any work, naming the flag (code 2).
   const std::string lost = dir.file("missing_folder/style.json");
-  expect_refused(run(dir, {MAKE_STYLE, "--out", lost}), "missing_folder", lost, dir, ss::exit_code::failure);
+  expect_refused(run(dir, {MAKE_STYLE, "--out", lost}), "--out", lost, dir, ss::exit_code::usage);
+  expect_refused(run(dir, {MAKE_STYLE, "--out", lost}), "missing_folder", lost, dir, ss::exit_code::usage);
   // The baseline: good flags do work.
-  EXPECT_EQ(run(dir, {MAKE_STYLE, "--kind", "stipple", "--size", "64", "--margin", "8", "--out", json}).code, 0);
+  EXPECT_EQ(run(dir, {MAKE_STYLE, "--kind", "stipple", "--image-size", "64", "--margin", "8", "--out", json}).code, 0);
   EXPECT_TRUE(std::filesystem::exists(json) && std::filesystem::exists(png));
 }
 #endif
@@ -725,7 +732,7 @@ TEST_F(Hostile, RenderGbufferRefusals) {
   for (const auto& c : bad_meshes()) {
     SCOPED_TRACE(c.name);
     const std::string path = dir.write(c.name, c.bytes);
-    expect_refused(run(dir, {RENDER_GBUFFER, "--mesh", path, "--out", normals, "--mask", mask, "--width", "64",
+    expect_refused(run(dir, {RENDER_GBUFFER, "--mesh", path, "--out", normals, "--mask-out", mask, "--width", "64",
                              "--height", "64"}), c.name, normals, dir, ss::exit_code::bad_input);
     EXPECT_FALSE(std::filesystem::exists(mask));
   }
@@ -739,9 +746,14 @@ TEST_F(Hostile, RenderGbufferRefusals) {
       {{"--mesh", obj, "--out", normals, "--fov", "180"}, "fov", U},
       {{"--mesh", obj, "--out", normals, "--fov", "nan"}, "fov", U},
       {{"--mesh", obj, "--out", normals, "--band", "-1"}, "band", U},
-      {{"--mesh", obj, "--out", normals, "--normals", "smooth"}, "normals", U},
-      {{"--mesh", obj, "--out", normals, "--weld_tolerance", "-1"}, "weld_tolerance", U},
-      {{"--mesh", obj, "--out", normals, "--mask", normals}, "--mask", U},
+      {{"--mesh", obj, "--out", normals, "--vertex-normals", "smooth"}, "--vertex-normals", U},
+      {{"--mesh", obj, "--out", normals, "--weld_tolerance", "-1"}, "--weld-tolerance", U},
+      {{"--mesh", obj, "--out", normals, "--mask-out", normals}, "--mask-out", U},
+      // The names that meant something else here are refused, pointing to their new names.
+      {{"--mesh", obj, "--out", normals, "--normals", "face"}, "--vertex-normals", U},
+      {{"--mesh", obj, "--out", normals, "--mask", mask}, "--mask-out", U},
+      {{"--mesh", obj, "--out", dir.file("missing_folder/n.png")}, "--out", U},
+      {{"--mesh", obj, "--out", normals, "--depth", dir.file("out/d.png")}, "--depth", U},
       {{"--mesh", obj, "--out", obj}, "--out", U},
       {{"--mesh", obj, "--out", normals, "--bogus"}, "--bogus", U},
   };
@@ -851,6 +863,61 @@ TEST_P(Interrupt, AnalogyRenderStopsPromptlyAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("stats.json")));
   EXPECT_EQ(ss::testing::count_temporaries(dir.path()), 0);
 }
+
+#ifdef SS_APP_HAS_MESH
+// A batch interrupted between renders: the renders finished stay whole, the one under way leaves
+// no output and no temporary, and no manifest is written.
+TEST_P(Interrupt, AnalogyRenderBatchLeavesNoPartialFile) {
+  TempDir dir;
+  const Good good = make_good(dir);
+  const std::string bunny = std::string(SS_SOURCE_DIR) + "/data/meshes/bunny.obj";
+  std::filesystem::create_directories(dir.file("out"));
+  const std::string err = dir.file("stderr.txt"), manifest = dir.file("out/manifest.json");
+  const int views = 12;
+  std::string azimuths;
+  for (int k = 0; k < views; ++k) azimuths += (k ? "," : "") + std::to_string(k * 30);
+  const auto t0 = Clock::now();
+  const pid_t pid = spawn({ANALOGY_RENDER, "--style", good.atlas, "--mesh", bunny, "--width", "700", "--height", "700",
+                           "--azimuth", azimuths, "--passes", "4", "--out", dir.file("out/{azimuth}.png"), "--stats",
+                           dir.file("out/{azimuth}.json"), "--manifest", manifest},
+                          err);
+  ASSERT_TRUE(wait_until_catching(pid, GetParam())) << "analogy_render never installed its handler";
+  // Wait for the first render to be written, then interrupt the ones after it.
+  const auto deadline = Clock::now() + std::chrono::seconds(120);
+  while (!std::filesystem::exists(dir.file("out/0.json")) && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(std::filesystem::exists(dir.file("out/0.json"))) << "the first render never finished";
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the batch ended before the signal: make it bigger";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the next render
+  ASSERT_EQ(::kill(pid, GetParam()), 0);
+  const auto t_signal = Clock::now();
+  const Outcome o = wait_for(pid, err, 60, t0);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t_signal).count(), 3.0);
+  EXPECT_TRUE(o.exited) << "signal " << o.signal;
+  EXPECT_EQ(o.code, ss::exit_code::interrupted) << o.err;
+  EXPECT_EQ(o.err, "analogy_render: interrupted\n");
+  EXPECT_FALSE(std::filesystem::exists(manifest));
+  EXPECT_EQ(ss::testing::count_temporaries(dir.file("out")), 0);
+  // Every image there is whole; the batch did not finish.
+  int images = 0;
+  for (int k = 0; k < views; ++k) {
+    const std::string png = dir.file("out/" + std::to_string(k * 30) + ".png");
+    if (!std::filesystem::exists(png)) continue;
+    ++images;
+    const cv::Mat m = cv::imread(png, cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(m.size(), cv::Size(700, 700)) << png;
+  }
+  for (int k = 0; k < views; ++k) {  // a render's stats only after its image
+    if (std::filesystem::exists(dir.file("out/" + std::to_string(k * 30) + ".json"))) {
+      EXPECT_TRUE(std::filesystem::exists(dir.file("out/" + std::to_string(k * 30) + ".png"))) << k;
+    }
+  }
+  EXPECT_GE(images, 1);
+  EXPECT_LT(images, views);
+}
+#endif
 
 #ifdef SPHERE_CALIBRATE
 TEST_P(Interrupt, SphereCalibrateStopsPromptlyAndWritesNothing) {
