@@ -1,7 +1,7 @@
 // The calibration, step by step (calibrate.hpp lists them): the candidates ranked (rank.cpp), the
 // outline fitted for a shape (outline.cpp), the refusals (refusals.cpp), the rectification
-// (rectify.cpp). Also the colour evidence across a fitted rim, read through the bilinear sampler
-// below.
+// (rectify.cpp). Also the colour evidence across a fitted rim, read through core's bilinear
+// reader.
 #include "ss/calib/calibrate.hpp"
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "internal.hpp"
+#include "ss/core/bilinear.hpp"
 #include "ss/core/image.hpp"
 
 namespace ss::calib {
@@ -36,17 +37,11 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
 
 namespace {
 
+// The core reader, on a point kept 0.001 px inside the last pixel centre: a rim ray that leaves
+// the image reads the last whole interval, as the evidence's bands were measured with.
 cv::Vec3d bilinear(const cv::Mat& rgb8, cv::Point2d p) {
-  const double x = std::clamp(p.x, 0.0, rgb8.cols - 1.001), y = std::clamp(p.y, 0.0, rgb8.rows - 1.001);
-  const int ix = static_cast<int>(x), iy = static_cast<int>(y);
-  const double fx = x - ix, fy = y - iy;
-  const cv::Vec3b* r0 = rgb8.ptr<cv::Vec3b>(iy) + ix;
-  const cv::Vec3b* r1 = rgb8.ptr<cv::Vec3b>(iy + 1) + ix;
-  cv::Vec3d out;
-  for (int k = 0; k < 3; ++k) {
-    out[k] = (1 - fy) * ((1 - fx) * r0[0][k] + fx * r0[1][k]) + fy * ((1 - fx) * r1[0][k] + fx * r1[1][k]);
-  }
-  return out;
+  const cv::Point2d q(std::clamp(p.x, 0.0, rgb8.cols - 1.001), std::clamp(p.y, 0.0, rgb8.rows - 1.001));
+  return Bilinear(rgb8.cols, rgb8.rows, q).read_vec3d(rgb8);
 }
 
 }  // namespace
