@@ -20,7 +20,7 @@ import subprocess
 import sys
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-APPS = ["analogy_render", "sphere_calibrate", "make_style", "render_gbuffer", "ss_imgdiff"]
+APPS = ["analogy_render", "sphere_calibrate", "make_style", "render_gbuffer", "ss_imgdiff", "ss_studio"]
 END = "<!-- end: generated -->"
 
 

@@ -9,6 +9,8 @@ PACKAGES=(
   # the named components and their CMake/pkg-config files
   libopencv-dev libflann-dev liblz4-dev libopenmesh-dev libassimp-dev libceres-dev libosmesa6-dev mesa-common-dev
   libeigen3-dev libcli11-dev nlohmann-json3-dev
+  # the studio's HTTP server (apps/ss_studio), and the browser its tests drive (tests/studio)
+  libcpp-httplib-dev chromium chromium-driver python3-selenium
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # fuzzing and sanitizers

@@ -1,7 +1,7 @@
 # The apps' READMEs hold their option tables and exit codes as the programs print them
 # (--help-markdown, from the option registries): scripts/option_tables.py --check fails, showing the
 # difference, when a README's table has drifted from its program.
-set(ss_doc_apps analogy_render sphere_calibrate make_style render_gbuffer ss_imgdiff)
+set(ss_doc_apps analogy_render sphere_calibrate make_style render_gbuffer ss_imgdiff ss_studio)
 set(ss_doc_ready TRUE)
 foreach(app ${ss_doc_apps})
   if(NOT TARGET ${app})

@@ -32,7 +32,7 @@ CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-back
                   "--disable-component-update", "--disable-sync", "--no-first-run", "--window-size=1400,1000"]
 
 # Pixels of a canvas or image that differ from its corner (the paper), and the centroid of the
-# pure green ones (draw_overlay's fitted outline, RGB (0, 220, 0) antialiased).
+# middle of the pure green ones' bounding box (draw_overlay's fitted outline, RGB (0, 220, 0)).
 PIXEL_STATS_JS = """
 const [source, width, height] = arguments;
 const c = document.createElement('canvas');
@@ -40,15 +40,16 @@ c.width = width; c.height = height;
 const g = c.getContext('2d');
 g.drawImage(source, 0, 0, width, height);
 const d = g.getImageData(0, 0, width, height).data;
-let inked = 0, green = 0, gx = 0, gy = 0;
+let inked = 0, green = 0, x0 = width, x1 = 0, y0 = height, y1 = 0;
 const paper = [d[0], d[1], d[2]];
 for (let i = 0; i < d.length; i += 4) {
   if (Math.abs(d[i] - paper[0]) + Math.abs(d[i + 1] - paper[1]) + Math.abs(d[i + 2] - paper[2]) > 60) inked++;
   if (d[i + 1] > 180 && d[i] < 80 && d[i + 2] < 80) {
-    const p = i / 4; green++; gx += p % width; gy += Math.floor(p / width);
+    const p = i / 4, x = p % width, y = Math.floor(p / width);
+    green++; x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
   }
 }
-return {share: inked / (width * height), green, gx: green ? gx / green : 0, gy: green ? gy / green : 0};
+return {share: inked / (width * height), green, gx: (x0 + x1) / 2, gy: (y0 + y1) / 2};
 """
 
 
