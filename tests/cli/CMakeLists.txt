@@ -1,9 +1,9 @@
 # The command-line grammar every app shares (apps/common): the parser on its own (command_line_test)
-# and the five programs' --version, --help and misspelt flags (apps_test).
+# and the programs' --version, --help and misspelt flags (apps_test).
 if(TARGET ss_app_cli)
   ss_add_test(cli NAME command_line_test SOURCES command_line_test.cpp DEPS ss_app_cli)
 endif()
-set(ss_cli_apps analogy_render sphere_calibrate make_style render_gbuffer ss_imgdiff)
+set(ss_cli_apps analogy_render sphere_calibrate make_style render_gbuffer ss_imgdiff ss_studio)
 set(ss_cli_defs SS_PROJECT_VERSION="${PROJECT_VERSION}")
 set(ss_cli_all TRUE)
 foreach(app ${ss_cli_apps})

@@ -1,4 +1,4 @@
-// The five programs speak one grammar: --version prints the project's version, --help ends with
+// The programs speak one grammar: --version prints the project's version, --help ends with
 // two examples and exactly the exit codes that app can return, a misspelt flag names the nearest
 // real one, and a snake_case spelling is the kebab-case flag.
 #include <gtest/gtest.h>
@@ -45,12 +45,17 @@ const std::string kWithout4 =
     "Exit codes: 0 ok, 1 other failure, 2 bad or contradicting flags, 3 bad input file, 5 interrupted "
     "(SIGINT/SIGTERM; nothing half-written).";
 
+const std::string kServer =
+    "Exit codes: 0 ok, 1 other failure, 2 bad or contradicting flags, 5 interrupted (SIGINT/SIGTERM; nothing "
+    "half-written).";
+
 std::vector<App> apps() {
   return {{"analogy_render", ANALOGY_RENDER, kWith4, "--widht", "--width"},
           {"sphere_calibrate", SPHERE_CALIBRATE, kWith4, "--overley", "--overlay"},
           {"make_style", MAKE_STYLE, kWithout4, "--hatch-spasing", "--hatch-spacing"},
           {"render_gbuffer", RENDER_GBUFFER, kWithout4, "--azimut", "--azimuth"},
-          {"ss_imgdiff", SS_IMGDIFF, kWithout4, "--projection", "--projections"}};
+          {"ss_imgdiff", SS_IMGDIFF, kWithout4, "--projection", "--projections"},
+          {"ss_studio", SS_STUDIO, kServer, "--prot", "--port"}};
 }
 
 TEST(AppsCli, VersionIsTheProjectVersion) {
