@@ -50,6 +50,6 @@ endif()
 
 include(CPack)
 cpack_add_component(runtime DISPLAY_NAME "apps, Python module, bundled data"
-  DESCRIPTION "The command-line apps (analogy_render, sphere_calibrate, make_style, render_gbuffer, ss_imgdiff), the stylespheres module for python3, and the bundled styles and meshes in /usr/share/stylespheres.")
+  DESCRIPTION "The command-line apps (analogy_render, sphere_calibrate, make_style, render_gbuffer, ss_imgdiff), the studio (ss_studio and its page in /usr/share/stylespheres/studio), the stylespheres module for python3, and the bundled styles and meshes in /usr/share/stylespheres.")
 cpack_add_component(dev DISPLAY_NAME "headers, static libraries, CMake package" DEPENDS runtime
   DESCRIPTION "Headers and static libraries of the stylespheres modules, for find_package(stylespheres) (targets stylespheres::core, ::synth, ::calib and the others) or pkg-config.")
