@@ -29,7 +29,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from studio_server import Studio, flags_for, wait_for  # noqa: E402
 
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                  "--disable-component-update", "--disable-sync", "--no-first-run", "--window-size=1400,1000"]
+                  "--disable-component-update", "--disable-sync", "--no-first-run", "--window-size=1400,1300"]
 
 # Pixels of a canvas or image that differ from its corner (the paper), and the centroid of the
 # middle of the pure green ones' bounding box (draw_overlay's fitted outline, RGB (0, 220, 0)).
@@ -199,7 +199,9 @@ def main():
             check(drawn == [1, 1, 1, 1] and bar == 1, f"four panels drawn {drawn}, full-flann's bar at {bar}")
             if shots:
                 driver.save_screenshot(os.path.join(shots, "studio_after_edits.png"))
-                driver.find_element(By.ID, "compare-panel").screenshot(os.path.join(shots, "studio_panels.png"))
+                panel = driver.find_element(By.ID, "compare-panel")
+                driver.execute_script("arguments[0].scrollIntoView()", panel)
+                panel.screenshot(os.path.join(shots, "studio_panels.png"))
 
             # Export the PNG and the atlas; the PNG is analogy_render's for these settings and atlas.
             driver.find_element(By.ID, "export-png").click()
