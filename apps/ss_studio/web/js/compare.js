@@ -36,13 +36,17 @@ export class Compare {
     const settings = this.settings();
     this.running += 1;
     const poll = setInterval(() => this.poll(), 250);
+    let drawn = [];
     try {
-      await Promise.all([...this.canvases.keys()].map((panel) => this.draw(panel, settings)));
+      drawn = await Promise.all([...this.canvases.keys()].map((panel) => this.draw(panel, settings)));
     } finally {
       clearInterval(poll);
       this.running -= 1;
-      await this.poll();
     }
+    // Set before the page reads as idle: a poll still in flight is ignored once nothing runs.
+    const bar = document.getElementById('flann-progress');
+    const panels = [...this.canvases.keys()];
+    if (bar && this.running === 0 && drawn[panels.indexOf('full-flann')]) bar.value = 1;
   }
 
   async draw(panel, settings) {
@@ -56,8 +60,10 @@ export class Compare {
       bitmap.close();
       canvas.dataset.drawn = String(Number(canvas.dataset.drawn || 0) + 1);
       canvas.title = `${image.width}x${image.height}, synthesis ${image.ms.synthesis.toFixed(0)} ms`;
+      return true;
     } catch (error) {
       if (error.status !== 409) this.onError(error);  // 409: a newer comparison replaced this one
+      return false;
     }
   }
 
@@ -66,7 +72,7 @@ export class Compare {
     if (!bar) return;
     try {
       const p = await this.session.progress();
-      bar.value = p.running ? p.fraction : (this.running ? bar.value : 1);
+      if (this.running && p.running) bar.value = p.fraction;
     } catch (error) {
       this.onError(error);
     }
