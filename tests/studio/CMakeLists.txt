@@ -1,8 +1,8 @@
 # The studio (apps/ss_studio): its settings JSON against the registries (studio.StudioSettings.*),
 # its HTTP API's promises (studio.http), a real browser driving the page (studio.browser: Debian's
-# headless chromium, chromium-driver and python3-selenium) and a short load test (studio.load_short:
-# 8 sessions for 6 s; tests/studio/load_test.py --seconds 60 is the full one, run by hand). The
-# Python tests drive external programs, so the sanitizer stage skips them (label no_sanitizer).
+# headless chromium, chromium-driver and python3-selenium) and the load test (studio.load: 8
+# sessions orbiting for 60 s, no failed request, memory bounded). The Python tests drive external
+# programs, so the sanitizer stage skips them (label no_sanitizer).
 if(NOT TARGET ss_studio)
   return()
 endif()
@@ -14,9 +14,9 @@ if(NOT SS_PYTHON3 OR NOT SS_BUILD_TESTS)
 endif()
 set(studio_tests ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME studio.http COMMAND ${SS_PYTHON3} ${studio_tests}/http_test.py $<TARGET_FILE:ss_studio> ${PROJECT_SOURCE_DIR})
-add_test(NAME studio.load_short
-  COMMAND ${SS_PYTHON3} ${studio_tests}/load_test.py $<TARGET_FILE:ss_studio> --sessions 8 --seconds 6)
-set_tests_properties(studio.http studio.load_short PROPERTIES LABELS no_sanitizer ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+add_test(NAME studio.load
+  COMMAND ${SS_PYTHON3} ${studio_tests}/load_test.py $<TARGET_FILE:ss_studio> --sessions 8 --seconds 60)
+set_tests_properties(studio.http studio.load PROPERTIES LABELS no_sanitizer ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 if(TARGET analogy_render)
   add_test(NAME studio.browser
     COMMAND ${SS_PYTHON3} ${studio_tests}/browser_test.py $<TARGET_FILE:ss_studio> $<TARGET_FILE:analogy_render>
