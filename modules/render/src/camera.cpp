@@ -31,11 +31,11 @@ Eigen::Vector3d Camera::direction_to_camera(const Eigen::Vector3d& w) const {
 Eigen::Vector2d Camera::project(const Eigen::Vector3d& world) const {
   const Eigen::Vector3d c = to_camera(world);
   const double sx = ortho ? c.x() : c.x() / -c.z(), sy = ortho ? c.y() : c.y() / -c.z();
-  return {(width - 1) / 2.0 + focal * sx, (height - 1) / 2.0 - focal * sy};
+  return {(width - 1) / 2.0 + shift.x() + focal * sx, (height - 1) / 2.0 + shift.y() - focal * sy};
 }
 
 Ray Camera::ray(double x, double y) const {
-  const double sx = (x - (width - 1) / 2.0) / focal, sy = ((height - 1) / 2.0 - y) / focal;
+  const double sx = (x - (width - 1) / 2.0 - shift.x()) / focal, sy = ((height - 1) / 2.0 + shift.y() - y) / focal;
   if (ortho) return {eye + sx * right + sy * up, -back};
   return {eye, sx * right + sy * up - back};
 }

@@ -41,6 +41,8 @@ struct Camera {
   Eigen::Vector3d right, up, back;    // world directions of camera x, y, z (back = toward the viewer)
   double near = 0, far = 0;           // clip distances along the view axis
   double focal = 0;                   // perspective: pixels per unit of x/z; ortho: pixels per world unit
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();  // where the view axis meets the image, from its centre,
+                                      // px (x right, y down): 0 when framed, a lens shift's offset otherwise
   Eigen::Matrix4f view, projection;   // OpenGL conventions (column vectors, clip space -1..1)
 
   // World point to camera space (x right, y up, z toward the viewer).
