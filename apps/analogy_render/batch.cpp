@@ -101,6 +101,9 @@ void plan_jobs(AnalogyRenderArgs& a) {
   }
   std::vector<NamedPath> inputs{{"--style", a.style}, {"--normals", a.normals}, {"--mask", a.mask}};
   for (const auto& m : a.meshes) inputs.push_back({"--mesh", m});
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+  inputs.push_back({"--camera-matrix", a.camera_matrix});
+#endif
   check_distinct(outputs, inputs);
 }
 

@@ -108,6 +108,9 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   cli.fields(ss::render::camera_fields(), a.camera, ss::render::kMeshGroup);
   cli.group("Camera (for --mesh; several azimuths or elevations render one image each)");
   cli.fields(ss::render::camera_fields(), a.camera, ss::render::kCameraGroup, {"azimuth", "elevation"});
+  cli.input("--camera-matrix", a.camera_matrix, "FILE.json",
+            "the camera as its view and projection matrices, and the image size (JSON, modules/render/README.md), "
+            "instead of the camera flags and --fill");
   add_motion_step_flags(cli, a.azimuth_step, a.elevation_step);
 #endif
   cli.group("Style and search");
@@ -177,6 +180,16 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
       a.load.check();
     } else if (a.azimuths.size() > 1 || a.elevations.size() > 1) {
       throw ss::UsageError("--azimuth, --elevation: several views need --mesh");
+    }
+    if (!a.camera_matrix.empty()) {
+      if (a.meshes.empty()) throw ss::UsageError("--camera-matrix is the camera of a --mesh render");
+      for (const auto& f : ss::render::camera_fields()) {
+        const std::string flag = "--" + f.flag_name();
+        if (cli.given(flag)) throw ss::UsageError(flag + ": --camera-matrix gives the whole camera; drop one of them");
+      }
+      if (has_motion_steps(a.azimuth_step, a.elevation_step)) {
+        throw ss::UsageError("--azimuth-step/--elevation-step: the motion steps turn a framed camera, not --camera-matrix");
+      }
     }
     if (has_motion_steps(a.azimuth_step, a.elevation_step)) {
       if (a.meshes.empty() || a.dump.empty()) {

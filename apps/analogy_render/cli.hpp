@@ -55,6 +55,7 @@ struct AnalogyRenderArgs {
   std::vector<double> azimuths{0.0}, elevations{0.0};  // --azimuth, --elevation: one or several views
 #if SS_HAVE_RENDER && SS_HAVE_MESH
   ss::render::CameraOptions camera;  // checked; azimuth and elevation are each job's
+  std::string camera_matrix;         // --camera-matrix: the whole camera from a file, instead of the camera flags
   ss::mesh::LoadOptions load;        // checked
   double azimuth_step = 0, elevation_step = 0;  // --dump's motion to the neighbouring frames; checked
 #endif

@@ -32,6 +32,7 @@
 
 #if SS_HAVE_RENDER && SS_HAVE_MESH
 #include "ss/mesh/mesh.hpp"
+#include "ss/render/camera_matrices.hpp"
 #include "ss/render/motion.hpp"
 #include "ss/render/renderer.hpp"
 #endif
@@ -97,6 +98,18 @@ ss::StyleAtlas load_style(const AnalogyRenderArgs& a, std::string& how) {
 #endif
 }
 
+#if SS_HAVE_RENDER && SS_HAVE_MESH
+// --camera-matrix: a camera the file cannot describe is a bad input file, like a bad mesh.
+ss::render::Camera read_camera(const std::string& path) {
+  const ss::render::CameraMatrices m = ss::render::read_camera_matrices(path);
+  try {
+    return ss::render::camera_from_matrices(m);
+  } catch (const std::invalid_argument& e) {
+    ss::fail_input("camera matrices", path, e.what());
+  }
+}
+#endif
+
 // Source map as 16-bit RGB: R = atlas x, G = atlas y, B = 65535 where the pixel was copied, else all 0.
 cv::Mat encode_source(const cv::Mat& source) {
   cv::Mat out(source.size(), CV_16UC3, cv::Scalar(0, 0, 0));
@@ -156,6 +169,8 @@ int run(int argc, char** argv) {
   std::optional<ss::render::Renderer> renderer;  // one context for every mesh and view
   std::optional<ss::mesh::Mesh> mesh;
   std::string mesh_path;  // the mesh loaded now
+  std::optional<ss::render::Camera> given_camera;  // --camera-matrix, for every mesh
+  if (!a.camera_matrix.empty()) given_camera = read_camera(a.camera_matrix);
 #endif
   ss::GBuffer gb;
 #if SS_HAVE_RENDER && SS_HAVE_MESH
@@ -186,7 +201,9 @@ int run(int argc, char** argv) {
       ss::render::CameraOptions cam = a.camera;
       cam.azimuth = job.azimuth;
       cam.elevation = job.elevation;
-      if (!ss::apps::has_motion_steps(a.azimuth_step, a.elevation_step)) {
+      if (given_camera) {
+        gb = renderer->render(*mesh, *given_camera, o.band);
+      } else if (!ss::apps::has_motion_steps(a.azimuth_step, a.elevation_step)) {
         gb = renderer->render(*mesh, cam, o.band);
       } else {  // the same G-buffer, with the surface map the motion is computed from
         ss::render::SurfaceMap surface;

@@ -42,9 +42,13 @@ nlohmann::json stats_json(const AnalogyRenderArgs& a, const Job& job, const std:
     ss::render::CameraOptions cam = a.camera;
     cam.azimuth = job.azimuth;
     cam.elevation = job.elevation;
-    p["camera"] = sf::to_json(ss::render::camera_fields(), cam, ss::render::kCameraGroup);
     nlohmann::json m = sf::to_json(ss::mesh::load_fields(), a.load);
-    m.update(sf::to_json(ss::render::camera_fields(), cam, ss::render::kMeshGroup));
+    if (a.camera_matrix.empty()) {
+      p["camera"] = sf::to_json(ss::render::camera_fields(), cam, ss::render::kCameraGroup);
+      m.update(sf::to_json(ss::render::camera_fields(), cam, ss::render::kMeshGroup));
+    } else {
+      p["camera"] = {{"camera_matrix", a.camera_matrix}};
+    }
     if (report) {
       const auto& r = *report;
       m["report"] = {{"vertices", r.vertices}, {"faces", r.faces}, {"boundary_edges", r.boundary_edges},
