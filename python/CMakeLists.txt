@@ -29,7 +29,7 @@ if(TARGET ss_procedural)
 endif()
 
 if(TARGET ss_render AND TARGET ss_mesh)
-  list(APPEND ss_py_sources src/render.cpp)
+  list(APPEND ss_py_sources src/render.cpp src/mesh.cpp)
   list(APPEND ss_py_libs ss::render ss::mesh)
   list(APPEND ss_py_defs SS_HAVE_RENDER)
 endif()

@@ -17,6 +17,7 @@ void bind_procedural(py::module_& m);  // as the submodule stylespheres.procedur
 #endif
 #ifdef SS_HAVE_RENDER
 void bind_render(py::module_& m);
+void bind_mesh(py::module_& m);
 void bind_calib(py::module_& m);
 #endif
 #ifdef SS_HAVE_ANALOGY

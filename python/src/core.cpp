@@ -210,6 +210,8 @@ void bind_core(py::module_& m) {
         if (py::isinstance<py::array>(img) && py::reinterpret_borrow<py::array>(img).ndim() == 2) {
           mat = mask_in(img, "img", keep);
           if (py::reinterpret_borrow<py::array>(img).dtype().is(py::dtype::of<bool>())) mat = mat * 255;
+        } else if (is_rgba_or_16bit(img)) {
+          mat = rgba_or_16bit_in(img, "img", keep);
         } else {
           mat = rgb_in(img, "img", keep);
         }
@@ -219,9 +221,18 @@ void bind_core(py::module_& m) {
         write_image(path, mat);
       },
       py::arg("path"), py::arg("img"),
-      "Writes HxWx3 RGB, an HxW bool/uint8 mask or a SynthResult's image, atomically (a complete file or "
-      "none), in the format of the extension: .png, .jpg, .bmp (float32 in [0, 1] scaled to 8 bits) or .exr "
-      "(float32 as is). The image's folder must exist.");
+      "Writes HxWx3 RGB, HxWx4 RGBA (uint8), HxWx3 or HxWx4 uint16 (16-bit PNG), an HxW bool/uint8 mask or a "
+      "SynthResult's image, atomically (a complete file or none), in the format of the extension: .png, .jpg, "
+      ".bmp (float32 in [0, 1] scaled to 8 bits) or .exr (float32 as is). The image's folder must exist.");
+  m.def(
+      "encode_normals",
+      [](const GBuffer& gb, int bits) {
+        check_arg(bits == 8 || bits == 16, "bits", bits, "8 or 16");
+        return to_array(encode_normals(gb, bits == 8 ? CV_8U : CV_16U));
+      },
+      py::arg("gb"), py::arg("bits") = 16,
+      "The G-buffer's normals as HxWx3 RGB = n * 0.5 + 0.5 in uint16 (or uint8), zero outside the mask: what "
+      "analogy_render --dump writes as normals.png and GBuffer.load reads back.");
   m.attr("DEFAULT_BAND") = kDefaultBand;
 }
 

@@ -31,6 +31,7 @@ PYBIND11_MODULE(stylespheres, m) {
 #endif
 #ifdef SS_HAVE_RENDER
   ss::py_bind::bind_render(m);
+  ss::py_bind::bind_mesh(m);
 #endif
 #ifdef SS_HAVE_CALIB
   ss::py_bind::bind_calib(m);

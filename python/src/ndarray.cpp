@@ -65,6 +65,29 @@ cv::Mat rgb8_in(const py::handle& obj, const char* name, py::object& keep) {
   return wrap(a, CV_8UC3);
 }
 
+bool is_rgba_or_16bit(const py::handle& obj) {
+  if (!py::isinstance<py::array>(obj)) return false;
+  const auto a = py::reinterpret_borrow<py::array>(obj);
+  if (a.ndim() != 3) return false;
+  if (a.dtype().is(py::dtype::of<std::uint8_t>())) return a.shape(2) == 4;
+  return a.dtype().is(py::dtype::of<std::uint16_t>()) && (a.shape(2) == 3 || a.shape(2) == 4);
+}
+
+cv::Mat rgba_or_16bit_in(const py::handle& obj, const char* name, py::object& keep) {
+  const char* expected = "an HxWx4 uint8 RGBA, or HxWx3 / HxWx4 uint16 array";
+  if (!is_rgba_or_16bit(obj)) fail_arg(name, "another array", expected);
+  const auto a = py::reinterpret_borrow<py::array>(obj);
+  const int channels = int(a.shape(2));
+  if (a.dtype().is(py::dtype::of<std::uint8_t>())) {
+    auto c = contiguous<std::uint8_t>(obj, name, channels, expected);
+    keep = c;
+    return wrap(c, CV_8UC(channels));
+  }
+  auto c = contiguous<std::uint16_t>(obj, name, channels, expected);
+  keep = c;
+  return wrap(c, CV_16UC(channels));
+}
+
 cv::Mat f32c3_in(const py::handle& obj, const char* name, py::object& keep) {
   const char* expected = "an HxWx3 float32 array";
   if (py::isinstance<py::array>(obj)) {

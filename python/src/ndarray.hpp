@@ -24,6 +24,10 @@ cv::Mat rgb_in(const py::handle& obj, const char* name, py::object& keep);
 cv::Mat rgb8_in(const py::handle& obj, const char* name, py::object& keep);
 // HxWx3 float32 (float64 is converted).
 cv::Mat f32c3_in(const py::handle& obj, const char* name, py::object& keep);
+// Whether `obj` is an array rgba_or_16bit_in takes: HxWx4 uint8, or HxWx3 / HxWx4 uint16.
+bool is_rgba_or_16bit(const py::handle& obj);
+// HxWx4 uint8 RGBA (CV_8UC4), HxWx3 uint16 RGB (CV_16UC3) or HxWx4 uint16 RGBA (CV_16UC4).
+cv::Mat rgba_or_16bit_in(const py::handle& obj, const char* name, py::object& keep);
 // HxW bool or uint8 (non-zero = inside) as CV_8UC1.
 cv::Mat mask_in(const py::handle& obj, const char* name, py::object& keep);
 // HxWx2 int32 (CV_32SC2), a source map.
