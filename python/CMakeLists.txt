@@ -66,3 +66,6 @@ if(SS_BUILD_TESTS)
   endif()
   set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${ss_py_env}" TIMEOUT 600)
 endif()
+
+# The Blender add-on: its zip, and its test when the build has tests.
+add_subdirectory(blender)

@@ -17,6 +17,8 @@ PACKAGES=(
   libjpeg62-turbo-dev
   # Python bindings and experiments (Debian's /usr/bin/python3)
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-distributed
+  # the Blender add-on and its test (python/blender: Debian's Blender runs on the system Python)
+  blender
   # man pages and the Debian packages (cpack -G DEB: dpkg-shlibdeps, and file to find the binaries)
   help2man dpkg-dev file
 )

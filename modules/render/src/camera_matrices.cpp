@@ -136,13 +136,18 @@ CameraMatrices read_camera_matrices(const std::string& path) {
 }
 
 void write_camera_matrices(const std::string& path, const CameraMatrices& m) {
+  // One matrix row a line, as written on paper; nlohmann writes each double's shortest exact decimal.
   const auto rows = [](const Eigen::Matrix4d& a) {
-    nlohmann::json j = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) j.push_back({a(r, 0), a(r, 1), a(r, 2), a(r, 3)});
-    return j;
+    std::string text = "[\n";
+    for (int r = 0; r < 4; ++r) {
+      text += "    [";
+      for (int c = 0; c < 4; ++c) text += (c ? ", " : "") + nlohmann::json(a(r, c)).dump();
+      text += r < 3 ? "],\n" : "]\n";
+    }
+    return text + "  ]";
   };
-  const nlohmann::json j = {{"width", m.width}, {"height", m.height}, {"view", rows(m.view)}, {"projection", rows(m.projection)}};
-  write_file_atomic(path, j.dump(2) + "\n");
+  write_file_atomic(path, "{\n  \"width\": " + std::to_string(m.width) + ",\n  \"height\": " + std::to_string(m.height) +
+                              ",\n  \"view\": " + rows(m.view) + ",\n  \"projection\": " + rows(m.projection) + "\n}\n");
 }
 
 }  // namespace ss::render
