@@ -40,6 +40,18 @@ def test_float32_round_trips_through_exr_exactly_and_through_png_to_8_bits(tmp_p
     np.testing.assert_array_equal(ss.read_image(png), np.rint(img * 255).astype(np.uint8))
 
 
+def test_rgba_and_16_bit_images_round_trip(tmp_path):
+    # RGBA as analogy_render --background transparent writes it; 16-bit RGB as its dump's normals.
+    rng = np.random.default_rng(4)
+    rgba = rng.integers(0, 256, (9, 11, 4), dtype=np.uint8)
+    wide = rng.integers(0, 65536, (9, 11, 3), dtype=np.uint16)
+    ss.write_image(str(tmp_path / "rgba.png"), rgba)
+    ss.write_image(str(tmp_path / "wide.png"), wide)
+    np.testing.assert_array_equal(ss.read_image(str(tmp_path / "rgba.png")), rgba[..., :3])
+    back = ss.read_image(str(tmp_path / "wide.png"), dtype="float32")
+    assert np.abs(back * 65535 - wide).max() < 0.5
+
+
 def test_masks_and_synthesis_results_are_written(tmp_path, atlas):
     _, mask = sphere_normals(40, 15)
     m = str(tmp_path / "mask.png")
@@ -133,7 +145,9 @@ def test_bad_writes_are_refused_and_leave_nothing(tmp_path):
     with pytest.raises(ValueError, match="extension"):
         ss.write_image(str(tmp_path / "x.tiff"), img)
     with pytest.raises(ValueError, match="img"):
-        ss.write_image(str(tmp_path / "x.png"), np.zeros((8, 8, 4), np.uint8))
+        ss.write_image(str(tmp_path / "x.png"), np.zeros((8, 8, 2), np.uint8))
+    with pytest.raises(ValueError, match="img"):  # RGBA is 8- or 16-bit
+        ss.write_image(str(tmp_path / "x.png"), np.zeros((8, 8, 4), np.float32))
     with pytest.raises(ValueError, match="img"):
         ss.write_image(str(tmp_path / "x.png"), np.zeros((8, 8), np.float32))
     with pytest.raises(ValueError, match="dtype"):

@@ -103,17 +103,6 @@ def test_a_shifted_camera_puts_the_view_axis_off_centre():
         ss.PlacedCamera.from_matrices(ss.CameraMatrices(w, h, np.diag([2.0, 2, 2, 1]), p))
 
 
-def test_rgba_and_16_bit_images_are_written(tmp_path):
-    rng = np.random.default_rng(4)
-    rgba = rng.integers(0, 256, (9, 11, 4), dtype=np.uint8)
-    wide = rng.integers(0, 65536, (9, 11, 3), dtype=np.uint16)
-    ss.write_image(str(tmp_path / "rgba.png"), rgba)
-    ss.write_image(str(tmp_path / "wide.png"), wide)
-    np.testing.assert_array_equal(ss.read_image(str(tmp_path / "rgba.png")), rgba[..., :3])
-    back = ss.read_image(str(tmp_path / "wide.png"), dtype="float32")
-    assert np.abs(back * 65535 - wide).max() < 0.5
-
-
 def test_a_mesh_and_matrices_draw_analogy_render_camera_matrix_bytes(tmp_path, atlas):
     """The route of the Blender add-on: arrays and matrices in memory, written as the OBJ and the
     camera file analogy_render reads, give the same picture and dump."""
