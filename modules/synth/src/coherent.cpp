@@ -81,7 +81,11 @@
 //
 // The parts: the atlas's tables (coherent_atlas), the compared neighbourhood
 // (coherent_neighbourhood), the kernels (coherent_kernels), the edge distances (edge_distance),
-// the tone box (tone_box) and t_q (shift_speed); this file is the sweeps.
+// the tone box (tone_box) and t_q (shift_speed); this file is the sweeps. On several threads the
+// object sweep's rows run as a wavefront (wavefront.hpp): every read of a pixel lies in the rows
+// above up to Coherent::reach columns right of it, or left of it in its own row, so each thread
+// sees what the sweep on one thread sees, and the output is the same bytes at any thread count.
+// The silhouette pass (band pixels in distance order) runs on one thread.
 #include "coherent.hpp"
 
 #include <algorithm>
@@ -105,30 +109,63 @@
 #include "shift_speed.hpp"
 #include "sweep_setup.hpp"
 #include "tone_box.hpp"
+#include "wavefront.hpp"
 
 namespace ss::synth::detail {
 namespace {
 
-class Coherent {
- public:
-  Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res, const std::vector<cv::Point>& band)
-      : atlas_(atlas), gb_(gb), o_(o), res_(res), width_(gb.mask.cols), height_(gb.mask.rows),
-        patch_half_(o.patch / 2), window_half_(o.window / 2), chunks_((o.patch + kLanes - 1) / kLanes),
-        tables_(atlas, o, o.silhouette && o.band_guide > 0 && !band.empty()),
-        output_(width_, height_, patch_half_, luminance(atlas.background)), stamps_(atlas, tables_.luminance),
-        drawn_(static_cast<std::size_t>(width_) * height_ + kLanes, 0),
-        sources_(static_cast<std::size_t>(width_) * height_, 0), rows_(object_rows(gb.mask)),
-        normal_scale_(o.inset * atlas.radius), tone_scale_(o.tone_inset * atlas.radius),
-        rim_max_squared_(static_cast<int>(std::floor(o.rim_anchor * o.rim_anchor))),
-        rim_reach_((1 - o.inset) * atlas.radius + 2.0) {
+// What the threads of a run share: the atlas's tables, the output as drawn so far and its maps, and
+// what every thread copies (the candidate stamps, the rim anchor's edges).
+struct SweepState {
+  SweepState(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, const Result& res,
+             const std::vector<cv::Point>& band, int threads)
+      : tables(atlas, o, o.silhouette && o.band_guide > 0 && !band.empty()),
+        output(gb.mask.cols, gb.mask.rows, o.patch / 2, luminance(atlas.background)), stamps(atlas, tables.luminance),
+        drawn(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0),
+        sources(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows, 0), rows(object_rows(gb.mask)),
+        error_rows(o.feedback_radius + threads), width(gb.mask.cols) {
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
-    for (const cv::Point& q : band) *output_.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
-    shift_ = shift_fractions(gb, o, normal_scale_, rows_);
+    for (const cv::Point& q : band) *output.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
+    shift = shift_fractions(gb, o, o.inset * atlas.radius, rows);
     // The rim anchor's e_q: no object pixel is nearer than 1 to an outside one.
     if (o.rim_anchor >= 1) {
-      rim_edges_.emplace(gb.mask, rows_, static_cast<int>(std::floor(o.rim_anchor)), rim_max_squared_);
+      rim_edges.emplace(gb.mask, rows, static_cast<int>(std::floor(o.rim_anchor)),
+                        static_cast<int>(std::floor(o.rim_anchor * o.rim_anchor)));
     }
+    if (o.tone_balance > 0) errors.assign(static_cast<std::size_t>(error_rows) * width, 0);
+  }
+
+  // Row r's tone errors: a ring of R + threads rows, as many as the rows a wavefront reads or draws
+  // at once (a thread starts a row once its previous one, `threads` rows up, is finished).
+  std::int32_t* error_row(int r) {
+    return errors.data() + static_cast<std::size_t>(r % error_rows) * width;
+  }
+
+  AtlasTables tables;                  // Y_a, G_a, G_f, the (G_a, Y_a) pairs, B_a
+  Plane output;                        // Y_o
+  CandidateStamps stamps;              // each thread's start
+  std::vector<std::uint8_t> drawn;     // width x height, 1 once drawn, and kLanes bytes of slack
+  std::vector<std::uint32_t> sources;  // width x height: Y_a index of source(q), for the object pixels drawn
+  std::vector<RowSpan> rows;           // each row's object columns
+  std::vector<float> shift;            // t_q per output pixel, empty when it is tone_shift everywhere
+  std::optional<ObjectEdgeDistance> rim_edges;  // e_q (rim_anchor >= 1), each thread's start
+  std::vector<std::int32_t> errors;    // the tone balance's r_p, error_rows rows (with the balance)
+  int error_rows, width;
+};
+
+// One thread's sweeps: its own candidate stamps, neighbourhood, tone box and candidate lists, over
+// the shared state.
+class Coherent {
+ public:
+  Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res, SweepState& state)
+      : atlas_(atlas), gb_(gb), o_(o), res_(res), width_(gb.mask.cols), height_(gb.mask.rows),
+        patch_half_(o.patch / 2), window_half_(o.window / 2), chunks_((o.patch + kLanes - 1) / kLanes),
+        state_(state), tables_(state.tables), output_(state.output), stamps_(state.stamps), drawn_(state.drawn),
+        sources_(state.sources), rows_(state.rows), shift_(state.shift),
+        normal_scale_(o.inset * atlas.radius), tone_scale_(o.tone_inset * atlas.radius),
+        rim_edges_(state.rim_edges), rim_max_squared_(static_cast<int>(std::floor(o.rim_anchor * o.rim_anchor))),
+        rim_reach_((1 - o.inset) * atlas.radius + 2.0) {
     // Room for every candidate tried (coherence and window), rounded up to whole lane chunks.
     const std::size_t most =
         static_cast<std::size_t>(o.patch) * o.patch + static_cast<std::size_t>(o.window) * o.window + kLanes;
@@ -138,8 +175,16 @@ class Coherent {
     for (auto* v : {&candidate_shifts_, &candidate_costs_, &candidate_scores_}) v->resize(most);
   }
 
-  // One sweep over the object in scan-line order.
-  [[gnu::noinline]] void sweep(int pass) {
+  // How far ahead of a pixel (x, y) the row above must be finished in a sweep: the lane chunks read
+  // up to x - P + 8 chunks - 1, the taps and (pass 0) the tone box up to x + P and x + R; and in
+  // later passes the row below, still drawing, must stay left of x - P.
+  static int reach(const Options& o) {
+    const int P = o.patch / 2, chunks = (o.patch + kLanes - 1) / kLanes;
+    return std::max({kLanes * chunks - P - 1, P + 1, o.feedback_radius});
+  }
+
+  // Before a sweep over the object in scan-line order.
+  void begin_sweep(int pass) {
     neighbourhood_.emplace(o_, pass, width_, height_, tables_.stride);
     kernels_ = pick_kernels(neighbourhood_->rows(), chunks_, true);
     kernels_unshifted_ = pick_kernels(neighbourhood_->rows(), chunks_, false);  // for the pixels whose t_q is 0
@@ -147,10 +192,28 @@ class Coherent {
     balance_ = pass == 0 && o_.tone_balance > 0;
     box_.reset();
     if (feedback_ || balance_) box_.emplace(width_, o_.feedback_radius, balance_);
+  }
+
+  // One sweep on this thread alone.
+  [[gnu::noinline]] void sweep(int pass) {
+    begin_sweep(pass);
     for (int y = 0; y < height_; ++y) {
       throw_if_cancelled();
-      rim_row_ = rim_edges_ ? rim_edges_->row(y) : nullptr;
-      draw_row(y);
+      draw_columns(y, 0, width_);
+    }
+  }
+
+  // Row y's object pixels in columns [x0, x1), left to right; a row's columns come in order.
+  void draw_columns(int y, int x0, int x1) {
+    const RowSpan span = rows_[y];
+    const int first = std::max(x0, span.first), last = std::min(x1 - 1, span.last);
+    if (first > last) return;
+    if (first == span.first) begin_row(y);
+    const auto* mask = gb_.mask.ptr<std::uint8_t>(y);
+    for (int x = first; x <= last; ++x) {
+      if (!mask[x]) continue;
+      if (box_) box_->move_to(x);
+      draw_object(x, y);  // writes r_q to box_->errors() with the balance
     }
   }
 
@@ -208,26 +271,20 @@ class Coherent {
   }
 
   // A row of the output as the tone box reads it (none above the image).
-  ToneBox::Row drawn_row(int r) const {
+  ToneBox::Row box_row(int r) {
     if (r < 0) return {};
-    return {drawn_.data() + static_cast<std::size_t>(r) * width_, output_.at(0, r), rows_[r]};
+    return {drawn_.data() + static_cast<std::size_t>(r) * width_, output_.at(0, r),
+            balance_ ? state_.error_row(r) : nullptr};
   }
 
-  // Row y's object pixels left to right, the tone box kept up to date around each.
-  void draw_row(int y) {
-    const RowSpan span = rows_[y];
-    const auto* mask = gb_.mask.ptr<std::uint8_t>(y);
-    if (!box_) {
-      for (int x = span.first; x <= span.last; ++x) {
-        if (mask[x]) draw_object(x, y);
-      }
-      return;
-    }
-    box_->begin_row(y, span, drawn_row(y - 1), drawn_row(y - 1 - o_.feedback_radius));
-    for (int x = span.first; x <= span.last; ++x) {
-      if (mask[x]) draw_object(x, y);  // writes r_q to box_->errors() with the balance
-      box_->step(x, mask[x] != 0, *output_.at(x, y));
-    }
+  // Before row y's first object pixel: its e_q and its tone box.
+  void begin_row(int y) {
+    rim_row_ = rim_edges_ ? rim_edges_->row(y) : nullptr;
+    if (!box_) return;
+    const int R = o_.feedback_radius;
+    box_above_.resize(static_cast<std::size_t>(R));
+    for (int i = 0; i < R; ++i) box_above_[static_cast<std::size_t>(i)] = box_row(y - R + i);
+    box_->begin_row(rows_[y], box_above_.data(), box_row(y), balance_ ? state_.error_row(y) : nullptr);
   }
 
   // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
@@ -393,28 +450,31 @@ class Coherent {
   const Options& o_;
   Result& res_;
   const int width_, height_, patch_half_, window_half_;
-  const int chunks_;                    // lane chunks per patch row
-  AtlasTables tables_;                  // Y_a, G_a, G_f, the (G_a, Y_a) pairs, B_a
-  Plane output_;                        // Y_o
+  const int chunks_;  // lane chunks per patch row
+  // What the threads share, and this thread's copy of the candidate stamps.
+  SweepState& state_;
+  const AtlasTables& tables_;
+  Plane& output_;
   CandidateStamps stamps_;
-  std::vector<std::uint8_t> drawn_;     // width x height, 1 once drawn, and kLanes bytes of slack
-  std::vector<std::uint32_t> sources_;  // width x height: Y_a index of source(q), for the object pixels drawn
-  std::vector<RowSpan> rows_;           // each row's object columns
-  std::vector<float> shift_;            // t_q per output pixel, empty when it is tone_shift everywhere
-  const double normal_scale_;           // inset * radius: StyleAtlas::normal_to_pixel's scale
-  const double tone_scale_;             // the same for the tone's place, tone_inset * radius
-  // The rim anchor: e_q row by row (rim_anchor >= 1), the sweep's row, K, and how far out it moves
-  // c_q at most.
+  std::vector<std::uint8_t>& drawn_;
+  std::vector<std::uint32_t>& sources_;
+  const std::vector<RowSpan>& rows_;
+  const std::vector<float>& shift_;
+  const double normal_scale_;  // inset * radius: StyleAtlas::normal_to_pixel's scale
+  const double tone_scale_;    // the same for the tone's place, tone_inset * radius
+  // The rim anchor: e_q row by row (rim_anchor >= 1; this thread's copy), the sweep's row, K, and
+  // how far out it moves c_q at most.
   std::optional<ObjectEdgeDistance> rim_edges_;
   const int* rim_row_ = nullptr;
   const int rim_max_squared_;
   const double rim_reach_;
   // This sweep: its neighbourhood, kernels (with and without shifts) and terms, and the tone box
-  // (either term on).
+  // (either term on) with the rows above it reads.
   std::optional<Neighbourhood> neighbourhood_;
   Kernels kernels_{}, kernels_unshifted_{};
   bool feedback_ = false, balance_ = false;
   std::optional<ToneBox> box_;
+  std::vector<ToneBox::Row> box_above_;
   // One pixel's candidates: the band's atlas pixels; the Y_a index of k (band: of (k.x - P, k.y - P));
   // (G_a, Y_a) pairs, shift, T(k) and score.
   std::vector<cv::Point> band_candidates_;
@@ -434,15 +494,27 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
   // The initial image only feeds the band's neighbourhoods (the object's own search reads finished
   // pixels): the lit sphere on the object, the atlas at the silhouette start on the band.
   const SweepSetup setup = set_up_sweep(atlas, gb_in, o, o.silhouette, Init::Envmap, res);
-  Coherent run(atlas, setup.gb(), o, res, setup.band);
+  const GBuffer& gb = setup.gb();
+  const int threads = std::min(resolve_threads(o.threads), std::max(1, gb.mask.rows));
+  SweepState state(atlas, gb, o, res, setup.band, threads);
+  std::vector<Coherent> runs;
+  runs.reserve(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) runs.emplace_back(atlas, gb, o, res, state);
   res.init_ms = init.ms();
   for (int pass = 0; pass < o.passes; ++pass) {
     const Stopwatch sweep;
-    run.sweep(pass);
+    if (threads == 1) {
+      runs[0].sweep(pass);
+    } else {  // rows as a wavefront: the same reads as the sweep on one thread
+      for (Coherent& run : runs) run.begin_sweep(pass);
+      scanline_wavefront(gb.mask.cols, gb.mask.rows, Coherent::reach(o), threads, [&](int t, int y, int x0, int x1) {
+        runs[static_cast<std::size_t>(t)].draw_columns(y, x0, x1);
+      });
+    }
     res.synthesis_ms += sweep.ms();
     if (o.silhouette) {
       const Stopwatch band;
-      run.silhouette(setup.band, setup.starts);
+      runs[0].silhouette(setup.band, setup.starts);
       res.band_pixels = static_cast<std::int64_t>(setup.band.size());
       res.silhouette_ms += band.ms();
     }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -33,6 +34,13 @@ inline cv::Point clamp_centre(cv::Point2d p, int half_window, cv::Size atlas) {
   const long x = round_half_away(p.x), y = round_half_away(p.y);
   return {static_cast<int>(std::clamp<long>(x, half_window, atlas.width - 1 - half_window)),
           static_cast<int>(std::clamp<long>(y, half_window, atlas.height - 1 - half_window))};
+}
+
+// Options::threads as a count: 0 = the machine's cores.
+inline int resolve_threads(int threads) {
+  if (threads > 0) return threads;
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores == 0 ? 1 : static_cast<int>(cores);
 }
 
 // The weight w(o) of patch offset (dx, dy): exp(-|o|^2 / (2 sigma^2)) (gaussian) or 1 (uniform),

@@ -47,12 +47,6 @@ std::vector<float> patch_weights(const Options& o) {
   return w;
 }
 
-int resolve_threads(int threads) {
-  if (threads > 0) return threads;
-  const unsigned hc = std::thread::hardware_concurrency();
-  return hc == 0 ? 1 : static_cast<int>(hc);
-}
-
 // One run of the targeted search: the feature planes of the atlas and the output, the matcher,
 // and the sweeps.
 template <int C>

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <climits>
+#include <cstdlib>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -78,10 +80,33 @@ struct alignas(64) Progress {
   }
 };
 
+// The tightest order the wavefront allows, on one thread: in rounds, every row in flight (thread
+// t draws rows t, t + T, ..., one after the other) draws its next column if the row above has
+// finished that column + reach.
+void lockstep(int W, int H, int reach, int T, const std::function<void(int thread, int y, int x0, int x1)>& draw) {
+  std::vector<int> at(static_cast<std::size_t>(H), 0);
+  for (int finished = 0; finished < H;) {
+    throw_if_cancelled();
+    for (int y = 0; y < H; ++y) {
+      int& x = at[static_cast<std::size_t>(y)];
+      if (x == W || (y >= T && at[static_cast<std::size_t>(y - T)] < W)) continue;
+      if (y > 0 && at[static_cast<std::size_t>(y - 1)] < std::min(W, x + 1 + reach)) continue;
+      draw(y % T, y, x, x + 1);
+      finished += ++x == W ? 1 : 0;
+    }
+  }
+}
+
+bool lockstep_asked() {
+  const char* v = std::getenv("SS_SYNTH_WAVEFRONT");
+  return v && std::string_view(v) == "lockstep";
+}
+
 }  // namespace
 
 void scanline_wavefront(int W, int H, int reach, int T,
                         const std::function<void(int thread, int y, int x0, int x1)>& draw) {
+  if (lockstep_asked()) return lockstep(W, H, reach, T, draw);
   std::vector<Progress> done(static_cast<std::size_t>(H));
   std::atomic<bool> stop{false};
   auto worker = [&](int t) {

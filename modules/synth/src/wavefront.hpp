@@ -11,6 +11,11 @@ namespace ss::synth::detail {
 // neighbourhood, as in the sequential sweep. Rows go to the `threads` threads in turn; draw(t, y,
 // x0, x1) draws row y's columns [x0, x1) on thread t (0 .. threads-1; 0 is the caller's). Throws
 // ss::Cancelled once every thread has stopped when cancellation was requested.
+//
+// SS_SYNTH_WAVEFRONT=lockstep in the environment (read at every call; for tests) runs the same
+// draws on the calling thread, one column at a time, each as soon as the dependency allows: row y
+// draws column x when row y-1 has finished exactly x + reach, and row y+1 is as far ahead as it may
+// be. Every read beyond the reach the caller claims then sees what no sequential sweep would.
 void scanline_wavefront(int width, int height, int reach, int threads,
                         const std::function<void(int thread, int y, int x0, int x1)>& draw);
 

@@ -39,7 +39,7 @@ int sweep_and_compare(const cv::Mat& mask, int radius, bool errors, Rng& rng, co
   auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * W + x; };
   auto row = [&](int r) {
     if (r < 0) return ToneBox::Row{};
-    return ToneBox::Row{drawn.data() + at(0, r), luminance.data() + at(0, r), rows[static_cast<std::size_t>(r)]};
+    return ToneBox::Row{drawn.data() + at(0, r), luminance.data() + at(0, r), error.data() + at(0, r)};
   };
   auto direct = [&](int x, int y) {
     Direct d;
@@ -55,20 +55,21 @@ int sweep_and_compare(const cv::Mat& mask, int radius, bool errors, Rng& rng, co
     return d;
   };
   ToneBox box(W, radius, errors);
+  std::vector<ToneBox::Row> above(static_cast<std::size_t>(radius));
   int checked = 0, wrong = 0;
   for (int y = 0; y < H; ++y) {
     const detail::RowSpan span = rows[static_cast<std::size_t>(y)];
-    box.begin_row(y, span, row(y - 1), row(y - 1 - radius));
+    if (span.empty()) continue;
+    for (int i = 0; i < radius; ++i) above[static_cast<std::size_t>(i)] = row(y - radius + i);
+    box.begin_row(span, above.data(), row(y), errors ? error.data() + at(0, y) : nullptr);
     for (int x = span.first; x <= span.last; ++x) {
-      const bool object = mask.at<uchar>(y, x) != 0;
-      if (object) {
-        const Direct d = direct(x, y);
-        wrong += box.count(x) != d.count || box.luminance_sum(x) != d.luminance ||
-                 box.error_sum(x) != (errors ? d.errors : 0);
-        ++checked;
-      }
-      const bool draw = object && rng.uniform() < 0.85;
-      if (draw) {
+      if (!mask.at<uchar>(y, x)) continue;
+      box.move_to(x);
+      const Direct d = direct(x, y);
+      wrong += box.count(x) != d.count || box.luminance_sum(x) != d.luminance ||
+               box.error_sum(x) != (errors ? d.errors : 0);
+      ++checked;
+      if (rng.uniform() < 0.85) {  // drawn
         const cv::Vec3b c(static_cast<uchar>(rng.below(256)), static_cast<uchar>(rng.below(256)),
                           static_cast<uchar>(rng.below(256)));
         drawn[at(x, y)] = 1;
@@ -76,7 +77,6 @@ int sweep_and_compare(const cv::Mat& mask, int radius, bool errors, Rng& rng, co
         error[at(x, y)] = static_cast<std::int32_t>(rng.below(200001)) - 100000;
         if (errors) box.errors()[x] = error[at(x, y)];
       }
-      box.step(x, draw, draw ? luminance[at(x, y)] : std::numeric_limits<float>::quiet_NaN());
     }
   }
   EXPECT_EQ(wrong, 0) << what << ", radius " << radius << (errors ? ", with errors" : "");
