@@ -5,7 +5,7 @@
 # procedural styles (a plain program that prints a table; see modules/synth/README.md).
 if(SS_BUILD_BENCHMARKS AND TARGET ss_synth AND TARGET ss_procedural AND TARGET ss_metrics)
   add_executable(beyond_eval beyond_eval.cpp)
-  target_link_libraries(beyond_eval PRIVATE ss::synth ss::procedural ss::metrics)
+  target_link_libraries(beyond_eval PRIVATE ss::synth ss::procedural ss::metrics opencv_imgcodecs)
   # --full: full-flann Image Analogies.
   if(TARGET ss_analogy)
     target_link_libraries(beyond_eval PRIVATE ss::analogy)

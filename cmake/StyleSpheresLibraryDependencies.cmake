@@ -18,5 +18,9 @@ ss_dependency(OpenMesh CONFIG)
 ss_dependency(assimp 5.2 CONFIG)
 
 ss_pkg_dependency(FLANN flann>=1.9)
+# ss_core reads and writes PNG and JPEG through them directly (OpenCV's imgcodecs, for EXR and BMP,
+# is loaded when first needed: modules/core/src/codecs.hpp).
+ss_pkg_dependency(PNG libpng>=1.6)
+ss_pkg_dependency(JPEG libjpeg)
 # osmesa.pc carries the OSMesa API version (8.0 for Mesa 22); Mesa's own version comes from dri.pc.
 ss_pkg_dependency(OSMESA osmesa>=8)

@@ -13,8 +13,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # fuzzing and sanitizers
   clang libclang-rt-14-dev
-  # the hostile tests write a real CMYK JPEG with libjpeg
-  libjpeg62-turbo-dev
+  # ss_core reads and writes PNG and JPEG through them (and the hostile tests write a CMYK JPEG)
+  libpng-dev libjpeg62-turbo-dev
   # Python bindings and experiments (Debian's /usr/bin/python3)
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-distributed
   # man pages and the Debian packages (cpack -G DEB: dpkg-shlibdeps, and file to find the binaries)

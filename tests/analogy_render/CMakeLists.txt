@@ -3,7 +3,7 @@
 #   flags_test.cpp           every registry field a flag under both spellings; help, version, messages
 #   batch_test.cpp           batches: the single calls' bytes, the manifest, colliding patterns
 if(TARGET analogy_render)
-  set(ss_ar_deps ss::synth nlohmann_json::nlohmann_json)
+  set(ss_ar_deps ss::synth nlohmann_json::nlohmann_json opencv_imgcodecs)  # imgcodecs: cv::imread of the outputs
   foreach(dep render mesh analogy)
     if(TARGET ss_${dep})
       list(APPEND ss_ar_deps ss::${dep})

@@ -3,7 +3,8 @@
 # output or temporary file left behind, for analogy_render, sphere_calibrate, make_style,
 # render_gbuffer and ss_imgdiff. Also SIGINT/SIGTERM sent to running apps.
 if(TARGET analogy_render)
-  ss_add_test(hostile SOURCES hostile_test.cpp DEPS ss::core nlohmann_json::nlohmann_json)
+  # imgcodecs: the test writes its broken files with cv::imencode
+  ss_add_test(hostile SOURCES hostile_test.cpp DEPS ss::core nlohmann_json::nlohmann_json opencv_imgcodecs)
   if(TARGET hostile_test)
     add_dependencies(hostile_test analogy_render)
     target_compile_definitions(hostile_test PRIVATE ANALOGY_RENDER="$<TARGET_FILE:analogy_render>")

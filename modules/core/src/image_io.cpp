@@ -9,15 +9,18 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // the IMWRITE_ and IMREAD_ names only: the codecs are codecs.hpp's
 #include <opencv2/imgproc.hpp>
 
+#include "codecs.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/file_io.hpp"
 
 namespace ss {
 
 namespace {
+
+constexpr int kJpegQuality = 95;
 
 // libpng, libjpeg and OpenCV's imdecode print their own complaints on stderr ("libpng error: IDAT:
 // CRC error", "imdecode_(...): can't read data") before we throw a clearer InputError; the apps
@@ -240,12 +243,18 @@ struct Decoded {
 Decoded decode(const std::string& path) {
   const std::vector<unsigned char> bytes = read_file(path, "image");
   Decoded d{cv::Mat(), probe_image(bytes, path)};
-  if (d.info.format == ImageFormat::Exr) enable_exr_codec();
-  try {
-    const QuietStderr quiet;
-    d.color = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    fail_input("image", path, "cannot decode: " + e.msg);
+  if (d.info.format == ImageFormat::Png) {
+    d.color = codecs::decode_png(bytes);
+  } else if (d.info.format == ImageFormat::Jpeg) {
+    d.color = codecs::decode_jpeg(bytes);
+  } else {
+    if (d.info.format == ImageFormat::Exr) enable_exr_codec();
+    try {
+      const QuietStderr quiet;
+      d.color = codecs::opencv_decode(bytes);
+    } catch (const cv::Exception& e) {
+      fail_input("image", path, "cannot decode: " + e.msg);
+    }
   }
   if (d.color.empty()) fail_input("image", path, "cannot decode (corrupted or unsupported data)");
   if (d.color.cols != d.info.width || d.color.rows != d.info.height) {
@@ -366,21 +375,34 @@ void write_image(const std::string& path, const cv::Mat& img) {
   if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".exr" && ext != ".bmp") {
     throw std::invalid_argument("output '" + path + "': extension '" + ext + "': expected .png, .jpg, .bmp or .exr");
   }
-  cv::Mat bgr;
-  switch (img.channels()) {
-    case 1: bgr = img; break;
-    case 3: cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR); break;
-    case 4: cv::cvtColor(img, bgr, cv::COLOR_RGBA2BGRA); break;
-    default: throw std::invalid_argument("write_image: unsupported channel count for '" + path + "'");
+  if (img.channels() != 1 && img.channels() != 3 && img.channels() != 4) {
+    throw std::invalid_argument("write_image: unsupported channel count for '" + path + "'");
   }
-  if (ext == ".exr") enable_exr_codec();
   std::vector<unsigned char> bytes;
-  std::vector<int> params;
-  if (ext == ".png") params = {cv::IMWRITE_PNG_COMPRESSION, 6};
-  if (ext == ".jpg" || ext == ".jpeg") params = {cv::IMWRITE_JPEG_QUALITY, 95};
-  if (!cv::imencode(ext, bgr, bytes, params)) {
-    throw std::runtime_error("output '" + path + "': cannot encode the image as " + ext);
+  try {
+    if (ext == ".png" && (img.depth() == CV_8U || img.depth() == CV_16U)) {
+      bytes = codecs::encode_png(img);
+    } else if ((ext == ".jpg" || ext == ".jpeg") && img.depth() == CV_8U) {
+      bytes = codecs::encode_jpeg(img, kJpegQuality);
+    } else {  // EXR, BMP, and what only OpenCV converts (other depths)
+      cv::Mat bgr;
+      switch (img.channels()) {
+        case 1: bgr = img; break;
+        case 3: cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR); break;
+        default: cv::cvtColor(img, bgr, cv::COLOR_RGBA2BGRA); break;
+      }
+      if (ext == ".exr") enable_exr_codec();
+      std::vector<int> params;
+      if (ext == ".png") params = {cv::IMWRITE_PNG_COMPRESSION, codecs::kPngLevel};
+      if (ext == ".jpg" || ext == ".jpeg") params = {cv::IMWRITE_JPEG_QUALITY, kJpegQuality};
+      if (!codecs::opencv_encode(ext, bgr, bytes, params)) bytes.clear();
+    }
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("output '" + path + "': cannot encode the image as " + ext + ": " + e.msg);
+  } catch (const std::runtime_error& e) {  // a codec library failed, or could not be loaded
+    throw std::runtime_error("output '" + path + "': cannot encode the image as " + ext + ": " + e.what());
   }
+  if (bytes.empty()) throw std::runtime_error("output '" + path + "': cannot encode the image as " + ext);
   write_file_atomic(path, bytes.data(), bytes.size());
 }
 

@@ -1,0 +1,310 @@
+// The PNG and JPEG codecs (src/codecs.hpp) against OpenCV's imgcodecs, which they replace: every
+// kind of file the project reads decodes to the same Mat (type, size, bytes) as
+// cv::imdecode(IMREAD_UNCHANGED), broken files fail in both, and the JPEG encoder writes
+// cv::imencode's bytes. The files are written here with libpng and libjpeg, in every colour type,
+// bit depth and layout.
+#include "../src/codecs.hpp"
+
+#include <gtest/gtest.h>
+
+#include <csetjmp>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <jpeglib.h>
+#include <png.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ss/core/rng.hpp"
+
+namespace ss {
+namespace {
+
+using Bytes = std::vector<unsigned char>;
+
+// ---- PNG files of every kind ----
+
+struct PngKind {
+  std::string name;
+  int colour_type, bit_depth;
+  bool interlaced = false, transparency = false;  // a tRNS chunk
+};
+
+void png_append(png_structp png, png_bytep data, png_size_t n) {
+  auto* out = static_cast<Bytes*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + n);
+}
+void png_no_flush(png_structp) {}
+
+// A w x h image of kind k with noisy samples (every value of a low bit depth occurs).
+Bytes make_png(const PngKind& k, int w, int h, Rng& rng) {
+  Bytes out;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {
+    ADD_FAILURE() << "libpng failed writing " << k.name;
+    png_destroy_write_struct(&png, &info);
+    return {};
+  }
+  png_set_write_fn(png, &out, png_append, png_no_flush);
+  png_set_IHDR(png, info, w, h, k.bit_depth, k.colour_type, k.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  const int levels = 1 << std::min(k.bit_depth, 8);
+  std::vector<png_color> palette;
+  std::vector<png_byte> alphas;
+  if (k.colour_type == PNG_COLOR_TYPE_PALETTE) {
+    for (int i = 0; i < levels; ++i) {
+      palette.push_back({static_cast<png_byte>(rng.below(256)), static_cast<png_byte>(rng.below(256)),
+                         static_cast<png_byte>(rng.below(256))});
+      alphas.push_back(static_cast<png_byte>(rng.below(256)));
+    }
+    png_set_PLTE(png, info, palette.data(), levels);
+    if (k.transparency) png_set_tRNS(png, info, alphas.data(), levels / 2, nullptr);
+  } else if (k.transparency) {
+    png_color_16 key{};
+    key.gray = static_cast<png_uint_16>(rng.below(levels));
+    key.red = key.gray, key.green = static_cast<png_uint_16>(rng.below(levels)), key.blue = key.gray;
+    png_set_tRNS(png, info, nullptr, 0, &key);
+  }
+  png_write_info(png, info);
+  const std::size_t row_bytes = png_get_rowbytes(png, info);
+  std::vector<Bytes> rows(static_cast<std::size_t>(h), Bytes(row_bytes));
+  std::vector<png_bytep> pointers;
+  for (auto& r : rows) {
+    for (auto& b : r) b = static_cast<unsigned char>(rng.below(256));  // any samples, packed or not
+    pointers.push_back(r.data());
+  }
+  png_write_image(png, pointers.data());
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+std::vector<PngKind> png_kinds() {
+  std::vector<PngKind> kinds;
+  for (int depth : {1, 2, 4, 8, 16}) kinds.push_back({"grey " + std::to_string(depth), PNG_COLOR_TYPE_GRAY, depth});
+  for (int depth : {1, 2, 4, 8}) kinds.push_back({"palette " + std::to_string(depth), PNG_COLOR_TYPE_PALETTE, depth});
+  for (int depth : {8, 16}) {
+    const std::string d = std::to_string(depth);
+    kinds.push_back({"grey+alpha " + d, PNG_COLOR_TYPE_GRAY_ALPHA, depth});
+    kinds.push_back({"RGB " + d, PNG_COLOR_TYPE_RGB, depth});
+    kinds.push_back({"RGBA " + d, PNG_COLOR_TYPE_RGB_ALPHA, depth});
+    kinds.push_back({"RGB tRNS " + d, PNG_COLOR_TYPE_RGB, depth, false, true});
+    kinds.push_back({"grey tRNS " + d, PNG_COLOR_TYPE_GRAY, depth, false, true});
+  }
+  kinds.push_back({"palette tRNS 8", PNG_COLOR_TYPE_PALETTE, 8, false, true});
+  kinds.push_back({"palette tRNS 2", PNG_COLOR_TYPE_PALETTE, 2, false, true});
+  kinds.push_back({"grey tRNS 4", PNG_COLOR_TYPE_GRAY, 4, false, true});
+  const std::size_t plain = kinds.size();
+  for (std::size_t i = 0; i < plain; ++i) {
+    PngKind k = kinds[i];
+    k.name += " interlaced";
+    k.interlaced = true;
+    kinds.push_back(k);
+  }
+  return kinds;
+}
+
+void expect_same_decode(const Bytes& bytes, const cv::Mat& mine, const std::string& what) {
+  const cv::Mat theirs = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(mine.empty(), theirs.empty()) << what;
+  if (theirs.empty()) return;
+  ASSERT_EQ(mine.type(), theirs.type()) << what;
+  ASSERT_EQ(mine.size(), theirs.size()) << what;
+  cv::Mat diff;
+  cv::compare(mine.reshape(1), theirs.reshape(1), diff, cv::CMP_NE);
+  EXPECT_EQ(cv::countNonZero(diff), 0) << what;
+}
+
+TEST(Codecs, PngDecodesAsImgcodecsInEveryColourTypeDepthAndLayout) {
+  Rng rng(5);
+  int decoded = 0;
+  for (const PngKind& k : png_kinds()) {
+    for (const cv::Size size : {cv::Size(1, 1), cv::Size(7, 3), cv::Size(37, 29)}) {
+      const Bytes bytes = make_png(k, size.width, size.height, rng);
+      ASSERT_FALSE(bytes.empty()) << k.name;
+      const cv::Mat mine = codecs::decode_png(bytes);
+      expect_same_decode(bytes, mine, k.name + " " + std::to_string(size.width) + "x" + std::to_string(size.height));
+      decoded += !mine.empty();
+    }
+  }
+  EXPECT_EQ(decoded, static_cast<int>(png_kinds().size()) * 3);  // every one of them decodes
+}
+
+// ---- JPEG files ----
+
+struct JpegKind {
+  std::string name;
+  J_COLOR_SPACE space;
+  int components;
+  bool progressive = false;
+  int subsampling = 2;   // luma sampling factor: 2 = 4:2:0, 1 = 4:4:4
+  int restart = 0;       // restart interval in MCU rows
+  bool optimise = false;
+};
+
+struct JpegErrors {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+};
+void jpeg_fail(j_common_ptr info) { std::longjmp(reinterpret_cast<JpegErrors*>(info->err)->jump, 1); }
+
+Bytes make_jpeg(const JpegKind& k, int w, int h, Rng& rng) {
+  jpeg_compress_struct c{};
+  JpegErrors errors{};
+  c.err = jpeg_std_error(&errors.manager);
+  errors.manager.error_exit = jpeg_fail;
+  unsigned char* data = nullptr;
+  unsigned long size = 0;
+  std::vector<unsigned char> row(static_cast<std::size_t>(w) * k.components);
+  if (setjmp(errors.jump)) {
+    ADD_FAILURE() << "libjpeg failed writing " << k.name;
+    jpeg_destroy_compress(&c);
+    return {};
+  }
+  jpeg_create_compress(&c);
+  jpeg_mem_dest(&c, &data, &size);
+  c.image_width = static_cast<JDIMENSION>(w);
+  c.image_height = static_cast<JDIMENSION>(h);
+  c.input_components = k.components;
+  c.in_color_space = k.space;
+  jpeg_set_defaults(&c);
+  jpeg_set_quality(&c, 90, TRUE);
+  if (k.components == 3) c.comp_info[0].h_samp_factor = c.comp_info[0].v_samp_factor = k.subsampling;
+  c.restart_in_rows = k.restart;
+  c.optimize_coding = k.optimise ? TRUE : FALSE;
+  if (k.progressive) jpeg_simple_progression(&c);
+  if (k.space == JCS_CMYK) jpeg_set_colorspace(&c, JCS_YCCK);
+  jpeg_start_compress(&c, TRUE);
+  for (int y = 0; y < h; ++y) {
+    // A smooth gradient with noise: compressible, and with detail in every block.
+    for (int x = 0; x < w; ++x)
+      for (int ch = 0; ch < k.components; ++ch)
+        row[static_cast<std::size_t>(x * k.components + ch)] =
+            static_cast<unsigned char>((x * 5 + y * 3 + ch * 40 + static_cast<int>(rng.below(30))) & 0xff);
+    JSAMPROW r = row.data();
+    jpeg_write_scanlines(&c, &r, 1);
+  }
+  jpeg_finish_compress(&c);
+  jpeg_destroy_compress(&c);
+  Bytes out(data, data + size);
+  std::free(data);
+  return out;
+}
+
+// The file without its Huffman tables (DHT segments), as Motion-JPEG frames are stored.
+Bytes without_huffman_tables(const Bytes& b) {
+  Bytes out(b.begin(), b.begin() + 2);
+  std::size_t i = 2;
+  while (i + 4 <= b.size() && b[i] == 0xFF && b[i + 1] != 0xDA) {
+    const std::size_t len = (std::size_t(b[i + 2]) << 8) | b[i + 3];
+    if (b[i + 1] != 0xC4) out.insert(out.end(), b.begin() + i, b.begin() + i + 2 + len);
+    i += 2 + len;
+  }
+  out.insert(out.end(), b.begin() + i, b.end());
+  return out;
+}
+
+TEST(Codecs, JpegDecodesAsImgcodecsBaselineProgressiveGreyAndCmyk) {
+  const std::vector<JpegKind> kinds = {
+      {"RGB 4:2:0", JCS_RGB, 3},
+      {"RGB 4:4:4", JCS_RGB, 3, false, 1},
+      {"RGB progressive", JCS_RGB, 3, true},
+      {"RGB optimised, restarts", JCS_RGB, 3, false, 2, 1, true},
+      {"grey", JCS_GRAYSCALE, 1},
+      {"grey progressive", JCS_GRAYSCALE, 1, true},
+      {"CMYK (YCCK)", JCS_CMYK, 4},
+  };
+  Rng rng(6);
+  for (const JpegKind& k : kinds) {
+    for (const cv::Size size : {cv::Size(1, 1), cv::Size(17, 9), cv::Size(64, 48)}) {
+      const Bytes bytes = make_jpeg(k, size.width, size.height, rng);
+      ASSERT_FALSE(bytes.empty()) << k.name;
+      const std::string what = k.name + " " + std::to_string(size.width) + "x" + std::to_string(size.height);
+      const cv::Mat mine = codecs::decode_jpeg(bytes);
+      EXPECT_FALSE(mine.empty()) << what;
+      expect_same_decode(bytes, mine, what);
+      if (!k.progressive && !k.optimise) {
+        const Bytes mjpeg = without_huffman_tables(bytes);  // the standard tables are the default ones
+        ASSERT_LT(mjpeg.size(), bytes.size()) << what;
+        expect_same_decode(mjpeg, codecs::decode_jpeg(mjpeg), what + " without Huffman tables");
+      }
+    }
+  }
+}
+
+TEST(Codecs, BrokenFilesFailInBoth) {
+  Rng rng(7);
+  const Bytes png = make_png({"RGB 8", PNG_COLOR_TYPE_RGB, 8}, 40, 30, rng);
+  const Bytes jpg = make_jpeg({"RGB", JCS_RGB, 3}, 40, 30, rng);
+  std::vector<std::pair<std::string, Bytes>> cases = {
+      {"empty", {}}, {"PNG signature only", Bytes(png.begin(), png.begin() + 8)},
+      {"PNG header only", Bytes(png.begin(), png.begin() + 33)},
+      {"PNG half", Bytes(png.begin(), png.begin() + static_cast<std::ptrdiff_t>(png.size() / 2))},
+      {"PNG without IEND", Bytes(png.begin(), png.end() - 12)},
+      {"JPEG header only", Bytes(jpg.begin(), jpg.begin() + 20)},
+  };
+  Bytes png_bad = png, png_crc = png, jpg_bad = jpg;
+  for (std::size_t i = png.size() / 2; i < png.size() / 2 + 64; ++i) png_bad[i] ^= 0x5a;
+  png_crc[png.size() - 20] ^= 1;  // inside IDAT: its CRC fails
+  for (std::size_t i = 2; i < 40; ++i) jpg_bad[i] = 0xff;
+  cases.push_back({"PNG corrupted", png_bad});
+  cases.push_back({"PNG bad CRC", png_crc});
+  cases.push_back({"JPEG marker soup", jpg_bad});
+  for (const auto& [name, bytes] : cases) {
+    const bool is_png = name.rfind("PNG", 0) == 0 || name == "empty";
+    const cv::Mat mine = is_png ? codecs::decode_png(bytes) : codecs::decode_jpeg(bytes);
+    EXPECT_TRUE(mine.empty()) << name;
+    if (!bytes.empty()) {
+      EXPECT_TRUE(cv::imdecode(bytes, cv::IMREAD_UNCHANGED).empty()) << name;
+    }
+  }
+  // A JPEG whose entropy data is damaged still decodes (libjpeg warns and goes on): as imgcodecs.
+  Bytes jpg_noise = jpg;
+  for (std::size_t i = jpg.size() - 60; i < jpg.size() - 40; ++i) jpg_noise[i] = static_cast<unsigned char>(i * 37);
+  expect_same_decode(jpg_noise, codecs::decode_jpeg(jpg_noise), "JPEG with damaged entropy data");
+}
+
+TEST(Codecs, JpegEncoderWritesImgcodecsBytes) {
+  Rng rng(8);
+  for (const int channels : {1, 3, 4}) {
+    cv::Mat rgb(45, 67, CV_8UC(channels));
+    for (int y = 0; y < rgb.rows; ++y)
+      for (int x = 0; x < rgb.cols * channels; ++x) rgb.ptr(y)[x] = static_cast<uchar>((x * 3 + y * 7 + rng.below(40)) & 0xff);
+    cv::Mat bgr = rgb.clone();
+    if (channels == 3) cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    if (channels == 4) cv::cvtColor(rgb, bgr, cv::COLOR_RGBA2BGRA);
+    for (int quality : {95, 60}) {
+      Bytes theirs;
+      ASSERT_TRUE(cv::imencode(".jpg", bgr, theirs, {cv::IMWRITE_JPEG_QUALITY, quality}));
+      EXPECT_TRUE(codecs::encode_jpeg(rgb, quality) == theirs) << channels << " channels, quality " << quality;
+    }
+  }
+}
+
+TEST(Codecs, PngEncoderRoundTripsEveryType) {
+  Rng rng(9);
+  for (const int depth : {CV_8U, CV_16U}) {
+    for (const int channels : {1, 3, 4}) {
+      cv::Mat rgb(23, 31, CV_MAKETYPE(depth, channels));
+      for (int y = 0; y < rgb.rows; ++y) {
+        for (int x = 0; x < rgb.cols * channels; ++x) {
+          if (depth == CV_8U) rgb.ptr<std::uint8_t>(y)[x] = static_cast<std::uint8_t>(rng.below(256));
+          if (depth == CV_16U) rgb.ptr<std::uint16_t>(y)[x] = static_cast<std::uint16_t>(rng.below(65536));
+        }
+      }
+      const Bytes bytes = codecs::encode_png(rgb);
+      cv::Mat back = codecs::decode_png(bytes), expect = rgb.clone();  // OpenCV's order: BGR(A)
+      if (channels == 3) cv::cvtColor(rgb, expect, cv::COLOR_RGB2BGR);
+      if (channels == 4) cv::cvtColor(rgb, expect, cv::COLOR_RGBA2BGRA);
+      ASSERT_EQ(back.type(), expect.type());
+      EXPECT_EQ(cv::norm(back, expect, cv::NORM_INF), 0) << depth << " " << channels;
+      expect_same_decode(bytes, back, "our PNG");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ss
