@@ -1,5 +1,6 @@
 # cmake --install <build> --prefix P: what lands where.
 #   bin/                                   the apps (apps/<app>/)
+#   libexec/stylespheres/                  analogy_render_full, which analogy_render runs for meshes
 #   include/ss/<module>/, lib/libss_*.a    the libraries (ss_add_module) and their public headers
 #   lib/cmake/stylespheres/                the package: find_package(stylespheres), stylespheres::<module>
 #   lib/pkgconfig/stylespheres.pc          the same for pkg-config
@@ -86,6 +87,10 @@ foreach(dir ${app_dirs})
 endforeach()
 if(ss_apps)
   install(TARGETS ${ss_apps} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+endif()
+# What analogy_render hands meshes, calibrations and full-image analogies to (apps/analogy_render).
+if(TARGET analogy_render_full)
+  install(TARGETS analogy_render_full RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/stylespheres COMPONENT runtime)
 endif()
 
 # Man pages from each app's --help (help2man), where running the apps at build time is safe.

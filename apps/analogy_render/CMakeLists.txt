@@ -7,18 +7,34 @@ add_library(analogy_render_cli STATIC cli.cpp batch.cpp stats.cpp)
 target_include_directories(analogy_render_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 ss_compile_bound(analogy_render_cli)  # the parser and JSON writers' run time is negligible
 target_link_libraries(analogy_render_cli PUBLIC ss::synth ss_app_cli nlohmann_json::nlohmann_json)
-add_executable(analogy_render main.cpp)
-target_link_libraries(analogy_render PRIVATE analogy_render_cli ss::synth nlohmann_json::nlohmann_json)
+# Two programs from main.cpp. analogy_render_full links every part the build has.
+# analogy_render (SS_HANDS_OVER) runs the normal-map renders itself and hands meshes, calibrated
+# styles and full-image analogies to analogy_render_full; linked --as-needed, it loads only the
+# shared libraries its own code uses (not OSMesa and LLVM, Ceres, assimp, OpenMesh, FLANN), which
+# took most of a normal-map render's time at start-up.
+include(GNUInstallDirs)
+add_executable(analogy_render_full main.cpp)
+target_link_libraries(analogy_render_full PRIVATE analogy_render_cli ss::synth nlohmann_json::nlohmann_json)
 foreach(dep render mesh calib analogy)
   if(TARGET ss_${dep})
     string(TOUPPER ${dep} DEP)
-    target_link_libraries(analogy_render PRIVATE ss::${dep})
+    target_link_libraries(analogy_render_full PRIVATE ss::${dep})
     if(NOT dep STREQUAL "calib")
       target_link_libraries(analogy_render_cli PUBLIC ss::${dep})
     endif()
     target_compile_definitions(analogy_render_cli PUBLIC SS_HAVE_${DEP}=1)
   endif()
 endforeach()
-ss_warnings(analogy_render_cli)
-ss_warnings(analogy_render)
-ss_compile_bound(analogy_render)  # a thin app: the work is in the libraries
+# Installed in libexec (StyleSpheresInstall.cmake); in the build, beside analogy_render.
+file(RELATIVE_PATH ss_full_program ${CMAKE_INSTALL_FULL_BINDIR}
+  ${CMAKE_INSTALL_FULL_LIBEXECDIR}/stylespheres/analogy_render_full)
+add_executable(analogy_render main.cpp)
+target_compile_definitions(analogy_render PRIVATE SS_HANDS_OVER=1 SS_FULL_PROGRAM="${ss_full_program}")
+target_link_libraries(analogy_render PRIVATE analogy_render_cli ss::synth nlohmann_json::nlohmann_json)
+target_link_options(analogy_render PRIVATE LINKER:--as-needed)
+add_dependencies(analogy_render analogy_render_full)  # whoever runs analogy_render may need it
+foreach(target analogy_render_cli analogy_render analogy_render_full)
+  ss_warnings(${target})
+endforeach()
+ss_compile_bound(analogy_render)  # thin apps: the work is in the libraries
+ss_compile_bound(analogy_render_full)

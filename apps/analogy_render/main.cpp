@@ -10,14 +10,24 @@
 // before stay whole, the one under way writes nothing, and no manifest is written; a second signal
 // exits at once). The command line is parsed by cli.cpp. Errors are one line on stderr,
 // "analogy_render: <message>".
+//
+// Two programs are built from this file. analogy_render_full links everything this build has.
+// analogy_render (SS_HANDS_OVER) links no more than a normal-map render needs, so that it starts in
+// a few ms instead of a few hundred (OSMesa brings LLVM, Ceres its solvers, assimp and OpenMesh
+// their formats): it runs the renders from normal maps with atlas styles and plain images with
+// --disc itself, and hands the command line, unchanged, to analogy_render_full (exec) for meshes,
+// calibrated styles and full-image analogies.
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -30,15 +40,27 @@
 #include "ss/core/exit_codes.hpp"
 #include "ss/synth/synth.hpp"
 
-#if SS_HAVE_RENDER && SS_HAVE_MESH
+// What this program runs itself: all the build has, or (SS_HANDS_OVER) no mesh, calibration or
+// full-image analogy.
+#if SS_HANDS_OVER
+#define SS_RUNS_MESHES 0
+#define SS_RUNS_CALIB 0
+#define SS_RUNS_ANALOGY 0
+#else
+#define SS_RUNS_MESHES (SS_HAVE_RENDER && SS_HAVE_MESH)
+#define SS_RUNS_CALIB SS_HAVE_CALIB
+#define SS_RUNS_ANALOGY SS_HAVE_ANALOGY
+#endif
+
+#if SS_RUNS_MESHES
 #include "ss/mesh/mesh.hpp"
 #include "ss/render/motion.hpp"
 #include "ss/render/renderer.hpp"
 #endif
-#if SS_HAVE_CALIB
+#if SS_RUNS_CALIB
 #include "ss/calib/calibrate.hpp"
 #endif
-#if SS_HAVE_ANALOGY
+#if SS_RUNS_ANALOGY
 #include "ss/analogy/analogy.hpp"
 #endif
 
@@ -77,7 +99,7 @@ ss::StyleAtlas load_style(const AnalogyRenderArgs& a, std::string& how) {
       throw UsageError(std::string("--disc: ") + e.what());
     }
   }
-#if SS_HAVE_CALIB
+#if SS_RUNS_CALIB
   how = "calibrated";
   try {
     return ss::calib::calibrate(img).atlas;
@@ -90,10 +112,12 @@ ss::StyleAtlas load_style(const AnalogyRenderArgs& a, std::string& how) {
   } catch (const std::invalid_argument& e) {  // e.g. too small to hold a sphere
     ss::fail_input("style", style, e.what());
   }
-#else
+#elif !SS_HAVE_CALIB
   how = "inscribed";
   const double r = std::min(img.cols, img.rows) / 2.0;
   return ss::StyleAtlas::from_image(img, (img.cols - 1) / 2.0, (img.rows - 1) / 2.0, r, 16);
+#else
+  throw std::logic_error("a style to calibrate reached analogy_render: analogy_render_full runs those");
 #endif
 }
 
@@ -138,12 +162,53 @@ cv::Mat compose(const ss::synth::Result& res, const Background& bg) {
   return image;
 }
 
+// The signals the handler catches, as a set.
+sigset_t caught_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
+}
+
+#if SS_HANDS_OVER
+// What only analogy_render_full runs: a mesh, a plain-image style to calibrate, a full-image analogy.
+bool needs_full_program(const AnalogyRenderArgs& a) {
+  if (a.full) return true;
+  for (const ss::apps::Job& job : a.jobs) {
+    if (!job.mesh.empty()) return true;
+  }
+  const bool atlas = a.style_is_atlas || ss::find_bundled_style(a.style);
+  return SS_HAVE_CALIB && !atlas && !a.has_disc;
+}
+
+// Runs analogy_render_full (beside this program in the build, SS_FULL_PROGRAM from it when
+// installed) on the same command line. SIGINT and SIGTERM stay blocked across the exec, so that
+// one arriving then waits for the other program's handler (its main unblocks them).
+[[noreturn]] void hand_over(char** argv) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  fs::path full = self.parent_path() / "analogy_render_full";
+  if (!fs::exists(full, ec)) full = self.parent_path() / SS_FULL_PROGRAM;
+  const sigset_t set = caught_signals();
+  sigprocmask(SIG_BLOCK, &set, nullptr);
+  ::execv(full.c_str(), argv);
+  const int error = errno;
+  sigprocmask(SIG_UNBLOCK, &set, nullptr);
+  throw std::runtime_error("cannot run " + full.string() + " (meshes, calibration and full-image analogies): " +
+                           std::strerror(error));
+}
+#endif
+
 int run(int argc, char** argv) {
   const auto t_start = Clock::now();
   const auto parsed = ss::apps::parse_analogy_render_args(argc, argv);
   if (!parsed.options) return ss::finish_parse("analogy_render", parsed);
   const AnalogyRenderArgs& a = *parsed.options;
   const ss::synth::Options& o = a.synth;
+#if SS_HANDS_OVER
+  if (needs_full_program(a)) hand_over(argv);
+#endif
   ss::throw_if_cancelled();  // a signal during start-up and parsing
 
   // The style once, for every render.
@@ -152,13 +217,13 @@ int run(int argc, char** argv) {
   const ss::StyleAtlas atlas = load_style(a, style_how);
   const double style_ms = ms(t_load0, Clock::now());
   ss::throw_if_cancelled();
-#if SS_HAVE_RENDER && SS_HAVE_MESH
+#if SS_RUNS_MESHES
   std::optional<ss::render::Renderer> renderer;  // one context for every mesh and view
   std::optional<ss::mesh::Mesh> mesh;
   std::string mesh_path;  // the mesh loaded now
 #endif
   ss::GBuffer gb;
-#if SS_HAVE_RENDER && SS_HAVE_MESH
+#if SS_RUNS_MESHES
   std::optional<ss::render::NeighbourMotion> motion;  // for --dump, with --azimuth-step or --elevation-step
 #endif
   std::vector<ss::apps::Job> done;
@@ -170,7 +235,7 @@ int run(int argc, char** argv) {
     ss::apps::Timings t;
     const auto t_load = Clock::now();
     if (job.mesh.empty() && gb.normals.empty()) gb = ss::load_gbuffer(a.normals, a.mask, o.band);
-#if SS_HAVE_RENDER && SS_HAVE_MESH
+#if SS_RUNS_MESHES
     if (!job.mesh.empty() && job.mesh != mesh_path) {
       mesh.reset();
       mesh = ss::mesh::load(job.mesh, a.load);
@@ -179,7 +244,7 @@ int run(int argc, char** argv) {
 #endif
     t.load = ms(t_load, Clock::now()) + (job.index == 0 ? style_ms : 0.0);
     ss::throw_if_cancelled();
-#if SS_HAVE_RENDER && SS_HAVE_MESH
+#if SS_RUNS_MESHES
     if (!job.mesh.empty()) {
       const auto t_render = Clock::now();
       if (!renderer) renderer.emplace();
@@ -199,7 +264,7 @@ int run(int argc, char** argv) {
 
     ss::synth::Result res;
     if (a.full) {
-#if SS_HAVE_ANALOGY
+#if SS_RUNS_ANALOGY
       ss::analogy::TerminalProgressBar bar(a.quiet);  // ends its line when it goes out of scope
       res = ss::analogy::synthesize(atlas, gb, o, a.analogy, bar.callback());
 #endif
@@ -222,7 +287,7 @@ int run(int argc, char** argv) {
         ss::write_image((d / name).string(), image);
         files.push_back((d / name).string());
       }
-#if SS_HAVE_RENDER && SS_HAVE_MESH
+#if SS_RUNS_MESHES
       if (motion) {
         for (const auto& [name, field] : {std::pair<const char*, const ss::motion::MotionField*>{"motion_next.exr", &motion->next},
                                           {"motion_prev.exr", &motion->previous}}) {
@@ -236,9 +301,11 @@ int run(int argc, char** argv) {
     t.write = ms(t_write0, t_end);
     t.total = ms(t_job, t_end);
     if (!job.stats.empty()) {
-#if SS_HAVE_RENDER && SS_HAVE_MESH
+#if SS_RUNS_MESHES
       const ss::mesh::MeshReport* report = job.mesh.empty() ? nullptr : &mesh->report;
       const nlohmann::json j = ss::apps::stats_json(a, job, style_how, atlas, gb, res, t, report);
+#elif SS_HAVE_RENDER && SS_HAVE_MESH  // the hand-over's normal-map renders
+      const nlohmann::json j = ss::apps::stats_json(a, job, style_how, atlas, gb, res, t, nullptr);
 #else
       const nlohmann::json j = ss::apps::stats_json(a, job, style_how, atlas, gb, res, t);
 #endif
@@ -258,5 +325,7 @@ int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   std::signal(SIGINT, on_signal);  // first thing: a signal at any later moment is handled
   std::signal(SIGTERM, on_signal);
+  const sigset_t caught = caught_signals();  // blocked when analogy_render handed over to this program
+  sigprocmask(SIG_UNBLOCK, &caught, nullptr);
   return ss::run_app("analogy_render", [&] { return run(argc, argv); });
 }
