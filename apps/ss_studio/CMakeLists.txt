@@ -11,8 +11,9 @@ endif()
 add_library(ss_studio_lib STATIC catalog.cpp drawing.cpp server.cpp session.cpp session_table.cpp settings.cpp
   static_files.cpp)
 target_include_directories(ss_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# opencv_imgcodecs: the previews' PNGs (ss_core no longer links it).
 target_link_libraries(ss_studio_lib PUBLIC ss::synth ss::analogy ss::render ss::mesh ss::calib ss::core ss_app_cli
-  nlohmann_json::nlohmann_json PRIVATE PkgConfig::HTTPLIB)
+  nlohmann_json::nlohmann_json opencv_imgcodecs PRIVATE PkgConfig::HTTPLIB)
 ss_warnings(ss_studio_lib)
 
 add_library(ss_studio_cli STATIC cli.cpp)
