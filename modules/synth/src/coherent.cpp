@@ -209,6 +209,7 @@ class Coherent {
     const int first = std::max(x0, span.first), last = std::min(x1 - 1, span.last);
     if (first > last) return;
     if (first == span.first) begin_row(y);
+    if (box_) box_->read_above(last);  // the row above is finished beyond x1 - 1 + reach
     const auto* mask = gb_.mask.ptr<std::uint8_t>(y);
     for (int x = first; x <= last; ++x) {
       if (!mask[x]) continue;

@@ -1,65 +1,52 @@
 #include "tone_box.hpp"
 
-#include <algorithm>
-
 namespace ss::synth::detail {
 
 ToneBox::ToneBox(int width, int radius, bool errors)
-    : width_(width), radius_(radius), errors_on_(errors), above_(static_cast<std::size_t>(radius)),
-      columns_(static_cast<std::size_t>(width)) {}
+    : width_(width), radius_(radius), errors_on_(errors), above_drawn_(static_cast<std::size_t>(radius)),
+      above_luminance_(static_cast<std::size_t>(radius)), above_errors_(static_cast<std::size_t>(radius)),
+      nothing_drawn_(static_cast<std::size_t>(width), 0), zero_luminance_(static_cast<std::size_t>(width), 0.f),
+      zero_errors_(static_cast<std::size_t>(width), 0), column_count_(static_cast<std::size_t>(width)),
+      column_sum_(static_cast<std::size_t>(width)), column_error_(static_cast<std::size_t>(width)) {}
 
-ToneBox::Column ToneBox::above_column(int c) const {
-  Column s;
-  for (const Row& r : above_) {
-    if (!r.drawn || !r.drawn[c]) continue;
-    s.count += 1;
-    s.sum += static_cast<double>(r.luminance[c]);
-    if (errors_on_) s.error += r.errors[c];
+void ToneBox::read_columns(int end) {
+  for (int c = read_; c < end; ++c) {
+    int count = 0;
+    double sum = 0;
+    std::int64_t error = 0;
+    for (int i = 0; i < radius_; ++i) {
+      const int drawn = above_drawn_[static_cast<std::size_t>(i)][c] != 0;
+      count += drawn;
+      sum += drawn ? static_cast<double>(above_luminance_[static_cast<std::size_t>(i)][c]) : 0.0;
+      error += drawn ? above_errors_[static_cast<std::size_t>(i)][c] : 0;
+    }
+    column_count_[static_cast<std::size_t>(c)] = count;
+    column_sum_[static_cast<std::size_t>(c)] = sum;
+    column_error_[static_cast<std::size_t>(c)] = error;
   }
-  return s;
-}
-
-void ToneBox::enter(int c) {
-  if (c < 0 || c >= width_) return;
-  const Column s = above_column(c);
-  columns_[static_cast<std::size_t>(c)] = s;
-  count_ += s.count;
-  sum_ += s.sum;
-  error_ += s.error;
-}
-
-void ToneBox::leave(int c) {
-  if (c < 0 || c >= width_) return;
-  const Column& s = columns_[static_cast<std::size_t>(c)];
-  count_ -= s.count;
-  sum_ -= s.sum;
-  error_ -= s.error;
-}
-
-void ToneBox::own(int c, int sign) {
-  if (c < 0 || !row_.drawn[c]) return;
-  count_ += sign;
-  sum_ += sign * static_cast<double>(row_.luminance[c]);
-  if (errors_on_) error_ += sign * static_cast<std::int64_t>(errors_[c]);
-}
-
-void ToneBox::step() {
-  enter(at_ + 1 + radius_);
-  leave(at_ - radius_);
-  own(at_, 1);
-  own(at_ - radius_, -1);
-  ++at_;
+  read_ = end;
 }
 
 void ToneBox::begin_row(RowSpan columns, const Row* above, const Row& row, std::int32_t* errors) {
-  std::copy_n(above, radius_, above_.begin());
+  for (int i = 0; i < radius_; ++i) {
+    const Row& r = above[i];
+    above_drawn_[static_cast<std::size_t>(i)] = r.drawn ? r.drawn : nothing_drawn_.data();
+    above_luminance_[static_cast<std::size_t>(i)] = r.drawn ? r.luminance : zero_luminance_.data();
+    above_errors_[static_cast<std::size_t>(i)] = r.drawn && errors_on_ ? r.errors : zero_errors_.data();
+  }
   row_ = row;
   errors_ = errors_on_ ? errors : nullptr;
   at_ = columns.first;
+  read_ = std::max(0, at_ - radius_);
   count_ = 0;
   sum_ = 0;
   error_ = 0;
-  for (int c = at_ - radius_; c <= at_ + radius_; ++c) enter(c);
+  read_above(at_);
+  for (int c = std::max(0, at_ - radius_); c < read_; ++c) {
+    count_ += column_count_[static_cast<std::size_t>(c)];
+    sum_ += column_sum_[static_cast<std::size_t>(c)];
+    error_ += column_error_[static_cast<std::size_t>(c)];
+  }
   // Nothing of the row is drawn left of its first object column.
 }
 

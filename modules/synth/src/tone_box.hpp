@@ -13,6 +13,7 @@
 // its own), once the row above is past x + R.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -43,10 +44,57 @@ class ToneBox {
   // Row y's tone errors (with `errors`): write pixel x's when it is drawn.
   std::int32_t* errors() { return errors_; }
 
-  // Moves the box to pixel x of the row (x from the row's first object column on, never back):
-  // the rows above must be finished up to column x + R, the row itself left of x.
+  // Reads the rows above up to column `last` + R (they must be finished there): the columns the
+  // boxes of the row's pixels up to `last` take in. In batches, so that the loop over the rows
+  // above runs apart from the pixels' work.
+  void read_above(int last) {
+    const int end = std::min(width_, last + radius_ + 1);
+    if (end > read_) read_columns(end);
+  }
+
+  // Moves the box to pixel x of the row (x from the row's first object column on, never back,
+  // and read_above(x) or further before): the row itself must be drawn left of x. Each step,
+  // column at + 1 + R of the rows above comes in and column at - R leaves, and the row's own pixel
+  // at comes in and at - R leaves.
   void move_to(int x) {
-    while (at_ < x) step();
+    if (at_ >= x) return;
+    // Locals: the sums' stores would otherwise reload every pointer (they might alias).
+    const int* const column_count = column_count_.data();
+    const double* const column_sum = column_sum_.data();
+    const std::int64_t* const column_error = column_error_.data();
+    const std::uint8_t* const drawn = row_.drawn;
+    const float* const luminance = row_.luminance;
+    const std::int32_t* const errors = errors_on_ ? errors_ : zero_errors_.data();
+    int count = count_;
+    double sum = sum_;
+    std::int64_t error = error_;
+    for (int at = at_; at < x; ++at) {
+      const int in = at + 1 + radius_, out = at - radius_;
+      if (in < width_) {
+        count += column_count[in];
+        sum += column_sum[in];
+        error += column_error[in];
+      }
+      if (out >= 0) {
+        count -= column_count[out];
+        sum -= column_sum[out];
+        error -= column_error[out];
+        if (drawn[out]) {
+          count -= 1;
+          sum -= static_cast<double>(luminance[out]);
+          error -= errors[out];
+        }
+      }
+      if (drawn[at]) {
+        count += 1;
+        sum += static_cast<double>(luminance[at]);
+        error += errors[at];
+      }
+    }
+    at_ = x;
+    count_ = count;
+    sum_ = sum;
+    error_ = error;
   }
 
   // The box of pixel x (after move_to(x)).
@@ -55,23 +103,23 @@ class ToneBox {
   std::int64_t error_sum([[maybe_unused]] int x) const { return error_; }
 
  private:
-  struct Column {
-    int count = 0;
-    double sum = 0;
-    std::int64_t error = 0;
-  };
-  // Column c of the rows above, as it enters the box.
-  Column above_column(int c) const;
-  void enter(int c);  // column c of the rows above
-  void leave(int c);
-  void own(int c, int sign);  // pixel c of the row itself
-  void step();                // from the box of at_ to that of at_ + 1
-
+  void read_columns(int end);  // the columns read_ .. end - 1 of the rows above
   int width_, radius_;
   bool errors_on_;
-  std::vector<Row> above_;       // rows y - R .. y - 1
-  Row row_;                      // row y
-  std::vector<Column> columns_;  // per column, its sums over the rows above while in the box
+  // Rows y - R .. y - 1: their drawn maps, luminances and errors.
+  std::vector<const std::uint8_t*> above_drawn_;
+  std::vector<const float*> above_luminance_;
+  std::vector<const std::int32_t*> above_errors_;
+  // The row above the image, and zeros where it is read (so that every read has a row to read).
+  std::vector<std::uint8_t> nothing_drawn_;
+  std::vector<float> zero_luminance_;
+  std::vector<std::int32_t> zero_errors_;
+  Row row_;  // row y
+  // Per column, its sums over the rows above, read up to column read_ (exclusive).
+  std::vector<int> column_count_;
+  std::vector<double> column_sum_;
+  std::vector<std::int64_t> column_error_;
+  int read_ = 0;
   std::int32_t* errors_ = nullptr;
   int at_ = 0;  // the pixel whose box the sums hold
   int count_ = 0;

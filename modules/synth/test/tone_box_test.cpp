@@ -64,6 +64,7 @@ int sweep_and_compare(const cv::Mat& mask, int radius, bool errors, Rng& rng, co
     box.begin_row(span, above.data(), row(y), errors ? error.data() + at(0, y) : nullptr);
     for (int x = span.first; x <= span.last; ++x) {
       if (!mask.at<uchar>(y, x)) continue;
+      box.read_above(x + static_cast<int>(rng.below(3)));  // in batches of 1 to 3 columns, or none
       box.move_to(x);
       const Direct d = direct(x, y);
       wrong += box.count(x) != d.count || box.luminance_sum(x) != d.luminance ||
