@@ -11,3 +11,9 @@ ss_add_test(core
           test/fields_test.cpp test/gbuffer_test.cpp test/image_io_test.cpp test/image_test.cpp test/lit_sphere_test.cpp
           test/rng_test.cpp test/file_io_test.cpp test/round_test.cpp
   DEPS ss::core opencv_imgcodecs)
+
+# io_bench: the load and write stages of a normal-map render (codecs.hpp's two PNG settings).
+ss_add_benchmark(core io_bench SOURCES perf/io_bench.cpp DEPS ss::core)
+if(TARGET io_bench)
+  target_include_directories(io_bench PRIVATE src)
+endif()

@@ -22,12 +22,20 @@ cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes);
 // Encoders of images in our RGB order (CV_8UC1/3/4, CV_16UC1/3/4 for PNG; CV_8UC1/3/4 for JPEG,
 // whose alpha is dropped). Throw std::runtime_error when the library fails.
 //
-// PNG: zlib level kPngLevel; 8-bit images unfiltered, 16-bit ones with the Up filter. Synthesised
-// images are copies of the drawing's pixels, whose repeats deflate finds only unfiltered (smaller
-// and faster than libpng's adaptive filters); 16-bit maps (normals, sources) are smooth and shrink
-// most with Up. The sizes and times behind the choice: the core README.
-inline constexpr int kPngLevel = 2;
-std::vector<unsigned char> encode_png(const cv::Mat& rgb);
+// PNG, in one of two ways:
+//  * kPngFast (what write_image writes): zlib level 2, 8-bit images unfiltered, 16-bit ones with
+//    the Up filter. Synthesised images are copies of the drawing's pixels, whose repeats deflate
+//    finds only unfiltered (smaller and faster than libpng's adaptive filters); 16-bit maps
+//    (normals, sources) are smooth and shrink most with Up.
+//  * kPngImgcodecs: what cv::imencode(".png", bgr, {IMWRITE_PNG_COMPRESSION, 6}) writes, byte for
+//    byte (level 6, zlib's default strategy, libpng's adaptive filters).
+// The same pixels either way; the sizes and times behind the choice: the core README.
+struct PngSettings {
+  int level;       // zlib's compression level
+  bool imgcodecs;  // OpenCV's settings (adaptive filters, zlib's default strategy)
+};
+inline constexpr PngSettings kPngFast{2, false}, kPngImgcodecs{6, true};
+std::vector<unsigned char> encode_png(const cv::Mat& rgb, PngSettings settings = kPngFast);
 // JPEG as OpenCV's encoder writes it (jpeg_set_defaults, baseline tables at `quality`, no
 // optimised coding): the same bytes as cv::imencode(".jpg", bgr, {IMWRITE_JPEG_QUALITY, quality}).
 std::vector<unsigned char> encode_jpeg(const cv::Mat& rgb, int quality);

@@ -393,7 +393,7 @@ void write_image(const std::string& path, const cv::Mat& img) {
       }
       if (ext == ".exr") enable_exr_codec();
       std::vector<int> params;
-      if (ext == ".png") params = {cv::IMWRITE_PNG_COMPRESSION, codecs::kPngLevel};
+      if (ext == ".png") params = {cv::IMWRITE_PNG_COMPRESSION, codecs::kPngFast.level};
       if (ext == ".jpg" || ext == ".jpeg") params = {cv::IMWRITE_JPEG_QUALITY, kJpegQuality};
       if (!codecs::opencv_encode(ext, bgr, bytes, params)) bytes.clear();
     }

@@ -2,6 +2,7 @@
 // (so that the same libpng gives the same pixels), the encoder writes our RGB order with the
 // settings in codecs.hpp.
 #include <png.h>
+#include <zlib.h>  // Z_DEFAULT_STRATEGY
 
 #include <csetjmp>
 #include <cstring>
@@ -104,15 +105,20 @@ void write_output(png_structp png, png_bytep data, png_size_t n) {
 }
 void flush_output(png_structp) {}
 
-bool write(Writer& w, const cv::Mat& img, std::vector<unsigned char>& out, std::vector<png_bytep>& rows) {
+bool write(Writer& w, const cv::Mat& img, PngSettings settings, std::vector<unsigned char>& out,
+           std::vector<png_bytep>& rows) {
   if (setjmp(png_jmpbuf(w.png))) return false;
   png_set_write_fn(w.png, &out, write_output, flush_output);
   const int depth = img.depth() == CV_16U ? 16 : 8;
   const int type = img.channels() == 1 ? PNG_COLOR_TYPE_GRAY : img.channels() == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA;
   png_set_IHDR(w.png, w.info, static_cast<png_uint_32>(img.cols), static_cast<png_uint_32>(img.rows), depth, type,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(w.png, kPngLevel);
-  png_set_filter(w.png, PNG_FILTER_TYPE_BASE, depth == 8 ? PNG_FILTER_NONE : PNG_FILTER_UP);
+  png_set_compression_level(w.png, settings.level);
+  if (settings.imgcodecs) {
+    png_set_compression_strategy(w.png, Z_DEFAULT_STRATEGY);  // libpng's filters; OpenCV names the strategy
+  } else {
+    png_set_filter(w.png, PNG_FILTER_TYPE_BASE, depth == 8 ? PNG_FILTER_NONE : PNG_FILTER_UP);
+  }
   png_write_info(w.png, w.info);
   if (depth == 16) png_set_swap(w.png);
   rows.resize(static_cast<std::size_t>(img.rows));
@@ -138,7 +144,7 @@ cv::Mat decode_png(const std::vector<unsigned char>& bytes) {
   return img;
 }
 
-std::vector<unsigned char> encode_png(const cv::Mat& img) {
+std::vector<unsigned char> encode_png(const cv::Mat& img, PngSettings settings) {
   CV_Assert((img.depth() == CV_8U || img.depth() == CV_16U) && img.channels() != 2 && img.channels() <= 4);
   Writer w;
   w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, on_error, on_warning);
@@ -146,7 +152,7 @@ std::vector<unsigned char> encode_png(const cv::Mat& img) {
   std::vector<unsigned char> out;
   out.reserve(img.total() * img.elemSize() / 2 + 1024);
   std::vector<png_bytep> rows;
-  if (!w.info || !write(w, img, out, rows)) throw std::runtime_error("libpng could not encode the image");
+  if (!w.info || !write(w, img, settings, out, rows)) throw std::runtime_error("libpng could not encode the image");
   return out;
 }
 

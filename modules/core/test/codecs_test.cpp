@@ -295,13 +295,44 @@ TEST(Codecs, PngEncoderRoundTripsEveryType) {
           if (depth == CV_16U) rgb.ptr<std::uint16_t>(y)[x] = static_cast<std::uint16_t>(rng.below(65536));
         }
       }
-      const Bytes bytes = codecs::encode_png(rgb);
-      cv::Mat back = codecs::decode_png(bytes), expect = rgb.clone();  // OpenCV's order: BGR(A)
+      cv::Mat expect = rgb.clone();  // OpenCV's order: BGR(A)
       if (channels == 3) cv::cvtColor(rgb, expect, cv::COLOR_RGB2BGR);
       if (channels == 4) cv::cvtColor(rgb, expect, cv::COLOR_RGBA2BGRA);
-      ASSERT_EQ(back.type(), expect.type());
-      EXPECT_EQ(cv::norm(back, expect, cv::NORM_INF), 0) << depth << " " << channels;
-      expect_same_decode(bytes, back, "our PNG");
+      for (const codecs::PngSettings settings : {codecs::kPngFast, codecs::kPngImgcodecs}) {
+        const Bytes bytes = codecs::encode_png(rgb, settings);
+        const cv::Mat back = codecs::decode_png(bytes);
+        ASSERT_EQ(back.type(), expect.type());
+        EXPECT_EQ(cv::norm(back, expect, cv::NORM_INF), 0) << depth << " " << channels;
+        expect_same_decode(bytes, back, "our PNG");
+      }
+    }
+  }
+}
+
+// kPngImgcodecs writes imgcodecs' bytes at level 6 (what write_image wrote through it): on noise,
+// on smooth ramps (where the adaptive filters pick other filters than None) and on flat runs, in
+// every type, at widths that end rows mid-chunk.
+TEST(Codecs, PngEncoderWritesImgcodecsBytesAtItsSettings) {
+  Rng rng(10);
+  for (const int depth : {CV_8U, CV_16U}) {
+    for (const int channels : {1, 3, 4}) {
+      for (const int kind : {0, 1, 2}) {
+        cv::Mat rgb(41, 157, CV_MAKETYPE(depth, channels));
+        for (int y = 0; y < rgb.rows; ++y) {
+          for (int x = 0; x < rgb.cols * channels; ++x) {
+            const int top = depth == CV_8U ? 256 : 65536;
+            const int v = kind == 0 ? static_cast<int>(rng.below(static_cast<std::uint64_t>(top))) : kind == 1 ? (x * 37 + y * 11) % top : (x / 40 + y / 9) * 50 % top;
+            if (depth == CV_8U) rgb.ptr<std::uint8_t>(y)[x] = static_cast<std::uint8_t>(v);
+            if (depth == CV_16U) rgb.ptr<std::uint16_t>(y)[x] = static_cast<std::uint16_t>(v);
+          }
+        }
+        cv::Mat bgr = rgb.clone();  // not rgb's own pixels: cvtColor writes in place
+        if (channels == 3) cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+        if (channels == 4) cv::cvtColor(rgb, bgr, cv::COLOR_RGBA2BGRA);
+        Bytes theirs;
+        ASSERT_TRUE(cv::imencode(".png", bgr, theirs, {cv::IMWRITE_PNG_COMPRESSION, 6}));
+        EXPECT_TRUE(codecs::encode_png(rgb, codecs::kPngImgcodecs) == theirs) << depth << " " << channels << " " << kind;
+      }
     }
   }
 }
