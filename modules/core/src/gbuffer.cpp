@@ -118,30 +118,49 @@ void compute_silhouette_band(GBuffer& gb, int band) {
   }
 }
 
-GBuffer gbuffer_from_normals(const cv::Mat& normals, const cv::Mat& mask, int band) {
-  check_image(normals, "normals", CV_32FC3);
-  check_image(mask, "mask", CV_8UC1);
-  check_arg(mask.size() == normals.size(), "mask size", mask.size(), "the normal map's size " + to_display(normals.size()));
+namespace {
+
+// The G-buffer of `normals` (CV_32FC3, this function's to overwrite) inside `mask`: each object
+// pixel's normal (with `from_unit_range`, first n = 2 v - 1 per channel, as a PNG stores n * 0.5 +
+// 0.5) checked and divided by its length, in place, 0 outside. One pass over the image: a normal
+// map is the largest thing a render reads.
+GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_range, int band) {
   GBuffer gb;
   gb.mask = cv::Mat(mask.size(), CV_8UC1);
-  gb.normals = cv::Mat(normals.size(), CV_32FC3, cv::Scalar(0, 0, 0));
   for (int y = 0; y < mask.rows; ++y) {
+    const auto* m = mask.ptr<std::uint8_t>(y);
+    auto* out = gb.mask.ptr<std::uint8_t>(y);
+    auto* row = normals.ptr<cv::Vec3f>(y);
     for (int x = 0; x < mask.cols; ++x) {
-      const bool in = mask.at<std::uint8_t>(y, x) != 0;
-      gb.mask.at<std::uint8_t>(y, x) = in ? 255 : 0;
-      if (!in) continue;
-      const cv::Vec3f n = normals.at<cv::Vec3f>(y, x);
+      const bool in = m[x] != 0;
+      out[x] = in ? 255 : 0;
+      if (!in) {
+        row[x] = cv::Vec3f(0.f, 0.f, 0.f);
+        continue;
+      }
+      cv::Vec3f n = row[x];
+      if (from_unit_range) n = cv::Vec3f(n[0] * 2.f - 1.f, n[1] * 2.f - 1.f, n[2] * 2.f - 1.f);  // exact: 2 v is
       const float len = std::sqrt(n.dot(n));
       if (!std::isfinite(len)) fail_arg("normal at " + pixel_name(x, y), "not finite", "finite values");
       if (len < 0.8f || len > 1.2f) {
         fail_arg("normal at " + pixel_name(x, y), std::to_string(len) + " long", "a unit normal (length 0.8 to 1.2 is renormalised)");
       }
-      gb.normals.at<cv::Vec3f>(y, x) = n / len;
+      row[x] = n / len;
     }
   }
+  gb.normals = std::move(normals);
   check_arg(cv::countNonZero(gb.mask) > 0, "mask", "empty", "at least one object pixel");
   compute_silhouette_band(gb, band);
   return gb;
+}
+
+}  // namespace
+
+GBuffer gbuffer_from_normals(const cv::Mat& normals, const cv::Mat& mask, int band) {
+  check_image(normals, "normals", CV_32FC3);
+  check_image(mask, "mask", CV_8UC1);
+  check_arg(mask.size() == normals.size(), "mask size", mask.size(), "the normal map's size " + to_display(normals.size()));
+  return gbuffer_in_place(normals.clone(), mask, false, band);
 }
 
 GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path, int band) {
@@ -168,10 +187,8 @@ GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_pa
       }
     }
   }
-  cv::Mat n = is_float_file ? stored : stored * 2.0 - 1.0;
-  n.convertTo(n, CV_32FC3);
   try {
-    return gbuffer_from_normals(n, mask, band);
+    return gbuffer_in_place(std::move(stored), mask, !is_float_file, band);  // stored: CV_32FC3, ours
   } catch (const std::invalid_argument& e) {
     fail_input("normal map", normals_path,
                std::string(e.what()) + (mask_path.empty() ? std::string() : " (with mask '" + mask_path + "')"));
