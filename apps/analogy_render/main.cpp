@@ -27,6 +27,7 @@
 #include <optional>
 #include <string>
 
+#include <malloc.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -323,6 +324,11 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   // OpenCV's own warnings would break the one-line-on-stderr promise; our errors say what matters.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  // A render allocates and frees image buffers of a few MB, one after another. Kept in the heap
+  // when freed (not unmapped), they serve the next ones without faulting in and zeroing fresh
+  // pages: about a quarter of an 800 px render's page faults.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   std::signal(SIGINT, on_signal);  // first thing: a signal at any later moment is handled
   std::signal(SIGTERM, on_signal);
   const sigset_t caught = caught_signals();  // blocked when analogy_render handed over to this program
