@@ -1,5 +1,6 @@
 # cmake --install <build> --prefix P: what lands where.
 #   bin/                                   the apps (apps/<app>/)
+#   libexec/stylespheres/                  analogy_render_full, which analogy_render runs for meshes
 #   include/ss/<module>/, lib/libss_*.a    the libraries (ss_add_module) and their public headers
 #   lib/cmake/stylespheres/                the package: find_package(stylespheres), stylespheres::<module>
 #   lib/pkgconfig/stylespheres.pc          the same for pkg-config
@@ -69,7 +70,7 @@ foreach(module ${ss_modules_reversed})
 endforeach()
 string(STRIP "${SS_PC_LIBS}" SS_PC_LIBS)
 set(SS_PC_DEPENDENCY_LIBS
-  "-lceres -lglog -lOpenMeshCore -lassimp -llz4 -lOSMesa -lopencv_imgcodecs -lopencv_imgproc -lopencv_core -pthread${SS_PC_DEPENDENCY_OPTIONS}")
+  "-lceres -lglog -lOpenMeshCore -lassimp -llz4 -lOSMesa -lopencv_imgproc -lopencv_core -lpng16 -ljpeg -ldl -pthread${SS_PC_DEPENDENCY_OPTIONS}")
 file(RELATIVE_PATH SS_PC_PREFIX_FROM_PCDIR /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 string(REGEX REPLACE "/$" "" SS_PC_PREFIX_FROM_PCDIR "${SS_PC_PREFIX_FROM_PCDIR}")
 configure_file(${CMAKE_CURRENT_LIST_DIR}/stylespheres.pc.in ${PROJECT_BINARY_DIR}/stylespheres.pc @ONLY)
@@ -86,6 +87,10 @@ foreach(dir ${app_dirs})
 endforeach()
 if(ss_apps)
   install(TARGETS ${ss_apps} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+endif()
+# What analogy_render hands meshes, calibrations and full-image analogies to (apps/analogy_render).
+if(TARGET analogy_render_full)
+  install(TARGETS analogy_render_full RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/stylespheres COMPONENT runtime)
 endif()
 
 # Man pages from each app's --help (help2man), where running the apps at build time is safe.

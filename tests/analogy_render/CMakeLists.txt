@@ -4,7 +4,7 @@
 #   batch_test.cpp           batches: the single calls' bytes, the manifest, colliding patterns
 #   camera_matrix_test.cpp   --camera-matrix: a framed camera as matrices, a shifted one, refusals
 if(TARGET analogy_render)
-  set(ss_ar_deps ss::synth nlohmann_json::nlohmann_json)
+  set(ss_ar_deps ss::synth nlohmann_json::nlohmann_json opencv_imgcodecs)  # imgcodecs: cv::imread of the outputs
   foreach(dep render mesh analogy)
     if(TARGET ss_${dep})
       list(APPEND ss_ar_deps ss::${dep})

@@ -1,12 +1,16 @@
 // The tone box (internal to ss_synth): the sums over the feedback box that the coherent sweep's tone
-// feedback and tone balance read, kept up to date as a scan-line sweep draws.
+// feedback and tone balance read, kept up to date as a scan-line sweep draws a row.
 //
 // The box of pixel (x, y) holds the drawn pixels in rows y - R .. y - 1, columns x - R .. x + R,
 // and those of row y left of x (R = the radius). It gives their count, the double sum of their
 // luminance and the sum of their tone errors (integers: 1/kErrorUnit levels, exact in any order).
-// Per column it keeps the sums over the R rows above, a prefix of those over the columns row y
-// reads, and row y's own prefix as the row is drawn; the tone errors of rows y - R - 1 .. y live in
-// a ring. A row's luminance must not change between the row entering the box and leaving it.
+// The luminances are floats of an 8-bit colour (0, or at least 0.114: multiples of 2^-27) and a box
+// holds fewer than 2^14 of them, so their double sums are exact too, in any order: the box slides
+// along the row, each column of the rows above entering at x + R and leaving after x - R.
+//
+// A row reads only what is finished before it: the rows above up to column x + R, its own pixels
+// left of x. So rows can be drawn at once on several threads as a wavefront (each thread a box of
+// its own), once the row above is past x + R.
 #pragma once
 
 #include <algorithm>
@@ -21,65 +25,106 @@ class ToneBox {
  public:
   static constexpr double kErrorUnit = 4096.0;
 
-  // A drawn row as the box reads it: drawn[x] != 0 where drawn, the luminance at luminance[x], only
-  // over its object columns. No row (above the image): drawn = nullptr.
+  // A row of the output as the box reads it: drawn[x] != 0 where drawn, the luminance at
+  // luminance[x] and (with the tone errors) the error at errors[x], read only where drawn. No row
+  // (above the image): drawn = nullptr.
   struct Row {
     const std::uint8_t* drawn = nullptr;
     const float* luminance = nullptr;
-    RowSpan columns;
+    const std::int32_t* errors = nullptr;
   };
 
   // `errors`: keep the tone errors too (the tone balance); without them error_sum() is 0.
   ToneBox(int width, int radius, bool errors);
 
-  // Before row y, whose object columns are `columns`: row y - 1 enters the box, row y - 1 - R
-  // leaves it.
-  void begin_row(int y, RowSpan columns, const Row& entering, const Row& leaving);
+  // Before row y, whose object columns are `columns` (not empty): `above` holds rows y - R .. y - 1
+  // (R of them), `row` is row y as it is drawn, and `errors` receives its tone errors (with them).
+  void begin_row(RowSpan columns, const Row* above, const Row& row, std::int32_t* errors);
 
-  // Row y's tone errors (with `errors`): write pixel x's before step(x).
-  std::int32_t* errors() { return current_errors_; }
+  // Row y's tone errors (with `errors`): write pixel x's when it is drawn.
+  std::int32_t* errors() { return errors_; }
 
-  // After pixel x of row y, from its first object column to its last, drawn or not.
-  void step(int x, bool drawn, float luminance) {
-    row_sum_[x + 1] = drawn ? row_sum_[x] + static_cast<double>(luminance) : row_sum_[x];
-    row_count_[x + 1] = row_count_[x] + (drawn ? 1 : 0);
-    row_error_[x + 1] = row_error_[x] + (drawn && current_errors_ ? current_errors_[x] : 0);
+  // Reads the rows above up to column `last` + R (they must be finished there): the columns the
+  // boxes of the row's pixels up to `last` take in. In batches, so that the loop over the rows
+  // above runs apart from the pixels' work.
+  void read_above(int last) {
+    const int end = std::min(width_, last + radius_ + 1);
+    if (end > read_) read_columns(end);
   }
 
-  // The box of pixel x of row y (after step(x - 1)).
-  int count(int x) const {
-    const int x0 = std::max(0, x - radius_), x1 = std::min(width_ - 1, x + radius_);
-    return prefix_count_[x1 + 1] - prefix_count_[x0] + row_count_[x] - row_count_[x0];
+  // Moves the box to pixel x of the row (x from the row's first object column on, never back,
+  // and read_above(x) or further before): the row itself must be drawn left of x. Each step,
+  // column at + 1 + R of the rows above comes in and column at - R leaves, and the row's own pixel
+  // at comes in and at - R leaves.
+  void move_to(int x) {
+    if (at_ >= x) return;
+    // Locals: the sums' stores would otherwise reload every pointer (they might alias).
+    const int* const column_count = column_count_.data();
+    const double* const column_sum = column_sum_.data();
+    const std::int64_t* const column_error = column_error_.data();
+    const std::uint8_t* const drawn = row_.drawn;
+    const float* const luminance = row_.luminance;
+    const std::int32_t* const errors = errors_on_ ? errors_ : zero_errors_.data();
+    int count = count_;
+    double sum = sum_;
+    std::int64_t error = error_;
+    for (int at = at_; at < x; ++at) {
+      const int in = at + 1 + radius_, out = at - radius_;
+      if (in < width_) {
+        count += column_count[in];
+        sum += column_sum[in];
+        error += column_error[in];
+      }
+      if (out >= 0) {
+        count -= column_count[out];
+        sum -= column_sum[out];
+        error -= column_error[out];
+        if (drawn[out]) {
+          count -= 1;
+          sum -= static_cast<double>(luminance[out]);
+          error -= errors[out];
+        }
+      }
+      if (drawn[at]) {
+        count += 1;
+        sum += static_cast<double>(luminance[at]);
+        error += errors[at];
+      }
+    }
+    at_ = x;
+    count_ = count;
+    sum_ = sum;
+    error_ = error;
   }
-  double luminance_sum(int x) const {
-    const int x0 = std::max(0, x - radius_), x1 = std::min(width_ - 1, x + radius_);
-    return prefix_sum_[x1 + 1] - prefix_sum_[x0] + row_sum_[x] - row_sum_[x0];
-  }
-  std::int64_t error_sum(int x) const {
-    const int x0 = std::max(0, x - radius_), x1 = std::min(width_ - 1, x + radius_);
-    return prefix_error_[x1 + 1] - prefix_error_[x0] + row_error_[x] - row_error_[x0];
-  }
+
+  // The box of pixel x (after move_to(x)).
+  int count([[maybe_unused]] int x) const { return count_; }
+  double luminance_sum([[maybe_unused]] int x) const { return sum_; }
+  std::int64_t error_sum([[maybe_unused]] int x) const { return error_; }
 
  private:
-  void add(const Row& row, int r, int sign);
-  std::int32_t* ring_row(int r) { return ring_.data() + static_cast<std::size_t>(r % (radius_ + 2)) * width_; }
-
+  void read_columns(int end);  // the columns read_ .. end - 1 of the rows above
   int width_, radius_;
-  // Per column, over the R rows above: luminance, count, tone errors.
-  std::vector<double> column_sum_;
+  bool errors_on_;
+  // Rows y - R .. y - 1: their drawn maps, luminances and errors.
+  std::vector<const std::uint8_t*> above_drawn_;
+  std::vector<const float*> above_luminance_;
+  std::vector<const std::int32_t*> above_errors_;
+  // The row above the image, and zeros where it is read (so that every read has a row to read).
+  std::vector<std::uint8_t> nothing_drawn_;
+  std::vector<float> zero_luminance_;
+  std::vector<std::int32_t> zero_errors_;
+  Row row_;  // row y
+  // Per column, its sums over the rows above, read up to column read_ (exclusive).
   std::vector<int> column_count_;
+  std::vector<double> column_sum_;
   std::vector<std::int64_t> column_error_;
-  // Their prefix over the columns (entry x: columns < x), written where row y reads it.
-  std::vector<double> prefix_sum_;
-  std::vector<int> prefix_count_;
-  std::vector<std::int64_t> prefix_error_;
-  // Row y's prefix left of x.
-  std::vector<double> row_sum_;
-  std::vector<int> row_count_;
-  std::vector<std::int64_t> row_error_;
-  std::vector<std::int32_t> ring_;  // tone errors of rows y - R - 1 .. y (with `errors`)
-  std::int32_t* current_errors_ = nullptr;
-  int drawn_first_, drawn_last_;  // the columns that rows above y may have drawn
+  int read_ = 0;
+  std::int32_t* errors_ = nullptr;
+  int at_ = 0;  // the pixel whose box the sums hold
+  int count_ = 0;
+  double sum_ = 0;
+  std::int64_t error_ = 0;
 };
 
 }  // namespace ss::synth::detail
