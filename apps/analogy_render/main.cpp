@@ -123,7 +123,7 @@ ss::StyleAtlas load_style(const AnalogyRenderArgs& a, std::string& how) {
 #endif
 }
 
-#if SS_HAVE_RENDER && SS_HAVE_MESH
+#if SS_RUNS_MESHES
 // --camera-matrix: a camera the file cannot describe is a bad input file, like a bad mesh.
 ss::render::Camera read_camera(const std::string& path) {
   const ss::render::CameraMatrices m = ss::render::read_camera_matrices(path);
