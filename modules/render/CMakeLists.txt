@@ -4,7 +4,7 @@ ss_add_module(NAME render
   PRIVATE_DEPS PkgConfig::OSMESA nlohmann_json::nlohmann_json)
 
 ss_add_test(render
-  SOURCES test/camera_test.cpp test/camera_matrices_test.cpp test/motion_test.cpp test/renderer_test.cpp test/surface_test.cpp
+  SOURCES test/camera_test.cpp test/camera_matrices_test.cpp test/motion_test.cpp test/renderer_test.cpp test/renderer_threads_test.cpp test/surface_test.cpp
   DEPS ss::render)
 
 ss_add_benchmark(render render_bench SOURCES perf/render_bench.cpp DEPS ss::render)

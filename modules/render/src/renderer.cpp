@@ -91,7 +91,7 @@ struct Renderer::Impl {
     ctx = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!ctx) throw std::runtime_error("OSMesa: cannot create an OpenGL 4.5 core-profile context");
     try {
-      make_current();
+      const Current current(*this);
 #define SS_GL_LOAD(name)                                                                        \
   gl.name = reinterpret_cast<decltype(gl.name)>(OSMesaGetProcAddress(#name));                   \
   if (!gl.name) throw std::runtime_error("OSMesa: no OpenGL entry point " #name);
@@ -136,13 +136,25 @@ struct Renderer::Impl {
       gl.glDeleteBuffers(1, &indices);
       gl.glDeleteVertexArrays(1, &vao);
       gl.glDeleteProgram(program);
+      OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     }
     OSMesaDestroyContext(ctx);
   }
 
-  void make_current() {
-    if (!OSMesaMakeCurrent(ctx, dummy, GL_UNSIGNED_BYTE, 1, 1)) throw std::runtime_error("OSMesa: cannot make the context current");
-  }
+  // The context is current on the calling thread only while this renderer works: left current, a
+  // thread would still hold it when another thread takes the renderer (the studio's sessions move
+  // between its pool's threads), and Mesa then flushes and switches it from two threads at once.
+  class Current {
+   public:
+    explicit Current(Impl& r) {
+      if (!OSMesaMakeCurrent(r.ctx, r.dummy, GL_UNSIGNED_BYTE, 1, 1)) {
+        throw std::runtime_error("OSMesa: cannot make the context current");
+      }
+    }
+    ~Current() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
+    Current(const Current&) = delete;
+    Current& operator=(const Current&) = delete;
+  };
 
   void check_gl(const char* where) {
     const GLenum e = gl.glGetError();
@@ -238,7 +250,7 @@ struct Renderer::Impl {
   }
 
   void draw(const mesh::Mesh& mesh, const Camera& cam, bool with_triangles) {
-    make_current();
+    const Current current(*this);
     ensure_framebuffer(cam.width, cam.height, with_triangles);
     gl.glViewport(0, 0, cam.width, cam.height);
     const float clear_colour[4] = {0, 0, 0, 0};

@@ -1,8 +1,9 @@
 // Off-screen G-buffer rendering with OSMesa (Mesa's llvmpipe: OpenGL 4.5 core on the CPU).
 //
 // One Renderer owns one OSMesa context, created in the constructor and destroyed with it; render()
-// can be called any number of times, at any size. A Renderer is not thread-safe: use one per
-// thread (each render makes its context current on the calling thread).
+// can be called any number of times, at any size. A Renderer is not thread-safe: one thread at a
+// time may use it. It may move between threads (each render makes its context current on the
+// calling thread and releases it after), as a server's sessions move between its pool's threads.
 #pragma once
 
 #include <memory>
