@@ -129,4 +129,41 @@ void write_file_atomic(const std::string& path, const void* data, std::size_t si
   release_slot(slot);
 }
 
+PendingFile::PendingFile(const std::string& path, std::string_view suffix) : path_(path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw std::runtime_error("output '" + path + "': folder '" + dir.string() + "' does not exist");
+  }
+  std::string tmp = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+  tmp.append(suffix);
+  const int fd = ::mkstemps(tmp.data(), static_cast<int>(suffix.size()));
+  if (fd < 0) {
+    throw std::runtime_error("output '" + path + "': cannot create a file there: " + std::strerror(errno));
+  }
+  ::fchmod(fd, 0644);
+  ::close(fd);
+  temporary_ = tmp;
+  slot_ = claim_slot(temporary_);
+}
+
+PendingFile::~PendingFile() {
+  if (!committed_) ::unlink(temporary_.c_str());
+  release_slot(slot_);
+}
+
+void PendingFile::commit() {
+  if (committed_) return;
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error("output '" + path_ + "': rename failed: " + why);
+  }
+  committed_ = true;
+  release_slot(slot_);
+  slot_ = -1;
+}
+
 }  // namespace ss

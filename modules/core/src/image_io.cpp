@@ -14,6 +14,7 @@
 
 #include "ss/core/check.hpp"
 #include "ss/core/file_io.hpp"
+#include "ss/core/quiet_stderr.hpp"
 
 namespace ss {
 
@@ -383,5 +384,11 @@ void write_image(const std::string& path, const cv::Mat& img) {
   }
   write_file_atomic(path, bytes.data(), bytes.size());
 }
+
+struct QuietStderrScope::Impl {
+  QuietStderr quiet;
+};
+QuietStderrScope::QuietStderrScope() : impl_(std::make_unique<Impl>()) {}
+QuietStderrScope::~QuietStderrScope() = default;
 
 }  // namespace ss

@@ -2,10 +2,11 @@
 // callback. The library only calls the callback; printing is the app's choice.
 #pragma once
 
-#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <string>
+
+#include "ss/core/progress_bar.hpp"
 
 namespace ss::analogy {
 
@@ -27,10 +28,10 @@ using ProgressFn = std::function<void(const Progress&)>;
 //   analogy level 2/4 row  120/400 [#########...........]  31%  12.3 s elapsed, ~27 s left
 // Redrawn in place at most every `min_interval_s` (and at the end of each level), written to
 // `out` (stderr by default). Quiet (draws nothing) when `quiet` is set or `out` is not a terminal.
+// The drawing is core's (ss/core/progress_bar.hpp), which the frames of a sequence use too.
 class TerminalProgressBar {
  public:
   explicit TerminalProgressBar(bool quiet = false, std::FILE* out = stderr, double min_interval_s = 0.1);
-  ~TerminalProgressBar();  // ends the line if one was drawn
   TerminalProgressBar(const TerminalProgressBar&) = delete;
   TerminalProgressBar& operator=(const TerminalProgressBar&) = delete;
 
@@ -39,17 +40,13 @@ class TerminalProgressBar {
   ProgressFn callback() {
     return [this](const Progress& p) { update(p); };
   }
-  bool active() const { return active_; }
+  bool active() const { return line_.active(); }
 
   // The text of one bar (no carriage return), for tests and other front ends.
   static std::string format(const Progress& p, int width = 24);
 
  private:
-  std::FILE* out_;
-  bool active_;
-  bool drawn_ = false;
-  double min_interval_s_;
-  std::chrono::steady_clock::time_point last_{};
+  TerminalLine line_;  // ends the line, if one was drawn, when the bar goes
 };
 
 }  // namespace ss::analogy

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ss {
@@ -21,6 +22,31 @@ void write_file_atomic(const std::string& path, const void* data, std::size_t si
 inline void write_file_atomic(const std::string& path, const std::string& text) {
   write_file_atomic(path, text.data(), text.size());
 }
+
+// An output written by a library that opens its file by name (a video encoder), made atomic: the
+// writer writes temporary(), a new empty file beside `path` (".<name>.tmp-XXXXXX<suffix>", so that
+// the suffix can keep the extension the writer picks its format by), listed for the signal handler
+// as write_file_atomic's temporaries are; commit() renames it onto `path`. Destroyed uncommitted
+// (an error, an interruption), it removes the temporary. Throws std::runtime_error naming `path`
+// when its folder is missing or the temporary cannot be made, and from commit() when the rename
+// fails (the temporary is then gone: a signal removed it, or it is removed).
+class PendingFile {
+ public:
+  explicit PendingFile(const std::string& path, std::string_view suffix = "");
+  ~PendingFile();
+  PendingFile(const PendingFile&) = delete;
+  PendingFile& operator=(const PendingFile&) = delete;
+
+  const std::string& path() const { return path_; }
+  const std::string& temporary() const { return temporary_; }
+  bool committed() const { return committed_; }
+  void commit();
+
+ private:
+  std::string path_, temporary_;
+  int slot_ = -1;
+  bool committed_ = false;
+};
 
 // Temporary files being written right now; the apps' signal handlers unlink them on SIGINT/SIGTERM.
 // Async-signal-safe: a fixed table of paths, no allocation in the handler.
