@@ -1,10 +1,10 @@
 ss_add_module(NAME mesh
-  SOURCES src/assimp_read.cpp src/build.cpp src/generate.cpp src/gltf_check.cpp src/load.cpp src/nesting_check.cpp src/save.cpp
+  SOURCES src/assimp_read.cpp src/build.cpp src/generate.cpp src/gltf_check.cpp src/load.cpp src/nesting_check.cpp src/save.cpp src/sequence.cpp
   DEPS ss::core Eigen3::Eigen
   PRIVATE_DEPS OpenMeshCore assimp::assimp nlohmann_json::nlohmann_json)
 
 ss_add_test(mesh
-  SOURCES test/build_test.cpp test/generate_test.cpp test/load_test.cpp test/scene_formats_test.cpp
+  SOURCES test/build_test.cpp test/generate_test.cpp test/load_test.cpp test/scene_formats_test.cpp test/sequence_test.cpp
   DEPS ss::mesh OpenMeshCore assimp::assimp nlohmann_json::nlohmann_json)
 
 # Writes the meshes our own code generates (data/scripts/make_meshes.sh runs it).

@@ -253,6 +253,12 @@ PolygonSoup to_soup(const Mesh& mesh) {
 }
 
 Mesh build(const PolygonSoup& soup, const LoadOptions& options, const std::string& source) {
+  std::vector<std::uint32_t> unused;
+  return build(soup, options, source, unused);
+}
+
+Mesh build(const PolygonSoup& soup, const LoadOptions& options, const std::string& source,
+           std::vector<std::uint32_t>& input_vertex) {
   options.check();
   const std::size_t n_in = soup.points.size();
   MeshReport rep;
@@ -338,10 +344,12 @@ Mesh build(const PolygonSoup& soup, const LoadOptions& options, const std::strin
   for (const Tri& t : tris)
     for (std::uint32_t v : t) new_index[v] = 0;
   std::vector<Eigen::Vector3f> pos;
+  std::vector<std::uint32_t> kept;  // the input point of each of pos
   for (std::size_t i = 0; i < n_in; ++i) {
     if (new_index[i] == 0) {
       new_index[i] = std::uint32_t(pos.size());
       pos.push_back(soup.points[i]);
+      kept.push_back(std::uint32_t(i));
     } else if (rep_of[i] == i) {
       ++rep.unreferenced_vertices;
     }
@@ -429,14 +437,17 @@ Mesh build(const PolygonSoup& soup, const LoadOptions& options, const std::strin
 
   // Render vertices and their normals.
   Mesh m;
+  input_vertex.clear();
   if (options.normals == NormalMode::Face) {
     m.positions.reserve(3 * T);
     m.normals.reserve(3 * T);
     m.triangles.resize(T);
+    input_vertex.reserve(3 * T);
     for (std::size_t t = 0; t < T; ++t) {
       for (int k = 0; k < 3; ++k) {
         m.triangles[t][k] = std::uint32_t(m.positions.size());
         m.positions.push_back(pos[tris[t][k]]);
+        input_vertex.push_back(kept[tris[t][k]]);
         m.normals.push_back(fn[t].cast<float>());
       }
     }
@@ -458,11 +469,13 @@ Mesh build(const PolygonSoup& soup, const LoadOptions& options, const std::strin
     std::vector<Eigen::Vector3d> sum(groups, Eigen::Vector3d::Zero());
     std::vector<std::uint32_t> first_corner(groups, std::numeric_limits<std::uint32_t>::max());
     m.positions.resize(groups);
+    input_vertex.resize(groups);
     for (std::size_t c = 0; c < 3 * T; ++c) {
       const std::uint32_t g = group[c];
       sum[g] += weight[c] * fn[c / 3];
       if (first_corner[g] == std::numeric_limits<std::uint32_t>::max()) first_corner[g] = std::uint32_t(c);
       m.positions[g] = pos[tris[c / 3][c % 3]];
+      input_vertex[g] = kept[tris[c / 3][c % 3]];
     }
     m.normals.resize(groups);
     for (std::size_t g = 0; g < groups; ++g) {

@@ -126,6 +126,11 @@ PolygonSoup read_soup(const std::string& path);
 // Checks, triangulates (fan), welds, drops degenerate triangles, counts edges and computes normals.
 // `source` names the input in messages and the report. Throws ss::InputError as load() does.
 Mesh build(const PolygonSoup& soup, const LoadOptions& options = {}, const std::string& source = "mesh");
+// The same, and in `input_vertex` the soup's point each render vertex was made from (for a welded
+// vertex, the point the others were merged into): what a mesh sequence carries from its first
+// frame to the others (ss/mesh/sequence.hpp).
+Mesh build(const PolygonSoup& soup, const LoadOptions& options, const std::string& source,
+           std::vector<std::uint32_t>& input_vertex);
 
 // Writes a soup through OpenMesh in the format of the path's extension; STL gets triangles (fan).
 // binary: PLY, STL and OFF in their binary variants (OM is always binary, OBJ always text).
