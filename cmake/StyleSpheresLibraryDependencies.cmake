@@ -6,7 +6,7 @@
 #   ss_pkg_dependency(<prefix> <module spec>) the imported target PkgConfig::<prefix>
 # scripts/setup.sh installs every one of them from Debian.
 
-ss_dependency(OpenCV 4.6 COMPONENTS core imgproc imgcodecs calib3d features2d)
+ss_dependency(OpenCV 4.6 COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 ss_dependency(Eigen3 3.4 NO_MODULE)
 ss_dependency(nlohmann_json 3.11)
 ss_dependency(Ceres 2.1)

@@ -2,8 +2,9 @@
 #   A library target ss_<name>, alias ss::<name>, with public headers in include/ss/<name>/.
 #   It is installed as stylespheres::<name> (cmake/StyleSpheresInstall.cmake), the name a project
 #   that adds this tree as a subfolder can use too.
-# ss_add_test(<module> SOURCES <src...> [DEPS <targets...>])
-#   A GoogleTest program whose tests CTest lists as <module>.<Suite>.<Test> (ctest -R <module>).
+# ss_add_test(<module> SOURCES <src...> [DEPS <targets...>] [LABELS <labels...>])
+#   A GoogleTest program whose tests CTest lists as <module>.<Suite>.<Test> (ctest -R <module>),
+#   each with the CTest labels given (no_sanitizer: not run again in the sanitizer stage).
 # ss_add_benchmark(<module> <name> SOURCES <src...> [DEPS <targets...>])
 # ss_compile_bound(<target>)
 #   For code whose run time is negligible and whose compile time is not: test programs and the
@@ -63,7 +64,7 @@ function(ss_add_test module)
   if(NOT SS_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT T_NAME)
     set(T_NAME ${module}_test)
   endif()
@@ -73,8 +74,12 @@ function(ss_add_test module)
     SS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   ss_warnings(${T_NAME})
   ss_compile_bound(${T_NAME})
+  set(labels "")
+  if(T_LABELS)
+    set(labels PROPERTIES LABELS "${T_LABELS}")
+  endif()
   gtest_discover_tests(${T_NAME} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60
-    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} ${labels})
 endfunction()
 
 function(ss_add_benchmark module name)
