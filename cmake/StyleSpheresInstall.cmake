@@ -110,6 +110,7 @@ endif()
 # The Python module (SS_PYTHON_INSTALL_DIR: cmake/StyleSpheresDependencies.cmake).
 if(TARGET stylespheres_python)
   install(TARGETS stylespheres_python LIBRARY DESTINATION ${SS_PYTHON_INSTALL_DIR} COMPONENT runtime)
+  install(FILES ${PROJECT_SOURCE_DIR}/python/stylespheres_segments.py DESTINATION ${SS_PYTHON_INSTALL_DIR} COMPONENT runtime)
 endif()
 
 # The bundled data and the docs (licence and provenance with them).

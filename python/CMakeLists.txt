@@ -28,8 +28,20 @@ if(TARGET ss_procedural)
   list(APPEND ss_py_defs SS_HAVE_PROCEDURAL)
 endif()
 
+if(TARGET ss_motion)
+  list(APPEND ss_py_sources src/motion.cpp)
+  list(APPEND ss_py_libs ss::motion)
+  list(APPEND ss_py_defs SS_HAVE_MOTION)
+endif()
+
+if(TARGET ss_video)
+  list(APPEND ss_py_sources src/video.cpp)
+  list(APPEND ss_py_libs ss::video)
+  list(APPEND ss_py_defs SS_HAVE_VIDEO)
+endif()
+
 if(TARGET ss_render AND TARGET ss_mesh)
-  list(APPEND ss_py_sources src/render.cpp)
+  list(APPEND ss_py_sources src/render.cpp src/sequence.cpp)
   list(APPEND ss_py_libs ss::render ss::mesh)
   list(APPEND ss_py_defs SS_HAVE_RENDER)
 endif()
@@ -48,14 +60,23 @@ set_target_properties(stylespheres_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 ss_warnings(stylespheres_python)
 
+# Pure-Python parts beside the module, so that the same PYTHONPATH imports them (and a Dask
+# worker started with it).
+configure_file(stylespheres_segments.py ${CMAKE_CURRENT_BINARY_DIR}/stylespheres_segments.py COPYONLY)
+
 if(SS_BUILD_TESTS)
   add_test(NAME python.pytest
-    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+            --ignore=${CMAKE_CURRENT_SOURCE_DIR}/tests/test_segments_cluster.py)
+  # A local Dask cluster (two worker processes): its own entry, labelled as the tests of external
+  # programs are.
+  add_test(NAME python.segments_cluster
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_segments_cluster.py)
   # Which optional bindings the tests must find (a missing one fails rather than skips), and the
   # app the parity test runs.
   set(ss_py_expect "")
   set(ss_py_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "PYTHONDONTWRITEBYTECODE=1")
-  foreach(dep synth analogy procedural render calib)
+  foreach(dep synth analogy procedural render calib motion video)
     if(TARGET ss_${dep})
       string(APPEND ss_py_expect "${dep},")
     endif()
@@ -65,4 +86,5 @@ if(SS_BUILD_TESTS)
     list(APPEND ss_py_env "SS_EXPECT_APPS=analogy_render," "SS_ANALOGY_RENDER=$<TARGET_FILE:analogy_render>")
   endif()
   set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${ss_py_env}" TIMEOUT 600)
+  set_tests_properties(python.segments_cluster PROPERTIES ENVIRONMENT "${ss_py_env}" TIMEOUT 120 LABELS no_sanitizer)
 endif()

@@ -15,8 +15,15 @@ void bind_synth(py::module_& m);
 #ifdef SS_HAVE_PROCEDURAL
 void bind_procedural(py::module_& m);  // as the submodule stylespheres.procedural
 #endif
+#ifdef SS_HAVE_MOTION
+void bind_motion(py::module_& m);
+#endif
+#ifdef SS_HAVE_VIDEO
+void bind_video(py::module_& m);
+#endif
 #ifdef SS_HAVE_RENDER
 void bind_render(py::module_& m);
+void bind_sequence(py::module_& m);  // after bind_render: MeshSequence.frame returns its Mesh
 void bind_calib(py::module_& m);
 #endif
 #ifdef SS_HAVE_ANALOGY

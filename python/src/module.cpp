@@ -29,8 +29,15 @@ PYBIND11_MODULE(stylespheres, m) {
   ss::py_bind::bind_procedural(procedural);
   py::module_::import("sys").attr("modules")["stylespheres.procedural"] = procedural;
 #endif
+#ifdef SS_HAVE_MOTION
+  ss::py_bind::bind_motion(m);
+#endif
+#ifdef SS_HAVE_VIDEO
+  ss::py_bind::bind_video(m);
+#endif
 #ifdef SS_HAVE_RENDER
   ss::py_bind::bind_render(m);
+  ss::py_bind::bind_sequence(m);
 #endif
 #ifdef SS_HAVE_CALIB
   ss::py_bind::bind_calib(m);

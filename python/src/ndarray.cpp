@@ -104,6 +104,33 @@ cv::Mat source_in(const py::handle& obj, const char* name, py::object& keep) {
   return wrap(a, CV_32SC2);
 }
 
+cv::Mat motion_in(const py::handle& obj, const char* name, py::object& keep) {
+  const char* expected = "an HxWx2 float32 motion field (dx, dy) px";
+  if (py::isinstance<py::array>(obj)) {
+    const auto dt = py::reinterpret_borrow<py::array>(obj).dtype();
+    if (dt.kind() != 'f') fail_arg(std::string(name) + " dtype", dtype_name(dt), expected);
+  }
+  auto a = contiguous<float>(obj, name, 2, expected);
+  keep = a;
+  return wrap(a, CV_32FC2);
+}
+
+cv::Mat image_in(const py::handle& obj, const char* name, py::object& keep) {
+  const char* expected = "an HxWx3 or HxW uint8 or float32 image";
+  if (!py::isinstance<py::array>(obj)) fail_arg(name, std::string(py::str(py::type::of(obj).attr("__name__"))), expected);
+  const auto a = py::reinterpret_borrow<py::array>(obj);
+  if (a.ndim() != 2) return rgb_in(obj, name, keep);
+  if (a.dtype().is(py::dtype::of<std::uint8_t>())) {
+    auto c = contiguous<std::uint8_t>(obj, name, 0, expected);
+    keep = c;
+    return wrap(c, CV_8UC1);
+  }
+  if (a.dtype().kind() != 'f') fail_arg(std::string(name) + " dtype", dtype_name(a.dtype()), expected);
+  auto c = contiguous<float>(obj, name, 0, expected);
+  keep = c;
+  return wrap(c, CV_32FC1);
+}
+
 py::array to_array(const cv::Mat& m) {
   if (m.empty()) return py::array();
   py::dtype dt;

@@ -29,6 +29,11 @@ cv::Mat mask_in(const py::handle& obj, const char* name, py::object& keep);
 // HxWx2 int32 (CV_32SC2), a source map.
 cv::Mat source_in(const py::handle& obj, const char* name, py::object& keep);
 
+// HxWx2 float32 (CV_32FC2), a motion field's (dx, dy) px (float64 is converted).
+cv::Mat motion_in(const py::handle& obj, const char* name, py::object& keep);
+// An image to warp: HxWx3 uint8 or float32 RGB, or HxW uint8 or float32 (one channel).
+cv::Mat image_in(const py::handle& obj, const char* name, py::object& keep);
+
 // Any dense cv::Mat as an array sharing its buffer: HxW for one channel, HxWxC otherwise.
 py::array to_array(const cv::Mat& m);
 // A CV_8UC1 0/255 mask as a bool array (a copy: numpy's bool must be 0 or 1).

@@ -99,8 +99,9 @@ prefix)
 
   if [ -n "$SS_PYTHON" ]; then
     PYTHONPATH=$p/$SS_PYTHON_SITE "$SS_PYTHON" -c "
-import sys, stylespheres as ss
+import sys, stylespheres as ss, stylespheres_segments as seg
 assert ss.__file__.startswith('$p/'), ss.__file__
+assert seg.__file__.startswith('$p/'), seg.__file__
 a = ss.Atlas.load('$d/styles/pencil_hatching.json')
 assert a.rgb.shape == (256, 256, 3), a.rgb.shape
 print('import stylespheres:', ss.__file__)"
@@ -161,8 +162,9 @@ package)
   if [ -n "$SS_PYTHON" ]; then
     [[ $depends == *python3-numpy* ]] || fail "the Python module's numpy is not in Depends"
     env -u PYTHONPATH -u LD_LIBRARY_PATH PYTHONPATH="$root/usr/lib/python3/dist-packages" /usr/bin/python3 -c "
-import stylespheres as ss
+import stylespheres as ss, stylespheres_segments as seg
 assert ss.__file__.startswith('$root/'), ss.__file__
+assert seg.__file__.startswith('$root/'), seg.__file__
 print('import stylespheres:', ss.__file__, len(ss.Atlas.load('$root/usr/share/stylespheres/styles/pencil_hatching.json').rgb))"
   fi
   ;;

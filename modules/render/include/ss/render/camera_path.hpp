@@ -65,7 +65,7 @@ struct CameraPath {
 // included, so that a misspelt field is not silently ignored.
 CameraPath load_camera_path(const std::string& path);
 // The same from JSON text; `source` names it in messages.
-CameraPath parse_camera_path(std::string_view json, const std::string& source = "camera path");
+CameraPath parse_camera_path(std::string_view json, const std::string& source = "(text)");
 
 // The number of frames the path spans: its last keyframe's frame + 1 (a path timed in seconds:
 // the whole frames up to its last time at `fps`, + 1).
