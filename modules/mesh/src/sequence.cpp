@@ -128,22 +128,16 @@ MeshSequence MeshSequence::from_soups(const std::vector<PolygonSoup>& soups, con
   return seq;
 }
 
-Mesh MeshSequence::frame(int i) const {
-  check_arg(i >= 0 && i < size(), "frame", i, "0 to " + std::to_string(size() - 1));
-  if (i == 0) return first_;
-  const std::vector<Eigen::Vector3f>& points = points_[static_cast<std::size_t>(i)];
-  Mesh m;
-  m.triangles = first_.triangles;
-  m.report = first_.report;
-  m.report.source = sources_[static_cast<std::size_t>(i)];
-  const std::size_t n = first_.positions.size();
-  m.positions.resize(n);
-  for (std::size_t r = 0; r < n; ++r) m.positions[r] = points[input_vertex_[r]];  // still the file's axes
+namespace {
 
-  // Normals as build() makes them: each corner's face normal weighted by its angle or the face's
-  // area, summed over the corners of a render vertex in corner order.
+// The normals of `m` (positions set, in the file's axes) as build() makes them: each corner's face
+// normal weighted by its angle or the face's area, summed over the corners of a render vertex in
+// corner order; a face with no area gives none. Writes `fallback`'s normal (the first frame's,
+// turned back to the file's axes) where a vertex got none.
+void recompute_normals(Mesh& m, NormalMode mode, const Mesh& fallback, UpAxis up) {
+  const std::size_t n = m.positions.size();
   std::vector<Eigen::Vector3d> sum(n, Eigen::Vector3d::Zero());
-  std::vector<char> face_normal_set(n, 0);
+  std::vector<char> set(n, 0);
   m.normals.resize(n);
   for (const auto& tri : m.triangles) {
     const Eigen::Vector3d p[3] = {m.positions[tri[0]].cast<double>(), m.positions[tri[1]].cast<double>(),
@@ -153,30 +147,44 @@ Mesh MeshSequence::frame(int i) const {
     if (!(area2 > 0) || !std::isfinite(area2)) continue;  // no area in this frame: no direction to give
     const Eigen::Vector3d normal = cross / area2;
     for (int k = 0; k < 3; ++k) {
+      if (mode == NormalMode::Face) {  // each render vertex has one face
+        m.normals[tri[k]] = normal.cast<float>();
+        set[tri[k]] = 1;
+        continue;
+      }
       double weight = area2;
-      if (options_.normals != NormalMode::Area) {
+      if (mode == NormalMode::Angle) {
         const Eigen::Vector3d u = p[(k + 1) % 3] - p[k], v = p[(k + 2) % 3] - p[k];
         weight = std::atan2(u.cross(v).norm(), u.dot(v));
       }
-      if (options_.normals == NormalMode::Face) {  // each render vertex has one face
-        m.normals[tri[k]] = normal.cast<float>();
-        face_normal_set[tri[k]] = 1;
-      } else {
-        sum[tri[k]] += weight * normal;
-      }
+      sum[tri[k]] += weight * normal;
     }
   }
   for (std::size_t r = 0; r < n; ++r) {
-    if (options_.normals == NormalMode::Face) {
-      if (face_normal_set[r]) continue;
+    if (mode == NormalMode::Face) {
+      if (set[r]) continue;
     } else if (const double len = sum[r].norm(); len > 1e-12) {
       m.normals[r] = Eigen::Vector3d(sum[r] / len).cast<float>();
       continue;
     }
-    // The first frame's normal, in the file's axes as the others are here.
-    const Eigen::Vector3f kept = first_.normals[r];
-    m.normals[r] = options_.up_axis == UpAxis::Z ? Eigen::Vector3f(kept.x(), -kept.z(), kept.y()) : kept;
+    const Eigen::Vector3f kept = fallback.normals[r];
+    m.normals[r] = up == UpAxis::Z ? Eigen::Vector3f(kept.x(), -kept.z(), kept.y()) : kept;
   }
+}
+
+}  // namespace
+
+Mesh MeshSequence::frame(int i) const {
+  check_arg(i >= 0 && i < size(), "frame", i, "0 to " + std::to_string(size() - 1));
+  if (i == 0) return first_;
+  const std::vector<Eigen::Vector3f>& points = points_[static_cast<std::size_t>(i)];
+  Mesh m;
+  m.triangles = first_.triangles;
+  m.report = first_.report;
+  m.report.source = sources_[static_cast<std::size_t>(i)];
+  m.positions.resize(first_.positions.size());
+  for (std::size_t r = 0; r < m.positions.size(); ++r) m.positions[r] = points[input_vertex_[r]];  // the file's axes
+  recompute_normals(m, options_.normals, first_, options_.up_axis);
   if (options_.up_axis == UpAxis::Z) {
     for (auto* v : {&m.positions, &m.normals})
       for (Eigen::Vector3f& p : *v) p = turned(p, UpAxis::Z);

@@ -137,6 +137,45 @@ void CameraPath::check() const {
 
 // ---- the file
 
+namespace {
+
+// Keyframe k of the file, as written: its place and the fields it sets (checked by type; their
+// ranges and order are CameraPath::check's).
+CameraKeyframe parse_keyframe(const nlohmann::json& o, std::size_t k, PathTiming timing, const std::string& source) {
+  const std::string name = "keyframe " + std::to_string(k);
+  const auto fail = [&](const std::string& problem) { fail_file(source, name + ": " + problem); };
+  if (!o.is_object()) fail("expected an object");
+  const bool has_frame = o.contains("frame"), has_time = o.contains("time");
+  if (has_frame == has_time) fail("expected either \"frame\" or \"time\"");
+  if ((timing == PathTiming::Seconds) != has_time) {
+    fail(std::string("every keyframe gives a \"frame\" or every one a \"time\"; keyframe 0 gives ") +
+         (timing == PathTiming::Seconds ? "\"time\"" : "\"frame\""));
+  }
+  const auto& at = o[has_time ? "time" : "frame"];
+  if (!at.is_number()) fail(std::string(has_time ? "time" : "frame") + " = " + at.dump() + ": expected a number");
+  CameraKeyframe key;
+  key.at = at.get<double>();
+  for (const auto& [field, value] : o.items()) {
+    if (field == "frame" || field == "time") continue;
+    const std::size_t i = index_of(field);
+    if (i == kFieldCount) fail("unknown field \"" + field + "\" (expected " + keyframe_keys() + ")");
+    const auto& f = kCameraFields[i];
+    Value v;
+    if (f.kind == Kind::Bool && value.is_boolean()) v = value.get<bool>();
+    else if (f.kind == Kind::Real && value.is_number()) v = value.get<double>();
+    else if (f.kind == Kind::Int && value.is_number_integer()) v = value.get<std::int64_t>();
+    else fail(field + " = " + value.dump() + ": expected " + ss::fields::type_words(f.kind, f.choices));
+    try {
+      key.set_field(field, v);
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+  }
+  return key;
+}
+
+}  // namespace
+
 CameraPath parse_camera_path(std::string_view text, const std::string& source) {
   const auto fail = [&source](const std::string& problem) { fail_file(source, problem); };
   nlohmann::json j;
@@ -166,38 +205,7 @@ CameraPath parse_camera_path(std::string_view text, const std::string& source) {
   const auto& keys = j["keyframes"];
   if (!keys.is_array() || keys.empty()) fail("field \"keyframes\" must be a non-empty array of objects");
   path.timing = keys[0].is_object() && keys[0].contains("time") ? PathTiming::Seconds : PathTiming::Frames;
-  for (std::size_t k = 0; k < keys.size(); ++k) {
-    const std::string name = "keyframe " + std::to_string(k);
-    const auto& o = keys[k];
-    if (!o.is_object()) fail(name + ": expected an object");
-    const bool has_frame = o.contains("frame"), has_time = o.contains("time");
-    if (has_frame == has_time) fail(name + ": expected either \"frame\" or \"time\"");
-    if ((path.timing == PathTiming::Seconds) != has_time) {
-      fail(name + ": every keyframe gives a \"frame\" or every one a \"time\"; keyframe 0 gives " +
-           (path.timing == PathTiming::Seconds ? "\"time\"" : "\"frame\""));
-    }
-    const auto& at = o[has_time ? "time" : "frame"];
-    if (!at.is_number()) fail(name + ": " + (has_time ? "time" : "frame") + " = " + at.dump() + ": expected a number");
-    CameraKeyframe key;
-    key.at = at.get<double>();
-    for (const auto& [field, value] : o.items()) {
-      if (field == "frame" || field == "time") continue;
-      const std::size_t i = index_of(field);
-      if (i == kFieldCount) fail(name + ": unknown field \"" + field + "\" (expected " + keyframe_keys() + ")");
-      const auto& f = kCameraFields[i];
-      Value v;
-      if (f.kind == Kind::Bool && value.is_boolean()) v = value.get<bool>();
-      else if (f.kind == Kind::Real && value.is_number()) v = value.get<double>();
-      else if (f.kind == Kind::Int && value.is_number_integer()) v = value.get<std::int64_t>();
-      else fail(name + ": " + field + " = " + value.dump() + ": expected " + ss::fields::type_words(f.kind, f.choices));
-      try {
-        key.set_field(field, v);
-      } catch (const std::invalid_argument& e) {
-        fail(name + ": " + e.what());
-      }
-    }
-    path.keyframes.push_back(key);
-  }
+  for (std::size_t k = 0; k < keys.size(); ++k) path.keyframes.push_back(parse_keyframe(keys[k], k, path.timing, source));
   try {
     path.check();
   } catch (const std::invalid_argument& e) {
