@@ -31,7 +31,7 @@ endif()
 # Libraries in dependency order, then the programs and bindings built on them.
 # A folder joins the build as soon as it has a CMakeLists.txt.
 foreach(dir
-    modules/core modules/procedural modules/mesh modules/motion modules/render modules/metrics modules/video modules/synth modules/analogy
+    modules/core modules/procedural modules/mesh modules/motion modules/render modules/metrics modules/video modules/synth modules/analogy modules/sequence
     calib apps tests python bench fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

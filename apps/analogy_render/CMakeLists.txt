@@ -19,6 +19,12 @@ foreach(dep render mesh calib analogy)
     target_compile_definitions(analogy_render_cli PUBLIC SS_HAVE_${DEP}=1)
   endif()
 endforeach()
+# Sequences (sequence_run.hpp) when the sequence module is built.
+if(TARGET ss_sequence AND TARGET ss_video)
+  target_sources(analogy_render_cli PRIVATE sequence_run.cpp)
+  target_link_libraries(analogy_render_cli PUBLIC ss::sequence ss::video)
+  target_compile_definitions(analogy_render_cli PUBLIC SS_HAVE_SEQUENCE=1)
+endif()
 ss_warnings(analogy_render_cli)
 ss_warnings(analogy_render)
 ss_compile_bound(analogy_render)  # a thin app: the work is in the libraries

@@ -8,6 +8,7 @@
 #include "ss/apps/command_line.hpp"
 #include "ss/apps/motion_steps.hpp"
 #include "ss/apps/outputs.hpp"
+#include "ss/core/frame_pattern.hpp"
 
 #if SS_HAVE_RENDER && SS_HAVE_MESH
 #include "ss/mesh/load_fields.hpp"
@@ -59,6 +60,47 @@ std::vector<double> values_of(const CommandLine& cli, std::string_view flag) {
   return v;
 }
 
+#if SS_HAVE_SEQUENCE
+// The contradictions of a sequence's flags; the outputs' folders. Throws ss::UsageError.
+void check_sequence(AnalogyRenderArgs& a, bool orbit_given) {
+  const SequenceArgs& q = a.sequence;
+  const int sources = (orbit_given ? 1 : 0) + (q.camera_path.empty() ? 0 : 1) + (q.mesh_sequence.empty() ? 0 : 1);
+  if (sources == 0) throw ss::UsageError("--frames: give the motion too: --orbit DEG, --camera-path FILE.json or --mesh-sequence PATTERN");
+  if (sources > 1) throw ss::UsageError("--orbit, --camera-path, --mesh-sequence: give one of them, not several");
+  if (orbit_given && !q.frames) throw ss::UsageError("--orbit: give the number of frames with --frames N");
+  if (!a.normals.empty()) throw ss::UsageError("--normals: a sequence renders a mesh (--mesh, or --mesh-sequence)");
+  if (q.mesh_sequence.empty() && a.meshes.size() != 1) {
+    throw ss::UsageError("--mesh: a sequence renders one mesh; " + std::to_string(a.meshes.size()) + " given");
+  }
+  if (!q.mesh_sequence.empty() && !a.meshes.empty()) throw ss::UsageError("--mesh and --mesh-sequence: give one of them, not both");
+  if (a.azimuths.size() > 1 || a.elevations.size() > 1) throw ss::UsageError("--azimuth, --elevation: a sequence starts from one view");
+  if (!a.dump.empty()) throw ss::UsageError("--dump is for stills; a sequence's motion is in ss.render_sequence(motion=True)");
+  if (has_motion_steps(a.azimuth_step, a.elevation_step)) throw ss::UsageError("--azimuth-step/--elevation-step are for stills");
+  if (a.full) throw ss::UsageError("--search " + std::string(ss::synth::to_string(a.synth.search)) + ": a sequence is drawn by the coherent, targeted or envmap search");
+  if (!q.video.empty() && a.background.kind == Background::Transparent) {
+    throw ss::UsageError("--video: an MP4 has no alpha; use --background paper or a colour");
+  }
+  if (!ss::FramePattern::is_pattern(a.out)) {
+    throw ss::UsageError("--out '" + a.out + "': a sequence writes one image a frame; give a printf pattern such as turn_%04d.png");
+  }
+  try {
+    const ss::FramePattern pattern(a.out, "--out");
+    check_output("--out", pattern.path(0), std::vector<std::string>{".png", ".jpg", ".jpeg", ".bmp", ".exr"});
+  } catch (const std::invalid_argument& e) {
+    throw ss::UsageError(e.what());
+  }
+  if (!q.mesh_sequence.empty()) {
+    try {
+      const ss::FramePattern meshes(q.mesh_sequence, "--mesh-sequence");
+    } catch (const std::invalid_argument& e) {
+      throw ss::UsageError(e.what());
+    }
+  }
+  if (!a.stats.empty()) check_output("--stats", a.stats, std::vector<std::string>{".json"});
+  if (!a.manifest.empty()) check_output("--manifest", a.manifest, std::vector<std::string>{".json"});
+}
+#endif
+
 }  // namespace
 
 Background parse_background(const std::string& s) {
@@ -87,6 +129,20 @@ Background parse_background(const std::string& s) {
     b.colour[c] = static_cast<uchar>(v[c]);
   }
   return b;
+}
+
+cv::Mat compose(const ss::synth::Result& res, const Background& bg) {
+  cv::Mat image;
+  if (bg.kind == Background::Transparent) {
+    std::vector<cv::Mat> ch;
+    cv::split(res.rgb, ch);
+    ch.push_back(res.coverage);
+    cv::merge(ch, image);
+  } else {
+    image = res.rgb.clone();
+    if (bg.kind == Background::Colour) image.setTo(cv::Scalar(bg.colour[0], bg.colour[1], bg.colour[2]), res.coverage == 0);
+  }
+  return image;
 }
 
 ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char* const* argv) {
@@ -131,6 +187,20 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   cli.group("Full-image analogies (--search full-flann | full-exact)");
   cli.fields(ss::analogy::option_fields(), a.analogy);
 #endif
+#if SS_HAVE_SEQUENCE
+  SequenceArgs& q = a.sequence;
+  cli.group("Sequences (one call renders every frame; --out is then a printf pattern, turn_%04d.png)");
+  cli.number("--frames", q.frames, "frames to render (with --orbit; a camera path or mesh sequence has its own count)",
+             {.min = 1, .max = 1000000}, "a count from 1 to 1000000");
+  cli.number("--orbit", q.orbit, "degrees the camera turns over the frames: frame i at --azimuth + i * DEG / N (360 loops)",
+             {.min = -1e6, .max = 1e6}, "an angle in [-1e6, 1e6] degrees");
+  cli.input("--camera-path", q.camera_path, "FILE.json", "keyframes of the camera (modules/render/README.md)");
+  cli.text("--mesh-sequence", q.mesh_sequence, "PATTERN",
+           "a printf pattern of mesh files, one a frame, the same vertex order (walk_%04d.obj)");
+  cli.fields(ss::synth::option_fields(), o, ss::synth::kTemporalGroup);
+  cli.output("--video", q.video, "FILE.mp4", "also an H.264 MP4 of the frames", {".mp4"}, false);
+  cli.fields(ss::video::video_fields(), q.video_options);
+#endif
   cli.group("Output");
   cli.output("--out", a.out, "OUT",
              "output image; in a batch a pattern of {mesh} (the file's stem), {azimuth}, {elevation}, {index}",
@@ -145,7 +215,9 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   cli.flag("--quiet", a.quiet, "no progress bar for full-* (none either when stderr is not a terminal)");
 
   return cli.parse<AnalogyRenderArgs>(argc, argv, [&] {
-    if (a.meshes.empty() && a.normals.empty()) throw ss::UsageError("one of --mesh or --normals is required (see --help)");
+    if (a.meshes.empty() && a.normals.empty() && a.sequence.mesh_sequence.empty()) {
+      throw ss::UsageError("one of --mesh or --normals is required (see --help)");
+    }
     if (!a.meshes.empty() && !a.normals.empty()) throw ss::UsageError("--mesh and --normals: give one of them, not both");
     if (!a.mask.empty() && a.normals.empty()) throw ss::UsageError("--mask is the mask of --normals; --mesh makes its own");
     o.check();
@@ -172,7 +244,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
 #if SS_HAVE_RENDER && SS_HAVE_MESH
     a.azimuths = values_of(cli, "--azimuth");
     a.elevations = values_of(cli, "--elevation");
-    if (!a.meshes.empty()) {
+    if (!a.meshes.empty() || !a.sequence.mesh_sequence.empty()) {
       a.camera.check();
       a.load.check();
     } else if (a.azimuths.size() > 1 || a.elevations.size() > 1) {
@@ -186,6 +258,16 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
     }
 #else
     if (!a.meshes.empty()) throw ss::UsageError("--mesh: this build has no renderer (modules/render); use --normals");
+#endif
+#if SS_HAVE_SEQUENCE
+    q.on = cli.given("--frames") || cli.given("--camera-path") || cli.given("--mesh-sequence");
+    if (q.on) {
+      check_sequence(a, cli.given("--orbit"));
+      return std::move(a);
+    }
+    for (const char* flag : {"--orbit", "--video", "--fps"}) {
+      if (cli.given(flag)) throw ss::UsageError(std::string(flag) + " is for sequences: give --frames N, --camera-path or --mesh-sequence");
+    }
 #endif
     plan_jobs(a);
     return std::move(a);

@@ -19,6 +19,9 @@
 #if SS_HAVE_ANALOGY
 #include "ss/analogy/options.hpp"
 #endif
+#if SS_HAVE_SEQUENCE
+#include "ss/video/video.hpp"
+#endif
 
 namespace ss::apps {
 
@@ -28,6 +31,24 @@ struct Background {
   cv::Vec3b colour;
 };
 Background parse_background(const std::string& s);  // throws ss::UsageError
+
+// The output image of a render with the background asked for: the result's RGB, or RGBA with the
+// coverage as alpha (transparent), or the colour where nothing was drawn.
+cv::Mat compose(const ss::synth::Result& res, const Background& bg);
+
+// A sequence (--frames, --camera-path, --mesh-sequence): one call renders every frame, the style
+// loaded once, one renderer for all (sequence_run.hpp). `out` is then a printf pattern.
+struct SequenceArgs {
+  bool on = false;          // one of the three flags given
+  int frames = 0;           // --frames; 0 when not given (a camera path's or mesh sequence's own count)
+  double orbit = 0;         // --orbit DEG: frame i at azimuth + i * DEG / frames
+  std::string camera_path;  // --camera-path FILE.json
+  std::string mesh_sequence;  // --mesh-sequence PATTERN
+  std::string video;        // --video FILE.mp4, "" when not asked for
+#if SS_HAVE_SEQUENCE
+  ss::video::VideoOptions video_options;  // --fps
+#endif
+};
 
 // One render of a batch: a mesh (or the normal map) seen from one view, and the files it writes
 // (the output patterns with the placeholders filled in; stats and dump "" when not asked for).
@@ -61,8 +82,9 @@ struct AnalogyRenderArgs {
 #if SS_HAVE_ANALOGY
   ss::analogy::Options analogy;  // checked
 #endif
+  SequenceArgs sequence;
   // Meshes x elevations x azimuths (mesh-major, azimuth fastest), or the one normal-map job. Every
-  // file they name is distinct, none is an input, and every folder exists.
+  // file they name is distinct, none is an input, and every folder exists. Empty for a sequence.
   std::vector<Job> jobs;
 };
 

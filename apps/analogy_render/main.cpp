@@ -4,6 +4,7 @@
 //
 // One call may render several meshes and views (batch.hpp): the style is loaded once, each mesh
 // once, and one renderer context serves them all; each render writes what a single call would.
+// Or one sequence (--frames, --camera-path, --mesh-sequence: sequence_run.hpp), the same way.
 // Exit codes (ss/core/exit_codes.hpp): 0 ok, 1 other failure, 2 bad or contradicting flags (outputs
 // included, before any work), 3 a bad input file, 4 no sphere in a plain-image style, 5 interrupted
 // (SIGINT or SIGTERM: the run stops at the next row and removes its temporaries; renders finished
@@ -24,6 +25,9 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "cli.hpp"
+#if SS_HAVE_SEQUENCE
+#include "sequence_run.hpp"
+#endif
 #include "ss/apps/motion_steps.hpp"
 #include "stats.hpp"
 #include "ss/core/core.hpp"
@@ -123,21 +127,6 @@ extern "C" void on_signal(int) {
   ss::request_cancel();
 }
 
-// The output image of a render, with the background asked for.
-cv::Mat compose(const ss::synth::Result& res, const Background& bg) {
-  cv::Mat image;
-  if (bg.kind == Background::Transparent) {
-    std::vector<cv::Mat> ch;
-    cv::split(res.rgb, ch);
-    ch.push_back(res.coverage);
-    cv::merge(ch, image);
-  } else {
-    image = res.rgb.clone();
-    if (bg.kind == Background::Colour) image.setTo(cv::Scalar(bg.colour[0], bg.colour[1], bg.colour[2]), res.coverage == 0);
-  }
-  return image;
-}
-
 int run(int argc, char** argv) {
   const auto t_start = Clock::now();
   const auto parsed = ss::apps::parse_analogy_render_args(argc, argv);
@@ -152,6 +141,12 @@ int run(int argc, char** argv) {
   const ss::StyleAtlas atlas = load_style(a, style_how);
   const double style_ms = ms(t_load0, Clock::now());
   ss::throw_if_cancelled();
+#if SS_HAVE_SEQUENCE
+  if (a.sequence.on) {
+    ss::apps::run_sequence(a, atlas, style_how, style_ms);
+    return 0;
+  }
+#endif
 #if SS_HAVE_RENDER && SS_HAVE_MESH
   std::optional<ss::render::Renderer> renderer;  // one context for every mesh and view
   std::optional<ss::mesh::Mesh> mesh;

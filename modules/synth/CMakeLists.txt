@@ -4,7 +4,8 @@ ss_add_module(NAME synth
   SOURCES src/options.cpp src/synth.cpp src/sweep_setup.cpp src/targeted.cpp src/wavefront.cpp src/coherent.cpp src/coherent_atlas.cpp
           src/coherent_neighbourhood.cpp src/shift_speed.cpp src/simd.cpp
           src/coherent_kernels.dispatch.cpp src/matcher_kernels.dispatch.cpp src/edge_distance.cpp src/tone_box.cpp
-  DEPS ss::core Threads::Threads)
+          src/temporal.cpp
+  DEPS ss::core ss::motion Threads::Threads)
 # The vector kernels (src/*.simd.hpp) must round exactly as the scalar definitions, and so must the
 # sweeps around them: no fused multiply-adds anywhere in the module.
 target_compile_options(ss_synth PRIVATE -ffp-contract=off)

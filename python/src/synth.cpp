@@ -36,6 +36,13 @@ void bind_synth(py::module_& m) {
       .def_property_readonly("source", [](const Result& r) { return to_array(r.source); },
                              "HxWx2 int32 atlas (x, y) per pixel, (-1, -1) where none")
       .def_property_readonly("coverage", [](const Result& r) { return mask_to_bool(r.coverage); }, "HxW bool")
+      .def_property_readonly(
+          "position", [](const Result& r) { return r.position.empty() ? py::object(py::none()) : py::object(to_array(r.position)); },
+          "HxWx2 float32 sub-pixel atlas point each copy stands for (sequences), (-1, -1) where none; None for a still")
+      .def_property_readonly(
+          "anchor", [](const Result& r) { return r.anchor.empty() ? py::object(py::none()) : py::object(to_array(r.anchor)); },
+          "HxWx2 float32 window centre where and when each copy was made (sequences); None for a still")
+      .def_readonly("kept_pixels", &Result::kept_pixels, "drawn pixels that kept the source carried from the previous frame")
       .def_readonly("init_ms", &Result::init_ms)
       .def_readonly("synthesis_ms", &Result::synthesis_ms)
       .def_readonly("silhouette_ms", &Result::silhouette_ms)

@@ -2,6 +2,7 @@
 #   analogy_render_test.cpp  renders against the library, presets, threads, styles, exit codes
 #   flags_test.cpp           every registry field a flag under both spellings; help, version, messages
 #   batch_test.cpp           batches: the single calls' bytes, the manifest, colliding patterns
+#   sequence_test.cpp        sequences: a turntable in one call, the refusals
 if(TARGET analogy_render)
   set(ss_ar_deps ss::synth nlohmann_json::nlohmann_json)
   foreach(dep render mesh analogy)
@@ -9,7 +10,7 @@ if(TARGET analogy_render)
       list(APPEND ss_ar_deps ss::${dep})
     endif()
   endforeach()
-  ss_add_test(analogy_render SOURCES analogy_render_test.cpp flags_test.cpp batch_test.cpp DEPS ${ss_ar_deps})
+  ss_add_test(analogy_render SOURCES analogy_render_test.cpp flags_test.cpp batch_test.cpp sequence_test.cpp DEPS ${ss_ar_deps})
   if(TARGET analogy_render_test)
     add_dependencies(analogy_render_test analogy_render)
     target_compile_definitions(analogy_render_test PRIVATE ANALOGY_RENDER="$<TARGET_FILE:analogy_render>"

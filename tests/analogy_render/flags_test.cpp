@@ -85,13 +85,19 @@ TEST(AnalogyRenderFlags, EverySynthFieldIsAFlagUnderBothSpellings) {
                                                       {"init", std::string_view("noise")},
                                                       {"feature", std::string_view("rgb")},
                                                       {"order", std::string_view("random")}};
-  std::vector<std::string> coherent_only, search_group;
-  for (const auto& f : fields) (f.group == ss::synth::kCoherentGroup ? coherent_only : search_group).emplace_back(f.name);
+  std::vector<std::string> coherent_only, search_group, temporal_only;
+  for (const auto& f : fields) {
+    if (f.group == ss::synth::kTemporalGroup) temporal_only.emplace_back(f.name);  // a sequence's (sequence_test.cpp)
+    else (f.group == ss::synth::kCoherentGroup ? coherent_only : search_group).emplace_back(f.name);
+  }
+  std::vector<std::string> still_skip{"init", "search", "feature", "order"}, paper_skip = coherent_only;
+  still_skip.insert(still_skip.end(), temporal_only.begin(), temporal_only.end());
+  paper_skip.insert(paper_skip.end(), temporal_only.begin(), temporal_only.end());
   std::map<std::string, std::string> stats_text;
   for (const bool snake : {false, true}) {
     SCOPED_TRACE(snake ? "snake_case" : "kebab-case");
     std::string args;
-    const auto set = flags_for(fields, args, snake, coherent_values, {"init", "search", "feature", "order"});
+    const auto set = flags_for(fields, args, snake, coherent_values, still_skip);
     const std::string stats = dir.file(std::string("c") + (snake ? "s" : "k") + ".json");
     const Outcome r = run(dir, base + args + " --out " + dir.file("c.png") + " --stats " + stats);
     ASSERT_EQ(r.code, 0) << args << "\n" << r.err;
@@ -105,11 +111,11 @@ TEST(AnalogyRenderFlags, EverySynthFieldIsAFlagUnderBothSpellings) {
     top.erase("seed");
     expect_recorded(fields, top, j["parameters"], "parameters");
     EXPECT_EQ(j["seed"], std::get<std::uint64_t>(set.at("seed")));
-    EXPECT_EQ(set.size(), fields.size() - 4);
+    EXPECT_EQ(set.size(), fields.size() - 4 - temporal_only.size());
     stats_text[snake ? "c_snake" : "c_kebab"] = j["parameters"].dump();
 
     std::string paper_args;
-    const auto paper = flags_for(fields, paper_args, snake, paper_values, coherent_only);
+    const auto paper = flags_for(fields, paper_args, snake, paper_values, paper_skip);
     const std::string pstats = dir.file(std::string("p") + (snake ? "s" : "k") + ".json");
     const Outcome p = run(dir, base + paper_args + " --out " + dir.file("p.png") + " --stats " + pstats);
     ASSERT_EQ(p.code, 0) << paper_args << "\n" << p.err;

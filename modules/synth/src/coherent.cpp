@@ -104,6 +104,7 @@
 #include "plane.hpp"
 #include "shift_speed.hpp"
 #include "sweep_setup.hpp"
+#include "temporal.hpp"
 #include "tone_box.hpp"
 
 namespace ss::synth::detail {
@@ -111,7 +112,8 @@ namespace {
 
 class Coherent {
  public:
-  Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res, const std::vector<cv::Point>& band)
+  Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res, const std::vector<cv::Point>& band,
+           bool frame, const FrameHistory* history)
       : atlas_(atlas), gb_(gb), o_(o), res_(res), width_(gb.mask.cols), height_(gb.mask.rows),
         patch_half_(o.patch / 2), window_half_(o.window / 2), chunks_((o.patch + kLanes - 1) / kLanes),
         tables_(atlas, o, o.silhouette && o.band_guide > 0 && !band.empty()),
@@ -136,7 +138,14 @@ class Coherent {
     candidate_offsets_.resize(most, 0);
     candidate_pairs_.resize(2 * most, 0.f);
     for (auto* v : {&candidate_shifts_, &candidate_costs_, &candidate_scores_}) v->resize(most);
+    if (frame) {  // a frame of a sequence: the carried candidates, the temporal guide, the copies' records
+      temporal_.emplace(history, gb.size(), atlas, o, tables_.stride, tables_.origin);
+      candidate_froms_.resize(most, 0);
+    }
   }
+
+  // The temporal unit, when the frame has a history.
+  const Temporal* temporal() const { return temporal_ ? &*temporal_ : nullptr; }
 
   // One sweep over the object in scan-line order.
   [[gnu::noinline]] void sweep(int pass) {
@@ -170,7 +179,11 @@ class Coherent {
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
       const cv::Point q = band[i];
-      const int count = band_window(clamp_centre(starts[i], window_half_, atlas_.rgb.size()));
+      const std::size_t qi = static_cast<std::size_t>(q.y) * width_ + q.x;
+      // A frame of a sequence offers the carried candidates first, their scores times temporal_factor.
+      std::ptrdiff_t carried[Temporal::kMostCandidates];
+      const int carried_count = temporal_ ? temporal_->candidates(qi, starts[i], carried) : 0;
+      const int count = band_window(clamp_centre(starts[i], window_half_, atlas_.rgb.size()), carried, carried_count);
       const Lanes lanes{output_.at(q.x - P, q.y - P), output_stride, weights.data(), o_.patch, chunks_};
       sums(tables_.luminance.data.data(), tables_.stride, candidate_offsets_.data(), candidate_shifts_.data(), count,
            lanes, candidate_scores_.data());
@@ -181,18 +194,42 @@ class Coherent {
           candidate_scores_[j] += guide * (e * e);
         }
       }
+      if (temporal_) {
+        for (int j = 0; j < count; ++j) {
+          const cv::Point k = band_candidates_[j];
+          candidate_scores_[j] += temporal_->guide(qi, *tables_.luminance.at(k.x, k.y));
+        }
+      }
+      // The first is the first best; candidate j of factor f replaces it when its score is below
+      // best / f, and best = score * f (f = temporal_factor for the carried, 1 for the window).
+      const float carried_factor = carried_count ? temporal_->factor() : 1.f;
       int best = 0;
+      float best_score = candidate_scores_[0] * carried_factor;
       for (int j = 1; j < count; ++j) {
-        if (candidate_scores_[j] < candidate_scores_[best]) best = j;
+        const float f = j < carried_count ? carried_factor : 1.f;
+        if (candidate_scores_[j] < best_score / f) {
+          best = j;
+          best_score = candidate_scores_[j] * f;
+        }
       }
       put(q.x, q.y, band_candidates_[best]);
+      if (temporal_) {
+        if (best < carried_count) temporal_->kept(qi, band_candidates_[best]);
+        else temporal_->fresh(qi, starts[i]);
+      }
     }
   }
 
  private:
-  // The band pixel's candidates: the window's centre first, then the window row-major, unshifted.
-  int band_window(cv::Point centre) {
+  // The band pixel's candidates: the carried ones (Y_a indices), the window's centre, then the
+  // window row-major, unshifted.
+  int band_window(cv::Point centre, const std::ptrdiff_t* carried, int carried_count) {
     int count = 0;
+    const std::ptrdiff_t stride = tables_.stride;
+    for (int i = 0; i < carried_count; ++i) {
+      band_candidates_[count++] = {static_cast<int>((carried[i] - tables_.origin) % stride),
+                                   static_cast<int>((carried[i] - tables_.origin) / stride)};
+    }
     band_candidates_[count++] = centre;
     for (int dy = -window_half_; dy <= window_half_; ++dy) {
       for (int dx = -window_half_; dx <= window_half_; ++dx) {
@@ -256,17 +293,24 @@ class Coherent {
     const Neighbourhood::Compared compared = neighbourhood_->compared_at(x, y, drawn_.data() + q);
     const ToneTerms terms = tone_terms(x, tone_taps, guide_tone, shift_fraction);
     const cv::Point window = clamp_centre(centre, window_half_, atlas_.rgb.size());
-    int coherence_count = 0;
-    const int count = gather_candidates(q, compared, window, coherence_count);
+    int temporal_count = 0, coherence_count = 0;
+    const int count = gather_candidates(q, compared, window, centre, temporal_count, coherence_count);
     const Kernels& kernels = shift_fraction != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
     score_tones(kernels, terms, count, centre);
+    if (temporal_) temporal_->add_guide(q, candidate_pairs_.data(), candidate_shifts_.data(), count, candidate_costs_.data());
     const Candidates candidates{tables_.luminance.data.data(), tables_.stride, tables_.origin, candidate_offsets_.data(),
-                                candidate_shifts_.data(), candidate_costs_.data(), count, coherence_count,
+                                candidate_shifts_.data(), candidate_costs_.data(), count, temporal_count,
+                                coherence_count, temporal_ ? temporal_->factor() : 1.f,
                                 static_cast<float>(o_.coherence_factor), candidate_scores_.data()};
     const Lanes lanes{output_.at(x - patch_half_, y - patch_half_), static_cast<std::ptrdiff_t>(output_.row),
                       compared.weights, neighbourhood_->rows(), chunks_};
     const int best = kernels.pick(candidates, lanes);
     draw_winner(x, y, best, window, guide_tone, shift_fraction);
+    if (temporal_) {
+      if (best >= 0 && best < temporal_count) temporal_->kept(q, source_pixel(candidate_offsets_[best]));
+      else if (best >= 0 && best < coherence_count) temporal_->continued(q, candidate_froms_[best], centre);
+      else temporal_->fresh(q, centre);
+    }
   }
 
   // The tone feedback's terms and the target tone tau_q at pixel x of the sweep's row: the finished
@@ -293,10 +337,11 @@ class Coherent {
   }
 
   // The candidates in order, first occurrences inside the disc, as Y_a indices with their (G_a, Y_a)
-  // pairs: with coherence, source(q + o) - o for the compared taps; then the window around
-  // `window`, row-major. Returns their count and, in `coherence_count`, the first kind's.
+  // pairs: in a frame with a history, the carried candidate (drift measured from `centre`); with
+  // coherence, source(q + o) - o for the compared taps; then the window around `window`, row-major.
+  // Returns their count and, in `temporal_count` and `coherence_count`, where the first two kinds end.
   [[gnu::always_inline]] int gather_candidates(std::size_t q, const Neighbourhood::Compared& compared, cv::Point window,
-                                               int& coherence_count) {
+                                               cv::Point2d centre, int& temporal_count, int& coherence_count) {
     // Locals for what the loops read and write (stores through the members would make the
     // compiler reload them after each one).
     std::uint32_t* stamps = stamps_.data();
@@ -313,11 +358,24 @@ class Coherent {
       std::memcpy(candidate_pairs + 2 * count, pairs + 2 * k, 2 * sizeof(float));  // one 64-bit move
       count += stamp < tick ? 1 : 0;
     };
+    if (temporal_) {
+      std::ptrdiff_t carried[Temporal::kMostCandidates];
+      const int n = temporal_->candidates(q, centre, carried);
+      for (int i = 0; i < n; ++i) add(carried[i]);
+    }
+    temporal_count = count;
     if (o_.coherence) {
       const std::uint32_t* sources = sources_.data() + q;
       const std::ptrdiff_t *drawn_steps = neighbourhood_->drawn_steps(), *source_steps = neighbourhood_->source_steps();
       const int T = neighbourhood_->tap_count();
-      if (compared.count == T) {  // every tap
+      if (temporal_) {  // with the pixel each continues, for its sub-pixel offset
+        std::size_t* froms = candidate_froms_.data();
+        for (int i = 0; i < compared.count; ++i) {
+          const int j = compared.count == T ? i : compared.taps[i];
+          froms[count] = q + static_cast<std::size_t>(drawn_steps[j]);
+          add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
+        }
+      } else if (compared.count == T) {  // every tap
         for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
       } else {
         for (int i = 0; i < compared.count; ++i) {
@@ -378,6 +436,11 @@ class Coherent {
     drawn_[q] = 1;
   }
 
+  // The atlas pixel of Y_a index k.
+  cv::Point source_pixel(std::ptrdiff_t k) const {
+    return {static_cast<int>(k % tables_.stride - patch_half_), static_cast<int>(k / tables_.stride - patch_half_)};
+  }
+
   void put(int x, int y, cv::Point k, float shift = 0.f) {
     cv::Vec3b p = atlas_.rgb.at<cv::Vec3b>(k.y, k.x);
     if (shift != 0.f) {
@@ -420,11 +483,15 @@ class Coherent {
   std::vector<cv::Point> band_candidates_;
   std::vector<std::ptrdiff_t> candidate_offsets_;
   std::vector<float> candidate_pairs_, candidate_shifts_, candidate_costs_, candidate_scores_;
+  // A frame of a sequence: the temporal unit, and per coherence candidate the pixel it continues.
+  std::optional<Temporal> temporal_;
+  std::vector<std::size_t> candidate_froms_;
 };
 
 }  // namespace
 
-Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o) {
+Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o, bool frame,
+                           const FrameHistory* history) {
   const Stopwatch init;
   // The sweep keeps sources as Y_a indices in 32 bits: refuse before anything is allocated.
   const std::size_t padded = Plane::floats(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, 1);  // Y_a's size
@@ -434,7 +501,7 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
   // The initial image only feeds the band's neighbourhoods (the object's own search reads finished
   // pixels): the lit sphere on the object, the atlas at the silhouette start on the band.
   const SweepSetup setup = set_up_sweep(atlas, gb_in, o, o.silhouette, Init::Envmap, res);
-  Coherent run(atlas, setup.gb(), o, res, setup.band);
+  Coherent run(atlas, setup.gb(), o, res, setup.band, frame, history);
   res.init_ms = init.ms();
   for (int pass = 0; pass < o.passes; ++pass) {
     const Stopwatch sweep;
@@ -447,6 +514,7 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
       res.silhouette_ms += band.ms();
     }
   }
+  if (const Temporal* t = run.temporal()) t->write(res);
   return res;
 }
 

@@ -30,14 +30,15 @@ using LaneSumsFn = void (*)(const float* atlas, std::ptrdiff_t stride, const std
 
 // The object candidates of one pixel, in order: candidate i has T(k) = tone_costs[i], its Y_a index
 // offsets[i] (its window starts `origin` before it), shift shifts[i], and the factor
-// coherence_factor for i < coherence_count, 1 after (the window). `scores` has room for `count`.
+// temporal_factor for i < temporal_count (0 or 1: a frame's carried candidate), coherence_factor
+// for i < coherence_count, 1 after (the window). `scores` has room for `count`.
 struct Candidates {
   const float* atlas;
   std::ptrdiff_t stride, origin;
   const std::ptrdiff_t* offsets;
   const float *shifts, *tone_costs;
-  int count, coherence_count;
-  float coherence_factor;
+  int count, temporal_count, coherence_count;
+  float temporal_factor, coherence_factor;
   float* scores;
 };
 // The winner's index as the definition picks it, or -1 when there is no candidate.

@@ -90,7 +90,20 @@ int pick_scalar(const Candidates& p, const Lanes& l) {
   auto sum = [&](int i) { return lane_sum_scalar(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, l); };
   float lim1 = std::numeric_limits<float>::infinity(), limc = lim1;
   int b = -1;
-  for (int i = 0; i < nc; ++i) {
+  const int nt = p.temporal_count;
+  const float tf = p.temporal_factor;
+  float limt = lim1;
+  for (int i = 0; i < nt; ++i) {  // the carried candidates (none in a still)
+    if (!(ce[i] < limt)) continue;
+    const float e = ce[i] + sum(i);
+    if (e < limt) {
+      lim1 = e * tf;
+      limt = lim1 / tf;
+      b = i;
+    }
+  }
+  if (b >= 0) limc = lim1 / cf;
+  for (int i = nt; i < nc; ++i) {
     if (!(ce[i] < limc)) continue;
     const float e = ce[i] + sum(i);
     if (e < limc) {
@@ -129,13 +142,28 @@ __attribute__((target("avx2"))) int pick_avx2(const Candidates& p, const Lanes& 
   const __m128 cf = _mm_set_ss(p.coherence_factor);
   __m128 lim1 = _mm_set_ss(std::numeric_limits<float>::infinity()), limc = lim1;
   int b = -1;
-  for (int i = 0; i < nc; ++i) {  // only best / cf is read here; best = E(winner) cf after
+  const int nt = p.temporal_count;
+  if (nt > 0) {  // the carried candidates (none in a still), as the coherence ones with their factor
+    const __m128 tf = _mm_set_ss(p.temporal_factor);
+    __m128 limt = lim1;
+    for (int i = 0; i < nt; ++i) {
+      const __m128 e = _mm_load_ss(en + i);
+      const __m128 r = _mm_cmplt_ss(e, limt);
+      limt = _mm_blendv_ps(limt, _mm_div_ss(_mm_mul_ss(e, tf), tf), r);
+      b = _mm_movemask_ps(r) & 1 ? i : b;
+    }
+    if (b >= 0) {
+      lim1 = _mm_mul_ss(_mm_load_ss(en + b), tf);
+      limc = _mm_div_ss(lim1, cf);
+    }
+  }
+  for (int i = nt; i < nc; ++i) {  // only best / cf is read here; best = E(winner) cf after
     const __m128 e = _mm_load_ss(en + i);
     const __m128 r = _mm_cmplt_ss(e, limc);
     limc = _mm_blendv_ps(limc, _mm_div_ss(_mm_mul_ss(e, cf), cf), r);
     b = _mm_movemask_ps(r) & 1 ? i : b;
   }
-  if (b >= 0) lim1 = _mm_mul_ss(_mm_load_ss(en + b), cf);
+  if (b >= nt) lim1 = _mm_mul_ss(_mm_load_ss(en + b), cf);
   for (int i = nc; i < n; ++i) {
     const __m128 e = _mm_load_ss(en + i);
     const __m128 r = _mm_cmplt_ss(e, lim1);

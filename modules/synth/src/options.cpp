@@ -19,7 +19,7 @@ constexpr std::array<std::string_view, 2> kFeature{"luminance", "rgb"};
 constexpr std::array<std::string_view, 3> kOrder{"scanline", "random", "interval"};
 constexpr std::array<std::string_view, 2> kOnOff{"off", "on"};
 
-constexpr std::string_view S = kSearchGroup, C = kCoherentGroup;
+constexpr std::string_view S = kSearchGroup, C = kCoherentGroup, T = kTemporalGroup;
 
 constexpr std::array kFields{
     field<&Options::init>({.name = "init", .group = S,
@@ -109,6 +109,20 @@ constexpr std::array kFields{
                                        .help = "speed over which that tone shift rises to 1",
                                        .expected = "a span in (0, 1e6] atlas px per px",
                                        .range = {.min = 0, .max = 1e6, .min_open = true}}),
+    field<&Options::temporal>({.name = "temporal", .group = T,
+                               .help = "keep the sources carried along the motion from the previous frame (off: "
+                                       "independent frames)",
+                               .choices = kOnOff}),
+    field<&Options::temporal_factor>({.name = "temporal_factor", .group = T,
+                                      .help = "factor on the carried candidate's score (< 1 favours keeping it)",
+                                      .expected = "a factor in (0, 1]",
+                                      .range = {.min = 0, .max = 1, .min_open = true}}),
+    field<&Options::temporal_weight>({.name = "temporal_weight", .group = T,
+                                      .help = "weight holding each copy to the previous frame's output warped to it",
+                                      .expected = "a weight in [0, 1e6]", .range = {.min = 0, .max = 1e6}}),
+    field<&Options::temporal_drift>({.name = "temporal_drift", .group = T,
+                                     .help = "atlas px a carried source may lie from the window centre",
+                                     .expected = "a distance in [0, 1e4] atlas px", .range = {.min = 0, .max = 1e4}}),
 };
 
 template <std::size_t N, class E>

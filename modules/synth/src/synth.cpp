@@ -1,5 +1,5 @@
-// ss::synth::synthesize: the checks at the door, then the search the options name (targeted.cpp,
-// coherent.cpp). silhouette_start and band_order are in sweep_setup.cpp.
+// ss::synth::synthesize and synthesize_frame: the checks at the door, then the search the options
+// name (targeted.cpp, coherent.cpp). silhouette_start and band_order are in sweep_setup.cpp.
 #include "ss/synth/synth.hpp"
 
 #include <algorithm>
@@ -11,7 +11,10 @@
 
 namespace ss::synth {
 
-Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& o) {
+namespace {
+
+// The checks at the door of both entry points.
+void check_call(const StyleAtlas& atlas, const GBuffer& gb, const Options& o) {
   o.check();
   if (o.search == Search::FullFlann || o.search == Search::FullExact) {
     fail_arg("search", to_display(to_string(o.search)),
@@ -22,8 +25,26 @@ Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& o) 
   const int amin = std::min(atlas.rgb.cols, atlas.rgb.rows);
   check_arg(o.window <= amin, "window", o.window,
             "at most the atlas's smaller side, " + std::to_string(amin) + " px");
+}
+
+}  // namespace
+
+Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& o) {
+  check_call(atlas, gb, o);
   if (o.search == Search::Coherent) return detail::synthesize_coherent(atlas, gb, o);
   return detail::synthesize_targeted(atlas, gb, o);
+}
+
+Result synthesize_frame(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, const FrameHistory* history) {
+  check_call(atlas, gb, o);
+  if (o.search == Search::Coherent && o.temporal) {
+    return detail::synthesize_coherent(atlas, gb, o, true, history);
+  }
+  // Drawn on its own, with nothing to carry: every copy stands for its atlas pixel's centre.
+  Result res = o.search == Search::Coherent ? detail::synthesize_coherent(atlas, gb, o) : detail::synthesize_targeted(atlas, gb, o);
+  res.source.convertTo(res.position, CV_32FC2);
+  res.anchor = cv::Mat(res.source.size(), CV_32FC2, cv::Scalar(-1, -1));
+  return res;
 }
 
 }  // namespace ss::synth

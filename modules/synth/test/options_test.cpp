@@ -149,9 +149,9 @@ TEST(Options, EveryFieldIsInTheRegistryOnce) {
   ss::testing::expect_registry_covers_struct(option_fields());
   // The registry's names are the struct's, in declaration order (what --stats and Python show).
   EXPECT_EQ(option_fields().front().name, "init");
-  EXPECT_EQ(option_fields().back().name, "shift_speed_span");
+  EXPECT_EQ(option_fields().back().name, "temporal_drift");
   for (const auto& f : option_fields()) {
-    EXPECT_TRUE(f.group == kSearchGroup || f.group == kCoherentGroup) << f.name;
+    EXPECT_TRUE(f.group == kSearchGroup || f.group == kCoherentGroup || f.group == kTemporalGroup) << f.name;
   }
 }
 

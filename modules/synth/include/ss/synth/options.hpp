@@ -75,15 +75,25 @@ struct Options {
                                  // singular value of d c_q / d(x, y)), the tone shift rises from
                                  // tone_shift to 1 over `shift_speed_span`; 0 = off (synth README)
   double shift_speed_span = 1.0; // atlas px per px over which that shift rises to 1 (> 0)
+  // Sequences (synthesize_frame with the previous frame's history; search = coherent; see the synth
+  // README, "Sequences"). Without a history these fields change nothing:
+  bool temporal = true;          // keep the sources carried from the previous frame (off: independent frames)
+  double temporal_factor = 0.5;  // multiplies the carried candidate's score (< 1 favours keeping it)
+  double temporal_weight = 0.0;  // weight of the squared difference between a candidate's luminance and
+                                 // the previous frame's output warped to the pixel
+  double temporal_drift = 12.0;  // atlas px: a carried source further than this from the window centre
+                                 // is not offered (the normal has turned too far under it)
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
 };
 
 // The registry of Options' fields, in declaration order (ss/core/fields.hpp). Groups: kSearchGroup
-// (the style and search, every mode) and kCoherentGroup (search = coherent only).
+// (the style and search, every mode), kCoherentGroup (search = coherent only) and kTemporalGroup
+// (sequences only).
 inline constexpr std::string_view kSearchGroup = "style and search";
 inline constexpr std::string_view kCoherentGroup = "coherent-mode tuning";
+inline constexpr std::string_view kTemporalGroup = "sequences";
 std::span<const ss::fields::Field<Options>> option_fields();
 
 // What a run produced, for the output file, --dump and --stats.
@@ -92,11 +102,16 @@ struct Result {
   cv::Mat initial;   // CV_8UC3 the initial image the search started from
   cv::Mat source;    // CV_32SC2 atlas pixel (x, y) each output pixel was copied from; (-1, -1) where none
   cv::Mat coverage;  // CV_8UC1 255 where the output was drawn (object and, with silhouette on, band)
+  cv::Mat position;  // CV_32FC2 synthesize_frame only: the sub-pixel atlas point each copy stands for
+                     // (source plus the offset a kept copy carries, |offset| <= 0.5); (-1, -1) where none
+  cv::Mat anchor;    // CV_32FC2 synthesize_frame only: the window centre c_q, atlas px, where and when each
+                     // copy was made (kept copies carry theirs); (-1, -1) where none
   double init_ms = 0;
   double synthesis_ms = 0;
   double silhouette_ms = 0;
   std::int64_t object_pixels = 0;
   std::int64_t band_pixels = 0;
+  std::int64_t kept_pixels = 0;  // synthesize_frame: drawn pixels that kept the source carried from the history
 };
 
 // Named settings: "coherent" = Options{} (the default mode, synth README "Beyond the paper");

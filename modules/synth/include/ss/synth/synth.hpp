@@ -30,6 +30,7 @@
 
 #include "ss/core/atlas.hpp"
 #include "ss/core/gbuffer.hpp"
+#include "ss/motion/motion.hpp"
 #include "ss/synth/options.hpp"
 
 namespace ss::synth {
@@ -40,6 +41,27 @@ namespace ss::synth {
 // options.band. Throws std::invalid_argument for bad options, an unusable atlas or G-buffer, or a
 // window larger than the atlas; ss::Cancelled when cancellation is requested.
 Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& options);
+
+// What frame t of a sequence leaves for frame t + 1: its output and atlas points (Result::rgb and
+// Result::position of synthesize_frame) and the exact motion of each pixel of frame t + 1 back to
+// frame t, with the disocclusion mask (ss::render::compute_motion from frame t + 1's surface map to
+// frame t's).
+struct FrameHistory {
+  cv::Mat rgb;                     // CV_8UC3, frame t's size
+  cv::Mat source;                  // CV_32SC2, frame t's Result::source
+  cv::Mat position;                // CV_32FC2, frame t's size; (-1, -1) where nothing was drawn
+  cv::Mat anchor;                  // CV_32FC2, frame t's Result::anchor
+  ss::motion::MotionField motion;  // frame t + 1's size
+};
+
+// One frame of a sequence (synth README, "Sequences"). Without a history, with temporal off, or
+// with a search other than coherent, the frame is drawn on its own: the bytes of synthesize(), and
+// Result::position = the source map. With one, the coherent search also offers each pixel the
+// atlas point its surface point showed in frame t, carried along the motion with its sub-pixel
+// offset (see src/temporal.hpp for the exact terms). Throws as synthesize() does, and
+// std::invalid_argument naming the history's field when its images do not fit the G-buffer.
+Result synthesize_frame(const StyleAtlas& atlas, const GBuffer& gb, const Options& options,
+                        const FrameHistory* history);
 
 // Sub-pixel atlas point where the silhouette pass starts for band pixel (x, y) (see above).
 cv::Point2d silhouette_start(const StyleAtlas& atlas, const GBuffer& gb, int x, int y);

@@ -1,0 +1,131 @@
+#include "sequence_run.hpp"
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ss/core/core.hpp"
+#include "ss/core/fields_json.hpp"
+#include "ss/core/frame_pattern.hpp"
+#include "ss/core/progress_bar.hpp"
+#include "ss/mesh/sequence.hpp"
+#include "ss/render/camera_fields.hpp"
+#include "ss/render/camera_path.hpp"
+#include "ss/sequence/frame_sources.hpp"
+#include "ss/video/video.hpp"
+#include "stats.hpp"
+
+namespace ss::apps {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// What the flags name: the mesh (or meshes) and the frame source over them.
+struct Source {
+  std::optional<ss::mesh::Mesh> mesh;
+  std::optional<ss::mesh::MeshSequence> meshes;
+  std::unique_ptr<ss::sequence::FrameSource> frames;
+  std::string what;  // "orbit", "camera path", "mesh sequence"
+};
+
+Source open_source(const AnalogyRenderArgs& a) {
+  const SequenceArgs& q = a.sequence;
+  Source s;
+  if (!q.mesh_sequence.empty()) {
+    ss::mesh::SequenceOptions so;
+    so.frames = q.frames;
+    s.meshes = ss::mesh::MeshSequence::load(q.mesh_sequence, so, a.load);
+    s.frames = std::make_unique<ss::sequence::MeshFrames>(*s.meshes, a.camera);
+    s.what = "mesh sequence";
+    return s;
+  }
+  s.mesh = ss::mesh::load(a.meshes.front(), a.load);
+  if (!q.camera_path.empty()) {
+    const ss::render::CameraPath path = ss::render::load_camera_path(q.camera_path);
+    const int count = q.frames ? q.frames : ss::render::frame_count(path, q.video_options.fps);
+    try {
+      s.frames = std::make_unique<ss::sequence::PathFrames>(*s.mesh, path, a.camera, static_cast<std::size_t>(count),
+                                                            q.video_options.fps);
+    } catch (const std::invalid_argument& e) {  // a keyframe that does not fit the flags' camera
+      ss::fail_input("camera path", q.camera_path, e.what());
+    }
+    s.what = "camera path";
+    return s;
+  }
+  s.frames = std::make_unique<ss::sequence::Orbit>(*s.mesh, a.camera, q.orbit, static_cast<std::size_t>(q.frames));
+  s.what = "orbit";
+  return s;
+}
+
+}  // namespace
+
+void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const std::string& style_how,
+                  double style_ms) {
+  namespace sf = ss::fields;
+  const SequenceArgs& q = a.sequence;
+  const auto t_load = Clock::now();
+  Source source = open_source(a);
+  const double load_ms = ms_since(t_load) + style_ms;
+  ss::throw_if_cancelled();
+  const ss::FramePattern pattern(a.out, "--out");
+  const std::size_t n = source.frames->frame_count();
+
+  std::optional<ss::video::VideoWriter> video;
+  if (!q.video.empty()) video.emplace(q.video, q.video_options);
+  ss::FrameProgressBar bar(static_cast<int>(n), a.quiet);
+  ss::render::Renderer renderer;  // one context and one set of buffers for every frame
+  nlohmann::json frames = nlohmann::json::array();
+  std::vector<std::string> files;
+  const auto t_start = Clock::now();
+  ss::sequence::render_sequence(renderer, *source.frames, atlas, a.synth, {}, [&](const ss::sequence::Frame& f) {
+    const auto t_write = Clock::now();
+    const cv::Mat image = compose(f.result, a.background);
+    const std::string path = pattern.path(static_cast<long long>(f.index));
+    ss::write_image(path, image);
+    files.push_back(path);
+    if (video) video->write(image);
+    const double write_ms = ms_since(t_write);
+    frames.push_back({{"index", f.index},
+                      {"out", path},
+                      {"camera", sf::to_json(ss::render::camera_fields(), f.camera, ss::render::kCameraGroup)},
+                      {"pixels", {{"object", f.result.object_pixels}, {"band", f.result.band_pixels},
+                                  {"kept", f.result.kept_pixels}}},
+                      {"timings_ms", {{"render", f.timings.render}, {"motion", f.timings.motion},
+                                      {"synthesis", f.timings.synthesis}, {"write", write_ms},
+                                      {"total", f.timings.total + write_ms}}}});
+    bar.update(static_cast<int>(f.index) + 1);
+  });
+  if (video) {
+    video->finish();
+    files.push_back(q.video);
+  }
+  const double frames_ms = ms_since(t_start);
+  if (!a.stats.empty()) {
+    nlohmann::json p = sf::to_json(ss::synth::option_fields(), a.synth, ss::synth::kSearchGroup);
+    p["coherent"] = sf::to_json(ss::synth::option_fields(), a.synth, ss::synth::kCoherentGroup);
+    p["sequence"] = sf::to_json(ss::synth::option_fields(), a.synth, ss::synth::kTemporalGroup);
+    p["style"] = a.style;
+    p["style_disc"] = style_how;
+    p["source"] = source.what;
+    p["out"] = a.out;
+    if (!q.video.empty()) p["video"] = {{"file", q.video}, {"fps", q.video_options.fps}};
+    const nlohmann::json j = {{"parameters", p},
+                              {"frames", frames},
+                              {"timings_ms", {{"load", load_ms}, {"frames", frames_ms},
+                                              {"per_frame", n ? frames_ms / static_cast<double>(n) : 0.0}}}};
+    ss::write_file_atomic(a.stats, j.dump(2) + "\n");
+    files.push_back(a.stats);
+  }
+  if (!a.manifest.empty()) {
+    const nlohmann::json m = {{"program", "analogy_render"}, {"style", a.style}, {"files", files}};
+    ss::write_file_atomic(a.manifest, m.dump(2) + "\n");
+  }
+}
+
+}  // namespace ss::apps

@@ -1,0 +1,80 @@
+// Sequences: the frames of a turntable, a camera path or a deforming mesh rendered in order
+// through one renderer and drawn by the temporal synthesis, each frame taking the previous one's
+// history (ss::synth::synthesize_frame). analogy_render --frames and the Python ss.render_sequence
+// both run render_sequence, so they give the same bytes.
+//
+//   ss::render::Renderer renderer;
+//   ss::sequence::Orbit orbit(mesh, camera, 360.0, 48);   // frame i at azimuth + i * 360 / 48
+//   ss::sequence::render_sequence(renderer, orbit, atlas, ss::synth::Options{}, {}, [&](const ss::sequence::Frame& f) {
+//     ss::write_image(pattern.path(f.index), f.result.rgb);
+//   });
+#pragma once
+
+#include <cstddef>
+#include <functional>
+
+#include "ss/core/atlas.hpp"
+#include "ss/core/gbuffer.hpp"
+#include "ss/mesh/mesh.hpp"
+#include "ss/motion/motion.hpp"
+#include "ss/render/camera.hpp"
+#include "ss/render/renderer.hpp"
+#include "ss/synth/options.hpp"
+
+namespace ss::sequence {
+
+// Where a sequence's frames come from: how many, and each frame's mesh and camera. Frames are asked
+// for in order, 0 first; the mesh of the latest frame asked for and the one before it must stay
+// valid until the next is asked for (the motion between them reads both). A mesh sequence gives the
+// same triangles in every frame, other positions. Frame sources: frame_sources.hpp.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual std::size_t frame_count() const = 0;
+  virtual const mesh::Mesh& mesh(std::size_t index) = 0;
+  // The camera as options (what --stats records) and placed (framing what it should frame).
+  virtual render::CameraOptions camera_options(std::size_t index) const = 0;
+  virtual render::Camera camera(std::size_t index) = 0;
+};
+
+struct Options {
+  // Also give each frame (but the first) the previous frame's motion to it, for the warping error
+  // (Frame::motion_from_previous). The motion to the previous frame is computed when the temporal
+  // synthesis uses it (search coherent, temporal on) or when `motion_to_previous` asks for it.
+  bool motion_from_previous = false;
+  bool motion_to_previous = false;
+};
+
+// Wall time of one frame's stages, ms.
+struct FrameTimings {
+  double render = 0;     // the G-buffer and surface map
+  double motion = 0;     // the exact motion to (and from) the previous frame
+  double synthesis = 0;  // the whole synthesis call (its stages are in Result)
+  double total = 0;      // the three, with the frame's setup
+};
+
+// What render_sequence hands over for each frame; valid during the call only.
+struct Frame {
+  std::size_t index;
+  render::CameraOptions camera;
+  const GBuffer& gb;
+  const synth::Result& result;
+  const motion::MotionField* motion_to_previous;    // this frame's pixels to the previous frame; null when not computed
+  const motion::MotionField* motion_from_previous;  // the previous frame's pixels to this one; null when not asked for
+  FrameTimings timings;
+};
+
+// Renders `frames`' frames in order with `renderer` and draws each from `atlas` with
+// synth::synthesize_frame, the previous frame's history given when the synthesis uses it; calls
+// `sink` after each frame. Throws what the renderer and the synthesis throw (ss::Cancelled on a
+// cancel request, between and inside frames) and std::invalid_argument for bad options (a full-*
+// search: a sequence is drawn by the coherent, targeted or envmap search); `sink`'s exceptions
+// pass through.
+void render_sequence(render::Renderer& renderer, FrameSource& frames, const StyleAtlas& atlas,
+                     const synth::Options& synthesis, const Options& options,
+                     const std::function<void(const Frame&)>& sink);
+
+// Whether the synthesis with these options reads the previous frame's history.
+bool uses_history(const synth::Options& synthesis);
+
+}  // namespace ss::sequence

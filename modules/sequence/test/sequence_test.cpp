@@ -1,0 +1,98 @@
+// ss::sequence: the temporal synthesis against independent frames on a small turntable (the
+// warping error along the exact motion), the same bytes twice, the first frame a still's bytes,
+// and the refusals of the frame sources.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "ss/core/image_io.hpp"
+#include "ss/mesh/mesh.hpp"
+#include "ss/render/renderer.hpp"
+#include "ss/sequence/frame_sources.hpp"
+#include "ss/sequence/sequence.hpp"
+#include "ss/sequence/warping_error.hpp"
+#include "ss/synth/synth.hpp"
+
+namespace {
+
+const std::string kData = std::string(SS_SOURCE_DIR) + "/data";
+
+struct Turntable {
+  std::vector<cv::Mat> frames;
+  double warping_error = 0;  // the mean over the frame pairs
+};
+
+// A turntable of the bunny in the pencil style: `frames` frames, `degrees` a frame, 120 px.
+Turntable turntable(const ss::synth::Options& o, int frames, double degrees) {
+  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
+  static const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
+  ss::render::CameraOptions c;
+  c.width = c.height = 120;
+  c.ortho = true;
+  ss::render::Renderer renderer;
+  ss::sequence::Orbit orbit(mesh, c, degrees * frames, static_cast<std::size_t>(frames));
+  ss::sequence::Options so;
+  so.motion_from_previous = true;
+  Turntable run;
+  double sum = 0;
+  ss::sequence::render_sequence(renderer, orbit, atlas, o, so, [&](const ss::sequence::Frame& f) {
+    if (f.motion_from_previous) {
+      sum += ss::sequence::warping_error(run.frames.back(), f.result.rgb, *f.motion_from_previous).mean_squared;
+    }
+    run.frames.push_back(f.result.rgb.clone());
+  });
+  run.warping_error = sum / (frames - 1);
+  return run;
+}
+
+bool same_bytes(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
+}
+
+TEST(Sequence, TemporalBeatsIndependentFramesOnTheWarpingError) {
+  ss::synth::Options temporal, independent;
+  independent.temporal = false;
+  const Turntable t = turntable(temporal, 6, 1.0), i = turntable(independent, 6, 1.0);
+  std::printf("warping error at 1 degree a frame: temporal %.1f, independent %.1f\n", t.warping_error, i.warping_error);
+  EXPECT_LT(t.warping_error, SS_TEMPORAL_SHARE * i.warping_error);
+  // The first frame has no history: a still's bytes.
+  EXPECT_TRUE(same_bytes(t.frames[0], i.frames[0]));
+  // Independent frames are stills.
+  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
+  static const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
+  ss::render::CameraOptions c;
+  c.width = c.height = 120;
+  c.ortho = true;
+  c.azimuth = 3.0;
+  ss::render::Renderer renderer;
+  const ss::synth::Result still = ss::synth::synthesize(atlas, renderer.render(mesh, c, independent.band), independent);
+  EXPECT_TRUE(same_bytes(still.rgb, i.frames[3]));
+}
+
+TEST(Sequence, TheSameSequenceTwiceGivesTheSameBytes) {
+  const ss::synth::Options o;
+  const Turntable a = turntable(o, 4, 2.0), b = turntable(o, 4, 2.0);
+  ASSERT_EQ(a.frames.size(), 4u);
+  for (std::size_t k = 0; k < a.frames.size(); ++k) EXPECT_TRUE(same_bytes(a.frames[k], b.frames[k])) << "frame " << k;
+  EXPECT_FALSE(same_bytes(a.frames[1], a.frames[2]));  // the object turns
+}
+
+TEST(Sequence, RefusesNoFramesAndAFullSearch) {
+  const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
+  EXPECT_THROW(ss::sequence::Orbit(mesh, {}, 10, 0), std::invalid_argument);
+  ss::render::CameraOptions c;
+  c.width = c.height = 32;
+  ss::sequence::Orbit orbit(mesh, c, 10, 2);
+  ss::render::Renderer renderer;
+  ss::synth::Options o;
+  o.search = ss::synth::Search::FullFlann;
+  const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
+  int frames = 0;
+  EXPECT_THROW(ss::sequence::render_sequence(renderer, orbit, atlas, o, {}, [&](const ss::sequence::Frame&) { ++frames; }),
+               std::invalid_argument);
+  EXPECT_EQ(frames, 0);
+}
+
+}  // namespace

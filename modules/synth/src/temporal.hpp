@@ -1,0 +1,117 @@
+// The coherent search's temporal terms (internal to ss_synth): what frame t + 1 takes from frame
+// t's history (ss::synth::FrameHistory) for its candidates and scores. The terms are defined in
+// the synth README ("Sequences"); the sweep calls this unit where it gathers and scores candidates
+// and where it records the winner.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ss/core/atlas.hpp"
+#include "ss/synth/options.hpp"
+#include "ss/synth/synth.hpp"
+
+namespace ss::synth::detail {
+
+class Temporal {
+ public:
+  // `history` (null for a sequence's first frame: nothing carried) checked against the frame's
+  // `size`; `stride` and `origin` place atlas pixel (x, y) at Y_a index origin + y stride + x.
+  Temporal(const FrameHistory* history, cv::Size size, const StyleAtlas& atlas, const Options& o,
+           std::ptrdiff_t stride, std::ptrdiff_t origin);
+
+  // The carried candidates of pixel q (y * width + x) as Y_a indices in `out` (room for 4): the
+  // atlas pixels around its carried point A_q (floor and floor + 1 in x and y, inside the atlas
+  // image), nearest A_q first; none when it has no carried point or the window centre `centre`
+  // lies further than temporal_drift from the copy's anchor (the normal has turned too far since
+  // the copy was made). Returns their count.
+  int candidates(std::size_t q, cv::Point2d centre, std::ptrdiff_t* out) const {
+    const std::ptrdiff_t k = index_[q];
+    if (k < 0) return 0;
+    const double dx = static_cast<double>(carried_anchor_[q][0]) - centre.x;
+    const double dy = static_cast<double>(carried_anchor_[q][1]) - centre.y;
+    if (dx * dx + dy * dy > drift_squared_) return 0;
+    const cv::Vec2f a = point_[q];
+    const float x0 = std::floor(a[0]), y0 = std::floor(a[1]), fx = a[0] - x0, fy = a[1] - y0;
+    const bool right = x0 + 1 < atlas_cols_, below = y0 + 1 < atlas_rows_;
+    struct Near {
+      float d;
+      std::ptrdiff_t k;
+    } near[4];
+    int n = 0;
+    near[n++] = {fx * fx + fy * fy, k};
+    if (right) near[n++] = {(1 - fx) * (1 - fx) + fy * fy, k + 1};
+    if (below) near[n++] = {fx * fx + (1 - fy) * (1 - fy), k + stride_};
+    if (right && below) near[n++] = {(1 - fx) * (1 - fx) + (1 - fy) * (1 - fy), k + stride_ + 1};
+    for (int i = 1; i < n; ++i) {  // insertion sort: stable, ties keep the order above
+      for (int j = i; j > 0 && near[j].d < near[j - 1].d; --j) std::swap(near[j], near[j - 1]);
+    }
+    for (int i = 0; i < n; ++i) out[i] = near[i].k;
+    return n;
+  }
+  static constexpr int kMostCandidates = 4;
+  float factor() const { return factor_; }
+
+  // Adds the temporal guide temporal_weight (Y_a(k) + s - W_q)^2 to the costs of pixel q's `count`
+  // candidates, from their (G_a, Y_a) pairs and shifts; nothing where W_q is not defined.
+  void add_guide(std::size_t q, const float* pairs, const float* shifts, int count, float* costs) const {
+    const float w = previous_[q];
+    if (weight_ == 0.f || std::isnan(w)) return;
+    for (int i = 0; i < count; ++i) {
+      const float d = (pairs[2 * i + 1] + shifts[i]) - w;
+      costs[i] = costs[i] + weight_ * (d * d);
+    }
+  }
+  // The same for a band candidate of luminance `y` (no shift).
+  float guide(std::size_t q, float y) const {
+    const float w = previous_[q];
+    if (weight_ == 0.f || std::isnan(w)) return 0.f;
+    const float d = y - w;
+    return weight_ * (d * d);
+  }
+
+  // Pixel q's winner: a carried candidate, atlas pixel `winner` (the copy still stands for A_q, and
+  // keeps its anchor), a coherence candidate continuing pixel `from` (its offset from its source
+  // inherited), or another (offset 0); a new copy is anchored at the pixel's window centre `centre`.
+  void kept(std::size_t q, cv::Point winner) {
+    const cv::Vec2f p = point_[q];
+    offsets_[q] = {p[0] - static_cast<float>(winner.x), p[1] - static_cast<float>(winner.y)};
+    anchors_[q] = carried_anchor_[q];
+    kept_[q] = 1;
+  }
+  void continued(std::size_t q, std::size_t from, cv::Point2d centre) {
+    offsets_[q] = offsets_[from];
+    anchors_[q] = cv::Vec2f(static_cast<float>(centre.x), static_cast<float>(centre.y));
+    kept_[q] = 0;
+  }
+  void fresh(std::size_t q, cv::Point2d centre) {
+    offsets_[q] = {0.f, 0.f};
+    anchors_[q] = cv::Vec2f(static_cast<float>(centre.x), static_cast<float>(centre.y));
+    kept_[q] = 0;
+  }
+
+  // Result::position and Result::anchor of the drawn pixels (those with a source), and how many of
+  // them kept the carried candidate.
+  void write(Result& res) const;
+
+ private:
+  int width_, atlas_cols_, atlas_rows_;
+  std::ptrdiff_t stride_;
+  float factor_, weight_;
+  double drift_squared_;
+  std::vector<std::ptrdiff_t> index_;  // per pixel: Y_a index of floor(A_q), or -1 when none
+  std::vector<cv::Vec2f> point_;       // per pixel: the carried atlas point A_q
+  std::vector<cv::Vec2f> carried_anchor_;  // per pixel: the carried copy's anchor
+  std::vector<float> previous_;        // per pixel: W_q, NaN where not defined
+  std::vector<cv::Vec2f> offsets_;     // per pixel of this frame: position - source
+  std::vector<cv::Vec2f> anchors_;     // per pixel of this frame: its copy's anchor
+  std::vector<std::uint8_t> kept_;     // per pixel of this frame: 1 where the carried candidate won
+};
+
+}  // namespace ss::synth::detail
