@@ -26,6 +26,9 @@ void bind_render(py::module_& m);
 void bind_sequence(py::module_& m);  // after bind_render: MeshSequence.frame returns its Mesh
 void bind_calib(py::module_& m);
 #endif
+#ifdef SS_HAVE_SEQUENCE
+void bind_animation(py::module_& m);  // after bind_synth and bind_render: it returns their types
+#endif
 #ifdef SS_HAVE_ANALOGY
 void bind_analogy(py::module_& m);  // before bind_synth: synthesize takes AnalogyOptions
 #endif

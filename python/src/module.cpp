@@ -48,4 +48,7 @@ PYBIND11_MODULE(stylespheres, m) {
 #ifdef SS_HAVE_SYNTH
   ss::py_bind::bind_synth(m);
 #endif
+#ifdef SS_HAVE_SEQUENCE
+  ss::py_bind::bind_animation(m);
+#endif
 }
