@@ -45,7 +45,7 @@ def test_temporal_beats_independent_frames_and_warping_error_follows_its_definit
         e = [ss.warping_error(a.result.rgb, b.result.rgb, b.motion_from_previous["motion"],
                               b.motion_from_previous["disocclusion"])["mean_squared"] for a, b in zip(frames, frames[1:])]
         errors[temporal] = np.mean(e)
-    assert errors[True] < 0.8 * errors[False]
+    assert errors[True] < 0.5 * errors[False]  # 0.42 here
     # The definition: bilinear warp of the next frame's luminance, disoccluded and off-image pixels out.
     a = np.zeros((8, 8, 3), np.uint8)
     b = np.zeros((8, 8, 3), np.uint8)

@@ -78,7 +78,7 @@ struct Options {
   // Sequences (synthesize_frame with the previous frame's history; search = coherent; see the synth
   // README, "Sequences"). Without a history these fields change nothing:
   bool temporal = true;          // keep the sources carried from the previous frame (off: independent frames)
-  double temporal_factor = 0.5;  // multiplies the carried candidate's score (< 1 favours keeping it)
+  double temporal_factor = 0.25; // multiplies the carried candidate's score (< 1 favours keeping it)
   double temporal_weight = 0.0;  // weight of the squared difference between a candidate's luminance and
                                  // the previous frame's output warped to the pixel
   double temporal_drift = 12.0;  // atlas px: a carried source further than this from the window centre
