@@ -268,6 +268,32 @@ class CarriedFrames(IndependentFrames):
         return out
 
 
+class TemporalFrames(IndependentFrames):
+    """The temporal synthesis's frames (ss.render_sequence, the frames of analogy_render --frames): a
+    segment is one sequence call from its first frame, its cameras a camera path keyed at every frame
+    (azimuth, elevation, fov, fill, roll; the size and projection of the segment's first camera). A
+    mesh file only (a mesh sequence's segment would need its files renumbered)."""
+
+    def __init__(self, mesh, style, cameras, options=None, band=10):
+        super().__init__(mesh, style, cameras, options, band)
+        if self.options.get("band", band) != self.band:
+            raise ValueError("TemporalFrames: options.band must be the renderer's band")
+        self.options["band"] = self.band
+
+    def __call__(self, start, stop):
+        import json
+        keys = [{"frame": k, **{f: self.cameras[i][f] for f in ("azimuth", "elevation", "fill", "roll")}}
+                for k, i in enumerate(range(start, stop))]
+        if not self.cameras[start]["ortho"]:
+            for k, i in zip(keys, range(start, stop)):
+                k["fov"] = self.cameras[i]["fov"]
+        path = ss.CameraPath.parse(json.dumps({"keyframes": keys}), "segment")
+        atlas = self._load()[2]
+        frames = ss.render_sequence(atlas, self.mesh, frames=stop - start, camera_path=path,
+                                    camera=self.camera(start), options=ss.SynthOptions(**self.options))
+        return [np.asarray(f.result.rgb) for f in frames]
+
+
 def warping_errors(renderer, frames, object_only=True):
     """errors[t] = warping_error(frames[t], frames[t + 1]) along the renderer's exact motion, over the
     matched pixels of the object (of the whole image when not object_only)."""

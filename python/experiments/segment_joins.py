@@ -6,7 +6,8 @@ error elsewhere, and the detail left in the middle of an overlap, for each blend
   ... segment_joins.py --size 96 --frames 48 --styles pencil_hatching                     # seconds
 
 The frames come from stylespheres_segments.CarriedFrames (each frame keeps the previous one's pixels
-along the exact motion), so that segments disagree over their overlaps as a temporal renderer's do;
+along the exact motion), so that segments disagree over their overlaps as a temporal renderer's do,
+or with --renderer temporal from TemporalFrames (the temporal synthesis itself);
 a turntable of the bundled bunny, orthographic, 1 degree a frame. Rendered here, segment by segment
 (the cluster gives the same bytes). Prints a table.
 """
@@ -36,15 +37,18 @@ def main(argv=None):
     ap.add_argument("--step", type=float, default=1.0, help="degrees of azimuth a frame")
     ap.add_argument("--styles", default="pencil_hatching,ink_stipple")
     ap.add_argument("--overlaps", default="0,4,8,12,16")
+    ap.add_argument("--renderer", default="carried", choices=["carried", "temporal"],
+                    help="CarriedFrames, or TemporalFrames (the temporal synthesis, ss.render_sequence)")
     args = ap.parse_args(argv)
 
-    print(f"bunny turntable, {args.size} px, {args.frames} frames at {args.step} degrees a frame; CarriedFrames")
+    renderer = seg.CarriedFrames if args.renderer == "carried" else seg.TemporalFrames
+    print(f"bunny turntable, {args.size} px, {args.frames} frames at {args.step} degrees a frame; {renderer.__name__}")
     print("| style | overlap | segment | blend | join / rest warping error | detail mid-overlap / segments' |")
     print("|---|---|---|---|---|---|")
     for style in args.styles.split(","):
         cams = [ss.Camera(width=args.size, height=args.size, ortho=True, fill=0.85, azimuth=i * args.step)
                 for i in range(args.frames)]
-        render = seg.CarriedFrames(os.path.join(REPO, "data", "meshes", "bunny.obj"),
+        render = renderer(os.path.join(REPO, "data", "meshes", "bunny.obj"),
                                    os.path.join(REPO, "data", "styles", style + ".json"), cams)
         single = render(0, args.frames)
         base = seg.warping_errors(render, single)

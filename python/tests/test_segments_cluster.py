@@ -2,7 +2,8 @@
 against the single-machine run: today's independent frames give the one-segment run's bytes
 everywhere; frames with a history give the single-machine run of the same segments byte for byte,
 each segment's own frames outside the overlaps, and joins whose warping error stays within 1.2
-times the rest. Its own CTest entry (python.segments_cluster, labelled no_sanitizer)."""
+times the rest; the temporal synthesis (TemporalFrames) the same, its first segment the one-call
+sequence's frames. Its own CTest entry (python.segments_cluster, labelled no_sanitizer)."""
 import os
 import sys
 
@@ -75,3 +76,20 @@ def test_frames_with_a_history_join_without_showing(client):
     parts = [render(s.start, s.stop) for s in plan]
     cut = seg.join_error_ratio(seg.warping_errors(render, list(seg.join_segments(plan, parts, "cut"))), plan)
     assert cut > 1.5 * ratio
+
+
+@pytest.mark.skipif(not hasattr(ss, "render_sequence"), reason="sequence bindings not built")
+def test_the_temporal_synthesis_in_segments_joins_without_showing(client):
+    n, segment_frames, overlap = 40, 18, 6
+    render = seg.TemporalFrames(BUNNY, PENCIL, turntable(n, size=64))
+    plan = seg.plan_segments(n, segment_frames, overlap)
+    assert len(plan) == 3
+    on_cluster = seg.render_segments(render, n, segment_frames, overlap, client=client)
+    here = seg.render_segments(render, n, segment_frames, overlap)
+    assert all(np.array_equal(a, b) for a, b in zip(on_cluster, here))
+    # The first segment is the one-call sequence's (analogy_render --frames --orbit) frames.
+    single = ss.render_sequence(ss.Atlas.load(PENCIL), BUNNY, frames=n, orbit=n, camera=turntable(1, size=64)[0])
+    for t in range(plan[1].start):
+        assert np.array_equal(on_cluster[t], np.asarray(single[t].result.rgb)), t
+    ratio = seg.join_error_ratio(seg.warping_errors(render, on_cluster), plan)
+    assert ratio <= 1.2
