@@ -1,6 +1,7 @@
 #include "sequence_run.hpp"
 
 #include <chrono>
+#include <future>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -81,26 +82,40 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   ss::FrameProgressBar bar(static_cast<int>(n), a.quiet);
   ss::render::Renderer renderer;  // one context and one set of buffers for every frame
   nlohmann::json frames = nlohmann::json::array();
+  std::vector<double> write_ms(n, 0.0);  // each frame's write, on the writer thread
   std::vector<std::string> files;
+  // Frame t is written (its image, then its video frame) on a thread of its own while frame t + 1
+  // is drawn; frame t + 1's write waits for it, so the files and the video stay in order. Declared
+  // after the video: on an exception the write under way finishes before the video is given up.
+  std::future<void> writing;
+  const auto wait_for_write = [&writing] {
+    if (writing.valid()) writing.get();  // rethrows the writer's error
+  };
   const auto t_start = Clock::now();
   ss::sequence::render_sequence(renderer, *source.frames, atlas, a.synth, {}, [&](const ss::sequence::Frame& f) {
-    const auto t_write = Clock::now();
-    const cv::Mat image = compose(f.result, a.background);
+    const auto t_wait = Clock::now();
+    cv::Mat image = compose(f.result, a.background);  // its own pixels: the result's are reused
     const std::string path = pattern.path(static_cast<long long>(f.index));
-    ss::write_image(path, image);
+    wait_for_write();
     files.push_back(path);
-    if (video) video->write(image);
-    const double write_ms = ms_since(t_write);
+    writing = std::async(std::launch::async, [&video, &write_ms, image = std::move(image), path, i = f.index] {
+      const auto t_write = Clock::now();
+      ss::write_image(path, image);
+      if (video) video->write(image);
+      write_ms[i] = ms_since(t_write);
+    });
+    const double waited_ms = ms_since(t_wait);
     frames.push_back({{"index", f.index},
                       {"out", path},
                       {"camera", sf::to_json(ss::render::camera_fields(), f.camera, ss::render::kCameraGroup)},
                       {"pixels", {{"object", f.result.object_pixels}, {"band", f.result.band_pixels},
                                   {"kept", f.result.kept_pixels}}},
                       {"timings_ms", {{"render", f.timings.render}, {"motion", f.timings.motion},
-                                      {"synthesis", f.timings.synthesis}, {"write", write_ms},
-                                      {"total", f.timings.total + write_ms}}}});
+                                      {"synthesis", f.timings.synthesis}, {"total", f.timings.total + waited_ms}}}});
     bar.update(static_cast<int>(f.index) + 1);
   });
+  wait_for_write();
+  for (std::size_t i = 0; i < frames.size(); ++i) frames[i]["timings_ms"]["write"] = write_ms[i];
   if (video) {
     video->finish();
     files.push_back(q.video);

@@ -1,9 +1,11 @@
 // analogy_render's sequences (--frames with --orbit, --camera-path or --mesh-sequence): the frame
 // source the flags name, ss::sequence::render_sequence over it, each frame written to the --out
-// pattern as it is drawn (atomically), the --video MP4 (renamed onto its name once every frame is
+// pattern (atomically) while the next one is drawn, the --video MP4 (renamed onto its name once every frame is
 // in), the progress bar on a terminal, the --stats JSON of per-frame timings and the --manifest.
-// An interruption (ss::Cancelled) or an error stops at once: the frames written stay whole, the
-// one under way writes nothing, the video and stats are not written.
+// An interruption (ss::Cancelled) or an error stops at once: the frames written stay whole (a
+// write under way finishes), the one being drawn writes nothing, the video and stats are not
+// written. --stats: per frame, the drawing thread's render, motion, synthesis and total (with any
+// wait for the previous frame's write), and the writer's write.
 #pragma once
 
 #include <string>
