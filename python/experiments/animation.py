@@ -1,0 +1,168 @@
+#!/usr/bin/python3
+"""How much animation pops: the warping error (Lai et al. 2018) of turntables along the renderer's
+exact motion, disoccluded pixels left out, for the temporal mode, independent default frames, the
+paper preset and the lit sphere; and each temporal frame's share of the texture gap against a still
+of the same view (procedural styles: the truth is the style's own drawing of the frame).
+
+  PYTHONPATH=build/python /usr/bin/python3 python/experiments/animation.py           # a few minutes
+  ... animation.py --size 96 --frames 4 --meshes bunny --styles pencil_hatching       # seconds
+  ... animation.py --plot docs/images/animation_warping_error.png
+
+Each case (mesh, style, degrees a frame, mode) is one task on a local Dask cluster (the engine of
+python/experiments/run.py), rendered by ss.render_sequence. Orthographic, fill 0.9. Prints two
+markdown tables: the mean warping error per frame pair (and its ratio to the lit sphere's), and
+the texture gap closed per frame, temporal against the still of the same view.
+"""
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.abspath(os.path.join(HERE, "..", ".."))
+
+import stylespheres as ss  # noqa: E402
+
+MESHES = ["bunny", "torus_knot"]
+STYLES = ["pencil_hatching", "ink_stipple", "watercolor_wash", "toon_grain_outlined"]
+STEPS = [0.25, 1.0, 4.0]
+MODES = ["temporal", "independent", "paper", "lit sphere"]
+
+
+def options(mode):
+    if mode == "temporal":
+        return ss.SynthOptions()
+    if mode == "independent":
+        return ss.SynthOptions(temporal=False)
+    if mode == "paper":
+        return ss.SynthOptions.preset("paper")
+    return ss.SynthOptions(search="envmap")
+
+
+def camera(size):
+    return ss.Camera(width=size, height=size, ortho=True, fill=0.9)
+
+
+def warping_case(mesh, style, step, mode, size, frames):
+    """The warping error of each frame pair of one turntable."""
+    atlas = ss.Atlas.load(os.path.join(REPO, "data", "styles", style + ".json"))
+    seq = ss.render_sequence(atlas, os.path.join(REPO, "data", "meshes", mesh + ".obj"), frames=frames,
+                             orbit=step * frames, camera=camera(size), options=options(mode), motion=True)
+    errors = []
+    for a, b in zip(seq, seq[1:]):
+        m = b.motion_from_previous
+        errors.append(ss.warping_error(a.result.rgb, b.result.rgb, m["motion"], m["disocclusion"])["mean_squared"])
+    return (mesh, style, step, mode), errors
+
+
+def gap_case(mesh, style, step, size, frames):
+    """Per frame: the texture gap closed (0 = the lit sphere, 1 = another drawing of the style) by the
+    temporal frame and by a still of the same view."""
+    path = os.path.join(REPO, "data", "styles", style + ".json")
+    atlas = ss.Atlas.load(path)
+    so = ss.procedural.StyleOptions.from_atlas(path)
+    fo = ss.procedural.StyleOptions.from_atlas(path)
+    fo.seed = so.seed + 1
+    seq = ss.render_sequence(atlas, os.path.join(REPO, "data", "meshes", mesh + ".obj"), frames=frames,
+                             orbit=step * frames, camera=camera(size), motion=False)
+    compare = ss.metrics.compare
+    rows = []
+    for f in seq:
+        gb = f.gbuffer
+        truth = np.asarray(ss.procedural.draw(gb, so))
+        floor = compare(np.asarray(ss.procedural.draw(gb, fo)), truth, gb).object.band_energy_distance
+        lit = compare(np.asarray(ss.synthesize(atlas, gb, ss.SynthOptions(search="envmap")).rgb), truth, gb)
+        still = compare(np.asarray(ss.synthesize(atlas, gb, ss.SynthOptions()).rgb), truth, gb)
+        frame = compare(np.asarray(f.result.rgb), truth, gb)
+        span = lit.object.band_energy_distance - floor
+        rows.append(((lit.object.band_energy_distance - frame.object.band_energy_distance) / span,
+                     (lit.object.band_energy_distance - still.object.band_energy_distance) / span))
+    return (mesh, style, step), rows
+
+
+def plot(path, table, meshes, styles, steps):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(meshes), figsize=(5 * len(meshes), 3.6), squeeze=False)
+    for ax, mesh in zip(axes[0], meshes):
+        for mode, style_mark in zip(MODES, ["o-", "s--", "^:", "k-"]):
+            # The mean over styles of each style's error over the lit sphere's.
+            ratios = [np.mean([np.mean(table[(mesh, s, st, mode)]) / np.mean(table[(mesh, s, st, "lit sphere")])
+                               for s in styles]) for st in steps]
+            ax.plot(steps, ratios, style_mark, label=mode)
+        ax.set_xscale("log")
+        ax.set_xticks(steps)
+        ax.set_xticklabels([f"{s:g}" for s in steps])
+        ax.set_xlabel("degrees a frame")
+        ax.set_ylabel("warping error / lit sphere's")
+        ax.set_title(f"{mesh} turntable, mean over {len(styles)} styles")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--size", type=int, default=200)
+    ap.add_argument("--frames", type=int, default=8)
+    ap.add_argument("--meshes", default=",".join(MESHES))
+    ap.add_argument("--styles", default=",".join(STYLES))
+    ap.add_argument("--steps", default=",".join(f"{s:g}" for s in STEPS))
+    ap.add_argument("--gap-step", type=float, default=1.0, help="degrees a frame of the texture-gap turntables")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--plot", default=None, metavar="FILE.png")
+    a = ap.parse_args(argv)
+    meshes, styles = a.meshes.split(","), a.styles.split(",")
+    steps = [float(s) for s in a.steps.split(",")]
+    if a.frames < 2:
+        raise SystemExit(f"--frames {a.frames}: expected 2 or more (the error is over frame pairs)")
+
+    from dask.distributed import Client, LocalCluster
+
+    os.environ["PYTHONPATH"] = os.pathsep.join([HERE] + [p for p in sys.path if p])
+    t0 = time.perf_counter()
+    cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                           silence_logs=40)
+    client = Client(cluster)
+    try:
+        warps = [client.submit(warping_case, m, s, st, mode, a.size, a.frames, pure=False)
+                 for m in meshes for s in styles for st in steps for mode in MODES]
+        gaps = [client.submit(gap_case, m, s, a.gap_step, a.size, a.frames, pure=False) for m in meshes for s in styles]
+        table = dict(f.result() for f in warps)
+        gap_table = dict(f.result() for f in gaps)
+    finally:
+        client.close()
+        cluster.close()
+
+    print(f"turntables, {a.size} px orthographic, {a.frames} frames; warping error = mean squared luminance "
+          f"(0-255) per frame pair; ({time.perf_counter() - t0:.0f} s)")
+    print("| mesh | style | deg/frame | " + " | ".join(MODES) + " | temporal / lit | independent / lit | paper / lit |")
+    print("|---|---|---|" + "---|" * (len(MODES) + 3))
+    for m in meshes:
+        for s in styles:
+            for st in steps:
+                e = {mode: float(np.mean(table[(m, s, st, mode)])) for mode in MODES}
+                lit = e["lit sphere"]
+                print(f"| {m} | {s} | {st:g} | " + " | ".join(f"{e[mode]:.1f}" for mode in MODES) +
+                      f" | {e['temporal'] / lit:.2f} | {e['independent'] / lit:.2f} | {e['paper'] / lit:.2f} |")
+    print()
+    print(f"texture gap closed per frame at {a.gap_step:g} degrees a frame: temporal frame, still of the same view")
+    print("| mesh | style | temporal (mean, min) | still (mean) | largest still - temporal |")
+    print("|---|---|---|---|---|")
+    for m in meshes:
+        for s in styles:
+            r = np.array(gap_table[(m, s, a.gap_step)])
+            print(f"| {m} | {s} | {r[:, 0].mean():.2f}, {r[:, 0].min():.2f} | {r[:, 1].mean():.2f} | "
+                  f"{np.max(r[:, 1] - r[:, 0]):.2f} |")
+    if a.plot:
+        plot(a.plot, table, meshes, styles, steps)
+        print(f"plot: {a.plot}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
