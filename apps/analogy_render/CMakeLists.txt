@@ -25,6 +25,13 @@ foreach(dep render mesh calib analogy)
     target_compile_definitions(analogy_render_cli PUBLIC SS_HAVE_${DEP}=1)
   endif()
 endforeach()
+# Sequences (sequence_run.hpp) when the sequence module is built; they render meshes, so
+# analogy_render hands them to analogy_render_full.
+if(TARGET ss_sequence AND TARGET ss_video)
+  target_sources(analogy_render_cli PRIVATE sequence_run.cpp)
+  target_link_libraries(analogy_render_cli PUBLIC ss::sequence ss::video)
+  target_compile_definitions(analogy_render_cli PUBLIC SS_HAVE_SEQUENCE=1)
+endif()
 # Installed in libexec (StyleSpheresInstall.cmake); in the build, beside analogy_render.
 file(RELATIVE_PATH ss_full_program ${CMAKE_INSTALL_FULL_BINDIR}
   ${CMAKE_INSTALL_FULL_LIBEXECDIR}/stylespheres/analogy_render_full)

@@ -4,6 +4,7 @@
 //
 // One call may render several meshes and views (batch.hpp): the style is loaded once, each mesh
 // once, and one renderer context serves them all; each render writes what a single call would.
+// Or one sequence (--frames, --camera-path, --mesh-sequence: sequence_run.hpp), the same way.
 // Exit codes (ss/core/exit_codes.hpp): 0 ok, 1 other failure, 2 bad or contradicting flags (outputs
 // included, before any work), 3 a bad input file, 4 no sphere in a plain-image style, 5 interrupted
 // (SIGINT or SIGTERM: the run stops at the next row and removes its temporaries; renders finished
@@ -54,6 +55,9 @@
 #endif
 
 #if SS_RUNS_MESHES
+#if SS_HAVE_SEQUENCE
+#include "sequence_run.hpp"
+#endif
 #include "ss/mesh/mesh.hpp"
 #include "ss/render/camera_matrices.hpp"
 #include "ss/render/motion.hpp"
@@ -161,21 +165,6 @@ extern "C" void on_signal(int) {
   ss::request_cancel();
 }
 
-// The output image of a render, with the background asked for.
-cv::Mat compose(const ss::synth::Result& res, const Background& bg) {
-  cv::Mat image;
-  if (bg.kind == Background::Transparent) {
-    std::vector<cv::Mat> ch;
-    cv::split(res.rgb, ch);
-    ch.push_back(res.coverage);
-    cv::merge(ch, image);
-  } else {
-    image = res.rgb.clone();
-    if (bg.kind == Background::Colour) image.setTo(cv::Scalar(bg.colour[0], bg.colour[1], bg.colour[2]), res.coverage == 0);
-  }
-  return image;
-}
-
 // The signals the handler catches, as a set.
 sigset_t caught_signals() {
   sigset_t set;
@@ -188,7 +177,7 @@ sigset_t caught_signals() {
 #if SS_HANDS_OVER
 // What only analogy_render_full runs: a mesh, a plain-image style to calibrate, a full-image analogy.
 bool needs_full_program(const AnalogyRenderArgs& a) {
-  if (a.full) return true;
+  if (a.full || a.sequence.on) return true;
   for (const ss::apps::Job& job : a.jobs) {
     if (!job.mesh.empty()) return true;
   }
@@ -231,6 +220,12 @@ int run(int argc, char** argv) {
   const ss::StyleAtlas atlas = load_style(a, style_how);
   const double style_ms = ms(t_load0, Clock::now());
   ss::throw_if_cancelled();
+#if SS_HAVE_SEQUENCE && SS_RUNS_MESHES
+  if (a.sequence.on) {
+    ss::apps::run_sequence(a, atlas, style_how, style_ms);
+    return 0;
+  }
+#endif
 #if SS_RUNS_MESHES
   std::optional<ss::render::Renderer> renderer;  // one context for every mesh and view
   std::optional<ss::mesh::Mesh> mesh;

@@ -1,13 +1,18 @@
-// Bindings of ss::render and ss::mesh: Camera (ss::render::CameraOptions) and MeshLoadOptions
+// Bindings of ss::render: Camera (ss::render::CameraOptions) and MeshLoadOptions
 // (ss::mesh::LoadOptions), their attributes from the registries, render(mesh_path, camera, band,
 // load), the G-buffer of a mesh file drawn by OSMesa, and render_motion, its exact motion to the
 // neighbouring frames of a camera step. CameraMatrices and PlacedCamera (ss::render::Camera) are
-// cameras given by their matrices (another program's) or framed, and render(Mesh, camera) draws a
-// mesh in memory (ss.Mesh, mesh.cpp) with either.
+// cameras given by their matrices (another program's) or framed; render(Mesh, camera) draws a mesh
+// in memory (ss.Mesh, mesh.cpp: a file, arrays, a frame of a MeshSequence) with either, and
+// exact_motion gives the motion between any two views of it (two cameras, or two frames of a mesh
+// sequence).
+#include <array>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
@@ -24,6 +29,41 @@
 namespace ss::py_bind {
 
 namespace {
+
+using ss::mesh::Mesh;
+using ss::mesh::Sphere;
+
+// One OSMesa context per Python thread, kept for the thread's life: a context costs more to make
+// than a small frame costs to draw.
+ss::render::Renderer& thread_renderer() {
+  thread_local std::unique_ptr<ss::render::Renderer> renderer;
+  if (!renderer) renderer = std::make_unique<ss::render::Renderer>();
+  return *renderer;
+}
+
+py::tuple sphere_to_python(const Sphere& s) {
+  return py::make_tuple(py::make_tuple(s.center.x(), s.center.y(), s.center.z()), s.radius);
+}
+
+// ((x, y, z), radius), or None for the mesh's own bounding sphere.
+Sphere sphere_from_python(const py::object& bounds, const Mesh& mesh) {
+  if (bounds.is_none()) return mesh.bounding_sphere();
+  const auto t = py::cast<py::tuple>(bounds);
+  if (t.size() != 2) throw std::invalid_argument("bounds: expected ((x, y, z), radius) or None");
+  const auto c = py::cast<std::array<float, 3>>(t[0]);
+  Sphere s;
+  s.center = Eigen::Vector3f(c[0], c[1], c[2]);
+  s.radius = py::cast<float>(t[1]);
+  return s;
+}
+
+py::dict field_to_python(const ss::motion::MotionField& f) {
+  py::dict d;
+  d["motion"] = to_array(f.motion);
+  d["disocclusion"] = mask_to_bool(f.disocclusion);
+  return d;
+}
+
 
 // A 4x4 matrix from anything numpy reads as one (nested lists, a float32 array, Blender's Matrix).
 Eigen::Matrix4d matrix_in(const py::handle& obj, const char* name) {
@@ -150,29 +190,54 @@ void bind_render(py::module_& m) {
       py::arg("load") = py::none(),
       "Loads a mesh file (obj, off, ply, stl, om, gltf, glb, fbx, dae; read as `load`, MeshLoadOptions, says) and renders its "
       "GBuffer (normals, mask, depth, band) with OSMesa, as render_gbuffer does.");
-
   bind_cameras(m);
   m.def(
       "render",
-      [](const ss::mesh::Mesh& mesh, const ss::render::Camera& camera, int band) {
+      [](const Mesh& mesh, const ss::render::Camera& camera, int band) {
         py::gil_scoped_release release;
-        ss::render::Renderer renderer;
-        return renderer.render(mesh, camera, band);
+        return thread_renderer().render(mesh, camera, band);
       },
       py::arg("mesh"), py::arg("camera"), py::arg("band") = kDefaultBand,
       "Renders a Mesh with a PlacedCamera (given by matrices, or framed): the GBuffer analogy_render draws with "
       "--camera-matrix for the same camera.");
   m.def(
       "render",
-      [](const ss::mesh::Mesh& mesh, const std::optional<CameraOptions>& camera, int band) {
+      [](const Mesh& mesh, const std::optional<CameraOptions>& camera, int band, const py::object& bounds) {
         const CameraOptions c = camera.value_or(CameraOptions{});
         c.check();
+        const ss::render::Camera placed = ss::render::frame(sphere_from_python(bounds, mesh), c);
         py::gil_scoped_release release;
-        ss::render::Renderer renderer;
-        return renderer.render(mesh, c, band);
+        return thread_renderer().render(mesh, placed, band);
       },
-      py::arg("mesh"), py::arg("camera") = py::none(), py::arg("band") = kDefaultBand,
-      "Renders a Mesh framed as `camera` (Camera options) says, as render(mesh_path, camera) does for a file.");
+      py::arg("mesh"), py::arg("camera") = py::none(), py::arg("band") = kDefaultBand, py::arg("bounds") = py::none(),
+      "Renders a loaded Mesh; the camera frames `bounds` ((x, y, z), radius), by default the mesh's own bounding "
+      "sphere (a MeshSequence's bounding_sphere() frames every frame alike).");
+
+  m.def(
+      "exact_motion",
+      [](const Mesh& mesh, const CameraOptions& camera, const CameraOptions& other_camera, const Mesh* other_mesh,
+         const py::object& bounds) {
+        camera.check();
+        other_camera.check();
+        const Mesh& other = other_mesh ? *other_mesh : mesh;
+        const Sphere here_bounds = sphere_from_python(bounds, mesh), other_bounds = sphere_from_python(bounds, other);
+        ss::motion::MotionField field;
+        {
+          py::gil_scoped_release release;
+          ss::render::Renderer& renderer = thread_renderer();
+          ss::render::SurfaceMap from, to;
+          renderer.render(mesh, ss::render::frame(here_bounds, camera), 0, from);
+          renderer.render(other, ss::render::frame(other_bounds, other_camera), 0, to);
+          field = ss::render::compute_motion(from, mesh, to, other);
+        }
+        return field_to_python(field);
+      },
+      py::arg("mesh"), py::arg("camera"), py::arg("other_camera"), py::arg("other_mesh") = nullptr,
+      py::arg("bounds") = py::none(),
+      "The exact motion of each pixel of the view of `mesh` by `camera` to the view of `other_mesh` (by default the "
+      "same mesh; a mesh sequence's other frame) by `other_camera`: {'motion': HxWx2 float32 (dx, dy) px, "
+      "'disocclusion': HxW bool}. Each camera frames `bounds` ((x, y, z), radius), by default its mesh's own "
+      "bounding sphere. warp(other_frame, motion, disocclusion) brings the other view's image back to this one.");
 
   m.def(
       "render_motion",
@@ -189,15 +254,9 @@ void bind_render(py::module_& m) {
           renderer.render(mesh, ss::render::frame(mesh.bounding_sphere(), c), 0, surface);
           motion = ss::render::motion_to_neighbours(renderer, surface, mesh, c, azimuth_step, elevation_step);
         }
-        const auto field = [](const ss::motion::MotionField& f) {
-          py::dict d;
-          d["motion"] = to_array(f.motion);
-          d["disocclusion"] = mask_to_bool(f.disocclusion);
-          return d;
-        };
         py::dict out;
-        out["previous"] = field(motion.previous);
-        out["next"] = field(motion.next);
+        out["previous"] = field_to_python(motion.previous);
+        out["next"] = field_to_python(motion.next);
         return out;
       },
       py::arg("mesh_path"), py::arg("camera") = py::none(), py::arg("azimuth_step") = 0.0,

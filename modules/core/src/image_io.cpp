@@ -15,6 +15,7 @@
 #include "codecs.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/file_io.hpp"
+#include "ss/core/quiet_stderr.hpp"
 
 namespace ss {
 
@@ -405,5 +406,11 @@ void write_image(const std::string& path, const cv::Mat& img) {
   if (bytes.empty()) throw std::runtime_error("output '" + path + "': cannot encode the image as " + ext);
   write_file_atomic(path, bytes.data(), bytes.size());
 }
+
+struct QuietStderrScope::Impl {
+  QuietStderr quiet;
+};
+QuietStderrScope::QuietStderrScope() : impl_(std::make_unique<Impl>()) {}
+QuietStderrScope::~QuietStderrScope() = default;
 
 }  // namespace ss
