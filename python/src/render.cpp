@@ -41,10 +41,6 @@ ss::render::Renderer& thread_renderer() {
   return *renderer;
 }
 
-py::tuple sphere_to_python(const Sphere& s) {
-  return py::make_tuple(py::make_tuple(s.center.x(), s.center.y(), s.center.z()), s.radius);
-}
-
 // ((x, y, z), radius), or None for the mesh's own bounding sphere.
 Sphere sphere_from_python(const py::object& bounds, const Mesh& mesh) {
   if (bounds.is_none()) return mesh.bounding_sphere();

@@ -232,7 +232,7 @@ def check_settings(ss, sc):
         check(np.float32(have) == np.float32(want) if info["type"] == "real" else have == want,
               f"panel field {info['name']} = {have!r}, the registry's default {want!r}")
     groups = addon.settings.option_groups(ss)
-    check([g for g, _ in groups] == ["style and search", "coherent-mode tuning", "mesh"], f"option groups {groups}")
+    check([g for g, _ in groups] == ["style and search", "coherent-mode tuning", "sequences", "mesh"], f"option groups {groups}")
     for group, _ in groups:
         ident = "STYLESPHERES_PT_" + "".join(c if c.isalnum() else "_" for c in group)
         check(hasattr(bpy.types, ident), f"no sub-panel {ident}")
