@@ -3,15 +3,16 @@
 # <build>/apps/ss_studio/web (a link to the source's) or, installed, share/stylespheres/studio.
 # It needs every library and cpp-httplib; without them it is not built.
 pkg_check_modules(HTTPLIB QUIET IMPORTED_TARGET cpp-httplib)
-if(NOT HTTPLIB_FOUND OR NOT TARGET ss_render OR NOT TARGET ss_mesh OR NOT TARGET ss_calib OR NOT TARGET ss_analogy)
+if(NOT HTTPLIB_FOUND OR NOT TARGET ss_render OR NOT TARGET ss_mesh OR NOT TARGET ss_calib OR NOT TARGET ss_analogy
+   OR NOT TARGET ss_sequence OR NOT TARGET ss_video)
   message(STATUS "ss_studio: not built (needs cpp-httplib, scripts/setup.sh installs libcpp-httplib-dev)")
   return()
 endif()
 
 add_library(ss_studio_lib STATIC catalog.cpp drawing.cpp server.cpp session.cpp session_table.cpp settings.cpp
-  static_files.cpp)
+  static_files.cpp turntable.cpp)
 target_include_directories(ss_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ss_studio_lib PUBLIC ss::synth ss::analogy ss::render ss::mesh ss::calib ss::core ss_app_cli
+target_link_libraries(ss_studio_lib PUBLIC ss::sequence ss::video ss::synth ss::analogy ss::render ss::mesh ss::calib ss::core ss_app_cli
   nlohmann_json::nlohmann_json PRIVATE PkgConfig::HTTPLIB)
 ss_warnings(ss_studio_lib)
 

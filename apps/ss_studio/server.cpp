@@ -5,7 +5,9 @@
 #include <functional>
 #include <mutex>
 #include <new>
+#include <string>
 #include <thread>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -90,6 +92,27 @@ Purpose parse_purpose(const Request& req) {
   if (p == "preview") return Purpose::Preview;
   if (p == "view") return Purpose::View;
   throw HttpError(400, "purpose = '" + p + "': expected preview or view");
+}
+
+// ?frames=N&degrees=D&fps=F, each optional (TurntableRequest's defaults).
+TurntableRequest parse_turntable(const Request& req) {
+  TurntableRequest t;
+  const auto number = [&](const char* key, auto& value) {
+    if (!req.has_param(key)) return;
+    const std::string text = req.get_param_value(key);
+    std::size_t used = 0;
+    try {
+      if constexpr (std::is_same_v<std::decay_t<decltype(value)>, int>) value = std::stoi(text, &used);
+      else value = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size()) throw HttpError(400, std::string(key) + " = '" + text + "': expected a number");
+  };
+  number("frames", t.frames);
+  number("degrees", t.degrees);
+  number("fps", t.fps);
+  return t;
 }
 
 // A file name for a download: the mesh's and style's names, letters, digits, '_', '-' and '.' only.
@@ -253,10 +276,16 @@ void Server::Impl::routes() {
     send_render(res, s->compare(parse_settings(body_json(req)), parse_panel(req.matches[2].str())));
   });
   route("GET", kId + "/progress", [this](const Request& req, Response& res) { send_json(res, session(req)->progress()); });
-  // The seam for a turntable export: it needs the animation pipeline, which the studio does not have yet.
-  route("POST", kId + "/export/turntable", [this](const Request& req, Response&) {
-    session(req);
-    throw HttpError(501, "turntable export: not available until the animation pipeline exists");
+  route("POST", kId + "/export/turntable", [this](const Request& req, Response& res) {
+    const auto s = session(req);
+    TurntableExport t = s->export_turntable(parse_settings(body_json(req)), parse_turntable(req));
+    res.set_content(std::string(t.mp4.begin(), t.mp4.end()), "video/mp4");
+    res.set_header("Cache-Control", "no-store");
+    res.set_header("X-Frames", std::to_string(t.frames));
+    res.set_header("X-Export-Ms", std::to_string(t.ms));
+    std::string name = download_name(s->state());
+    name = name.substr(0, name.size() - 4) + "_turntable.mp4";  // download_name ends in .png
+    res.set_header("Content-Disposition", "attachment; filename=\"" + name + "\"");
   });
 
   // The page: only the files read at start, by their exact path.

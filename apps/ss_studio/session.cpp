@@ -293,10 +293,7 @@ Rendered Session::compare(const RenderSettings& settings, Panel panel) {
 
 Rendered Session::draw(const View& view, RenderSettings s, Purpose purpose, std::string_view what) {
   ss::render::CameraOptions& cam = s.camera;
-  if (std::max(cam.width, cam.height) > limits_.max_side) {
-    throw HttpError(400, "camera: " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
-                             " is over the studio's largest side, " + std::to_string(limits_.max_side) + " px");
-  }
+  check_size(cam);
   const bool full = s.synth.search == ss::synth::Search::FullFlann || s.synth.search == ss::synth::Search::FullExact;
   if (purpose == Purpose::Preview) {
     const double scale = std::min(1.0, static_cast<double>(limits_.preview_size) / std::max(cam.width, cam.height));
@@ -336,6 +333,13 @@ Rendered Session::draw(const View& view, RenderSettings s, Purpose purpose, std:
   return out;
 }
 
+void Session::check_size(const ss::render::CameraOptions& cam) const {
+  if (std::max(cam.width, cam.height) > limits_.max_side) {
+    throw HttpError(400, "camera: " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                             " is over the studio's largest side, " + std::to_string(limits_.max_side) + " px");
+  }
+}
+
 ss::synth::Result Session::synthesize_full(const StyleAtlas& atlas, const GBuffer& gb, const RenderSettings& s,
                                            std::string_view what) {
   const std::uint64_t generation = ++full_generation_;
@@ -370,7 +374,8 @@ nlohmann::json Session::progress() const {
   std::lock_guard lock(progress_mutex_);
   return {{"running", running_},          {"what", running_what_},        {"fraction", progress_.fraction},
           {"level", progress_.level},     {"levels", progress_.levels},   {"elapsed_s", progress_.elapsed_s},
-          {"remaining_s", progress_.remaining_s}};
+          {"remaining_s", progress_.remaining_s},
+          {"turntable", {{"running", turntable_.running}, {"frame", turntable_.frame}, {"frames", turntable_.frames}}}};
 }
 
 }  // namespace ss::studio

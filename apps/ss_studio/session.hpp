@@ -48,6 +48,21 @@ struct Rendered {
   double render_ms = 0, synthesis_ms = 0, encode_ms = 0;
 };
 
+// A turntable: `frames` frames from the camera's azimuth through `degrees` (frame i at
+// azimuth + i * degrees / frames, as analogy_render --frames --orbit), drawn in the temporal mode
+// when the settings keep it on, written as an H.264 MP4 at `fps`.
+struct TurntableRequest {
+  int frames = 48;
+  double degrees = 360;
+  double fps = 24;
+};
+
+struct TurntableExport {
+  std::vector<unsigned char> mp4;
+  int frames = 0, width = 0, height = 0;
+  double ms = 0;  // the whole export
+};
+
 struct AtlasExport {
   std::string json_name, png_name;  // the JSON names the PNG, as save_atlas writes them
   std::string json;
@@ -85,7 +100,11 @@ class Session {
 
   Rendered render(const RenderSettings& settings, Purpose purpose);
   Rendered compare(const RenderSettings& settings, Panel panel);
-  // {"running", "what", "fraction", "level", "levels", "elapsed_s", "remaining_s"} of the full search.
+  // Refuses (HttpError 400) a request past the limits and a full-image search (a sequence is drawn
+  // by the coherent, targeted or envmap search). Its progress is progress()'s, "what": "turntable".
+  TurntableExport export_turntable(const RenderSettings& settings, const TurntableRequest& request);
+  // {"running", "what", "fraction", "level", "levels", "elapsed_s", "remaining_s"} of the full
+  // search or the turntable running.
   nlohmann::json progress() const;
 
  private:
@@ -104,6 +123,7 @@ class Session {
   ss::synth::Result synthesize_full(const StyleAtlas& atlas, const GBuffer& gb, const RenderSettings& s,
                                     std::string_view what);
   void check_open() const;
+  void check_size(const ss::render::CameraOptions& camera) const;
   std::string mesh_report() const;  // state_mutex_ held
 
   const std::string id_;
@@ -131,6 +151,10 @@ class Session {
   bool running_ = false;
   std::string running_what_;
   ss::analogy::Progress progress_;
+  struct TurntableProgress {
+    bool running = false;
+    int frame = 0, frames = 0;  // frames drawn, of frames
+  } turntable_;
   std::atomic<std::uint64_t> full_generation_{0};  // a newer full search stops the one running
 };
 

@@ -2,7 +2,7 @@
 // be. Declared once in kLimitFields: the command line's flags, check() and the page's /api/info
 // read that list. The working folder holds at most `sessions` session folders, each with one
 // drawing, one mesh and one export at a time, so it stays under
-// sessions * (drawing_mib + mesh_mib + an export of max_side^2 pixels).
+// sessions * (drawing_mib + mesh_mib + an export: a PNG of max_side^2 pixels, or a turntable's MP4).
 #pragma once
 
 #include <array>
@@ -24,6 +24,7 @@ struct Limits {
   int preview_size = 400;        // the longer side of the previews drawn while orbiting, px
   int compare_size = 256;        // the side of the comparison panels, px
   int workers = 0;               // syntheses run at once, 0 = the number of cores
+  int turntable_frames = 360;    // most frames a turntable export may ask for
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
@@ -61,6 +62,9 @@ inline constexpr std::array kLimitFields{
     ss::fields::field<&Limits::workers>({.name = "workers", .group = kLimitsGroup,
                                          .help = "syntheses run at once, 0 = the number of cores",
                                          .expected = "0 (the cores) to 64", .range = {.min = 0, .max = 64}}),
+    ss::fields::field<&Limits::turntable_frames>({.name = "turntable_frames", .group = kLimitsGroup,
+                                                  .help = "most frames a turntable export may ask for",
+                                                  .expected = "1 to 3600", .range = {.min = 1, .max = 3600}}),
 };
 
 inline constexpr std::span<const ss::fields::Field<Limits>> limit_fields() { return kLimitFields; }

@@ -21,5 +21,7 @@ if(TARGET analogy_render)
   add_test(NAME studio.browser
     COMMAND ${SS_PYTHON3} ${studio_tests}/browser_test.py $<TARGET_FILE:ss_studio> $<TARGET_FILE:analogy_render>
             ${PROJECT_SOURCE_DIR} --screenshots ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
-  set_tests_properties(studio.browser PROPERTIES LABELS no_sanitizer ENVIRONMENT PYTHONDONTWRITEBYTECODE=1 TIMEOUT 600)
+  # The turntable's MP4 is decoded by the stylespheres module (ss.read_video).
+  set_tests_properties(studio.browser PROPERTIES LABELS no_sanitizer TIMEOUT 600
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()

@@ -5,9 +5,10 @@
 
 Loads the page, checks that a model is drawn on the canvas, uploads a drawing, drags the ellipse's
 centre handle (the overlay's green outline must move as far, the atlas must change), orbits (previews
-at the preview size, then the full size), changes an option, exports the PNG and the atlas, and
-checks that the PNG is byte for byte what analogy_render writes for the same settings and that
-exported atlas. The console must hold no error. The machine's network is closed: chromium runs with
+at the preview size, then the full size), changes an option, exports the PNG, the atlas and a
+turntable, and checks that the PNG is byte for byte what analogy_render writes for the same
+settings and that exported atlas, and the turntable's frames analogy_render --frames --orbit's
+(through H.264, so within a PSNR bound). The console must hold no error. The machine's network is closed: chromium runs with
 its background services off and a fresh profile.
 """
 import argparse
@@ -20,6 +21,8 @@ import sys
 import tempfile
 import time
 
+import numpy as np
+import stylespheres as ss  # PYTHONPATH=<build>/python, set by CTest
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.action_chains import ActionChains
@@ -217,6 +220,30 @@ def main():
             subprocess.run(cmd, check=True, capture_output=True, text=True)
             same = hashlib.sha256(open(exported_png, "rb").read()).hexdigest() == hashlib.sha256(open(out, "rb").read()).hexdigest()
             check(same, f"the exported {png_name} equals analogy_render's output byte for byte ({len(cmd)} arguments)")
+
+            # Export a turntable: its frames are analogy_render --frames --orbit's, through H.264.
+            for key, value in (("turntable-frames", "4"), ("turntable-degrees", "20")):
+                field = driver.find_element(By.ID, key)
+                field.clear()
+                field.send_keys(value)
+            driver.find_element(By.ID, "export-turntable").click()
+            mp4_name = next(n for n in downloaded(downloads, 4, timeout=300) if n.endswith(".mp4"))
+            idle(driver)
+            frames = ss.read_video(os.path.join(downloads, mp4_name))
+            pattern = os.path.join(os.path.dirname(out), "turn_%02d.png")
+            cmd = [args.analogy_render, "--style", os.path.join(downloads, json_name), "--mesh",
+                   os.path.join(args.source, "data", "meshes", "bunny.obj"), "--out", pattern, "--quiet",
+                   "--frames", "4", "--orbit", "20", *flags_for(info, settings)]
+            subprocess.run(cmd, check=True, capture_output=True, text=True)
+            psnr = []
+            for i, frame in enumerate(frames):
+                want = ss.read_image(pattern % i).astype(np.float64)
+                mse = np.mean((frame.astype(np.float64) - want) ** 2)
+                psnr.append(10 * np.log10(255 ** 2 / max(mse, 1e-12)))
+            moved = len(frames) == 4 and np.mean(np.abs(frames[0].astype(int) - frames[3].astype(int))) > 0.5
+            check(len(frames) == 4 and min(psnr) > 30 and moved,
+                  f"the turntable {mp4_name}: {len(frames)} frames, PSNR against analogy_render --frames 4 --orbit 20 "
+                  f"from {min(psnr or [0]):.1f} dB, the model turning")
 
             # No errors in the console, first to last.
             errors = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]

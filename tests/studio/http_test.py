@@ -106,13 +106,25 @@ def main():
                  ("POST", f"/api/sessions/{a}/mesh?ext=obj", b"v 0 0 0\nf 1 2 3\n", 400),
                  ("POST", f"/api/sessions/{a}/mesh?ext=stl", b"solid x\nendsolid x\n", 400),
                  ("POST", f"/api/sessions/{a}/mesh?ext=glb", b"glTF" + b"\xff" * 64, 400),
-                 ("POST", f"/api/sessions/{a}/export/turntable", b"", 501),
+                 ("POST", f"/api/sessions/{a}/export/turntable?frames=0", b"", 400),
+                 ("POST", f"/api/sessions/{a}/export/turntable?frames=100000", b"", 400),
+                 ("POST", f"/api/sessions/{a}/export/turntable?frames=4x", b"", 400),
+                 ("POST", f"/api/sessions/{a}/export/turntable?degrees=nan", b"", 400),
+                 ("POST", f"/api/sessions/{a}/export/turntable?fps=0", b"", 400),
+                 ("POST", f"/api/sessions/{a}/export/turntable?frames=2", b'{"synth": {"search": "full-flann"}}', 400),
+                 ("POST", f"/api/sessions/{a}/export/turntable?frames=2", b'{"camera": {"width": 5000}}', 400),
                  ("GET", "/api/nothing", None, 404),
                  ("DELETE", "/api/info", None, 404)]
         for method, path, body, want in cases:
             status, _, reply = s.request(method, path, body=body)
             ok = one_line_4xx(status, reply, want) if want < 500 else status == want
             check(ok, f"{method} {path.replace(a, 'A')} {(body or b'')[:24]!r} -> {status} {reply.strip()[:80]!r}")
+        status, headers, mp4 = s.request("POST", f"/api/sessions/{a}/export/turntable?frames=3&degrees=30",
+                                         body=b'{"camera": {"width": 96, "height": 80}}')
+        check(status == 200 and headers.get("Content-Type") == "video/mp4" and mp4[4:8] == b"ftyp"
+              and headers.get("X-Frames") == "3" and "_turntable.mp4" in headers.get("Content-Disposition", ""),
+              f"a turntable export is an MP4 ({status}, {len(mp4)} bytes, {headers.get('X-Frames')} frames)")
+        check(not [n for n in os.listdir(os.path.join(s.work, a)) if n.endswith(".mp4")], "the exported MP4 is not left in the session's folder")
         status, _, body = s.request("GET", "/api/info", headers={"Host": "evil.example:80"})
         check(one_line_4xx(status, body, 403), "a foreign Host header (DNS rebinding) is refused")
         status, _, body = s.request("POST", "/api/sessions", body=b"", headers={"Origin": "http://evil.example"})

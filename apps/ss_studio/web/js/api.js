@@ -47,6 +47,13 @@ export class Session {
     const name = (r) => /filename="([^"]+)"/.exec(r.headers.get('Content-Disposition') || '')[1];
     return [{ name: name(jsonResponse), blob: await jsonResponse.blob() }, { name: name(pngResponse), blob: await pngResponse.blob() }];
   }
+  // The MP4 of a turntable from these settings' camera: {blob, name, frames}.
+  async exportTurntable(settings, frames, degrees) {
+    const url = `${this.base}/export/turntable?frames=${encodeURIComponent(frames)}&degrees=${encodeURIComponent(degrees)}`;
+    const response = await check(await fetch(url, { method: 'POST', body: JSON.stringify(settings) }));
+    const name = /filename="([^"]+)"/.exec(response.headers.get('Content-Disposition') || '')[1];
+    return { blob: await response.blob(), name, frames: Number(response.headers.get('X-Frames')) };
+  }
   async progress() { return json(await fetch(`${this.base}/progress`)); }
 }
 

@@ -124,7 +124,7 @@ async function start() {
   }, 300);
 
   // Exports: the PNG as analogy_render writes it for these settings, the atlas JSON with its PNG.
-  const exports = { png: 0, atlas: 0 };
+  const exports = { png: 0, atlas: 0, turntable: 0 };
   $('export-png').addEventListener('click', async () => {
     try {
       const image = await session.exportPng(current());
@@ -140,9 +140,36 @@ async function start() {
     } catch (error) { fail(error); }
   });
 
+  // The turntable: the server draws every frame (its progress polled), the page saves the MP4.
+  let turning = false;
+  $('export-turntable').addEventListener('click', async () => {
+    if (turning) return;
+    turning = true;
+    $('export-turntable').disabled = true;
+    const poll = setInterval(async () => {
+      try {
+        const t = (await session.progress()).turntable;
+        if (t.running) $('turntable-status').textContent = `frame ${t.frame} of ${t.frames}`;
+      } catch (error) { fail(error); }
+    }, 500);
+    try {
+      const video = await session.exportTurntable(current(), $('turntable-frames').value, $('turntable-degrees').value);
+      download(video.blob, video.name);
+      exports.turntable += 1;
+      $('turntable-status').textContent = `${video.frames} frames`;
+    } catch (error) {
+      $('turntable-status').textContent = '';
+      fail(error);
+    } finally {
+      clearInterval(poll);
+      turning = false;
+      $('export-turntable').disabled = false;
+    }
+  });
+
   window.studio = {
     session: session.id, info, settings: current, view, compare, calibration, exports,
-    busy: () => view.busy() || compare.busy(),
+    busy: () => view.busy() || compare.busy() || turning,
   };
   showAtlas();
   view.request('view');
