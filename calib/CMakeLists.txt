@@ -5,7 +5,7 @@ ss_add_module(NAME calib
   PRIVATE_DEPS Ceres::ceres)
 
 # The seeded generator of synthetic scans and photographs with known ellipses (tests, benchmark).
-add_library(ss_calib_sets STATIC sets/synthetic.cpp)
+add_library(ss_calib_sets STATIC sets/synthetic.cpp sets/hard.cpp)
 add_library(ss::calib_sets ALIAS ss_calib_sets)
 target_include_directories(ss_calib_sets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sets)
 target_link_libraries(ss_calib_sets PUBLIC ss::calib ss::core opencv_imgproc opencv_imgcodecs)

@@ -19,13 +19,30 @@ const char* to_string(Style s) {
     case Style::InkOutline: return "ink-outline";
     case Style::Hatched: return "hatched";
     case Style::Pale: return "pale";
+    case Style::HatchShort: return "hatch-short";
+    case Style::Stipple: return "stipple";
+    case Style::FaintPencil: return "faint-pencil";
+    case Style::TableFade: return "table-fade";
+  }
+  return "?";
+}
+
+const char* to_string(Mount m) {
+  switch (m) {
+    case Mount::Scan: return "scan";
+    case Mount::Photo: return "photo";
+    case Mount::PhotoCorners: return "photo-corners";
+    case Mount::PhotoFrame: return "photo-frame";
   }
   return "?";
 }
 
 std::string SynthCase::describe() const {
   std::ostringstream os;
-  os << to_string(style) << (photo ? " photo" : " scan") << " jpeg " << jpeg_quality << " truth (" << truth.cx << ", "
+  os << to_string(style) << " " << to_string(mount);
+  if (tilt_deg > 0) os << " tilt " << std::lround(tilt_deg);
+  if (implied_rim > 0) os << " implied " << std::lround(100 * implied_rim) << "%";
+  os << " jpeg " << jpeg_quality << " truth (" << truth.cx << ", "
      << truth.cy << ", " << truth.a << " x " << truth.b << " @ " << truth.angle_deg << ")";
   return os.str();
 }
@@ -52,7 +69,7 @@ SynthCase make_case(std::uint64_t seed, const SynthOptions& opt) {
   Rng rng = Rng::derived(0xca11b, seed);
   SynthCase out;
   out.style = static_cast<Style>(seed % 4);
-  out.photo = (seed / 4) % 2 == 1;
+  out.mount = (seed / 4) % 2 == 1 ? Mount::Photo : Mount::Scan;
   const int W = opt.width, H = opt.height;
   const double short_side = std::min(W, H);
 
@@ -114,7 +131,7 @@ SynthCase make_case(std::uint64_t seed, const SynthOptions& opt) {
             s = mix(paper * 0.96, pencil, ink_amt);
             break;
           }
-          case Style::Pale: {
+          default: {  // Pale (the hard styles are drawn by hard.cpp)
             const cv::Vec3d lit = paper - cv::Vec3d(pale_delta, pale_delta, pale_delta * 0.5);
             s = mix(lit, albedo * 0.7, std::pow(1 - lam, 1.5));
             break;
@@ -175,9 +192,10 @@ SynthCase make_case(std::uint64_t seed, const SynthOptions& opt) {
     }
   }
 
-  out.truth = Ellipse::circle(cx, cy, r);
+  out.truth = out.sheet_rim = Ellipse::circle(cx, cy, r);
+  out.sheet_size = cv::Size(W, H);
   cv::Mat img;
-  if (out.photo) {
+  if (out.photo()) {
     // A tilted sheet: the top edge farther from the camera, a little rotation, the sheet's corners
     // near the image's, the table around it.
     const double t = rng.uniform(0.04, 0.12), rot = rng.uniform(-0.06, 0.06), side = rng.uniform(-0.05, 0.05);

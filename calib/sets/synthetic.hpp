@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -24,15 +25,39 @@ enum class Style {
   InkOutline,   // flat toon tones with an ink outline centred on the rim
   Hatched,      // pencil hatching on paper: the lit side is almost the paper's colour
   Pale,         // soft tone whose lit side is within a few levels of the paper
+  // The hard kinds (hard.hpp): rims that are only implied.
+  HatchShort,   // pencil hatching that stops short of the rim on the lit side (bare paper there)
+  Stipple,      // ink dots whose density follows the shading; the rim is only where the dots stop
+  FaintPencil,  // faint graphite tone lit from the upper left, fading into the paper on the lit side
+  TableFade,    // a painted sphere on a table: backdrop and table edge meeting the rim, a dark cast shadow, a lit side fading toward the paper
 };
 const char* to_string(Style s);
+
+// How the sheet reached the image.
+enum class Mount {
+  Scan,          // flat: the image is the sheet
+  Photo,         // photographed with a small tilt, the sheet's corners partly out of view, no frame
+  PhotoCorners,  // photographed on a table with a tilt, the sheet's four corners in view
+  PhotoFrame,    // photographed close with a tilt, the sheet's corners out of view, a frame drawn around the sphere in view
+};
+const char* to_string(Mount m);
 
 struct SynthCase {
   cv::Mat rgb;               // CV_8UC3 RGB, as a scanner or phone would deliver it
   Ellipse truth;             // the rim in image px (normalised)
   Style style = Style::Shaded;
-  bool photo = false;        // sheet seen through a homography
+  Mount mount = Mount::Scan;
+  bool photo() const { return mount != Mount::Scan; }  // sheet seen through a homography
   cv::Matx33d homography = cv::Matx33d::eye();  // sheet px -> image px
+  Ellipse sheet_rim;         // the rim on the sheet (a circle), sheet px
+  cv::Size sheet_size;       // the sheet, px
+  // PhotoCorners: the sheet's corners (the outer edges of its corner pixels); PhotoFrame: the drawn
+  // frame's corners (the middle of its line); image px, in the sheet's order top left, top right,
+  // bottom right, bottom left. Empty otherwise.
+  std::vector<cv::Point2d> quad;
+  double tilt_deg = 0;       // angle between the sheet's normal and the camera's axis
+  double implied_rim = 0;    // hard kinds: fraction of the rim with no marks just inside it (gone into the paper)
+  double shadowed_rim = 0;   // hard kinds: fraction of the rim with the cast shadow just outside it
   int jpeg_quality = 0;      // 0: not compressed
   std::string describe() const;
 };
