@@ -1,5 +1,6 @@
 ss_add_module(NAME calib
   SOURCES src/calibrate.cpp src/options.cpp src/rank.cpp src/track.cpp src/outline.cpp src/refusals.cpp
+          src/reading.cpp src/implied.cpp src/confidence.cpp src/sheet.cpp src/through_sheet.cpp src/overlay.cpp
           src/evidence.cpp src/rectify.cpp src/output.cpp src/detect.cpp src/boundary.cpp src/fit.cpp src/ellipse.cpp
   DEPS ss::core opencv_core opencv_imgproc nlohmann_json::nlohmann_json
   PRIVATE_DEPS Ceres::ceres)
@@ -15,8 +16,13 @@ add_executable(calib_make_set tools/make_set.cpp)
 target_link_libraries(calib_make_set PRIVATE ss::calib_sets)
 ss_warnings(calib_make_set)
 
+# The whole synthetic sets (existing and hard kinds) against their truth: a table per style and mount.
+add_executable(calib_measure_sets tools/measure_sets.cpp)
+target_link_libraries(calib_measure_sets PRIVATE ss::calib_sets)
+ss_warnings(calib_measure_sets)
+
 ss_add_test(calib
-  SOURCES test/synthetic_set_test.cpp
+  SOURCES test/synthetic_set_test.cpp test/hard_set_test.cpp
   DEPS ss::calib ss::calib_sets)
 if(TARGET calib_test)  # absent when SS_BUILD_TESTS is off (scripts/fuzz.sh)
   target_include_directories(calib_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -26,10 +26,13 @@ AppInfo app_info() {
 
 ss::calib::Hint parse_hint(const std::string& s) {
   ss::calib::Hint h;
-  char c1 = 0, c2 = 0;
+  char c1 = 0, c2 = 0, c3 = 0;
   std::istringstream is(s);
-  if (!(is >> h.cx >> c1 >> h.cy >> c2 >> h.r) || c1 != ',' || c2 != ',' || !is.eof()) {
-    ss::fail_arg("--hint", ss::to_display(s), "cx,cy,r in scan pixels, e.g. 250,240,180");
+  bool ok = static_cast<bool>(is >> h.cx >> c1 >> h.cy >> c2 >> h.r) && c1 == ',' && c2 == ',';
+  if (ok && !is.eof()) ok = static_cast<bool>(is >> c3 >> h.tolerance) && c3 == ',' && h.tolerance > 0;
+  if (!ok || !is.eof()) {
+    ss::fail_arg("--hint", ss::to_display(s),
+                 "cx,cy,r in scan pixels, e.g. 250,240,180, or cx,cy,r,tolerance with the tolerance in px, e.g. 250,240,180,6");
   }
   return h;
 }
@@ -46,14 +49,18 @@ ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const 
   bool no_refine = false;
   cli.group("Input");
   cli.positional("scan", a.scan, "the scanned or photographed drawing (PNG, JPEG, BMP)");
-  cli.text("--hint", hint, "CX,CY,R", "rough disc in scan px: resolves an ambiguous scan");
+  cli.text("--hint", hint, "CX,CY,R[,TOL]",
+           "rough disc in scan px: resolves an ambiguous scan; with TOL the rim is searched only within TOL px of it "
+           "(centre and radius) and a fit beyond is refused");
   cli.group("Fit");
   cli.text("--shape", shape, "auto|circle|ellipse", "outline model: auto (an ellipse only when clearly needed), circle, ellipse",
            "auto");
   cli.flag("--no-refine", no_refine, "skip the Ceres refinement: the OpenCV fit is final");
   cli.group("Output");
   cli.output("--out", a.out, "ATLAS.json", "atlas JSON to write; its PNG (the same name, .png) goes beside it", {".json"});
-  cli.output("--overlay", a.overlay, "OVERLAY.png", "the scan with the fitted outline and boundary points drawn on it",
+  cli.output("--overlay", a.overlay, "OVERLAY.png",
+             "the scan with the fitted outline and boundary points drawn on it; when no sphere is found, the candidates "
+             "examined and why each was refused",
              {".png", ".jpg", ".jpeg", ".bmp"});
   cli.number("--size", opt.size, "atlas disc diameter, px (the image is size + 2 margin + 1)");
   cli.number("--margin", opt.margin, "atlas px kept beyond the rim (14 or more)");

@@ -15,7 +15,7 @@ struct SphereCalibrateArgs {
   ss::calib::CalibOptions calib;  // checked
 };
 
-// "cx,cy,r" in scan pixels; throws std::invalid_argument otherwise.
+// "cx,cy,r" or "cx,cy,r,tolerance" in scan pixels; throws std::invalid_argument otherwise.
 ss::calib::Hint parse_hint(const std::string& s);
 
 // The atlas PNG that goes with an atlas JSON: "styles/a.json" -> "styles/a.png".

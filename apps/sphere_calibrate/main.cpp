@@ -1,7 +1,9 @@
 // sphere_calibrate SCAN [--out atlas.json] [--size N] [--shape auto|circle|ellipse]
-//                  [--hint cx,cy,r] [--overlay overlay.png] [--no-refine]
+//                  [--hint cx,cy,r[,tol]] [--overlay overlay.png] [--no-refine]
 // Finds the drawn sphere in a scan or photo, fits its outline and writes the atlas: the JSON named
-// by --out and the PNG beside it (the same name, .png). The outputs are checked before any work.
+// by --out and the PNG beside it (the same name, .png), then prints a summary line and a confidence
+// line. The outputs are checked before any work. When no sphere is found, --overlay is still
+// written: the candidates examined and why each was refused.
 // Exit codes (ss/core/exit_codes.hpp): 0 ok, 1 other failure, 2 bad or contradicting flags (a
 // --out not ending in .json, a missing output folder), 3 bad input file, 4 no sphere found or
 // ambiguous, 5 interrupted (SIGINT/SIGTERM before the outputs are written: exits at once, leaving
@@ -44,15 +46,20 @@ int main(int argc, char** argv) {
   const ss::apps::SphereCalibrateArgs& args = *parsed.options;
   const std::string &scan = args.scan, &out = args.out, &overlay = args.overlay;
   const ss::calib::CalibOptions& opt = args.calib;
-  try {
-    const cv::Mat rgb = ss::load_rgb8(scan);
-    const ss::calib::CalibResult r = ss::calib::calibrate(rgb, opt);
-    // The overlay, the atlas PNG and its JSON go out together or not at all.
+  // Once writing starts the signals wait until the files are complete.
+  auto block_signals = [] {
     sigset_t block;
     sigemptyset(&block);
     sigaddset(&block, SIGINT);
     sigaddset(&block, SIGTERM);
     sigprocmask(SIG_BLOCK, &block, nullptr);
+  };
+  cv::Mat rgb;
+  try {
+    rgb = ss::load_rgb8(scan);
+    const ss::calib::CalibResult r = ss::calib::calibrate(rgb, opt);
+    // The overlay, the atlas PNG and its JSON go out together or not at all.
+    block_signals();
     if (!overlay.empty()) ss::write_image(overlay, ss::calib::draw_overlay(rgb, r));
     ss::save_atlas(out, r.atlas, ss::calib::calibration_json(r, opt, scan));
     const auto& e = r.ellipse;
@@ -61,7 +68,17 @@ int main(int argc, char** argv) {
                 scan.c_str(), r.fit.shape.c_str(), e.cx, e.cy, e.a, e.b, e.angle_deg, r.initial.cx, r.initial.cy,
                 r.fit.rms_px, r.fit.inliers, r.fit.points, r.fit.iterations, out.c_str(), r.atlas.rgb.cols,
                 r.atlas.rgb.rows, r.atlas.radius);
+    std::printf("%s\n", r.confidence.line().c_str());
   } catch (const ss::calib::NoSphereError& e) {
+    // The overlay shows what was examined and why each candidate was refused.
+    if (!overlay.empty() && e.diagnosis()) {
+      try {
+        block_signals();
+        ss::write_image(overlay, ss::calib::draw_failure_overlay(rgb, *e.diagnosis()));
+      } catch (const std::exception& w) {
+        return fail(ss::exit_code_for(w), w.what());
+      }
+    }
     return fail(ss::exit_code::nothing_found, scan + ": " + e.what());
   } catch (const std::exception& e) {
     return fail(ss::exit_code_for(e), e.what());

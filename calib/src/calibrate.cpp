@@ -1,5 +1,5 @@
-// The calibration, step by step (calibrate.hpp lists them): the candidates ranked (rank.cpp), the
-// outline fitted for a shape (outline.cpp), the refusals (refusals.cpp), the rectification
+// The calibration, step by step (calibrate.hpp lists them): the rim read and refused or accepted
+// (reading.cpp, over rank.cpp, outline.cpp, implied.cpp, refusals.cpp), the rectification
 // (rectify.cpp). Also the colour evidence across a fitted rim, read through core's bilinear
 // reader.
 #include "ss/calib/calibrate.hpp"
@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "internal.hpp"
 #include "ss/core/bilinear.hpp"
@@ -19,18 +20,11 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
   opt.check();
   check_image(rgb8, "image", CV_8UC3);
   check_arg(rgb8.cols >= 32 && rgb8.rows >= 32, "image size", cv::Size(rgb8.cols, rgb8.rows), "at least 32x32 px");
-  const std::vector<detail::Tracked> ranked = detail::rank_candidates(rgb8, opt);
-  const detail::Tracked& best = ranked[0];
-  const std::optional<detail::Outline> outline = detail::fit_outline(detail::points_of(best.edges), opt);
-  if (!outline) {  // auto, and an ellipse too poorly supported to trust: trace and fit a circle from the start
-    CalibOptions as_circle = opt;
-    as_circle.shape = Shape::Circle;
-    return calibrate(rgb8, as_circle);
-  }
-  CalibResult res = detail::outline_result(best, *outline, opt);
-  res.image_size = rgb8.size();
-  res.candidates = static_cast<int>(ranked.size());
-  detail::refuse_unless_sphere(rgb8, res, opt);
+  // A photographed sheet with its corners or a frame in view is fitted in its rectified view
+  // (through_sheet.cpp); when no sphere is found there, the photo is calibrated as it is.
+  std::optional<NoSphereError> in_sheet;
+  if (auto res = detail::calibrate_through_sheet(rgb8, opt, in_sheet)) return std::move(*res);
+  CalibResult res = detail::fit_rim(rgb8, opt, in_sheet);  // the candidates, the reading, the refusals (reading.cpp)
   res.atlas = rectify(rgb8, res.ellipse, opt.size, opt.margin);
   return res;
 }

@@ -92,14 +92,54 @@ struct Tracked {
   std::vector<cv::Point2d> dropped;   // pass-1 points off the consensus circle, scan px
   double support = 0;                 // fraction of rays with an inlier
   double score = 0;                   // inlier edge strength per ray x sqrt(radius)
+  double rim_snr = 0;                 // the colour step across the tracked curve over the steps beside it (RimEvidence::snr)
+  double rank = 0;                    // score x support x rim_factor(rim_snr): what the candidates are ranked by
+  std::vector<cv::Point2d> traced;    // pass-2 points on the curve, scan px (for the diagnosis)
+  int report = -1;                    // its entry in the diagnosis's candidates
+  std::vector<Ellipse> readings;      // scan px: its own curve and those of the candidates overlapping it (other readings of the same object)
 };
 // Empty when the candidate cannot be traced (too few edges on or near it).
 std::optional<Tracked> track(const cv::Mat& rgb8, const Candidate& cand, const CalibOptions& opt);
 
-// The distinct candidates, best first, the best traced by pass 3 (rank.cpp). Throws NoSphereError
-// when there is none, when the best has too little support, or (without a hint) when a separate
-// rival scores about as well.
-std::vector<Tracked> rank_candidates(const cv::Mat& rgb8, const CalibOptions& opt);
+// Marks on paper (implied.cpp): the image of how far each pixel is from the paper's colour, with
+// the gaps between marks (hatching, stipple, graphite on the paper's tooth) closed by a disc of
+// 2.5% of the radius, blurred a little; work px.
+struct MarkImage {
+  cv::Mat m;                 // CV_32F, Lab units
+  double paper_level = 0;    // its level on the bare paper around the rough circle (the ring's lower quartile)
+};
+MarkImage mark_image(const cv::Mat& work8, const Ellipse& rough);
+// Per ray from the model's centre, within below_px inside to above_px outside its curve: the
+// outermost place where the marks fall to near the paper's level and stay low beyond (sub-pixel);
+// nothing on a ray whose marks never fall so (bare paper, or a shadow running on past the window).
+std::vector<RayEdge> mark_drops(const MarkImage& mi, const Ellipse& model, int rays, double below_px, double above_px);
+// The circle through most of the points with none just outside it (RANSAC, seeded; then Ceres),
+// within 30% of the rough circle's size and place; nothing when too few points agree.
+std::optional<Ellipse> contained_circle(const std::vector<cv::Point2d>& pts, const Ellipse& rough);
+// The mean over rays of how far the marks fall across the curve (0 none or no marks, 1 to the
+// paper): the evidence an implied rim and an edge-traced one are compared by.
+double mark_step(const MarkImage& mi, const Ellipse& e, int rays);
+
+// The implied rim of the sphere whose rough readings are `starts` (scan px): each start's marks
+// read along rays, the contained circle of the one with the most evidence traced again closely on
+// the fine image. t.w is that fine image, t.e the circle, t.edges the final points.
+struct ImpliedReading {
+  Tracked t;
+  MarkImage marks;           // of t.w
+  double evidence = 0;       // mark_step of the circle
+};
+std::optional<ImpliedReading> implied_reading(const cv::Mat& rgb8, const std::vector<Ellipse>& starts, const CalibOptions& opt);
+
+// The distinct candidates, best first, the best traced by pass 3 (rank.cpp); every candidate
+// examined goes into diag.candidates with its verdict (the best's left empty for the steps after).
+// Empty when none could be traced. Throws NoSphereError when there is no candidate at all or
+// (without a hint) when a separate rival scores about as well.
+std::vector<Tracked> rank_candidates(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosis& diag);
+// Throws NoSphereError (its verdict in the diagnosis) when the rim read for `best` has support below
+// opt.min_support.
+void refuse_weak_rim(const Tracked& best, double support, const CalibOptions& opt, CalibDiagnosis& diag);
+// A separate candidate's score x support over the best's (0 when there is none).
+double rival_ratio(const std::vector<Tracked>& ranked);
 
 // The outline fitted to the best candidate's points for opt.shape, in work px (outline.cpp).
 struct Outline {
@@ -118,5 +158,22 @@ CalibResult outline_result(const Tracked& best, const Outline& outline, const Ca
 void refuse_unless_sphere(const cv::Mat& rgb8, const CalibResult& res, const CalibOptions& opt);
 // How much the traced rim bends compared with the fitted curve (evidence.cpp, see refusals.cpp).
 double arc_bend(const std::vector<BoundaryPoint>& used, const Ellipse& e, int rays);
+
+// The rim read for the best candidate, by its edges or its marks, refused or accepted, without the
+// atlas (reading.cpp). Throws NoSphereError, its verdicts written into diag.
+CalibResult read_rim(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosis& diag);
+// read_rim with its own diagnosis, which a refusal carries out; `in_sheet`, when set, the refusal of
+// the sheet's rectified view, thrown instead (the one a person can act on).
+CalibResult fit_rim(const cv::Mat& rgb8, const CalibOptions& opt, const std::optional<NoSphereError>& in_sheet);
+// The calibration in the rectified view of a sheet whose corners or frame are in view (through_sheet.cpp),
+// mapped back to the scan, atlas included; nothing when there is no such view (opt.find_sheet off,
+// a scan) or no sphere was found in it, `refusal` then set to why.
+std::optional<CalibResult> calibrate_through_sheet(const cv::Mat& rgb8, const CalibOptions& opt,
+                                                   std::optional<NoSphereError>& refusal);
+
+// The confidence of a fitted, accepted outline (confidence.cpp); `rival` from rival_ratio.
+Confidence assess_confidence(const cv::Mat& rgb8, const CalibResult& res, double rival, int rays);
+// The widest arc of the ellipse, degrees around its centre, with none of the points on it.
+double largest_gap_deg(const std::vector<BoundaryPoint>& used, const Ellipse& e);
 
 }  // namespace ss::calib::detail

@@ -50,6 +50,8 @@ void CalibOptions::check() const {
   if (hint) {
     check_arg(std::isfinite(hint->cx) && std::isfinite(hint->cy) && std::isfinite(hint->r) && hint->r >= 4,
               "hint", cv::Vec3d(hint->cx, hint->cy, hint->r), "finite cx,cy,r with r >= 4 px");
+    check_arg(std::isfinite(hint->tolerance) && hint->tolerance >= 0 && hint->tolerance < hint->r, "hint tolerance",
+              hint->tolerance, "0 (the default) or a distance in px below the hinted radius");
   }
 }
 

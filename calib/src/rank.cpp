@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "internal.hpp"
 
@@ -17,8 +18,10 @@ std::vector<Candidate> candidates(const cv::Mat& rgb8, const CalibOptions& opt) 
   if (opt.hint) {
     const Hint& h = *opt.hint;
     cands.push_back({{h.cx, h.cy}, h.r, 1.0});
+    if (h.tolerance > 0) return cands;  // a tolerance: the search stays within it (track.cpp)
     for (const auto& c : find_candidates(rgb8, opt.min_radius_frac, 8)) {
-      if (cv::norm(c.center - cv::Point2d(h.cx, h.cy)) < 0.4 * h.r && c.radius > 0.7 * h.r && c.radius < 1.4 * h.r) {
+      if (cv::norm(c.center - cv::Point2d(h.cx, h.cy)) < h.centre_tolerance() && c.radius > h.min_radius() &&
+          c.radius < h.max_radius()) {
         cands.push_back(c);
       }
     }
@@ -35,7 +38,15 @@ double scan_radius(const Tracked& t) { return t.w.to_scan(t.e).mean_radius(); }
 // A separate candidate that scores close enough to the best, at no less than half its size, to
 // make the choice ambiguous.
 bool rivals(const Tracked& t, const Tracked& best, double ambiguity) {
-  return t.score * t.support >= ambiguity * best.score * best.support && scan_radius(t) >= 0.5 * scan_radius(best);
+  return t.rank >= ambiguity * best.rank && scan_radius(t) >= 0.5 * scan_radius(best);
+}
+
+// How much a candidate's rim stands out from the image around it, as a factor of its rank: a circle
+// traced inside hatching or stipple has edges all round but no step across it (a step ratio about
+// 1), a drawn rim 2 and more.
+double rim_factor(double snr) {
+  const double t = std::clamp((snr - 1.2) / (2.4 - 1.2), 0.0, 1.0);
+  return std::max(0.02, t * t * (3 - 2 * t));
 }
 
 // Pass 3: the points the fits use, in a narrow window on the fine image. The fine image may be at
@@ -50,7 +61,8 @@ bool trace_fine(const cv::Mat& rgb8, Tracked& t, const CalibOptions& opt) {
     t.w = std::move(fw);
   }
   make_fine(t.w);
-  t.edges = gather_edges(t.w.rgb, t.e, opt.rays, opt.final_window_frac * t.r0 / t.w.factor + 3);
+  const double window = opt.final_window_frac * t.r0 / t.w.factor + 3;
+  t.edges = gather_edges(t.w.rgb, t.e, opt.rays, window);
   return t.edges.size() >= 12;
 }
 
@@ -62,18 +74,21 @@ std::string describe(const Tracked& t) {
   return os.str();
 }
 
-void refuse_weak_or_ambiguous(const std::vector<Tracked>& distinct, const CalibOptions& opt) {
-  if (distinct.empty() || distinct[0].support < opt.min_support) {
-    std::ostringstream os;
-    os << "no sphere found: the best round outline";
-    if (!distinct.empty()) os << " " << describe(distinct[0]) << " has edges on only " << std::lround(100 * distinct[0].support) << "% of its rim";
-    else os << " could not be traced";
-    os << " (at least " << std::lround(100 * opt.min_support) << "% needed)";
-    throw NoSphereError(os.str());
+std::string percent(double f) { return std::to_string(std::lround(100 * f)) + "%"; }
+
+// The verdicts of the ranking: each refusal is written into the diagnosis before it is thrown.
+void refuse_ambiguous(const std::vector<Tracked>& distinct, const CalibOptions& opt, CalibDiagnosis& diag) {
+  auto verdict = [&](const Tracked& t, const std::string& v) { diag.candidates[static_cast<std::size_t>(t.report)].verdict = v; };
+  for (std::size_t i = 1; i < distinct.size(); ++i) {
+    verdict(distinct[i], "a separate outline ranked below the best (" + percent(distinct[i].rank / distinct[0].rank) + " of its rank)");
   }
   if (opt.hint) return;  // the hint has chosen
   for (std::size_t i = 1; i < distinct.size(); ++i) {
     if (rivals(distinct[i], distinct[0], opt.ambiguity)) {
+      verdict(distinct[0], "ambiguous with " + describe(distinct[i]));
+      verdict(distinct[i], "ambiguous with " + describe(distinct[0]) + ": a separate outline scoring " +
+                               percent(distinct[i].rank / distinct[0].rank) +
+                               " of it (" + percent(opt.ambiguity) + " makes it ambiguous)");
       throw NoSphereError("ambiguous: several candidate spheres are about equally good, " + describe(distinct[0]) +
                           " and " + describe(distinct[i]) + "; pass a hint (cx,cy,r) to choose");
     }
@@ -82,33 +97,80 @@ void refuse_weak_or_ambiguous(const std::vector<Tracked>& distinct, const CalibO
 
 }  // namespace
 
-std::vector<Tracked> rank_candidates(const cv::Mat& rgb8, const CalibOptions& opt) {
+void refuse_weak_rim(const Tracked& best, double support, const CalibOptions& opt, CalibDiagnosis& diag) {
+  if (support >= opt.min_support) return;
+  diag.candidates[static_cast<std::size_t>(best.report)].verdict =
+      "edges on only " + percent(support) + " of its rim (" + percent(opt.min_support) + " needed)";
+  throw NoSphereError("no sphere found: the best round outline " + describe(best) + " has edges on only " + percent(support) +
+                      " of its rim (at least " + percent(opt.min_support) + " needed)");
+}
+
+std::vector<Tracked> rank_candidates(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosis& diag) {
   std::vector<Tracked> tracked;
+  std::vector<Ellipse> untraced;
   for (const auto& c : candidates(rgb8, opt)) {
-    if (auto t = track(rgb8, c, opt)) tracked.push_back(std::move(*t));
+    CandidateReport rep;
+    rep.outline = Ellipse::circle(c.center.x, c.center.y, c.radius);
+    if (auto t = track(rgb8, c, opt)) {
+      t->rim_snr = rim_evidence(rgb8, t->w.to_scan(t->e)).snr;
+      t->rank = t->score * t->support * rim_factor(t->rim_snr);
+      rep.traced = true;
+      rep.outline = t->w.to_scan(t->e).normalised();
+      rep.score = t->score;
+      rep.support = t->support;
+      rep.rim_snr = t->rim_snr;
+      rep.rank = t->rank;
+      rep.points = t->traced;
+      t->report = static_cast<int>(diag.candidates.size());
+      tracked.push_back(std::move(*t));
+    } else {
+      rep.verdict = "could not be traced: too few edges on or near its circle";
+      untraced.push_back(rep.outline);
+    }
+    diag.candidates.push_back(std::move(rep));
   }
-  // Ranked by score x support: of two overlapping readings of one object (the rim and a shading
-  // band or stroke arc inside it), the one traced around more of its circumference stands.
-  std::stable_sort(tracked.begin(), tracked.end(),
-                   [](const Tracked& a, const Tracked& b) { return a.score * a.support > b.score * b.support; });
+  // Ranked by score x support x the rim's evidence: of two overlapping readings of one object (the
+  // rim and a shading band or stroke arc inside it), the one traced around more of its
+  // circumference stands, unless it does not stand out from the marks around it.
+  std::stable_sort(tracked.begin(), tracked.end(), [](const Tracked& a, const Tracked& b) { return a.rank > b.rank; });
   // Overlapping discs are rival readings of one object (a sphere and its highlight, shading band or
   // shadow): the best scoring one stands for them. Only separate discs can make it ambiguous.
   std::vector<Tracked> distinct;
+  auto overlapping = [&](const Ellipse& s) -> Tracked* {
+    for (auto& d : distinct) {
+      const Ellipse ds = d.w.to_scan(d.e);
+      if (cv::norm(s.center() - ds.center()) < 0.9 * (s.mean_radius() + ds.mean_radius())) return &d;
+    }
+    return nullptr;
+  };
   for (auto& t : tracked) {
     const Ellipse s = t.w.to_scan(t.e);
-    const bool overlaps = std::any_of(distinct.begin(), distinct.end(), [&](const Tracked& d) {
-      const Ellipse ds = d.w.to_scan(d.e);
-      return cv::norm(s.center() - ds.center()) < 0.9 * (s.mean_radius() + ds.mean_radius());
-    });
-    if (overlaps) continue;
+    CandidateReport& rep = diag.candidates[static_cast<std::size_t>(t.report)];
+    if (Tracked* d = overlapping(s)) {
+      rep.verdict = "overlaps a better-ranked candidate: another reading of the same object";
+      d->readings.push_back(s);
+      continue;
+    }
+    t.readings = {s};
     // Pass 3 (costly on a large photo) only for the candidates that can matter: the best, and
     // rivals scoring high enough to make it ambiguous. Failing it drops the candidate.
     const bool matters = distinct.empty() || (!opt.hint && rivals(t, distinct[0], opt.ambiguity));
-    if (matters && !trace_fine(rgb8, t, opt)) continue;
+    if (matters && !trace_fine(rgb8, t, opt)) {
+      rep.verdict = "too few rim points on the fine image";
+      continue;
+    }
     distinct.push_back(std::move(t));
   }
-  refuse_weak_or_ambiguous(distinct, opt);
+  for (const Ellipse& u : untraced) {
+    if (Tracked* d = overlapping(u)) d->readings.push_back(u);
+  }
+  refuse_ambiguous(distinct, opt, diag);
   return distinct;
+}
+
+double rival_ratio(const std::vector<Tracked>& ranked) {
+  if (ranked.size() < 2) return 0;
+  return ranked[1].rank / std::max(1e-12, ranked[0].rank);
 }
 
 }  // namespace ss::calib::detail

@@ -65,10 +65,24 @@ void refuse_partial_rim_of_paper_tone(const cv::Mat& rgb8, const CalibResult& re
   }
 }
 
+// A hint with a tolerance: the fit must lie within it.
+void refuse_outside_hint(const Ellipse& e, const CalibOptions& opt) {
+  if (!opt.hint || opt.hint->tolerance <= 0) return;
+  const Hint& h = *opt.hint;
+  const double dc = cv::norm(e.center() - cv::Point2d(h.cx, h.cy)), dr = e.mean_radius() - h.r;
+  if (dc <= h.tolerance && std::abs(dr) <= h.tolerance) return;
+  std::ostringstream os;
+  os << std::setprecision(4) << "no sphere found within the hint's tolerance: the best outline (" << e.cx << ", " << e.cy
+     << ", r " << e.mean_radius() << ") lies " << std::setprecision(2) << std::fixed << dc << " px from the hinted centre, its radius "
+     << dr << " px from the hinted one (tolerance " << h.tolerance << " px)";
+  throw NoSphereError(os.str());
+}
+
 }  // namespace
 
 void refuse_unless_sphere(const cv::Mat& rgb8, const CalibResult& res, const CalibOptions& opt) {
   refuse_degenerate_or_flat(res.ellipse, opt);
+  refuse_outside_hint(res.ellipse, opt);
   if (!opt.hint) refuse_unlike_a_rim(rgb8, res, opt);
   refuse_partial_rim_of_paper_tone(rgb8, res, opt);
 }

@@ -30,8 +30,11 @@ std::optional<Tracked> track(const cv::Mat& rgb8, const Candidate& cand, const C
   const Ellipse start = t.w.to_work(Ellipse::circle(cand.center.x, cand.center.y, cand.radius));
   const bool circle = opt.shape == Shape::Circle;
   const double r = start.a;
-  // Pass 1: a wide window; a consensus circle drops shadow edges, table edges and clutter.
-  auto pts = points_of(gather_edges(t.w.coarse, start, opt.rays, 0.2 * r));
+  // Pass 1: a wide window (no wider than a hint's tolerance); a consensus circle drops shadow
+  // edges, table edges and clutter.
+  double window = 0.2 * r;
+  if (opt.hint && opt.hint->tolerance > 0) window = std::min(window, opt.hint->tolerance / t.w.factor + 2);
+  auto pts = points_of(gather_edges(t.w.coarse, start, opt.rays, window));
   const auto in = ransac_circle(pts, std::max(2.0, 0.05 * r), 400);
   if (in.size() < 12) return std::nullopt;
   std::vector<cv::Point2d> sub;
@@ -60,6 +63,7 @@ std::optional<Tracked> track(const cv::Mat& rgb8, const Candidate& cand, const C
     if (e.distance(ed.p) < 0.015 * r + 1.5) {
       ++support;
       strength += ed.strength;
+      t.traced.push_back(t.w.to_scan(ed.p));
     }
   }
   // Mean contrast per ray, times sqrt(radius): a highlight or a shading band inside the sphere can

@@ -74,7 +74,7 @@ int count_files(const TempDir& dir) {
   return n;
 }
 
-TEST(SphereCalibrate, WritesAtlasJsonAndPngAndOneLineSummary) {
+TEST(SphereCalibrate, WritesAtlasJsonAndPngAndSummaryAndConfidenceLines) {
   TempDir dir;
   ss::calib::Ellipse truth;
   const std::string scan = write_case(dir, 1, &truth);  // an ink outline
@@ -83,11 +83,15 @@ TEST(SphereCalibrate, WritesAtlasJsonAndPngAndOneLineSummary) {
   const Outcome r = run(dir, scan + " --out " + atlas + " --size 128 --overlay " + dir.file("overlay.png"));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
-  // One line.
+  // Two lines: the summary, then the confidence.
   ASSERT_FALSE(r.out.empty());
-  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << r.out;
+  const auto first_end = r.out.find('\n');
+  ASSERT_NE(first_end, std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find('\n', first_end + 1), r.out.size() - 1) << r.out;
   EXPECT_NE(r.out.find("centre"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("inliers"), std::string::npos) << r.out;
+  const std::string confidence_line = r.out.substr(first_end + 1, r.out.size() - first_end - 2);
+  EXPECT_EQ(confidence_line.rfind("confidence ", 0), 0u) << confidence_line;
 
   const auto j = nlohmann::json::parse(slurp(atlas));
   EXPECT_EQ(j["atlas"]["image"].get<std::string>(), "atlas.png");
@@ -95,6 +99,12 @@ TEST(SphereCalibrate, WritesAtlasJsonAndPngAndOneLineSummary) {
   EXPECT_NEAR(j["ellipse"]["cy"].get<double>(), truth.cy, 1.0);
   EXPECT_NEAR(j["ellipse"]["a"].get<double>(), truth.a, 0.01 * truth.a);
   EXPECT_EQ(j["source"]["image"].get<std::string>(), scan);
+  // The confidence, printed and in the JSON: an ink outline seen all round is high.
+  EXPECT_EQ(j["confidence"]["summary"].get<std::string>(), confidence_line);
+  EXPECT_EQ(j["confidence"]["level"].get<std::string>(), "high");
+  EXPECT_GE(j["confidence"]["value"].get<double>(), 0.7);
+  EXPECT_LE(j["confidence"]["value"].get<double>(), 1.0);
+  EXPECT_EQ(j["fit"]["rim"].get<std::string>(), "edges");
   for (const char* k : {"rms_px", "inliers", "points", "iterations"}) EXPECT_TRUE(j["fit"][k].is_number()) << k;
   const cv::Mat png = cv::imread(dir.file("out/atlas.png"), cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(png.empty());
@@ -191,8 +201,12 @@ TEST(SphereCalibrate, NoSphereAndAmbiguousExit4AndHintResolves) {
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_NE(r.err.find("ambiguous"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.file("atlas.json")));
-  EXPECT_FALSE(fs::exists(dir.file("ov.png")));
   EXPECT_FALSE(fs::exists(dir.file("atlas.png")));
+  // The overlay is written on failure too: the scan with the candidates, the legend below it.
+  const cv::Mat ov = cv::imread(dir.file("ov.png"), cv::IMREAD_COLOR);
+  ASSERT_FALSE(ov.empty());
+  EXPECT_EQ(ov.cols, 440);
+  EXPECT_GT(ov.rows, 300);
 
   r = run(dir, two + out + " --hint 335,150,65");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -200,6 +214,16 @@ TEST(SphereCalibrate, NoSphereAndAmbiguousExit4AndHintResolves) {
   EXPECT_NEAR(j["ellipse"]["cx"].get<double>(), 330, 1.0);
   EXPECT_NEAR(j["ellipse"]["cy"].get<double>(), 150, 1.0);
   EXPECT_NEAR(j["ellipse"]["a"].get<double>(), 70, 1.5);
+  // A hint with a tolerance: taken within it, refused beyond it, recorded in the JSON.
+  r = run(dir, two + out + " --hint 333,151,68,6");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto jt = nlohmann::json::parse(slurp(dir.file("atlas.json")));
+  EXPECT_NEAR(jt["ellipse"]["cx"].get<double>(), 330, 1.0);
+  EXPECT_EQ(jt["calibration"]["hint_tolerance_px"].get<double>(), 6.0);
+  r = run(dir, two + out + " --hint 300,150,70,5");
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("tolerance"), std::string::npos) << r.err;
+  EXPECT_EQ(run(dir, two + out + " --hint 330,150,70,x").code, 2);
 }
 
 // A lone colour swatch and uniform noise: "no sphere" (code 4, nothing written); the swatch is

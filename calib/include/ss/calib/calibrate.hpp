@@ -16,6 +16,8 @@
 //  5. rectification: the affine map taking the ellipse to a circle, resampled into the atlas.
 #pragma once
 
+#include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -30,11 +32,36 @@
 
 namespace ss::calib {
 
+// One candidate sphere the calibration examined, and what became of it.
+struct CandidateReport {
+  Ellipse outline;                  // scan px: the traced curve, or the detected circle when it could not be traced
+  bool traced = false;              // tracked around its rim (score and support are set)
+  double score = 0;                 // rim contrast per ray x sqrt(radius)
+  double support = 0;               // fraction of the rays with an edge on the curve
+  double rim_snr = 0;               // the colour step across the curve over the steps beside it (RimEvidence::snr)
+  double rank = 0;                  // what the candidates are ranked by: score x support x a factor from rim_snr
+  bool chosen = false;              // the candidate the calibration went on with
+  std::string verdict;              // "chosen", or why it was refused
+  std::vector<cv::Point2d> points;  // its traced rim points, scan px
+};
+
+// What a calibration examined: every candidate and its verdict; on failure, why it failed.
+struct CalibDiagnosis {
+  std::vector<CandidateReport> candidates;
+  std::string outcome;              // the failure's message; empty on success
+};
+
 // No sphere in the image, or several about equally good candidates. An InputError (the input is
-// unusable as it stands); the app exits with code 4 on it.
+// unusable as it stands); the app exits with code 4 on it. Thrown by calibrate() with the
+// diagnosis (the candidates and why each was refused), for draw_failure_overlay.
 class NoSphereError : public ss::InputError {
  public:
-  using ss::InputError::InputError;
+  explicit NoSphereError(const std::string& what, std::shared_ptr<const CalibDiagnosis> diagnosis = nullptr)
+      : ss::InputError(what), diagnosis_(std::move(diagnosis)) {}
+  const CalibDiagnosis* diagnosis() const { return diagnosis_.get(); }
+
+ private:
+  std::shared_ptr<const CalibDiagnosis> diagnosis_;
 };
 
 // auto: an ellipse only when the points clearly need one (see README), else a circle.
@@ -52,13 +79,43 @@ Loss parse_loss(std::string_view s, std::string_view field = "loss");
 // Where the sphere roughly is, in scan pixels; resolves ambiguity and skips the search.
 struct Hint {
   double cx = 0, cy = 0, r = 0;
+  // How far the rim may lie from the hinted circle, px: its centre within `tolerance` of (cx, cy)
+  // and its mean radius within r +- tolerance. 0: the default, the centre within 0.4 r and the
+  // radius from 0.7 r to 1.4 r.
+  double tolerance = 0;
+  // The hinted circle's centre distance allowed, and the radius range allowed.
+  double centre_tolerance() const { return tolerance > 0 ? tolerance : 0.4 * r; }
+  double min_radius() const { return tolerance > 0 ? r - tolerance : 0.7 * r; }
+  double max_radius() const { return tolerance > 0 ? r + tolerance : 1.4 * r; }
 };
+
+// A photographed sheet's perspective, found from the sheet's four corners or from a frame drawn
+// around the sphere: the homography from the rectified sheet (a view of the sheet, or of the
+// frame's inside, with square pixels, about as many as the photo gives it) to the scan.
+struct SheetView {
+  std::string source;                // "sheet corners" or "drawn frame"
+  std::array<cv::Point2d, 4> quad;   // the corners found, scan px: the sheet's edges' (or the frame line's middle's) intersections, clockwise from the top left
+  cv::Matx33d image_from_sheet = cv::Matx33d::eye();  // rectified sheet px -> scan px
+  cv::Size size;                     // the rectified view, px
+  double focal_px = 0;               // the camera's focal length told by the quad's vanishing points (principal point at the scan's centre); 0 when they cannot tell it (a tilt about one of the sheet's axes) and a typical phone's was assumed
+  double tilt_deg = 0;               // the sheet's tilt from the camera's axis at that focal length
+  cv::Point2d to_image(cv::Point2d sheet) const;
+  cv::Point2d to_sheet(cv::Point2d image) const;
+};
+
+// Finds the sheet's corners, or failing that a frame drawn on it, in a photo: the view that undoes
+// its perspective, or nothing when neither is visible whole (a scan, a sheet running out of the
+// photo) or the quadrilateral is barely tilted (within half a percent of a rectangle seen straight on).
+std::optional<SheetView> find_sheet(const cv::Mat& rgb8);
+// The rectified view itself: the scan resampled through image_from_sheet (bilinear), `size` px.
+cv::Mat rectified_sheet(const cv::Mat& rgb8, const SheetView& view);
 
 struct CalibOptions {
   int size = 256;               // atlas disc diameter in px; the atlas image is size + 2*margin + 1 square
   Shape shape = Shape::Auto;    // outline model
   std::optional<Hint> hint;     // rough disc; candidates must lie near it
   bool refine = true;           // Ceres refinement after the OpenCV fit (off: the OpenCV fit is final)
+  bool find_sheet = true;       // photos: undo the perspective when the sheet's corners or a drawn frame are in view (see SheetView)
   int margin = 16;              // atlas px beyond the rim; >= 14 = band 10 + window half 2 + patch half 2
   int rays = 720;               // boundary rays around the centre (one point per ray at most)
   // Distances below are in px of the working image: the scan itself, or the scan downscaled by the
@@ -87,6 +144,8 @@ inline constexpr int kMinAtlasMargin = 14;
 
 struct FitReport {
   std::string shape;            // "circle" or "ellipse", the model finally used
+  std::string rim;              // what the points are: "edges" (the strongest colour edge along each ray; a drawn
+                                // line's middle) or "marks" (where the marks inside the rim fall to the paper, outermost)
   bool refined = false;         // Ceres ran
   int iterations = 0;           // Ceres iterations (0 when not refined)
   double initial_cost = 0;      // Ceres cost at the OpenCV fit
@@ -104,6 +163,19 @@ struct BoundaryPoint {
   bool outline = false;         // taken as the middle of a drawn line
 };
 
+// How far to trust a calibration, from the evidence of its rim: a value from 0 to 1 (the product
+// of the factors calib/README.md lists), the figures it comes from, and one line for a person.
+struct Confidence {
+  double value = 0;
+  std::string level;             // "high" (value >= 0.7), "medium" (>= 0.4) or "low"
+  double support = 0;            // fraction of the rays with a point on the fitted rim
+  double largest_gap_deg = 0;    // the widest arc of the rim with no point on it (where the rim is only implied)
+  double rms_px = 0;             // the points' RMS distance to the fitted rim, scan px
+  double rim_snr = 0;            // the colour step across the rim over the steps beside it (RimEvidence::snr)
+  double rival = 0;              // the best separate rival's score x support over the chosen one's; 0 when none
+  std::string line() const;      // "confidence 0.91 (high): rim seen on 87% of the rays, ..."
+};
+
 struct CalibResult {
   StyleAtlas atlas;
   Ellipse ellipse;              // final (refined unless refine = false), scan px, normalised
@@ -114,6 +186,13 @@ struct CalibResult {
   double support = 0;           // fraction of rays with an inlier point
   int candidates = 0;           // distinct candidate spheres examined
   cv::Size image_size;          // the scan's size
+  Confidence confidence;
+  std::vector<CandidateReport> examined;  // every candidate examined, the chosen one included, with its verdict
+  // A photographed sheet whose perspective was undone: the view the fit was made in, and the rim
+  // there (a circle unless the drawing's own is not). `ellipse` is its image in the scan, the atlas
+  // is resampled through the view's homography.
+  std::optional<SheetView> sheet;
+  Ellipse sheet_ellipse;
 };
 
 // Finds, fits and rectifies the sphere in an 8-bit RGB image (CV_8UC3). Throws
@@ -124,6 +203,11 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& options = {});
 // The fitted ellipse rectified into an atlas (the affine map that takes the ellipse to a circle of
 // diameter `size`, with `margin` px beyond the rim, paper colour estimated outside the ellipse).
 StyleAtlas rectify(const cv::Mat& rgb8, const Ellipse& e, int size, int margin);
+// The same for a rim fitted in a sheet's rectified view: the affine map takes the view's ellipse to
+// the atlas's circle and the view's homography takes it on to the scan, so the perspective across
+// the disc is undone too.
+StyleAtlas rectify(const cv::Mat& rgb8, const Ellipse& sheet_ellipse, const cv::Matx33d& image_from_sheet, int size,
+                   int margin);
 
 // Colour evidence across a fitted rim, over 32 angular sectors of 8 rays, in bands of 0.15 of the
 // ellipse's radius along each ray: 0.65 and 0.80 (inside), 1.05 and 1.20 (outside), 1.30 (paper).
@@ -148,7 +232,13 @@ nlohmann::json calibration_json(const CalibResult& r, const CalibOptions& option
                                 const std::string& source_path = "");
 
 // The scan with the fitted outline (green), the initial fit (blue), used points (yellow) and
-// rejected points (red) drawn on it, for a person to check. RGB, same size as the scan.
+// rejected points (red) drawn on it, and the other candidates examined (grey, numbered, with their
+// verdicts in a legend), for a person to check. RGB, same size as the scan.
 cv::Mat draw_overlay(const cv::Mat& rgb8, const CalibResult& r);
+
+// The scan after a failed calibration (NoSphereError::diagnosis): every candidate examined, numbered,
+// its outline and traced points drawn in its own colour, and below the scan a legend saying why
+// each was refused. RGB, the scan's width, taller by the legend.
+cv::Mat draw_failure_overlay(const cv::Mat& rgb8, const CalibDiagnosis& d);
 
 }  // namespace ss::calib
