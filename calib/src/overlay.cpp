@@ -1,6 +1,6 @@
 // The pictures a calibration gives a person to check it by: on success the fit and its points on the
-// scan, with the other candidates examined; on failure every candidate examined and why it was
-// refused.
+// scan (the other candidates and their verdicts are in the JSON); on failure every candidate
+// examined and why it was refused, in a legend below the scan.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -105,29 +105,6 @@ void draw_layout(cv::Mat& out, const LegendLayout& L, cv::Point origin) {
   }
 }
 
-// A legend on a pale box in the corner of the image that covers least of the discs, its lines
-// wrapped to at most half the image's width.
-void draw_legend_inside(cv::Mat& out, const std::vector<LegendEntry>& entries, const std::vector<Ellipse>& discs) {
-  if (entries.empty()) return;
-  const LegendLayout L = layout(entries, out.cols / 2, font_scale(out));
-  const cv::Size sz(std::min(out.cols, L.size().width), std::min(out.rows, L.size().height));
-  cv::Rect best;
-  long best_cover = -1;
-  for (int corner = 0; corner < 4; ++corner) {
-    const cv::Rect box(corner % 2 ? out.cols - sz.width : 0, corner / 2 ? out.rows - sz.height : 0, sz.width, sz.height);
-    long cover = 0;
-    for (int y = box.y; y < box.y + box.height; y += 4) {
-      for (int x = box.x; x < box.x + box.width; x += 4) {
-        for (const auto& e : discs) cover += cv::norm(cv::Point2d(x, y) - e.center()) < 1.15 * e.a;
-      }
-    }
-    if (best_cover < 0 || cover < best_cover) best_cover = cover, best = box;
-  }
-  cv::Mat roi = out(best);
-  cv::addWeighted(roi, 0.25, cv::Mat(roi.size(), roi.type(), cv::Scalar(250, 250, 250)), 0.75, 0, roi);
-  draw_layout(out, L, best.tl());
-}
-
 // The image with a pale panel below it holding the legend.
 cv::Mat with_legend_below(const cv::Mat& img, const std::vector<LegendEntry>& entries) {
   const LegendLayout L = layout(entries, img.cols, font_scale(img));
@@ -165,15 +142,6 @@ cv::Mat draw_overlay(const cv::Mat& rgb8, const CalibResult& r) {
   check_image(rgb8, "image", CV_8UC3);
   cv::Mat out = rgb8.clone();
   const int t = line_width(out);
-  // The other candidates first, thin and grey, so that the fit is drawn over them.
-  std::vector<LegendEntry> legend;
-  for (std::size_t i = 0; i < r.examined.size(); ++i) {
-    const CandidateReport& c = r.examined[i];
-    if (c.chosen) continue;
-    draw_ellipse(out, c.outline, cv::Scalar(150, 150, 150), 1);
-    label(out, i, c.outline, cv::Scalar(110, 110, 110));
-    legend.push_back({describe(i, c), cv::Scalar(150, 150, 150)});
-  }
   draw_ellipse(out, r.initial, cv::Scalar(40, 90, 255), t);
   std::vector<cv::Point2d> used, rejected;
   for (const auto& p : r.rejected) rejected.push_back(p.p);
@@ -183,11 +151,6 @@ cv::Mat draw_overlay(const cv::Mat& rgb8, const CalibResult& r) {
   draw_ellipse(out, r.ellipse, cv::Scalar(0, 220, 0), t);
   const cv::Point c(static_cast<int>(std::lround(r.ellipse.cx)), static_cast<int>(std::lround(r.ellipse.cy)));
   cv::drawMarker(out, c, cv::Scalar(0, 220, 0), cv::MARKER_CROSS, 6 * t + 6, t);
-  if (!legend.empty()) {
-    std::vector<Ellipse> discs = {r.ellipse};
-    for (const auto& c : r.examined) discs.push_back(c.outline);
-    draw_legend_inside(out, legend, discs);
-  }
   return out;
 }
 

@@ -61,8 +61,10 @@ std::optional<CalibResult> calibrate_through_sheet(const cv::Mat& rgb8, const Ca
     return to_scan(read_rim(rectified_sheet(rgb8, *view), sheet_opt, diag), rgb8, *view, opt);
   } catch (const NoSphereError& e) {
     diagnosis_to_scan(diag, *view);
+    // Its figures are the rectified view's px, and it says so.
     diag.outcome = std::string(e.what()) + " (in the view rectified from the " + view->source + ")";
-    refusal.emplace(e.what(), std::make_shared<const CalibDiagnosis>(std::move(diag)));
+    const std::string what = diag.outcome;
+    refusal.emplace(what, std::make_shared<const CalibDiagnosis>(std::move(diag)));
   }
   return std::nullopt;
 }

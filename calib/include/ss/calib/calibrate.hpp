@@ -232,8 +232,7 @@ nlohmann::json calibration_json(const CalibResult& r, const CalibOptions& option
                                 const std::string& source_path = "");
 
 // The scan with the fitted outline (green), the initial fit (blue), used points (yellow) and
-// rejected points (red) drawn on it, and the other candidates examined (grey, numbered, with their
-// verdicts in a legend), for a person to check. RGB, same size as the scan.
+// rejected points (red) drawn on it, for a person to check. RGB, same size as the scan.
 cv::Mat draw_overlay(const cv::Mat& rgb8, const CalibResult& r);
 
 // The scan after a failed calibration (NoSphereError::diagnosis): every candidate examined, numbered,
