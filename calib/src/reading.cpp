@@ -50,9 +50,12 @@ CalibResult read_rim(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosi
   std::optional<ImpliedReading> implied;
   std::optional<Outline> by_marks;
   if (ranked.empty() || !outlined(ranked[0].edges)) {
+    // The marks read from the object's best-ranked readings (each costs a work image and its marks).
+    constexpr std::size_t kStarts = 3;
     std::vector<Ellipse> starts;
     if (!ranked.empty()) {
-      starts = ranked[0].readings;
+      const auto& r = ranked[0].readings;
+      starts.assign(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(std::min(kStarts, r.size())));
     } else {
       for (const auto& c : diag.candidates) starts.push_back(c.outline);
     }

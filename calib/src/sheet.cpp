@@ -31,7 +31,7 @@ using Quad = std::array<cv::Point2d, 4>;
 
 constexpr double kSmallSide = 512;         // the small copy's long side, px
 constexpr double kTypicalFocal = 0.9;      // a phone's focal length over the image diagonal, assumed when the quad cannot tell it
-constexpr double kMaxRectifiedPx = 4.0e6;  // the rectified view's largest area
+constexpr double kMaxRectifiedPx = 1.5e6;  // the rectified view's largest area: the fit works at a rim radius of at most ~320 px, and the atlas is resampled from the scan itself
 
 // Clockwise (y down) from the corner nearest the image's top left.
 Quad ordered(const std::vector<cv::Point2d>& pts) {
