@@ -43,6 +43,7 @@ void print_table(const ss::metrics::Scores& s) {
   row("measure", "object", "band");
   row("pixels", std::to_string(s.object.pixels), std::to_string(s.band.pixels));
   row("tone_error", cell(s.object.tone_error), cell(s.band.tone_error));
+  row("darkening", cell(s.object.darkening), cell(s.band.darkening));
   row("band_energy_distance", cell(s.object.band_energy_distance), cell(s.band.band_energy_distance));
   row("orientation_distance", cell(s.object.orientation_distance), cell(s.band.orientation_distance));
   row("patch_distance", cell(s.object.patch_distance), cell(s.band.patch_distance));

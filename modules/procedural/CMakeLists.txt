@@ -1,5 +1,5 @@
 ss_add_module(NAME procedural
-  SOURCES src/draw.cpp src/options.cpp src/sphere.cpp src/target.cpp
+  SOURCES src/draw.cpp src/options.cpp src/sphere.cpp src/surroundings.cpp src/target.cpp
   DEPS ss::core)
 
 ss_add_test(procedural

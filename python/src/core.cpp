@@ -116,6 +116,41 @@ void bind_core(py::module_& m) {
       .def_property(
           "background", [](const StyleAtlas& a) { return rgb_tuple(a.background); },
           [](StyleAtlas& a, std::tuple<int, int, int> c) { a.background = to_vec3b(c, "background"); })
+      .def_property(
+          "surroundings",
+          [](const StyleAtlas& a) {
+            std::vector<std::tuple<std::string, double>> v;
+            for (const RimSector& r : a.surroundings.sectors) v.emplace_back(std::string(to_string(r.kind)), r.outline_px);
+            return v;
+          },
+          [](StyleAtlas& a, const std::vector<std::tuple<std::string, double>>& v) {
+            Surroundings s;
+            for (const auto& [kind, width] : v) s.sectors.push_back({parse_rim_kind(kind, "surroundings kind"), width});
+            s.check();
+            a.surroundings = s;
+          },
+          "What the band outside the rim holds, one (kind, outline_px) per equal sector counter-clockwise from +x "
+          "(y up): kinds 'outline', 'paper', 'shadow', 'table-edge', 'backdrop', 'marks'; [] = not known (all clean).")
+      .def(
+          "override_surroundings",
+          [](StyleAtlas& a, const std::string& spec) { override_surroundings(a.surroundings, spec); }, py::arg("spec"),
+          "Overrides sectors: 'FROM:TO=KIND[,...]', degrees counter-clockwise from +x with y up (sphere_calibrate "
+          "--surroundings).")
+      .def_property(
+          "paper",
+          [](const StyleAtlas& a) -> py::object {
+            if (a.paper.empty()) return py::none();
+            return to_array(a.paper);
+          },
+          [](StyleAtlas& a, const py::object& v) {
+            if (v.is_none()) {
+              a.paper = cv::Mat();
+              return;
+            }
+            py::object keep;
+            a.paper = rgb8_in(v, "paper", keep).clone();
+          },
+          "A clean sample of the paper (HxWx3 uint8 RGB, at the atlas's scale), or None.")
       .def(
           "normal_to_pixel",
           [](const StyleAtlas& a, std::tuple<double, double, double> n, double inset) {

@@ -82,6 +82,7 @@ void bind_metrics(py::module_& m) {
   py::class_<RegionScores>(m, "RegionScores", "ss::metrics::RegionScores")
       .def_readonly("pixels", &RegionScores::pixels)
       .def_readonly("tone_error", &RegionScores::tone_error)
+      .def_readonly("darkening", &RegionScores::darkening)
       .def_readonly("band_energy_distance", &RegionScores::band_energy_distance)
       .def_readonly("orientation_distance", &RegionScores::orientation_distance)
       .def_readonly("patch_distance", &RegionScores::patch_distance)
@@ -132,6 +133,16 @@ void bind_metrics(py::module_& m) {
         return tone_error(ma, mb, r, o.value_or(ToneOptions{}));
       },
       py::arg("a"), py::arg("b"), py::arg("region"), py::arg("options") = py::none());
+  m.def(
+      "darkening",
+      [](const py::object& out, const py::object& reference, const py::object& region, const std::optional<ToneOptions>& o) {
+        py::object k1, k2, k3;
+        const cv::Mat ma = rgb_in(out, "out", k1), mb = rgb_in(reference, "reference", k2), r = mask_in(region, "region", k3);
+        py::gil_scoped_release release;
+        return darkening(ma, mb, r, o.value_or(ToneOptions{}));
+      },
+      py::arg("out"), py::arg("reference"), py::arg("region"), py::arg("options") = py::none(),
+      "Mean over the region of how much darker `out` is than `reference`, blurred as tone_error blurs.");
   m.def(
       "texture_distance",
       [](const py::object& a, const py::object& b, const py::object& region, const std::optional<TextureOptions>& o) {

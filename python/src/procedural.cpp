@@ -2,6 +2,7 @@
 // (enums as their names, vectors as tuples), draw, tone, make_atlas, sphere_gbuffer,
 // analytic_target and the JSON round trip of StyleOptions (the atlas JSON's "procedural" key).
 #include <string>
+#include <optional>
 #include <tuple>
 #include <vector>
 
@@ -35,10 +36,11 @@ void def_vec3d(py::class_<T>& cls, const char* name, cv::Vec3d T::*field) {
       [field](T& o, const Vec3& v) { o.*field = {std::get<0>(v), std::get<1>(v), std::get<2>(v)}; });
 }
 
-void def_rgb(py::class_<sp::StyleOptions>& cls, const char* name, cv::Vec3b sp::StyleOptions::*field) {
+template <class T>
+void def_rgb(py::class_<T>& cls, const char* name, cv::Vec3b T::*field) {
   cls.def_property(
-      name, [field](const sp::StyleOptions& o) { return Rgb{(o.*field)[0], (o.*field)[1], (o.*field)[2]}; },
-      [field, name](sp::StyleOptions& o, const Rgb& v) { o.*field = rgb_value(v, name); });
+      name, [field](const T& o) { return Rgb{(o.*field)[0], (o.*field)[1], (o.*field)[2]}; },
+      [field, name](T& o, const Rgb& v) { o.*field = rgb_value(v, name); });
 }
 
 nlohmann::json json_from_py(const py::object& obj, const char* name) {
@@ -174,15 +176,36 @@ void bind_procedural(py::module_& m) {
         return to_array(out);
       },
       py::arg("gbuffer"), py::arg("style"), "HxW float32 tone in [0, 1], 1 outside the object.");
+  auto around = py::class_<sp::SurroundOptions>(
+      m, "SurroundOptions",
+      "ss::procedural::SurroundOptions: a cast shadow, the table's edge and a backdrop drawn around an atlas's "
+      "sphere (the truth has none); backdrop_colour as (r, g, b).");
+  around.def_readwrite("shadow", &sp::SurroundOptions::shadow)
+      .def_readwrite("shadow_angle", &sp::SurroundOptions::shadow_angle)
+      .def_readwrite("shadow_length", &sp::SurroundOptions::shadow_length)
+      .def_readwrite("shadow_width", &sp::SurroundOptions::shadow_width)
+      .def_readwrite("table_edge", &sp::SurroundOptions::table_edge)
+      .def_readwrite("table_height", &sp::SurroundOptions::table_height)
+      .def_readwrite("table_edge_px", &sp::SurroundOptions::table_edge_px)
+      .def_readwrite("backdrop", &sp::SurroundOptions::backdrop);
+  def_rgb(around, "backdrop_colour", &sp::SurroundOptions::backdrop_colour);
+  def_options(around, "SurroundOptions",
+              {"shadow", "shadow_angle", "shadow_length", "shadow_width", "table_edge", "table_height", "table_edge_px",
+               "backdrop", "backdrop_colour"});
   m.def(
       "make_atlas",
-      [](const sp::StyleOptions& o, int size, int margin) {
+      [](const sp::StyleOptions& o, int size, int margin, const std::optional<sp::SurroundOptions>& surroundings,
+         int paper_px) {
         o.check();
         py::gil_scoped_release release;
+        if (surroundings) return sp::make_atlas(o, *surroundings, size, margin, paper_px);
         return sp::make_atlas(o, size, margin);
       },
-      py::arg("style"), py::arg("size") = 256, py::arg("margin") = 16,
-      "The style drawn on a sphere, as an Atlas (size px, centre (size-1)/2, radius size/2 - margin).");
+      py::arg("style"), py::arg("size") = 256, py::arg("margin") = 16, py::arg("surroundings") = py::none(),
+      py::arg("paper_px") = 96,
+      "The style drawn on a sphere, as an Atlas (size px, centre (size-1)/2, radius size/2 - margin); with "
+      "`surroundings` (SurroundOptions) they are drawn around it, the atlas carries their exact classification and "
+      "a paper_px square sample of the paper.");
   m.def(
       "sphere_gbuffer",
       [](int size, double radius, int band) {

@@ -22,6 +22,11 @@ void StyleAtlas::check() const {
   check_arg(margin >= 0, "atlas.margin", margin, "a margin >= 0");
   check_arg(margin <= available_margin(), "atlas.margin", margin,
             "at most " + std::to_string(available_margin()) + " px, the room the image has around the disc");
+  surroundings.check();
+  if (!paper.empty()) {
+    check_image(paper, "atlas.paper", CV_8UC3);
+    check_arg(paper.cols >= 8 && paper.rows >= 8, "atlas.paper size", paper.size(), "at least 8 x 8 px");
+  }
 }
 
 int StyleAtlas::available_margin() const {
@@ -126,7 +131,14 @@ void save_atlas(const std::string& json_path, const StyleAtlas& atlas, const nlo
                 {"radius", atlas.radius},
                 {"margin", atlas.margin}};
   j["background"] = {atlas.background[0], atlas.background[1], atlas.background[2]};
-  write_image((jp.has_parent_path() ? jp.parent_path() / png : fs::path(png)).string(), atlas.rgb);
+  const auto beside = [&](const std::string& name) { return (jp.has_parent_path() ? jp.parent_path() / name : fs::path(name)).string(); };
+  if (atlas.surroundings.known()) j["surroundings"] = to_json(atlas.surroundings);
+  if (!atlas.paper.empty()) {
+    const std::string paper = fs::path(png).stem().string() + "_paper.png";
+    j["paper_sample"] = {{"image", paper}, {"size", {atlas.paper.cols, atlas.paper.rows}}};
+    write_image(beside(paper), atlas.paper);
+  }
+  write_image(beside(png), atlas.rgb);
   write_file_atomic(json_path, j.dump(2) + "\n");
 }
 
@@ -189,32 +201,54 @@ StyleAtlas load_atlas(const std::string& json_path, const AtlasLoadOptions& opti
   }
 
   const fs::path folder = fs::path(json_path).parent_path();
-  const fs::path image_path = folder / img.get<std::string>();
-  if (!options.allow_image_outside_folder) {
-    // Absolute first: weakly_canonical leaves a relative path relative when none of it exists (a
-    // missing image beside an atlas named relative to the working folder), which lexically_relative
-    // to the absolute folder would call outside it.
-    std::error_code ec;
-    const fs::path base = fs::weakly_canonical(fs::absolute(folder.empty() ? fs::path(".") : folder, ec), ec);
-    const fs::path target = fs::weakly_canonical(fs::absolute(image_path, ec), ec);
-    const auto rel = target.lexically_relative(base);
-    if (fs::path(img.get<std::string>()).is_absolute() || rel.empty() || *rel.begin() == "..") {
-      fail_input("atlas", json_path,
-                 "its image '" + img.get<std::string>() +
-                     "' lies outside the atlas's folder (refused unless allowed explicitly)");
+  // An image the JSON names, read from the JSON's folder (refused outside it unless allowed).
+  const auto read_named = [&](const std::string& name, const std::string& field_name, const std::vector<double>& size) {
+    const fs::path image_path = folder / name;
+    if (!options.allow_image_outside_folder) {
+      // Absolute first: weakly_canonical leaves a relative path relative when none of it exists (a
+      // missing image beside an atlas named relative to the working folder), which lexically_relative
+      // to the absolute folder would call outside it.
+      std::error_code ec;
+      const fs::path base = fs::weakly_canonical(fs::absolute(folder.empty() ? fs::path(".") : folder, ec), ec);
+      const fs::path target = fs::weakly_canonical(fs::absolute(image_path, ec), ec);
+      const auto rel = target.lexically_relative(base);
+      if (fs::path(name).is_absolute() || rel.empty() || *rel.begin() == "..") {
+        fail_input("atlas", json_path,
+                   "its image '" + name + "' lies outside the atlas's folder (refused unless allowed explicitly)");
+      }
     }
-  }
+    cv::Mat rgb;
+    try {
+      rgb = load_rgb8(image_path.string());
+    } catch (const InputError& e) {
+      fail_input("atlas", json_path, e.what());
+    }
+    if (rgb.cols != static_cast<int>(size[0]) || rgb.rows != static_cast<int>(size[1])) {
+      fail_input("atlas", json_path,
+                 "\"" + field_name + ".size\" says " + std::to_string(int(size[0])) + "x" + std::to_string(int(size[1])) +
+                     " but the image is " + std::to_string(rgb.cols) + "x" + std::to_string(rgb.rows));
+    }
+    return rgb;
+  };
 
   StyleAtlas atlas;
-  try {
-    atlas.rgb = load_rgb8(image_path.string());
-  } catch (const InputError& e) {
-    fail_input("atlas", json_path, e.what());
+  atlas.rgb = read_named(img.get<std::string>(), "atlas", size);
+  if (j.contains("surroundings")) {
+    try {
+      atlas.surroundings = surroundings_from_json(j["surroundings"]);
+    } catch (const std::invalid_argument& e) {
+      fail_input("atlas", json_path, e.what());
+    }
   }
-  if (atlas.rgb.cols != static_cast<int>(size[0]) || atlas.rgb.rows != static_cast<int>(size[1])) {
-    fail_input("atlas", json_path,
-               "\"atlas.size\" says " + std::to_string(int(size[0])) + "x" + std::to_string(int(size[1])) +
-                   " but the image is " + std::to_string(atlas.rgb.cols) + "x" + std::to_string(atlas.rgb.rows));
+  if (j.contains("paper_sample")) {
+    const auto& p = j["paper_sample"];
+    if (!p.is_object()) fail_input("atlas", json_path, "field \"paper_sample\" must be an object");
+    const auto& name = field(p, "image", json_path, "paper_sample.");
+    if (!name.is_string() || name.get<std::string>().empty()) {
+      fail_input("atlas", json_path, "field \"paper_sample.image\" must be a non-empty string");
+    }
+    const auto psize = numbers(field(p, "size", json_path, "paper_sample."), 2, json_path, "paper_sample.size");
+    atlas.paper = read_named(name.get<std::string>(), "paper_sample", psize);
   }
   atlas.center = {center[0], center[1]};
   atlas.radius = radius;

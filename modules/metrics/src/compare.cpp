@@ -22,6 +22,7 @@ RegionScores score_region(const cv::Mat& out, const cv::Mat& truth, const cv::Ma
   RegionScores r;
   r.pixels = cv::countNonZero(region);
   r.tone_error = tone_error(out, truth, region, o.tone);
+  r.darkening = darkening(out, truth, region, o.tone);
   const TextureDistance t = texture_distance(out, truth, region, o.texture);
   r.band_energy_distance = r.pixels ? t.band_energy : std::nan("");
   r.orientation_distance = r.pixels ? t.orientation : std::nan("");
@@ -67,6 +68,7 @@ nlohmann::json to_json(const RegionScores& r) {
   nlohmann::json j = {
       {"pixels", r.pixels},
       {"tone_error", number(r.tone_error)},
+      {"darkening", number(r.darkening)},
       {"band_energy_distance", number(r.band_energy_distance)},
       {"orientation_distance", number(r.orientation_distance)},
       {"patch_distance", number(r.patch_distance)},

@@ -1,5 +1,6 @@
 #include "ss/metrics/tone.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -35,7 +36,11 @@ cv::Mat region_blur(const cv::Mat& luma, const cv::Mat& region, double sigma) {
   return out;
 }
 
-double tone_error(const cv::Mat& a, const cv::Mat& b, const cv::Mat& region, const ToneOptions& options) {
+namespace {
+
+// The mean over the region of f(B(y_a), B(y_b)), NaN for an empty region.
+template <class F>
+double mean_blurred(const cv::Mat& a, const cv::Mat& b, const cv::Mat& region, const ToneOptions& options, F f) {
   options.check();
   const cv::Mat ya = luminance255(a, "a"), yb = luminance255(b, "b");
   check_arg(a.size() == b.size(), "b size", b.size(), "a's size");
@@ -49,11 +54,21 @@ double tone_error(const cv::Mat& a, const cv::Mat& b, const cv::Mat& region, con
     const float* pb = bb.ptr<float>(y);
     for (int x = 0; x < region.cols; ++x) {
       if (!r[x]) continue;
-      sum += std::abs(double(pa[x]) - double(pb[x]));
+      sum += f(double(pa[x]), double(pb[x]));
       ++n;
     }
   }
   return n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+double tone_error(const cv::Mat& a, const cv::Mat& b, const cv::Mat& region, const ToneOptions& options) {
+  return mean_blurred(a, b, region, options, [](double pa, double pb) { return std::abs(pa - pb); });
+}
+
+double darkening(const cv::Mat& out, const cv::Mat& reference, const cv::Mat& region, const ToneOptions& options) {
+  return mean_blurred(out, reference, region, options, [](double po, double pr) { return std::max(0.0, pr - po); });
 }
 
 }  // namespace ss::metrics

@@ -16,6 +16,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "ss/core/surroundings.hpp"
+
 namespace ss {
 
 struct StyleAtlas {
@@ -24,9 +26,12 @@ struct StyleAtlas {
   double radius = 0;       // disc radius in atlas pixels
   int margin = 0;          // pixels kept beyond the rim on every side (the silhouette pass reads there)
   cv::Vec3b background{255, 255, 255};  // paper colour, RGB
+  Surroundings surroundings;  // what the band outside the rim holds, angle by angle (empty: all clean)
+  cv::Mat paper;              // CV_8UC3 RGB, a clean sample of the paper at the atlas's scale; may be empty
 
   // Throws std::invalid_argument naming the field unless the atlas is usable: a non-empty
-  // CV_8UC3 image, radius >= 2, and the disc plus margin inside the image.
+  // CV_8UC3 image, radius >= 2, the disc plus margin inside the image, valid surroundings, and a
+  // paper sample that is empty or CV_8UC3 of at least 8 x 8 px.
   void check() const;
 
   // Atlas pixel (sub-pixel) of unit normal n.
@@ -64,6 +69,8 @@ struct AtlasLoadOptions {
 //   "format": "stylespheres-atlas", "version": 1,
 //   "atlas": {"image": "foo.png", "size": [w, h], "center": [cx, cy], "radius": r, "margin": m},
 //   "background": [r, g, b],
+//   "surroundings": {...},                                  (when known, see surroundings.hpp)
+//   "paper_sample": {"image": "foo_paper.png", "size": [w, h]},   (when there is one; written beside)
 //   ... extra ...
 // }
 void save_atlas(const std::string& json_path, const StyleAtlas& atlas,

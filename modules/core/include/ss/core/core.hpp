@@ -10,5 +10,7 @@
 #include "ss/core/gbuffer.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/image_io.hpp"
+#include "ss/core/inner_band.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
+#include "ss/core/surroundings.hpp"

@@ -29,6 +29,7 @@ struct CompareOptions {
 struct RegionScores {
   std::int64_t pixels = 0;
   double tone_error = 0;            // tone_error(): mean |blurred luminance difference|, 0..255
+  double darkening = 0;             // darkening(): mean of how much darker than the truth, blurred, 0..255
   double band_energy_distance = 0;  // texture_distance().band_energy
   double orientation_distance = 0;  // texture_distance().orientation
   double patch_distance = 0;        // sliced_wasserstein() over patches, luminance levels

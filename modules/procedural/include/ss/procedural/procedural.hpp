@@ -2,4 +2,5 @@
 #pragma once
 
 #include "ss/procedural/style.hpp"
+#include "ss/procedural/surroundings.hpp"
 #include "ss/procedural/target.hpp"
