@@ -1,5 +1,5 @@
 ss_add_module(NAME calib
-  SOURCES src/calibrate.cpp src/options.cpp src/rank.cpp src/track.cpp src/outline.cpp src/refusals.cpp
+  SOURCES src/calibrate.cpp src/surroundings.cpp src/options.cpp src/rank.cpp src/track.cpp src/outline.cpp src/refusals.cpp
           src/evidence.cpp src/rectify.cpp src/output.cpp src/detect.cpp src/boundary.cpp src/fit.cpp src/ellipse.cpp
   DEPS ss::core opencv_core opencv_imgproc nlohmann_json::nlohmann_json
   PRIVATE_DEPS Ceres::ceres)

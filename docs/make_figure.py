@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """Puts pictures side by side, each with its label above it, for the READMEs.
 
-Usage: make_figure.py OUT.png [--width INCHES] LABEL=IMAGE[@X0,Y0,X1,Y1] [LABEL=IMAGE ...]
+Usage: make_figure.py OUT.png [--width INCHES] [--columns N] LABEL=IMAGE[@X0,Y0,X1,Y1] [LABEL=IMAGE ...]
 
 Every panel is shown at the same size; @X0,Y0,X1,Y1 crops a panel's image to that box (pixels)
-first. --width is each panel's width in inches at 100 dpi (default 3.4). docs/make_figures.sh
-makes the README's pictures with it.
+first. --width is each panel's width in inches at 100 dpi (default 3.4); --columns lays the panels
+out in rows of N (default: one row). docs/make_figures.sh and docs/make_drawings.sh make the
+READMEs' pictures with it.
 """
 import sys
 
@@ -34,19 +35,25 @@ def panel(spec):
 
 def main(argv):
     args = argv[1:]
-    width = 3.4
-    if len(args) >= 2 and args[1] == "--width":
-        width = float(args[2])
+    width, columns = 3.4, 0
+    while len(args) >= 3 and args[1] in ("--width", "--columns"):
+        if args[1] == "--width":
+            width = float(args[2])
+        else:
+            columns = int(args[2])
         del args[1:3]
     if len(args) < 2:
         sys.stderr.write(__doc__)
         return 2
     out, panels = args[0], [panel(p) for p in args[1:]]
-    fig, axes = plt.subplots(1, len(panels), figsize=(len(panels) * width, width + 0.3), squeeze=False)
-    for ax, (label, img) in zip(axes[0], panels):
+    cols = columns if columns > 0 else len(panels)
+    rows = (len(panels) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(cols * width, rows * (width + 0.3)), squeeze=False)
+    for ax in axes.flat:
+        ax.axis("off")
+    for ax, (label, img) in zip(axes.flat, panels):
         ax.imshow(img, interpolation="lanczos")
         ax.set_title(label, fontsize=10)
-        ax.axis("off")
     fig.tight_layout()
     fig.savefig(out, dpi=100)
     return 0

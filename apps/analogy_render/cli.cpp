@@ -61,32 +61,12 @@ std::vector<double> values_of(const CommandLine& cli, std::string_view flag) {
 
 }  // namespace
 
-Background parse_background(const std::string& s) {
-  Background b;
-  if (s == "paper") return b;
-  if (s == "transparent") {
-    b.kind = Background::Transparent;
-    return b;
-  }
-  b.kind = Background::Colour;
-  const auto bad = [&] {
-    return ss::UsageError("--background = " + ss::to_display(s) + ": expected paper, transparent, R,G,B (0 to 255) or #rrggbb");
-  };
-  if (s.size() == 7 && s[0] == '#' && s.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string::npos) {
-    for (int c = 0; c < 3; ++c) b.colour[c] = static_cast<uchar>(std::stoi(s.substr(1 + 2 * c, 2), nullptr, 16));
-    return b;
-  }
-  std::vector<double> v;
+ss::synth::Background parse_background(const std::string& s) {
   try {
-    v = parse_numbers(s, 3, "--background");
-  } catch (const ss::UsageError&) {
-    throw bad();
+    return ss::synth::parse_background(s, "--background");
+  } catch (const std::invalid_argument& e) {
+    throw ss::UsageError(e.what());
   }
-  for (int c = 0; c < 3; ++c) {
-    if (!(v[c] >= 0 && v[c] <= 255) || v[c] != std::floor(v[c])) throw bad();
-    b.colour[c] = static_cast<uchar>(v[c]);
-  }
-  return b;
 }
 
 ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char* const* argv) {
@@ -140,8 +120,13 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   cli.output("--dump", a.dump, "FOLDER", "folder for normals.png, mask.png, envmap.png, source.png, and with --azimuth-step or --elevation-step motion_next.exr and motion_prev.exr (a pattern too)",
              {}, false, true);
   cli.output("--manifest", a.manifest, "FILE.json", "JSON list of every file this call wrote", {".json"}, false, true);
-  cli.text("--background", a.background_text, "paper|transparent|R,G,B|#rrggbb",
-           "paper (the atlas's colour), transparent (RGBA), or a colour", "paper");
+  cli.text("--background", a.background_text, "paper|paper-flat|transparent|color:#rrggbb",
+           "paper (the drawing's own paper, a texture from the atlas's sample), paper-flat (its colour), transparent "
+           "(RGBA, the band's alpha its ink opacity), or a colour (#rrggbb and R,G,B are taken too); the band lies on "
+           "it by its ink opacity",
+           "paper");
+  int bit_depth = 8;
+  cli.number("--bit-depth", bit_depth, "bits per channel of a PNG output: 8 or 16", {.min = 8, .max = 16}, "8 or 16");
   cli.flag("--quiet", a.quiet, "no progress bar for full-* (none either when stderr is not a terminal)");
 
   return cli.parse<AnalogyRenderArgs>(argc, argv, [&] {
@@ -150,6 +135,16 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
     if (!a.mask.empty() && a.normals.empty()) throw ss::UsageError("--mask is the mask of --normals; --mesh makes its own");
     o.check();
     a.background = parse_background(a.background_text);
+    if (bit_depth != 8 && bit_depth != 16) throw ss::UsageError("--bit-depth = " + std::to_string(bit_depth) + ": expected 8 or 16");
+    a.background.bit_depth = bit_depth;
+    a.background.seed = o.seed;
+    const std::string out_ext = lower_extension(a.out);
+    if (a.background.kind == ss::synth::Background::Kind::Transparent && (out_ext == ".jpg" || out_ext == ".jpeg")) {
+      throw ss::UsageError("--background transparent: --out '" + a.out + "' is a JPEG, which has no alpha channel; write a .png");
+    }
+    if (bit_depth == 16 && out_ext != ".png") {
+      throw ss::UsageError("--bit-depth 16: --out '" + a.out + "' is not a PNG; 16 bits per channel are written as .png");
+    }
     a.style_is_atlas = lower_extension(a.style) == ".json";
     if (!disc.empty()) {
       if (a.style_is_atlas) throw ss::UsageError("--disc is for plain-image styles; '" + a.style + "' is an atlas JSON");

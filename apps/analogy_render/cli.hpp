@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "ss/core/exit_codes.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/options.hpp"
 
 #if SS_HAVE_RENDER && SS_HAVE_MESH
@@ -22,12 +23,8 @@
 
 namespace ss::apps {
 
-// --background: "paper" (the atlas's), "transparent", "R,G,B" (0..255) or "#rrggbb".
-struct Background {
-  enum Kind { Paper, Transparent, Colour } kind = Paper;
-  cv::Vec3b colour;
-};
-Background parse_background(const std::string& s);  // throws ss::UsageError
+// --background: ss::synth::parse_background's spellings; throws ss::UsageError.
+ss::synth::Background parse_background(const std::string& s);
 
 // One render of a batch: a mesh (or the normal map) seen from one view, and the files it writes
 // (the output patterns with the placeholders filled in; stats and dump "" when not asked for).
@@ -43,7 +40,7 @@ struct AnalogyRenderArgs {
   std::vector<std::string> meshes;  // --mesh, repeatable
   std::string out, dump, stats;     // as given: patterns with {mesh} {azimuth} {elevation} {index}
   std::string background_text = "paper";  // as given, for --stats
-  Background background;
+  ss::synth::Background background;       // with --bit-depth and the synthesis's seed
   bool has_disc = false;  // --disc cx,cy,r given (only for plain-image styles)
   double disc_cx = 0, disc_cy = 0, disc_r = 0;
   bool style_is_atlas = false;  // STYLE ends in .json

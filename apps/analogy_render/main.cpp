@@ -28,6 +28,7 @@
 #include "stats.hpp"
 #include "ss/core/core.hpp"
 #include "ss/core/exit_codes.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 
 #if SS_HAVE_RENDER && SS_HAVE_MESH
@@ -49,7 +50,6 @@ namespace {
 
 using ss::UsageError;
 using ss::apps::AnalogyRenderArgs;
-using ss::apps::Background;
 
 double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -123,21 +123,6 @@ extern "C" void on_signal(int) {
   ss::request_cancel();
 }
 
-// The output image of a render, with the background asked for.
-cv::Mat compose(const ss::synth::Result& res, const Background& bg) {
-  cv::Mat image;
-  if (bg.kind == Background::Transparent) {
-    std::vector<cv::Mat> ch;
-    cv::split(res.rgb, ch);
-    ch.push_back(res.coverage);
-    cv::merge(ch, image);
-  } else {
-    image = res.rgb.clone();
-    if (bg.kind == Background::Colour) image.setTo(cv::Scalar(bg.colour[0], bg.colour[1], bg.colour[2]), res.coverage == 0);
-  }
-  return image;
-}
-
 int run(int argc, char** argv) {
   const auto t_start = Clock::now();
   const auto parsed = ss::apps::parse_analogy_render_args(argc, argv);
@@ -209,7 +194,7 @@ int run(int argc, char** argv) {
 
     // write
     const auto t_write0 = Clock::now();
-    ss::write_image(job.out, compose(res, a.background));
+    ss::write_image(job.out, ss::synth::compose(res, gb.mask, atlas, a.background));
     files.push_back(job.out);
     if (!job.dump.empty()) {
       fs::create_directories(job.dump);

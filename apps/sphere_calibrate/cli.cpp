@@ -38,6 +38,11 @@ std::string atlas_image_path(const std::string& json) {
   return std::filesystem::path(json).replace_extension(".png").string();
 }
 
+std::string paper_image_path(const std::string& json) {
+  const std::filesystem::path p(json);
+  return (p.parent_path() / (p.stem().string() + "_paper.png")).string();
+}
+
 ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const char* const* argv) {
   SphereCalibrateArgs a;
   CommandLine cli(app_info());
@@ -51,6 +56,11 @@ ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const 
   cli.text("--shape", shape, "auto|circle|ellipse", "outline model: auto (an ellipse only when clearly needed), circle, ellipse",
            "auto");
   cli.flag("--no-refine", no_refine, "skip the Ceres refinement: the OpenCV fit is final");
+  cli.group("Surroundings");
+  cli.text("--surroundings", a.surroundings, "FROM:TO=KIND,...",
+           "override what the band around the rim holds where the calibration read it wrong: degrees "
+           "counter-clockwise from the right (90 = top, 270 = bottom), KIND outline, paper, shadow, table-edge, "
+           "backdrop or marks (the overlay's ring shows the reading)");
   cli.group("Output");
   cli.output("--out", a.out, "ATLAS.json", "atlas JSON to write; its PNG (the same name, .png) goes beside it", {".json"});
   cli.output("--overlay", a.overlay, "OVERLAY.png", "the scan with the fitted outline and boundary points drawn on it",
@@ -63,8 +73,19 @@ ss::ParsedArgs<SphereCalibrateArgs> parse_sphere_calibrate_args(int argc, const 
     opt.refine = !no_refine;
     opt.check();
     // The atlas image is an output too: it must not be the scan or the overlay.
+    if (!a.surroundings.empty()) {  // the spelling, checked before any work
+      ss::Surroundings check;
+      try {
+        ss::override_surroundings(check, a.surroundings, 72, 2.5, "--surroundings");
+      } catch (const std::invalid_argument& e) {
+        throw ss::UsageError(e.what());
+      }
+    }
     a.atlas_image = atlas_image_path(a.out);
-    check_distinct({{"--out", a.out}, {"--overlay", a.overlay}, {"--out (its PNG)", a.atlas_image}}, {{"SCAN", a.scan}});
+    a.paper_image = paper_image_path(a.out);
+    check_distinct({{"--out", a.out}, {"--overlay", a.overlay}, {"--out (its PNG)", a.atlas_image},
+                    {"--out (its paper sample)", a.paper_image}},
+                   {{"SCAN", a.scan}});
     return std::move(a);
   });
 }

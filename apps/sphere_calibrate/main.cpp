@@ -46,7 +46,11 @@ int main(int argc, char** argv) {
   const ss::calib::CalibOptions& opt = args.calib;
   try {
     const cv::Mat rgb = ss::load_rgb8(scan);
-    const ss::calib::CalibResult r = ss::calib::calibrate(rgb, opt);
+    ss::calib::CalibResult r = ss::calib::calibrate(rgb, opt);
+    if (!args.surroundings.empty()) {  // a person's reading over the calibration's
+      ss::override_surroundings(r.surroundings.surroundings, args.surroundings, 72, 2.5, "--surroundings");
+      r.atlas.surroundings = r.surroundings.surroundings;
+    }
     // The overlay, the atlas PNG and its JSON go out together or not at all.
     sigset_t block;
     sigemptyset(&block);
@@ -54,13 +58,16 @@ int main(int argc, char** argv) {
     sigaddset(&block, SIGTERM);
     sigprocmask(SIG_BLOCK, &block, nullptr);
     if (!overlay.empty()) ss::write_image(overlay, ss::calib::draw_overlay(rgb, r));
-    ss::save_atlas(out, r.atlas, ss::calib::calibration_json(r, opt, scan));
+    nlohmann::json extra = ss::calib::calibration_json(r, opt, scan);
+    if (!args.surroundings.empty()) extra["surroundings_found"]["override"] = args.surroundings;
+    ss::save_atlas(out, r.atlas, extra);
     const auto& e = r.ellipse;
     std::printf("%s: %s centre (%.2f, %.2f) axes %.2f x %.2f angle %.1f deg; initial centre (%.2f, %.2f); "
-                "rms %.3f px, %d/%d inliers, %d iterations; atlas %s (%dx%d, radius %.0f)\n",
+                "rms %.3f px, %d/%d inliers, %d iterations; atlas %s (%dx%d, radius %.0f); %d of %d sectors "
+                "around the rim clean\n",
                 scan.c_str(), r.fit.shape.c_str(), e.cx, e.cy, e.a, e.b, e.angle_deg, r.initial.cx, r.initial.cy,
                 r.fit.rms_px, r.fit.inliers, r.fit.points, r.fit.iterations, out.c_str(), r.atlas.rgb.cols,
-                r.atlas.rgb.rows, r.atlas.radius);
+                r.atlas.rgb.rows, r.atlas.radius, r.atlas.surroundings.clean_count(), r.atlas.surroundings.size());
   } catch (const ss::calib::NoSphereError& e) {
     return fail(ss::exit_code::nothing_found, scan + ": " + e.what());
   } catch (const std::exception& e) {

@@ -32,6 +32,10 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
   res.candidates = static_cast<int>(ranked.size());
   detail::refuse_unless_sphere(rgb8, res, opt);
   res.atlas = rectify(rgb8, res.ellipse, opt.size, opt.margin);
+  res.surroundings = classify_surroundings(rgb8, res.ellipse, opt.size);
+  res.atlas.surroundings = res.surroundings.surroundings;
+  res.atlas.paper = res.surroundings.paper;
+  res.atlas.background = res.surroundings.paper_colour;
   return res;
 }
 

@@ -30,6 +30,7 @@ nlohmann::json calibration_json(const CalibResult& r, const CalibOptions& opt, c
   j["calibration"] = {{"size", opt.size},   {"shape", std::string(to_string(opt.shape))}, {"refine", opt.refine},
                       {"margin", opt.margin}, {"rays", opt.rays},  {"candidates", r.candidates}};
   if (opt.hint) j["calibration"]["hint"] = {opt.hint->cx, opt.hint->cy, opt.hint->r};
+  j["surroundings_found"] = surroundings_json(r.surroundings);
   j["source"] = {{"size", {r.image_size.width, r.image_size.height}}};
   if (!source_path.empty()) j["source"]["image"] = source_path;
   return j;
@@ -46,6 +47,7 @@ cv::Mat draw_overlay(const cv::Mat& rgb8, const CalibResult& r) {
                 cv::Size(static_cast<int>(std::lround(e.a * k)), static_cast<int>(std::lround(e.b * k))), e.angle_deg, 0,
                 360, col, thick, cv::LINE_AA, kShift);
   };
+  draw_surroundings(out, r.ellipse, r.surroundings);
   draw(r.initial, cv::Scalar(40, 90, 255), t);
   for (const auto& p : r.rejected) cv::circle(out, cv::Point(static_cast<int>(std::lround(p.p.x)), static_cast<int>(std::lround(p.p.y))), t + 1, cv::Scalar(255, 0, 0), cv::FILLED, cv::LINE_AA);
   for (const auto& p : r.used) cv::circle(out, cv::Point(static_cast<int>(std::lround(p.p.x)), static_cast<int>(std::lround(p.p.y))), t, cv::Scalar(255, 230, 0), cv::FILLED, cv::LINE_AA);

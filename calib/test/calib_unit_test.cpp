@@ -393,9 +393,11 @@ TEST(Calibrate, SameInputSameBytesAndJsonFields) {
   }
   ASSERT_FALSE(png[0].empty());
   EXPECT_EQ(png[0], png[1]);
+  EXPECT_EQ(slurp(dir.file("atlas0_paper.png")), slurp(dir.file("atlas1_paper.png")));
   const auto j0 = nlohmann::json::parse(json[0]), j1 = nlohmann::json::parse(json[1]);
-  auto strip = [](nlohmann::json j) {  // the PNG's file name differs by construction
+  auto strip = [](nlohmann::json j) {  // the PNGs' file names differ by construction
     j["atlas"].erase("image");
+    if (j.contains("paper_sample")) j["paper_sample"].erase("image");
     return j.dump();
   };
   EXPECT_EQ(strip(j0), strip(j1));

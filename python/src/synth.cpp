@@ -1,12 +1,15 @@
 // Bindings of ss::synth: SynthOptions (its attributes from ss::synth::option_fields(), enums as
 // their names), synthesize, SynthResult.
+#include <cstdint>
 #include <string>
+#include <tuple>
 
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
 #include "ndarray.hpp"
 #include "options.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 #ifdef SS_HAVE_ANALOGY
 #include "ss/analogy/analogy.hpp"
@@ -48,6 +51,41 @@ void bind_synth(py::module_& m) {
             return dtype.is_none() ? a : a.attr("astype")(dtype).cast<py::array>();
           },
           py::arg("dtype") = py::none());
+
+  m.def(
+      "compose",
+      [](const Result& r, const GBuffer& gb, const StyleAtlas& atlas, const std::string& background, std::uint64_t seed,
+         int bit_depth) {
+        ss::synth::Background b = ss::synth::parse_background(background);
+        b.seed = seed;
+        b.bit_depth = bit_depth;
+        b.check();
+        cv::Mat out;
+        {
+          py::gil_scoped_release release;
+          out = ss::synth::compose(r, gb.mask, atlas, b);
+        }
+        return to_array(out);
+      },
+      py::arg("result"), py::arg("gb"), py::arg("atlas"), py::arg("background") = "paper", py::arg("seed") = 0,
+      py::arg("bit_depth") = 8,
+      "The output image as analogy_render writes it: the result on `background` ('paper', 'paper-flat', "
+      "'transparent', 'color:#rrggbb'), the band laid on it by its ink opacity; HxWx3, or HxWx4 for transparent; "
+      "uint8, or uint16 with bit_depth=16.");
+  m.def(
+      "paper_texture",
+      [](const py::object& sample, std::tuple<int, int> shape, std::uint64_t seed) {
+        py::object keep;
+        const cv::Mat s = rgb8_in(sample, "sample", keep);
+        cv::Mat out;
+        {
+          py::gil_scoped_release release;
+          out = ss::synth::paper_texture(s, cv::Size(std::get<1>(shape), std::get<0>(shape)), seed);
+        }
+        return to_array(out);
+      },
+      py::arg("sample"), py::arg("shape"), py::arg("seed") = 0,
+      "A paper texture of shape (h, w) from an HxWx3 uint8 sample (random-phase spot noise, seeded).");
 
 #ifdef SS_HAVE_ANALOGY
   m.def(

@@ -144,12 +144,13 @@ def _run_app(tmp_path, atlas, gbuffer, args):
 
 def test_default_is_the_same_bytes_as_analogy_render_default(tmp_path, atlas, gbuffer):
     app_rgb, gb, loaded = _run_app(tmp_path, atlas, gbuffer, ["--band", "6"])
-    np.testing.assert_array_equal(ss.synthesize(loaded, gb, ss.SynthOptions(band=6)).rgb, app_rgb)
+    # The app writes the result on the drawing's paper: ss.compose, as analogy_render composes it.
+    np.testing.assert_array_equal(ss.compose(ss.synthesize(loaded, gb, ss.SynthOptions(band=6)), gb, loaded), app_rgb)
     # and --preset paper is SynthOptions.preset("paper")
     app_rgb, gb, loaded = _run_app(tmp_path, atlas, gbuffer, ["--preset", "paper", "--band", "6"])
     paper = ss.SynthOptions.preset("paper")
     paper.band = 6
-    np.testing.assert_array_equal(ss.synthesize(loaded, gb, paper).rgb, app_rgb)
+    np.testing.assert_array_equal(ss.compose(ss.synthesize(loaded, gb, paper), gb, loaded), app_rgb)
 
 
 @pytest.mark.parametrize("search", ["targeted", "full-flann"])
@@ -165,4 +166,24 @@ def test_same_pixels_as_analogy_render(tmp_path, atlas, gbuffer, search):
         r = ss.synthesize(loaded, gb, ss.SynthOptions(search=search, window=3, band=6, seed=3, order="random"))
     else:
         r = ss.synthesize(loaded, gb, ss.SynthOptions(search=search, band=6, seed=3), analogy=ss.AnalogyOptions(levels=2))
-    np.testing.assert_array_equal(r.rgb, app_rgb)
+    np.testing.assert_array_equal(ss.compose(r, gb, loaded, seed=3), app_rgb)
+
+
+def test_compose_backgrounds_and_the_paper_texture(atlas, gbuffer):
+    res = ss.synthesize(atlas, gbuffer, ss.SynthOptions(band=6))
+    flat = ss.compose(res, gbuffer, atlas, "paper-flat")
+    rgba = ss.compose(res, gbuffer, atlas, "transparent")
+    assert flat.shape == gbuffer.shape + (3,) and rgba.shape == gbuffer.shape + (4,)
+    # Over the paper colour the transparent output is the paper-flat one (to the rounding).
+    a = rgba[..., 3:].astype(float) / 255
+    over = a * rgba[..., :3] + (1 - a) * np.array(atlas.background, float)
+    assert np.abs(over - flat).max() <= 1.0
+    assert (rgba[..., 3][gbuffer.mask] == 255).all() and (rgba[..., 3][~res.coverage] == 0).all()
+    assert ss.compose(res, gbuffer, atlas, "transparent", bit_depth=16).dtype == np.uint16
+    with pytest.raises(ValueError, match="background"):
+        ss.compose(res, gbuffer, atlas, "purple")
+    sample = np.full((32, 32, 3), 200, np.uint8)
+    sample[::3] = 180
+    t = ss.paper_texture(sample, (50, 70), seed=4)
+    assert t.shape == (50, 70, 3) and np.array_equal(t, ss.paper_texture(sample, (50, 70), seed=4))
+    assert abs(t.mean() - sample.mean()) < 2

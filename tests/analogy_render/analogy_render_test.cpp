@@ -12,8 +12,10 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "ss/core/core.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 #include "inputs.hpp"
 #if SS_APP_HAS_MESH
@@ -36,7 +38,7 @@ TEST(AnalogyRender, RendersNormalsLikeTheLibraryAndWritesStatsAndDump) {
   ASSERT_EQ(r.code, 0) << r.err;
   const cv::Mat out = ss::load_rgb8(dir.file("out.png"));
   const ss::synth::Result lib = ss::synth::synthesize(ss::load_atlas(in.atlas), in.gb, ss::synth::Options{});
-  EXPECT_EQ(cv::norm(out, lib.rgb, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(out, written(lib, in.gb, ss::load_atlas(in.atlas)), cv::NORM_INF), 0);
 
   std::ifstream sf(dir.file("stats.json"));
   const nlohmann::json s = nlohmann::json::parse(sf);
@@ -80,7 +82,7 @@ TEST(AnalogyRender, PresetPaperIsThePapersSettingsAndFlagsOverrideIt) {
   const ss::StyleAtlas atlas = ss::load_atlas(in.atlas);
   ASSERT_EQ(run(dir, base + " --preset paper --out " + dir.file("p.png") + " --stats " + dir.file("p.json")).code, 0);
   const ss::synth::Result paper = ss::synth::synthesize(atlas, in.gb, ss::synth::preset("paper"));
-  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("p.png")), paper.rgb, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("p.png")), written(paper, in.gb, atlas), cv::NORM_INF), 0);
   std::ifstream sf(dir.file("p.json"));
   const nlohmann::json s = nlohmann::json::parse(sf);
   EXPECT_EQ(s["parameters"]["search"], "targeted");
@@ -89,13 +91,13 @@ TEST(AnalogyRender, PresetPaperIsThePapersSettingsAndFlagsOverrideIt) {
   // An explicit flag overrides the preset, before or after it.
   ss::synth::Options w3 = ss::synth::preset("paper");
   w3.window = 3;
-  const cv::Mat lib3 = ss::synth::synthesize(atlas, in.gb, w3).rgb;
+  const cv::Mat lib3 = written(ss::synth::synthesize(atlas, in.gb, w3), in.gb, atlas);
   ASSERT_EQ(run(dir, base + " --preset paper --window 3 --out " + dir.file("a.png")).code, 0);
   ASSERT_EQ(run(dir, base + " --window 3 --preset=paper --out " + dir.file("b.png")).code, 0);
   EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("a.png")), lib3, cv::NORM_INF), 0);
   EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("b.png")), lib3, cv::NORM_INF), 0);
   ASSERT_EQ(run(dir, base + " --preset coherent --out " + dir.file("c.png")).code, 0);
-  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("c.png")), ss::synth::synthesize(atlas, in.gb, ss::synth::Options{}).rgb,
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("c.png")), written(ss::synth::synthesize(atlas, in.gb, ss::synth::Options{}), in.gb, atlas),
                      cv::NORM_INF),
             0);
   const Outcome bad = run(dir, base + " --preset fast --out " + dir.file("x.png"));
@@ -141,23 +143,47 @@ TEST(AnalogyRender, PlainImageStyleWithDiscAndBackgrounds) {
   const Inputs in = make_inputs(dir);
   const std::string base = "--style " + in.image + " --disc 40,40,30 --normals " + in.normals + " --mask " + in.mask;
   ASSERT_EQ(run(dir, base + " --out " + dir.file("a.png")).code, 0);
-  const ss::synth::Result lib = ss::synth::synthesize(ss::StyleAtlas::from_image(ss::load_rgb8(in.image), 40, 40, 30, 16),
-                                                      in.gb, ss::synth::Options{});
-  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("a.png")), lib.rgb, cv::NORM_INF), 0);
+  const ss::StyleAtlas atlas = ss::StyleAtlas::from_image(ss::load_rgb8(in.image), 40, 40, 30, 16);
+  const ss::synth::Result lib = ss::synth::synthesize(atlas, in.gb, ss::synth::Options{});
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("a.png")), written(lib, in.gb, atlas), cv::NORM_INF), 0);
+  const auto composed = [&](const std::string& spelling, int bits = 8) {
+    ss::synth::Background b = ss::synth::parse_background(spelling);
+    b.bit_depth = bits;
+    return ss::synth::compose(lib, in.gb.mask, atlas, b);
+  };
 
+  // Transparent: the library's soft alpha, 1 on the object and 0 beyond the band.
   ASSERT_EQ(run(dir, base + " --out " + dir.file("t.png") + " --background transparent").code, 0);
-  cv::Mat alpha;
-  const cv::Mat rgb = ss::load_rgb8(dir.file("t.png"), &alpha);
-  ASSERT_FALSE(alpha.empty());
-  EXPECT_EQ(cv::norm(alpha, lib.coverage, cv::NORM_INF), 0);
-  EXPECT_EQ(cv::norm(rgb, lib.rgb, cv::NORM_INF), 0);
+  const cv::Mat t = cv::imread(dir.file("t.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(t.type(), CV_8UC4);
+  cv::Mat rgba;
+  cv::cvtColor(t, rgba, cv::COLOR_BGRA2RGBA);
+  EXPECT_EQ(cv::norm(rgba, composed("transparent"), cv::NORM_INF), 0);
+  std::vector<cv::Mat> ch;
+  cv::split(rgba, ch);
+  EXPECT_EQ(cv::countNonZero(ch[3] & ~lib.coverage), 0);
+  EXPECT_EQ(cv::countNonZero((ch[3] != 255) & in.gb.mask), 0);
+  EXPECT_GT(cv::countNonZero((ch[3] > 0) & (ch[3] < 255)), 0);  // soft in the band
 
+  // Colours in the new spelling and the two older ones.
   ASSERT_EQ(run(dir, base + " --out " + dir.file("c.png") + " --background 10,20,30").code, 0);
   const cv::Mat c = ss::load_rgb8(dir.file("c.png"));
   EXPECT_EQ(c.at<cv::Vec3b>(0, 0), cv::Vec3b(10, 20, 30));
   EXPECT_EQ(c.at<cv::Vec3b>(35, 45), lib.rgb.at<cv::Vec3b>(35, 45));
-  ASSERT_EQ(run(dir, base + " --out " + dir.file("h.png") + " --background '#0a141e'").code, 0);
-  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("h.png")), c, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(c, composed("color:#0a141e"), cv::NORM_INF), 0);
+  for (const char* spelling : {"'#0a141e'", "color:#0a141e"}) {
+    ASSERT_EQ(run(dir, base + " --out " + dir.file("h.png") + " --background " + spelling).code, 0);
+    EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("h.png")), c, cv::NORM_INF), 0) << spelling;
+  }
+  ASSERT_EQ(run(dir, base + " --out " + dir.file("f.png") + " --background paper-flat").code, 0);
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("f.png")), composed("paper-flat"), cv::NORM_INF), 0);
+
+  // 16 bits per channel.
+  ASSERT_EQ(run(dir, base + " --out " + dir.file("d.png") + " --background transparent --bit-depth 16").code, 0);
+  const cv::Mat d = cv::imread(dir.file("d.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(d.type(), CV_16UC4);
+  cv::cvtColor(d, rgba, cv::COLOR_BGRA2RGBA);
+  EXPECT_EQ(cv::norm(rgba, composed("transparent", 16), cv::NORM_INF), 0);
 }
 
 TEST(AnalogyRender, ExitCodesAndOneLineErrors) {
@@ -177,6 +203,9 @@ TEST(AnalogyRender, ExitCodesAndOneLineErrors) {
       {base + out + " --band -1", 2, "band = -1"},
       {base + out + " --window 999", 2, "window"},
       {base + out + " --background purple", 2, "--background"},
+      {base + " --out " + dir.file("x.jpg") + " --background transparent", 2, "JPEG"},
+      {base + " --out " + dir.file("x.jpg") + " --bit-depth 16", 2, "--bit-depth 16"},
+      {base + out + " --bit-depth 12", 2, "--bit-depth"},
       {base + " --nonsense 1" + out, 2, ""},
       {base, 2, "--out"},
       {"--style " + in.atlas + out, 2, "--mesh or --normals"},
@@ -213,7 +242,7 @@ TEST(AnalogyRender, RendersAMesh) {
   cam.height = 64;
   const ss::GBuffer gb = ss::render::Renderer().render(ss::mesh::load(obj), cam, ss::synth::Options{}.band);
   const ss::synth::Result lib = ss::synth::synthesize(ss::load_atlas(in.atlas), gb, ss::synth::Options{});
-  EXPECT_EQ(cv::norm(out, lib.rgb, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(out, written(lib, gb, ss::load_atlas(in.atlas)), cv::NORM_INF), 0);
   std::ifstream sf(dir.file("m.json"));
   const nlohmann::json s = nlohmann::json::parse(sf);
   EXPECT_EQ(s["pixels"]["object"].get<std::int64_t>(), lib.object_pixels);

@@ -14,6 +14,8 @@
 #include <opencv2/core.hpp>
 
 #include "ss/core/core.hpp"
+#include "ss/synth/compose.hpp"
+#include "ss/synth/options.hpp"
 #include "ss_testing/temp_dir.hpp"
 
 namespace ss::testing::analogy_render {
@@ -35,6 +37,11 @@ inline Outcome run(const TempDir& dir, const std::string& args) {
   std::ifstream in(err);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+// The image the app writes for a synthesis result with its defaults (--background paper, seed 0).
+inline cv::Mat written(const ss::synth::Result& r, const ss::GBuffer& gb, const ss::StyleAtlas& atlas) {
+  return ss::synth::compose(r, gb.mask, atlas, ss::synth::Background{});
 }
 
 // A noisy shaded sphere as a plain image (disc at 40, 40 radius 30 in an 81 x 81 image) and as an

@@ -146,8 +146,11 @@ TEST(SphereCalibrate, SameInputSameBytes) {
   ASSERT_EQ(run(dir, scan + " --out " + dir.file("b.json")).code, 0);
   EXPECT_EQ(slurp(dir.file("a.png")), slurp(dir.file("b.png")));
   auto ja = nlohmann::json::parse(slurp(dir.file("a.json"))), jb = nlohmann::json::parse(slurp(dir.file("b.json")));
-  ja["atlas"].erase("image");
-  jb["atlas"].erase("image");
+  EXPECT_EQ(slurp(dir.file("a_paper.png")), slurp(dir.file("b_paper.png")));
+  for (auto* j : {&ja, &jb}) {  // the PNGs' names differ by construction
+    (*j)["atlas"].erase("image");
+    (*j)["paper_sample"].erase("image");
+  }
   EXPECT_EQ(ja.dump(), jb.dump());
 }
 

@@ -71,7 +71,8 @@
 //    neighbourhood over the current output, window around the silhouette start, the start first
 //    and replaced only by a strictly smaller score), the sums sum_o w(o) (Y_a(k + o) - Y_o(q + o))^2
 //    (weights not normalised) taken in the lanes of N(k), plus, with band_guide g > 0, the band
-//    guide float(g) * (e * e), e = B_a(k) - b_q in float: b_q = gb.band_distance at q, B_a(k) the
+//    guide float(g) * (e * e), e = B_a(k) - b_q in float: b_q = gb.band_distance at q (on the inner
+//    band, the distance to its occluding edge: ss/core/inner_band.hpp), B_a(k) the
 //    distance from k to the nearest disc pixel (hypot in double <= radius), float(sqrt) of the
 //    integer squared distance: 0 inside the disc, and beyond reach = band + ceil(sqrt(2) (window -
 //    1) / 2) + 3 px (where no candidate lies), reach + 1. An outline drawn in screen space (ink a
@@ -157,7 +158,8 @@ class Coherent {
   // The targeted search's silhouette pass: the window around each band pixel's start, the centre
   // first and replaced only by a strictly smaller score; the sums with the weights not normalised,
   // plus the band guide (see the top).
-  [[gnu::noinline]] void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
+  [[gnu::noinline]] void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts,
+                                    const std::vector<float>& distances) {
     const int P = patch_half_, lanes_per_row = chunks_ * kLanes;
     const LaneSumsFn sums = pick_kernels(o_.patch, chunks_, false).sums;
     std::vector<float> weights(static_cast<std::size_t>(o_.patch) * lanes_per_row, 0.f);
@@ -175,7 +177,7 @@ class Coherent {
       sums(tables_.luminance.data.data(), tables_.stride, candidate_offsets_.data(), candidate_shifts_.data(), count,
            lanes, candidate_scores_.data());
       if (!tables_.band_distance.empty()) {  // the band guide
-        const float bq = gb_.band_distance.at<float>(q.y, q.x), guide = static_cast<float>(o_.band_guide);
+        const float bq = distances[i], guide = static_cast<float>(o_.band_guide);
         for (int j = 0; j < count; ++j) {
           const float e = tables_.band_distance.at<float>(band_candidates_[j].y, band_candidates_[j].x) - bq;
           candidate_scores_[j] += guide * (e * e);
@@ -442,7 +444,7 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
     res.synthesis_ms += sweep.ms();
     if (o.silhouette) {
       const Stopwatch band;
-      run.silhouette(setup.band, setup.starts);
+      run.silhouette(setup.band, setup.starts, setup.distances);
       res.band_pixels = static_cast<std::int64_t>(setup.band.size());
       res.silhouette_ms += band.ms();
     }

@@ -1,9 +1,12 @@
 #include "sweep_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "ss/core/bilinear.hpp"
+#include "ss/core/inner_band.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
 #include "ss/synth/synth.hpp"
@@ -70,6 +73,30 @@ cv::Mat noise_image(const StyleAtlas& atlas, const GBuffer& gb, const std::vecto
 
 }  // namespace
 
+cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const cv::Vec3f& normal, cv::Point s,
+                       cv::Point q, bool inner) {
+  double dx = normal[0], dy = -normal[1];  // screen direction, y down
+  double ox = q.x - s.x, oy = q.y - s.y;   // q - s
+  double len = std::hypot(dx, dy);
+  if (len < 1e-6 || (inner && dx * ox + dy * oy <= 0)) {
+    dx = ox;
+    dy = oy;
+    len = std::hypot(dx, dy);
+  }
+  dx /= len;
+  dy /= len;
+  const double angle = std::atan2(-dy, dx) * 180 / std::numbers::pi;  // y up, as the surroundings
+  const double read = clean.map(angle);
+  if (read != angle) {  // turn d and q - s to the clean angle
+    const double t = (read - angle) * std::numbers::pi / 180, c = std::cos(t), sn = std::sin(t);
+    const double rx = c * dx + sn * dy, ry = -sn * dx + c * dy;  // counter-clockwise on screen (y down)
+    const double px = c * ox + sn * oy, py = -sn * ox + c * oy;
+    dx = rx, dy = ry, ox = px, oy = py;
+  }
+  const double rr = atlas.radius - 0.5;
+  return {atlas.center.x + rr * dx + ox, atlas.center.y + rr * dy + oy};
+}
+
 SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o, bool draw_band, Init init,
                         Result& res) {
   SweepSetup s;
@@ -80,9 +107,42 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   }
   const GBuffer& gb = s.gb();
   res.object_pixels = cv::countNonZero(gb.mask);
-  if (draw_band) s.band = band_order(gb);
-  s.starts.resize(s.band.size());  // computed once for every pass
-  for (std::size_t i = 0; i < s.band.size(); ++i) s.starts[i] = silhouette_start(atlas, gb, s.band[i].x, s.band[i].y);
+  const CleanAngles clean(atlas.surroundings);
+  if (draw_band && !clean.none()) {  // with no clean angle the band is left to the paper
+    s.band = band_order(gb);
+    for (const cv::Point& q : s.band) s.distances.push_back(gb.band_distance.at<float>(q));
+    s.inner_begin = s.band.size();
+    if (o.inner_contours) {
+      InnerBandOptions io;
+      io.depth_px = o.inner_depth;
+      io.crease_deg = o.crease_deg;
+      io.band = o.inner_band;
+      const InnerBand inner = compute_inner_band(gb, io);
+      std::vector<cv::Point> pts;
+      for (int y = 0; y < gb.mask.rows; ++y) {
+        for (int x = 0; x < gb.mask.cols; ++x) {
+          if (inner.in_band(x, y)) pts.emplace_back(x, y);
+        }
+      }
+      std::stable_sort(pts.begin(), pts.end(), [&](const cv::Point& a, const cv::Point& b) {
+        return inner.distance.at<float>(a) < inner.distance.at<float>(b);
+      });
+      for (const cv::Point& q : pts) {
+        const cv::Vec2i e = inner.nearest.at<cv::Vec2i>(q);
+        s.band.push_back(q);
+        s.distances.push_back(inner.distance.at<float>(q));
+        s.starts.push_back(band_start(atlas, clean, gb.normals.at<cv::Vec3f>(e[1], e[0]), {e[0], e[1]}, q, true));
+      }
+    }
+  }
+  // The starts of the band outside the object (computed once for every pass), before the inner band's.
+  std::vector<cv::Point2d> outer(s.inner_begin);
+  for (std::size_t i = 0; i < s.inner_begin; ++i) {
+    const cv::Point q = s.band[i];
+    const cv::Vec2i n = gb.nearest.at<cv::Vec2i>(q);
+    outer[i] = band_start(atlas, clean, gb.normals.at<cv::Vec3f>(n[1], n[0]), {n[0], n[1]}, q, false);
+  }
+  s.starts.insert(s.starts.begin(), outer.begin(), outer.end());
   if (init == Init::Envmap) {
     res.initial = lit_sphere(atlas, gb, o.inset, atlas.background);
     for (std::size_t i = 0; i < s.band.size(); ++i) {

@@ -13,6 +13,7 @@
 #include "ss/core/gbuffer.hpp"
 #include "ss/core/round.hpp"
 #include "ss/synth/options.hpp"
+#include "clean_angles.hpp"
 
 namespace ss::synth::detail {
 
@@ -44,16 +45,29 @@ double patch_weight(const Options& o, int dx, int dy);
 struct SweepSetup {
   const GBuffer* input = nullptr;
   GBuffer recomputed;                // empty unless the band was recomputed
-  std::vector<cv::Point> band;       // band pixels in the silhouette pass's order (none without it)
-  std::vector<cv::Point2d> starts;   // their silhouette starts
+  // The pixels the silhouette pass draws, in its order: the band outside the object, then the
+  // inner band (options.inner_contours), each nearest its edge first, ties in scan-line order.
+  // None without the pass, and none when the atlas's surroundings have no clean angle.
+  std::vector<cv::Point> band;
+  std::vector<cv::Point2d> starts;   // their silhouette starts, at clean angles (band_start)
+  std::vector<float> distances;      // b_q: px outside the object, or from the occluding edge
+  std::size_t inner_begin = 0;       // band[inner_begin...] is the inner band
   const GBuffer& gb() const { return recomputed.mask.empty() ? *input : recomputed; }
 };
+
+// The silhouette start of pixel q drawn from edge pixel s (the nearest object pixel of a band
+// pixel, or the occluding edge pixel of an inner band pixel): d = unit(n_s.x, -n_s.y), or unit(q -
+// s) where n_s has no screen part or points away from q (an inner band pixel only); when the angle
+// of d is not clean (CleanAngles) d turns to the angle read instead and q - s turns with it; then
+// center + (radius - 0.5) d + (q - s). For a band pixel at a clean angle: silhouette_start.
+cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const cv::Vec3f& normal, cv::Point s,
+                       cv::Point q, bool inner);
 
 // Sets up a run and the result's first images. `draw_band`: the silhouette pass runs. `init`: the
 // initial image, on the object the lit sphere (envmap) or random atlas pixels from options.seed
 // (noise), on the band the atlas at each band pixel's silhouette start (envmap) or random pixels,
-// the paper colour elsewhere. Writes res.object_pixels, initial, coverage (object and band),
-// source (none) and rgb (the initial image).
+// the paper colour elsewhere (the inner band's pixels take the same as the band's). Writes
+// res.object_pixels, initial, coverage (object and band), source (none) and rgb (the initial image).
 SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, bool draw_band, Init init,
                         Result& res);
 

@@ -45,8 +45,11 @@ Outcome run(sp::StyleKind kind, const sp::TargetOptions& t = large_sphere(), int
   Options lo;
   lo.search = Search::Envmap;
   const sm::Scores lit = sm::compare(ss::synth::synthesize(atlas, gb, lo).rgb, truth, gb);
-  const ss::synth::Result pr = ss::synth::synthesize(atlas, gb, ss::synth::preset("paper"));
-  const ss::synth::Result cr = ss::synth::synthesize(atlas, gb, coherent);  // by default the default mode
+  // The truth has no inner contours (where the torus hides itself): these figures are the sweep's.
+  Options paper = ss::synth::preset("paper"), mode = coherent;
+  paper.inner_contours = mode.inner_contours = false;
+  const ss::synth::Result pr = ss::synth::synthesize(atlas, gb, paper);
+  const ss::synth::Result cr = ss::synth::synthesize(atlas, gb, mode);  // by default the default mode
   const sm::Scores ps = sm::compare(pr.rgb, truth, gb, pr.source, domain);
   const sm::Scores cs = sm::compare(cr.rgb, truth, gb, cr.source, domain);
   const double span = lit.object.band_energy_distance - tex_floor;

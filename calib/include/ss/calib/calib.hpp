@@ -3,3 +3,4 @@
 
 #include "ss/calib/calibrate.hpp"
 #include "ss/calib/ellipse.hpp"
+#include "ss/calib/surroundings.hpp"

@@ -25,6 +25,7 @@
 #include <opencv2/core.hpp>
 
 #include "ss/calib/ellipse.hpp"
+#include "ss/calib/surroundings.hpp"
 #include "ss/core/atlas.hpp"
 #include "ss/core/check.hpp"
 
@@ -114,6 +115,7 @@ struct CalibResult {
   double support = 0;           // fraction of rays with an inlier point
   int candidates = 0;           // distinct candidate spheres examined
   cv::Size image_size;          // the scan's size
+  SurroundingsReport surroundings;  // what lies around the rim, and the paper (also in the atlas)
 };
 
 // Finds, fits and rectifies the sphere in an 8-bit RGB image (CV_8UC3). Throws
@@ -143,12 +145,14 @@ double region_contrast(const cv::Mat& rgb8, const Ellipse& e);
 cv::Vec3b estimate_paper(const cv::Mat& rgb8, const Ellipse& e);
 
 // The calibration fields for save_atlas's `extra`: "ellipse", "initial", "fit", "calibration"
-// (options and support), "source" (image size and, when given, path).
+// (options and support), "surroundings_found" (surroundings_json), "source" (image size and,
+// when given, path).
 nlohmann::json calibration_json(const CalibResult& r, const CalibOptions& options,
                                 const std::string& source_path = "");
 
-// The scan with the fitted outline (green), the initial fit (blue), used points (yellow) and
-// rejected points (red) drawn on it, for a person to check. RGB, same size as the scan.
+// The scan with the fitted outline (green), the initial fit (blue), used points (yellow), rejected
+// points (red) and the surroundings (draw_surroundings) drawn on it, for a person to check. RGB,
+// same size as the scan.
 cv::Mat draw_overlay(const cv::Mat& rgb8, const CalibResult& r);
 
 }  // namespace ss::calib

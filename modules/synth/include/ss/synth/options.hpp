@@ -49,6 +49,12 @@ struct Options {
   double inset = 0.97;      // normal-to-atlas scale so that silhouettes land just inside the rim
   std::uint64_t seed = 0;   // for noise init and random order
   int threads = 1;          // 0 = all cores; the output is the same at any count
+  // Inner contours (ss/core/inner_band.hpp): the far side of an occlusion inside the object is
+  // drawn in the silhouette pass like the band outside it (needs the G-buffer's depth).
+  bool inner_contours = true;
+  double inner_depth = 3.0;     // px: a step in depth beyond both sides' extrapolations that is an occlusion
+  int inner_band = 4;           // px on the far side drawn from the rim
+  double crease_deg = 0.0;      // also creases, where neighbouring normals turn by more than this; 0 = off
   // search = coherent only (see the synth README, "Beyond the paper"):
   double tone_weight = 0.3;      // weight of the squared tone-guide difference (luminance^2 units)
   double tone_sigma = 8.0;       // px, blur of the atlas luminance that makes the tone guide

@@ -11,7 +11,11 @@
 //  * Silhouette start of band pixel q with nearest object pixel s (screen direction d = unit
 //    (n_s.x, -n_s.y)): center + (radius - 0.5) d + (q - s). The object's last pixel s sits half a
 //    pixel inside the silhouette, so the silhouette itself lands on the drawn rim (radius): an
-//    outline drawn just outside the rim comes out just outside the model's outline.
+//    outline drawn just outside the rim comes out just outside the model's outline. Where the
+//    atlas's surroundings say the angle of d is not clean (a shadow, a table's edge, a backdrop,
+//    marks), d and q - s turn to a clean angle first (synth README, "Around the sphere"); the
+//    inner band's pixels (options.inner_contours, ss/core/inner_band.hpp) are drawn the same way
+//    from their occluding edge pixel, after the band.
 //  * Distance of atlas pixel k to output pixel q: D = sum over the patch offsets o in row-major
 //    order of w(o) * sum_c (S_c(k+o) - O_c(q+o))^2, accumulated in float, features in 0..255
 //    (luminance y = 0.299 r + 0.587 g + 0.114 b, or r, g, b). w is exp(-|o|^2 / (2 sigma^2))
@@ -41,7 +45,8 @@ namespace ss::synth {
 // window larger than the atlas; ss::Cancelled when cancellation is requested.
 Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& options);
 
-// Sub-pixel atlas point where the silhouette pass starts for band pixel (x, y) (see above).
+// Sub-pixel atlas point where the silhouette pass starts for band pixel (x, y) (see above), with
+// every angle clean.
 cv::Point2d silhouette_start(const StyleAtlas& atlas, const GBuffer& gb, int x, int y);
 
 // Band pixels in the silhouette pass's order: increasing distance from the object, ties in
