@@ -126,7 +126,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
            "it by its ink opacity",
            "paper");
   int bit_depth = 8;
-  cli.number("--bit-depth", bit_depth, "bits per channel of a PNG output: 8 or 16", {.min = 8, .max = 16}, "8 or 16");
+  cli.number("--bit-depth", bit_depth, "bits per channel of a PNG output", {.min = 8, .max = 16}, "8 or 16");
   cli.flag("--quiet", a.quiet, "no progress bar for full-* (none either when stderr is not a terminal)");
 
   return cli.parse<AnalogyRenderArgs>(argc, argv, [&] {

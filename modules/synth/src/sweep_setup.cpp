@@ -115,7 +115,7 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
     if (o.inner_contours) {
       InnerBandOptions io;
       io.depth_px = o.inner_depth;
-      io.crease_deg = o.crease_deg;
+      io.crease_deg = o.inner_crease_deg;
       io.band = o.inner_band;
       const InnerBand inner = compute_inner_band(gb, io);
       std::vector<cv::Point> pts;

@@ -54,7 +54,7 @@ struct Options {
   bool inner_contours = true;
   double inner_depth = 3.0;     // px: a step in depth beyond both sides' extrapolations that is an occlusion
   int inner_band = 4;           // px on the far side drawn from the rim
-  double crease_deg = 0.0;      // also creases, where neighbouring normals turn by more than this; 0 = off
+  double inner_crease_deg = 0.0;  // also creases, where neighbouring normals turn by more than this; 0 = off
   // search = coherent only (see the synth README, "Beyond the paper"):
   double tone_weight = 0.3;      // weight of the squared tone-guide difference (luminance^2 units)
   double tone_sigma = 8.0;       // px, blur of the atlas luminance that makes the tone guide
