@@ -12,6 +12,7 @@
 #include "ss/core/fields_json.hpp"
 #include "ss/core/image_io.hpp"
 #include "ss/mesh/load_fields.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 
 namespace ss::studio {
@@ -325,12 +326,15 @@ Rendered Session::draw(const View& view, RenderSettings s, Purpose purpose, std:
   }
   out.synthesis_ms = ms_since(t);
   t = Clock::now();
+  ss::synth::Background paper;  // analogy_render's default: the drawing's own paper, seeded as the synthesis
+  paper.seed = s.synth.seed;
+  const cv::Mat image = ss::synth::compose(res, gb.mask, *view.atlas, paper);
   if (purpose == Purpose::Export) {
     const fs::path file = folder_ / "export.png";
-    ss::write_image(file.string(), res.rgb);  // as analogy_render writes --out with the paper background
+    ss::write_image(file.string(), image);  // as analogy_render writes --out
     out.png = read_bytes(file);
   } else {
-    out.png = encode_png(res.rgb);
+    out.png = encode_png(image);
   }
   out.encode_ms = ms_since(t);
   return out;

@@ -1,7 +1,7 @@
 // Synthesises from the installed package's bundled data, as analogy_render does, so that the test
 // (tests/install/install_test.sh) can compare the bytes: the bundled bunny in the bundled pencil
 // style with the default (coherent) search and with full-flann Image Analogies, and in a style
-// calibrated from the atlas's plain image. Uses every library with private dependencies (OSMesa
+// calibrated from the atlas's plain image, each on its paper as the app writes it. Uses every library with private dependencies (OSMesa
 // and OpenMesh, FLANN and its seeded kd-trees, Ceres), so their links reach this program.
 //   consumer OUT_DIR SIZE
 #include <cstdio>
@@ -13,6 +13,7 @@
 #include "ss/core/core.hpp"
 #include "ss/mesh/mesh.hpp"
 #include "ss/render/renderer.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 
 int main(int argc, char** argv) {
@@ -29,14 +30,16 @@ int main(int argc, char** argv) {
     ss::render::Renderer renderer;
     const ss::GBuffer gb = renderer.render(ss::mesh::load(data + "/meshes/bunny.obj"), camera, options.band);
 
-    ss::write_image(out + "/coherent.png", ss::synth::synthesize(atlas, gb, options).rgb);
+    const ss::synth::Background paper;  // analogy_render's default background, seed 0
+    ss::write_image(out + "/coherent.png", ss::synth::compose(ss::synth::synthesize(atlas, gb, options), gb.mask, atlas, paper));
 
     ss::synth::Options flann = options;
     flann.search = ss::synth::Search::FullFlann;
-    ss::write_image(out + "/full_flann.png", ss::analogy::synthesize(atlas, gb, flann, {}).rgb);
+    ss::write_image(out + "/full_flann.png", ss::synth::compose(ss::analogy::synthesize(atlas, gb, flann, {}), gb.mask, atlas, paper));
 
     const ss::StyleAtlas calibrated = ss::calib::calibrate(ss::load_rgb8(data + "/styles/pencil_hatching.png")).atlas;
-    ss::write_image(out + "/calibrated.png", ss::synth::synthesize(calibrated, gb, options).rgb);
+    ss::write_image(out + "/calibrated.png",
+                    ss::synth::compose(ss::synth::synthesize(calibrated, gb, options), gb.mask, calibrated, paper));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "consumer: %s\n", e.what());
     return 1;
