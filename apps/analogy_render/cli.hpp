@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "ss/core/exit_codes.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/options.hpp"
 
 #if SS_HAVE_RENDER && SS_HAVE_MESH
@@ -25,16 +26,8 @@
 
 namespace ss::apps {
 
-// --background: "paper" (the atlas's), "transparent", "R,G,B" (0..255) or "#rrggbb".
-struct Background {
-  enum Kind { Paper, Transparent, Colour } kind = Paper;
-  cv::Vec3b colour;
-};
-Background parse_background(const std::string& s);  // throws ss::UsageError
-
-// The output image of a render with the background asked for: the result's RGB, or RGBA with the
-// coverage as alpha (transparent), or the colour where nothing was drawn.
-cv::Mat compose(const ss::synth::Result& res, const Background& bg);
+// --background: ss::synth::parse_background's spellings; throws ss::UsageError.
+ss::synth::Background parse_background(const std::string& s);
 
 // A sequence (--frames, --camera-path, --mesh-sequence): one call renders every frame, the style
 // loaded once, one renderer for all (sequence_run.hpp). `out` is then a printf pattern.
@@ -64,7 +57,7 @@ struct AnalogyRenderArgs {
   std::vector<std::string> meshes;  // --mesh, repeatable
   std::string out, dump, stats;     // as given: patterns with {mesh} {azimuth} {elevation} {index}
   std::string background_text = "paper";  // as given, for --stats
-  Background background;
+  ss::synth::Background background;       // with --bit-depth and the synthesis's seed
   bool has_disc = false;  // --disc cx,cy,r given (only for plain-image styles)
   double disc_cx = 0, disc_cy = 0, disc_r = 0;
   bool style_is_atlas = false;  // STYLE ends in .json

@@ -40,6 +40,7 @@
 #include "stats.hpp"
 #include "ss/core/core.hpp"
 #include "ss/core/exit_codes.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 
 // What this program runs itself: all the build has, or (SS_HANDS_OVER) no mesh, calibration or
@@ -77,7 +78,6 @@ namespace {
 
 using ss::UsageError;
 using ss::apps::AnalogyRenderArgs;
-using ss::apps::Background;
 
 double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -287,7 +287,7 @@ int run(int argc, char** argv) {
 
     // write
     const auto t_write0 = Clock::now();
-    ss::write_image(job.out, compose(res, a.background));
+    ss::write_image(job.out, ss::synth::compose(res, gb.mask, atlas, a.background));
     files.push_back(job.out);
     if (!job.dump.empty()) {
       fs::create_directories(job.dump);

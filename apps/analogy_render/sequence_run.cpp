@@ -94,7 +94,8 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   const auto t_start = Clock::now();
   ss::sequence::render_sequence(renderer, *source.frames, atlas, a.synth, {}, [&](const ss::sequence::Frame& f) {
     const auto t_wait = Clock::now();
-    cv::Mat image = compose(f.result, a.background);  // its own pixels: the result's are reused
+    // Its own pixels (compose() writes a new image): the result's are reused by the next frame.
+    cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, a.background);
     const std::string path = pattern.path(static_cast<long long>(f.index));
     wait_for_write();
     files.push_back(path);

@@ -57,17 +57,24 @@ int main(int argc, char** argv) {
   cv::Mat rgb;
   try {
     rgb = ss::load_rgb8(scan);
-    const ss::calib::CalibResult r = ss::calib::calibrate(rgb, opt);
+    ss::calib::CalibResult r = ss::calib::calibrate(rgb, opt);
+    if (!args.surroundings.empty()) {  // a person's reading over the calibration's
+      ss::override_surroundings(r.surroundings.surroundings, args.surroundings, 72, 2.5, "--surroundings");
+      r.atlas.surroundings = r.surroundings.surroundings;
+    }
     // The overlay, the atlas PNG and its JSON go out together or not at all.
     block_signals();
     if (!overlay.empty()) ss::write_image(overlay, ss::calib::draw_overlay(rgb, r));
-    ss::save_atlas(out, r.atlas, ss::calib::calibration_json(r, opt, scan));
+    nlohmann::json extra = ss::calib::calibration_json(r, opt, scan);
+    if (!args.surroundings.empty()) extra["surroundings_found"]["override"] = args.surroundings;
+    ss::save_atlas(out, r.atlas, extra);
     const auto& e = r.ellipse;
     std::printf("%s: %s centre (%.2f, %.2f) axes %.2f x %.2f angle %.1f deg; initial centre (%.2f, %.2f); "
-                "rms %.3f px, %d/%d inliers, %d iterations; atlas %s (%dx%d, radius %.0f)\n",
+                "rms %.3f px, %d/%d inliers, %d iterations; atlas %s (%dx%d, radius %.0f); %d of %d sectors "
+                "around the rim clean\n",
                 scan.c_str(), r.fit.shape.c_str(), e.cx, e.cy, e.a, e.b, e.angle_deg, r.initial.cx, r.initial.cy,
                 r.fit.rms_px, r.fit.inliers, r.fit.points, r.fit.iterations, out.c_str(), r.atlas.rgb.cols,
-                r.atlas.rgb.rows, r.atlas.radius);
+                r.atlas.rgb.rows, r.atlas.radius, r.atlas.surroundings.clean_count(), r.atlas.surroundings.size());
     std::printf("%s\n", r.confidence.line().c_str());
   } catch (const ss::calib::NoSphereError& e) {
     // The overlay shows what was examined and why each candidate was refused.

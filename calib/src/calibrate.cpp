@@ -26,6 +26,10 @@ CalibResult calibrate(const cv::Mat& rgb8, const CalibOptions& opt) {
   if (auto res = detail::calibrate_through_sheet(rgb8, opt, in_sheet)) return std::move(*res);
   CalibResult res = detail::fit_rim(rgb8, opt, in_sheet);  // the candidates, the reading, the refusals (reading.cpp)
   res.atlas = rectify(rgb8, res.ellipse, opt.size, opt.margin);
+  res.surroundings = classify_surroundings(rgb8, res.ellipse, opt.size);
+  res.atlas.surroundings = res.surroundings.surroundings;
+  res.atlas.paper = res.surroundings.paper;
+  res.atlas.background = res.surroundings.paper_colour;
   return res;
 }
 

@@ -61,6 +61,7 @@ nlohmann::json calibration_json(const CalibResult& r, const CalibOptions& opt, c
                   {"tilt_deg", v.tilt_deg},
                   {"ellipse", r.sheet_ellipse.to_json()}};
   }
+  j["surroundings_found"] = surroundings_json(r.surroundings);
   j["source"] = {{"size", {r.image_size.width, r.image_size.height}}};
   if (!source_path.empty()) j["source"]["image"] = source_path;
   return j;

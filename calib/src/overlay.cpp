@@ -142,6 +142,7 @@ cv::Mat draw_overlay(const cv::Mat& rgb8, const CalibResult& r) {
   check_image(rgb8, "image", CV_8UC3);
   cv::Mat out = rgb8.clone();
   const int t = line_width(out);
+  draw_surroundings(out, r.ellipse, r.surroundings);
   draw_ellipse(out, r.initial, cv::Scalar(40, 90, 255), t);
   std::vector<cv::Point2d> used, rejected;
   for (const auto& p : r.rejected) rejected.push_back(p.p);
