@@ -19,6 +19,7 @@
 #include "ss/sequence/frame_sources.hpp"
 #include "ss/sequence/sequence.hpp"
 #include "ss/sequence/warping_error.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/video/video.hpp"
 
 namespace ss::py_bind {
@@ -74,7 +75,8 @@ void bind_animation(py::module_& m) {
          const std::optional<ss::render::CameraPath>& camera_path, const std::optional<std::string>& mesh_sequence,
          const std::optional<ss::render::CameraOptions>& camera, const std::optional<ss::synth::Options>& options,
          const std::optional<ss::mesh::LoadOptions>& load, const std::optional<std::string>& out,
-         const std::optional<std::string>& video, double fps, bool motion, const std::optional<bool>& keep) {
+         const std::optional<std::string>& video, double fps, bool motion, const std::optional<bool>& keep,
+         const std::string& background) {
         const ss::render::CameraOptions c = camera.value_or(ss::render::CameraOptions{});
         const ss::synth::Options o = options.value_or(ss::synth::Options{});
         const ss::mesh::LoadOptions lo = load.value_or(ss::mesh::LoadOptions{});
@@ -91,6 +93,11 @@ void bind_animation(py::module_& m) {
         ss::video::VideoOptions vo;
         vo.fps = fps;
         vo.check();
+        // The frames' background, as analogy_render --background (the paper seeded as the synthesis).
+        ss::synth::Background bg = ss::synth::parse_background(background);
+        bg.seed = o.seed;
+        check_arg(!(video && bg.kind == ss::synth::Background::Kind::Transparent), "background", background,
+                  "paper, paper-flat or a colour with a video (an MP4 has no alpha)");
         const bool kept = keep.value_or(!out.has_value());
         std::vector<SequenceFrame> result;
         {
@@ -123,11 +130,14 @@ void bind_animation(py::module_& m) {
             s.index = f.index;
             s.camera = f.camera;
             s.timings = f.timings;
-            if (pattern) {
-              s.path = pattern->path(static_cast<long long>(f.index));
-              write_image(s.path, f.result.rgb);
+            if (pattern || writer) {
+              const cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, bg);
+              if (pattern) {
+                s.path = pattern->path(static_cast<long long>(f.index));
+                write_image(s.path, image);
+              }
+              if (writer) writer->write(image);
             }
-            if (writer) writer->write(f.result.rgb);
             if (kept) {
               // Shared, not copied: the renderer and the motion write into buffers no one else holds.
               s.gb = f.gb;
@@ -147,12 +157,13 @@ void bind_animation(py::module_& m) {
       py::arg("camera_path") = py::none(), py::arg("mesh_sequence") = py::none(), py::arg("camera") = py::none(),
       py::arg("options") = py::none(), py::arg("load") = py::none(), py::arg("out") = py::none(),
       py::arg("video") = py::none(), py::arg("fps") = 24.0, py::arg("motion") = false, py::arg("keep") = py::none(),
+      py::arg("background") = "paper",
       "A sequence rendered through one renderer and drawn by the temporal synthesis (SynthOptions.temporal; off = "
       "independent frames), as analogy_render --frames: the same bytes. `mesh` (a file) with `frames` and `orbit` "
       "(frame i at camera.azimuth + i * orbit / frames) or `camera_path` (a CameraPath; frames 0 = its own count "
       "at `fps`), or `mesh_sequence` (a printf pattern of mesh files; frames 0 = every file). `out`: a printf "
-      "pattern (turn_%04d.png) each frame's image is written to, atomically, as it is drawn; `video`: an H.264 "
-      "MP4 at `fps`. Returns a list of SequenceFrame; with keep (the default without `out`) each holds its "
+      "pattern (turn_%04d.png) each frame's image is written to, atomically, as it is drawn, on `background` "
+      "(as ss.compose and analogy_render --background take it); `video`: an H.264 MP4 at `fps`. Returns a list of SequenceFrame; with keep (the default without `out`) each holds its "
       "GBuffer, SynthResult and, with motion=True, the exact motion between it and the previous frame both ways.");
 
   m.def(

@@ -17,6 +17,7 @@
 #include "ss/mesh/mesh.hpp"
 #include "ss/render/camera_matrices.hpp"
 #include "ss/render/renderer.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 #include "ss_testing/temp_dir.hpp"
 
@@ -77,8 +78,11 @@ TEST(AnalogyRenderCameraMatrix, AShiftedCameraDrawsWhatTheLibraryDrawsWithIt) {
   EXPECT_NEAR(camera.shift.x(), 20, 1e-9);
   EXPECT_NEAR(camera.shift.y(), -10, 1e-9);
   const ss::GBuffer gb = ss::render::Renderer().render(ss::mesh::load(obj), camera, ss::synth::Options{}.band);
-  const ss::synth::Result lib = ss::synth::synthesize(ss::load_atlas(in.atlas), gb, ss::synth::Options{});
-  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("m.png")), lib.rgb, cv::NORM_INF), 0);
+  const ss::StyleAtlas atlas = ss::load_atlas(in.atlas);
+  const ss::synth::Result lib = ss::synth::synthesize(atlas, gb, ss::synth::Options{});
+  // On analogy_render's default background, the drawing's paper seeded as the synthesis.
+  const cv::Mat drawn = ss::synth::compose(lib, gb.mask, atlas, ss::synth::Background{});
+  EXPECT_EQ(cv::norm(ss::load_rgb8(dir.file("m.png")), drawn, cv::NORM_INF), 0);
   // The ball's centre, on the view axis, is drawn there: (39.5 + 20, 29.5 - 10).
   cv::Moments mo = cv::moments(gb.mask, true);
   EXPECT_NEAR(mo.m10 / mo.m00, 59.5, 0.5);

@@ -82,12 +82,10 @@ def check_outputs(job):
         raise RenderError(f"output '{job.filepath}': no folder {folder}")
 
 
-def compose(result, transparent):
-    """The picture analogy_render writes: RGB on the atlas's paper, or RGBA with the coverage as alpha."""
-    if not transparent:
-        return result.rgb
-    alpha = np.where(result.coverage, 255, 0).astype(np.uint8)
-    return np.ascontiguousarray(np.dstack([result.rgb, alpha]))
+def compose(ss, result, gb, atlas, transparent, seed):
+    """The picture analogy_render writes: the result on the drawing's paper (seeded as the
+    synthesis), or RGBA with the band's soft alpha (ss.compose, synth's compose.hpp)."""
+    return ss.compose(result, gb, atlas, "transparent" if transparent else "paper", seed=seed)
 
 
 def run(ss, job, geometry, camera, progress=lambda stage, fraction: None):
@@ -124,7 +122,7 @@ def run(ss, job, geometry, camera, progress=lambda stage, fraction: None):
     else:
         result = ss.synthesize(atlas, gb, job.options)
     stage("writing", 0.95)
-    image = compose(result, job.transparent)
+    image = compose(ss, result, gb, atlas, job.transparent, job.options.seed)
     ss.write_image(job.filepath, image)
     files = [job.filepath]
     if job.dump:
