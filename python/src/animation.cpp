@@ -1,6 +1,8 @@
 // Bindings of ss::sequence: render_sequence, a turntable, a camera path or a mesh sequence rendered
 // through one renderer and drawn by the temporal synthesis, as analogy_render --frames (the same
-// call, the same bytes); warping_error, Lai et al.'s measure along an exact motion.
+// call, the same bytes); SequenceRenderer, the same step one frame at a time for a host program
+// that makes each frame's mesh and camera itself (the Blender add-on); warping_error, Lai et al.'s
+// measure along an exact motion.
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,7 +35,49 @@ struct SequenceFrame {
   ss::synth::Result result;
   std::optional<ss::motion::MotionField> to_previous, from_previous;
   ss::sequence::FrameTimings timings;
+  bool with_history = false;
   std::string path;  // the file written, "" when none
+};
+
+// A sequence::Frame as Python keeps it: the images shared, not copied (the renderer and the motion
+// write into buffers no one else holds), or only the counts.
+SequenceFrame kept_frame(const ss::sequence::Frame& f, bool keep) {
+  SequenceFrame s;
+  s.index = f.index;
+  s.camera = f.camera;
+  s.timings = f.timings;
+  s.with_history = f.with_history;
+  if (keep) {
+    s.gb = f.gb;
+    s.result = f.result;
+    if (f.motion_to_previous) s.to_previous = *f.motion_to_previous;
+    if (f.motion_from_previous) s.from_previous = *f.motion_from_previous;
+  } else {
+    s.result.kept_pixels = f.result.kept_pixels;
+  }
+  return s;
+}
+
+// ss.SequenceRenderer: a Sequencer with its own renderer, and the meshes it reads kept (the Python
+// objects may go away between draws).
+class SequenceRenderer {
+ public:
+  SequenceRenderer(const StyleAtlas& atlas, const ss::synth::Options& synthesis, const ss::sequence::Options& options)
+      : atlas_(atlas), sequencer_(renderer_, atlas_, synthesis, options) {}
+
+  SequenceFrame draw(const ss::mesh::Mesh& mesh, const ss::render::Camera& camera, bool keep) {
+    mesh.check();
+    ss::mesh::Mesh& slot = meshes_[sequencer_.frames_drawn() % 2];  // the other holds the previous frame's
+    slot = mesh;
+    return kept_frame(sequencer_.draw(slot, camera), keep);
+  }
+  const ss::sequence::Sequencer& sequencer() const { return sequencer_; }
+
+ private:
+  StyleAtlas atlas_;
+  ss::render::Renderer renderer_;
+  ss::sequence::Sequencer sequencer_;
+  ss::mesh::Mesh meshes_[2];
 };
 
 py::object field_dict(const std::optional<ss::motion::MotionField>& f) {
@@ -53,6 +97,9 @@ void bind_animation(py::module_& m) {
       .def_readonly("gbuffer", &SequenceFrame::gb, "the frame's GBuffer (keep=True)")
       .def_readonly("result", &SequenceFrame::result, "the frame's SynthResult (keep=True)")
       .def_readonly("path", &SequenceFrame::path, "the file written, '' when none")
+      .def_readonly("with_history", &SequenceFrame::with_history,
+                    "drawn with the previous frame's history (not the first frame, the temporal mode on, the "
+                    "same triangles as the previous frame)")
       .def_property_readonly("kept_pixels", [](const SequenceFrame& f) { return f.result.kept_pixels; })
       .def_property_readonly("motion_to_previous", [](const SequenceFrame& f) { return field_dict(f.to_previous); },
                              "{'motion': HxWx2 float32, 'disocclusion': HxW bool} of this frame's pixels to the "
@@ -119,24 +166,12 @@ void bind_animation(py::module_& m) {
           so.motion_from_previous = motion;
           so.motion_to_previous = motion;
           ss::sequence::render_sequence(renderer, *source, atlas, o, so, [&](const ss::sequence::Frame& f) {
-            SequenceFrame s;
-            s.index = f.index;
-            s.camera = f.camera;
-            s.timings = f.timings;
+            SequenceFrame s = kept_frame(f, kept);
             if (pattern) {
               s.path = pattern->path(static_cast<long long>(f.index));
               write_image(s.path, f.result.rgb);
             }
             if (writer) writer->write(f.result.rgb);
-            if (kept) {
-              // Shared, not copied: the renderer and the motion write into buffers no one else holds.
-              s.gb = f.gb;
-              s.result = f.result;
-              if (f.motion_to_previous) s.to_previous = *f.motion_to_previous;
-              if (f.motion_from_previous) s.from_previous = *f.motion_from_previous;
-            } else {
-              s.result.kept_pixels = f.result.kept_pixels;
-            }
             result.push_back(std::move(s));
           });
           if (writer) writer->finish();
@@ -154,6 +189,48 @@ void bind_animation(py::module_& m) {
       "pattern (turn_%04d.png) each frame's image is written to, atomically, as it is drawn; `video`: an H.264 "
       "MP4 at `fps`. Returns a list of SequenceFrame; with keep (the default without `out`) each holds its "
       "GBuffer, SynthResult and, with motion=True, the exact motion between it and the previous frame both ways.");
+
+  py::class_<SequenceRenderer>(
+      m, "SequenceRenderer",
+      "render_sequence one frame at a time, for a host program that makes each frame's mesh and camera itself "
+      "(the Blender add-on): draw(mesh, camera) renders the frame with its own renderer and draws it by the "
+      "temporal synthesis with the previous frame's history along the exact motion. The same frames give "
+      "render_sequence's bytes. A frame whose mesh has other triangles than the previous frame's (no exact "
+      "motion) is drawn without history (SequenceFrame.with_history False) and counted in triangle_changes.")
+      .def(py::init([](const StyleAtlas& atlas, const std::optional<ss::synth::Options>& options, bool motion) {
+             ss::sequence::Options so;
+             so.motion_from_previous = motion;
+             so.motion_to_previous = motion;
+             return std::make_unique<SequenceRenderer>(atlas, options.value_or(ss::synth::Options{}), so);
+           }),
+           py::arg("atlas"), py::arg("options") = py::none(), py::arg("motion") = false,
+           "`options` SynthOptions (a full-* search is refused); motion=True also gives each frame the exact "
+           "motion between it and the previous frame both ways.")
+      .def(
+          "draw",
+          [](SequenceRenderer& r, const ss::mesh::Mesh& mesh, const ss::render::Camera& camera, bool keep) {
+            py::gil_scoped_release release;
+            return r.draw(mesh, camera, keep);
+          },
+          py::arg("mesh"), py::arg("camera"), py::arg("keep") = true,
+          "Draws the next frame of `mesh` (a Mesh) seen by `camera` (a PlacedCamera): a SequenceFrame (its "
+          "camera field is the default Camera; keep=False keeps only the counts).")
+      .def_property_readonly("frames_drawn", [](const SequenceRenderer& r) { return r.sequencer().frames_drawn(); })
+      .def_property_readonly("triangle_changes", [](const SequenceRenderer& r) { return r.sequencer().triangle_changes(); },
+                             "frames whose triangles differed from the previous frame's (drawn without history)");
+
+  m.def(
+      "frame_path",
+      [](const std::string& pattern, long long number, const std::string& what) {
+        check_arg(number >= 0, "number", number, "0 or more");
+        return ss::FramePattern(pattern, what).path(number);
+      },
+      py::arg("pattern"), py::arg("number"), py::arg("what") = "pattern",
+      "The name of frame `number` in a printf pattern with one %d conversion (turn_%04d.png, 7 -> "
+      "turn_0007.png), as render_sequence's `out` and analogy_render --out name frames; ValueError naming "
+      "`what` for a pattern without exactly one conversion or with another % sequence.");
+  m.def("is_frame_pattern", [](const std::string& text) { return ss::FramePattern::is_pattern(text); },
+        py::arg("text"), "Whether `text` holds a % conversion at all (a plain file name does not).");
 
   m.def(
       "warping_error",

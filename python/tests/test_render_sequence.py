@@ -1,5 +1,6 @@
 """ss.render_sequence: the bytes of analogy_render --frames, the temporal mode against independent
-frames on the warping error, the refusals; ss.warping_error against its definition in numpy."""
+frames on the warping error, the refusals; ss.warping_error against its definition in numpy;
+ss.SequenceRenderer, the same step one frame at a time, against render_sequence's bytes."""
 import os
 import subprocess
 
@@ -59,6 +60,34 @@ def test_temporal_beats_independent_frames_and_warping_error_follows_its_definit
     # Pixels 3..6 of rows 1..7 land on the bright half; column 7 lands off the image.
     assert e["pixels"] == 7 * 7
     assert e["mean_squared"] == pytest.approx(4 * 7 * y * y / 49, rel=1e-5)
+
+
+def test_sequence_renderer_gives_render_sequences_bytes_for_an_orbit():
+    atlas = ss.Atlas.load(PENCIL)
+    whole = ss.render_sequence(atlas, BUNNY, frames=4, orbit=12, camera=small_camera(), motion=True)
+    mesh = ss.Mesh.load(BUNNY)
+    stepper = ss.SequenceRenderer(atlas, motion=True)
+    for i, expected in enumerate(whole):
+        c = small_camera()
+        c.azimuth = i * 12 / 4
+        frame = stepper.draw(mesh, ss.PlacedCamera.frame(mesh, c))
+        assert frame.index == i and frame.with_history == (i > 0)
+        assert np.array_equal(frame.result.rgb, expected.result.rgb), f"frame {i}"
+        if i > 0:
+            assert np.array_equal(frame.motion_from_previous["motion"], expected.motion_from_previous["motion"])
+    assert stepper.frames_drawn == 4 and stepper.triangle_changes == 0
+    # Other triangles: no exact motion, so the frame is drawn without history, as a still.
+    fewer = ss.Mesh.from_polygons(mesh.positions, np.full(len(mesh.triangles) - 1, 3, np.uint32),
+                                  mesh.triangles[:-1].reshape(-1))
+    camera = ss.PlacedCamera.frame(mesh, small_camera())
+    frame = stepper.draw(fewer, camera)
+    assert not frame.with_history and frame.motion_from_previous is None and stepper.triangle_changes == 1
+    still = ss.synthesize(atlas, ss.render(fewer, camera), ss.SynthOptions())
+    assert np.array_equal(frame.result.rgb, still.rgb)
+    with pytest.raises(ValueError, match="search"):
+        o = ss.SynthOptions()
+        o.search = "full-flann"
+        ss.SequenceRenderer(atlas, o)
 
 
 def test_refusals():

@@ -1,6 +1,7 @@
 // ss::sequence: the temporal synthesis against independent frames on a small turntable (the
 // warping error along the exact motion), the same bytes twice, the first frame a still's bytes,
-// and the refusals of the frame sources.
+// a Sequencer driven frame by frame against render_sequence, a change of triangles drawn without
+// history, and the refusals of the frame sources.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -79,6 +80,47 @@ TEST(Sequence, TheSameSequenceTwiceGivesTheSameBytes) {
   EXPECT_FALSE(same_bytes(a.frames[1], a.frames[2]));  // the object turns
 }
 
+TEST(Sequence, ASequencerDrivenFrameByFrameGivesRenderSequencesBytes) {
+  ss::synth::Options o;
+  const Turntable whole = turntable(o, 4, 2.0);
+  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
+  static const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
+  ss::render::CameraOptions c;
+  c.width = c.height = 120;
+  c.ortho = true;
+  ss::sequence::Orbit orbit(mesh, c, 8.0, 4);
+  ss::render::Renderer renderer;
+  ss::sequence::Sequencer sequencer(renderer, atlas, o);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const ss::sequence::Frame f = sequencer.draw(orbit.mesh(k), orbit.camera(k));
+    EXPECT_EQ(f.with_history, k > 0);
+    EXPECT_TRUE(same_bytes(f.result.rgb, whole.frames[k])) << "frame " << k;
+  }
+  EXPECT_EQ(sequencer.frames_drawn(), 4u);
+  EXPECT_EQ(sequencer.triangle_changes(), 0u);
+}
+
+TEST(Sequence, AFrameWithOtherTrianglesIsDrawnWithoutHistory) {
+  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
+  const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
+  ss::mesh::Mesh fewer = mesh;  // one triangle less: no exact motion to the previous frame
+  fewer.triangles.pop_back();
+  ss::render::CameraOptions c;
+  c.width = c.height = 64;
+  const ss::render::Camera camera = ss::render::frame(mesh.bounding_sphere(), c);
+  ss::render::Renderer renderer;
+  const ss::synth::Options o;
+  ss::sequence::Sequencer sequencer(renderer, atlas, o);
+  sequencer.draw(mesh, camera);
+  const ss::sequence::Frame f = sequencer.draw(fewer, camera);
+  EXPECT_FALSE(f.with_history);
+  EXPECT_EQ(f.motion_to_previous, nullptr);
+  EXPECT_EQ(sequencer.triangle_changes(), 1u);
+  const ss::synth::Result still = ss::synth::synthesize(atlas, renderer.render(fewer, camera, o.band), o);
+  EXPECT_TRUE(same_bytes(still.rgb, f.result.rgb));
+  EXPECT_TRUE(sequencer.draw(fewer, camera).with_history);  // the same triangles again
+}
+
 TEST(Sequence, RefusesNoFramesAndAFullSearch) {
   const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
   EXPECT_THROW(ss::sequence::Orbit(mesh, {}, 10, 0), std::invalid_argument);
@@ -93,6 +135,7 @@ TEST(Sequence, RefusesNoFramesAndAFullSearch) {
   EXPECT_THROW(ss::sequence::render_sequence(renderer, orbit, atlas, o, {}, [&](const ss::sequence::Frame&) { ++frames; }),
                std::invalid_argument);
   EXPECT_EQ(frames, 0);
+  EXPECT_THROW(ss::sequence::Sequencer(renderer, atlas, o), std::invalid_argument);
 }
 
 }  // namespace

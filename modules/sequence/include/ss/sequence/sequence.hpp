@@ -1,7 +1,9 @@
 // Sequences: the frames of a turntable, a camera path or a deforming mesh rendered in order
 // through one renderer and drawn by the temporal synthesis, each frame taking the previous one's
 // history (ss::synth::synthesize_frame). analogy_render --frames and the Python ss.render_sequence
-// both run render_sequence, so they give the same bytes.
+// both run render_sequence, so they give the same bytes. render_sequence is a loop over a
+// Sequencer, the per-frame step a host program (the Blender add-on, ss.SequenceRenderer) drives
+// itself when it makes each frame's mesh and camera as it goes.
 //
 //   ss::render::Renderer renderer;
 //   ss::sequence::Orbit orbit(mesh, camera, 360.0, 48);   // frame i at azimuth + i * 360 / 48
@@ -19,7 +21,9 @@
 #include "ss/motion/motion.hpp"
 #include "ss/render/camera.hpp"
 #include "ss/render/renderer.hpp"
+#include "ss/render/surface.hpp"
 #include "ss/synth/options.hpp"
+#include "ss/synth/synth.hpp"
 
 namespace ss::sequence {
 
@@ -62,10 +66,52 @@ struct Frame {
   const motion::MotionField* motion_to_previous;    // this frame's pixels to the previous frame; null when not computed
   const motion::MotionField* motion_from_previous;  // the previous frame's pixels to this one; null when not asked for
   FrameTimings timings;
+  // Drawn with the previous frame's history. False for the first frame, with the temporal mode
+  // off, and where the mesh's triangles differ from the previous frame's (no exact motion).
+  bool with_history;
+};
+
+// One frame after another: renders each frame's mesh with `renderer`, computes the exact motion to
+// the previous frame and draws it by synth::synthesize_frame with the previous frame's history,
+// keeping the surface maps, the G-buffer, the result and the history from frame to frame. Where a
+// frame's mesh has other triangles than the previous frame's (a host's modifier that changes the
+// face count), there is no exact motion: that frame is drawn without history and without the
+// motions, and counted (triangle_changes). The constructor throws what render_sequence
+// throws for bad options; draw throws what the renderer and the synthesis throw.
+class Sequencer {
+ public:
+  Sequencer(render::Renderer& renderer, const StyleAtlas& atlas, const synth::Options& synthesis,
+            const Options& options = {});
+  Sequencer(const Sequencer&) = delete;
+  Sequencer& operator=(const Sequencer&) = delete;
+
+  // Draws the next frame. `mesh` must stay valid until the next draw (the motion reads it); the
+  // Frame's views are valid until then too. `options` is only handed back in Frame::camera.
+  Frame draw(const mesh::Mesh& mesh, const render::Camera& camera, const render::CameraOptions& options = {});
+
+  std::size_t frames_drawn() const { return drawn_; }
+  // Frames whose triangles differ from the previous frame's (drawn without history).
+  std::size_t triangle_changes() const { return triangle_changes_; }
+
+ private:
+  render::Renderer& renderer_;
+  const StyleAtlas& atlas_;
+  synth::Options synthesis_;
+  Options options_;
+  bool history_used_, to_previous_;
+  // Two surface maps, the current frame's and the previous one's, swapped each frame (the renderer
+  // reuses a map's buffers); one G-buffer, one result and one history.
+  render::SurfaceMap surfaces_[2];
+  motion::MotionField backward_, forward_;
+  synth::FrameHistory history_;
+  GBuffer gb_;
+  synth::Result result_;
+  const mesh::Mesh* previous_mesh_ = nullptr;
+  std::size_t drawn_ = 0, triangle_changes_ = 0;
 };
 
 // Renders `frames`' frames in order with `renderer` and draws each from `atlas` with
-// synth::synthesize_frame, the previous frame's history given when the synthesis uses it; calls
+// synth::synthesize_frame (a Sequencer), the previous frame's history given when the synthesis uses it; calls
 // `sink` after each frame. Throws what the renderer and the synthesis throw (ss::Cancelled on a
 // cancel request, between and inside frames) and std::invalid_argument for bad options (a full-*
 // search: a sequence is drawn by the coherent, targeted or envmap search); `sink`'s exceptions
