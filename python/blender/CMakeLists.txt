@@ -26,6 +26,18 @@ if(SS_BLENDER)
 else()
   add_test(NAME blender.addon COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/no_blender.cmake)
 endif()
+# The animation (tests/animation_test.py): a frame range in the temporal mode, its MP4, the warping
+# error against independent frames, a change of triangles.
+set(ss_animation_test_out ${CMAKE_CURRENT_BINARY_DIR}/animation_test)
+if(SS_BLENDER)
+  add_test(NAME blender.animation
+    COMMAND ${SS_BLENDER} -b --factory-startup --python-exit-code 1 --python ${CMAKE_CURRENT_SOURCE_DIR}/tests/animation_test.py
+            -- --addon-zip ${ss_addon_zip} --module-folder ${PROJECT_BINARY_DIR}/python --out ${ss_animation_test_out})
+else()
+  add_test(NAME blender.animation COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/no_blender.cmake)
+endif()
 # Blender's user folders inside the test's own, so that the install reaches no one's settings.
 set_tests_properties(blender.addon PROPERTIES LABELS no_sanitizer TIMEOUT 300
   ENVIRONMENT "BLENDER_USER_SCRIPTS=${ss_addon_test_out}/user/scripts;BLENDER_USER_CONFIG=${ss_addon_test_out}/user/config")
+set_tests_properties(blender.animation PROPERTIES LABELS no_sanitizer TIMEOUT 300
+  ENVIRONMENT "BLENDER_USER_SCRIPTS=${ss_animation_test_out}/user/scripts;BLENDER_USER_CONFIG=${ss_animation_test_out}/user/config")

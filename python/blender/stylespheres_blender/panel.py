@@ -1,5 +1,6 @@
 """The Stylespheres panel in the render properties: style, preset, output, the options of the
-registries in collapsed sub-panels (one per registry group), and the Render button."""
+registries in collapsed sub-panels (one per registry group), the Render button, and the animation's
+pattern, video and Render Animation button."""
 import bpy
 
 from . import locate, operator, settings
@@ -39,6 +40,9 @@ class STYLESPHERES_PT_render(bpy.types.Panel):
         layout.prop(s, "transparent")
         layout.prop(s, "dump")
         layout.operator("stylespheres.render", icon="RENDER_STILL", text="Render")
+        layout.prop(s, "frames_filepath")
+        layout.prop(s, "video")
+        layout.operator("stylespheres.render", icon="RENDER_ANIMATION", text="Render Animation").animation = True
         if operator.LAST_RUN:
             run = operator.LAST_RUN
             layout.label(text=f"Last: {run['image']}, " +

@@ -2,9 +2,8 @@
 picture and the dump, through the stylespheres module. The same steps as analogy_render --mesh
 --camera-matrix, so the same inputs give the same bytes (the add-on's test checks it).
 
-A job is one frame: one Geometry and one CameraView. Rendering a frame range in the temporal mode
-(issue 19's sequences) will pass a list of them to the sequence API once it exists; run() is the
-single-frame case of that.
+A job is one frame: one Geometry and one CameraView. A frame range in the temporal mode is
+animation.py's, through the same mesh and camera (mesh_and_camera) and the same picture (compose).
 """
 import os
 import time
@@ -90,6 +89,21 @@ def compose(result, transparent):
     return np.ascontiguousarray(np.dstack([result.rgb, alpha]))
 
 
+def mesh_and_camera(ss, geometry, camera, load):
+    """The scene's arrays as a stylespheres Mesh (built as an OBJ of them loads) and PlacedCamera."""
+    mesh = ss.Mesh.from_polygons(geometry.points, geometry.face_sizes(), geometry.triangles.reshape(-1),
+                                 load=load, source="blender scene")
+    placed = ss.PlacedCamera.from_matrices(ss.CameraMatrices(camera.width, camera.height, camera.view,
+                                                             camera.projection))
+    return mesh, placed
+
+
+def check_seen(object_pixels, geometry, camera):
+    if object_pixels == 0:
+        raise RenderError(f"camera '{camera.name}' sees none of the scene's surfaces (objects: "
+                          f"{', '.join(geometry.objects)})")
+
+
 def run(ss, job, geometry, camera, progress=lambda stage, fraction: None):
     """Renders one frame and writes job.filepath (and the dump). progress(stage, fraction) is called
     as each stage starts, and with ("done", 1.0) at the end."""
@@ -108,16 +122,11 @@ def run(ss, job, geometry, camera, progress=lambda stage, fraction: None):
     stage("style", 0.05)
     atlas = STYLES.atlas(ss, job.style)
     stage("mesh", 0.15)
-    mesh = ss.Mesh.from_polygons(geometry.points, geometry.face_sizes(), geometry.triangles.reshape(-1),
-                                 load=job.load, source="blender scene")
-    placed = ss.PlacedCamera.from_matrices(ss.CameraMatrices(camera.width, camera.height, camera.view,
-                                                             camera.projection))
+    mesh, placed = mesh_and_camera(ss, geometry, camera, job.load)
     stage("G-buffer", 0.25)
     gb = ss.render(mesh, placed, band=job.options.band)
     object_pixels = int(gb.mask.sum())
-    if object_pixels == 0:
-        raise RenderError(f"camera '{camera.name}' sees none of the scene's surfaces (objects: "
-                          f"{', '.join(geometry.objects)})")
+    check_seen(object_pixels, geometry, camera)
     stage("synthesis", 0.35)
     if job.options.search in ("full-flann", "full-exact"):
         result = ss.synthesize(atlas, gb, job.options, analogy=ss.AnalogyOptions())

@@ -141,6 +141,12 @@ def register(ss):
                                              description="The picture written (.png, .jpg, .bmp, .exr); // is the "
                                                          ".blend file's folder, or Blender's temporary folder "
                                                          "while the file is unsaved"),
+        "frames_filepath": bpy.props.StringProperty(
+            name="Frames", subtype="FILE_PATH", default="//stylespheres_%04d.png",
+            description="The animation's pictures: a printf pattern numbered by the frame (%04d: 0001)"),
+        "video": bpy.props.StringProperty(name="Video", subtype="FILE_PATH", default="",
+                                          description="An H.264 MP4 of the animation at the scene's fps "
+                                                      "(empty: none)"),
         "transparent": bpy.props.BoolProperty(name="Transparent", default=False,
                                               description="RGBA with the drawn coverage as alpha, instead of the "
                                                           "atlas's paper (PNG)"),

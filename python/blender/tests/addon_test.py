@@ -318,4 +318,5 @@ def main():
     print(f"addon_test: surface area {area:.3f}; all checks passed in {time.perf_counter() - start:.1f} s", flush=True)
 
 
-main()
+if __name__ == "__main__":  # animation_test.py imports the helpers
+    main()
