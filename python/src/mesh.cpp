@@ -14,6 +14,7 @@
 #include "bindings.hpp"
 #include "ss/core/check.hpp"
 #include "ss/mesh/mesh.hpp"
+#include "ss/mesh/sequence.hpp"
 
 namespace ss::py_bind {
 
@@ -73,6 +74,19 @@ py::dict report_dict(const ss::mesh::MeshReport& r) {
   return d;
 }
 
+// A polygon soup from a host program's arrays (copied).
+ss::mesh::PolygonSoup soup_in(const py::object& points, const py::object& face_sizes, const py::object& face_indices) {
+  const auto p = table_in<float>(points, "points", 3, "an Nx3 float32 array of positions");
+  const auto sizes = table_in<std::uint32_t>(face_sizes, "face_sizes", 0, "a 1-D array of corner counts");
+  const auto corners = table_in<std::int64_t>(face_indices, "face_indices", 0, "a 1-D array of point indices");
+  ss::mesh::PolygonSoup soup;
+  soup.points.resize(std::size_t(p.shape(0)));
+  std::memcpy(static_cast<void*>(soup.points.data()), p.data(), soup.points.size() * sizeof(Eigen::Vector3f));
+  soup.face_sizes.assign(sizes.data(), sizes.data() + sizes.shape(0));
+  soup.face_indices.assign(corners.data(), corners.data() + corners.shape(0));
+  return soup;
+}
+
 }  // namespace
 
 void bind_mesh(py::module_& m) {
@@ -96,14 +110,7 @@ void bind_mesh(py::module_& m) {
              const std::optional<LoadOptions>& load, const std::string& source) {
             const LoadOptions lo = load.value_or(LoadOptions{});
             lo.check();
-            const auto p = table_in<float>(points, "points", 3, "an Nx3 float32 array of positions");
-            const auto sizes = table_in<std::uint32_t>(face_sizes, "face_sizes", 0, "a 1-D array of corner counts");
-            const auto corners = table_in<std::int64_t>(face_indices, "face_indices", 0, "a 1-D array of point indices");
-            ss::mesh::PolygonSoup soup;
-            soup.points.resize(std::size_t(p.shape(0)));
-            std::memcpy(static_cast<void*>(soup.points.data()), p.data(), soup.points.size() * sizeof(Eigen::Vector3f));
-            soup.face_sizes.assign(sizes.data(), sizes.data() + sizes.shape(0));
-            soup.face_indices.assign(corners.data(), corners.data() + corners.shape(0));
+            const ss::mesh::PolygonSoup soup = soup_in(points, face_sizes, face_indices);
             py::gil_scoped_release release;
             return ss::mesh::build(soup, lo, source);
           },
@@ -129,6 +136,29 @@ void bind_mesh(py::module_& m) {
            },
            "((cx, cy, cz), radius): the centre of the bounding box and the largest distance from it to a vertex.")
       .def("__repr__", [](const Mesh& x) { return "Mesh(" + x.report.summary() + ")"; });
+
+  using ss::mesh::DeformingMesh;
+  py::class_<DeformingMesh>(m, "DeformingMesh",
+                            "A deforming mesh given one frame at a time (ss::mesh::DeformingMesh: what a host "
+                            "program such as Blender evaluates frame after frame). The first frame is built as "
+                            "Mesh.from_polygons builds it; a later frame with the same number of points and the same "
+                            "faces keeps that build's render vertices and triangles (welding, creases and dropped "
+                            "faces decided once, as a mesh sequence decides them), so that the exact motion between "
+                            "frames is defined; other points or faces build anew (`rebuilt`).")
+      .def(py::init([](const std::optional<LoadOptions>& load) { return DeformingMesh(load.value_or(LoadOptions{})); }),
+           py::arg("load") = py::none())
+      .def(
+          "frame",
+          [](DeformingMesh& d, const py::object& points, const py::object& face_sizes, const py::object& face_indices,
+             const std::string& source) {
+            const ss::mesh::PolygonSoup soup = soup_in(points, face_sizes, face_indices);
+            py::gil_scoped_release release;
+            return d.frame(soup, source);
+          },
+          py::arg("points"), py::arg("face_sizes"), py::arg("face_indices"), py::arg("source") = "arrays",
+          "The next frame's Mesh from arrays as Mesh.from_polygons takes them.")
+      .def_property_readonly("rebuilt", &DeformingMesh::rebuilt,
+                             "whether the latest frame was built anew (the first, or other points or faces)");
 }
 
 }  // namespace ss::py_bind

@@ -174,22 +174,52 @@ void recompute_normals(Mesh& m, NormalMode mode, const Mesh& fallback, UpAxis up
 
 }  // namespace
 
-Mesh MeshSequence::frame(int i) const {
-  check_arg(i >= 0 && i < size(), "frame", i, "0 to " + std::to_string(size() - 1));
-  if (i == 0) return first_;
-  const std::vector<Eigen::Vector3f>& points = points_[static_cast<std::size_t>(i)];
+namespace {
+
+// `first`'s triangles and render vertices at `points` (its soup's points in another frame, the
+// file's axes), the normals made again on them.
+Mesh posed(const Mesh& first, const std::vector<std::uint32_t>& input_vertex, const std::vector<Eigen::Vector3f>& points,
+           const LoadOptions& options, const std::string& source) {
   Mesh m;
-  m.triangles = first_.triangles;
-  m.report = first_.report;
-  m.report.source = sources_[static_cast<std::size_t>(i)];
-  m.positions.resize(first_.positions.size());
-  for (std::size_t r = 0; r < m.positions.size(); ++r) m.positions[r] = points[input_vertex_[r]];  // the file's axes
-  recompute_normals(m, options_.normals, first_, options_.up_axis);
-  if (options_.up_axis == UpAxis::Z) {
+  m.triangles = first.triangles;
+  m.report = first.report;
+  m.report.source = source;
+  m.positions.resize(first.positions.size());
+  for (std::size_t r = 0; r < m.positions.size(); ++r) m.positions[r] = points[input_vertex[r]];  // the file's axes
+  recompute_normals(m, options.normals, first, options.up_axis);
+  if (options.up_axis == UpAxis::Z) {
     for (auto* v : {&m.positions, &m.normals})
       for (Eigen::Vector3f& p : *v) p = turned(p, UpAxis::Z);
   }
   return m;
+}
+
+}  // namespace
+
+Mesh MeshSequence::frame(int i) const {
+  check_arg(i >= 0 && i < size(), "frame", i, "0 to " + std::to_string(size() - 1));
+  if (i == 0) return first_;
+  return posed(first_, input_vertex_, points_[static_cast<std::size_t>(i)], options_, sources_[static_cast<std::size_t>(i)]);
+}
+
+DeformingMesh::DeformingMesh(const LoadOptions& options) : options_(options) { options_.check(); }
+
+Mesh DeformingMesh::frame(const PolygonSoup& soup, const std::string& source) {
+  rebuilt_ = !(built_ && soup.points.size() == points_ && soup.face_sizes == face_sizes_ &&
+               soup.face_indices == face_indices_);
+  if (rebuilt_) {
+    built_ = false;  // until the build succeeds
+    first_ = build(soup, options_, source, input_vertex_);
+    points_ = soup.points.size();
+    face_sizes_ = soup.face_sizes;
+    face_indices_ = soup.face_indices;
+    built_ = true;
+    return first_;
+  }
+  for (std::size_t i = 0; i < soup.points.size(); ++i) {
+    if (!soup.points[i].allFinite()) fail_input("mesh", source, "vertex " + std::to_string(i) + " has a non-finite coordinate");
+  }
+  return posed(first_, input_vertex_, soup.points, options_, source);
 }
 
 Sphere MeshSequence::bounding_sphere() const {

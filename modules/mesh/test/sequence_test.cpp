@@ -138,6 +138,33 @@ TEST(MeshSequence, WeldingAndCreasesAreDecidedOnTheFirstFrameSoTheOrderHolds) {
   }
 }
 
+TEST(DeformingMesh, FramesGivenOneAtATimeAreTheMeshSequencesAndOtherFacesRebuild) {
+  const PolygonSoup rest = icosphere(2);
+  const std::vector<PolygonSoup> frames = {rest, deformed(rest, 0.5), deformed(rest, 1)};
+  LoadOptions lo;
+  lo.crease_angle_deg = 20;  // creases decided on the first frame, not again per frame
+  const MeshSequence seq = MeshSequence::from_soups(frames, {"a", "b", "c"}, lo);
+  DeformingMesh deforming(lo);
+  for (int i = 0; i < 3; ++i) {
+    const Mesh m = deforming.frame(frames[std::size_t(i)], "frame");
+    EXPECT_EQ(deforming.rebuilt(), i == 0);
+    const Mesh want = seq.frame(i);
+    EXPECT_EQ(m.triangles, want.triangles);
+    EXPECT_EQ(m.positions, want.positions);
+    EXPECT_EQ(m.normals, want.normals);
+  }
+  PolygonSoup fewer = frames[2];  // one face less: built anew, and the frames after it pose on it
+  fewer.face_sizes.pop_back();
+  fewer.face_indices.resize(fewer.face_indices.size() - 3);
+  expect_same_mesh(deforming.frame(fewer, "fewer"), build(fewer, lo, "fewer"));
+  EXPECT_TRUE(deforming.rebuilt());
+  deforming.frame(fewer, "again");
+  EXPECT_FALSE(deforming.rebuilt());
+  PolygonSoup broken = fewer;
+  broken.points[0].x() = std::nanf("");
+  EXPECT_THROW(deforming.frame(broken, "broken"), ss::InputError);
+}
+
 TEST(MeshSequence, AFaceWithNoAreaLeftKeepsTheFirstFramesNormal) {
   PolygonSoup flat = box();
   PolygonSoup squashed = flat;

@@ -1,7 +1,9 @@
 """A frame range in the temporal mode, with no Blender in it: each frame's scene arrays (scene.py)
 drawn by one ss.SequenceRenderer, so that every frame after the first takes the previous frame's
 history along the exact motion between them (the camera's and the objects' own animation, and the
-deforming meshes as Blender evaluates them). Each frame's picture is written to a printf pattern
+deforming meshes as Blender evaluates them). The meshes are built by one ss.DeformingMesh: while
+Blender's topology holds, every frame keeps the first frame's render vertices and triangles (the
+welding and creases decided once), only the positions and normals move. Each frame's picture is written to a printf pattern
 numbered by Blender's frame number, and on request every frame goes to an H.264 MP4 at the scene's
 fps, which appears only once the last frame is in (an error or a cancel leaves none).
 
@@ -72,14 +74,18 @@ class SequenceRun:
             self.renderer = ss.SequenceRenderer(atlas, job.options)
         except ValueError as e:
             raise RenderError(str(e)) from e
+        # Welding, creases and dropped faces decided on the first frame while the topology holds.
+        self.meshes = ss.DeformingMesh(job.load)
+        self.cuts = {}  # each object's triangulation while its corners hold (scene.geometry's cuts)
         self.video = ss.VideoWriter(job.video, job.fps) if job.video else None
         self.outcome = Outcome(video=job.video)
         self.started = time.perf_counter()
 
     def draw(self, number, geometry, camera):
         """Frame `number` (Blender's) from its scene arrays; writes its picture (and video frame)."""
-        mesh, placed = pipeline.mesh_and_camera(self.ss, geometry, camera, self.job.load)
-        frame = self.renderer.draw(mesh, placed)
+        mesh = self.meshes.frame(geometry.points, geometry.face_sizes(), geometry.triangles.reshape(-1),
+                                 source=pipeline.MESH_SOURCE)
+        frame = self.renderer.draw(mesh, pipeline.placed_camera(self.ss, camera))
         pipeline.check_seen(int(frame.gbuffer.mask.sum()), geometry, camera)
         image = pipeline.compose(frame.result, self.job.transparent)
         path = self.ss.frame_path(self.job.pattern, number)

@@ -211,11 +211,11 @@ class STYLESPHERES_OT_render(bpy.types.Operator):
         return animation.SequenceRun(ss, job)
 
     @staticmethod
-    def read_frame(context, number):
+    def read_frame(context, run, number):
         """The scene at frame `number`, read on Blender's thread."""
         context.scene.frame_set(number)
         depsgraph = context.evaluated_depsgraph_get()
-        return scene.geometry(depsgraph), scene.camera_view(context.scene, depsgraph)
+        return scene.geometry(depsgraph, run.cuts), scene.camera_view(context.scene, depsgraph)
 
     def finish_animation(self, context, run, reports):
         outcome = run.finish()
@@ -242,7 +242,7 @@ class STYLESPHERES_OT_render(bpy.types.Operator):
                 frames = run.job.frames
                 for k, number in enumerate(frames):
                     progress(f"frame {number} ({k + 1} of {len(frames)})", k / len(frames))
-                    run.draw(number, *self.read_frame(context, number))
+                    run.draw(number, *self.read_frame(context, run, number))
             except BaseException:
                 run.discard()
                 raise
@@ -308,7 +308,7 @@ class STYLESPHERES_OT_render(bpy.types.Operator):
             return {"FINISHED"}
         number = frames[self._next]
         try:
-            geometry, camera = self.read_frame(context, number)
+            geometry, camera = self.read_frame(context, self._run, number)
         except ValueError as e:
             self._error = e
             return {"RUNNING_MODAL"}

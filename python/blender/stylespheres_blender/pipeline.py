@@ -15,6 +15,7 @@ import numpy as np
 PRESETS = {"default": "coherent", "paper": "paper"}
 # The files --dump writes, in its order.
 DUMP_FILES = ("normals.png", "mask.png", "envmap.png", "source.png")
+MESH_SOURCE = "blender scene"  # how messages name the scene's mesh
 IMAGE_EXTENSIONS = (".png", ".jpg", ".jpeg", ".bmp", ".exr")
 
 
@@ -92,10 +93,13 @@ def compose(result, transparent):
 def mesh_and_camera(ss, geometry, camera, load):
     """The scene's arrays as a stylespheres Mesh (built as an OBJ of them loads) and PlacedCamera."""
     mesh = ss.Mesh.from_polygons(geometry.points, geometry.face_sizes(), geometry.triangles.reshape(-1),
-                                 load=load, source="blender scene")
-    placed = ss.PlacedCamera.from_matrices(ss.CameraMatrices(camera.width, camera.height, camera.view,
-                                                             camera.projection))
-    return mesh, placed
+                                 load=load, source=MESH_SOURCE)
+    return mesh, placed_camera(ss, camera)
+
+
+def placed_camera(ss, camera):
+    return ss.PlacedCamera.from_matrices(ss.CameraMatrices(camera.width, camera.height, camera.view,
+                                                           camera.projection))
 
 
 def check_seen(object_pixels, geometry, camera):

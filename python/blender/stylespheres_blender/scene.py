@@ -7,8 +7,8 @@ hidden from renders) and has a surface (mesh, curve, surface, text, metaball), w
 as the viewport evaluates them and its world matrix. The triangles are Blender's own triangulation
 of each polygon (loop triangles), so a concave n-gon is cut as Blender cuts it. Corners share a
 point where Blender shades them with one normal (a smooth fan: the same vertex and the same split
-normal), so flat faces, sharp edges and auto smooth keep their creases; the vertex normals
-themselves are then ours (MeshLoadOptions: angle-weighted by default). A mirrored instance
+normal), so flat faces, sharp edges and auto smooth keep their creases, numbered by their first
+corner (an order that holds while a mesh deforms); the vertex normals themselves are then ours (MeshLoadOptions: angle-weighted by default). A mirrored instance
 (negative determinant) has its triangles turned, so that they still run counter-clockwise seen
 from outside.
 
@@ -94,8 +94,11 @@ def _renders(instance):
     return not owner.original.hide_render
 
 
-def _mesh_arrays(mesh):
-    """Points (object space), triangles into them, and the split of corners into smooth fans."""
+def _mesh_arrays(mesh, key=None, cuts=None):
+    """Points (object space), triangles into them, and the split of corners into smooth fans. With
+    `cuts` (a dict kept over a frame range), an object whose corners are those of an earlier frame
+    keeps that frame's triangles: Blender may cut a deforming quad along its other diagonal, which
+    would change the triangles and leave no exact motion between the frames."""
     mesh.calc_loop_triangles()
     mesh.calc_normals_split()
     n_vertices, n_loops, n_triangles = len(mesh.vertices), len(mesh.loops), len(mesh.loop_triangles)
@@ -107,16 +110,34 @@ def _mesh_arrays(mesh):
     mesh.loops.foreach_get("normal", loop_normal)
     triangle_loops = np.empty(3 * n_triangles, np.int64)
     mesh.loop_triangles.foreach_get("loops", triangle_loops)
+    if cuts is not None:
+        loop_total = np.empty(len(mesh.polygons), np.int64)
+        mesh.polygons.foreach_get("loop_total", loop_total)
+        corners = (loop_vertex.tobytes(), loop_total.tobytes(), n_triangles)
+        held = cuts.get(key)
+        if held is not None and held[0] == corners:
+            triangle_loops = held[1]
+        else:
+            cuts[key] = (corners, triangle_loops)
     # One point per (vertex, split normal): the corners Blender shades as one.
     key = np.concatenate([loop_vertex[:, None].astype(np.float64),
                           np.round(loop_normal.reshape(-1, 3).astype(np.float64), 5)], axis=1)
     fans, loop_point = np.unique(key, axis=0, return_inverse=True)
-    points = co.reshape(-1, 3)[fans[:, 0].astype(np.int64)]
-    return points, loop_point.reshape(-1)[triangle_loops].reshape(-1, 3)
+    # Numbered by their first corner, not by their normals' values, so that a deforming mesh keeps
+    # its points in one order from frame to frame (the exact motion between frames needs it).
+    loop_point = loop_point.reshape(-1)
+    first_loop = np.full(len(fans), n_loops, np.int64)
+    np.minimum.at(first_loop, loop_point, np.arange(n_loops))
+    order = np.argsort(first_loop, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    points = co.reshape(-1, 3)[fans[order, 0].astype(np.int64)]
+    return points, rank[loop_point][triangle_loops].reshape(-1, 3)
 
 
-def geometry(depsgraph):
-    """The visible surfaces of the evaluated scene as one triangle soup in world space."""
+def geometry(depsgraph, cuts=None):
+    """The visible surfaces of the evaluated scene as one triangle soup in world space; `cuts` as
+    _mesh_arrays takes it, for a frame range."""
     all_points, all_triangles, names = [], [], []
     offset = 0
     for instance in depsgraph.object_instances:
@@ -127,7 +148,8 @@ def geometry(depsgraph):
         try:
             if mesh is None or len(mesh.polygons) == 0:
                 continue
-            points, triangles = _mesh_arrays(mesh)
+            key = (obj.name, tuple(instance.persistent_id)) if instance.is_instance else (obj.name,)
+            points, triangles = _mesh_arrays(mesh, key, cuts)
         finally:
             obj.to_mesh_clear()
         world = np.array(instance.matrix_world, dtype=np.float64)

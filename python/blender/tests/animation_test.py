@@ -32,7 +32,7 @@ from addon_test import check, same_bytes  # noqa: E402
 FRAMES = 6
 # The temporal sequence's warping error must be below this share of independent frames' (a little
 # above what it reaches on this scene).
-TEMPORAL_SHARE = 0.65
+TEMPORAL_SHARE = 0.75
 
 
 def arguments():
@@ -47,9 +47,9 @@ def build_scene():
     sc = bpy.context.scene
     check({o.name for o in sc.objects} == {"Cube", "Camera", "Light"}, "expected Blender's factory scene")
     bpy.data.objects.remove(bpy.data.objects["Cube"])
-    bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=1.0, location=(0, 0, 0))
+    # Suzanne, flat: its corners split per face, and quads whose cut Blender changes as they bend.
+    bpy.ops.mesh.primitive_monkey_add(size=2.0, location=(0, 0, 0))
     sphere = bpy.context.active_object
-    bpy.ops.object.shade_smooth()
     sphere.shape_key_add(name="Basis")
     bulge = sphere.shape_key_add(name="Bulge", from_mix=False)
     for v in bulge.data:  # the upper half swells out along x
@@ -91,13 +91,16 @@ def exact_motion_pictures(ss, sc):
     addon = base.addon
     options = addon.settings.synth_options(ss, sc.stylespheres, "default")
     stepper = ss.SequenceRenderer(addon.pipeline.STYLES.atlas(ss, base.ATLAS), options, motion=True)
+    meshes = ss.DeformingMesh(addon.settings.mesh_options(ss, sc.stylespheres))
+    cuts = {}
     frames = []
     for number in range(sc.frame_start, sc.frame_end + 1):
         sc.frame_set(number)
         depsgraph = bpy.context.evaluated_depsgraph_get()
-        geometry, camera = addon.scene.geometry(depsgraph), addon.scene.camera_view(sc, depsgraph)
-        mesh, placed = addon.pipeline.mesh_and_camera(ss, geometry, camera, addon.settings.mesh_options(ss, sc.stylespheres))
-        f = stepper.draw(mesh, placed)
+        geometry, camera = addon.scene.geometry(depsgraph, cuts), addon.scene.camera_view(sc, depsgraph)
+        mesh = meshes.frame(geometry.points, geometry.face_sizes(), geometry.triangles.reshape(-1))
+        check(meshes.rebuilt == (number == sc.frame_start), f"frame {number}: the mesh was built anew")
+        f = stepper.draw(mesh, addon.pipeline.placed_camera(ss, camera))
         frames.append((f.result.rgb, f.motion_from_previous))
     check(stepper.triangle_changes == 0, "the shape key changed the triangles")
     return frames

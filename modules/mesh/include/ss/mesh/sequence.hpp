@@ -65,4 +65,28 @@ class MeshSequence {
   LoadOptions options_;
 };
 
+// A deforming mesh given one frame at a time (a host program's evaluated mesh, frame after frame):
+// the first frame is built as build() builds it, and a later frame with the same number of points
+// and the same faces (the same corners in the same order) is posed on that build's render vertices
+// and triangles, as MeshSequence::frame poses a later frame, so that the exact motion between the
+// frames is defined. A frame with other points or faces (the host's topology changed) is built
+// anew, and serves the frames after it. Throws what build() throws, and ss::InputError naming
+// `source` for a posed frame with a non-finite coordinate.
+class DeformingMesh {
+ public:
+  explicit DeformingMesh(const LoadOptions& options = {});
+  Mesh frame(const PolygonSoup& soup, const std::string& source = "mesh");
+  // Whether the latest frame was built anew (the first frame, or other points or faces).
+  bool rebuilt() const { return rebuilt_; }
+
+ private:
+  LoadOptions options_;
+  std::size_t points_ = 0;
+  std::vector<std::uint32_t> face_sizes_;
+  std::vector<std::int64_t> face_indices_;
+  Mesh first_;
+  std::vector<std::uint32_t> input_vertex_;
+  bool built_ = false, rebuilt_ = false;
+};
+
 }  // namespace ss::mesh
