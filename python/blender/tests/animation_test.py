@@ -3,15 +3,15 @@
     blender -b --factory-startup --python-exit-code 1 --python python/blender/tests/animation_test.py -- \
         --addon-zip build/python/blender/stylespheres_blender.zip --module-folder build/python --out OUT_DIR
 
-It installs the add-on as addon_test.py does and builds a small scene: a smooth UV sphere whose shape
-key bulges it over six frames, seen by a camera that turns around it. bpy.ops.stylespheres.render
+It installs the add-on as addon_test.py does and builds a small scene: a flat-shaded Suzanne whose
+shape key bulges it over six frames, seen by a camera that turns around it. bpy.ops.stylespheres.render
 with animation=True renders the frame range: every frame's picture is written, the MP4 holds every
 frame, every frame after the first is drawn with the previous frame's history, and the first frame
 is the still render of that frame byte for byte. Along the exact motion between the frames (the
 add-on's own scene arrays stepped through ss.SequenceRenderer with motion=True, whose pictures must
 be the operator's), the temporal sequence's warping error is below TEMPORAL_SHARE of independent
 frames'. Then a cube whose subdivision switches on at frame 3 (other triangles): that frame is drawn
-without history, as its still. An error at a frame (the sphere hidden) leaves no video. And a pattern
+without history, as its still. An error at a frame (Suzanne hidden) leaves no video. And a pattern
 without a frame field is refused. Any failure raises,
 and Blender exits 1.
 """
@@ -49,16 +49,16 @@ def build_scene():
     bpy.data.objects.remove(bpy.data.objects["Cube"])
     # Suzanne, flat: its corners split per face, and quads whose cut Blender changes as they bend.
     bpy.ops.mesh.primitive_monkey_add(size=2.0, location=(0, 0, 0))
-    sphere = bpy.context.active_object
-    sphere.shape_key_add(name="Basis")
-    bulge = sphere.shape_key_add(name="Bulge", from_mix=False)
+    suzanne = bpy.context.active_object
+    suzanne.shape_key_add(name="Basis")
+    bulge = suzanne.shape_key_add(name="Bulge", from_mix=False)
     for v in bulge.data:  # the upper half swells out along x
         if v.co.z > 0:
             v.co.x *= 1.0 + 0.5 * v.co.z
     for frame, value in ((1, 0.0), (FRAMES, 1.0)):
         bulge.value = value
         bulge.keyframe_insert("value", frame=frame)
-    # The camera turns around the sphere: a child of an empty that turns 12 degrees over the range.
+    # The camera turns around Suzanne: a child of an empty that turns 12 degrees over the range.
     pivot = bpy.data.objects.new("Pivot", None)
     sc.collection.objects.link(pivot)
     camera = bpy.data.objects["Camera"]
@@ -68,7 +68,7 @@ def build_scene():
     for frame, degrees in ((1, 0.0), (FRAMES, 12.0)):
         pivot.rotation_euler = (0.0, 0.0, math.radians(degrees))
         pivot.keyframe_insert("rotation_euler", frame=frame)
-    for action in (sphere.data.shape_keys.animation_data.action, pivot.animation_data.action):
+    for action in (suzanne.data.shape_keys.animation_data.action, pivot.animation_data.action):
         for fcurve in action.fcurves:
             for point in fcurve.keyframe_points:
                 point.interpolation = "LINEAR"
@@ -76,7 +76,7 @@ def build_scene():
     sc.render.resolution_x, sc.render.resolution_y, sc.render.resolution_percentage = 128, 96, 100
     sc.render.fps, sc.render.fps_base = 12, 1.0
     sc.frame_start, sc.frame_end, sc.frame_step = 1, FRAMES, 1
-    return sc, sphere
+    return sc, suzanne
 
 
 def render(**kw):
@@ -168,18 +168,18 @@ def check_topology_change(ss, sc, out):
     bpy.data.objects.remove(cube)
 
 
-def check_error_leaves_no_video(sc, sphere, out):
-    """The sphere hidden from renders at frame 2: the run stops there with no video, nor its temporary."""
+def check_error_leaves_no_video(sc, suzanne, out):
+    """Suzanne hidden from renders at frame 2: the run stops there with no video, nor its temporary."""
     for frame, hidden in ((1, False), (2, True)):
-        sphere.hide_render = hidden
-        sphere.keyframe_insert("hide_render", frame=frame)
+        suzanne.hide_render = hidden
+        suzanne.keyframe_insert("hide_render", frame=frame)
     sc.frame_end = 2
     base.refused("no visible mesh objects", animation=True, style=base.ATLAS,
                  filepath=os.path.join(out, "stopped_%04d.png"), video=os.path.join(out, "stopped.mp4"))
     check(not [f for f in os.listdir(out) if f.startswith("stopped") and ".mp4" in f], "a stopped run left a video")
     check(os.path.isfile(os.path.join(out, "stopped_0001.png")), "the frame drawn before the error is not written")
-    sphere.animation_data_clear()
-    sphere.hide_render = False
+    suzanne.animation_data_clear()
+    suzanne.hide_render = False
     sc.frame_end = FRAMES
 
 
@@ -198,11 +198,11 @@ def main():
     base.addon = base.install_addon(args)
     try:
         ss, _ = base.addon.locate.find()
-        sc, sphere = build_scene()
+        sc, suzanne = build_scene()
         check_refusals(args.out)
         e_temporal, e_independent = check_animation(ss, sc, args.out)
         check_topology_change(ss, sc, args.out)
-        check_error_leaves_no_video(sc, sphere, args.out)
+        check_error_leaves_no_video(sc, suzanne, args.out)
     finally:
         base.addon_utils.disable(base.ADDON, default_set=True, handle_error=None)
     print(f"addon_test: animation: all checks passed in {time.perf_counter() - start:.1f} s", flush=True)
