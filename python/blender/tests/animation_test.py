@@ -90,7 +90,8 @@ def exact_motion_pictures(ss, sc):
     and its motion from the previous frame."""
     addon = base.addon
     options = addon.settings.synth_options(ss, sc.stylespheres, "default")
-    stepper = ss.SequenceRenderer(addon.pipeline.STYLES.atlas(ss, base.ATLAS), options, motion=True)
+    atlas = addon.pipeline.STYLES.atlas(ss, base.ATLAS)
+    stepper = ss.SequenceRenderer(atlas, options, motion=True)
     meshes = ss.DeformingMesh(addon.settings.mesh_options(ss, sc.stylespheres))
     cuts = {}
     frames = []
@@ -101,7 +102,8 @@ def exact_motion_pictures(ss, sc):
         mesh = meshes.frame(geometry.points, geometry.face_sizes(), geometry.triangles.reshape(-1))
         check(meshes.rebuilt == (number == sc.frame_start), f"frame {number}: the mesh was built anew")
         f = stepper.draw(mesh, addon.pipeline.placed_camera(ss, camera))
-        frames.append((f.result.rgb, f.motion_from_previous))
+        picture = addon.pipeline.compose(ss, f.result, f.gbuffer, atlas, False, options.seed)  # as the operator writes it
+        frames.append((picture, f.motion_from_previous))
     check(stepper.triangle_changes == 0, "the shape key changed the triangles")
     return frames
 
