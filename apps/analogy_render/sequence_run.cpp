@@ -91,11 +91,15 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   const auto wait_for_write = [&writing] {
     if (writing.valid()) writing.get();  // rethrows the writer's error
   };
+  cv::Mat sheet;  // the background's sheet, made once: the paper texture is most of composing's time
   const auto t_start = Clock::now();
   ss::sequence::render_sequence(renderer, *source.frames, atlas, a.synth, {}, [&](const ss::sequence::Frame& f) {
     const auto t_wait = Clock::now();
     // Its own pixels (compose() writes a new image): the result's are reused by the next frame.
-    cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, a.background);
+    if (sheet.empty() && a.background.kind != ss::synth::Background::Kind::Transparent) {
+      sheet = ss::synth::background_sheet(atlas, a.background, f.result.rgb.size());  // every frame's size
+    }
+    cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, a.background, sheet);
     const std::string path = pattern.path(static_cast<long long>(f.index));
     wait_for_write();
     files.push_back(path);

@@ -323,9 +323,8 @@ Rendered Session::draw(const View& view, RenderSettings s, Purpose purpose, std:
   }
   out.synthesis_ms = ms_since(t);
   t = Clock::now();
-  ss::synth::Background paper;  // analogy_render's default: the drawing's own paper, seeded as the synthesis
-  paper.seed = s.synth.seed;
-  const cv::Mat image = ss::synth::compose(res, gb.mask, *view.atlas, paper);
+  const cv::Mat under = sheet(view.atlas, res.rgb.size(), s.synth.seed);
+  const cv::Mat image = ss::synth::compose(res, gb.mask, *view.atlas, paper(s.synth.seed), under);
   if (purpose == Purpose::Export) {
     const fs::path file = folder_ / "export.png";
     ss::write_image(file.string(), image);  // as analogy_render writes --out
@@ -335,6 +334,28 @@ Rendered Session::draw(const View& view, RenderSettings s, Purpose purpose, std:
   }
   out.encode_ms = ms_since(t);
   return out;
+}
+
+ss::synth::Background Session::paper(std::uint64_t seed) {
+  ss::synth::Background b;  // analogy_render's default: the drawing's own paper, seeded as the synthesis
+  b.seed = seed;
+  return b;
+}
+
+cv::Mat Session::sheet(const std::shared_ptr<const StyleAtlas>& atlas, cv::Size size, std::uint64_t seed) {
+  std::lock_guard lock(sheet_mutex_);
+  for (std::size_t i = 0; i < sheets_.size(); ++i) {
+    const Sheet& k = sheets_[i];
+    if (k.atlas == atlas && k.size == size && k.seed == seed) {
+      const auto at = sheets_.begin() + static_cast<std::ptrdiff_t>(i);
+      std::rotate(sheets_.begin(), at, at + 1);
+      return sheets_.front().image;  // shared: compose() only reads it
+    }
+  }
+  // The previews', the view's and the panels' sizes: a few sheets, the most recent first.
+  if (sheets_.size() == kSheets) sheets_.pop_back();
+  sheets_.insert(sheets_.begin(), {atlas, size, seed, ss::synth::background_sheet(*atlas, paper(seed), size)});
+  return sheets_.front().image;
 }
 
 void Session::check_size(const ss::render::CameraOptions& cam) const {

@@ -28,6 +28,7 @@
 #include "ss/core/atlas.hpp"
 #include "ss/mesh/mesh.hpp"
 #include "ss/render/renderer.hpp"
+#include "ss/synth/compose.hpp"
 #include "studio_limits.hpp"
 #include "worker_gate.hpp"
 
@@ -124,6 +125,10 @@ class Session {
                                     std::string_view what);
   void check_open() const;
   void check_size(const ss::render::CameraOptions& camera) const;
+  // The background the session's pictures are composed on, and its sheet for pictures of `size`:
+  // kept while the atlas, size and seed hold (the paper texture is most of composing's time).
+  static ss::synth::Background paper(std::uint64_t seed);
+  cv::Mat sheet(const std::shared_ptr<const StyleAtlas>& atlas, cv::Size size, std::uint64_t seed);
   std::string mesh_report() const;  // state_mutex_ held
 
   const std::string id_;
@@ -146,6 +151,16 @@ class Session {
 
   std::mutex renderer_mutex_;
   std::optional<ss::render::Renderer> renderer_;
+
+  std::mutex sheet_mutex_;
+  struct Sheet {
+    std::shared_ptr<const StyleAtlas> atlas;
+    cv::Size size;
+    std::uint64_t seed = 0;
+    cv::Mat image;
+  };
+  static constexpr std::size_t kSheets = 4;
+  std::vector<Sheet> sheets_;
 
   mutable std::mutex progress_mutex_;
   bool running_ = false;

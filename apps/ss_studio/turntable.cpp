@@ -62,12 +62,12 @@ TurntableExport Session::export_turntable(const RenderSettings& settings, const 
     ss::video::VideoWriter video(file.string(), {.fps = request.fps});
     ss::sequence::Orbit orbit(*view.mesh, settings.camera, request.degrees, static_cast<std::size_t>(request.frames));
     ss::render::Renderer renderer;  // the export's own context: the previews keep theirs meanwhile
-    ss::synth::Background paper;    // analogy_render's default, as the PNG export: the drawing's paper
-    paper.seed = settings.synth.seed;
+    const ss::synth::Background background = paper(settings.synth.seed);  // as the PNG export
+    const cv::Mat under = sheet(view.atlas, {settings.camera.width, settings.camera.height}, settings.synth.seed);
     ss::sequence::render_sequence(renderer, orbit, *view.atlas, settings.synth, {},
                                   [&](const ss::sequence::Frame& f) {
                                     if (closed_) throw Superseded();
-                                    video.write(ss::synth::compose(f.result, f.gb.mask, *view.atlas, paper));
+                                    video.write(ss::synth::compose(f.result, f.gb.mask, *view.atlas, background, under));
                                     report(static_cast<int>(f.index) + 1, true);
                                   });
     video.finish();

@@ -172,10 +172,14 @@ void bind_animation(py::module_& m) {
           ss::sequence::Options so;
           so.motion_from_previous = motion;
           so.motion_to_previous = motion;
+          cv::Mat sheet;  // the background's sheet, made at the first frame
           ss::sequence::render_sequence(renderer, *source, atlas, o, so, [&](const ss::sequence::Frame& f) {
             SequenceFrame s = kept_frame(f, kept);
             if (pattern || writer) {
-              const cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, bg);
+              if (sheet.empty() && bg.kind != ss::synth::Background::Kind::Transparent) {
+                sheet = ss::synth::background_sheet(atlas, bg, f.result.rgb.size());  // made once
+              }
+              const cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, bg, sheet);
               if (pattern) {
                 s.path = pattern->path(static_cast<long long>(f.index));
                 write_image(s.path, image);

@@ -197,7 +197,23 @@ cv::Mat paper_sample(const StyleAtlas& atlas) {
   return pick.empty() ? pick : pick.clone();
 }
 
+cv::Mat background_sheet(const StyleAtlas& atlas, const Background& bg, cv::Size size) {
+  bg.check();
+  if (bg.kind == Background::Kind::Transparent) return {};
+  if (bg.kind == Background::Kind::Paper) {
+    const cv::Mat sample = paper_sample(atlas);
+    if (!sample.empty()) return paper_texture(sample, size, bg.seed);
+  }
+  const cv::Vec3b c = bg.kind == Background::Kind::Colour ? bg.colour : atlas.background;
+  return cv::Mat(size, CV_8UC3, cv::Scalar(c[0], c[1], c[2]));
+}
+
 cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& bg) {
+  return compose(res, object, atlas, bg, background_sheet(atlas, bg, res.rgb.size()));
+}
+
+cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& bg,
+                const cv::Mat& sheet) {
   bg.check();
   check_image(res.rgb, "result.rgb", CV_8UC3);
   check_image(object, "object", CV_8UC1);
@@ -207,12 +223,9 @@ cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atla
   const cv::Mat sample = paper_sample(atlas);
   const double floor = grain_floor(sample, paper);
   const bool transparent = bg.kind == Background::Kind::Transparent;
-  cv::Mat sheet;  // the background, CV_8UC3 (none for transparent)
-  if (bg.kind == Background::Kind::Paper && !sample.empty()) {
-    sheet = paper_texture(sample, res.rgb.size(), bg.seed);
-  } else if (!transparent) {
-    const cv::Vec3b c = bg.kind == Background::Kind::Colour ? bg.colour : atlas.background;
-    sheet = cv::Mat(res.rgb.size(), CV_8UC3, cv::Scalar(c[0], c[1], c[2]));
+  if (!transparent) {
+    check_arg(sheet.type() == CV_8UC3 && sheet.size() == res.rgb.size(), "sheet size", sheet.size(),
+              "background_sheet() of the result's size");
   }
   const int channels = transparent ? 4 : 3;
   const double scale = bg.bit_depth == 16 ? 65535.0 / 255.0 : 1.0;

@@ -171,5 +171,29 @@ TEST(Compose, ThePaperBackgroundIsTheSampleTextureAroundTheBand) {
   EXPECT_TRUE(paper_sample(bare).empty());
 }
 
+// A sheet made once (background_sheet) gives compose()'s bytes for every background, and a sheet of
+// another size is refused by name.
+TEST(Compose, ASheetMadeOnceGivesTheSameImage) {
+  const StyleAtlas atlas = outlined_atlas();
+  const GBuffer gb = ellipsoid(150, 130, 74.2, 66.7, 52, 44, 48);
+  const Result res = synthesize(atlas, gb, Options{});
+  for (const char* spelling : {"paper", "paper-flat", "color:#204060", "transparent"}) {
+    Background bg = parse_background(spelling);
+    bg.seed = 3;
+    const cv::Mat sheet = background_sheet(atlas, bg, res.rgb.size());
+    EXPECT_EQ(sheet.empty(), bg.kind == Background::Kind::Transparent) << spelling;
+    const cv::Mat once = compose(res, gb.mask, atlas, bg, sheet), fresh = compose(res, gb.mask, atlas, bg);
+    EXPECT_EQ(cv::norm(once, fresh, cv::NORM_INF), 0) << spelling;
+  }
+  Background paper;
+  const cv::Mat small = background_sheet(atlas, paper, {40, 30});
+  try {
+    compose(res, gb.mask, atlas, paper, small);
+    ADD_FAILURE() << "a sheet of another size was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sheet size"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ss::synth

@@ -49,6 +49,14 @@ std::string to_string(const Background& b);
 // `object` (CV_8UC1, the G-buffer's mask).
 cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& background);
 
+// The sheet compose() lays an image of `size` on (CV_8UC3; empty for transparent): the paper
+// texture, or a flat colour. It depends only on the atlas, the background and the size, so a
+// sequence or a server drawing many images of one size makes it once and passes it to the
+// overload below (the paper texture is most of compose()'s time).
+cv::Mat background_sheet(const StyleAtlas& atlas, const Background& background, cv::Size size);
+cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& background,
+                const cv::Mat& sheet);
+
 // A stationary texture of `size` with the sample's colour statistics (CV_8UC3 RGB): the sample's
 // mean plus its deviation, windowed at its border, convolved with one seeded field of white noise
 // for all three channels (random-phase spot noise, Galerne, Gousseau and Morel 2011), so it has
