@@ -533,25 +533,7 @@ SynthCase make_hard_case(std::uint64_t seed, const HardOptions& opt) {
   }
   out.truth = out.sheet_rim.transformed(out.homography).normalised();
 
-  // Sensor noise, then 8 bits and maybe JPEG.
-  const double sigma = rng.uniform(1.0, 4.0);
-  cv::Mat rgb8(H, W, CV_8UC3);
-  for (int y = 0; y < H; ++y) {
-    for (int x = 0; x < W; ++x) {
-      const cv::Vec3f v = img.at<cv::Vec3f>(y, x);
-      cv::Vec3b& o = rgb8.at<cv::Vec3b>(y, x);
-      for (int k = 0; k < 3; ++k) o[k] = cv::saturate_cast<std::uint8_t>(v[k] + sigma * rng.normal());
-    }
-  }
-  if (opt.jpeg && rng.uniform() < 0.8) {
-    out.jpeg_quality = 60 + static_cast<int>(rng.below(33));
-    cv::Mat bgr;
-    cv::cvtColor(rgb8, bgr, cv::COLOR_RGB2BGR);
-    std::vector<unsigned char> buf;
-    cv::imencode(".jpg", bgr, buf, {cv::IMWRITE_JPEG_QUALITY, out.jpeg_quality});
-    cv::cvtColor(cv::imdecode(buf, cv::IMREAD_COLOR), rgb8, cv::COLOR_BGR2RGB);
-  }
-  out.rgb = rgb8;
+  out.rgb = as_scanned(img, rng, opt.jpeg, out.jpeg_quality);
   return out;
 }
 

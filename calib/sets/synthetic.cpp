@@ -65,6 +65,30 @@ cv::Vec3d random_colour(Rng& rng, double lightness, double saturation) {
 
 }  // namespace
 
+// Sensor noise, then 8 bits and, four times in five when `jpeg`, a JPEG round trip at a quality
+// from 60 to 92; both sets draw these from their case's generator last, in this order.
+cv::Mat as_scanned(const cv::Mat& img, Rng& rng, bool jpeg, int& jpeg_quality) {
+  const double sigma = rng.uniform(1.0, 4.0);
+  cv::Mat rgb8(img.rows, img.cols, CV_8UC3);
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3f v = img.at<cv::Vec3f>(y, x);
+      cv::Vec3b& o = rgb8.at<cv::Vec3b>(y, x);
+      for (int k = 0; k < 3; ++k) o[k] = cv::saturate_cast<std::uint8_t>(v[k] + sigma * rng.normal());
+    }
+  }
+  jpeg_quality = 0;
+  if (jpeg && rng.uniform() < 0.8) {
+    jpeg_quality = 60 + static_cast<int>(rng.below(33));
+    cv::Mat bgr;
+    cv::cvtColor(rgb8, bgr, cv::COLOR_RGB2BGR);
+    std::vector<unsigned char> buf;
+    cv::imencode(".jpg", bgr, buf, {cv::IMWRITE_JPEG_QUALITY, jpeg_quality});
+    cv::cvtColor(cv::imdecode(buf, cv::IMREAD_COLOR), rgb8, cv::COLOR_BGR2RGB);
+  }
+  return rgb8;
+}
+
 SynthCase make_case(std::uint64_t seed, const SynthOptions& opt) {
   Rng rng = Rng::derived(0xca11b, seed);
   SynthCase out;
@@ -217,25 +241,7 @@ SynthCase make_case(std::uint64_t seed, const SynthOptions& opt) {
   } else {
     img = sheet;
   }
-  // Sensor noise, then 8 bits and maybe JPEG.
-  const double sigma = rng.uniform(1.0, 4.0);
-  cv::Mat rgb8(H, W, CV_8UC3);
-  for (int y = 0; y < H; ++y) {
-    for (int x = 0; x < W; ++x) {
-      const cv::Vec3f v = img.at<cv::Vec3f>(y, x);
-      cv::Vec3b& o = rgb8.at<cv::Vec3b>(y, x);
-      for (int k = 0; k < 3; ++k) o[k] = cv::saturate_cast<std::uint8_t>(v[k] + sigma * rng.normal());
-    }
-  }
-  if (opt.jpeg && rng.uniform() < 0.8) {
-    out.jpeg_quality = 60 + static_cast<int>(rng.below(33));
-    cv::Mat bgr;
-    cv::cvtColor(rgb8, bgr, cv::COLOR_RGB2BGR);
-    std::vector<unsigned char> buf;
-    cv::imencode(".jpg", bgr, buf, {cv::IMWRITE_JPEG_QUALITY, out.jpeg_quality});
-    cv::cvtColor(cv::imdecode(buf, cv::IMREAD_COLOR), rgb8, cv::COLOR_BGR2RGB);
-  }
-  out.rgb = rgb8;
+  out.rgb = as_scanned(img, rng, opt.jpeg, out.jpeg_quality);
   out.truth = out.truth.normalised();
   return out;
 }

@@ -17,6 +17,7 @@
 #include <opencv2/core.hpp>
 
 #include "ss/calib/ellipse.hpp"
+#include "ss/core/rng.hpp"
 
 namespace ss::calib::sets {
 
@@ -73,5 +74,9 @@ struct SynthOptions {
 // Case number `seed`: the style cycles with seed % 4, photos are the cases with (seed / 4) odd, the
 // rest (position, size, colours, light, tilt, clutter, noise, JPEG quality) is drawn from the seed.
 SynthCase make_case(std::uint64_t seed, const SynthOptions& options = {});
+
+// A float RGB sheet image (0-255) as a scanner or camera gives it: sensor noise, 8 bits, and most
+// often (when `jpeg`) a JPEG round trip; jpeg_quality is set to the quality used, 0 for none.
+cv::Mat as_scanned(const cv::Mat& img, Rng& rng, bool jpeg, int& jpeg_quality);
 
 }  // namespace ss::calib::sets
