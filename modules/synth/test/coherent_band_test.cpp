@@ -27,25 +27,12 @@ namespace {
 
 using testing::atlas_from;
 using testing::ellipsoid;
+using testing::silhouette_start;
 using testing::ScopedEnv;
 
 struct Drawn {
   cv::Mat rgb, source;
 };
-
-// The silhouette start of band pixel (x, y): from the nearest object pixel s, the atlas point
-// radius - 0.5 along s's normal (or along s -> q where the normal has no x, y part), moved by q - s.
-cv::Point2d start_of(const StyleAtlas& A, const GBuffer& gb, int x, int y) {
-  const cv::Vec2i s = gb.nearest.at<cv::Vec2i>(y, x);
-  const cv::Vec3f n = gb.normals.at<cv::Vec3f>(s[1], s[0]);
-  double dx = n[0], dy = -n[1];
-  if (std::hypot(dx, dy) < 1e-6) {
-    dx = x - s[0];
-    dy = y - s[1];
-  }
-  const double len = std::hypot(dx, dy);
-  return {A.center.x + (A.radius - 0.5) * dx / len + (x - s[0]), A.center.y + (A.radius - 0.5) * dy / len + (y - s[1])};
-}
 
 // B_a: 0 on the disc (hypot <= radius), else float(sqrt) of the least squared distance to a disc
 // pixel, or reach + 1 beyond reach.
@@ -97,7 +84,7 @@ Drawn reference(const StyleAtlas& A, GBuffer gb, const Options& o, const std::ve
         }
     for (const cv::Point& q : band) {
       auto yo = [&](int x, int y) { return x < 0 || y < 0 || x >= W || y >= H ? paper : luminance(d.rgb.at<cv::Vec3b>(y, x)); };
-      const cv::Point2d s = start_of(A, gb, q.x, q.y);
+      const cv::Point2d s = silhouette_start(A, gb, q.x, q.y);
       const cv::Point c(std::clamp<int>(int(std::lround(s.x)), wh, A.rgb.cols - 1 - wh),
                         std::clamp<int>(int(std::lround(s.y)), wh, A.rgb.rows - 1 - wh));
       std::vector<cv::Point> cands{c};

@@ -93,4 +93,19 @@ inline cv::Mat random_mask(Rng& rng, int W, int H) {
   return m;
 }
 
+// A slow reference of a band pixel's silhouette start, written from the paper: from the nearest
+// object pixel s, the atlas point radius - 0.5 along s's normal (or along s -> q where the normal has
+// no x, y part), moved by q - s.
+inline cv::Point2d silhouette_start(const StyleAtlas& A, const GBuffer& gb, int x, int y) {
+  const cv::Vec2i s = gb.nearest.at<cv::Vec2i>(y, x);
+  const cv::Vec3f n = gb.normals.at<cv::Vec3f>(s[1], s[0]);
+  double dx = n[0], dy = -n[1];
+  if (std::hypot(dx, dy) < 1e-6) {
+    dx = x - s[0];
+    dy = y - s[1];
+  }
+  const double len = std::hypot(dx, dy);
+  return {A.center.x + (A.radius - 0.5) * dx / len + (x - s[0]), A.center.y + (A.radius - 0.5) * dy / len + (y - s[1])};
+}
+
 }  // namespace ss::synth::testing

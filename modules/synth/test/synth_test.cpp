@@ -19,25 +19,13 @@ namespace {
 
 using testing::atlas_from;
 using testing::ellipsoid;
+using testing::silhouette_start;
 
 // ---- A plain, slow reference of the whole algorithm, written from the paper and synth.hpp ----
 
 cv::Vec3b pixel_or(const cv::Mat& img, int x, int y, cv::Vec3b outside) {
   if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) return outside;
   return img.at<cv::Vec3b>(y, x);
-}
-
-cv::Point2d reference_start(const StyleAtlas& A, const GBuffer& gb, int x, int y) {
-  const cv::Vec2i s = gb.nearest.at<cv::Vec2i>(y, x);
-  const cv::Vec3f n = gb.normals.at<cv::Vec3f>(s[1], s[0]);
-  double dx = n[0], dy = -n[1];
-  if (std::hypot(dx, dy) < 1e-6) {
-    dx = x - s[0];
-    dy = y - s[1];
-  }
-  const double len = std::hypot(dx, dy);
-  return {A.center.x + (A.radius - 0.5) * dx / len + (x - s[0]),
-          A.center.y + (A.radius - 0.5) * dy / len + (y - s[1])};
 }
 
 float reference_distance(const StyleAtlas& A, const cv::Mat& out, cv::Point k, cv::Point q, const Options& o) {
@@ -89,7 +77,7 @@ cv::Mat reference_synthesize(const StyleAtlas& A, const GBuffer& gb, const Optio
   std::stable_sort(band.begin(), band.end(), [&](cv::Point a, cv::Point b) {
     return gb.band_distance.at<float>(a) < gb.band_distance.at<float>(b);
   });
-  for (cv::Point q : band) out.at<cv::Vec3b>(q) = sample_bilinear(A.rgb, reference_start(A, gb, q.x, q.y));
+  for (cv::Point q : band) out.at<cv::Vec3b>(q) = sample_bilinear(A.rgb, silhouette_start(A, gb, q.x, q.y));
   for (int pass = 0; pass < o.passes; ++pass) {
     for (int y = 0; y < out.rows; ++y) {
       for (int x = 0; x < out.cols; ++x) {
@@ -99,7 +87,7 @@ cv::Mat reference_synthesize(const StyleAtlas& A, const GBuffer& gb, const Optio
       }
     }
     for (cv::Point q : band) {
-      out.at<cv::Vec3b>(q) = A.rgb.at<cv::Vec3b>(reference_bestmatch(A, out, q, reference_start(A, gb, q.x, q.y), o));
+      out.at<cv::Vec3b>(q) = A.rgb.at<cv::Vec3b>(reference_bestmatch(A, out, q, silhouette_start(A, gb, q.x, q.y), o));
     }
   }
   return out;
