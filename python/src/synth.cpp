@@ -59,26 +59,51 @@ void bind_synth(py::module_& m) {
           },
           py::arg("dtype") = py::none());
 
+  const auto background_of = [](const std::string& background, std::uint64_t seed, int bit_depth) {
+    ss::synth::Background b = ss::synth::parse_background(background);
+    b.seed = seed;
+    b.bit_depth = bit_depth;
+    b.check();
+    return b;
+  };
+  m.def(
+      "background_sheet",
+      [background_of](const StyleAtlas& atlas, std::tuple<int, int> shape, const std::string& background,
+                      std::uint64_t seed) -> py::object {
+        const ss::synth::Background b = background_of(background, seed, 8);
+        cv::Mat sheet;
+        {
+          py::gil_scoped_release release;
+          sheet = ss::synth::background_sheet(atlas, b, cv::Size(std::get<1>(shape), std::get<0>(shape)));
+        }
+        return sheet.empty() ? py::object(py::none()) : py::object(to_array(sheet));
+      },
+      py::arg("atlas"), py::arg("shape"), py::arg("background") = "paper", py::arg("seed") = 0,
+      "The sheet compose() lays an image of shape (h, w) on: the drawing's paper texture (seeded) or a "
+      "flat colour, HxWx3 uint8; None for 'transparent'. It depends only on the atlas, the background, the "
+      "seed and the shape: make it once and pass it as compose(..., sheet=) for every frame of that shape "
+      "(the paper texture is most of compose's time).");
   m.def(
       "compose",
-      [](const Result& r, const GBuffer& gb, const StyleAtlas& atlas, const std::string& background, std::uint64_t seed,
-         int bit_depth) {
-        ss::synth::Background b = ss::synth::parse_background(background);
-        b.seed = seed;
-        b.bit_depth = bit_depth;
-        b.check();
+      [background_of](const Result& r, const GBuffer& gb, const StyleAtlas& atlas, const std::string& background,
+                      std::uint64_t seed, int bit_depth, const py::object& sheet_in) {
+        const ss::synth::Background b = background_of(background, seed, bit_depth);
+        py::object keep;
+        const bool given = !sheet_in.is_none();
+        const cv::Mat sheet = given ? rgb8_in(sheet_in, "sheet", keep) : cv::Mat();
         cv::Mat out;
         {
           py::gil_scoped_release release;
-          out = ss::synth::compose(r, gb.mask, atlas, b);
+          out = given ? ss::synth::compose(r, gb.mask, atlas, b, sheet) : ss::synth::compose(r, gb.mask, atlas, b);
         }
         return to_array(out);
       },
       py::arg("result"), py::arg("gb"), py::arg("atlas"), py::arg("background") = "paper", py::arg("seed") = 0,
-      py::arg("bit_depth") = 8,
+      py::arg("bit_depth") = 8, py::arg("sheet") = py::none(),
       "The output image as analogy_render writes it: the result on `background` ('paper', 'paper-flat', "
       "'transparent', 'color:#rrggbb'), the band laid on it by its ink opacity; HxWx3, or HxWx4 for transparent; "
-      "uint8, or uint16 with bit_depth=16.");
+      "uint8, or uint16 with bit_depth=16. `sheet`: background_sheet() of the same atlas, background, seed and "
+      "the result's shape, made once for many images (the same bytes as without it).");
   m.def(
       "paper_texture",
       [](const py::object& sample, std::tuple<int, int> shape, std::uint64_t seed) {

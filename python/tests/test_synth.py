@@ -187,3 +187,19 @@ def test_compose_backgrounds_and_the_paper_texture(atlas, gbuffer):
     t = ss.paper_texture(sample, (50, 70), seed=4)
     assert t.shape == (50, 70, 3) and np.array_equal(t, ss.paper_texture(sample, (50, 70), seed=4))
     assert abs(t.mean() - sample.mean()) < 2
+
+
+def test_a_sheet_made_once_composes_the_same_bytes(atlas, gbuffer):
+    res = ss.synthesize(atlas, gbuffer, ss.SynthOptions(band=6))
+    for background, seed in [("paper", 5), ("paper-flat", 0), ("color:#204060", 0)]:
+        sheet = ss.background_sheet(atlas, gbuffer.shape, background, seed=seed)
+        assert sheet.shape == gbuffer.shape + (3,) and sheet.dtype == np.uint8
+        np.testing.assert_array_equal(ss.compose(res, gbuffer, atlas, background, seed=seed, sheet=sheet),
+                                      ss.compose(res, gbuffer, atlas, background, seed=seed))
+    assert ss.background_sheet(atlas, gbuffer.shape, "transparent") is None
+    # The background outside the model is the sheet itself: another seed's sheet shows.
+    other = ss.background_sheet(atlas, gbuffer.shape, "paper", seed=6)
+    outside = ~res.coverage
+    np.testing.assert_array_equal(ss.compose(res, gbuffer, atlas, "paper", seed=5, sheet=other)[outside], other[outside])
+    with pytest.raises(ValueError, match="sheet"):
+        ss.compose(res, gbuffer, atlas, "paper", sheet=other[:-1])

@@ -79,6 +79,7 @@ class SequenceRun:
         self.cuts = {}  # each object's triangulation while its corners hold (scene.geometry's cuts)
         self.video = ss.VideoWriter(job.video, job.fps) if job.video else None
         self.outcome = Outcome(video=job.video)
+        self.sheets = {}  # the paper of each frame size, made once (ss.background_sheet)
         self.started = time.perf_counter()
 
     def draw(self, number, geometry, camera):
@@ -88,12 +89,16 @@ class SequenceRun:
         frame = self.renderer.draw(mesh, pipeline.placed_camera(self.ss, camera))
         pipeline.check_seen(int(frame.gbuffer.mask.sum()), geometry, camera)
         seed = self.job.options.seed
-        image = pipeline.compose(self.ss, frame.result, frame.gbuffer, self.atlas, self.job.transparent, seed)
+        shape = frame.gbuffer.mask.shape
+        if shape not in self.sheets:
+            self.sheets = {shape: self.ss.background_sheet(self.atlas, shape, "paper", seed)}
+        sheet = self.sheets[shape]
+        image = pipeline.compose(self.ss, frame.result, frame.gbuffer, self.atlas, self.job.transparent, seed, sheet)
         path = self.ss.frame_path(self.job.pattern, number)
         self.ss.write_image(path, image)
         if self.video is not None:  # an MP4 has no alpha: its frames are on the paper
             opaque = image if not self.job.transparent else pipeline.compose(
-                self.ss, frame.result, frame.gbuffer, self.atlas, False, seed)
+                self.ss, frame.result, frame.gbuffer, self.atlas, False, seed, sheet)
             self.video.write(opaque)
         o = self.outcome
         o.files.append(path)

@@ -82,10 +82,11 @@ def check_outputs(job):
         raise RenderError(f"output '{job.filepath}': no folder {folder}")
 
 
-def compose(ss, result, gb, atlas, transparent, seed):
+def compose(ss, result, gb, atlas, transparent, seed, sheet=None):
     """The picture analogy_render writes: the result on the drawing's paper (seeded as the
-    synthesis), or RGBA with the band's soft alpha (ss.compose, synth's compose.hpp)."""
-    return ss.compose(result, gb, atlas, "transparent" if transparent else "paper", seed=seed)
+    synthesis), or RGBA with the band's soft alpha (ss.compose, synth's compose.hpp). `sheet`: the
+    paper made once by ss.background_sheet for many frames of one size."""
+    return ss.compose(result, gb, atlas, "transparent" if transparent else "paper", seed=seed, sheet=sheet)
 
 
 def mesh_and_camera(ss, geometry, camera, load):
