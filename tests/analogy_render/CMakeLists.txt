@@ -3,7 +3,7 @@
 #   flags_test.cpp           every registry field a flag under both spellings; help, version, messages
 #   batch_test.cpp           batches: the single calls' bytes, the manifest, colliding patterns
 #   camera_matrix_test.cpp   --camera-matrix: a framed camera as matrices, a shifted one, refusals
-#   sequence_test.cpp        sequences: a turntable in one call, the refusals
+#   sequence_test.cpp        sequences: a turntable in one call, its video, a mesh sequence, the refusals
 if(TARGET analogy_render)
   set(ss_ar_deps ss::synth nlohmann_json::nlohmann_json opencv_imgcodecs)  # imgcodecs: cv::imread of the outputs
   foreach(dep render mesh analogy)
@@ -22,6 +22,10 @@ if(TARGET analogy_render)
     endif()
     if(TARGET ss_analogy)
       target_compile_definitions(analogy_render_test PRIVATE SS_APP_HAS_ANALOGY=1)
+    endif()
+    if(TARGET ss_video AND NOT SS_SANITIZE)  # libx264's assembly and threads: the Release stage only, as ss_video's tests
+      target_compile_definitions(analogy_render_test PRIVATE SS_APP_HAS_VIDEO=1)
+      target_link_libraries(analogy_render_test PRIVATE ss::video)
     endif()
   endif()
 endif()
