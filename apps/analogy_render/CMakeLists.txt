@@ -2,8 +2,9 @@
 # when their targets exist: --mesh (ss_render, ss_mesh), plain-image styles without --disc
 # (ss_calib), --search full-flann | full-exact (ss_analogy).
 # analogy_render_cli: the command line as a function (cli.hpp) and the batch it plans (batch.hpp),
-# for the app and its fuzz target; stats.hpp, the JSON the app writes about a run.
-add_library(analogy_render_cli STATIC cli.cpp batch.cpp stats.cpp)
+# for the app and its fuzz target; stats.hpp, the JSON the app writes about a run; dump.hpp, the
+# files of --dump.
+add_library(analogy_render_cli STATIC cli.cpp batch.cpp stats.cpp dump.cpp)
 target_include_directories(analogy_render_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 ss_compile_bound(analogy_render_cli)  # the parser and JSON writers' run time is negligible
 target_link_libraries(analogy_render_cli PUBLIC ss::synth ss_app_cli nlohmann_json::nlohmann_json)

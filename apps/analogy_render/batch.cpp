@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 
+#include "dump.hpp"
 #include "ss/apps/outputs.hpp"
 
 namespace fs = std::filesystem;
@@ -14,8 +15,6 @@ namespace {
 
 const std::vector<std::string> kImageExtensions{".png", ".jpg", ".jpeg", ".bmp", ".exr"};
 const std::vector<std::string> kJsonExtension{".json"};
-// The files --dump writes into its folder (main.cpp).
-const char* const kDumpFiles[] = {"normals.png", "mask.png", "envmap.png", "source.png"};
 
 }  // namespace
 

@@ -74,7 +74,6 @@ void check_sequence(AnalogyRenderArgs& a, bool orbit_given) {
   }
   if (!q.mesh_sequence.empty() && !a.meshes.empty()) throw ss::UsageError("--mesh and --mesh-sequence: give one of them, not both");
   if (a.azimuths.size() > 1 || a.elevations.size() > 1) throw ss::UsageError("--azimuth, --elevation: a sequence starts from one view");
-  if (!a.dump.empty()) throw ss::UsageError("--dump is for stills; a sequence's motion is in ss.render_sequence(motion=True)");
   if (has_motion_steps(a.azimuth_step, a.elevation_step)) throw ss::UsageError("--azimuth-step/--elevation-step are for stills");
   if (a.full) throw ss::UsageError("--search " + std::string(ss::synth::to_string(a.synth.search)) + ": a sequence is drawn by the coherent, targeted or envmap search");
   if (!q.video.empty() && a.background.kind == ss::synth::Background::Kind::Transparent) {
@@ -91,6 +90,16 @@ void check_sequence(AnalogyRenderArgs& a, bool orbit_given) {
     check_output("--out", pattern.path(0), std::vector<std::string>{".png", ".jpg", ".jpeg", ".bmp", ".exr"});
   } catch (const std::invalid_argument& e) {
     throw ss::UsageError(e.what());
+  }
+  if (!a.dump.empty()) {
+    if (!ss::FramePattern::is_pattern(a.dump)) {
+      throw ss::UsageError("--dump '" + a.dump + "': a sequence dumps one folder a frame; give a printf pattern such as dump_%04d");
+    }
+    try {
+      check_output_folder("--dump", ss::FramePattern(a.dump, "--dump").path(0));
+    } catch (const std::invalid_argument& e) {
+      throw ss::UsageError(e.what());
+    }
   }
   if (!q.mesh_sequence.empty()) {
     try {
@@ -179,7 +188,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
              {".png", ".jpg", ".jpeg", ".bmp", ".exr"}, true, true);
   cli.output("--stats", a.stats, "FILE.json", "JSON: parameters, seed, pixel counts, timings_ms (a pattern too)", {},
              false, true);
-  cli.output("--dump", a.dump, "FOLDER", "folder for normals.png, mask.png, envmap.png, source.png, and with --azimuth-step or --elevation-step motion_next.exr and motion_prev.exr (a pattern too)",
+  cli.output("--dump", a.dump, "FOLDER", "folder for normals.png, mask.png, envmap.png, source.png, and with --azimuth-step or --elevation-step motion_next.exr and motion_prev.exr (a pattern too; for a sequence a printf pattern, a folder a frame with its motions)",
              {}, false, true);
   cli.output("--manifest", a.manifest, "FILE.json", "JSON list of every file this call wrote", {".json"}, false, true);
   cli.text("--background", a.background_text, "paper|paper-flat|transparent|color:#rrggbb",

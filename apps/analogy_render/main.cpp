@@ -36,6 +36,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "cli.hpp"
+#include "dump.hpp"
 #include "ss/apps/motion_steps.hpp"
 #include "stats.hpp"
 #include "ss/core/core.hpp"
@@ -138,17 +139,6 @@ ss::render::Camera read_camera(const std::string& path) {
   }
 }
 #endif
-
-// Source map as 16-bit RGB: R = atlas x, G = atlas y, B = 65535 where the pixel was copied, else all 0.
-cv::Mat encode_source(const cv::Mat& source) {
-  cv::Mat out(source.size(), CV_16UC3, cv::Scalar(0, 0, 0));
-  for (int y = 0; y < source.rows; ++y)
-    for (int x = 0; x < source.cols; ++x) {
-      const cv::Vec2i s = source.at<cv::Vec2i>(y, x);
-      if (s[0] >= 0) out.at<cv::Vec3w>(y, x) = {static_cast<ushort>(s[0]), static_cast<ushort>(s[1]), 65535};
-    }
-  return out;
-}
 
 constexpr int kExitInterrupted = ss::exit_code::interrupted;
 
@@ -290,20 +280,12 @@ int run(int argc, char** argv) {
     ss::write_image(job.out, ss::synth::compose(res, gb.mask, atlas, a.background));
     files.push_back(job.out);
     if (!job.dump.empty()) {
-      fs::create_directories(job.dump);
-      const fs::path d(job.dump);
-      const std::pair<const char*, cv::Mat> dumps[] = {{"normals.png", ss::encode_normals(gb, CV_16U)},
-                                                       {"mask.png", gb.mask},
-                                                       {"envmap.png", res.initial},
-                                                       {"source.png", encode_source(res.source)}};
-      for (const auto& [name, image] : dumps) {
-        ss::write_image((d / name).string(), image);
-        files.push_back((d / name).string());
-      }
+      for (std::string& f : ss::apps::write_dump(job.dump, gb, res)) files.push_back(std::move(f));
 #if SS_RUNS_MESHES
       if (motion) {
-        for (const auto& [name, field] : {std::pair<const char*, const ss::motion::MotionField*>{"motion_next.exr", &motion->next},
-                                          {"motion_prev.exr", &motion->previous}}) {
+        const fs::path d(job.dump);
+        for (const auto& [name, field] : {std::pair<const char*, const ss::motion::MotionField*>{ss::apps::kMotionNextFile, &motion->next},
+                                          {ss::apps::kMotionPreviousFile, &motion->previous}}) {
           ss::motion::write_motion((d / name).string(), *field);
           files.push_back((d / name).string());
         }

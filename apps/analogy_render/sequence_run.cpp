@@ -17,6 +17,8 @@
 #include "ss/render/camera_path.hpp"
 #include "ss/sequence/frame_sources.hpp"
 #include "ss/video/video.hpp"
+#include "dump.hpp"
+#include "ss/motion/motion.hpp"
 #include "stats.hpp"
 
 namespace ss::apps {
@@ -75,6 +77,8 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   const double load_ms = ms_since(t_load) + style_ms;
   ss::throw_if_cancelled();
   const ss::FramePattern pattern(a.out, "--out");
+  const std::optional<ss::FramePattern> dumps =
+      a.dump.empty() ? std::nullopt : std::optional<ss::FramePattern>(std::in_place, a.dump, "--dump");
   const std::size_t n = source.frames->frame_count();
 
   std::optional<ss::video::VideoWriter> video;
@@ -93,8 +97,23 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   };
   cv::Mat sheet;  // the background's sheet, made once: the paper texture is most of composing's time
   const auto t_start = Clock::now();
-  ss::sequence::render_sequence(renderer, *source.frames, atlas, a.synth, {}, [&](const ss::sequence::Frame& f) {
+  ss::sequence::Options sequence_options;
+  sequence_options.motion_to_previous = sequence_options.motion_from_previous = dumps.has_value();
+  ss::sequence::render_sequence(renderer, *source.frames, atlas, a.synth, sequence_options, [&](const ss::sequence::Frame& f) {
     const auto t_wait = Clock::now();
+    if (dumps) {  // this frame's maps and its motion to the previous frame; the previous frame's to this one
+      const std::string folder = dumps->path(static_cast<long long>(f.index));
+      for (std::string& file : write_dump(folder, f.gb, f.result)) files.push_back(std::move(file));
+      const auto write_motion = [&files](const std::string& path, const ss::motion::MotionField* field) {
+        if (!field) return;  // the first frame, or triangles that changed: no exact motion
+        ss::motion::write_motion(path, *field);
+        files.push_back(path);
+      };
+      write_motion(folder + "/" + kMotionPreviousFile, f.motion_to_previous);
+      if (f.index > 0) {
+        write_motion(dumps->path(static_cast<long long>(f.index) - 1) + "/" + kMotionNextFile, f.motion_from_previous);
+      }
+    }
     // Its own pixels (compose() writes a new image): the result's are reused by the next frame.
     if (sheet.empty() && a.background.kind != ss::synth::Background::Kind::Transparent) {
       sheet = ss::synth::background_sheet(atlas, a.background, f.result.rgb.size());  // every frame's size

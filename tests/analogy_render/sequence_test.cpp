@@ -1,5 +1,5 @@
 // analogy_render's sequences: a turntable in one call (the same bytes twice, per-frame --stats,
-// the temporal fields recorded), its video, a mesh sequence, and the refusals, each one line on
+// the temporal fields recorded), its video, its dump, a mesh sequence, and the refusals, each one line on
 // stderr with nothing written.
 #include <gtest/gtest.h>
 
@@ -89,6 +89,29 @@ TEST(AnalogyRenderSequence, TheVideoHoldsTheFramesAsWritten) {
 }
 #endif
 
+// --dump PATTERN: each frame's maps in a folder of its own, with its motion to the previous frame
+// and to the next (none before the first, none after the last); they are the still's at that
+// view with the frames' step (--azimuth-step), byte for byte.
+TEST(AnalogyRenderSequence, ADumpHoldsEachFramesMapsAndMotions) {
+  TempDir dir;
+  const std::string mesh = kSmall + " --mesh " + kBunny;
+  const Outcome r = run(dir, mesh + " --frames 3 --orbit 6 --out " + dir.file("t_%d.png") + " --dump " + dir.file("d_%d"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto has = [&](const std::string& f) { return fs::exists(dir.file(f)); };
+  for (const char* f : {"normals.png", "mask.png", "envmap.png", "source.png"}) {
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(has("d_" + std::to_string(i) + "/" + f)) << i << " " << f;
+  }
+  EXPECT_FALSE(has("d_0/motion_prev.exr"));
+  EXPECT_TRUE(has("d_0/motion_next.exr"));
+  EXPECT_TRUE(has("d_2/motion_prev.exr"));
+  EXPECT_FALSE(has("d_2/motion_next.exr"));
+  const Outcome still = run(dir, mesh + " --azimuth 2 --azimuth-step 2 --out " + dir.file("s.png") + " --dump " + dir.file("still"));
+  ASSERT_EQ(still.code, 0) << still.err;
+  for (const char* f : {"normals.png", "motion_next.exr", "motion_prev.exr"}) {
+    EXPECT_EQ(slurp(dir.file(std::string("d_1/") + f)), slurp(dir.file(std::string("still/") + f))) << f;
+  }
+}
+
 // The bunny's vertices, each moved by `shift` in x (0.3 is about 1.4 px at 64 px), in the file's order (a deforming sequence
 // keeps the vertex order).
 std::string shifted(const std::string& obj, double shift) {
@@ -159,6 +182,7 @@ void expect_refused(const std::string& args, const std::string& says) {
 TEST(AnalogyRenderSequence, RefusesBadSequencesInOneLineWritingNothing) {
   const std::string mesh = "--mesh " + kBunny + " ";
   expect_refused(mesh + "--frames 2 --orbit 10 --out DIR/out/t.png", "--out");
+  expect_refused(mesh + "--frames 2 --orbit 10 --out DIR/out/t_%d.png --dump DIR/out/dump", "--dump");
   expect_refused(mesh + "--frames 0 --orbit 10 --out DIR/out/t_%d.png", "--frames");
   expect_refused(mesh + "--frames 2 --out DIR/out/t_%d.png", "--orbit");
   expect_refused("--mesh-sequence DIR/missing_%02d.obj --out DIR/out/t_%d.png", "missing_");
