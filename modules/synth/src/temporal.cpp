@@ -30,8 +30,7 @@ void check_history(const FrameHistory& h, cv::Size size) {
 
 Temporal::Temporal(const FrameHistory* given, cv::Size size, const StyleAtlas& atlas, const Options& o,
                    std::ptrdiff_t stride, std::ptrdiff_t origin)
-    : width_(size.width), atlas_cols_(atlas.rgb.cols), atlas_rows_(atlas.rgb.rows), stride_(stride),
-      factor_(static_cast<float>(o.temporal_factor)),
+    : width_(size.width), factor_(static_cast<float>(o.temporal_factor)),
       weight_(static_cast<float>(o.temporal_weight)), drift_squared_(o.temporal_drift * o.temporal_drift) {
   const std::size_t n = static_cast<std::size_t>(size.width) * size.height;
   index_.assign(n, -1);
@@ -65,7 +64,7 @@ Temporal::Temporal(const FrameHistory* given, cv::Size size, const StyleAtlas& a
       const cv::Vec2f a = history.position.at<cv::Vec2f>(static_cast<int>(ny), static_cast<int>(nx));
       if (a[0] < 0) continue;
       const cv::Vec2f carried(static_cast<float>(a[0] + (px - nx)), static_cast<float>(a[1] + (py - ny)));
-      const float kx = std::floor(carried[0]), ky = std::floor(carried[1]);
+      const float kx = std::floor(carried[0] + 0.5f), ky = std::floor(carried[1] + 0.5f);  // the nearest atlas pixel
       if (kx < 0 || ky < 0 || kx >= atlas.rgb.cols || ky >= atlas.rgb.rows) continue;
       point_[q] = carried;
       carried_anchor_[q] = history.anchor.at<cv::Vec2f>(static_cast<int>(ny), static_cast<int>(nx));

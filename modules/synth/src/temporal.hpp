@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <algorithm>
-#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -26,36 +24,22 @@ class Temporal {
   Temporal(const FrameHistory* history, cv::Size size, const StyleAtlas& atlas, const Options& o,
            std::ptrdiff_t stride, std::ptrdiff_t origin);
 
-  // The carried candidates of pixel q (y * width + x) as Y_a indices in `out` (room for 4): the
-  // atlas pixels around its carried point A_q (floor and floor + 1 in x and y, inside the atlas
-  // image), nearest A_q first; none when it has no carried point or the window centre `centre`
-  // lies further than temporal_drift from the copy's anchor (the normal has turned too far since
-  // the copy was made). Returns their count.
+  // The carried candidate of pixel q (y * width + x) as a Y_a index in `out` (room for
+  // kMostCandidates): the atlas pixel nearest its carried point A_q; none when it has no carried
+  // point or the window centre `centre` lies further than temporal_drift from the copy's anchor
+  // (the normal has turned too far since the copy was made). Returns their count. Only the nearest:
+  // offered its four neighbours, a pixel took whichever scored best, so the texture jittered by up
+  // to a pixel from frame to frame where it should ride on the surface.
   int candidates(std::size_t q, cv::Point2d centre, std::ptrdiff_t* out) const {
     const std::ptrdiff_t k = index_[q];
     if (k < 0) return 0;
     const double dx = static_cast<double>(carried_anchor_[q][0]) - centre.x;
     const double dy = static_cast<double>(carried_anchor_[q][1]) - centre.y;
     if (dx * dx + dy * dy > drift_squared_) return 0;
-    const cv::Vec2f a = point_[q];
-    const float x0 = std::floor(a[0]), y0 = std::floor(a[1]), fx = a[0] - x0, fy = a[1] - y0;
-    const bool right = x0 + 1 < atlas_cols_, below = y0 + 1 < atlas_rows_;
-    struct Near {
-      float d;
-      std::ptrdiff_t k;
-    } near[4];
-    int n = 0;
-    near[n++] = {fx * fx + fy * fy, k};
-    if (right) near[n++] = {(1 - fx) * (1 - fx) + fy * fy, k + 1};
-    if (below) near[n++] = {fx * fx + (1 - fy) * (1 - fy), k + stride_};
-    if (right && below) near[n++] = {(1 - fx) * (1 - fx) + (1 - fy) * (1 - fy), k + stride_ + 1};
-    for (int i = 1; i < n; ++i) {  // insertion sort: stable, ties keep the order above
-      for (int j = i; j > 0 && near[j].d < near[j - 1].d; --j) std::swap(near[j], near[j - 1]);
-    }
-    for (int i = 0; i < n; ++i) out[i] = near[i].k;
-    return n;
+    out[0] = k;
+    return 1;
   }
-  static constexpr int kMostCandidates = 4;
+  static constexpr int kMostCandidates = 1;
   float factor() const { return factor_; }
 
   // Adds the temporal guide temporal_weight (Y_a(k) + s - W_q)^2 to the costs of pixel q's `count`
@@ -101,11 +85,10 @@ class Temporal {
   void write(Result& res) const;
 
  private:
-  int width_, atlas_cols_, atlas_rows_;
-  std::ptrdiff_t stride_;
+  int width_;
   float factor_, weight_;
   double drift_squared_;
-  std::vector<std::ptrdiff_t> index_;  // per pixel: Y_a index of floor(A_q), or -1 when none
+  std::vector<std::ptrdiff_t> index_;  // per pixel: Y_a index of the atlas pixel nearest A_q, or -1 when none
   std::vector<cv::Vec2f> point_;       // per pixel: the carried atlas point A_q
   std::vector<cv::Vec2f> carried_anchor_;  // per pixel: the carried copy's anchor
   std::vector<float> previous_;        // per pixel: W_q, NaN where not defined
