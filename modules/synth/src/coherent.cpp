@@ -420,7 +420,12 @@ class Coherent {
     };
     if (temporal_) {
       std::ptrdiff_t carried[Temporal::kMostCandidates];
-      const int n = temporal_->candidates(q, centre, carried);
+      // The sources drawn left of and above q, in this sweep or the last (the coherence reads them too).
+      const int x = static_cast<int>(q % static_cast<std::size_t>(width_));
+      const std::ptrdiff_t left = x > 0 && drawn_[q - 1] ? static_cast<std::ptrdiff_t>(sources_[q - 1]) : -1;
+      const std::size_t w = static_cast<std::size_t>(width_);
+      const std::ptrdiff_t up = q >= w && drawn_[q - w] ? static_cast<std::ptrdiff_t>(sources_[q - w]) : -1;
+      const int n = temporal_->candidates(q, centre, carried, left, up);
       for (int i = 0; i < n; ++i) add(carried[i]);
     }
     temporal_count = count;

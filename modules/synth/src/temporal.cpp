@@ -30,7 +30,8 @@ void check_history(const FrameHistory& h, cv::Size size) {
 
 Temporal::Temporal(const FrameHistory* given, cv::Size size, const StyleAtlas& atlas, const Options& o,
                    std::ptrdiff_t stride, std::ptrdiff_t origin)
-    : width_(size.width), factor_(static_cast<float>(o.temporal_factor)),
+    : width_(size.width), atlas_cols_(atlas.rgb.cols), atlas_rows_(atlas.rgb.rows), stride_(stride),
+      origin_(origin), factor_(static_cast<float>(o.temporal_factor)),
       weight_(static_cast<float>(o.temporal_weight)), drift_squared_(o.temporal_drift * o.temporal_drift) {
   const std::size_t n = static_cast<std::size_t>(size.width) * size.height;
   index_.assign(n, -1);

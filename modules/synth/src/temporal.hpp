@@ -30,12 +30,21 @@ class Temporal {
   // (the normal has turned too far since the copy was made). Returns their count. Only the nearest:
   // offered its four neighbours, a pixel took whichever scored best, so the texture jittered by up
   // to a pixel from frame to frame where it should ride on the surface.
-  int candidates(std::size_t q, cv::Point2d centre, std::ptrdiff_t* out) const {
-    const std::ptrdiff_t k = index_[q];
+  // `left` and `up` are the Y_a indices the pixels left of and above q drew (-1: none drawn). Where
+  // the surface stretches on screen, two neighbours' carried points lie less than a pixel apart and
+  // round to one atlas pixel: copied twice, it would streak the grain along the motion. Then q is
+  // offered the atlas pixel one step on from the neighbour's, along the atlas direction from its
+  // carried point to q's: the texture stays 1:1 on screen and its offset from A_q is remembered.
+  int candidates(std::size_t q, cv::Point2d centre, std::ptrdiff_t* out, std::ptrdiff_t left = -1,
+                 std::ptrdiff_t up = -1) const {
+    std::ptrdiff_t k = index_[q];
     if (k < 0) return 0;
     const double dx = static_cast<double>(carried_anchor_[q][0]) - centre.x;
     const double dy = static_cast<double>(carried_anchor_[q][1]) - centre.y;
     if (dx * dx + dy * dy > drift_squared_) return 0;
+    if (k == left && q >= 1) k = step_on(k, q, q - 1);
+    if (k == up && q >= static_cast<std::size_t>(width_)) k = step_on(k, q, q - static_cast<std::size_t>(width_));
+    if (k < 0) return 0;
     out[0] = k;
     return 1;
   }
@@ -80,12 +89,26 @@ class Temporal {
     kept_[q] = 0;
   }
 
+  // Atlas pixel k (the one neighbour n drew) moved one pixel along the larger component of A_q -
+  // A_n; -1 when n has no carried point, the points coincide or the step leaves the atlas.
+  std::ptrdiff_t step_on(std::ptrdiff_t k, std::size_t q, std::size_t n) const {
+    if (index_[n] < 0) return -1;
+    const float ax = point_[q][0] - point_[n][0], ay = point_[q][1] - point_[n][1];
+    if (ax == 0.f && ay == 0.f) return -1;
+    const std::ptrdiff_t x = (k - origin_) % stride_, y = (k - origin_) / stride_;
+    const bool along_x = std::abs(ax) >= std::abs(ay);
+    const std::ptrdiff_t nx = x + (along_x ? (ax > 0 ? 1 : -1) : 0), ny = y + (along_x ? 0 : (ay > 0 ? 1 : -1));
+    if (nx < 0 || ny < 0 || nx >= atlas_cols_ || ny >= atlas_rows_) return -1;
+    return origin_ + ny * stride_ + nx;
+  }
+
   // Result::position and Result::anchor of the drawn pixels (those with a source), and how many of
   // them kept the carried candidate.
   void write(Result& res) const;
 
  private:
-  int width_;
+  int width_, atlas_cols_, atlas_rows_;
+  std::ptrdiff_t stride_, origin_;
   float factor_, weight_;
   double drift_squared_;
   std::vector<std::ptrdiff_t> index_;  // per pixel: Y_a index of the atlas pixel nearest A_q, or -1 when none
