@@ -45,15 +45,44 @@ def camera(size):
     return ss.Camera(width=size, height=size, ortho=True, fill=0.9)
 
 
+# The silhouette's own marks (an outline, a wash's pooled edge) follow the silhouette on screen,
+# where the measure expects the backdrop to stay put and the surface to move: the third figure
+# leaves out the pixels within this many px of it.
+RIM_PX = 4
+
+
+def inside(mask, px):
+    """`mask` less its pixels within `px` steps (4-neighbour) of a pixel outside it."""
+    kept = mask.copy()
+    for _ in range(px):
+        shrunk = kept.copy()
+        shrunk[1:] &= kept[:-1]
+        shrunk[:-1] &= kept[1:]
+        shrunk[:, 1:] &= kept[:, :-1]
+        shrunk[:, :-1] &= kept[:, 1:]
+        shrunk[0, :] = shrunk[-1, :] = shrunk[:, 0] = shrunk[:, -1] = False
+        kept = shrunk
+    return kept
+
+
 def warping_case(mesh, style, step, mode, size, frames):
-    """The warping error of each frame pair of one turntable."""
+    """The warping error of each frame pair of one turntable: over every pixel the measure keeps, over
+    the object's alone (frame t's mask: the silhouette band around it, which the lit sphere does not
+    draw, left out) and over the object's more than RIM_PX from its silhouette."""
     atlas = ss.Atlas.load(os.path.join(REPO, "data", "styles", style + ".json"))
     seq = ss.render_sequence(atlas, os.path.join(REPO, "data", "meshes", mesh + ".obj"), frames=frames,
                              orbit=step * frames, camera=camera(size), options=options(mode), motion=True)
     errors = []
     for a, b in zip(seq, seq[1:]):
         m = b.motion_from_previous
-        errors.append(ss.warping_error(a.result.rgb, b.result.rgb, m["motion"], m["disocclusion"])["mean_squared"])
+        whole = ss.warping_error(a.result.rgb, b.result.rgb, m["motion"], m["disocclusion"])["mean_squared"]
+        left_out = np.asarray(m["disocclusion"]) > 0
+        on_object = np.asarray(a.gbuffer.mask) > 0
+        parts = [whole]
+        for kept in (on_object, inside(on_object, RIM_PX)):
+            parts.append(ss.warping_error(a.result.rgb, b.result.rgb, m["motion"],
+                                          (left_out | ~kept).astype(np.uint8) * 255)["mean_squared"])
+        errors.append(tuple(parts))
     return (mesh, style, step, mode), errors
 
 
@@ -82,6 +111,12 @@ def gap_case(mesh, style, step, size, frames):
     return (mesh, style, step), rows
 
 
+def mean_error(table, mesh, style, step, mode, part=0):
+    """The mean over frame pairs of the warping error over every pixel (part 0), the object's (1) or
+    the object's away from the silhouette (2)."""
+    return float(np.mean([e[part] for e in table[(mesh, style, step, mode)]]))
+
+
 def plot(path, table, meshes, styles, steps):
     import matplotlib
     matplotlib.use("Agg")
@@ -90,9 +125,13 @@ def plot(path, table, meshes, styles, steps):
     for ax, mesh in zip(axes[0], meshes):
         for mode, style_mark in zip(MODES, ["o-", "s--", "^:", "k-"]):
             # The mean over styles of each style's error over the lit sphere's.
-            ratios = [np.mean([np.mean(table[(mesh, s, st, mode)]) / np.mean(table[(mesh, s, st, "lit sphere")])
+            ratios = [np.mean([mean_error(table, mesh, s, st, mode) / mean_error(table, mesh, s, st, "lit sphere")
                                for s in styles]) for st in steps]
             ax.plot(steps, ratios, style_mark, label=mode)
+        for part, label, alpha in ((1, "temporal, object only", 0.55), (2, f"temporal, {RIM_PX} px inside", 0.3)):
+            shares = [np.mean([mean_error(table, mesh, s, st, "temporal", part) /
+                               mean_error(table, mesh, s, st, "lit sphere", part) for s in styles]) for st in steps]
+            ax.plot(steps, shares, "o-", color="C0", alpha=alpha, label=label)
         ax.set_xscale("log")
         ax.set_xticks(steps)
         ax.set_xticklabels([f"{s:g}" for s in steps])
@@ -140,15 +179,19 @@ def main(argv=None):
 
     print(f"turntables, {a.size} px orthographic, {a.frames} frames; warping error = mean squared luminance "
           f"(0-255) per frame pair; ({time.perf_counter() - t0:.0f} s)")
-    print("| mesh | style | deg/frame | " + " | ".join(MODES) + " | temporal / lit | independent / lit | paper / lit |")
-    print("|---|---|---|" + "---|" * (len(MODES) + 3))
+    print("| mesh | style | deg/frame | " + " | ".join(MODES) + " | temporal / lit | independent / lit | paper / lit "
+          f"| temporal / lit, object only | temporal / lit, {RIM_PX} px inside |")
+    print("|---|---|---|" + "---|" * (len(MODES) + 5))
     for m in meshes:
         for s in styles:
             for st in steps:
-                e = {mode: float(np.mean(table[(m, s, st, mode)])) for mode in MODES}
+                e = {mode: mean_error(table, m, s, st, mode) for mode in MODES}
                 lit = e["lit sphere"]
+                part = [mean_error(table, m, s, st, "temporal", k) / mean_error(table, m, s, st, "lit sphere", k)
+                        for k in (1, 2)]
                 print(f"| {m} | {s} | {st:g} | " + " | ".join(f"{e[mode]:.1f}" for mode in MODES) +
-                      f" | {e['temporal'] / lit:.2f} | {e['independent'] / lit:.2f} | {e['paper'] / lit:.2f} |")
+                      f" | {e['temporal'] / lit:.2f} | {e['independent'] / lit:.2f} | {e['paper'] / lit:.2f} "
+                      f"| {part[0]:.2f} | {part[1]:.2f} |")
     print()
     print(f"texture gap closed per frame at {a.gap_step:g} degrees a frame: temporal frame, still of the same view")
     print("| mesh | style | temporal (mean, min) | still (mean) | largest still - temporal |")
