@@ -28,8 +28,8 @@ class Temporal {
   // kMostCandidates): the atlas pixel nearest its carried point A_q; none when it has no carried
   // point or the window centre `centre` lies further than temporal_drift from the copy's anchor
   // (the normal has turned too far since the copy was made). Returns their count. Only the nearest:
-  // offered its four neighbours, a pixel took whichever scored best, so the texture jittered by up
-  // to a pixel from frame to frame where it should ride on the surface.
+  // offered the four around A_q, a pixel would take whichever scored best, and the texture would
+  // jitter by up to a pixel from frame to frame where it should ride on the surface.
   // `left` and `up` are the Y_a indices the pixels left of and above q drew (-1: none drawn). Where
   // the surface stretches on screen, two neighbours' carried points lie less than a pixel apart and
   // round to one atlas pixel: copied twice, it would streak the grain along the motion. Then q is
