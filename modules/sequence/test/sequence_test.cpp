@@ -1,9 +1,11 @@
 // ss::sequence: the temporal synthesis against independent frames on a small turntable (the
 // warping error along the exact motion), the same bytes twice, the first frame a still's bytes,
-// a Sequencer driven frame by frame against render_sequence, a change of triangles drawn without
-// history, and the refusals of the frame sources.
+// carried sources not copied twice where the surface stretches, a Sequencer driven frame by frame
+// against render_sequence, a change of triangles drawn without history, and the refusals of the
+// frame sources.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -70,6 +72,44 @@ TEST(Sequence, TemporalBeatsIndependentFramesOnTheWarpingError) {
   ss::render::Renderer renderer;
   const ss::synth::Result still = ss::synth::synthesize(atlas, renderer.render(mesh, c, independent.band), independent);
   EXPECT_TRUE(same_bytes(still.rgb, i.frames[3]));
+}
+
+// The share of horizontally adjacent object pixel pairs that copy one atlas pixel.
+double repeated_sources(const cv::Mat& source, const cv::Mat& mask) {
+  int pairs = 0, repeated = 0;
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 1; x < mask.cols; ++x) {
+      if (!mask.at<std::uint8_t>(y, x) || !mask.at<std::uint8_t>(y, x - 1)) continue;
+      ++pairs;
+      repeated += source.at<cv::Vec2i>(y, x) == source.at<cv::Vec2i>(y, x - 1) ? 1 : 0;
+    }
+  }
+  return pairs ? static_cast<double>(repeated) / pairs : 0.0;
+}
+
+// Where the surface stretches on screen, two pixels' carried points round to one atlas pixel; the
+// carry steps the second one on rather than copy it twice (which streaks the grain along the
+// motion). 12 frames at 4 degrees: 1.2 % of pairs repeat (a still of the same view 0.2 %; copied
+// twice, 2.9 %).
+TEST(Sequence, CarriedSourcesAreNotCopiedTwiceWhereTheSurfaceStretches) {
+  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
+  static const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
+  ss::render::CameraOptions c;
+  c.width = c.height = 120;
+  c.ortho = true;
+  ss::render::Renderer renderer;
+  const int frames = 12;
+  ss::sequence::Orbit orbit(mesh, c, 4.0 * frames, static_cast<std::size_t>(frames));
+  const ss::synth::Options o;
+  double temporal = -1, still = -1;
+  ss::sequence::render_sequence(renderer, orbit, atlas, o, {}, [&](const ss::sequence::Frame& f) {
+    if (f.index + 1 != static_cast<std::size_t>(frames)) return;
+    temporal = repeated_sources(f.result.source, f.gb.mask);
+    still = repeated_sources(ss::synth::synthesize(atlas, f.gb, o).source, f.gb.mask);
+  });
+  std::printf("repeated sources in frame %d: temporal %.4f, still %.4f\n", frames - 1, temporal, still);
+  ASSERT_GE(still, 0.0);
+  EXPECT_LT(temporal, 0.016);
 }
 
 TEST(Sequence, TheSameSequenceTwiceGivesTheSameBytes) {
