@@ -89,6 +89,11 @@ class Temporal {
     kept_[q] = 0;
   }
 
+  // Result::position and Result::anchor of the drawn pixels (those with a source), and how many of
+  // them kept the carried candidate.
+  void write(Result& res) const;
+
+ private:
   // Atlas pixel k (the one neighbour n drew) moved one pixel along the larger component of A_q -
   // A_n; -1 when n has no carried point, the points coincide or the step leaves the atlas.
   std::ptrdiff_t step_on(std::ptrdiff_t k, std::size_t q, std::size_t n) const {
@@ -102,11 +107,6 @@ class Temporal {
     return origin_ + ny * stride_ + nx;
   }
 
-  // Result::position and Result::anchor of the drawn pixels (those with a source), and how many of
-  // them kept the carried candidate.
-  void write(Result& res) const;
-
- private:
   int width_, atlas_cols_, atlas_rows_;
   std::ptrdiff_t stride_, origin_;
   float factor_, weight_;
