@@ -1,6 +1,7 @@
 // calib_make_set OUT_DIR [FIRST] [COUNT] [--hard]: writes synthetic cases (calib/sets/synthetic.hpp,
 // or with --hard the hard kinds of calib/sets/hard.hpp) as PNG files plus truth.json, to look at
 // them or to feed sphere_calibrate by hand.
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -16,8 +17,15 @@ int main(int argc, char** argv) {
   std::vector<std::string> args;
   bool hard = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--hard") {
+    const std::string arg = argv[i];
+    if (arg == "--hard") {
       hard = true;
+    } else if (arg == "-h" || arg == "--help") {
+      std::printf("usage: calib_make_set OUT_DIR [FIRST=0] [COUNT=8] [--hard]\n");
+      return 0;
+    } else if (arg.size() > 1 && arg[0] == '-' && !std::isdigit(static_cast<unsigned char>(arg[1]))) {
+      std::fprintf(stderr, "calib_make_set: unknown flag '%s' (usage: calib_make_set OUT_DIR [FIRST=0] [COUNT=8] [--hard])\n", arg.c_str());
+      return 2;
     } else {
       args.emplace_back(argv[i]);
     }
