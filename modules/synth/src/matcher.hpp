@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <utility>
@@ -12,6 +13,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "ss/core/round.hpp"
 #include "matcher_kernels.hpp"
 #include "plane.hpp"
 
@@ -45,6 +47,36 @@ class Matcher {
       const float* src = output_.at(qx - patch_half_, qy - patch_half_ + r);
       std::copy(src, src + prow, nb + r * prow);
     }
+    return best_of(cx, cy, nb);
+  }
+
+  // The same for a neighbourhood turned by `turn` radians (counter-clockwise on screen): the
+  // atlas patch's offset o is compared with the output pixel at q + R(-turn) o, rounded to the
+  // nearest pixel (and kept inside the padded plane), so that a start turned to another angle of
+  // the rim meets the output's neighbourhood in the atlas's orientation.
+  cv::Point best_turned(int qx, int qy, double turn, int cx, int cy, float* nb) const {
+    const double c = std::cos(turn), s = std::sin(turn);
+    const int pad = output_.pad;
+    for (int r = 0; r < patch_; ++r) {
+      for (int i = 0; i < patch_; ++i) {
+        const double ax = i - patch_half_, ay = r - patch_half_;
+        const long ox = round_half_away(c * ax - s * ay), oy = round_half_away(s * ax + c * ay);
+        const int x = static_cast<int>(std::clamp<long>(qx + ox, -pad, output_.width - 1 + pad));
+        const int y = static_cast<int>(std::clamp<long>(qy + oy, -pad, output_.height - 1 + pad));
+        std::copy_n(output_.at(x, y), C, nb + (r * patch_ + i) * C);
+      }
+    }
+    return best_of(cx, cy, nb);
+  }
+
+  static constexpr int kLanes = 8;  // candidates of one window row evaluated together
+  std::size_t scratch_size() const {
+    return static_cast<std::size_t>(patch_ * patch_ * C + (2 * window_half_ + 1) * (2 * window_half_ + 1));
+  }
+
+ private:
+  // The window's best for the neighbourhood in `nb` (patch_ x patch_ features, row-major).
+  cv::Point best_of(int cx, int cy, float* nb) const {
     if constexpr (C == 1) {
       return best_by_lanes(cx, cy, nb);
     } else {
@@ -64,12 +96,6 @@ class Matcher {
     }
   }
 
-  static constexpr int kLanes = 8;  // candidates of one window row evaluated together
-  std::size_t scratch_size() const {
-    return static_cast<std::size_t>(patch_ * patch_ * C + (2 * window_half_ + 1) * (2 * window_half_ + 1));
-  }
-
- private:
   // The run-time chosen kernel reads the atlas and output planes in place.
   cv::Point best_by_kernel(int qx, int qy, int cx, int cy) const {
     const int x0 = cx - window_half_, y0 = cy - window_half_;  // the window's top-left candidate

@@ -74,7 +74,7 @@ cv::Mat noise_image(const StyleAtlas& atlas, const GBuffer& gb, const std::vecto
 }  // namespace
 
 cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const cv::Vec3f& normal, cv::Point s,
-                       cv::Point q, bool inner) {
+                       cv::Point q, bool inner, double* turn) {
   double dx = normal[0], dy = -normal[1];  // screen direction, y down
   double ox = q.x - s.x, oy = q.y - s.y;   // q - s
   double len = std::hypot(dx, dy);
@@ -87,8 +87,10 @@ cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const 
   dy /= len;
   const double angle = std::atan2(-dy, dx) * 180 / std::numbers::pi;  // y up, as the surroundings
   const double read = clean.map(angle);
+  if (turn) *turn = 0;
   if (read != angle) {  // turn d and q - s to the clean angle
     const double t = (read - angle) * std::numbers::pi / 180, c = std::cos(t), sn = std::sin(t);
+    if (turn) *turn = t;
     const double rx = c * dx + sn * dy, ry = -sn * dx + c * dy;  // counter-clockwise on screen (y down)
     const double px = c * ox + sn * oy, py = -sn * ox + c * oy;
     dx = rx, dy = ry, ox = px, oy = py;
@@ -131,18 +133,22 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
         const cv::Vec2i e = inner.nearest.at<cv::Vec2i>(q);
         s.band.push_back(q);
         s.distances.push_back(inner.distance.at<float>(q));
-        s.starts.push_back(band_start(atlas, clean, gb.normals.at<cv::Vec3f>(e[1], e[0]), {e[0], e[1]}, q, true));
+        double turn = 0;
+        s.starts.push_back(band_start(atlas, clean, gb.normals.at<cv::Vec3f>(e[1], e[0]), {e[0], e[1]}, q, true, &turn));
+        s.turns.push_back(turn);
       }
     }
   }
   // The starts of the band outside the object (computed once for every pass), before the inner band's.
   std::vector<cv::Point2d> outer(s.inner_begin);
+  std::vector<double> outer_turns(s.inner_begin);
   for (std::size_t i = 0; i < s.inner_begin; ++i) {
     const cv::Point q = s.band[i];
     const cv::Vec2i n = gb.nearest.at<cv::Vec2i>(q);
-    outer[i] = band_start(atlas, clean, gb.normals.at<cv::Vec3f>(n[1], n[0]), {n[0], n[1]}, q, false);
+    outer[i] = band_start(atlas, clean, gb.normals.at<cv::Vec3f>(n[1], n[0]), {n[0], n[1]}, q, false, &outer_turns[i]);
   }
   s.starts.insert(s.starts.begin(), outer.begin(), outer.end());
+  s.turns.insert(s.turns.begin(), outer_turns.begin(), outer_turns.end());
   if (init == Init::Envmap) {
     res.initial = lit_sphere(atlas, gb, o.inset, atlas.background);
     for (std::size_t i = 0; i < s.band.size(); ++i) {

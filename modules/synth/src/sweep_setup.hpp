@@ -58,6 +58,7 @@ struct SweepSetup {
   // None without the pass, and none when the atlas's surroundings have no clean angle.
   std::vector<cv::Point> band;
   std::vector<cv::Point2d> starts;   // their silhouette starts, at clean angles (band_start)
+  std::vector<double> turns;         // the angle each start was turned by, radians (0 at clean angles)
   std::vector<float> distances;      // b_q: px outside the object, or from the occluding edge
   std::size_t inner_begin = 0;       // band[inner_begin...] is the inner band
   const GBuffer& gb() const { return recomputed.mask.empty() ? *input : recomputed; }
@@ -68,8 +69,10 @@ struct SweepSetup {
 // s) where n_s has no screen part or points away from q (an inner band pixel only); when the angle
 // of d is not clean (CleanAngles) d turns to the angle read instead and q - s turns with it; then
 // center + (radius - 0.5) d + (q - s). For a band pixel at a clean angle: silhouette_start.
+// `turn` (if given) is set to the angle d turned by, radians counter-clockwise on screen (0 at a
+// clean angle): a search that compares neighbourhoods reads the output's turned as much.
 cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const cv::Vec3f& normal, cv::Point s,
-                       cv::Point q, bool inner);
+                       cv::Point q, bool inner, double* turn = nullptr);
 
 // Sets up a run and the result's first images. `draw_band`: the silhouette pass runs. `init`: the
 // initial image, on the object the lit sphere (envmap) or random atlas pixels from options.seed

@@ -118,19 +118,22 @@ class Run {
     }
   }
 
-  // The silhouette pass: each band pixel's window around its silhouette start.
-  void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts) {
+  // The silhouette pass: each band pixel's window around its silhouette start, its neighbourhood
+  // read turned as its start was (behind a shadow).
+  void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts,
+                  const std::vector<double>& turns) {
     std::vector<float> scratch(matcher_.scratch_size());
     for (std::size_t i = 0; i < band.size(); ++i) {
       if (i % 4096 == 0) throw_if_cancelled();
-      draw(band[i].x, band[i].y, starts[i], scratch.data());
+      draw(band[i].x, band[i].y, starts[i], scratch.data(), turns[i]);
     }
   }
 
  private:
-  void draw(int x, int y, cv::Point2d start, float* scratch) {
+  void draw(int x, int y, cv::Point2d start, float* scratch, double turn = 0) {
     const cv::Point c = clamp_centre(start, half_window_, atlas_.rgb.size());
-    const cv::Point b = matcher_.best(x, y, c.x, c.y, scratch);
+    const cv::Point b = turn == 0 ? matcher_.best(x, y, c.x, c.y, scratch)
+                                  : matcher_.best_turned(x, y, turn, c.x, c.y, scratch);
     res_.rgb.at<cv::Vec3b>(y, x) = atlas_.rgb.at<cv::Vec3b>(b.y, b.x);
     res_.source.at<cv::Vec2i>(y, x) = {b.x, b.y};
     std::copy_n(atlas_plane_.at(b.x, b.y), C, output_plane_.at(x, y));  // the feature of the pixel just copied
@@ -167,7 +170,7 @@ void run_synthesis(const StyleAtlas& atlas, const GBuffer& gb, const Options& o,
     res.synthesis_ms += sweep.ms();
     if (o.silhouette) {
       const Stopwatch band;
-      run.silhouette(setup.band, setup.starts);
+      run.silhouette(setup.band, setup.starts, setup.turns);
       res.band_pixels = static_cast<std::int64_t>(setup.band.size());
       res.silhouette_ms += band.ms();
     }

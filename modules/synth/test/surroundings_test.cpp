@@ -74,7 +74,8 @@ TEST(CleanAngles, BothPresetsCopyNoShadowAndKeepTheOutlineAllAround) {
   const GBuffer gb = ellipsoid(170, 150, 84.3, 76.1, 60, 48, 50);
   for (const char* name : {"coherent", "paper"}) {
     SCOPED_TRACE(name);
-    for (const bool marked : {true, false}) {
+    int inked[2] = {0, 0};  // the ring's inked pixels, forgotten and marked
+    for (const bool marked : {false, true}) {
       const Result res = synthesize(shadowed_atlas(marked), gb, preset(name));
       int shadow = 0, ring = 0, ring_inked = 0;
       for (int y = 0; y < gb.mask.rows; ++y) {
@@ -89,13 +90,16 @@ TEST(CleanAngles, BothPresetsCopyNoShadowAndKeepTheOutlineAllAround) {
         }
       }
       std::printf("%s marked %d: shadow %d ring %d inked %d\n", name, int(marked), shadow, ring, ring_inked);
+      inked[marked] = ring_inked;
       if (marked) {
         EXPECT_EQ(shadow, 0);
-        // The coherent mode keeps the ring (measured 308 of 310). The paper's window search matches
-        // the output's neighbourhood, which a turned start no longer lines up with, and loses part
-        // of it behind the shadow (measured 246 of 310; 272 with every angle read as it is).
-        const double keeps = std::string(name) == "coherent" ? 0.95 : 0.75;
+        // Measured 308 of 310 (coherent) and 271 (paper: its window search loses a few pixels at
+        // the ellipse's steps wherever it reads).
+        const double keeps = std::string(name) == "coherent" ? 0.97 : 0.85;
         EXPECT_GT(ring_inked, keeps * ring) << ring_inked << " of " << ring;
+        // Behind the shadow the ring is kept as well as where every angle is read as it is (the
+        // paper's search compares the output's neighbourhood turned as its start was: 246 without).
+        EXPECT_GE(ring_inked, inked[0] - 3) << ring_inked << " marked, " << inked[0] << " forgotten";
       } else {
         EXPECT_GT(shadow, 200);  // forgotten, the shadow is copied
       }
