@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "ss/calib/surroundings.hpp"
 #include "ss/core/check.hpp"
 
 namespace ss::studio {
@@ -52,6 +53,11 @@ Drawing with_ellipse(const Drawing& d, const calib::Ellipse& in) {
   Drawing out = d;
   out.result.ellipse = e;
   out.result.atlas = calib::rectify(d.rgb, e, kOptions.size, kOptions.margin);
+  // What lies around the sphere belongs to the rim: read it again around the corrected one.
+  out.result.surroundings = calib::classify_surroundings(d.rgb, e, kOptions.size);
+  out.result.atlas.surroundings = out.result.surroundings.surroundings;
+  out.result.atlas.paper = out.result.surroundings.paper;
+  out.result.atlas.background = out.result.surroundings.paper_colour;
   out.corrected = true;
   return out;
 }

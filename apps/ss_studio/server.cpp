@@ -254,6 +254,11 @@ void Server::Impl::routes() {
     AtlasExport a = session(req)->export_atlas();
     send_png(res, std::move(a.png), a.png_name);
   });
+  route("GET", kId + "/export/atlas_paper.png", [this](const Request& req, Response& res) {
+    AtlasExport a = session(req)->export_atlas();
+    if (a.paper_name.empty()) throw HttpError(404, "this session's atlas has no paper sample");
+    send_png(res, std::move(a.paper), a.paper_name);
+  });
 
   route("POST", kId + "/mesh", [this](const Request& req, Response& res) {
     const auto s = session(req);

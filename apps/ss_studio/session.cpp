@@ -214,6 +214,10 @@ AtlasExport Session::export_atlas() {
   const auto json = read_bytes(folder / out.json_name);
   out.json.assign(json.begin(), json.end());
   out.png = read_bytes(folder / out.png_name);
+  if (!atlas->paper.empty()) {
+    out.paper_name = name + "_atlas_paper.png";  // save_atlas's name for it, beside the PNG
+    out.paper = read_bytes(folder / out.paper_name);
+  }
   return out;
 }
 

@@ -68,6 +68,8 @@ struct AtlasExport {
   std::string json_name, png_name;  // the JSON names the PNG, as save_atlas writes them
   std::string json;
   std::vector<unsigned char> png;
+  std::string paper_name;           // the paper sample the JSON names beside them ("" when the atlas has none)
+  std::vector<unsigned char> paper;
 };
 
 class Session {

@@ -212,6 +212,16 @@ def main():
             driver.find_element(By.ID, "export-atlas").click()
             names = downloaded(downloads, 3)
             json_name = next(n for n in names if n.endswith(".json"))
+            # A drawing's atlas names its paper sample beside the PNG: the page saves it too.
+            paper_name = json.load(open(os.path.join(downloads, json_name))).get("paper_sample", {}).get("image")
+            if paper_name:
+                names = downloaded(downloads, 4)
+                check(paper_name in names, f"the atlas's paper sample {paper_name} is saved beside it")
+            exported = json.load(open(os.path.join(downloads, json_name)))
+            kinds = exported.get("surroundings", {}).get("kind", [])
+            check(exported["studio"]["corrected"] and len(kinds) == 72 and exported["surroundings_found"],
+                  f"the corrected atlas carries the surroundings read around its rim ({kinds.count('outline')} outline, "
+                  f"{kinds.count('paper')} paper, {72 - kinds.count('outline') - kinds.count('paper')} other sectors)")
             exported_png = os.path.join(downloads, png_name)
             out = os.path.join(tempfile.mkdtemp(prefix="studio_reference_"), "reference.png")
             info = driver.execute_script("return window.studio.info")
@@ -227,7 +237,7 @@ def main():
                 field.clear()
                 field.send_keys(value)
             driver.find_element(By.ID, "export-turntable").click()
-            mp4_name = next(n for n in downloaded(downloads, 4, timeout=300) if n.endswith(".mp4"))
+            mp4_name = next(n for n in downloaded(downloads, len(names) + 1, timeout=300) if n.endswith(".mp4"))
             idle(driver)
             frames = ss.read_video(os.path.join(downloads, mp4_name))
             pattern = os.path.join(os.path.dirname(out), "turn_%02d.png")

@@ -10,10 +10,13 @@ reason and the server keeps running, sessions are capped and expire, and the wor
 removed on exit.
 """
 import json
+import math
 import os
 import socket
+import struct
 import sys
 import time
+import zlib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from studio_server import Studio, wait_for  # noqa: E402
@@ -42,6 +45,34 @@ def raw_get(port, target):
             data += chunk
     head, _, body = data.partition(b"\r\n\r\n")
     return int(head.split()[1]), body
+
+
+def png(width, height, pixel):
+    """An RGB PNG of pixel(x, y) -> (r, g, b), written with zlib alone."""
+    rows = b"".join(b"\0" + bytes(c for x in range(width) for c in pixel(x, y)) for y in range(height))
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+
+
+TWO_SPHERES = [(100, 105), (300, 105)]  # centres; radius 60, a 3 px ink ring inside it
+
+
+def two_spheres(x, y):
+    """Two outlined spheres on paper; the right one has a cast shadow outside its rim from 210 to
+    330 degrees (counter-clockwise from the right, y up: under it)."""
+    for i, (cx, cy) in enumerate(TWO_SPHERES):
+        d = math.hypot(x - cx, y - cy) - 60
+        angle = math.degrees(math.atan2(-(y - cy), x - cx)) % 360
+        if d < -3:
+            return (150, 150, 150)
+        if d < 0:
+            return (30, 30, 36)
+        if i == 1 and d < 28 and 210 < angle < 330:
+            return (60, 60, 90)
+    grain = (x * 7 + y * 13) % 5
+    return (240 - grain, 236 - grain, 228 - grain)
 
 
 def main():
@@ -86,6 +117,26 @@ def main():
         check(status == 200 and json.loads(body)["corrected"], "A corrects its ellipse")
         check(json.loads(s.request("GET", f"/api/sessions/{b}")[2])["drawing"] is None, "B is untouched by A's correction")
         check(s.request("GET", f"/api/sessions/{a[:-1]}0/")[0] == 404, "a guessed id finds nothing")
+
+        # A corrected ellipse reads what lies around its own rim: dragged from one sphere to the
+        # other, the atlas the band reads (the exported one) has the other's surroundings.
+        c = s.session()
+        status, _, body = s.request("POST", f"/api/sessions/{c}/drawing", body=png(400, 220, two_spheres))
+        check(status == 200 and not json.loads(body)["found"], "two equal spheres: the calibrator asks for a hand")
+        for (cx, cy), shadow in zip(TWO_SPHERES, [set(), set(range(42, 66))]):
+            status, _, body = s.request("POST", f"/api/sessions/{c}/ellipse",
+                                        body={"cx": cx, "cy": cy, "a": 58.5, "b": 58.5, "angle_deg": 0})
+            exported = json.loads(s.request("GET", f"/api/sessions/{c}/export/atlas.json")[2])
+            kinds = exported.get("surroundings", {}).get("kind", [])
+            read = {i for i, k in enumerate(kinds) if k == "shadow"}
+            outline = sum(k == "outline" for k in kinds)
+            check(status == 200 and len(kinds) == 72 and read == shadow and outline == 72 - len(shadow)
+                  and exported["surroundings_found"]["paper_window"] and "paper_sample" in exported,
+                  f"corrected onto the sphere at ({cx}, {cy}): {len(read)} shadow sectors "
+                  f"({min(read, default=0) * 5}-{(max(read, default=-1) + 1) * 5} deg), {outline} outline")
+        status, _, paper = s.request("GET", f"/api/sessions/{c}/export/atlas_paper.png")
+        check(status == 200 and paper.startswith(b"\x89PNG"), "the atlas's paper sample is exported beside it")
+        check(s.request("POST", f"/api/sessions/{c}/close")[0] == 204, "its session closes (the cap below counts A and B)")
 
         # Bad requests: a 4xx with a one-line reason each.
         big = b"\x89PNG\r\n\x1a\n" + b"\0" * (3 << 20)

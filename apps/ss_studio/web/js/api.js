@@ -45,7 +45,13 @@ export class Session {
     const [jsonResponse, pngResponse] = await Promise.all([
       check(await fetch(`${this.base}/export/atlas.json`)), check(await fetch(`${this.base}/export/atlas.png`))]);
     const name = (r) => /filename="([^"]+)"/.exec(r.headers.get('Content-Disposition') || '')[1];
-    return [{ name: name(jsonResponse), blob: await jsonResponse.blob() }, { name: name(pngResponse), blob: await pngResponse.blob() }];
+    const files = [{ name: name(jsonResponse), blob: await jsonResponse.blob() }, { name: name(pngResponse), blob: await pngResponse.blob() }];
+    // The paper sample the JSON names beside the PNG, when the atlas has one (a drawing's does).
+    if (JSON.parse(await files[0].blob.text()).paper_sample) {
+      const paperResponse = await check(await fetch(`${this.base}/export/atlas_paper.png`));
+      files.push({ name: name(paperResponse), blob: await paperResponse.blob() });
+    }
+    return files;
   }
   // The MP4 of a turntable from these settings' camera: {blob, name, frames}.
   async exportTurntable(settings, frames, degrees) {
