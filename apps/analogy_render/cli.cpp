@@ -106,14 +106,6 @@ void check_sequence(AnalogyRenderArgs& a, bool orbit_given) {
 
 }  // namespace
 
-ss::synth::Background parse_background(const std::string& s) {
-  try {
-    return ss::synth::parse_background(s, "--background");
-  } catch (const std::invalid_argument& e) {
-    throw ss::UsageError(e.what());
-  }
-}
-
 ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char* const* argv) {
   AnalogyRenderArgs a;
   CommandLine cli(app_info());
@@ -182,13 +174,7 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   cli.output("--dump", a.dump, "FOLDER", "folder for normals.png, mask.png, envmap.png, source.png, and with --azimuth-step or --elevation-step motion_next.exr and motion_prev.exr (a pattern too)",
              {}, false, true);
   cli.output("--manifest", a.manifest, "FILE.json", "JSON list of every file this call wrote", {".json"}, false, true);
-  cli.text("--background", a.background_text, "paper|paper-flat|transparent|color:#rrggbb",
-           "paper (the drawing's own paper, a texture from the atlas's sample), paper-flat (its colour), transparent "
-           "(RGBA, the band's alpha its ink opacity), or a colour (#rrggbb and R,G,B are taken too); the band lies on "
-           "it by its ink opacity",
-           "paper");
-  int bit_depth = 8;
-  cli.number("--bit-depth", bit_depth, "bits per channel of a PNG output", {.min = 8, .max = 16}, "8 or 16");
+  cli.fields(ss::synth::output_fields(), a.output);
   cli.flag("--quiet", a.quiet, "no progress bar for full-* (none either when stderr is not a terminal)");
 
   return cli.parse<AnalogyRenderArgs>(argc, argv, [&] {
@@ -198,15 +184,12 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
     if (!a.meshes.empty() && !a.normals.empty()) throw ss::UsageError("--mesh and --normals: give one of them, not both");
     if (!a.mask.empty() && a.normals.empty()) throw ss::UsageError("--mask is the mask of --normals; --mesh makes its own");
     o.check();
-    a.background = parse_background(a.background_text);
-    if (bit_depth != 8 && bit_depth != 16) throw ss::UsageError("--bit-depth = " + std::to_string(bit_depth) + ": expected 8 or 16");
-    a.background.bit_depth = bit_depth;
-    a.background.seed = o.seed;
+    a.background = ss::synth::background_of(a.output, o.seed);  // the flags took only what check() takes
     const std::string out_ext = lower_extension(a.out);
     if (a.background.kind == ss::synth::Background::Kind::Transparent && (out_ext == ".jpg" || out_ext == ".jpeg")) {
       throw ss::UsageError("--background transparent: --out '" + a.out + "' is a JPEG, which has no alpha channel; write a .png");
     }
-    if (bit_depth == 16 && out_ext != ".png") {
+    if (a.output.bit_depth == 16 && out_ext != ".png") {
       throw ss::UsageError("--bit-depth 16: --out '" + a.out + "' is not a PNG; 16 bits per channel are written as .png");
     }
     a.style_is_atlas = lower_extension(a.style) == ".json";

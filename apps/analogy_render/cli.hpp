@@ -26,9 +26,6 @@
 
 namespace ss::apps {
 
-// --background: ss::synth::parse_background's spellings; throws ss::UsageError.
-ss::synth::Background parse_background(const std::string& s);
-
 // A sequence (--frames, --camera-path, --mesh-sequence): one call renders every frame, the style
 // loaded once, one renderer for all (sequence_run.hpp). `out` is then a printf pattern.
 struct SequenceArgs {
@@ -56,8 +53,8 @@ struct AnalogyRenderArgs {
   std::string style, normals, mask, manifest;
   std::vector<std::string> meshes;  // --mesh, repeatable
   std::string out, dump, stats;     // as given: patterns with {mesh} {azimuth} {elevation} {index}
-  std::string background_text = "paper";  // as given, for --stats
-  ss::synth::Background background;       // with --bit-depth and the synthesis's seed
+  ss::synth::OutputOptions output;    // checked: --background and --bit-depth (ss::synth::output_fields())
+  ss::synth::Background background;   // of `output`, with the synthesis's seed
   bool has_disc = false;  // --disc cx,cy,r given (only for plain-image styles)
   double disc_cx = 0, disc_cy = 0, disc_r = 0;
   bool style_is_atlas = false;  // STYLE ends in .json

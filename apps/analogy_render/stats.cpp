@@ -28,8 +28,7 @@ nlohmann::json stats_json(const AnalogyRenderArgs& a, const Job& job, const std:
   p["style"] = a.style;
   p["style_disc"] = style_how;
   p["out"] = job.out;
-  p["background"] = a.background_text;
-  p["bit_depth"] = a.background.bit_depth;
+  p.update(sf::to_json(ss::synth::output_fields(), a.output));  // background (as given), bit_depth
   p["preset"] = a.preset;
   if (o.search == ss::synth::Search::Coherent) {
     p["coherent"] = sf::to_json(ss::synth::option_fields(), o, ss::synth::kCoherentGroup);

@@ -42,7 +42,9 @@ std::string value_name(fields::Kind kind, std::span<const std::string_view> choi
     case fields::Kind::Count: v = "N"; break;
     case fields::Kind::Real: v = "X"; break;
     case fields::Kind::Choice:
+    case fields::Kind::Text:
       for (std::size_t i = 0; i < choices.size(); ++i) v.append(i ? "|" : "").append(choices[i]);
+      if (v.empty()) v = "TEXT";
       break;
   }
   return is_list ? v + "[," + v + "...]" : v;
@@ -233,7 +235,8 @@ void CommandLine::numbers(std::string_view flag, std::vector<double>& target, st
 
 void CommandLine::add_value(std::string_view flag, std::string help, std::string expected, fields::Range range,
                             fields::Kind kind, std::span<const std::string_view> choices, const fields::Value& current,
-                            bool is_list, std::function<void(const fields::Value&)> set) {
+                            bool is_list, std::function<void(const fields::Value&)> set,
+                            bool (*accepts)(std::string_view)) {
   // A boolean's default reads on or off, whatever words its registry gives it elsewhere.
   static constexpr std::string_view kOnOff[] = {"off", "on"};
   FlagDoc doc{.value = value_name(kind, choices, is_list),
@@ -246,6 +249,7 @@ void CommandLine::add_value(std::string_view flag, std::string help, std::string
   fields::Spec spec;
   spec.range = range;
   spec.choices = choices;
+  spec.accepts = accepts;
   auto owned_expected = std::make_shared<std::string>(std::move(expected));
   std::vector<fields::Value>* list = is_list ? &lists_[label] : nullptr;
   b.apply = [=](const std::vector<std::string>& r) {

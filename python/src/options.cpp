@@ -78,6 +78,7 @@ fields::Value from_python(const py::handle& value, fields::Kind kind, const char
       if (is_bool || !(is_int || PyFloat_Check(p) || PyNumber_Check(p))) throw wrong("float");
       return py::cast<double>(value);
     case fields::Kind::Choice:
+    case fields::Kind::Text:
       throw wrong("str");  // def_registry passes the text of a str straight to the field
   }
   throw wrong("a value");
@@ -99,7 +100,7 @@ py::dict field_dict(const fields::Spec& spec, fields::Kind kind, const std::stri
   d["group"] = std::string(spec.group);
   d["help"] = std::string(spec.help);
   d["expected"] = std::string(spec.expected);
-  if (kind == fields::Kind::Choice) {
+  if (kind == fields::Kind::Choice || kind == fields::Kind::Text) {
     py::list c;
     for (const auto n : spec.choices) c.append(std::string(n));
     d["choices"] = c;

@@ -42,11 +42,12 @@ void def_options(py::class_<T>& cls, const char* name, std::vector<std::string> 
 // A registry value as Python: bool, int, float or str (a choice's name).
 py::object to_python(const ss::fields::Value& v);
 // A Python value for a field of `kind`: bool for Bool, int for Int and Count, int or float for
-// Real (a Choice's str is handled by def_registry); anything else raises TypeError naming
+// Real (a Choice's or Text's str is handled by def_registry); anything else raises TypeError naming
 // "<cls>.<name>", an int out of range ValueError naming the field.
 ss::fields::Value from_python(const py::handle& value, ss::fields::Kind kind, const char* cls, std::string_view name);
 // {"name", "flag", "type", "default", "min", "max", "min_open", "max_open", "odd", "group", "help",
-// "expected", "choices"} for one field (min and max None when unbounded, choices None unless a choice).
+// "expected", "choices"} for one field (min and max None when unbounded, choices None unless a
+// choice's names or a text's forms).
 py::dict field_dict(const ss::fields::Spec& spec, ss::fields::Kind kind, const std::string& flag, const ss::fields::Value& def);
 
 // One property per registry field, then def_options over their names, and a static field_info()
@@ -60,7 +61,8 @@ void def_registry(py::class_<T>& cls, const char* name, std::span<const ss::fiel
     cls.def_property(
         std::string(f.name).c_str(), [field](const T& o) { return to_python(field->get(o)); },
         [field, name](T& o, const py::handle& v) {
-          if (field->kind == ss::fields::Kind::Choice && PyUnicode_Check(v.ptr())) {
+          const bool named = field->kind == ss::fields::Kind::Choice || field->kind == ss::fields::Kind::Text;
+          if (named && PyUnicode_Check(v.ptr())) {
             const std::string text = py::cast<std::string>(v);  // set() finds the registry's own name
             field->set(o, std::string_view(text));
           } else {
@@ -79,8 +81,8 @@ void def_registry(py::class_<T>& cls, const char* name, std::span<const ss::fiel
         return out;
       },
       "One dict per field, in declaration order: name, flag (the CLI's), type (bool, int, count, real, "
-      "choice), default, min, max (None when unbounded), min_open, max_open, odd, group, help, expected "
-      "(the range in words) and choices (the accepted names of a choice, else None).");
+      "choice, text), default, min, max (None when unbounded), min_open, max_open, odd, group, help, expected "
+      "(the range in words) and choices (the accepted names of a choice or the forms of a text, else None).");
 }
 
 }  // namespace ss::py_bind

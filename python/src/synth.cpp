@@ -1,5 +1,5 @@
 // Bindings of ss::synth: SynthOptions (its attributes from ss::synth::option_fields(), enums as
-// their names), synthesize, SynthResult.
+// their names), OutputOptions (from ss::synth::output_fields()), synthesize, SynthResult, compose.
 #include <cstdint>
 #include <string>
 #include <tuple>
@@ -32,6 +32,12 @@ void bind_synth(py::module_& m) {
       "preset", [](const std::string& name) { return ss::synth::preset(name); }, py::arg("name"),
       "SynthOptions of a named preset: 'coherent' (= SynthOptions(), the default mode) or 'paper' (the paper's "
       "targeted search, window 5). Raises ValueError for other names.");
+
+  auto output = py::class_<ss::synth::OutputOptions>(
+      m, "OutputOptions",
+      "ss::synth::OutputOptions: what the output image is written on, as analogy_render's --background and "
+      "--bit-depth (ss.compose takes the same two values).");
+  def_registry(output, "OutputOptions", ss::synth::output_fields());
 
   py::class_<Result>(m, "SynthResult", "ss::synth::Result; np.asarray(result) is its rgb image.")
       .def_property_readonly("rgb", [](const Result& r) { return to_array(r.rgb); }, "HxWx3 uint8 output")

@@ -12,16 +12,25 @@ import pytest
 import stylespheres as ss
 from conftest import requires
 
-TYPES = {"bool": bool, "int": int, "count": int, "real": float, "choice": str}
+TYPES = {"bool": bool, "int": int, "count": int, "real": float, "choice": str, "text": str}
 
 
-def other_value(info):
-    """A value of the field's type, inside its range, other than its default."""
+def other_value(info, cls=None):
+    """A value of the field's type, inside its range, other than its default (a text: one of its
+    forms that the class takes as it is)."""
     d = info["default"]
     if info["type"] == "bool":
         return not d
     if info["type"] == "choice":
         return next(c for c in info["choices"] if c != d)
+    if info["type"] == "text":
+        def taken(c):
+            try:
+                cls(**{info["name"]: c})
+            except ValueError:
+                return False
+            return True
+        return next(c for c in info["choices"] if c != d and taken(c))
     lo, hi = info["min"], info["max"]
 
     def inside(x):
@@ -36,7 +45,7 @@ def other_value(info):
 
 
 def classes():
-    out = [ss.SynthOptions]
+    out = [ss.SynthOptions, ss.OutputOptions]
     for name in ("AnalogyOptions", "Camera", "MeshLoadOptions"):
         if hasattr(ss, name):
             out.append(getattr(ss, name))
@@ -54,8 +63,8 @@ def test_field_info_describes_every_attribute(cls):
         assert getattr(o, f["name"]) == f["default"], f["name"]
         assert isinstance(f["default"], TYPES[f["type"]]), f["name"]
         assert f["flag"].startswith("--") and "_" not in f["flag"] and f["help"] and f["group"], f["name"]
-        assert (f["choices"] is not None) == (f["type"] == "choice"), f["name"]
-        if f["choices"]:
+        assert (f["choices"] is not None) == (f["type"] in ("choice", "text")), f["name"]
+        if f["choices"] and f["type"] == "choice":
             assert f["default"] in f["choices"]
 
 
@@ -64,7 +73,7 @@ def test_each_field_is_reachable_from_python_and_only_itself_changes(cls):
     info = cls.field_info()
     base = cls()
     for f in info:
-        v = other_value(f)
+        v = other_value(f, cls)
         o = cls()
         setattr(o, f["name"], v)  # (some values pass check() only with others: coherent refuses init noise)
         assert getattr(o, f["name"]) == v, f["name"]
@@ -88,6 +97,20 @@ def test_synth_field_info_is_the_cpp_registry():
     assert info["sigma"]["min_open"] and not info["sigma"]["max_open"]
     if hasattr(ss, "MeshLoadOptions"):
         assert {f["name"]: f["flag"] for f in ss.MeshLoadOptions.field_info()}["normals"] == "--vertex-normals"
+
+
+def test_output_options_are_analogy_renders_flags():
+    info = {f["name"]: f for f in ss.OutputOptions.field_info()}
+    assert (info["background"]["flag"], info["background"]["type"], info["background"]["default"]) == ("--background", "text", "paper")
+    assert info["background"]["choices"] == ["paper", "paper-flat", "transparent", "color:#rrggbb"]
+    assert (info["bit_depth"]["flag"], info["bit_depth"]["default"], info["bit_depth"]["expected"]) == ("--bit-depth", 8, "8 or 16")
+    assert ss.OutputOptions(background="color:#203040", bit_depth=16).background == "color:#203040"
+    with pytest.raises(ValueError, match="background = 'purple'"):
+        ss.OutputOptions(background="purple")
+    with pytest.raises(ValueError, match="bit_depth = 12: expected 8 or 16"):
+        ss.OutputOptions(bit_depth=12)
+    with pytest.raises(TypeError, match="OutputOptions.background: expected str"):
+        ss.OutputOptions(background=3)
 
 
 def test_python_types_are_refused_naming_the_field():

@@ -39,6 +39,7 @@ std::string_view to_string(Kind k) {
     case Kind::Count: return "count";
     case Kind::Real: return "real";
     case Kind::Choice: return "choice";
+    case Kind::Text: return "text";
   }
   return "unknown";
 }
@@ -49,10 +50,11 @@ std::string type_words(Kind kind, std::span<const std::string_view> choices) {
     case Kind::Int: return "an integer";
     case Kind::Count: return "a whole number, 0 or more";
     case Kind::Real: return "a finite number";
-    case Kind::Choice: {
+    case Kind::Choice:
+    case Kind::Text: {
       std::string s = "one of ";
       for (std::size_t i = 0; i < choices.size(); ++i) s.append(i ? " | " : "").append(choices[i]);
-      return s;
+      return kind == Kind::Text && choices.empty() ? "a text" : s;
     }
   }
   return "a value";
@@ -85,6 +87,8 @@ Value parse(Kind kind, std::span<const std::string_view> choices, std::string_vi
         if (c == text) return c;
       }
       return bad();
+    case Kind::Text:
+      return text;
   }
   return bad();
 }
@@ -101,9 +105,14 @@ bool in_range(const Spec& spec, Kind kind, const Value& v) {
       }
       return false;
     }
+    case Kind::Text: {
+      const auto* t = std::get_if<std::string_view>(&v);
+      return t && (!spec.accepts || spec.accepts(*t));
+    }
     case Kind::Int: {
       const auto i = std::get<std::int64_t>(v);
       if (spec.range.odd && i % 2 == 0) return false;
+      if (spec.range.multiple > 0 && i % spec.range.multiple != 0) return false;
       x = static_cast<double>(i);
       break;
     }

@@ -151,5 +151,51 @@ TEST(Fields, JsonValuesAndDescriptions) {
   EXPECT_TRUE(d[3]["choices"].is_null());
 }
 
+// A text in the forms its spec accepts, and an int that must be a multiple of its step.
+struct Sheet {
+  std::string ground = "plain";
+  int bits = 8;
+};
+
+bool is_ground(std::string_view s) { return s == "plain" || s == "dotted" || s.substr(0, 5) == "tint:"; }
+constexpr std::array<std::string_view, 3> kGrounds{"plain", "dotted", "tint:N"};
+constexpr std::array kSheetFields{
+    field<&Sheet::ground>({.name = "ground", .group = "c", .help = "a ground", .expected = "plain, dotted or tint:N",
+                           .choices = kGrounds, .accepts = is_ground}),
+    field<&Sheet::bits>({.name = "bits", .group = "c", .help = "bits", .expected = "8 or 16",
+                         .range = {.min = 8, .max = 16, .multiple = 8}}),
+};
+constexpr std::span<const Field<Sheet>> kSheet{kSheetFields};
+
+TEST(Fields, TextsTakeWhatTheirSpecAcceptsAndMultiplesTheirSteps) {
+  EXPECT_EQ(kSheet[0].kind, Kind::Text);
+  Sheet s;
+  kSheet[0].set(s, std::string_view("tint:3"));
+  EXPECT_EQ(s.ground, "tint:3");
+  EXPECT_EQ(std::get<std::string_view>(kSheet[0].get(s)), "tint:3");
+  EXPECT_EQ(message([&] { kSheet[0].set(s, std::string_view("wavy")); }), "ground = 'wavy': expected plain, dotted or tint:N");
+  EXPECT_EQ(message([&] { kSheet[0].set(s, std::int64_t{3}); }), "ground = 3: expected plain, dotted or tint:N");
+  EXPECT_EQ(s.ground, "tint:3");
+  EXPECT_EQ(std::get<std::string_view>(parse(Kind::Text, kGrounds, "wavy", "--ground")), "wavy");  // in_range judges it
+  EXPECT_FALSE(in_range(kSheet[0], Kind::Text, std::string_view("wavy")));
+  EXPECT_TRUE(in_range(kSheet[0], Kind::Text, std::string_view("dotted")));
+  EXPECT_TRUE(in_range(kSheet[1], Kind::Int, std::int64_t{16}));
+  EXPECT_FALSE(in_range(kSheet[1], Kind::Int, std::int64_t{12}));
+  EXPECT_FALSE(in_range(kSheet[1], Kind::Int, std::int64_t{0}));
+  EXPECT_FALSE(in_range(kSheet[1], Kind::Int, std::int64_t{24}));
+  s = {};
+  s.bits = 12;
+  EXPECT_EQ(message([&] { check(kSheet, s); }), "bits = 12: expected 8 or 16");
+  s = {};
+  s.ground = "wavy";
+  EXPECT_EQ(message([&] { check(kSheet, s); }), "ground = 'wavy': expected plain, dotted or tint:N");
+  EXPECT_EQ(to_json(kSheet, Sheet{}).dump(), R"({"bits":8,"ground":"plain"})");
+  const nlohmann::json d = describe(kSheet);
+  EXPECT_EQ(d[0]["type"], "text");
+  EXPECT_EQ(d[0]["default"], "plain");
+  EXPECT_EQ(d[0]["choices"], nlohmann::json({"plain", "dotted", "tint:N"}));
+  EXPECT_EQ(type_words(Kind::Text, {}), "a text");
+}
+
 }  // namespace
 }  // namespace ss::fields

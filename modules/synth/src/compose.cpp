@@ -3,9 +3,11 @@
 #include "ss/synth/compose.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cctype>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -107,6 +109,46 @@ std::string to_string(const Background& b) {
   char hex[16];
   std::snprintf(hex, sizeof hex, "color:#%02x%02x%02x", b.colour[0], b.colour[1], b.colour[2]);
   return hex;
+}
+
+namespace {
+
+bool is_background(std::string_view s) {
+  try {
+    parse_background(s);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+constexpr std::array<std::string_view, 4> kBackgroundForms{"paper", "paper-flat", "transparent", "color:#rrggbb"};
+
+constexpr std::array kOutputFields{
+    ss::fields::field<&OutputOptions::background>(
+        {.name = "background", .group = kOutputGroup,
+         .help = "paper (the drawing's own paper, a texture from the atlas's sample), paper-flat (its colour), "
+                 "transparent (RGBA, the band's alpha its ink opacity), or a colour (#rrggbb and R,G,B are taken "
+                 "too); the band lies on it by its ink opacity",
+         .expected = "paper, paper-flat, transparent or color:#rrggbb (also #rrggbb or R,G,B, 0 to 255)",
+         .choices = kBackgroundForms, .accepts = is_background}),
+    ss::fields::field<&OutputOptions::bit_depth>({.name = "bit_depth", .group = kOutputGroup,
+                                                  .help = "bits per channel of a PNG output", .expected = "8 or 16",
+                                                  .range = {.min = 8, .max = 16, .multiple = 8}}),
+};
+
+}  // namespace
+
+std::span<const ss::fields::Field<OutputOptions>> output_fields() { return kOutputFields; }
+
+void OutputOptions::check() const { ss::fields::check(output_fields(), *this); }
+
+Background background_of(const OutputOptions& o, std::uint64_t seed) {
+  o.check();
+  Background b = parse_background(o.background);
+  b.bit_depth = o.bit_depth;
+  b.seed = seed;
+  return b;
 }
 
 double ink_opacity(const cv::Vec3d& c, const cv::Vec3d& paper, double floor) {

@@ -1,4 +1,5 @@
 #include "ss/synth/options.hpp"
+#include "ss/synth/compose.hpp"
 
 #include <gtest/gtest.h>
 
@@ -171,6 +172,29 @@ TEST(Options, EachEnumValueHasItsName) {
   EXPECT_EQ(to_string(Order::Random), "random");
   EXPECT_EQ(to_string(Order::Interval), "interval");
   EXPECT_EQ(to_string(static_cast<Order>(9)), "unknown");
+}
+
+// The output's fields: declared once, ranges as check() has them, and the Background they give.
+TEST(OutputOptions, TheRegistryCoversTheStructAndGivesTheBackground) {
+  ss::testing::expect_registry_covers_struct(output_fields());
+  ss::testing::expect_check_follows_ranges<OutputOptions>(output_fields(), [](const OutputOptions& o) { o.check(); });
+  OutputOptions o;
+  for (const char* spelling : {"paper", "paper-flat", "transparent", "color:#203040", "colour:#203040", "#203040", "32,48,64"}) {
+    EXPECT_NO_THROW(output_fields()[0].set(o, std::string_view(spelling))) << spelling;
+  }
+  for (const char* bad : {"purple", "#12345", "300,0,0", "color:", ""}) {
+    EXPECT_THROW(output_fields()[0].set(o, std::string_view(bad)), std::invalid_argument) << bad;
+  }
+  o.background = "transparent";
+  o.bit_depth = 16;
+  const Background b = background_of(o, 7);
+  EXPECT_EQ(b.kind, Background::Kind::Transparent);
+  EXPECT_EQ(b.bit_depth, 16);
+  EXPECT_EQ(b.seed, 7u);
+  o.background = "32,48,64";
+  EXPECT_EQ(background_of(o, 0).colour, cv::Vec3b(32, 48, 64));
+  o.bit_depth = 12;
+  EXPECT_THROW(background_of(o, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 //     unique, and setting each entry to a non-default value changes that entry and no other, so no
 //     two entries share a member and none is left out;
 //   expect_check_follows_ranges: the struct's check() refuses, naming the field, a value just
-//     outside each bound (and an even value of an odd field), and takes the closed bounds.
+//     outside each bound (and an even value of an odd field, a value between the multiples of a
+//     `multiple` field), and takes the closed bounds.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -29,17 +30,19 @@ std::optional<fields::Value> other_value(const fields::Field<S>& f, const fields
   using fields::Kind;
   switch (f.kind) {
     case Kind::Bool: return !std::get<bool>(current);
-    case Kind::Choice: {
+    case Kind::Choice:
+    case Kind::Text: {  // a text: one of its forms that is itself a value
       if (f.choices.size() < 2) return std::nullopt;
       for (const auto c : f.choices) {
-        if (c != std::get<std::string_view>(current)) return c;
+        if (c != std::get<std::string_view>(current) && fields::in_range(f, f.kind, c)) return c;
       }
       return std::nullopt;
     }
     case Kind::Count: return std::get<std::uint64_t>(current) + 1;
     case Kind::Int: {
       const auto d = std::get<std::int64_t>(current);
-      for (const std::int64_t c : {d + 2, d - 2, d + 1, d - 1}) {
+      const std::int64_t m = f.range.multiple > 0 ? f.range.multiple : 1;
+      for (const std::int64_t c : {d + 2 * m, d - 2 * m, d + m, d - m}) {
         if (fields::in_range(f, f.kind, c)) return c;
       }
       return std::nullopt;
@@ -108,7 +111,7 @@ void expect_check_follows_ranges(std::span<const fields::Field<S>> registry, con
       if (f.kind == Kind::Int) return static_cast<std::int64_t>(x);
       return x;
     };
-    const double step = f.kind == Kind::Int ? (f.range.odd ? 2 : 1) : 1e-9;
+    const double step = f.kind == Kind::Int ? (f.range.multiple > 0 ? f.range.multiple : f.range.odd ? 2 : 1) : 1e-9;
     for (const bool low : {true, false}) {
       const double bound = low ? f.range.min : f.range.max;
       const bool open = low ? f.range.min_open : f.range.max_open;
@@ -127,6 +130,11 @@ void expect_check_follows_ranges(std::span<const fields::Field<S>> registry, con
       S s{};
       f.set(s, std::nan(""));
       EXPECT_TRUE(refused(s, f.name)) << "check() takes nan";
+    }
+    if (f.range.multiple > 1) {
+      S s{};
+      f.set(s, value(f.range.min + 1));
+      EXPECT_TRUE(refused(s, f.name)) << "check() takes a value that is not a multiple of " << f.range.multiple;
     }
     if (f.range.odd) {
       S s{};

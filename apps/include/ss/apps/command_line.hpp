@@ -127,10 +127,12 @@ class CommandLine {
   std::optional<std::pair<int, std::string>> parse_tokens(int argc, const char* const* argv);
   void apply();  // the steps and the output checks; throws std::invalid_argument
   Bound& add(std::string_view flag, FlagDoc doc);
-  // A typed flag: `choices` are the names of a choice or the words of a bool (static storage).
+  // A typed flag: `choices` are the names of a choice, the words of a bool or the forms of a text
+  // (static storage); `accepts` a text's test (nullptr: any).
   void add_value(std::string_view flag, std::string help, std::string expected, ss::fields::Range range,
                  ss::fields::Kind kind, std::span<const std::string_view> choices, const ss::fields::Value& current,
-                 bool is_list, std::function<void(const ss::fields::Value&)> set);
+                 bool is_list, std::function<void(const ss::fields::Value&)> set,
+                 bool (*accepts)(std::string_view) = nullptr);
 
   AppInfo info_;
   std::unique_ptr<CLI::App> app_;
@@ -166,7 +168,8 @@ void CommandLine::fields(std::span<const ss::fields::Field<S>> registry, S& targ
     for (const auto l : lists) is_list = is_list || l == f.name;
     const ss::fields::Field<S>* field = &f;
     add_value("--" + f.flag_name(), std::string(f.help), std::string(f.expected), f.range, f.kind, f.choices,
-              f.get(target), is_list, [field, &target](const ss::fields::Value& v) { field->set(target, v); });
+              f.get(target), is_list, [field, &target](const ss::fields::Value& v) { field->set(target, v); },
+              f.accepts);
   }
 }
 

@@ -22,25 +22,29 @@
 
 namespace ss::fields {
 
-// bool; int; a count (std::uint64_t, e.g. a seed); a real (double, always finite); an enum, by name.
-enum class Kind { Bool, Int, Count, Real, Choice };
+// bool; int; a count (std::uint64_t, e.g. a seed); a real (double, always finite); an enum, by name;
+// a text (std::string) in one of the forms its Spec accepts (a background such as color:#rrggbb).
+enum class Kind { Bool, Int, Count, Real, Choice, Text };
 
-// "bool", "int", "count", "real", "choice".
+// "bool", "int", "count", "real", "choice", "text".
 std::string_view to_string(Kind k);
 
 // A field's value as the registry reads and writes it. A choice is its name (a view of the
-// registry's own names, never of the caller's text); Int fields hold their int in an int64.
+// registry's own names, never of the caller's text); a text is a view of the struct's string (or
+// of the caller's text, which set() copies); Int fields hold their int in an int64.
 using Value = std::variant<bool, std::int64_t, std::uint64_t, double, std::string_view>;
 
 inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
-// Bounds on a number, closed unless marked open; `odd` for window sizes. Reals must be finite.
+// Bounds on a number, closed unless marked open; `odd` for window sizes, `multiple` (an Int a
+// multiple of it, 0 = any) for bits per channel. Reals must be finite.
 struct Range {
   double min = -kUnbounded;
   double max = kUnbounded;
   bool min_open = false;
   bool max_open = false;
   bool odd = false;
+  int multiple = 0;
 };
 
 // What a registry entry says about its field, apart from the member it reaches.
@@ -52,8 +56,11 @@ struct Spec {
   std::string_view expected = {};  // check()'s words for a value out of range ("an odd number from 1 to 31")
   Range range = {};
   // Choice: the names, indexed by the enum's value. Bool: optional words for false and true
-  // ({"off", "on"}) used in JSON and docs instead of true/false.
+  // ({"off", "on"}) used in JSON and docs instead of true/false. Text: its forms, for --help and
+  // the docs ("paper", "color:#rrggbb").
   std::span<const std::string_view> choices = {};
+  // Text: whether a text is one of its values (nullptr: any text is).
+  bool (*accepts)(std::string_view) = nullptr;
 };
 
 template <class S>
@@ -88,7 +95,8 @@ constexpr Kind kind_of() {
   else if constexpr (std::is_same_v<T, std::uint64_t>) return Kind::Count;
   else if constexpr (std::is_same_v<T, double>) return Kind::Real;
   else if constexpr (std::is_enum_v<T>) return Kind::Choice;
-  else static_assert(!sizeof(T), "a registry field is bool, int, std::uint64_t, double or an enum");
+  else if constexpr (std::is_same_v<T, std::string>) return Kind::Text;
+  else static_assert(!sizeof(T), "a registry field is bool, int, std::uint64_t, double, an enum or std::string");
 }
 
 }  // namespace detail
@@ -104,24 +112,28 @@ constexpr Field<typename detail::member_of<decltype(Member)>::owner> field(const
   f.read = [](const S& s) -> Value {
     if constexpr (std::is_enum_v<T>) return static_cast<std::int64_t>(s.*Member);
     else if constexpr (std::is_same_v<T, int>) return static_cast<std::int64_t>(s.*Member);
+    else if constexpr (std::is_same_v<T, std::string>) return std::string_view(s.*Member);
     else return s.*Member;
   };
   f.write = [](S& s, const Value& v) {
     if constexpr (std::is_enum_v<T> || std::is_same_v<T, int>) s.*Member = static_cast<T>(std::get<std::int64_t>(v));
+    else if constexpr (std::is_same_v<T, std::string>) s.*Member = std::string(std::get<std::string_view>(v));
     else s.*Member = std::get<T>(v);
   };
   return f;
 }
 
 // Text to a value of `kind`: bool on|off|true|false|yes|no|1|0; int, count and real as C numbers
-// written in full; a choice one of `choices`. Throws std::invalid_argument
+// written in full; a choice one of `choices`; a text as it is (a view of `text`; in_range() says
+// whether its Spec accepts it). Throws std::invalid_argument
 // "<label> = '<text>': expected <the kind's words>" (label: a flag with its dashes, or a name).
 Value parse(Kind kind, std::span<const std::string_view> choices, std::string_view text, std::string_view label);
 
 // "an integer", "a number", "one of a | b", ...: what `parse` expects of a kind.
 std::string type_words(Kind kind, std::span<const std::string_view> choices);
 
-// Whether `v` (of the field's kind) is inside the range: finite for reals, odd when asked.
+// Whether `v` (of the field's kind) is inside the range: finite for reals, odd or a multiple when
+// asked; a text one its Spec accepts.
 bool in_range(const Spec& spec, Kind kind, const Value& v);
 
 // A value as text: numbers as C++ streams them, bool as its words or true/false, a choice quoted
@@ -193,6 +205,10 @@ void Field<S>::set(S& s, const Value& v) const {
       return write(s, v);
     case Kind::Real:
       if (!std::holds_alternative<double>(v)) fail_value(name, v, type_words(kind, choices));
+      return write(s, v);
+    case Kind::Text:
+      if (!std::holds_alternative<std::string_view>(v)) fail_value(name, v, expected);
+      if (!in_range(*this, kind, v)) fail_value(name, v, expected);
       return write(s, v);
   }
 }

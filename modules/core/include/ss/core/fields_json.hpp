@@ -36,7 +36,8 @@ nlohmann::json to_json(std::span<const Field<S>> fields, const S& s, std::string
 }
 
 // One object per field: name, flag, type, default (the value in `defaults`), min, max (null when
-// unbounded), min_open, max_open, odd, group, help, expected and choices (null unless a choice).
+// unbounded), min_open, max_open, odd, group, help, expected and choices (a choice's names or a
+// text's forms, else null).
 template <class S>
 nlohmann::json describe(std::span<const Field<S>> fields, const S& defaults = S{}) {
   nlohmann::json list = nlohmann::json::array();
@@ -55,8 +56,9 @@ nlohmann::json describe(std::span<const Field<S>> fields, const S& defaults = S{
                         {"group", f.group},
                         {"help", f.help},
                         {"expected", f.expected}};
-    d["choices"] = f.kind == Kind::Choice ? nlohmann::json(std::vector<std::string>(f.choices.begin(), f.choices.end()))
-                                          : nlohmann::json();
+    d["choices"] = f.kind == Kind::Choice || f.kind == Kind::Text
+                       ? nlohmann::json(std::vector<std::string>(f.choices.begin(), f.choices.end()))
+                       : nlohmann::json();
     list.push_back(d);
   }
   return list;

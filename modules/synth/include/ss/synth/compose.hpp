@@ -14,12 +14,14 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
 #include <opencv2/core.hpp>
 
 #include "ss/core/atlas.hpp"
+#include "ss/core/fields.hpp"
 #include "ss/synth/options.hpp"
 
 namespace ss::synth {
@@ -43,6 +45,24 @@ struct Background {
 // "#rrggbb" and "R,G,B" (0 to 255); throws std::invalid_argument naming `field` otherwise.
 Background parse_background(std::string_view s, std::string_view field = "background");
 std::string to_string(const Background& b);
+
+// What the output image is written on, as the apps and Python set it: every field is listed once
+// in output_fields() (the --background and --bit-depth flags, --stats, ss.OutputOptions and the
+// docs' tables read it).
+struct OutputOptions {
+  std::string background = "paper";  // parse_background's spellings
+  int bit_depth = 8;                  // bits per channel: 8, or 16 (PNG)
+
+  // Throws std::invalid_argument naming the field, its value and what was expected.
+  void check() const;
+};
+
+// The registry of OutputOptions' fields (ss/core/fields.hpp), in group kOutputGroup.
+inline constexpr std::string_view kOutputGroup = "output";
+std::span<const ss::fields::Field<OutputOptions>> output_fields();
+
+// The Background of checked options, its paper texture seeded by `seed` (the synthesis's).
+Background background_of(const OutputOptions& o, std::uint64_t seed);
 
 // The output of `res` (Result of synthesize) on the background: CV_8UC3 or CV_16UC3, CV_8UC4 or
 // CV_16UC4 for transparent. res.coverage says which pixels were drawn; object pixels are those of
