@@ -65,18 +65,17 @@ void bind_synth(py::module_& m) {
           },
           py::arg("dtype") = py::none());
 
-  const auto background_of = [](const std::string& background, std::uint64_t seed, int bit_depth) {
-    ss::synth::Background b = ss::synth::parse_background(background);
-    b.seed = seed;
-    b.bit_depth = bit_depth;
-    b.check();
-    return b;
+  // The background as analogy_render's --background and --bit-depth give it (OutputOptions).
+  const auto checked_background = [](const std::string& background, std::uint64_t seed, int bit_depth) {
+    const ss::synth::OutputOptions output{.background = background, .bit_depth = bit_depth};
+    output.check();
+    return ss::synth::background_of(output, seed);
   };
   m.def(
       "background_sheet",
-      [background_of](const StyleAtlas& atlas, std::tuple<int, int> shape, const std::string& background,
+      [checked_background](const StyleAtlas& atlas, std::tuple<int, int> shape, const std::string& background,
                       std::uint64_t seed) -> py::object {
-        const ss::synth::Background b = background_of(background, seed, 8);
+        const ss::synth::Background b = checked_background(background, seed, 8);
         cv::Mat sheet;
         {
           py::gil_scoped_release release;
@@ -91,9 +90,9 @@ void bind_synth(py::module_& m) {
       "(the paper texture is most of compose's time).");
   m.def(
       "compose",
-      [background_of](const Result& r, const GBuffer& gb, const StyleAtlas& atlas, const std::string& background,
+      [checked_background](const Result& r, const GBuffer& gb, const StyleAtlas& atlas, const std::string& background,
                       std::uint64_t seed, int bit_depth, const py::object& sheet_in) {
-        const ss::synth::Background b = background_of(background, seed, bit_depth);
+        const ss::synth::Background b = checked_background(background, seed, bit_depth);
         py::object keep;
         const bool given = !sheet_in.is_none();
         const cv::Mat sheet = given ? rgb8_in(sheet_in, "sheet", keep) : cv::Mat();
