@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -237,6 +238,11 @@ int run(int argc, char** argv) {
 #if SS_RUNS_MESHES
   std::optional<ss::render::NeighbourMotion> motion;  // for --dump, with --azimuth-step or --elevation-step
 #endif
+  // The background's sheet depends only on the style, the background and the size: it is made on
+  // a thread of its own while the synthesis runs (the paper texture is most of what composing
+  // costs), and kept for the next render of that size.
+  cv::Size sheet_size;
+  std::shared_future<cv::Mat> sheet;
   std::vector<ss::apps::Job> done;
   std::vector<std::string> files;
   for (const ss::apps::Job& job : a.jobs) {
@@ -275,6 +281,12 @@ int run(int argc, char** argv) {
     }
 #endif
 
+    if (!sheet.valid() || gb.mask.size() != sheet_size) {
+      sheet_size = gb.mask.size();
+      sheet = std::async(std::launch::async, [&atlas, &a, size = sheet_size] {
+                return ss::synth::background_sheet(atlas, a.background, size);
+              }).share();
+    }
     ss::synth::Result res;
     if (a.full) {
 #if SS_RUNS_ANALOGY
@@ -287,7 +299,7 @@ int run(int argc, char** argv) {
 
     // write
     const auto t_write0 = Clock::now();
-    ss::write_image(job.out, ss::synth::compose(res, gb.mask, atlas, a.background));
+    ss::write_image(job.out, ss::synth::compose(res, gb.mask, atlas, a.background, sheet.get()));
     files.push_back(job.out);
     if (!job.dump.empty()) {
       fs::create_directories(job.dump);

@@ -71,6 +71,47 @@ double grain_floor(const cv::Mat& sample, const cv::Vec3d& paper) {
   return std::clamp(*at, 0.01, 0.5);
 }
 
+// compose()'s pixels into `out` (T: 8 or 16-bit samples; 3 channels over `sheet`, 4 with alpha
+// over the paper colour when `sheet` is empty). The object and the pixels without ink are copies of
+// whole levels (times 257 in 16 bits), so they skip the band's arithmetic and give its bytes.
+template <class T>
+void compose_rows(const Result& res, const cv::Mat& object, const cv::Vec3d& paper, double floor, const cv::Mat& sheet,
+                  cv::Mat& out) {
+  const bool transparent = sheet.empty();
+  const int channels = transparent ? 4 : 3;
+  constexpr int kScale = sizeof(T) == 2 ? 257 : 1;  // 65535 / 255
+  constexpr int kOpaque = 255 * kScale;
+  const cv::Vec3b paper_levels(static_cast<std::uint8_t>(paper[0]), static_cast<std::uint8_t>(paper[1]),
+                               static_cast<std::uint8_t>(paper[2]));
+  for (int y = 0; y < out.rows; ++y) {
+    const auto* c = res.rgb.ptr<cv::Vec3b>(y);
+    const auto* drawn = res.coverage.ptr<std::uint8_t>(y);
+    const auto* in = object.ptr<std::uint8_t>(y);
+    const auto* under_row = transparent ? nullptr : sheet.ptr<cv::Vec3b>(y);
+    T* o = out.ptr<T>(y);
+    for (int x = 0; x < out.cols; ++x, o += channels) {
+      const cv::Vec3b& under = transparent ? paper_levels : under_row[x];
+      if (drawn[x] && in[x]) {  // the object: opaque
+        for (int k = 0; k < 3; ++k) o[k] = static_cast<T>(c[x][k] * kScale);
+        if (transparent) o[3] = static_cast<T>(kOpaque);
+        continue;
+      }
+      const double a = drawn[x] ? ink_opacity(cv::Vec3d(c[x]), paper, floor) : 0.0;
+      if (a <= 0) {
+        for (int k = 0; k < 3; ++k) o[k] = static_cast<T>(under[k] * kScale);
+        if (transparent) o[3] = 0;
+        continue;
+      }
+      // The ink whose layer of opacity a over the paper makes c (clamped where a is below the least).
+      cv::Vec3d ink = paper + (cv::Vec3d(c[x]) - paper) * (1.0 / a);
+      for (int k = 0; k < 3; ++k) ink[k] = std::clamp(ink[k], 0.0, 255.0);
+      const cv::Vec3d v = transparent ? ink : a * ink + (1 - a) * cv::Vec3d(under);
+      for (int k = 0; k < 3; ++k) o[k] = static_cast<T>(std::lround(std::clamp(v[k], 0.0, 255.0) * kScale));
+      if (transparent) o[3] = static_cast<T>(std::lround(255.0 * a * kScale));
+    }
+  }
+}
+
 }  // namespace
 
 void Background::check() const {
@@ -125,46 +166,57 @@ cv::Mat paper_texture(const cv::Mat& sample, cv::Size size, std::uint64_t seed) 
   check_arg(size.width >= 1 && size.height >= 1, "size", size, "at least 1 x 1 px");
   // The sample's deviation from its mean, tapered to 0 over its outer eighth (a raised cosine), so
   // that its borders add no edges to the spectrum, and scaled so the texture keeps its variance.
-  cv::Mat f;
-  sample.convertTo(f, CV_64FC3);
-  const cv::Scalar mean = cv::mean(f);
-  const int w = f.cols, h = f.rows;
+  const cv::Scalar mean = cv::mean(sample);
+  const int w = sample.cols, h = sample.rows;
   const auto taper = [](int i, int n) {
     const double border = std::max(2.0, n / 8.0), d = std::min(i + 0.5, n - i - 0.5);
     return d >= border ? 1.0 : 0.5 - 0.5 * std::cos(3.141592653589793 * d / border);
   };
-  double energy = 0;
+  // Real transforms in single precision (packed CCS spectra), over the least fast size that holds
+  // the image, so the texture has no period within it.
   const int W = cv::getOptimalDFTSize(std::max(size.width, w)), H = cv::getOptimalDFTSize(std::max(size.height, h));
   std::vector<cv::Mat> spot(3);
-  for (auto& s : spot) s = cv::Mat(H, W, CV_64FC1, cv::Scalar(0));
+  for (auto& s : spot) s = cv::Mat(H, W, CV_32FC1, cv::Scalar(0));
+  double energy = 0;
   for (int y = 0; y < h; ++y) {
+    const auto* in = sample.ptr<cv::Vec3b>(y);
     for (int x = 0; x < w; ++x) {
       const double t = taper(x, w) * taper(y, h);
       energy += t * t;
-      const cv::Vec3d v = f.at<cv::Vec3d>(y, x);
-      for (int c = 0; c < 3; ++c) spot[static_cast<std::size_t>(c)].at<double>(y, x) = (v[c] - mean[c]) * t;
+      for (int c = 0; c < 3; ++c) {
+        spot[static_cast<std::size_t>(c)].ptr<float>(y)[x] = static_cast<float>((in[x][c] - mean[c]) * t);
+      }
     }
   }
   const double norm = 1.0 / std::sqrt(std::max(energy, 1e-12));
-  // One field of white noise for the three channels keeps the sample's colour correlations.
-  cv::Mat noise(H, W, CV_64FC1);
+  // One field of white noise for the three channels keeps the sample's colour correlations. It is
+  // uniform of variance 1, not normal: the spectrum (the texture's look) is the same for any white
+  // noise of that variance, and each texture pixel sums the noise under the whole spot, so it is
+  // Gaussian all the same (the central limit), at a fiftieth of the cost of normal deviates.
+  cv::Mat noise(H, W, CV_32FC1);
   Rng rng(seed);
+  constexpr float kUnitVariance = 3.4641016f;  // sqrt(12): uniform on [-1/2, 1/2] scaled to variance 1
   for (int y = 0; y < H; ++y) {
-    auto* row = noise.ptr<double>(y);
-    for (int x = 0; x < W; ++x) row[x] = rng.normal();
+    auto* row = noise.ptr<float>(y);
+    for (int x = 0; x < W; x += 2) {
+      const std::uint64_t bits = rng.next_u64();
+      row[x] = (static_cast<float>(static_cast<std::uint32_t>(bits)) * 0x1p-32f - 0.5f) * kUnitVariance;
+      if (x + 1 < W) row[x + 1] = (static_cast<float>(static_cast<std::uint32_t>(bits >> 32)) * 0x1p-32f - 0.5f) * kUnitVariance;
+    }
   }
   cv::Mat noise_f;
-  cv::dft(noise, noise_f, cv::DFT_COMPLEX_OUTPUT);
+  cv::dft(noise, noise_f, 0);
   cv::Mat out(size, CV_8UC3);
   for (int c = 0; c < 3; ++c) {
     cv::Mat spot_f, product, field;
-    cv::dft(spot[static_cast<std::size_t>(c)], spot_f, cv::DFT_COMPLEX_OUTPUT);
+    cv::dft(spot[static_cast<std::size_t>(c)], spot_f, 0, h);  // only the spot's rows are not 0
     cv::mulSpectrums(spot_f, noise_f, product, 0);
-    cv::dft(product, field, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+    cv::dft(product, field, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT, size.height);  // the rows kept
+    const float m = static_cast<float>(mean[c]), k = static_cast<float>(norm);
     for (int y = 0; y < size.height; ++y) {
-      const auto* in = field.ptr<double>(y);
+      const auto* in = field.ptr<float>(y);
       auto* o = out.ptr<cv::Vec3b>(y);
-      for (int x = 0; x < size.width; ++x) o[x][c] = cv::saturate_cast<std::uint8_t>(mean[c] + norm * in[x]);
+      for (int x = 0; x < size.width; ++x) o[x][c] = cv::saturate_cast<std::uint8_t>(m + k * in[x]);
     }
   }
   return out;
@@ -227,40 +279,11 @@ cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atla
     check_arg(sheet.type() == CV_8UC3 && sheet.size() == res.rgb.size(), "sheet size", sheet.size(),
               "background_sheet() of the result's size");
   }
-  const int channels = transparent ? 4 : 3;
-  const double scale = bg.bit_depth == 16 ? 65535.0 / 255.0 : 1.0;
-  cv::Mat out(res.rgb.size(), CV_MAKETYPE(bg.bit_depth == 16 ? CV_16U : CV_8U, channels));
-  const auto put = [&](int y, int x, const cv::Vec3d& rgb, double alpha) {
-    double v[4] = {rgb[0], rgb[1], rgb[2], 255.0 * alpha};
-    for (int c = 0; c < channels; ++c) {
-      const double s = std::clamp(v[c], 0.0, 255.0) * scale;
-      if (bg.bit_depth == 16) {
-        out.ptr<std::uint16_t>(y)[x * channels + c] = static_cast<std::uint16_t>(std::lround(s));
-      } else {
-        out.ptr<std::uint8_t>(y)[x * channels + c] = static_cast<std::uint8_t>(std::lround(s));
-      }
-    }
-  };
-  for (int y = 0; y < out.rows; ++y) {
-    const auto* c = res.rgb.ptr<cv::Vec3b>(y);
-    const auto* drawn = res.coverage.ptr<std::uint8_t>(y);
-    const auto* in = object.ptr<std::uint8_t>(y);
-    for (int x = 0; x < out.cols; ++x) {
-      const cv::Vec3d under = transparent ? paper : cv::Vec3d(sheet.at<cv::Vec3b>(y, x));
-      if (drawn[x] && in[x]) {  // the object: opaque
-        put(y, x, cv::Vec3d(c[x]), 1.0);
-        continue;
-      }
-      const double a = drawn[x] ? ink_opacity(cv::Vec3d(c[x]), paper, floor) : 0.0;
-      if (a <= 0) {
-        put(y, x, under, 0.0);
-        continue;
-      }
-      // The ink whose layer of opacity a over the paper makes c (clamped where a is below the least).
-      cv::Vec3d ink = paper + (cv::Vec3d(c[x]) - paper) * (1.0 / a);
-      for (int k = 0; k < 3; ++k) ink[k] = std::clamp(ink[k], 0.0, 255.0);
-      put(y, x, transparent ? ink : a * ink + (1 - a) * under, a);
-    }
+  cv::Mat out(res.rgb.size(), CV_MAKETYPE(bg.bit_depth == 16 ? CV_16U : CV_8U, transparent ? 4 : 3));
+  if (bg.bit_depth == 16) {
+    compose_rows<std::uint16_t>(res, object, paper, floor, transparent ? cv::Mat() : sheet, out);
+  } else {
+    compose_rows<std::uint8_t>(res, object, paper, floor, transparent ? cv::Mat() : sheet, out);
   }
   return out;
 }
