@@ -26,7 +26,8 @@ cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes);
 //  * kPngFast (what write_image writes): zlib level 2, 8-bit images unfiltered, 16-bit ones with
 //    the Up filter. Synthesised images are copies of the drawing's pixels, whose repeats deflate
 //    finds only unfiltered (smaller and faster than libpng's adaptive filters); 16-bit maps
-//    (normals, sources) are smooth and shrink most with Up.
+//    (normals, sources) are smooth and shrink most with Up. Written by png_fast.cpp, which
+//    deflates an image over 256 KB in 2 or 4 parts on as many threads (one zlib stream).
 //  * kPngImgcodecs: what cv::imencode(".png", bgr, {IMWRITE_PNG_COMPRESSION, 6}) writes, byte for
 //    byte (level 6, zlib's default strategy, libpng's adaptive filters).
 // The same pixels either way; the sizes and times behind the choice: the core README.
@@ -36,6 +37,7 @@ struct PngSettings {
 };
 inline constexpr PngSettings kPngFast{2, false}, kPngImgcodecs{6, true};
 std::vector<unsigned char> encode_png(const cv::Mat& rgb, PngSettings settings = kPngFast);
+std::vector<unsigned char> encode_png_fast(const cv::Mat& rgb, int level);  // kPngFast's writer, at `level`
 // JPEG as OpenCV's encoder writes it (jpeg_set_defaults, baseline tables at `quality`, no
 // optimised coding): the same bytes as cv::imencode(".jpg", bgr, {IMWRITE_JPEG_QUALITY, quality}).
 std::vector<unsigned char> encode_jpeg(const cv::Mat& rgb, int quality);

@@ -146,6 +146,7 @@ cv::Mat decode_png(const std::vector<unsigned char>& bytes) {
 
 std::vector<unsigned char> encode_png(const cv::Mat& img, PngSettings settings) {
   CV_Assert((img.depth() == CV_8U || img.depth() == CV_16U) && img.channels() != 2 && img.channels() <= 4);
+  if (!settings.imgcodecs) return encode_png_fast(img, settings.level);
   Writer w;
   w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, on_error, on_warning);
   if (w.png) w.info = png_create_info_struct(w.png);
