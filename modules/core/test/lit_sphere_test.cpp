@@ -33,6 +33,11 @@ TEST(LitSphere, SphereTargetReproducesTheAtlasAtIntegerPositions) {
       mismatches += lit.at<cv::Vec3b>(y, x) != atlas.rgb.at<cv::Vec3b>(y + 10, x + 10);
     }
   EXPECT_EQ(mismatches, 0);
+  // In row bands on threads, at an inset that reads between atlas pixels: the same bytes.
+  const cv::Mat between = lit_sphere(atlas, gb, 0.83, cv::Vec3b(9, 9, 9));
+  for (const int threads : {2, 3, 64}) {
+    EXPECT_EQ(cv::norm(lit_sphere(atlas, gb, 0.83, cv::Vec3b(9, 9, 9), threads), between, cv::NORM_INF), 0) << threads;
+  }
   EXPECT_THROW(lit_sphere(atlas, gb, 0.0, {}), std::invalid_argument);
 }
 

@@ -129,7 +129,7 @@ struct SweepState {
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
     for (const cv::Point& q : band) *output.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
-    shift = shift_fractions(gb, o, o.inset * atlas.radius, rows);
+    shift = shift_fractions(gb, o, o.inset * atlas.radius, rows, threads);
     // The rim anchor's e_q: no object pixel is nearer than 1 to an outside one.
     if (o.rim_anchor >= 1) {
       rim_edges.emplace(gb.mask, rows, static_cast<int>(std::floor(o.rim_anchor)),

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdint>
 
+#include "ss/core/row_bands.hpp"
+
 namespace ss::synth::detail {
 
 std::vector<float> shift_fractions(const GBuffer& gb, const Options& o, double normal_scale,
-                                   const std::vector<RowSpan>& rows) {
+                                   const std::vector<RowSpan>& rows, int threads) {
   std::vector<float> shift;
   const double t0 = o.tone_shift;
   if (o.shift_speed <= 0) return shift;
@@ -27,22 +29,29 @@ std::vector<float> shift_fractions(const GBuffer& gb, const Options& o, double n
     return cv::Vec2d(0, 0);
   };
   const double slow2 = o.shift_speed * o.shift_speed * (1.0 - 1e-9);  // below shift_speed^2, safely
-  for (int y = 0; y < H; ++y) {
-    const auto* m = gb.mask.ptr<std::uint8_t>(y);
-    for (int x = rows[static_cast<std::size_t>(y)].first; x <= rows[static_cast<std::size_t>(y)].last; ++x) {
-      if (!m[x]) continue;
-      const cv::Vec2d jx = diff(x, y, 1, 0), jy = diff(x, y, 0, 1);
-      // The larger singular value of [jx jy]: sqrt((F + sqrt(F^2 - 4 det^2)) / 2), F = |J|^2.
-      const double f = jx.dot(jx) + jy.dot(jy), det = jx[0] * jy[1] - jy[0] * jx[1];
-      if (f < slow2) continue;  // v^2 <= F < shift_speed^2: r = 0 (the square roots skipped)
-      const double v = std::sqrt(0.5 * (f + std::sqrt(std::max(0.0, f * f - 4.0 * det * det))));
-      const double r = std::clamp((v - o.shift_speed) / o.shift_speed_span, 0.0, 1.0);
-      if (r > 0) {
-        if (shift.empty()) shift.assign(static_cast<std::size_t>(W) * H, static_cast<float>(t0));
-        shift[static_cast<std::size_t>(y) * W + x] = static_cast<float>(t0 + (1.0 - t0) * r);
+  // Rows in bands on the threads, into the whole map; kept only when some pixel is faster.
+  shift.assign(static_cast<std::size_t>(W) * H, static_cast<float>(t0));
+  std::vector<char> faster(static_cast<std::size_t>(std::max(1, threads)), 0);
+  for_row_bands(H, threads, [&](int band, int y0, int y1) {
+    char& any = faster[static_cast<std::size_t>(band)];
+    for (int y = y0; y < y1; ++y) {
+      const auto* m = gb.mask.ptr<std::uint8_t>(y);
+      for (int x = rows[static_cast<std::size_t>(y)].first; x <= rows[static_cast<std::size_t>(y)].last; ++x) {
+        if (!m[x]) continue;
+        const cv::Vec2d jx = diff(x, y, 1, 0), jy = diff(x, y, 0, 1);
+        // The larger singular value of [jx jy]: sqrt((F + sqrt(F^2 - 4 det^2)) / 2), F = |J|^2.
+        const double f = jx.dot(jx) + jy.dot(jy), det = jx[0] * jy[1] - jy[0] * jx[1];
+        if (f < slow2) continue;  // v^2 <= F < shift_speed^2: r = 0 (the square roots skipped)
+        const double v = std::sqrt(0.5 * (f + std::sqrt(std::max(0.0, f * f - 4.0 * det * det))));
+        const double r = std::clamp((v - o.shift_speed) / o.shift_speed_span, 0.0, 1.0);
+        if (r > 0) {
+          any = 1;
+          shift[static_cast<std::size_t>(y) * W + x] = static_cast<float>(t0 + (1.0 - t0) * r);
+        }
       }
     }
-  }
+  });
+  if (std::find(faster.begin(), faster.end(), 1) == faster.end()) shift.clear();
   return shift;
 }
 

@@ -144,7 +144,7 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   }
   s.starts.insert(s.starts.begin(), outer.begin(), outer.end());
   if (init == Init::Envmap) {
-    res.initial = lit_sphere(atlas, gb, o.inset, atlas.background);
+    res.initial = lit_sphere(atlas, gb, o.inset, atlas.background, resolve_threads(o.threads));
     for (std::size_t i = 0; i < s.band.size(); ++i) {
       res.initial.at<cv::Vec3b>(s.band[i]) = sample_bilinear(atlas.rgb, s.starts[i]);
     }

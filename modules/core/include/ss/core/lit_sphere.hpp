@@ -9,7 +9,8 @@
 
 namespace ss {
 
-// CV_8UC3: object pixels from the atlas at normal_to_pixel(n, inset), others `background`.
-cv::Mat lit_sphere(const StyleAtlas& atlas, const GBuffer& gb, double inset, cv::Vec3b background);
+// CV_8UC3: object pixels from the atlas at normal_to_pixel(n, inset), others `background`; rows
+// in bands on `threads` threads (the same bytes at any count).
+cv::Mat lit_sphere(const StyleAtlas& atlas, const GBuffer& gb, double inset, cv::Vec3b background, int threads = 1);
 
 }  // namespace ss
