@@ -8,10 +8,14 @@ and an after share the machine's load), each case runs --runs times:
   render-T  a render from normal-map files (the 800 x 800 sphere of synth_bench, radius 0.45 of
             the side, as a 16-bit normal map and an 8-bit mask) with a bundled 256 px atlas style,
             --threads T for each T in --threads
+  turntable with --turntable N: a turntable of the bundled bunny, N frames over 30 degrees at the
+            same size (--frames N --orbit 30, the sequence pipeline: G-buffer, synthesis and
+            write, frame t written while t + 1 is drawn); its column is the stats' per_frame
 The table gives the median wall time of the process, its CPU (user + system) and, for the
 renders, the medians of --stats's stages (load, init, synthesis, silhouette, write, total) and of
 start = wall - total: what the process spends outside main's clock (the dynamic loader, static
 initialisers, exit). The load average is printed before and after: the machine is shared.
+Then each program's medians against issue 23's targets (TARGETS), met or not.
 
   /usr/bin/python3 bench/process_times.py --app before=/tmp/analogy_render_main \\
       --app after=build/apps/analogy_render/analogy_render --runs 11
@@ -30,6 +34,15 @@ import time
 import zlib
 
 STAGES = ["load", "init", "synthesis", "silhouette", "write", "total"]
+# Issue 23's targets at 800 x 800 from a 256 px atlas: (what, case, column, at most ms).
+TARGETS = [
+    ("--help", "help", "wall", 30),
+    ("whole process, 1 thread", "render-1", "wall", 100),
+    ("whole process, 2 threads", "render-2", "wall", 100),
+    ("synthesis + silhouette, 1 thread", "render-1", "synth+sil", 27),
+    ("synthesis + silhouette, 2 threads", "render-2", "synth+sil", 20),
+    ("turntable frame", "turntable", "per_frame", 60),
+]
 
 
 def write_png(path, width, height, bit_depth, colour_type, rows):
@@ -83,6 +96,8 @@ def main():
     ap.add_argument("--size", type=int, default=800, help="the square normal map's side, px")
     ap.add_argument("--threads", nargs="+", type=int, default=[1, 2], help="--threads of the renders")
     ap.add_argument("--runs", type=int, default=11, help="runs of each case per program (median)")
+    ap.add_argument("--turntable", type=int, default=0, metavar="N", help="also a turntable of N frames (0: none)")
+    ap.add_argument("--mesh", default=os.path.join(here, "..", "data", "meshes", "bunny.obj"), help="the turntable's mesh")
     ap.add_argument("--extra", nargs=argparse.REMAINDER, default=[], help="more flags for the renders")
     a = ap.parse_args()
     apps = [tuple(s.split("=", 1)) if "=" in s else (s, s) for s in a.app]
@@ -95,6 +110,10 @@ def main():
         for t in a.threads:
             cases.append(("render-%d" % t, ["--style", a.style, "--normals", normals, "--mask", mask, "--out", out,
                                              "--stats", stats, "--threads", str(t)] + a.extra))
+        if a.turntable > 0:
+            cases.append(("turntable", ["--style", a.style, "--mesh", a.mesh, "--width", str(a.size), "--height",
+                                        str(a.size), "--frames", str(a.turntable), "--orbit", "30", "--out",
+                                        os.path.join(tmp, "turn_%04d.png"), "--stats", stats] + a.extra))
         got = {(n, c): [] for n, _ in apps for c, _ in cases}
         for _ in range(a.runs):
             for case, args in cases:
@@ -106,10 +125,14 @@ def main():
                             t = json.load(f)["timings_ms"]
                         row.update({s: t[s] for s in STAGES})
                         row["start"] = wall - t["total"]
+                        row["synth+sil"] = t["synthesis"] + t["silhouette"]
+                    elif case == "turntable":
+                        with open(stats) as f:
+                            row["per_frame"] = json.load(f)["timings_ms"]["per_frame"]
                     got[(name, case)].append(row)
     print("load average after: %.1f %.1f %.1f" % os.getloadavg())
 
-    head = ["program", "case", "wall", "cpu", "start"] + STAGES
+    head = ["program", "case", "wall", "cpu", "start"] + STAGES + ["synth+sil", "per_frame"]
     rows = []
     for case, _ in cases:
         for name, _ in apps:
@@ -124,6 +147,15 @@ def main():
     print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
     for r in rows:
         print("| " + " | ".join(c.rjust(w) for c, w in zip(r, widths)) + " |")
+    print("targets (issue 23), medians:")
+    for what, case, column, limit in TARGETS:
+        if (apps[0][0], case) not in got:
+            continue
+        cells = []
+        for name, _ in apps:
+            v = statistics.median(r[column] for r in got[(name, case)])
+            cells.append("%s %.1f %s" % (name, v, "met" if v <= limit else "not met"))
+        print("  %-34s <= %3d ms: %s" % (what, limit, "; ".join(cells)))
     return 0
 
 

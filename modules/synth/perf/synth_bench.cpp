@@ -1,6 +1,7 @@
 // Speed of Style Spheres at the paper's setting: 400, 800 (the paper's 11 s case) and 1600 px
 // square outputs from a 256 x 256 atlas, synthesis plus silhouette pass, on one thread and all
-// cores; BM_Coherent times the default (coherent) mode on the same inputs. SS_SYNTH_SIMD=scalar in the environment times the portable (non-AVX2) matcher.
+// cores; BM_Coherent times the default (coherent) mode on the same inputs, BM_PaperSheet the paper
+// background of the output. SS_SYNTH_SIMD=scalar in the environment times the portable (non-AVX2) matcher.
 //   build-synth/modules/synth/synth_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -8,6 +9,7 @@
 #include <cstdint>
 
 #include "ss/core/rng.hpp"
+#include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 
 namespace {
@@ -109,6 +111,18 @@ void BM_Init(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Init)->ArgNames({"size"})->Arg(400)->Arg(800)->Arg(1600)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The paper background of an image of size x size (background_sheet: the paper texture from the
+// atlas's cleanest corner, 31 px here), which analogy_render makes beside the synthesis.
+void BM_PaperSheet(benchmark::State& state) {
+  const ss::StyleAtlas atlas = make_atlas();
+  const int size = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const cv::Mat sheet = ss::synth::background_sheet(atlas, ss::synth::Background{}, {size, size});
+    benchmark::DoNotOptimize(sheet.data);
+  }
+}
+BENCHMARK(BM_PaperSheet)->ArgNames({"size"})->Arg(400)->Arg(800)->Arg(1600)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
