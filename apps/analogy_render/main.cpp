@@ -239,8 +239,8 @@ int run(int argc, char** argv) {
   std::optional<ss::render::NeighbourMotion> motion;  // for --dump, with --azimuth-step or --elevation-step
 #endif
   // The background's sheet depends only on the style, the background and the size: it is made on
-  // a thread of its own while the synthesis runs (the paper texture is most of what composing
-  // costs), and kept for the next render of that size.
+  // a thread of its own while the normal map loads and the synthesis runs (the paper texture is
+  // most of what composing costs), and kept for the next render of that size.
   cv::Size sheet_size;
   std::shared_future<cv::Mat> sheet;
   std::vector<ss::apps::Job> done;
@@ -251,7 +251,18 @@ int run(int argc, char** argv) {
     const auto t_job = job.index == 0 ? t_start : Clock::now();
     ss::apps::Timings t;
     const auto t_load = Clock::now();
-    if (job.mesh.empty() && gb.normals.empty()) gb = ss::load_gbuffer(a.normals, a.mask, o.band);
+    const auto make_sheet = [&](cv::Size size) {
+      if (sheet.valid() && size == sheet_size) return;
+      sheet_size = size;
+      sheet = std::async(std::launch::async, [&atlas, &a, size] {
+                return ss::synth::background_sheet(atlas, a.background, size);
+              }).share();
+    };
+    if (job.mesh.empty() && gb.normals.empty()) {
+      // The normal map's size from its header: the sheet is made while the map decodes.
+      if (const std::optional<cv::Size> size = ss::image_size(a.normals)) make_sheet(*size);
+      gb = ss::load_gbuffer(a.normals, a.mask, o.band);
+    }
 #if SS_RUNS_MESHES
     if (!job.mesh.empty() && job.mesh != mesh_path) {
       mesh.reset();
@@ -281,12 +292,7 @@ int run(int argc, char** argv) {
     }
 #endif
 
-    if (!sheet.valid() || gb.mask.size() != sheet_size) {
-      sheet_size = gb.mask.size();
-      sheet = std::async(std::launch::async, [&atlas, &a, size = sheet_size] {
-                return ss::synth::background_sheet(atlas, a.background, size);
-              }).share();
-    }
+    make_sheet(gb.mask.size());
     ss::synth::Result res;
     if (a.full) {
 #if SS_RUNS_ANALOGY

@@ -1,5 +1,6 @@
 #include "ss/core/image_io.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -329,6 +330,20 @@ ImageInfo probe_image(const std::vector<unsigned char>& b, const std::string& pa
     fail_input("image", path, std::to_string(info.bit_depth) + "-bit samples are not supported");
   }
   return info;
+}
+
+std::optional<cv::Size> image_size(const std::string& path) {
+  std::vector<unsigned char> head(64 * 1024);
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return std::nullopt;
+  head.resize(std::fread(head.data(), 1, head.size(), f));
+  std::fclose(f);
+  try {
+    const ImageInfo info = probe_image(head, path);
+    return cv::Size(info.width, info.height);
+  } catch (const InputError&) {  // a header beyond the first 64 KB, or a bad file: the load says which
+    return std::nullopt;
+  }
 }
 
 cv::Mat load_rgb8(const std::string& path, cv::Mat* alpha) {

@@ -53,6 +53,23 @@ TEST(ImageIo, PngRoundTripIsRgbOrder) {
   EXPECT_EQ(cv::norm(rgb, back, cv::NORM_INF), 0);
 }
 
+// The header's size without decoding: what the decode gives, for PNG and JPEG; nothing for a
+// missing, empty or foreign file (whose load says what is wrong).
+TEST(ImageIo, ImageSizeIsTheHeaders) {
+  testing::TempDir dir;
+  const cv::Mat rgb = gradient_rgb(37, 11);
+  write_image(dir.file("a.png"), rgb);
+  write_image(dir.file("a.jpg"), rgb);
+  for (const char* name : {"a.png", "a.jpg"}) {
+    const std::optional<cv::Size> size = image_size(dir.file(name));
+    ASSERT_TRUE(size.has_value()) << name;
+    EXPECT_EQ(*size, load_rgb8(dir.file(name)).size()) << name;
+  }
+  EXPECT_FALSE(image_size("/nonexistent/x.png").has_value());
+  EXPECT_FALSE(image_size(dir.write("e.png", "")).has_value());
+  EXPECT_FALSE(image_size(dir.write("t.png", "this is not an image at all")).has_value());
+}
+
 TEST(ImageIo, GrayscaleIsReplicated) {
   testing::TempDir dir;
   cv::Mat g(4, 4, CV_8UC1, cv::Scalar(77));

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ int stderr_fd_for_signal_handler();
 
 // Reads only the header of an encoded image in memory. Throws InputError naming `path`.
 ImageInfo probe_image(const std::vector<unsigned char>& bytes, const std::string& path);
+
+// The size an image file declares in its header (read from its first 64 KB), without decoding it;
+// nothing when that cannot be read there (the load then names what is wrong).
+std::optional<cv::Size> image_size(const std::string& path);
 
 // 8-bit RGB (CV_8UC3). `alpha`, when given, receives CV_8UC1 alpha or an empty Mat.
 cv::Mat load_rgb8(const std::string& path, cv::Mat* alpha = nullptr);
