@@ -34,11 +34,6 @@ int StyleAtlas::available_margin() const {
   return room < 0 ? -1 : static_cast<int>(std::floor(room + 1e-9));
 }
 
-cv::Point2d StyleAtlas::normal_to_pixel(const cv::Vec3d& n, double inset) const {
-  const double s = inset * radius;
-  return {center.x + s * n[0], center.y - s * n[1]};
-}
-
 cv::Vec3d StyleAtlas::pixel_to_normal(const cv::Point2d& p, double inset) const {
   const double s = inset * radius;
   const double x = (p.x - center.x) / s;

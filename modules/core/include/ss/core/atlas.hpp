@@ -35,7 +35,10 @@ struct StyleAtlas {
   void check() const;
 
   // Atlas pixel (sub-pixel) of unit normal n.
-  cv::Point2d normal_to_pixel(const cv::Vec3d& n, double inset = 1.0) const;
+  cv::Point2d normal_to_pixel(const cv::Vec3d& n, double inset = 1.0) const {  // inline: once per pixel
+    const double s = inset * radius;
+    return {center.x + s * n[0], center.y - s * n[1]};
+  }
   // Unit normal at atlas pixel p; beyond the rim, the rim normal in that direction (z = 0).
   cv::Vec3d pixel_to_normal(const cv::Point2d& p, double inset = 1.0) const;
   // The rim point whose normal points along the screen direction (dx, dy up) : center + r*inset*dir.
