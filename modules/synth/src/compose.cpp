@@ -175,17 +175,13 @@ cv::Mat paper_texture(const cv::Mat& sample, cv::Size size, std::uint64_t seed) 
   // Real transforms in single precision (packed CCS spectra), over the least fast size that holds
   // the image, so the texture has no period within it.
   const int W = cv::getOptimalDFTSize(std::max(size.width, w)), H = cv::getOptimalDFTSize(std::max(size.height, h));
-  std::vector<cv::Mat> spot(3);
-  for (auto& s : spot) s = cv::Mat(H, W, CV_32FC1, cv::Scalar(0));
+  cv::Mat taper_weights(h, w, CV_64FC1);
   double energy = 0;
   for (int y = 0; y < h; ++y) {
-    const auto* in = sample.ptr<cv::Vec3b>(y);
     for (int x = 0; x < w; ++x) {
       const double t = taper(x, w) * taper(y, h);
       energy += t * t;
-      for (int c = 0; c < 3; ++c) {
-        spot[static_cast<std::size_t>(c)].ptr<float>(y)[x] = static_cast<float>((in[x][c] - mean[c]) * t);
-      }
+      taper_weights.at<double>(y, x) = t;
     }
   }
   const double norm = 1.0 / std::sqrt(std::max(energy, 1e-12));
@@ -206,10 +202,19 @@ cv::Mat paper_texture(const cv::Mat& sample, cv::Size size, std::uint64_t seed) 
   }
   cv::Mat noise_f;
   cv::dft(noise, noise_f, 0);
+  // One channel at a time through the same buffers (each a few MB: their pages are most of the
+  // texture's memory); the noise's own buffer takes the field.
+  cv::Mat spot(H, W, CV_32FC1, cv::Scalar(0)), spot_f, product;
+  cv::Mat& field = noise;
   cv::Mat out(size, CV_8UC3);
   for (int c = 0; c < 3; ++c) {
-    cv::Mat spot_f, product, field;
-    cv::dft(spot[static_cast<std::size_t>(c)], spot_f, 0, h);  // only the spot's rows are not 0
+    for (int y = 0; y < h; ++y) {
+      const auto* in = sample.ptr<cv::Vec3b>(y);
+      const auto* t = taper_weights.ptr<double>(y);
+      auto* row = spot.ptr<float>(y);
+      for (int x = 0; x < w; ++x) row[x] = static_cast<float>((in[x][c] - mean[c]) * t[x]);
+    }
+    cv::dft(spot, spot_f, 0, h);  // only the spot's rows are not 0
     cv::mulSpectrums(spot_f, noise_f, product, 0);
     cv::dft(product, field, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT, size.height);  // the rows kept
     const float m = static_cast<float>(mean[c]), k = static_cast<float>(norm);
