@@ -61,7 +61,8 @@ cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atla
 // mean plus its deviation, windowed at its border, convolved with one seeded field of white noise
 // for all three channels (random-phase spot noise, Galerne, Gousseau and Morel 2011), so it has
 // the sample's spectrum and colour correlations and no period within the image: no visible repeats.
-// Made by real transforms in single precision over uniform noise (an 800 px square in about 25 ms).
+// Made by real transforms in single precision over uniform noise (an 800 px square: 37 ms of CPU
+// at load 5, synth_bench BM_PaperSheet).
 cv::Mat paper_texture(const cv::Mat& sample, cv::Size size, std::uint64_t seed);
 
 // The paper sample compose() uses: the atlas's, else the cleanest corner square beyond its band
