@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -227,6 +228,11 @@ int run(int argc, char** argv) {
 #if SS_RUNS_MESHES
   std::optional<ss::render::NeighbourMotion> motion;  // for --dump, with --azimuth-step or --elevation-step
 #endif
+  // The background's sheet depends only on the style, the background and the size: it is made on
+  // a thread of its own while the normal map loads and the synthesis runs (the paper texture is
+  // most of what composing costs), and kept for the next render of that size.
+  cv::Size sheet_size;
+  std::shared_future<cv::Mat> sheet;
   std::vector<ss::apps::Job> done;
   std::vector<std::string> files;
   for (const ss::apps::Job& job : a.jobs) {
@@ -235,7 +241,18 @@ int run(int argc, char** argv) {
     const auto t_job = job.index == 0 ? t_start : Clock::now();
     ss::apps::Timings t;
     const auto t_load = Clock::now();
-    if (job.mesh.empty() && gb.normals.empty()) gb = ss::load_gbuffer(a.normals, a.mask, o.band);
+    const auto make_sheet = [&](cv::Size size) {
+      if (sheet.valid() && size == sheet_size) return;
+      sheet_size = size;
+      sheet = std::async(std::launch::async, [&atlas, &a, size] {
+                return ss::synth::background_sheet(atlas, a.background, size);
+              }).share();
+    };
+    if (job.mesh.empty() && gb.normals.empty()) {
+      // The normal map's size from its header: the sheet is made while the map decodes.
+      if (const std::optional<cv::Size> size = ss::image_size(a.normals)) make_sheet(*size);
+      gb = ss::load_gbuffer(a.normals, a.mask, o.band);
+    }
 #if SS_RUNS_MESHES
     if (!job.mesh.empty() && job.mesh != mesh_path) {
       mesh.reset();
@@ -265,6 +282,7 @@ int run(int argc, char** argv) {
     }
 #endif
 
+    make_sheet(gb.mask.size());
     ss::synth::Result res;
     if (a.full) {
 #if SS_RUNS_ANALOGY
@@ -277,7 +295,7 @@ int run(int argc, char** argv) {
 
     // write
     const auto t_write0 = Clock::now();
-    ss::write_image(job.out, ss::synth::compose(res, gb.mask, atlas, a.background));
+    ss::write_image(job.out, ss::synth::compose(res, gb.mask, atlas, a.background, sheet.get()));
     files.push_back(job.out);
     if (!job.dump.empty()) {
       for (std::string& f : ss::apps::write_dump(job.dump, gb, res)) files.push_back(std::move(f));
