@@ -53,7 +53,7 @@ RimEvidence rim_evidence(const cv::Mat& rgb8, const Ellipse& e) {
   RimEvidence ev;
   std::vector<std::array<cv::Vec3d, 4>> mean(kSectors);
   std::vector<double> across, control;
-  std::vector<cv::Vec3d> far;
+  std::vector<std::vector<cv::Vec3d>> far(kSectors);
   for (int s = 0; s < kSectors; ++s) {
     std::array<cv::Vec3d, 4> sum{};
     int n = 0;
@@ -64,7 +64,7 @@ RimEvidence rim_evidence(const cv::Mat& rgb8, const Ellipse& e) {
       for (int j = 0; j < kSamples; ++j) {
         const double t = (j + 0.5) / kSamples * kWidth;
         for (int b = 0; b < 4; ++b) sum[b] += bilinear(rgb8, e.center() + (kBand[b] + t) * rho * u);
-        far.push_back(bilinear(rgb8, e.center() + (kBand[4] + t) * rho * u));
+        far[s].push_back(bilinear(rgb8, e.center() + (kBand[4] + t) * rho * u));
         ++n;
       }
     }
@@ -79,17 +79,28 @@ RimEvidence rim_evidence(const cv::Mat& rgb8, const Ellipse& e) {
   ev.contrast = median(across);
   ev.control = median(control);
   ev.snr = ev.contrast / std::max(1.0, ev.control);
-  // The paper: the per-channel median of the far ring. A sector "spills" when the colour just
-  // outside the rim is much closer to the inside's than the paper is.
-  cv::Vec3d paper;
-  for (int k = 0; k < 3; ++k) {
-    std::vector<double> c;
-    for (const auto& v : far) c.push_back(v[k]);
-    paper[k] = median(c);
+  // The paper near each sector: the per-channel median of the far ring over the sectors within
+  // kPaperReach of it. A sector "spills" when the colour just outside the rim is much closer to the
+  // inside's than that paper is. Local, because uneven light or a vignette moves the paper's tone
+  // across the image by more than the threshold: a lit side drawn in the paper's own tone must not
+  // read as the inside running on.
+  constexpr int kPaperReach = 3;
+  std::vector<cv::Vec3d> paper(kSectors);
+  for (int s = 0; s < kSectors; ++s) {
+    std::vector<cv::Vec3d> near;
+    for (int d = -kPaperReach; d <= kPaperReach; ++d) {
+      const auto& f = far[static_cast<std::size_t>((s + d + kSectors) % kSectors)];
+      near.insert(near.end(), f.begin(), f.end());
+    }
+    for (int k = 0; k < 3; ++k) {
+      std::vector<double> c;
+      for (const auto& v : near) c.push_back(v[k]);
+      paper[s][k] = median(c);
+    }
   }
   std::vector<char> spill(kSectors, 0);
   for (int s = 0; s < kSectors; ++s) {
-    const double to_paper = cv::norm(mean[s][1] - paper);
+    const double to_paper = cv::norm(mean[s][1] - paper[s]);
     spill[s] = to_paper > 20 && cv::norm(mean[s][2] - mean[s][1]) < 0.35 * to_paper;
   }
   // A one-sector break does not split a run (a shadow's edge wavering across the band).

@@ -218,11 +218,14 @@ struct RimEvidence {
   double control = 0;    // median over sectors of the larger step between the two inside or the two outside bands
   double snr = 0;        // contrast / max(1, control): ~1 on uniform noise, well above on a drawn rim
   int spill_runs = 0;    // separate runs (a one-sector break closed) of sectors whose 1.05 band has the
-                         // inside's colour: |out - in| < 0.35 |in - paper| with |in - paper| > 20
+                         // inside's colour: |out - in| < 0.35 |in - paper| with |in - paper| > 20, the
+                         // paper the far ring's median over the 7 sectors around (uneven light moves it)
 };
 RimEvidence rim_evidence(const cv::Mat& rgb8, const Ellipse& e);
 
-// |mean luminance inside 0.9 of the ellipse - mean in the ring 1.1 to 1.4 of it|, clipped to the image.
+// How far the disc's tone is from the paper's, luminance levels: |the median over 16 angular sectors
+// of the disc (inside 0.9 of the ellipse) of their mean luminance - the same over the ring 1.1 to 1.4
+// of it| (a shadow along a few sectors moves neither), clipped to the image.
 double region_contrast(const cv::Mat& rgb8, const Ellipse& e);
 
 // Median colour of a ring just outside the ellipse (1.08 to 1.3 of its size), clipped to the image.
