@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "internal.hpp"
 #include "ss/core/image.hpp"
@@ -66,13 +67,14 @@ double region_contrast(const cv::Mat& rgb8, const Ellipse& e) {
   const int x0 = std::max(0, static_cast<int>(e.cx - reach)), x1 = std::min(rgb8.cols - 1, static_cast<int>(e.cx + reach));
   const int y0 = std::max(0, static_cast<int>(e.cy - reach)), y1 = std::min(rgb8.rows - 1, static_cast<int>(e.cy + reach));
   const int step = std::max(1, static_cast<int>(e.a / 100));
-  // The disc and the ring around in angular sectors, each side's tone the median of its sectors'
-  // means: a cast shadow along a few of the ring's sectors does not darken the paper (a faint
-  // sphere's inside would then have the tone of its surroundings), nor does its lit side or its
-  // shadowed foot move the inside's. A pattern over the whole sheet (ruled lines) is alike in
-  // every sector, inside and out.
+  // The disc and the ring around in angular sectors, each side's colour the per-channel median of
+  // its sectors' means. Colour, not luminance: a blue sphere on red hatching may have its tone.
+  // Medians of sectors: a cast shadow along a few of the ring's sectors does not darken the paper
+  // (a faint sphere's inside would then have the tone of its surroundings), nor does its lit side
+  // or its shadowed foot move the inside's. A pattern over the whole sheet (ruled lines) is alike
+  // in every sector, inside and out.
   constexpr int kSectors = 16;
-  std::vector<double> sum_out(kSectors, 0.0), sum_in(kSectors, 0.0);
+  std::vector<cv::Vec3d> sum_out(kSectors), sum_in(kSectors);
   std::vector<long> n_out(kSectors, 0), n_in(kSectors, 0);
   for (int y = y0; y <= y1; y += step) {
     for (int x = x0; x <= x1; x += step) {
@@ -80,32 +82,42 @@ double region_contrast(const cv::Mat& rgb8, const Ellipse& e) {
       const double u = (c * dx + s * dy) / e.a, v = (-s * dx + c * dy) / e.b;
       const double q = std::sqrt(u * u + v * v);
       if (q >= 0.9 && (q <= 1.1 || q >= 1.4)) continue;
-      const double y_lum = luminance(rgb8.at<cv::Vec3b>(y, x));
+      const cv::Vec3d px(rgb8.at<cv::Vec3b>(y, x));
       double t = std::atan2(v, u);
       if (t < 0) t += 2 * std::numbers::pi;
       const int k = std::min(kSectors - 1, static_cast<int>(t / (2 * std::numbers::pi) * kSectors));
       if (q < 0.9) {
-        sum_in[k] += y_lum;
+        sum_in[k] += px;
         ++n_in[k];
       } else {
-        sum_out[k] += y_lum;
+        sum_out[k] += px;
         ++n_out[k];
       }
     }
   }
-  auto median_of_means = [&](const std::vector<double>& sum, const std::vector<long>& n) {
-    std::vector<double> v;
-    for (int k = 0; k < kSectors; ++k) {
-      if (n[k] > 0) v.push_back(sum[k] / n[k]);
+  auto median_of_means = [&](const std::vector<cv::Vec3d>& sum, const std::vector<long>& n) -> std::optional<cv::Vec3d> {
+    cv::Vec3d med;
+    for (int ch = 0; ch < 3; ++ch) {
+      std::vector<double> v;
+      for (int k = 0; k < kSectors; ++k) {
+        if (n[k] > 0) v.push_back(sum[k][ch] / n[k]);
+      }
+      if (v.empty()) return std::nullopt;
+      std::sort(v.begin(), v.end());
+      const std::size_t m = v.size();
+      med[ch] = m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
     }
-    if (v.empty()) return std::nan("");
-    std::sort(v.begin(), v.end());
-    const std::size_t m = v.size();
-    return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
+    return med;
   };
-  const double inside = median_of_means(sum_in, n_in), paper = median_of_means(sum_out, n_out);
-  if (std::isnan(inside) || std::isnan(paper)) return 255;  // nothing to compare with: do not refuse on this ground
-  return std::abs(inside - paper);
+  const auto paper = median_of_means(sum_out, n_out);
+  if (!paper) return 255;  // nothing to compare with: do not refuse on this ground
+  std::vector<double> inside;  // RMS over the channels: a grey step's own size
+  for (int k = 0; k < kSectors; ++k) {
+    if (n_in[k] > 0) inside.push_back(cv::norm(sum_in[k] / static_cast<double>(n_in[k]) - *paper) / std::sqrt(3.0));
+  }
+  if (inside.empty()) return 255;
+  std::sort(inside.begin(), inside.end());
+  return inside[3 * inside.size() / 4];
 }
 
 }  // namespace ss::calib

@@ -136,8 +136,11 @@ std::optional<ImpliedReading> implied_reading(const cv::Mat& rgb8, const std::ve
 // (without a hint) when a separate rival scores about as well.
 std::vector<Tracked> rank_candidates(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosis& diag);
 // Throws NoSphereError (its verdict in the diagnosis) when the rim read for `best` has support below
-// opt.min_support.
-void refuse_weak_rim(const Tracked& best, double support, const CalibOptions& opt, CalibDiagnosis& diag);
+// `needed` (opt.min_support for edges, less for marks: marks_min_support).
+void refuse_weak_rim(const Tracked& best, double support, double needed, CalibDiagnosis& diag);
+// The support a rim read from the marks needs: it has points only where the marks reach the rim
+// (none on the lit side where they stop short), so a little less than an edge-traced one.
+inline double marks_min_support(const CalibOptions& opt) { return 0.85 * opt.min_support; }
 // A separate candidate's score x support over the best's (0 when there is none).
 double rival_ratio(const std::vector<Tracked>& ranked);
 

@@ -97,12 +97,12 @@ void refuse_ambiguous(const std::vector<Tracked>& distinct, const CalibOptions& 
 
 }  // namespace
 
-void refuse_weak_rim(const Tracked& best, double support, const CalibOptions& opt, CalibDiagnosis& diag) {
-  if (support >= opt.min_support) return;
+void refuse_weak_rim(const Tracked& best, double support, double needed, CalibDiagnosis& diag) {
+  if (support >= needed) return;
   diag.candidates[static_cast<std::size_t>(best.report)].verdict =
-      "edges on only " + percent(support) + " of its rim (" + percent(opt.min_support) + " needed)";
+      "edges on only " + percent(support) + " of its rim (" + percent(needed) + " needed)";
   throw NoSphereError("no sphere found: the best round outline " + describe(best) + " has edges on only " + percent(support) +
-                      " of its rim (at least " + percent(opt.min_support) + " needed)");
+                      " of its rim (at least " + percent(needed) + " needed)");
 }
 
 std::vector<Tracked> rank_candidates(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosis& diag) {

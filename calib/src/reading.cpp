@@ -12,10 +12,16 @@ namespace ss::calib::detail {
 
 namespace {
 
-// Most of the points a drawn line's middle: the drawing has an outline, whose own edge is the rim.
-bool outlined(const std::vector<RayEdge>& edges) {
-  const auto n = std::count_if(edges.begin(), edges.end(), [](const RayEdge& e) { return e.outline; });
-  return 2 * n > static_cast<long>(edges.size());
+// The drawing has an outline, whose own edge is the rim, when a drawn line's middle lies on the
+// fitted curve on most of the rays (kOutlinedRays). Counting the line middles among all the
+// points is not enough: hatching or pencil strokes crossing the rays are dark valleys too, found
+// on every ray, but they lie on no one curve (their share of the rays on the fit was 46% at most
+// on the hard kinds, the outlined spheres' 66% and more).
+constexpr double kOutlinedRays = 0.6;
+bool outlined(const std::vector<RayEdge>& edges, const Ellipse& fit, const CalibOptions& opt) {
+  const auto n = std::count_if(edges.begin(), edges.end(),
+                               [&](const RayEdge& e) { return e.outline && fit.distance(e.p) < opt.inlier_px; });
+  return static_cast<double>(n) > kOutlinedRays * opt.rays;
 }
 
 // The outline of points for opt.shape; for auto, a circle when the ellipse is too poorly supported.
@@ -49,7 +55,7 @@ CalibResult read_rim(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosi
   }
   std::optional<ImpliedReading> implied;
   std::optional<Outline> by_marks;
-  if (ranked.empty() || !outlined(ranked[0].edges)) {
+  if (ranked.empty() || !outlined(ranked[0].edges, by_edges->fit, opt)) {
     // The marks read from the object's best-ranked readings (each costs a work image and its marks).
     constexpr std::size_t kStarts = 3;
     std::vector<Ellipse> starts;
@@ -66,7 +72,9 @@ CalibResult read_rim(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosi
       const Ellipse edges_scan = ranked[0].w.to_scan(by_edges->fit);
       const double for_edges = mark_step(implied->marks, w.to_work(edges_scan), 360);
       const double for_marks = mark_step(implied->marks, by_marks->fit, 360);
-      if (for_marks < for_edges || same_rim(edges_scan, w.to_scan(by_marks->fit))) by_marks.reset();
+      // A marks' reading too weakly supported to be accepted does not displace the edges' one.
+      const bool weak = outline_result(implied->t, *by_marks, opt).support < marks_min_support(opt);
+      if (weak || for_marks < for_edges || same_rim(edges_scan, w.to_scan(by_marks->fit))) by_marks.reset();
     }
   }
   if (ranked.empty() && !by_marks) throw NoSphereError("no sphere found: no candidate outline could be traced");
@@ -76,12 +84,12 @@ CalibResult read_rim(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosi
     implied->t.report = ranked.empty() ? 0 : ranked[0].report;
     res = outline_result(implied->t, *by_marks, opt);
     res.fit.rim = "marks";
-    refuse_weak_rim(implied->t, res.support, opt, diag);
+    refuse_weak_rim(implied->t, res.support, marks_min_support(opt), diag);
     report = static_cast<std::size_t>(implied->t.report);
   } else {
     res = outline_result(ranked[0], *by_edges, opt);
     res.fit.rim = "edges";
-    refuse_weak_rim(ranked[0], ranked[0].support, opt, diag);
+    refuse_weak_rim(ranked[0], ranked[0].support, opt.min_support, diag);
     report = static_cast<std::size_t>(ranked[0].report);
   }
   res.image_size = rgb8.size();

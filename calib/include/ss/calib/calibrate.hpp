@@ -127,7 +127,7 @@ struct CalibOptions {
   double inlier_px = 2.5;       // a point within this distance of the final curve is an inlier
   double min_support = 0.35;    // fewer inlier rays than this fraction: no sphere
   double closed_support = 0.6;  // below this rim support the disc must also differ in tone from the paper around it
-  double min_region_contrast = 6;  // ... by this many luminance levels (0..255): a partial rim on a patterned sheet is no sphere
+  double min_region_contrast = 6;  // ... by this many levels (0..255, RMS over the channels; region_contrast): a partial rim on a patterned sheet is no sphere
   double min_axis_ratio = 0.7;  // a flatter fit (b/a) is no sphere: a sheet seen more than ~45 deg off its normal loses too much resolution to rectify, and ruled lines fit flat ellipses
   double min_rim_snr = 1.6;     // without a hint: the colour step across the rim over the steps beside it (RimEvidence::snr); below: no sphere (uniform noise)
   double min_arc_bend = 0.5;    // without a hint: median over the traced 40-degree arcs of (sagitta of the points / the fitted curve's); below: no sphere (a swatch's straight sides)
@@ -223,9 +223,10 @@ struct RimEvidence {
 };
 RimEvidence rim_evidence(const cv::Mat& rgb8, const Ellipse& e);
 
-// How far the disc's tone is from the paper's, luminance levels: |the median over 16 angular sectors
-// of the disc (inside 0.9 of the ellipse) of their mean luminance - the same over the ring 1.1 to 1.4
-// of it| (a shadow along a few sectors moves neither), clipped to the image.
+// How far the disc's colour is from the paper's, levels (RMS over the channels, so a grey step's own
+// size): the per-channel median over 16 angular sectors of the disc (inside 0.9 of the ellipse) of
+// their mean colour against the same over the ring 1.1 to 1.4 of it (a shadow along a few sectors
+// moves neither), clipped to the image.
 double region_contrast(const cv::Mat& rgb8, const Ellipse& e);
 
 // Median colour of a ring just outside the ellipse (1.08 to 1.3 of its size), clipped to the image.
