@@ -135,6 +135,9 @@ std::optional<ImpliedReading> implied_reading(const cv::Mat& rgb8, const std::ve
 // Empty when none could be traced. Throws NoSphereError when there is no candidate at all or
 // (without a hint) when a separate rival scores about as well.
 std::vector<Tracked> rank_candidates(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosis& diag);
+// Pass 3 for one candidate: the points the fits use, in a narrow window on the fine image (t.w and
+// t.e move to its frame). False when too few points are found.
+bool trace_fine(const cv::Mat& rgb8, Tracked& t, const CalibOptions& opt);
 // Throws NoSphereError (its verdict in the diagnosis) when the rim read for `best` has support below
 // `needed` (opt.min_support for edges, less for marks: marks_min_support).
 void refuse_weak_rim(const Tracked& best, double support, double needed, CalibDiagnosis& diag);

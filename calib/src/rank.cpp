@@ -49,23 +49,6 @@ double rim_factor(double snr) {
   return std::max(0.02, t * t * (3 - 2 * t));
 }
 
-// Pass 3: the points the fits use, in a narrow window on the fine image. The fine image may be at
-// a finer scale than the coarse passes' (a large photo): the tracked curve moves to its frame, and
-// so does everything after. False when too few points are found.
-bool trace_fine(const cv::Mat& rgb8, Tracked& t, const CalibOptions& opt) {
-  const int kf = fine_factor(t.r0);
-  if (kf != t.w.factor) {
-    const Ellipse s = t.w.to_scan(t.e);
-    WorkImage fw = make_work_image(rgb8, s.center(), t.r0, kf, false);
-    t.e = fw.to_work(s);
-    t.w = std::move(fw);
-  }
-  make_fine(t.w);
-  const double window = opt.final_window_frac * t.r0 / t.w.factor + 3;
-  t.edges = gather_edges(t.w.rgb, t.e, opt.rays, window);
-  return t.edges.size() >= 12;
-}
-
 std::string describe(const Tracked& t) {
   const Ellipse s = t.w.to_scan(t.e);
   std::ostringstream os;
@@ -96,6 +79,23 @@ void refuse_ambiguous(const std::vector<Tracked>& distinct, const CalibOptions& 
 }
 
 }  // namespace
+
+// Pass 3: the points the fits use, in a narrow window on the fine image. The fine image may be at
+// a finer scale than the coarse passes' (a large photo): the tracked curve moves to its frame, and
+// so does everything after. False when too few points are found.
+bool trace_fine(const cv::Mat& rgb8, Tracked& t, const CalibOptions& opt) {
+  const int kf = fine_factor(t.r0);
+  if (kf != t.w.factor) {
+    const Ellipse s = t.w.to_scan(t.e);
+    WorkImage fw = make_work_image(rgb8, s.center(), t.r0, kf, false);
+    t.e = fw.to_work(s);
+    t.w = std::move(fw);
+  }
+  make_fine(t.w);
+  const double window = opt.final_window_frac * t.r0 / t.w.factor + 3;
+  t.edges = gather_edges(t.w.rgb, t.e, opt.rays, window);
+  return t.edges.size() >= 12;
+}
 
 void refuse_weak_rim(const Tracked& best, double support, double needed, CalibDiagnosis& diag) {
   if (support >= needed) return;

@@ -41,8 +41,12 @@ bool same_rim(const Ellipse& a, const Ellipse& b) {
 
 }  // namespace
 
-CalibResult read_rim(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosis& diag) {
-  std::vector<Tracked> ranked = rank_candidates(rgb8, opt, diag);
+namespace {
+
+// The rim of ranked[0], by its edges or its marks; `outline_refused` set when the fitted outline
+// was refused as no sphere's rim (refuse_unless_sphere).
+CalibResult read_best(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosis& diag, const std::vector<Tracked>& ranked,
+                      bool& outline_refused) {
   std::optional<Outline> by_edges;
   if (!ranked.empty()) {
     by_edges = fit_outline(points_of(ranked[0].edges), opt);
@@ -103,12 +107,33 @@ CalibResult read_rim(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosi
     refuse_unless_sphere(rgb8, res, opt);
   } catch (const NoSphereError& e) {
     chosen.verdict = e.what();
+    chosen.chosen = false;
+    outline_refused = true;
     throw;
   }
   chosen.verdict = by_marks ? "chosen: the rim where its marks fall to the paper" : "chosen";
   res.confidence = assess_confidence(rgb8, res, rival_ratio(ranked), opt.rays);
   res.examined = diag.candidates;
   return res;
+}
+
+}  // namespace
+
+CalibResult read_rim(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnosis& diag) {
+  std::vector<Tracked> ranked = rank_candidates(rgb8, opt, diag);
+  // A best-ranked object whose fitted outline is no sphere's rim (a colour swatch, a pattern that
+  // out-scores a sphere drawn in marks) gives way to the next separate one, up to kTries of them.
+  constexpr int kTries = 3;
+  for (int attempt = 1;; ++attempt) {
+    bool outline_refused = false;
+    try {
+      return read_best(rgb8, opt, diag, ranked, outline_refused);
+    } catch (const NoSphereError&) {
+      if (!outline_refused || ranked.size() < 2 || attempt >= kTries) throw;
+      if (ranked[1].edges.empty() && !trace_fine(rgb8, ranked[1], opt)) throw;
+      ranked.erase(ranked.begin());
+    }
+  }
 }
 
 CalibResult fit_rim(const cv::Mat& rgb8, const CalibOptions& opt, const std::optional<NoSphereError>& in_sheet) {
