@@ -60,12 +60,22 @@ CalibResult read_best(const cv::Mat& rgb8, const CalibOptions& opt, CalibDiagnos
   std::optional<ImpliedReading> implied;
   std::optional<Outline> by_marks;
   if (ranked.empty() || !outlined(ranked[0].edges, by_edges->fit, opt)) {
-    // The marks read from the object's best-ranked readings (each costs a work image and its marks).
+    // The marks read from the object's best-ranked readings and its largest one (each costs a work
+    // image and its marks): the marks lie inside the rim, so the reading that encloses the others
+    // is the likeliest near it when inner density boundaries rank first (stipple).
     constexpr std::size_t kStarts = 3;
     std::vector<Ellipse> starts;
     if (!ranked.empty()) {
       const auto& r = ranked[0].readings;
-      starts.assign(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(std::min(kStarts, r.size())));
+      starts.assign(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(std::min(kStarts - 1, r.size())));
+      const auto largest = std::max_element(r.begin(), r.end(), [](const Ellipse& a, const Ellipse& b) {
+        return a.mean_radius() < b.mean_radius();
+      });
+      if (r.size() > 2 && largest - r.begin() >= 2) {
+        starts.push_back(*largest);
+      } else if (r.size() > 2) {
+        starts.push_back(r[2]);
+      }
     } else {
       for (const auto& c : diag.candidates) starts.push_back(c.outline);
     }
