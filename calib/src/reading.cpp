@@ -15,7 +15,7 @@ namespace {
 // The drawing has an outline, whose own edge is the rim, when a drawn line's middle lies on the
 // fitted curve on most of the rays (kOutlinedRays). Counting the line middles among all the
 // points is not enough: hatching or pencil strokes crossing the rays are dark valleys too, found
-// on every ray, but they lie on no one curve (their share of the rays on the fit was 46% at most
+// on every ray, but they lie on no one curve (their share of the rays on the fit was 53% at most
 // on the hard kinds, the outlined spheres' 66% and more).
 constexpr double kOutlinedRays = 0.6;
 bool outlined(const std::vector<RayEdge>& edges, const Ellipse& fit, const CalibOptions& opt) {
