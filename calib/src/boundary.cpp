@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "internal.hpp"
@@ -166,18 +167,23 @@ Found edge_on_ray(const cv::Mat& img, cv::Point2d c, double phi, double rho0_in,
 }  // namespace
 
 std::vector<RayEdge> gather_edges(const cv::Mat& image, const Ellipse& model, int rays, double window_px) {
+  // Each ray reads the image alone, so the rays are shared among the threads (most of a 12 MP
+  // photo's calibration is here); `found` is indexed by ray, the same at any thread count.
   std::vector<Found> found(rays);
+  cv::parallel_for_(cv::Range(0, rays), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      const double phi = 2 * std::numbers::pi * i / rays;
+      const double rm = model.radius_along(phi);
+      const double r0 = std::max(0.3 * rm, rm - window_px), r1 = rm + window_px;
+      found[i] = edge_on_ray(image, model.center(), phi, r0, r1, rm);
+    }
+  }, 8);
   std::vector<double> widths;
   int n_ok = 0;
-  for (int i = 0; i < rays; ++i) {
-    const double phi = 2 * std::numbers::pi * i / rays;
-    const double rm = model.radius_along(phi);
-    const double r0 = std::max(0.3 * rm, rm - window_px), r1 = rm + window_px;
-    found[i] = edge_on_ray(image, model.center(), phi, r0, r1, rm);
-    if (found[i].ok) {
-      ++n_ok;
-      if (found[i].outline) widths.push_back(found[i].width);
-    }
+  for (const Found& f : found) {
+    if (!f.ok) continue;
+    ++n_ok;
+    if (f.outline) widths.push_back(f.width);
   }
   // Mostly lines: the drawing has an outline, and a lone edge on a ray is one side of that line.
   double half_width = 0;
