@@ -32,6 +32,7 @@ import sys
 import tempfile
 import time
 import zlib
+from markdown import print_table  # bench/markdown.py, beside this script
 
 STAGES = ["load", "init", "synthesis", "silhouette", "write", "total"]
 # Issue 23's targets at 800 x 800 from a 256 px atlas: (what, case, column, at most ms).
@@ -142,11 +143,7 @@ def main():
                 cols.append("%.1f" % statistics.median(r[h] for r in runs) if h in runs[0] else "")
             rows.append([name, case] + cols)
     print("medians of %d runs, ms (wall and cpu of the whole process; start = wall - total)" % a.runs)
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
-    print("| " + " | ".join(h.ljust(w) for h, w in zip(head, widths)) + " |")
-    print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
-    for r in rows:
-        print("| " + " | ".join(c.rjust(w) for c, w in zip(r, widths)) + " |")
+    print_table(head, rows)
     print("targets (issue 23), medians:")
     for what, case, column, limit in TARGETS:
         if (apps[0][0], case) not in got:

@@ -20,6 +20,8 @@ import statistics
 import subprocess
 import sys
 import tempfile
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "bench"))
+from markdown import print_table  # noqa: E402 (bench/markdown.py)
 
 STAGES = ["load", "render", "init", "synthesis", "silhouette", "write", "total"]
 
@@ -76,11 +78,7 @@ def main():
                                  str(px["band"])] + ["%.1f" % med[s] for s in STAGES + ["synth+sil"]] +
                                 ["%.0f" % statistics.median(cpus)])
     print("medians of %d runs, ms (cpu: the whole process, user + system)" % a.runs)
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
-    print("| " + " | ".join(h.ljust(w) for h, w in zip(head, widths)) + " |")
-    print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
-    for r in rows:
-        print("| " + " | ".join(c.rjust(w) for c, w in zip(r, widths)) + " |")
+    print_table(head, rows)
     return 0
 
 
