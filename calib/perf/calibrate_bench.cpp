@@ -1,7 +1,7 @@
 // Calibration speed: a 12-megapixel photo (4000x3000, synthetic, seeded) must calibrate in under
-// half a second of CPU on the project's 2-core machine; a 720x540 scan for comparison; and a
-// photographed sheet with its corners in view (calibrated through the view that undoes its
-// perspective), 12 MP. Single-threaded.
+// half a second on the project's 2-core machine; a 720x540 scan for comparison; and a photographed
+// sheet with its corners in view (calibrated through the view that undoes its perspective), 12 MP.
+// Wall time: the boundary rays are read on the threads (OpenCV's pool), the rest on one.
 #include <benchmark/benchmark.h>
 
 #include <map>
