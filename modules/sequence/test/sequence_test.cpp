@@ -22,6 +22,23 @@ namespace {
 
 const std::string kData = std::string(SS_SOURCE_DIR) + "/data";
 
+// The tests' style, mesh and camera, loaded once: the bundled pencil style, the bunny, 120 px
+// orthographic.
+const ss::StyleAtlas& pencil() {
+  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
+  return atlas;
+}
+const ss::mesh::Mesh& bunny() {
+  static const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
+  return mesh;
+}
+ss::render::CameraOptions small_camera() {
+  ss::render::CameraOptions c;
+  c.width = c.height = 120;
+  c.ortho = true;
+  return c;
+}
+
 struct Turntable {
   std::vector<cv::Mat> frames;
   double warping_error = 0;  // the mean over the frame pairs
@@ -29,11 +46,9 @@ struct Turntable {
 
 // A turntable of the bunny in the pencil style: `frames` frames, `degrees` a frame, 120 px.
 Turntable turntable(const ss::synth::Options& o, int frames, double degrees) {
-  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
-  static const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
-  ss::render::CameraOptions c;
-  c.width = c.height = 120;
-  c.ortho = true;
+  const ss::StyleAtlas& atlas = pencil();
+  const ss::mesh::Mesh& mesh = bunny();
+  ss::render::CameraOptions c = small_camera();
   ss::render::Renderer renderer;
   ss::sequence::Orbit orbit(mesh, c, degrees * frames, static_cast<std::size_t>(frames));
   ss::sequence::Options so;
@@ -63,11 +78,9 @@ TEST(Sequence, TemporalBeatsIndependentFramesOnTheWarpingError) {
   // The first frame has no history: a still's bytes.
   EXPECT_TRUE(same_bytes(t.frames[0], i.frames[0]));
   // Independent frames are stills.
-  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
-  static const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
-  ss::render::CameraOptions c;
-  c.width = c.height = 120;
-  c.ortho = true;
+  const ss::StyleAtlas& atlas = pencil();
+  const ss::mesh::Mesh& mesh = bunny();
+  ss::render::CameraOptions c = small_camera();
   c.azimuth = 3.0;
   ss::render::Renderer renderer;
   const ss::synth::Result still = ss::synth::synthesize(atlas, renderer.render(mesh, c, independent.band), independent);
@@ -92,11 +105,9 @@ double repeated_sources(const cv::Mat& source, const cv::Mat& mask) {
 // motion). 12 frames at 4 degrees: 1.2 % of pairs repeat (a still of the same view 0.2 %; copied
 // twice, 2.9 %).
 TEST(Sequence, CarriedSourcesAreNotCopiedTwiceWhereTheSurfaceStretches) {
-  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
-  static const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
-  ss::render::CameraOptions c;
-  c.width = c.height = 120;
-  c.ortho = true;
+  const ss::StyleAtlas& atlas = pencil();
+  const ss::mesh::Mesh& mesh = bunny();
+  ss::render::CameraOptions c = small_camera();
   ss::render::Renderer renderer;
   const int frames = 12;
   ss::sequence::Orbit orbit(mesh, c, 4.0 * frames, static_cast<std::size_t>(frames));
@@ -123,11 +134,9 @@ TEST(Sequence, TheSameSequenceTwiceGivesTheSameBytes) {
 TEST(Sequence, ASequencerDrivenFrameByFrameGivesRenderSequencesBytes) {
   ss::synth::Options o;
   const Turntable whole = turntable(o, 4, 2.0);
-  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
-  static const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
-  ss::render::CameraOptions c;
-  c.width = c.height = 120;
-  c.ortho = true;
+  const ss::StyleAtlas& atlas = pencil();
+  const ss::mesh::Mesh& mesh = bunny();
+  ss::render::CameraOptions c = small_camera();
   ss::sequence::Orbit orbit(mesh, c, 8.0, 4);
   ss::render::Renderer renderer;
   ss::sequence::Sequencer sequencer(renderer, atlas, o);
@@ -141,8 +150,8 @@ TEST(Sequence, ASequencerDrivenFrameByFrameGivesRenderSequencesBytes) {
 }
 
 TEST(Sequence, AFrameWithOtherTrianglesIsDrawnWithoutHistory) {
-  static const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
-  const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
+  const ss::StyleAtlas& atlas = pencil();
+  const ss::mesh::Mesh& mesh = bunny();
   ss::mesh::Mesh fewer = mesh;  // one triangle less: no exact motion to the previous frame
   fewer.triangles.pop_back();
   ss::render::CameraOptions c;
@@ -162,7 +171,7 @@ TEST(Sequence, AFrameWithOtherTrianglesIsDrawnWithoutHistory) {
 }
 
 TEST(Sequence, RefusesNoFramesAndAFullSearch) {
-  const ss::mesh::Mesh mesh = ss::mesh::load(kData + "/meshes/bunny.obj");
+  const ss::mesh::Mesh& mesh = bunny();
   EXPECT_THROW(ss::sequence::Orbit(mesh, {}, 10, 0), std::invalid_argument);
   ss::render::CameraOptions c;
   c.width = c.height = 32;
@@ -170,7 +179,7 @@ TEST(Sequence, RefusesNoFramesAndAFullSearch) {
   ss::render::Renderer renderer;
   ss::synth::Options o;
   o.search = ss::synth::Search::FullFlann;
-  const ss::StyleAtlas atlas = ss::load_atlas(kData + "/styles/pencil_hatching.json");
+  const ss::StyleAtlas& atlas = pencil();
   int frames = 0;
   EXPECT_THROW(ss::sequence::render_sequence(renderer, orbit, atlas, o, {}, [&](const ss::sequence::Frame&) { ++frames; }),
                std::invalid_argument);
