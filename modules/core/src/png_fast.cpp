@@ -78,7 +78,9 @@ std::vector<unsigned char> deflate_part(const std::vector<unsigned char>& data, 
   z.avail_out = static_cast<uInt>(out.size());
   const int result = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
   const bool done = last ? result == Z_STREAM_END : result == Z_OK && z.avail_in == 0;
-  out.resize(out.size() - z.avail_out);
+  // Shrunk by erasing, never by resize(): GCC's -O2 with the sanitizers cannot see that the new
+  // size is the smaller and warns of a huge memset on resize's growing path.
+  out.erase(out.begin() + (z.next_out - out.data()), out.end());
   deflateEnd(&z);
   if (!done) throw std::runtime_error("zlib could not deflate the image");
   return out;
