@@ -38,12 +38,12 @@ DRAWING = os.path.join(REPO, "data", "drawings", "abredvik_pencil.png")
 IOU_FLOOR = 0.98
 
 
-def arguments():
+def arguments(*extra):
+    """The test's flags after Blender's `--`: the add-on's zip, the module folder, the output
+    folder, and each of `extra` (also required)."""
     p = argparse.ArgumentParser()
-    p.add_argument("--addon-zip", required=True)
-    p.add_argument("--module-folder", required=True)
-    p.add_argument("--analogy-render", required=True)
-    p.add_argument("--out", required=True)
+    for flag in ("--addon-zip", "--module-folder", "--out") + extra:
+        p.add_argument(flag, required=True)
     return p.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
 
 
@@ -294,7 +294,7 @@ def install_addon(args):
 
 
 def main():
-    args = arguments()
+    args = arguments("--analogy-render")
     os.makedirs(args.out, exist_ok=True)
     check(os.access(args.analogy_render, os.X_OK), f"no analogy_render at {args.analogy_render}")
     start = time.perf_counter()

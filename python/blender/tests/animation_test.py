@@ -15,7 +15,6 @@ without history, as its still. An error at a frame (Suzanne hidden) leaves no vi
 without a frame field is refused. Any failure raises,
 and Blender exits 1.
 """
-import argparse
 import math
 import os
 import sys
@@ -27,20 +26,12 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.dont_write_bytecode = True
 import addon_test as base  # noqa: E402
-from addon_test import check, same_bytes  # noqa: E402
+from addon_test import arguments, check, same_bytes  # noqa: E402
 
 FRAMES = 6
 # The temporal sequence's warping error must be below this share of independent frames' (a little
 # above what it reaches on this scene).
 TEMPORAL_SHARE = 0.75
-
-
-def arguments():
-    p = argparse.ArgumentParser()
-    p.add_argument("--addon-zip", required=True)
-    p.add_argument("--module-folder", required=True)
-    p.add_argument("--out", required=True)
-    return p.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
 
 
 def build_scene():
