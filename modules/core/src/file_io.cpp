@@ -77,6 +77,27 @@ void release_slot(int slot) {
   if (slot >= 0) g_used[slot].store(false);
 }
 
+// Creates the hidden temporary beside `path` (its name ends in `suffix`, for writers that choose
+// the format by the name) and returns its open descriptor; the one check of the output folder.
+int create_temporary(const std::string& path, std::string_view suffix, std::string& tmp) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw std::runtime_error("output '" + path + "': folder '" + dir.string() + "' does not exist");
+  }
+  tmp = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+  tmp.append(suffix);
+  const int fd = ::mkstemps(tmp.data(), static_cast<int>(suffix.size()));
+  if (fd < 0) {
+    throw std::runtime_error("output '" + path + "': cannot create a file there: " +
+                             std::strerror(errno));
+  }
+  ::fchmod(fd, 0644);
+  return fd;
+}
+
 }  // namespace
 
 void remove_pending_temporaries_from_signal_handler() {
@@ -86,19 +107,8 @@ void remove_pending_temporaries_from_signal_handler() {
 }
 
 void write_file_atomic(const std::string& path, const void* data, std::size_t size) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    throw std::runtime_error("output '" + path + "': folder '" + dir.string() + "' does not exist");
-  }
-  std::string tmp = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) {
-    throw std::runtime_error("output '" + path + "': cannot create a file there: " +
-                             std::strerror(errno));
-  }
+  std::string tmp;
+  const int fd = create_temporary(path, "", tmp);
   const int slot = claim_slot(tmp);
   auto fail = [&](const std::string& why) {
     ::close(fd);
@@ -114,7 +124,6 @@ void write_file_atomic(const std::string& path, const void* data, std::size_t si
     if (n <= 0) fail(std::string("write failed: ") + std::strerror(errno));
     done += static_cast<std::size_t>(n);
   }
-  ::fchmod(fd, 0644);
   if (::close(fd) != 0) {
     ::unlink(tmp.c_str());
     release_slot(slot);
@@ -130,21 +139,8 @@ void write_file_atomic(const std::string& path, const void* data, std::size_t si
 }
 
 PendingFile::PendingFile(const std::string& path, std::string_view suffix) : path_(path) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    throw std::runtime_error("output '" + path + "': folder '" + dir.string() + "' does not exist");
-  }
-  std::string tmp = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-  tmp.append(suffix);
-  const int fd = ::mkstemps(tmp.data(), static_cast<int>(suffix.size()));
-  if (fd < 0) {
-    throw std::runtime_error("output '" + path + "': cannot create a file there: " + std::strerror(errno));
-  }
-  ::fchmod(fd, 0644);
-  ::close(fd);
+  std::string tmp;
+  ::close(create_temporary(path, suffix, tmp));
   temporary_ = tmp;
   slot_ = claim_slot(temporary_);
 }
