@@ -32,6 +32,28 @@ py::dict to_dict(const nlohmann::json& j) {
   return d;
 }
 
+// Two images and the region they are compared over, as the metrics take them; the kept objects
+// hold any converted arrays alive while the GIL is released.
+struct ComparedImages {
+  py::object keep[3];
+  cv::Mat a, b, region;
+  ComparedImages(const py::object& a_in, const char* a_name, const py::object& b_in, const char* b_name,
+                 const py::object& region_in) {
+    a = rgb_in(a_in, a_name, keep[0]);
+    b = rgb_in(b_in, b_name, keep[1]);
+    region = mask_in(region_in, "region", keep[2]);
+  }
+};
+
+// TextureDistance and TextureStats name their two figures alike.
+template <class Figures>
+py::dict texture_dict(const Figures& f) {
+  py::dict out;
+  out["band_energy"] = f.band_energy;
+  out["orientation"] = f.orientation;
+  return out;
+}
+
 // Region and G-buffer from what a script has at hand: a GBuffer, or a mask (band computed here).
 GBuffer gbuffer_arg(const py::object& where, int band) {
   if (py::isinstance<GBuffer>(where)) return py::cast<GBuffer>(where);
@@ -127,36 +149,30 @@ void bind_metrics(py::module_& m) {
   m.def(
       "tone_error",
       [](const py::object& a, const py::object& b, const py::object& region, const std::optional<ToneOptions>& o) {
-        py::object k1, k2, k3;
-        const cv::Mat ma = rgb_in(a, "a", k1), mb = rgb_in(b, "b", k2), r = mask_in(region, "region", k3);
+        const ComparedImages in(a, "a", b, "b", region);
         py::gil_scoped_release release;
-        return tone_error(ma, mb, r, o.value_or(ToneOptions{}));
+        return tone_error(in.a, in.b, in.region, o.value_or(ToneOptions{}));
       },
       py::arg("a"), py::arg("b"), py::arg("region"), py::arg("options") = py::none());
   m.def(
       "darkening",
       [](const py::object& out, const py::object& reference, const py::object& region, const std::optional<ToneOptions>& o) {
-        py::object k1, k2, k3;
-        const cv::Mat ma = rgb_in(out, "out", k1), mb = rgb_in(reference, "reference", k2), r = mask_in(region, "region", k3);
+        const ComparedImages in(out, "out", reference, "reference", region);
         py::gil_scoped_release release;
-        return darkening(ma, mb, r, o.value_or(ToneOptions{}));
+        return darkening(in.a, in.b, in.region, o.value_or(ToneOptions{}));
       },
       py::arg("out"), py::arg("reference"), py::arg("region"), py::arg("options") = py::none(),
       "Mean over the region of how much darker `out` is than `reference`, blurred as tone_error blurs.");
   m.def(
       "texture_distance",
       [](const py::object& a, const py::object& b, const py::object& region, const std::optional<TextureOptions>& o) {
-        py::object k1, k2, k3;
-        const cv::Mat ma = rgb_in(a, "a", k1), mb = rgb_in(b, "b", k2), r = mask_in(region, "region", k3);
+        const ComparedImages in(a, "a", b, "b", region);
         TextureDistance d;
         {
           py::gil_scoped_release release;
-          d = texture_distance(ma, mb, r, o.value_or(TextureOptions{}));
+          d = texture_distance(in.a, in.b, in.region, o.value_or(TextureOptions{}));
         }
-        py::dict out;
-        out["band_energy"] = d.band_energy;
-        out["orientation"] = d.orientation;
-        return out;
+        return texture_dict(d);
       },
       py::arg("a"), py::arg("b"), py::arg("region"), py::arg("options") = py::none(),
       "{'band_energy': mean |log energy ratio| over scales, 'orientation': histogram total variation}");
@@ -170,10 +186,7 @@ void bind_metrics(py::module_& m) {
           py::gil_scoped_release release;
           s = texture_stats(ma, r, o.value_or(TextureOptions{}));
         }
-        py::dict out;
-        out["band_energy"] = s.band_energy;
-        out["orientation"] = s.orientation;
-        return out;
+        return texture_dict(s);
       },
       py::arg("a"), py::arg("region"), py::arg("options") = py::none());
   m.def(
@@ -191,19 +204,17 @@ void bind_metrics(py::module_& m) {
   m.def(
       "psnr",
       [](const py::object& a, const py::object& b, const py::object& region) {
-        py::object k1, k2, k3;
-        const cv::Mat ma = rgb_in(a, "a", k1), mb = rgb_in(b, "b", k2), r = mask_in(region, "region", k3);
+        const ComparedImages in(a, "a", b, "b", region);
         py::gil_scoped_release release;
-        return psnr(ma, mb, r);
+        return psnr(in.a, in.b, in.region);
       },
       py::arg("a"), py::arg("b"), py::arg("region"));
   m.def(
       "ssim",
       [](const py::object& a, const py::object& b, const py::object& region, const std::optional<SsimOptions>& o) {
-        py::object k1, k2, k3;
-        const cv::Mat ma = rgb_in(a, "a", k1), mb = rgb_in(b, "b", k2), r = mask_in(region, "region", k3);
+        const ComparedImages in(a, "a", b, "b", region);
         py::gil_scoped_release release;
-        return ssim(ma, mb, r, o.value_or(SsimOptions{}));
+        return ssim(in.a, in.b, in.region, o.value_or(SsimOptions{}));
       },
       py::arg("a"), py::arg("b"), py::arg("region"), py::arg("options") = py::none());
   m.def(
