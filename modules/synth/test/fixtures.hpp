@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -69,6 +70,39 @@ inline StyleAtlas atlas_from(int r, int margin, cv::Vec3b background,
   }
   a.check();
   return a;
+}
+
+// Random pixels of `levels` grey levels per channel; with block > 1, constant in block x block
+// squares (then many candidates have the very same neighbourhood: exact ties everywhere).
+inline StyleAtlas random_atlas(std::uint64_t seed, int r, int margin, int levels, int block = 1) {
+  Rng rng(seed);
+  const int S = 2 * (r + margin) + 1, nb = (S + block - 1) / block;
+  std::vector<cv::Vec3b> blocks(static_cast<std::size_t>(nb * nb));
+  for (cv::Vec3b& p : blocks)
+    for (int c = 0; c < 3; ++c) p[c] = static_cast<uchar>(rng.below(levels) * (255 / (levels - 1)));
+  return atlas_from(r, margin, {240, 235, 220}, [&](int x, int y, cv::Vec3d, bool) {
+    return blocks[static_cast<std::size_t>((y / block) * nb + x / block)];
+  });
+}
+
+// A random ellipsoid near the image's centre (band 4) with jittered normals, so that the mapping
+// to the atlas is irregular.
+inline GBuffer random_shape(std::uint64_t seed, int W, int H) {
+  Rng rng(seed);
+  const double a = rng.uniform(6, W / 2.0 - 3), b = rng.uniform(6, H / 2.0 - 3);
+  const double cx = rng.uniform(W / 2.0 - 3, W / 2.0 + 3), cy = rng.uniform(H / 2.0 - 3, H / 2.0 + 3);
+  const double c = rng.uniform(5, 20);
+  GBuffer gb = ellipsoid(W, H, cx, cy, a, b, c, 4);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (!gb.mask.at<uchar>(y, x)) continue;
+      cv::Vec3f& n = gb.normals.at<cv::Vec3f>(y, x);
+      const float jx = float(rng.uniform(-0.15, 0.15));
+      n += cv::Vec3f(jx, float(rng.uniform(-0.15, 0.15)), 0.f);
+      if (n[2] < 0.05f) n[2] = 0.05f;
+      n /= float(cv::norm(n));
+    }
+  return gb;
 }
 
 // A random object: a few ellipses (some reaching past the image's edges), with round holes,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fixtures.hpp"
+#include "paper_reference.hpp"
 #include "ss/core/bilinear.hpp"
 #include "ss/core/cancel.hpp"
 #include "ss/core/image.hpp"
@@ -19,107 +20,10 @@ namespace {
 
 using testing::atlas_from;
 using testing::ellipsoid;
+using testing::random_atlas;
+using testing::random_shape;
+using testing::reference_synthesize;
 using testing::silhouette_start;
-
-// ---- A plain, slow reference of the whole algorithm, written from the paper and synth.hpp ----
-
-cv::Vec3b pixel_or(const cv::Mat& img, int x, int y, cv::Vec3b outside) {
-  if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) return outside;
-  return img.at<cv::Vec3b>(y, x);
-}
-
-float reference_distance(const StyleAtlas& A, const cv::Mat& out, cv::Point k, cv::Point q, const Options& o) {
-  const int h = o.patch / 2;
-  float sum = 0.f;
-  for (int dy = -h; dy <= h; ++dy) {
-    for (int dx = -h; dx <= h; ++dx) {
-      const float w = o.weighting == Weighting::Uniform
-                          ? 1.f
-                          : static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma)));
-      const cv::Vec3b s = pixel_or(A.rgb, k.x + dx, k.y + dy, A.background);
-      const cv::Vec3b t = pixel_or(out, q.x + dx, q.y + dy, A.background);
-      if (o.feature == Feature::Luminance) {
-        const float d = luminance(s) - luminance(t);
-        sum += w * (d * d);
-      } else {
-        const float d0 = float(s[0]) - float(t[0]), d1 = float(s[1]) - float(t[1]), d2 = float(s[2]) - float(t[2]);
-        sum += w * (d0 * d0 + d1 * d1 + d2 * d2);
-      }
-    }
-  }
-  return sum;
-}
-
-cv::Point reference_bestmatch(const StyleAtlas& A, const cv::Mat& out, cv::Point q, cv::Point2d p, const Options& o) {
-  const int wh = o.window / 2;
-  const cv::Point c(std::clamp<int>(int(std::lround(p.x)), wh, A.rgb.cols - 1 - wh),
-                    std::clamp<int>(int(std::lround(p.y)), wh, A.rgb.rows - 1 - wh));
-  cv::Point b = c;
-  float best = reference_distance(A, out, c, q, o);
-  for (int dy = -wh; dy <= wh; ++dy) {
-    for (int dx = -wh; dx <= wh; ++dx) {
-      const float d = reference_distance(A, out, c + cv::Point(dx, dy), q, o);
-      if (d < best) {
-        best = d;
-        b = c + cv::Point(dx, dy);
-      }
-    }
-  }
-  return b;
-}
-
-cv::Mat reference_synthesize(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
-  cv::Mat out = lit_sphere(A, gb, o.inset, A.background);
-  std::vector<cv::Point> band;
-  for (int y = 0; y < gb.mask.rows; ++y)
-    for (int x = 0; x < gb.mask.cols; ++x)
-      if (o.silhouette && gb.in_band(x, y)) band.emplace_back(x, y);
-  std::stable_sort(band.begin(), band.end(), [&](cv::Point a, cv::Point b) {
-    return gb.band_distance.at<float>(a) < gb.band_distance.at<float>(b);
-  });
-  for (cv::Point q : band) out.at<cv::Vec3b>(q) = sample_bilinear(A.rgb, silhouette_start(A, gb, q.x, q.y));
-  for (int pass = 0; pass < o.passes; ++pass) {
-    for (int y = 0; y < out.rows; ++y) {
-      for (int x = 0; x < out.cols; ++x) {
-        if (!gb.mask.at<uchar>(y, x)) continue;
-        const cv::Point2d p = A.normal_to_pixel(cv::Vec3d(gb.normals.at<cv::Vec3f>(y, x)), o.inset);
-        out.at<cv::Vec3b>(y, x) = A.rgb.at<cv::Vec3b>(reference_bestmatch(A, out, {x, y}, p, o));
-      }
-    }
-    for (cv::Point q : band) {
-      out.at<cv::Vec3b>(q) = A.rgb.at<cv::Vec3b>(reference_bestmatch(A, out, q, silhouette_start(A, gb, q.x, q.y), o));
-    }
-  }
-  return out;
-}
-
-// ---- Random small inputs ----
-
-StyleAtlas random_atlas(std::uint64_t seed, int r, int margin, int levels) {
-  Rng rng(seed);
-  return atlas_from(r, margin, {240, 235, 220}, [&](int, int, cv::Vec3d, bool) {
-    cv::Vec3b p;
-    for (int c = 0; c < 3; ++c) p[c] = static_cast<uchar>(rng.below(levels) * (255 / (levels - 1)));
-    return p;
-  });
-}
-
-GBuffer random_shape(std::uint64_t seed, int W, int H) {
-  Rng rng(seed);
-  const double a = rng.uniform(6, W / 2.0 - 3), b = rng.uniform(6, H / 2.0 - 3);
-  GBuffer gb = ellipsoid(W, H, rng.uniform(W / 2.0 - 3, W / 2.0 + 3), rng.uniform(H / 2.0 - 3, H / 2.0 + 3), a, b,
-                         rng.uniform(5, 20), 4);
-  // Jitter the normals so that the mapping to the atlas is irregular.
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      if (!gb.mask.at<uchar>(y, x)) continue;
-      cv::Vec3f& n = gb.normals.at<cv::Vec3f>(y, x);
-      n += cv::Vec3f(float(rng.uniform(-0.15, 0.15)), float(rng.uniform(-0.15, 0.15)), 0.f);
-      if (n[2] < 0.05f) n[2] = 0.05f;
-      n /= float(cv::norm(n));
-    }
-  return gb;
-}
 
 TEST(Synth, FastMatcherEqualsBruteForceReferencePixelForPixel) {
   int cases = 0;
@@ -138,8 +42,9 @@ TEST(Synth, FastMatcherEqualsBruteForceReferencePixelForPixel) {
       o.passes = variant == 5 ? 2 : 1;
       o.inset = variant == 5 ? 0.9 : 0.97;
       const Result res = synthesize(A, gb, o);
-      const cv::Mat ref = reference_synthesize(A, gb, o);
-      ASSERT_EQ(cv::norm(res.rgb, ref, cv::NORM_INF), 0.0) << "seed " << seed << " variant " << variant;
+      const testing::ReferenceResult ref = reference_synthesize(A, gb, o);
+      ASSERT_EQ(cv::norm(res.rgb, ref.rgb, cv::NORM_INF), 0.0) << "seed " << seed << " variant " << variant;
+      ASSERT_EQ(cv::norm(res.source, ref.source, cv::NORM_INF), 0.0) << "seed " << seed << " variant " << variant;
       ++cases;
     }
   }
@@ -160,7 +65,7 @@ TEST(Synth, PortableFallbackEqualsBruteForceReferenceToo) {
       o.window = window;
       o.patch = window == 3 ? 7 : 5;
       const cv::Mat fallback = synthesize(A, gb, o).rgb;
-      EXPECT_EQ(cv::norm(fallback, reference_synthesize(A, gb, o), cv::NORM_INF), 0.0) << seed << " " << window;
+      EXPECT_EQ(cv::norm(fallback, reference_synthesize(A, gb, o).rgb, cv::NORM_INF), 0.0) << seed << " " << window;
       ++cases;
     }
   }
