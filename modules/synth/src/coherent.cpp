@@ -138,7 +138,7 @@ struct SweepState {
     if (o.tone_balance > 0) errors.assign(static_cast<std::size_t>(error_rows) * width, 0);
     // A frame of a sequence: the carried candidates, the temporal guide, the copies' records (each
     // thread writes its own pixels' records).
-    if (frame) temporal.emplace(history, gb.size(), atlas, o, tables.stride, tables.origin);
+    if (frame) temporal.emplace(history, gb, atlas, o, tables.stride, tables.origin);
   }
 
   // Row r's tone errors: a ring of R + threads rows, as many as the rows a wavefront reads or draws
@@ -248,7 +248,7 @@ class Coherent {
       const std::size_t qi = static_cast<std::size_t>(q.y) * width_ + q.x;
       // A frame of a sequence offers the carried candidates first, their scores times temporal_factor.
       std::ptrdiff_t carried[Temporal::kMostCandidates];
-      const int carried_count = temporal_ ? temporal_->candidates(qi, starts[i], carried) : 0;
+      const int carried_count = temporal_ ? temporal_->band_candidates(qi, starts[i], carried) : 0;
       const int count = band_window(clamp_centre(starts[i], window_half_, atlas_.rgb.size()), carried, carried_count);
       const Lanes lanes{output_.at(q.x - P, q.y - P), output_stride, weights.data(), o_.patch, chunks_};
       sums(tables_.luminance.data.data(), tables_.stride, candidate_offsets_.data(), candidate_shifts_.data(), count,
@@ -280,7 +280,7 @@ class Coherent {
       }
       put(q.x, q.y, band_candidates_[best]);
       if (temporal_) {
-        if (best < carried_count) temporal_->kept(qi, band_candidates_[best]);
+        if (best < carried_count) temporal_->kept_band(qi, band_candidates_[best]);
         else temporal_->fresh(qi, starts[i]);
       }
     }

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "ss/core/atlas.hpp"
+#include "ss/core/gbuffer.hpp"
 #include "ss/synth/options.hpp"
 #include "ss/synth/synth.hpp"
 
@@ -21,7 +22,7 @@ class Temporal {
  public:
   // `history` (null for a sequence's first frame: nothing carried) checked against the frame's
   // `size`; `stride` and `origin` place atlas pixel (x, y) at Y_a index origin + y stride + x.
-  Temporal(const FrameHistory* history, cv::Size size, const StyleAtlas& atlas, const Options& o,
+  Temporal(const FrameHistory* history, const GBuffer& gb, const StyleAtlas& atlas, const Options& o,
            std::ptrdiff_t stride, std::ptrdiff_t origin);
 
   // The carried candidate of pixel q (y * width + x) as a Y_a index in `out` (room for
@@ -48,7 +49,32 @@ class Temporal {
     out[0] = k;
     return 1;
   }
-  static constexpr int kMostCandidates = 1;
+  // A silhouette-band pixel's carried candidates, each under the same drift rule: the one of the
+  // same screen pixel (the backdrop holds still), then the one carried with its nearest silhouette
+  // pixel: the motion of that pixel's surface point (or of the first pixel inward, up to 3 px on,
+  // that frame t saw), so that an outline keeps its ink beside the same part of the surface when
+  // the silhouette moves across the backdrop. The band guide and the neighbourhood pick between them.
+  int band_candidates(std::size_t q, cv::Point2d centre, std::ptrdiff_t* out) const {
+    int n = candidates(q, centre, out);
+    if (follow_index_.empty()) return n;  // a first frame, or no band pass
+    const std::ptrdiff_t k = follow_index_[q];
+    if (k < 0 || (n == 1 && out[0] == k)) return n;
+    const double dx = static_cast<double>(follow_anchor_[q][0]) - centre.x;
+    const double dy = static_cast<double>(follow_anchor_[q][1]) - centre.y;
+    if (dx * dx + dy * dy > drift_squared_) return n;
+    out[n++] = k;
+    return n;
+  }
+  // Which of a band pixel's carried candidates won (see band_candidates): its point and anchor.
+  void kept_band(std::size_t q, cv::Point winner) {
+    const std::ptrdiff_t k = origin_ + winner.y * stride_ + winner.x;
+    const bool follow = !follow_index_.empty() && follow_index_[q] == k && index_[q] != k;
+    const cv::Vec2f p = follow ? follow_point_[q] : point_[q];
+    offsets_[q] = {p[0] - static_cast<float>(winner.x), p[1] - static_cast<float>(winner.y)};
+    anchors_[q] = follow ? follow_anchor_[q] : carried_anchor_[q];
+    kept_[q] = 1;
+  }
+  static constexpr int kMostCandidates = 2;  // a band pixel's two
   float factor() const { return factor_; }
 
   // Adds the temporal guide temporal_weight (Y_a(k) + s - W_q)^2 to the costs of pixel q's `count`
@@ -118,6 +144,10 @@ class Temporal {
   std::vector<cv::Vec2f> offsets_;     // per pixel of this frame: position - source
   std::vector<cv::Vec2f> anchors_;     // per pixel of this frame: its copy's anchor
   std::vector<std::uint8_t> kept_;     // per pixel of this frame: 1 where the carried candidate won
+  // Per band pixel: the candidate, atlas point and anchor carried with its nearest silhouette point
+  // (band_candidates), as index_, point_ and carried_anchor_.
+  std::vector<std::ptrdiff_t> follow_index_;
+  std::vector<cv::Vec2f> follow_point_, follow_anchor_;
 };
 
 }  // namespace ss::synth::detail
