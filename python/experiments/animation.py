@@ -65,6 +65,67 @@ def inside(mask, px):
     return kept
 
 
+# The fourth figure moves each silhouette-band pixel of frame t (off the object in both frames) with
+# its nearest silhouette point: that pixel's exact motion, or the first one's inward from it (up to
+# this many px on) whose surface point frame t + 1 sees. An outline that follows the silhouette then
+# counts as still, as a flow estimate would see it (Lai et al. measure along optical flow); the
+# other figures hold the backdrop still.
+SILHOUETTE_REACH = 3
+
+
+def band_motion(gbuffer, motion, disocclusion, next_mask):
+    """The motion and disocclusion mask with frame t's band pixels moved with their nearest silhouette
+    point; a band pixel is left out when that point was not seen or it lands on frame t + 1's object."""
+    motion = np.array(motion, dtype=np.float32)
+    left_out = np.asarray(disocclusion) > 0
+    mask = np.asarray(gbuffer.mask) > 0
+    nearest = np.asarray(gbuffer.nearest)
+    h, w = mask.shape
+    ys, xs = np.nonzero((nearest[..., 0] >= 0) & ~mask)
+    moved = np.zeros(len(ys), dtype=bool)
+    for k in range(SILHOUETTE_REACH + 1):
+        sx, sy = nearest[ys, xs, 0].astype(np.float64), nearest[ys, xs, 1].astype(np.float64)
+        ux, uy = sx - xs, sy - ys
+        length = np.maximum(np.hypot(ux, uy), 1e-9)
+        px = np.clip(np.floor(sx + k * ux / length + 0.5).astype(int), 0, w - 1)
+        py = np.clip(np.floor(sy + k * uy / length + 0.5).astype(int), 0, h - 1)
+        seen = ~moved & mask[py, px] & ~(np.asarray(disocclusion)[py, px] > 0)
+        motion[ys[seen], xs[seen]] = motion[py[seen], px[seen]]
+        moved |= seen
+    lx = np.floor(xs + motion[ys, xs, 0] + 0.5).astype(int)
+    ly = np.floor(ys + motion[ys, xs, 1] + 0.5).astype(int)
+    inside_image = (lx >= 0) & (ly >= 0) & (lx < w) & (ly < h)
+    on_next = np.zeros(len(ys), dtype=bool)
+    on_next[inside_image] = np.asarray(next_mask)[ly[inside_image], lx[inside_image]] > 0
+    left_out[ys, xs] = ~moved | on_next
+    return motion, left_out.astype(np.uint8) * 255
+
+
+def luminance(rgb):
+    rgb = np.asarray(rgb, dtype=np.float64)
+    return 0.299 * rgb[..., 0] + 0.587 * rgb[..., 1] + 0.114 * rgb[..., 2]
+
+
+def outline_floor(a, b, disocclusion):
+    """The part of the whole-frame warping error that any outline drawn as a function of the distance
+    to the silhouette alone must take on this measure: frame t's mean luminance at each distance off
+    the object (to 1/4 px; the paper's beyond the band) as the outline of both frames, its squared
+    change over the measured pixels off the object in both, over every measured pixel."""
+    left_out = np.asarray(disocclusion) > 0
+    la = luminance(a.result.rgb)
+    off_a, off_b = np.asarray(a.gbuffer.mask) == 0, np.asarray(b.gbuffer.mask) == 0
+    da, db = np.asarray(a.gbuffer.band_distance), np.asarray(b.gbuffer.band_distance)
+    key_a = np.where(np.isfinite(da), np.round(np.nan_to_num(da, posinf=0) * 4), -1).astype(int)
+    key_b = np.where(np.isfinite(db), np.round(np.nan_to_num(db, posinf=0) * 4), -1).astype(int)
+    paper = float(np.median(la[off_a & (key_a < 0)]))
+    profile = np.full(max(key_a.max(), key_b.max()) + 2, paper)
+    for k in np.unique(key_a[off_a & (key_a >= 0)]):
+        profile[k] = la[off_a & (key_a == k)].mean()
+    measured = ~left_out & off_a & off_b
+    change = (profile[key_a] - profile[key_b]) ** 2  # key -1 reads the last entry, the paper's
+    return float(change[measured].sum() / max(1, int((~left_out).sum())))
+
+
 def warping_case(mesh, style, step, mode, size, frames):
     """The warping error of each frame pair of one turntable: over every pixel the measure keeps, over
     the object's alone (frame t's mask: the silhouette band around it, which the lit sphere does not
@@ -82,6 +143,9 @@ def warping_case(mesh, style, step, mode, size, frames):
         for kept in (on_object, inside(on_object, RIM_PX)):
             parts.append(ss.warping_error(a.result.rgb, b.result.rgb, m["motion"],
                                           (left_out | ~kept).astype(np.uint8) * 255)["mean_squared"])
+        motion, mask = band_motion(a.gbuffer, m["motion"], m["disocclusion"], b.gbuffer.mask)
+        parts.append(ss.warping_error(a.result.rgb, b.result.rgb, motion, mask)["mean_squared"])
+        parts.append(outline_floor(a, b, m["disocclusion"]))
         errors.append(tuple(parts))
     return (mesh, style, step, mode), errors
 
@@ -112,8 +176,9 @@ def gap_case(mesh, style, step, size, frames):
 
 
 def mean_error(table, mesh, style, step, mode, part=0):
-    """The mean over frame pairs of the warping error over every pixel (part 0), the object's (1) or
-    the object's away from the silhouette (2)."""
+    """The mean over frame pairs of the warping error over every pixel (part 0), the object's (1),
+    the object's away from the silhouette (2), or every pixel with the band moving with the
+    silhouette (3), or the outline floor (4, outline_floor)."""
     return float(np.mean([e[part] for e in table[(mesh, style, step, mode)]]))
 
 
@@ -180,18 +245,20 @@ def main(argv=None):
     print(f"turntables, {a.size} px orthographic, {a.frames} frames; warping error = mean squared luminance "
           f"(0-255) per frame pair; ({time.perf_counter() - t0:.0f} s)")
     print("| mesh | style | deg/frame | " + " | ".join(MODES) + " | temporal / lit | independent / lit | paper / lit "
-          f"| temporal / lit, object only | temporal / lit, {RIM_PX} px inside |")
-    print("|---|---|---|" + "---|" * (len(MODES) + 5))
+          f"| temporal / lit, object only | temporal / lit, {RIM_PX} px inside "
+          "| temporal / lit, band moving with the silhouette | outline floor / lit |")
+    print("|---|---|---|" + "---|" * (len(MODES) + 7))
     for m in meshes:
         for s in styles:
             for st in steps:
                 e = {mode: mean_error(table, m, s, st, mode) for mode in MODES}
                 lit = e["lit sphere"]
                 part = [mean_error(table, m, s, st, "temporal", k) / mean_error(table, m, s, st, "lit sphere", k)
-                        for k in (1, 2)]
+                        for k in (1, 2, 3)]
+                floor = mean_error(table, m, s, st, "temporal", 4) / lit
                 print(f"| {m} | {s} | {st:g} | " + " | ".join(f"{e[mode]:.1f}" for mode in MODES) +
                       f" | {e['temporal'] / lit:.2f} | {e['independent'] / lit:.2f} | {e['paper'] / lit:.2f} "
-                      f"| {part[0]:.2f} | {part[1]:.2f} |")
+                      f"| {part[0]:.2f} | {part[1]:.2f} | {part[2]:.2f} | {floor:.2f} |")
     print()
     print(f"texture gap closed per frame at {a.gap_step:g} degrees a frame: temporal frame, still of the same view")
     print("| mesh | style | temporal (mean, min) | still (mean) | largest still - temporal |")
