@@ -1,8 +1,8 @@
 // ss::sequence: the temporal synthesis against independent frames on a small turntable (the
 // warping error along the exact motion), the same bytes twice, the first frame a still's bytes,
 // carried sources not copied twice where the surface stretches, a Sequencer driven frame by frame
-// against render_sequence, a change of triangles drawn without history, and the refusals of the
-// frame sources.
+// against render_sequence, a change of triangles drawn without history, an outline moving with
+// the silhouette, and the refusals of the frame sources.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -121,6 +121,44 @@ TEST(Sequence, CarriedSourcesAreNotCopiedTwiceWhereTheSurfaceStretches) {
   std::printf("repeated sources in frame %d: temporal %.4f, still %.4f\n", frames - 1, temporal, still);
   ASSERT_GE(still, 0.0);
   EXPECT_LT(temporal, 0.016);
+}
+
+// An outline moves with the silhouette: the bunny moved 2 px right between two frames, the band
+// pixels of the second whose place 2 px left was band in the first (off the object in both) take
+// the first frame's source from there, the ink beside the same part of the surface (0.97 of them;
+// 0.82 offered only the source the same screen pixel drew).
+TEST(Sequence, AnOutlineMovesWithTheSilhouette) {
+  const ss::StyleAtlas& atlas = pencil();
+  const ss::mesh::Mesh& mesh = bunny();
+  const ss::render::Camera camera = ss::render::frame(mesh.bounding_sphere(), small_camera());
+  ss::mesh::Mesh moved = mesh;
+  for (Eigen::Vector3f& p : moved.positions) p += (camera.right * (2.0 / camera.focal)).cast<float>();
+  ss::render::Renderer renderer;
+  const ss::synth::Options o;
+  ss::sequence::Sequencer sequencer(renderer, atlas, o);
+  cv::Mat source, mask, nearest;
+  {
+    const ss::sequence::Frame first = sequencer.draw(mesh, camera);
+    source = first.result.source.clone();
+    mask = first.gb.mask.clone();
+    nearest = first.gb.nearest.clone();
+  }
+  const ss::sequence::Frame second = sequencer.draw(moved, camera);
+  ASSERT_TRUE(second.with_history);
+  int band = 0, followed = 0;
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 2; x < mask.cols; ++x) {
+      const bool here = !second.gb.mask.at<std::uint8_t>(y, x) && second.gb.nearest.at<cv::Vec2i>(y, x)[0] >= 0;
+      const bool there = !mask.at<std::uint8_t>(y, x - 2) && nearest.at<cv::Vec2i>(y, x - 2)[0] >= 0;
+      if (!here || !there || mask.at<std::uint8_t>(y, x)) continue;
+      ++band;
+      followed += second.result.source.at<cv::Vec2i>(y, x) == source.at<cv::Vec2i>(y, x - 2) ? 1 : 0;
+    }
+  }
+  const double share = band ? static_cast<double>(followed) / band : 0.0;
+  std::printf("band pixels that kept the source 2 px back: %d of %d (%.3f)\n", followed, band, share);
+  EXPECT_GT(band, 500);
+  EXPECT_GT(share, 0.9);
 }
 
 TEST(Sequence, TheSameSequenceTwiceGivesTheSameBytes) {
