@@ -10,8 +10,10 @@ of the same view (procedural styles: the truth is the style's own drawing of the
 
 Each case (mesh, style, degrees a frame, mode) is one task on a local Dask cluster (the engine of
 python/experiments/run.py), rendered by ss.render_sequence. Orthographic, fill 0.9. Prints two
-markdown tables: the mean warping error per frame pair (and its ratio to the lit sphere's), and
-the texture gap closed per frame, temporal against the still of the same view.
+markdown tables: the mean warping error per frame pair (and its ratio to the lit sphere's: on the
+whole frame, the object alone, the object RIM_PX inside its silhouette, the whole frame with the
+band moving with the silhouette, and the outline floor), and the texture gap closed per frame,
+temporal against the still of the same view.
 """
 import argparse
 import os
