@@ -176,7 +176,7 @@ class Coherent {
     const std::size_t most =
         static_cast<std::size_t>(o.patch) * o.patch + static_cast<std::size_t>(o.window) * o.window + kLanes;
     band_candidates_.resize(most);
-    candidate_offsets_.resize(most, 0);
+    candidate_offsets_.resize(most, state.tables.origin);  // the kernels read whole chunks: valid indices past count
     candidate_pairs_.resize(2 * most, 0.f);
     for (auto* v : {&candidate_shifts_, &candidate_costs_, &candidate_scores_}) v->resize(most);
     if (state.temporal) {

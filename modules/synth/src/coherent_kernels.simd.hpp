@@ -65,6 +65,49 @@ __attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const 
   return _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
 }
 
+// A last block of this many candidates or fewer is summed one by one (cheaper than eight lanes).
+constexpr int kTailOneByOne = 4;
+
+// acc_l + acc_(l+4) of two candidates' lanes x and y: [x.lo, y.lo] + [x.hi, y.hi].
+__attribute__((target("avx2"), always_inline)) inline __m256 add_halves(__m256 x, __m256 y) {
+  return _mm256_add_ps(_mm256_permute2f128_ps(x, y, 0x20), _mm256_permute2f128_ps(x, y, 0x31));
+}
+
+// N(k) of 8 candidates at once (ROWS > 0: one chunk per row), the output's rows and the weights
+// loaded once: each candidate's lanes as lane_sum_avx2's (d is taken as t - (a + s), the exact
+// negation of (a + s) - t, so that the atlas read folds into the subtraction), then the eight
+// trees ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)) side by side: the halves of two candidates'
+// lanes added, then the pairs and the quads within 128-bit lanes. Candidate j of the eight comes
+// out in lane j. `off` and `sh` must hold 8 entries (those past the candidates: any valid offset).
+template <int ROWS, bool SHIFT>
+__attribute__((target("avx2"), always_inline)) inline __m256 lane_sums8_avx2(const float* a, std::ptrdiff_t stride,
+                                                                             const std::ptrdiff_t* off, const float* sh,
+                                                                             const __m256* t, const float* w) {
+  static_assert(ROWS > 0);
+  // Candidate j's lanes go to acc[slot(j)], so that the shuffles below leave it in lane j.
+  constexpr int kSlot[kLanes] = {0, 2, 4, 6, 1, 3, 5, 7};
+  __m256 acc[kLanes];
+  for (int j = 0; j < kLanes; ++j) {
+    const float* ai = a + off[j];
+    __m256 s = _mm256_setzero_ps();
+    const __m256 shv = _mm256_set1_ps(SHIFT ? sh[j] : 0.f);
+    for (int r = 0; r < ROWS; ++r) {
+      const __m256 ar = _mm256_loadu_ps(ai + r * stride);
+      const __m256 d = _mm256_sub_ps(t[r], SHIFT ? _mm256_add_ps(ar, shv) : ar);
+      const __m256 v = _mm256_mul_ps(_mm256_loadu_ps(w + r * kLanes), _mm256_mul_ps(d, d));
+      s = r == 0 ? v : _mm256_add_ps(s, v);
+    }
+    acc[kSlot[j]] = s;
+  }
+  const __m256 s01 = add_halves(acc[0], acc[1]), s23 = add_halves(acc[2], acc[3]);
+  const __m256 s45 = add_halves(acc[4], acc[5]), s67 = add_halves(acc[6], acc[7]);
+  // (04 + 26) and (15 + 37): per 128-bit lane, candidates x and y of a pair of pairs.
+  const __m256 u0 = _mm256_add_ps(_mm256_shuffle_ps(s01, s23, 0x44), _mm256_shuffle_ps(s01, s23, 0xee));
+  const __m256 u1 = _mm256_add_ps(_mm256_shuffle_ps(s45, s67, 0x44), _mm256_shuffle_ps(s45, s67, 0xee));
+  // (04 + 26) + (15 + 37).
+  return _mm256_add_ps(_mm256_shuffle_ps(u0, u1, 0x88), _mm256_shuffle_ps(u0, u1, 0xdd));
+}
+
 template <int ROWS>
 __attribute__((target("avx2"))) void lane_sums_avx2(const float* a, std::ptrdiff_t stride, const std::ptrdiff_t* off,
                                                     const float* sh, int n, const Lanes& l, float* out) {
@@ -136,8 +179,20 @@ __attribute__((target("avx2"))) int pick_avx2(const Candidates& p, const Lanes& 
   const int n = p.count, nc = p.coherence_count;
   const Lanes lanes = l;
   float* en = p.scores;
-  for (int i = 0; i < n; ++i) {
-    en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
+  if constexpr (ROWS > 0) {  // eight at a time: the tone costs, offsets and shifts have room past n
+    __m256 t[ROWS];
+    for (int r = 0; r < ROWS; ++r) t[r] = _mm256_loadu_ps(lanes.output + r * lanes.output_stride);
+    const float* base = a - pad;
+    int i = 0;
+    for (; n - i > kTailOneByOne; i += kLanes) {
+      const __m256 sums = lane_sums8_avx2<ROWS, SHIFT>(base, stride, off + i, sh + i, t, lanes.weights);
+      _mm256_storeu_ps(en + i, _mm256_add_ps(_mm256_loadu_ps(ce + i), sums));
+    }
+    for (; i < n; ++i) en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(base + off[i], stride, SHIFT ? sh[i] : 0.f, lanes);
+  } else {
+    for (int i = 0; i < n; ++i) {
+      en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
+    }
   }
   const __m128 cf = _mm_set_ss(p.coherence_factor);
   __m128 lim1 = _mm_set_ss(std::numeric_limits<float>::infinity()), limc = lim1;
@@ -164,11 +219,28 @@ __attribute__((target("avx2"))) int pick_avx2(const Candidates& p, const Lanes& 
     b = _mm_movemask_ps(r) & 1 ? i : b;
   }
   if (b >= nt) lim1 = _mm_mul_ss(_mm_load_ss(en + b), cf);
-  for (int i = nc; i < n; ++i) {
-    const __m128 e = _mm_load_ss(en + i);
-    const __m128 r = _mm_cmplt_ss(e, lim1);
-    lim1 = _mm_blendv_ps(lim1, e, r);
-    b = _mm_movemask_ps(r) & 1 ? i : b;
+  if (nc < n) {
+    // The window (factor 1): the sequential rule keeps the first of its smallest scores if that is
+    // below best, so the minimum in lanes, then its first index. The lanes past n hold +inf.
+    const __m256 iota = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), inf = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+    auto block = [&](int i) __attribute__((target("avx2"))) {
+      const __m256 inside = _mm256_cmp_ps(iota, _mm256_set1_ps(static_cast<float>(n - i)), _CMP_LT_OQ);
+      return _mm256_blendv_ps(inf, _mm256_loadu_ps(en + i), inside);
+    };
+    __m256 m = inf;
+    for (int i = nc; i < n; i += kLanes) m = _mm256_min_ps(m, block(i));
+    m = _mm256_min_ps(m, _mm256_permute2f128_ps(m, m, 1));
+    m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, 0x4e));
+    m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, 0xb1));
+    int first = nc;
+    for (int i = nc; i < n; i += kLanes) {
+      const int hits = _mm256_movemask_ps(_mm256_cmp_ps(block(i), m, _CMP_EQ_OQ));
+      if (hits) {
+        first = i + __builtin_ctz(static_cast<unsigned>(hits));
+        break;
+      }
+    }
+    b = _mm_comilt_ss(_mm256_castps256_ps128(m), lim1) ? first : b;
   }
   return b;
 }
