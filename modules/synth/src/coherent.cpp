@@ -202,6 +202,21 @@ class Coherent {
     balance_ = pass == 0 && o_.tone_balance > 0;
     box_.reset();
     if (feedback_ || balance_) box_.emplace(width_, o_.feedback_radius, balance_);
+    // Pass 0 with a patch up to 5 and no carried candidates: the repeats among the coherence
+    // candidates are left out in lanes (each would fail its stamp test).
+    coherence_firsts_ = nullptr;
+    const int T = neighbourhood_->tap_count(), P = patch_half_;
+    if (pass == 0 && o_.coherence && !temporal_ && T > 0 && T <= CoherenceTaps::kMost && P <= 2) {
+      coherence_firsts_ = pick_coherence_kernel();
+      coherence_taps_ = {};
+      coherence_taps_.count = T;
+      for (int r = 0; r < 3; ++r) coherence_taps_.rows[r] = static_cast<std::ptrdiff_t>(std::min(r, P) - P) * width_ - P;
+      for (int j = 0; j < T; ++j) {
+        const Neighbourhood::Tap& t = neighbourhood_->tap(j);
+        coherence_taps_.index[j] = kLanes * (t.dy + P) + t.dx + P;
+        coherence_taps_.steps[j] = static_cast<std::int32_t>(neighbourhood_->source_steps()[j]);
+      }
+    }
   }
 
   // One sweep on this thread alone.
@@ -440,6 +455,10 @@ class Coherent {
           froms[count] = q + static_cast<std::size_t>(drawn_steps[j]);
           add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
         }
+      } else if (compared.count == T && coherence_firsts_) {  // every tap, the repeats left out
+        std::uint32_t firsts[CoherenceTaps::kMost];
+        const int n = coherence_firsts_(coherence_taps_, sources, firsts);
+        for (int i = 0; i < n; ++i) add(static_cast<std::ptrdiff_t>(firsts[i]));
       } else if (compared.count == T) {  // every tap
         for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
       } else {
@@ -543,6 +562,8 @@ class Coherent {
   // (either term on) with the rows above it reads.
   std::optional<Neighbourhood> neighbourhood_;
   Kernels kernels_{}, kernels_unshifted_{};
+  CoherenceFn coherence_firsts_ = nullptr;  // with its taps' layout
+  CoherenceTaps coherence_taps_{};
   bool feedback_ = false, balance_ = false;
   std::optional<ToneBox> box_;
   std::vector<ToneBox::Row> box_above_;

@@ -34,6 +34,13 @@ Kernels pick_kernels_for(int rows, int chunks) {
 
 }  // namespace
 
+CoherenceFn pick_coherence_kernel() {
+#ifdef SS_COHERENT_X86
+  if (pick_simd() == Simd::Avx512 && __builtin_cpu_supports("avx512cd")) return &coherence_firsts_avx512;
+#endif
+  return nullptr;
+}
+
 Kernels pick_kernels(int rows, int chunks, bool shift) {
   return shift ? pick_kernels_for<true>(rows, chunks) : pick_kernels_for<false>(rows, chunks);
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace ss::synth::detail {
 
@@ -60,6 +61,24 @@ struct Kernels {
   PickFn pick;
   ToneFn tone;
 };
+
+// The coherence candidates source(q + o) - o of a pixel in pass 0 whose taps are all compared, as
+// the sweep tries them (in tap order), less the repeats: a patch up to 5 (at most 16 taps, 3 rows
+// of 8 lanes). The source map is read row by row from q's row and the P rows above, from P px
+// left of q; tap j lies at lane index[j] of those rows side by side (row dy + P at 8 (dy + P)),
+// and its candidate is that source less steps[j].
+struct CoherenceTaps {
+  static constexpr int kMost = 16;
+  alignas(64) std::int32_t index[kMost];
+  alignas(64) std::int32_t steps[kMost];  // dy * atlas stride + dx
+  std::ptrdiff_t rows[3];                  // from q, row dy = -P .. 0 (the last repeated for P < 2)
+  int count;
+};
+// Writes the first occurrences among the taps' candidates (Y_a indices, in tap order) to `firsts`
+// (room for kMost) and returns how many; `sources_at_q` is the source map at q.
+using CoherenceFn = int (*)(const CoherenceTaps& taps, const std::uint32_t* sources_at_q, std::uint32_t* firsts);
+// AVX-512 (with conflict detection), or nullptr: the sweep then tries every tap.
+CoherenceFn pick_coherence_kernel();
 
 // The kernels for `rows` x `chunks` lanes (rows of one chunk, up to 7, get unrolled ones); `shift`:
 // some candidate's shift may be other than +-0 (otherwise the add is skipped).

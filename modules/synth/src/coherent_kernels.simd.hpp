@@ -3,6 +3,7 @@
 // order, no fused multiply-adds (the module is built with -ffp-contract=off).
 #pragma once
 
+#include <cstdint>
 #include <limits>
 
 #include "coherent_kernels.hpp"
@@ -243,6 +244,27 @@ __attribute__((target("avx2"))) int pick_avx2(const Candidates& p, const Lanes& 
     b = _mm_comilt_ss(_mm256_castps256_ps128(m), lim1) ? first : b;
   }
   return b;
+}
+#endif
+
+// ---- The coherence candidates, repeats left out ----
+#ifdef SS_COHERENT_X86
+__attribute__((target("avx512f,avx512cd"))) inline int coherence_firsts_avx512(const CoherenceTaps& t,
+                                                                               const std::uint32_t* s,
+                                                                               std::uint32_t* firsts) {
+  // Rows 0 and 1 in lanes 0-7 and 8-15, row 2 in 16-23 (masked loads: the lanes left out are not read).
+  __m512i lo = _mm512_maskz_loadu_epi32(0x00ff, s + t.rows[0]);
+  lo = _mm512_mask_loadu_epi32(lo, 0xff00, s + t.rows[1] - 8);
+  const __m512i hi = _mm512_maskz_loadu_epi32(0x00ff, s + t.rows[2]);
+  const __m512i index = _mm512_load_si512(t.index), steps = _mm512_load_si512(t.steps);
+  const __m512i c = _mm512_sub_epi32(_mm512_permutex2var_epi32(lo, index, hi), steps);
+  // A lane is a first occurrence when no earlier lane holds its value; the lanes past the taps
+  // come later, so they change no earlier lane's answer.
+  const __mmask16 taps = static_cast<__mmask16>((1u << t.count) - 1u);
+  const __m512i earlier = _mm512_conflict_epi32(c);
+  const __mmask16 first = _mm512_mask_testn_epi32_mask(taps, earlier, earlier);
+  _mm512_storeu_si512(firsts, _mm512_maskz_compress_epi32(first, c));
+  return __builtin_popcount(static_cast<unsigned>(first));
 }
 #endif
 

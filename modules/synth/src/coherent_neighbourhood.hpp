@@ -33,6 +33,7 @@ class Neighbourhood {
   Neighbourhood(const Options& o, int pass, int width, int height, std::ptrdiff_t atlas_stride);
 
   int tap_count() const { return static_cast<int>(taps_.size()); }
+  const Tap& tap(int j) const { return taps_[static_cast<std::size_t>(j)]; }
   // Per tap, its step in the W x H maps (drawn, sources): dy * width + dx.
   const std::ptrdiff_t* drawn_steps() const { return drawn_steps_.data(); }
   // Per tap, dy * atlas_stride + dx: the coherence candidate source(q + o) - o is Y_a index

@@ -240,7 +240,7 @@ TEST_P(CoherentBand, TheImageBorderAndHolesMatchTheDefinition) {
   expect_same(GetParam(), o, 13, "a hole and a slit, guide 1000, two passes", 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(Paths, CoherentBand, ::testing::Values("avx2", "scalar"),
+INSTANTIATE_TEST_SUITE_P(Paths, CoherentBand, ::testing::Values("avx512", "avx2", "scalar"),
                          [](const auto& info) { return std::string(info.param); });
 
 TEST(CoherentBandReference, SeesABrokenTerm) {

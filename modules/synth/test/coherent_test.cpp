@@ -1,6 +1,7 @@
 // The coherent mode's object sweep (coherent.cpp, the default mode) against a plain reference
 // written here from the definition at the top of coherent.cpp: every candidate's score computed in
-// full, in the defined order, on the AVX2 lane sums and on the portable ones (SS_SYNTH_SIMD). The
+// full, in the defined order, on the AVX2 lane sums (with the AVX-512 coherence listing, and
+// without) and on the portable ones (SS_SYNTH_SIMD). The
 // tone guide is the library's, tested on its own first; the bilinear read is core's
 // (ss/core/bilinear.hpp).
 #include <gtest/gtest.h>
@@ -275,7 +276,7 @@ void expect_same_on(const char* simd, const Options& o, std::uint64_t seed, cons
   EXPECT_EQ(cv::norm(r.rgb, ref.rgb, cv::NORM_INF), 0.0) << what << " on " << simd;
 }
 
-// The sweeps against the reference, once per lane-sum path (Paths/CoherentSweep.*/avx2 and
+// The sweeps against the reference, once per vector path (Paths/CoherentSweep.*/avx512, avx2 and
 // scalar); a path this CPU cannot run is skipped by name.
 class CoherentSweep : public ::testing::TestWithParam<const char*> {
  protected:
@@ -598,7 +599,7 @@ TEST(Coherent, ReferenceSeesABrokenTerm) {
   EXPECT_GT(cv::countNonZero(diff), 10);
 }
 
-INSTANTIATE_TEST_SUITE_P(Paths, CoherentSweep, ::testing::Values("avx2", "scalar"),
+INSTANTIATE_TEST_SUITE_P(Paths, CoherentSweep, ::testing::Values("avx512", "avx2", "scalar"),
                          [](const auto& info) { return std::string(info.param); });
 
 }  // namespace

@@ -110,7 +110,7 @@ class CoherentThreads : public ::testing::TestWithParam<const char*> {
 
 TEST_P(CoherentThreads, SameBytesAtAnyThreadCount) { expect_same_at_any_thread_count(GetParam()); }
 
-INSTANTIATE_TEST_SUITE_P(Paths, CoherentThreads, ::testing::Values("avx2", "scalar"),
+INSTANTIATE_TEST_SUITE_P(Paths, CoherentThreads, ::testing::Values("avx512", "avx2", "scalar"),
                          [](const auto& info) { return std::string(info.param); });
 
 TEST(CoherentThreads, StopsWhenCancelled) {
