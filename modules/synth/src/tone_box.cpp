@@ -1,5 +1,7 @@
 #include "tone_box.hpp"
 
+#include <algorithm>
+
 namespace ss::synth::detail {
 
 ToneBox::ToneBox(int width, int radius, bool errors)
@@ -10,19 +12,33 @@ ToneBox::ToneBox(int width, int radius, bool errors)
       column_sum_(static_cast<std::size_t>(width)), column_error_(static_cast<std::size_t>(width)) {}
 
 void ToneBox::read_columns(int end) {
-  for (int c = read_; c < end; ++c) {
-    int count = 0;
-    double sum = 0;
-    std::int64_t error = 0;
-    for (int i = 0; i < radius_; ++i) {
-      const int drawn = above_drawn_[static_cast<std::size_t>(i)][c] != 0;
-      count += drawn;
-      sum += drawn ? static_cast<double>(above_luminance_[static_cast<std::size_t>(i)][c]) : 0.0;
-      error += drawn ? above_errors_[static_cast<std::size_t>(i)][c] : 0;
+  // Row by row over the columns (so that the loops run in vectors); each column's sums still take
+  // the rows in order.
+  const int from = read_;
+  int* const count = column_count_.data();
+  double* const sum = column_sum_.data();
+  std::int64_t* const error = column_error_.data();
+  for (int i = 0; i < std::max(radius_, 1); ++i) {
+    // Row 0 sets the sums (0 + v = v: the luminances are >= +0); no rows: zeros.
+    const bool first = i == 0, none = radius_ == 0;
+    const std::uint8_t* const drawn = none ? nothing_drawn_.data() : above_drawn_[static_cast<std::size_t>(i)];
+    const float* const luminance = none ? zero_luminance_.data() : above_luminance_[static_cast<std::size_t>(i)];
+    const std::int32_t* const errors = none ? zero_errors_.data() : above_errors_[static_cast<std::size_t>(i)];
+    if (first) {
+      for (int c = from; c < end; ++c) {
+        const bool d = drawn[c] != 0;
+        count[c] = d ? 1 : 0;
+        sum[c] = d ? static_cast<double>(luminance[c]) : 0.0;
+        error[c] = d ? errors[c] : 0;
+      }
+    } else {
+      for (int c = from; c < end; ++c) {
+        const bool d = drawn[c] != 0;
+        count[c] += d ? 1 : 0;
+        sum[c] += d ? static_cast<double>(luminance[c]) : 0.0;
+        error[c] += d ? errors[c] : 0;
+      }
     }
-    column_count_[static_cast<std::size_t>(c)] = count;
-    column_sum_[static_cast<std::size_t>(c)] = sum;
-    column_error_[static_cast<std::size_t>(c)] = error;
   }
   read_ = end;
 }
