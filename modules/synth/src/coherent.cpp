@@ -471,8 +471,16 @@ class Coherent {
     coherence_count = count;
     const std::ptrdiff_t stride = tables_.stride, wh = window_half_;
     const std::ptrdiff_t corner = (window.y - wh) * stride + (window.x - wh) + tables_.origin;
-    for (int dy = 0; dy <= 2 * wh; ++dy) {
-      for (int dx = 0; dx <= 2 * wh; ++dx) add(corner + dy * stride + dx);
+    if (wh == 1) {  // the default's 3 x 3, unrolled
+      for (const std::ptrdiff_t row : {corner, corner + stride, corner + 2 * stride}) {
+        add(row);
+        add(row + 1);
+        add(row + 2);
+      }
+    } else {
+      for (int dy = 0; dy <= 2 * wh; ++dy) {
+        for (int dx = 0; dx <= 2 * wh; ++dx) add(corner + dy * stride + dx);
+      }
     }
     return count;
   }
