@@ -198,6 +198,10 @@ class Coherent {
     neighbourhood_.emplace(o_, pass, width_, height_, tables_.stride);
     kernels_ = pick_kernels(neighbourhood_->rows(), chunks_, true);
     kernels_unshifted_ = pick_kernels(neighbourhood_->rows(), chunks_, false);  // for the pixels whose t_q is 0
+    candidates_ = {tables_.luminance.data.data(), tables_.stride, tables_.origin, candidate_offsets_.data(),
+                   candidate_shifts_.data(), candidate_costs_.data(), 0, 0, 0, 1.f,
+                   static_cast<float>(o_.coherence_factor), candidate_scores_.data()};
+    lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_};
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     balance_ = pass == 0 && o_.tone_balance > 0;
     box_.reset();
@@ -373,13 +377,14 @@ class Coherent {
     const Kernels& kernels = shift_fraction != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
     score_tones(kernels, terms, count, centre);
     if (temporal_) temporal_->add_guide(q, candidate_pairs_.data(), candidate_shifts_.data(), count, candidate_costs_.data());
-    const Candidates candidates{tables_.luminance.data.data(), tables_.stride, tables_.origin, candidate_offsets_.data(),
-                                candidate_shifts_.data(), candidate_costs_.data(), count, temporal_count,
-                                coherence_count, temporal_ ? temporal_->factor() : 1.f,
-                                static_cast<float>(o_.coherence_factor), candidate_scores_.data()};
-    const Lanes lanes{output_.at(x - patch_half_, y - patch_half_), static_cast<std::ptrdiff_t>(output_.row),
-                      compared.weights, neighbourhood_->rows(), chunks_};
-    const int best = kernels.pick(candidates, lanes);
+    // The kernels' arguments: what is the sweep's set once (begin_sweep), the pixel's here.
+    candidates_.count = count;
+    candidates_.temporal_count = temporal_count;
+    candidates_.coherence_count = coherence_count;
+    if (temporal_) candidates_.temporal_factor = temporal_->factor();
+    lanes_.output = output_.at(x - patch_half_, y - patch_half_);
+    lanes_.weights = compared.weights;
+    const int best = kernels.pick(candidates_, lanes_);
     draw_winner(x, y, best, window, guide_tone, shift_fraction);
     if (temporal_) {
       if (best >= 0 && best < temporal_count) temporal_->kept(q, source_pixel(candidate_offsets_[best]));
@@ -570,6 +575,8 @@ class Coherent {
   // (either term on) with the rows above it reads.
   std::optional<Neighbourhood> neighbourhood_;
   Kernels kernels_{}, kernels_unshifted_{};
+  Candidates candidates_{};
+  Lanes lanes_{};
   CoherenceFn coherence_firsts_ = nullptr;  // with its taps' layout
   CoherenceTaps coherence_taps_{};
   bool feedback_ = false, balance_ = false;
