@@ -8,7 +8,9 @@ namespace ss::synth::detail {
 
 Neighbourhood::Neighbourhood(const Options& o, int pass, int width, int height, std::ptrdiff_t atlas_stride)
     : width_(width), height_(height), half_(o.patch / 2), rows_(pass == 0 ? o.patch / 2 + 1 : o.patch),
-      chunks_((o.patch + kLanes - 1) / kLanes) {
+      chunks_((o.patch + kLanes - 1) / kLanes),
+      inner_width_(static_cast<unsigned>(std::max(0, width - 2 * (o.patch / 2)))),
+      inner_height_(static_cast<unsigned>(std::max(0, height - 2 * (o.patch / 2)))) {
   const int P = half_, L = chunks_ * kLanes;
   // The offsets row-major, then in decreasing weight.
   struct Offset {
@@ -49,6 +51,7 @@ Neighbourhood::Neighbourhood(const Options& o, int pass, int width, int height, 
       std::memcpy(&s.ones, ones, 8);
     }
     spans_.push_back(s);
+    short_spans_ = short_spans_ && length <= 8;
   }
 }
 

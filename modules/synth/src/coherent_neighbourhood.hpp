@@ -46,7 +46,9 @@ class Neighbourhood {
   // map at q (1 where drawn, 8 bytes of slack at its end). Inside the image, where every tap's
   // pixel is drawn, all of them without a test per tap.
   Compared compared_at(int x, int y, const std::uint8_t* drawn_at_q) {
-    const bool interior = x >= half_ && y >= half_ && x + half_ < width_ && y + half_ < height_;
+    // half <= x < width - half and the same for y, as unsigned compares.
+    const bool interior = static_cast<unsigned>(x - half_) < inner_width_ &&
+                          static_cast<unsigned>(y - half_) < inner_height_;
     if (interior && all_drawn(drawn_at_q)) return {all_taps_.data(), tap_count(), all_weights_.data()};
     return compare_each(x, y, interior, drawn_at_q);
   }
@@ -61,6 +63,15 @@ class Neighbourhood {
 
   // Every span drawn at q (interior q only: the spans stay inside the image).
   bool all_drawn(const std::uint8_t* drawn_at_q) const {
+    if (short_spans_) {  // every span within 8 bytes: the bytes not drawn, or-ed over the spans
+      std::uint64_t missing = 0;
+      for (const Span& s : spans_) {
+        std::uint64_t v;
+        std::memcpy(&v, drawn_at_q + s.offset, 8);
+        missing |= ~v & s.ones;
+      }
+      return missing == 0;
+    }
     for (const Span& s : spans_) {
       const std::uint8_t* p = drawn_at_q + s.offset;
       if (s.length <= 8) {  // the map holds 0 or 1, with slack at its end
@@ -78,9 +89,11 @@ class Neighbourhood {
   Compared compare_each(int x, int y, bool interior, const std::uint8_t* drawn_at_q);
 
   int width_, height_, half_, rows_, chunks_;
+  unsigned inner_width_, inner_height_;  // max(0, width - 2 half), the same for the height
   std::vector<Tap> taps_;
   std::vector<std::ptrdiff_t> drawn_steps_, source_steps_;
   std::vector<Span> spans_;
+  bool short_spans_ = true;  // every span 8 bytes or shorter
   std::vector<int> all_taps_;       // 0, 1, ...: every tap compared
   std::vector<float> all_weights_;  // w' when every tap is compared
   std::vector<int> some_taps_;      // the current pixel's, when some are not
