@@ -100,7 +100,6 @@
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
-#include "ss/core/round.hpp"
 #include "coherent_atlas.hpp"
 #include "coherent_kernels.hpp"
 #include "coherent_neighbourhood.hpp"
@@ -527,10 +526,19 @@ class Coherent {
     put(x, y, {static_cast<int>(k % stride - P), static_cast<int>(k / stride - P)}, shift);
     if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
       const float r = best < 0 ? 0.f : (1.f - shift_fraction) * (candidate_pairs_[2 * best] - guide_tone);
-      box_->errors()[x] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * ToneBox::kErrorUnit));
+      box_->errors()[x] = error_units(r);
     }
     if (shift == 0.f) *output_.at(x, y) = tables_.luminance.data[k];  // = luminance of the atlas pixel, as put() wrote
     drawn_[q] = 1;
+  }
+
+  // r in 1/kErrorUnit levels, rounded half away from zero (as round_half_away). r is a float, so
+  // v = r kErrorUnit (a power of two) is exact with at most 24 significant bits, and v +- 0.5 is
+  // exact wherever it matters (|v| >= 2^-30; below, it truncates to 0 either way): truncating it
+  // rounds half away.
+  static std::int32_t error_units(float r) {
+    const double v = static_cast<double>(r) * ToneBox::kErrorUnit;
+    return static_cast<std::int32_t>(v + std::copysign(0.5, v));
   }
 
   // The atlas pixel of Y_a index k.
