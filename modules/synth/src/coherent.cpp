@@ -338,6 +338,9 @@ class Coherent {
   // Before row y's first object pixel: its e_q and its tone box.
   void begin_row(int y) {
     rim_row_ = rim_edges_ ? rim_edges_->row(y) : nullptr;
+    rgb_row_ = res_.rgb.ptr<cv::Vec3b>(y);
+    source_row_ = res_.source.ptr<cv::Vec2i>(y);
+    output_row_ = output_.at(0, y);
     if (!box_) return;
     const int R = o_.feedback_radius;
     box_above_.resize(static_cast<std::size_t>(R));
@@ -523,12 +526,21 @@ class Coherent {
     const std::ptrdiff_t k = best < 0 ? window.y * stride + window.x + tables_.origin : candidate_offsets_[best];
     const float shift = best < 0 ? 0.f : candidate_shifts_[best];
     sources_[q] = static_cast<std::uint32_t>(k);
-    put(x, y, {static_cast<int>(k % stride - P), static_cast<int>(k / stride - P)}, shift);
+    // As put(), through the row's pointers; without a shift Y_a(k) is the atlas pixel's luminance.
+    const int kx = static_cast<int>(k % stride - P), ky = static_cast<int>(k / stride - P);
+    cv::Vec3b p = atlas_.rgb.ptr<cv::Vec3b>(ky)[kx];
+    float drawn_luminance = tables_.luminance.data[k];
+    if (shift != 0.f) {
+      for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<std::uint8_t>(p[c] + shift);
+      drawn_luminance = luminance(p);
+    }
+    rgb_row_[x] = p;
+    source_row_[x] = {kx, ky};
+    output_row_[x] = drawn_luminance;
     if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
       const float r = best < 0 ? 0.f : (1.f - shift_fraction) * (candidate_pairs_[2 * best] - guide_tone);
       box_->errors()[x] = error_units(r);
     }
-    if (shift == 0.f) *output_.at(x, y) = tables_.luminance.data[k];  // = luminance of the atlas pixel, as put() wrote
     drawn_[q] = 1;
   }
 
@@ -577,6 +589,10 @@ class Coherent {
   // how far out it moves c_q at most.
   std::optional<ObjectEdgeDistance> rim_edges_;
   const int* rim_row_ = nullptr;
+  // The sweep's row of the output, its source map and Y_o.
+  cv::Vec3b* rgb_row_ = nullptr;
+  cv::Vec2i* source_row_ = nullptr;
+  float* output_row_ = nullptr;
   const int rim_max_squared_;
   const double rim_reach_;
   // This sweep: its neighbourhood, kernels (with and without shifts) and terms, and the tone box
