@@ -36,7 +36,9 @@ Kernels pick_kernels_for(int rows, int chunks) {
 
 CoherenceFn pick_coherence_kernel() {
 #ifdef SS_COHERENT_X86
-  if (pick_simd() == Simd::Avx512 && __builtin_cpu_supports("avx512cd")) return &coherence_firsts_avx512;
+  const Simd simd = pick_simd();
+  if (simd == Simd::Avx512 && __builtin_cpu_supports("avx512cd")) return &coherence_firsts_avx512;
+  if (simd != Simd::Scalar) return &coherence_firsts_avx2;
 #endif
   return nullptr;
 }

@@ -74,10 +74,11 @@ struct CoherenceTaps {
   std::ptrdiff_t rows[3];                  // from q, row dy = -P .. 0 (the last repeated for P < 2)
   int count;
 };
-// Writes the first occurrences among the taps' candidates (Y_a indices, in tap order) to `firsts`
-// (room for kMost) and returns how many; `sources_at_q` is the source map at q.
+// Writes the taps' candidates (Y_a indices, in tap order) less repeats to `firsts` (room for kMost)
+// and returns how many; `sources_at_q` is the source map at q. AVX-512 leaves out every repeat,
+// AVX2 those of the first tap's candidate (the others then fail their stamp test): the same list.
 using CoherenceFn = int (*)(const CoherenceTaps& taps, const std::uint32_t* sources_at_q, std::uint32_t* firsts);
-// AVX-512 (with conflict detection), or nullptr: the sweep then tries every tap.
+// AVX-512 (with conflict detection), AVX2, or nullptr (portable): the sweep then tries every tap.
 CoherenceFn pick_coherence_kernel();
 
 // The kernels for `rows` x `chunks` lanes (rows of one chunk, up to 7, get unrolled ones); `shift`:

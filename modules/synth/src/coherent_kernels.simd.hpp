@@ -266,6 +266,36 @@ __attribute__((target("avx512f,avx512cd"))) inline int coherence_firsts_avx512(c
   _mm512_storeu_si512(firsts, _mm512_maskz_compress_epi32(first, c));
   return __builtin_popcount(static_cast<unsigned>(first));
 }
+
+// AVX2 has no conflict detection: the lanes equal to the first tap's candidate are left out (in a
+// chunk most taps continue the same one), the others go on in tap order; their repeats fail the
+// stamp test.
+__attribute__((target("avx2"))) inline int coherence_firsts_avx2(const CoherenceTaps& t, const std::uint32_t* s,
+                                                                 std::uint32_t* firsts) {
+  auto row = [&](int r) __attribute__((target("avx2"))) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + t.rows[r]));
+  };
+  const __m256i r0 = row(0), r1 = row(1), r2 = row(2), seven = _mm256_set1_epi32(7);
+  alignas(32) std::uint32_t c[CoherenceTaps::kMost];
+  for (int h = 0; h < 2; ++h) {  // taps 0-7, then 8-15
+    const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.index + 8 * h));
+    const __m256i lane = _mm256_and_si256(index, seven), which = _mm256_srli_epi32(index, 3);
+    __m256i v = _mm256_permutevar8x32_epi32(r0, lane);
+    v = _mm256_blendv_epi8(v, _mm256_permutevar8x32_epi32(r1, lane), _mm256_cmpeq_epi32(which, _mm256_set1_epi32(1)));
+    v = _mm256_blendv_epi8(v, _mm256_permutevar8x32_epi32(r2, lane), _mm256_cmpeq_epi32(which, _mm256_set1_epi32(2)));
+    v = _mm256_sub_epi32(v, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.steps + 8 * h)));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(c + 8 * h), v);
+  }
+  const __m256i first = _mm256_set1_epi32(static_cast<int>(c[0]));
+  auto same = [&](int h) __attribute__((target("avx2"))) {
+    const __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(c + 8 * h));
+    return static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(v, first))));
+  };
+  unsigned keep = ((~(same(0) | same(1) << 8)) & ((1u << t.count) - 1u)) | 1u;
+  int n = 0;
+  for (; keep; keep &= keep - 1) firsts[n++] = c[__builtin_ctz(keep)];
+  return n;
+}
 #endif
 
 // ---- T(k) and the tone shift ----
