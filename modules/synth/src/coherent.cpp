@@ -100,7 +100,6 @@
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
-#include "ss/core/round.hpp"
 #include "coherent_atlas.hpp"
 #include "coherent_kernels.hpp"
 #include "coherent_neighbourhood.hpp"
@@ -176,7 +175,7 @@ class Coherent {
     const std::size_t most =
         static_cast<std::size_t>(o.patch) * o.patch + static_cast<std::size_t>(o.window) * o.window + kLanes;
     band_candidates_.resize(most);
-    candidate_offsets_.resize(most, 0);
+    candidate_offsets_.resize(most, state.tables.origin);  // the kernels read whole chunks: valid indices past count
     candidate_pairs_.resize(2 * most, 0.f);
     for (auto* v : {&candidate_shifts_, &candidate_costs_, &candidate_scores_}) v->resize(most);
     if (state.temporal) {
@@ -198,10 +197,29 @@ class Coherent {
     neighbourhood_.emplace(o_, pass, width_, height_, tables_.stride);
     kernels_ = pick_kernels(neighbourhood_->rows(), chunks_, true);
     kernels_unshifted_ = pick_kernels(neighbourhood_->rows(), chunks_, false);  // for the pixels whose t_q is 0
+    candidates_ = {tables_.luminance.data.data(), tables_.stride, tables_.origin, candidate_offsets_.data(),
+                   candidate_shifts_.data(), candidate_costs_.data(), 0, 0, 0, 1.f,
+                   static_cast<float>(o_.coherence_factor), candidate_scores_.data()};
+    lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_};
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     balance_ = pass == 0 && o_.tone_balance > 0;
     box_.reset();
     if (feedback_ || balance_) box_.emplace(width_, o_.feedback_radius, balance_);
+    // Pass 0 with a patch up to 5 and no carried candidates: the repeats among the coherence
+    // candidates are left out in lanes (each would fail its stamp test).
+    coherence_firsts_ = nullptr;
+    const int T = neighbourhood_->tap_count(), P = patch_half_;
+    if (pass == 0 && o_.coherence && !temporal_ && T > 0 && T <= CoherenceTaps::kMost && P <= 2) {
+      coherence_firsts_ = pick_coherence_kernel();
+      coherence_taps_ = {};
+      coherence_taps_.count = T;
+      for (int r = 0; r < 3; ++r) coherence_taps_.rows[r] = static_cast<std::ptrdiff_t>(std::min(r, P) - P) * width_ - P;
+      for (int j = 0; j < T; ++j) {
+        const Neighbourhood::Tap& t = neighbourhood_->tap(j);
+        coherence_taps_.index[j] = kLanes * (t.dy + P) + t.dx + P;
+        coherence_taps_.steps[j] = static_cast<std::int32_t>(neighbourhood_->source_steps()[j]);
+      }
+    }
   }
 
   // One sweep on this thread alone.
@@ -320,6 +338,9 @@ class Coherent {
   // Before row y's first object pixel: its e_q and its tone box.
   void begin_row(int y) {
     rim_row_ = rim_edges_ ? rim_edges_->row(y) : nullptr;
+    rgb_row_ = res_.rgb.ptr<cv::Vec3b>(y);
+    source_row_ = res_.source.ptr<cv::Vec2i>(y);
+    output_row_ = output_.at(0, y);
     if (!box_) return;
     const int R = o_.feedback_radius;
     box_above_.resize(static_cast<std::size_t>(R));
@@ -358,13 +379,14 @@ class Coherent {
     const Kernels& kernels = shift_fraction != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
     score_tones(kernels, terms, count, centre);
     if (temporal_) temporal_->add_guide(q, candidate_pairs_.data(), candidate_shifts_.data(), count, candidate_costs_.data());
-    const Candidates candidates{tables_.luminance.data.data(), tables_.stride, tables_.origin, candidate_offsets_.data(),
-                                candidate_shifts_.data(), candidate_costs_.data(), count, temporal_count,
-                                coherence_count, temporal_ ? temporal_->factor() : 1.f,
-                                static_cast<float>(o_.coherence_factor), candidate_scores_.data()};
-    const Lanes lanes{output_.at(x - patch_half_, y - patch_half_), static_cast<std::ptrdiff_t>(output_.row),
-                      compared.weights, neighbourhood_->rows(), chunks_};
-    const int best = kernels.pick(candidates, lanes);
+    // The kernels' arguments: what is the sweep's set once (begin_sweep), the pixel's here.
+    candidates_.count = count;
+    candidates_.temporal_count = temporal_count;
+    candidates_.coherence_count = coherence_count;
+    if (temporal_) candidates_.temporal_factor = temporal_->factor();
+    lanes_.output = output_.at(x - patch_half_, y - patch_half_);
+    lanes_.weights = compared.weights;
+    const int best = kernels.pick(candidates_, lanes_);
     draw_winner(x, y, best, window, guide_tone, shift_fraction);
     if (temporal_) {
       if (best >= 0 && best < temporal_count) temporal_->kept(q, source_pixel(candidate_offsets_[best]));
@@ -440,6 +462,10 @@ class Coherent {
           froms[count] = q + static_cast<std::size_t>(drawn_steps[j]);
           add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
         }
+      } else if (compared.count == T && coherence_firsts_) {  // every tap, the repeats left out
+        std::uint32_t firsts[CoherenceTaps::kMost];
+        const int n = coherence_firsts_(coherence_taps_, sources, firsts);
+        for (int i = 0; i < n; ++i) add(static_cast<std::ptrdiff_t>(firsts[i]));
       } else if (compared.count == T) {  // every tap
         for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
       } else {
@@ -452,8 +478,16 @@ class Coherent {
     coherence_count = count;
     const std::ptrdiff_t stride = tables_.stride, wh = window_half_;
     const std::ptrdiff_t corner = (window.y - wh) * stride + (window.x - wh) + tables_.origin;
-    for (int dy = 0; dy <= 2 * wh; ++dy) {
-      for (int dx = 0; dx <= 2 * wh; ++dx) add(corner + dy * stride + dx);
+    if (wh == 1) {  // the default's 3 x 3, unrolled
+      for (const std::ptrdiff_t row : {corner, corner + stride, corner + 2 * stride}) {
+        add(row);
+        add(row + 1);
+        add(row + 2);
+      }
+    } else {
+      for (int dy = 0; dy <= 2 * wh; ++dy) {
+        for (int dx = 0; dx <= 2 * wh; ++dx) add(corner + dy * stride + dx);
+      }
     }
     return count;
   }
@@ -492,13 +526,31 @@ class Coherent {
     const std::ptrdiff_t k = best < 0 ? window.y * stride + window.x + tables_.origin : candidate_offsets_[best];
     const float shift = best < 0 ? 0.f : candidate_shifts_[best];
     sources_[q] = static_cast<std::uint32_t>(k);
-    put(x, y, {static_cast<int>(k % stride - P), static_cast<int>(k / stride - P)}, shift);
+    // As put(), through the row's pointers; without a shift Y_a(k) is the atlas pixel's luminance.
+    const int kx = static_cast<int>(k % stride - P), ky = static_cast<int>(k / stride - P);
+    cv::Vec3b p = atlas_.rgb.ptr<cv::Vec3b>(ky)[kx];
+    float drawn_luminance = tables_.luminance.data[k];
+    if (shift != 0.f) {
+      for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<std::uint8_t>(p[c] + shift);
+      drawn_luminance = luminance(p);
+    }
+    rgb_row_[x] = p;
+    source_row_[x] = {kx, ky};
+    output_row_[x] = drawn_luminance;
     if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
       const float r = best < 0 ? 0.f : (1.f - shift_fraction) * (candidate_pairs_[2 * best] - guide_tone);
-      box_->errors()[x] = static_cast<std::int32_t>(round_half_away(static_cast<double>(r) * ToneBox::kErrorUnit));
+      box_->errors()[x] = error_units(r);
     }
-    if (shift == 0.f) *output_.at(x, y) = tables_.luminance.data[k];  // = luminance of the atlas pixel, as put() wrote
     drawn_[q] = 1;
+  }
+
+  // r in 1/kErrorUnit levels, rounded half away from zero (as round_half_away). r is a float, so
+  // v = r kErrorUnit (a power of two) is exact with at most 24 significant bits, and v +- 0.5 is
+  // exact wherever it matters (|v| >= 2^-30; below, it truncates to 0 either way): truncating it
+  // rounds half away.
+  static std::int32_t error_units(float r) {
+    const double v = static_cast<double>(r) * ToneBox::kErrorUnit;
+    return static_cast<std::int32_t>(v + std::copysign(0.5, v));
   }
 
   // The atlas pixel of Y_a index k.
@@ -537,12 +589,20 @@ class Coherent {
   // how far out it moves c_q at most.
   std::optional<ObjectEdgeDistance> rim_edges_;
   const int* rim_row_ = nullptr;
+  // The sweep's row of the output, its source map and Y_o.
+  cv::Vec3b* rgb_row_ = nullptr;
+  cv::Vec2i* source_row_ = nullptr;
+  float* output_row_ = nullptr;
   const int rim_max_squared_;
   const double rim_reach_;
   // This sweep: its neighbourhood, kernels (with and without shifts) and terms, and the tone box
   // (either term on) with the rows above it reads.
   std::optional<Neighbourhood> neighbourhood_;
   Kernels kernels_{}, kernels_unshifted_{};
+  Candidates candidates_{};
+  Lanes lanes_{};
+  CoherenceFn coherence_firsts_ = nullptr;  // with its taps' layout
+  CoherenceTaps coherence_taps_{};
   bool feedback_ = false, balance_ = false;
   std::optional<ToneBox> box_;
   std::vector<ToneBox::Row> box_above_;
