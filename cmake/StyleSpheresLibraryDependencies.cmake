@@ -24,5 +24,7 @@ ss_pkg_dependency(PNG libpng>=1.6)
 ss_pkg_dependency(JPEG libjpeg)
 # and deflates a large PNG's rows in parts itself (modules/core/src/png_fast.cpp).
 ss_pkg_dependency(ZLIB zlib)
+# and inflates a PNG's rows whole, two to three times zlib's speed (modules/core/src/png_fast_decode.cpp).
+ss_pkg_dependency(DEFLATE libdeflate)
 # osmesa.pc carries the OSMesa API version (8.0 for Mesa 22); Mesa's own version comes from dri.pc.
 ss_pkg_dependency(OSMESA osmesa>=8)

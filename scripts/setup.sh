@@ -16,7 +16,7 @@ PACKAGES=(
   # fuzzing and sanitizers
   clang libclang-rt-14-dev
   # ss_core reads and writes PNG and JPEG through them (and the hostile tests write a CMYK JPEG)
-  libpng-dev libjpeg62-turbo-dev zlib1g-dev
+  libpng-dev libjpeg62-turbo-dev zlib1g-dev libdeflate-dev
   # Python bindings and experiments (Debian's /usr/bin/python3)
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-distributed
   # the Blender add-on and its test (python/blender: Debian's Blender runs on the system Python)

@@ -3,8 +3,8 @@
 ss_add_module(NAME core
   SOURCES src/atlas.cpp src/data_paths.cpp src/fields.cpp src/file_io.cpp src/frame_pattern.cpp src/gbuffer.cpp src/image.cpp
           src/image_io.cpp src/inner_band.cpp src/jpeg_codec.cpp src/lit_sphere.cpp src/opencv_codecs.cpp src/png_codec.cpp
-          src/png_fast.cpp src/progress_bar.cpp src/rng.cpp src/surroundings.cpp
-  DEPS opencv_core opencv_imgproc nlohmann_json::nlohmann_json PkgConfig::PNG PkgConfig::JPEG PkgConfig::ZLIB ${CMAKE_DL_LIBS})
+          src/png_fast.cpp src/png_fast_decode.cpp src/progress_bar.cpp src/rng.cpp src/surroundings.cpp
+  DEPS opencv_core opencv_imgproc nlohmann_json::nlohmann_json PkgConfig::PNG PkgConfig::JPEG PkgConfig::ZLIB PkgConfig::DEFLATE ${CMAKE_DL_LIBS})
 
 # imgcodecs: the codecs test holds ours to it, and image_io_test writes files with it.
 ss_add_test(core

@@ -18,6 +18,10 @@ namespace ss::codecs {
 // Decoders: an empty Mat when the data cannot be decoded (as cv::imdecode). They print nothing.
 cv::Mat decode_png(const std::vector<unsigned char>& bytes);
 cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes);
+// decode_png's own reader of the common files (8- or 16-bit grey, grey + alpha, RGB, RGBA, not
+// interlaced, no tRNS): true and `out` set when it read the file, false for anything else or
+// anything wrong in it (decode_png then asks libpng). png_fast_decode.cpp.
+bool decode_png_fast(const std::vector<unsigned char>& bytes, cv::Mat& out);
 
 // Encoders of images in our RGB order (CV_8UC1/3/4, CV_16UC1/3/4 for PNG; CV_8UC1/3/4 for JPEG,
 // whose alpha is dropped). Throw std::runtime_error when the library fails.

@@ -131,6 +131,7 @@ bool write(Writer& w, const cv::Mat& img, PngSettings settings, std::vector<unsi
 }  // namespace
 
 cv::Mat decode_png(const std::vector<unsigned char>& bytes) {
+  if (cv::Mat fast; decode_png_fast(bytes, fast)) return fast;
   Reader r;
   r.input = {bytes.data(), bytes.size(), 0};
   r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, on_error, on_warning);

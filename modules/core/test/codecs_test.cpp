@@ -14,6 +14,7 @@
 
 #include <jpeglib.h>
 #include <png.h>
+#include <zlib.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -30,6 +31,7 @@ struct PngKind {
   std::string name;
   int colour_type, bit_depth;
   bool interlaced = false, transparency = false;  // a tRNS chunk
+  int filters = -1;  // png_set_filter's mask (PNG_FILTER_NONE ... PNG_ALL_FILTERS); -1: libpng's choice
 };
 
 void png_append(png_structp png, png_bytep data, png_size_t n) {
@@ -51,6 +53,7 @@ Bytes make_png(const PngKind& k, int w, int h, Rng& rng) {
   png_set_write_fn(png, &out, png_append, png_no_flush);
   png_set_IHDR(png, info, w, h, k.bit_depth, k.colour_type, k.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (k.filters >= 0) png_set_filter(png, PNG_FILTER_TYPE_BASE, k.filters);
   const int levels = 1 << std::min(k.bit_depth, 8);
   std::vector<png_color> palette;
   std::vector<png_byte> alphas;
@@ -131,6 +134,54 @@ TEST(Codecs, PngDecodesAsImgcodecsInEveryColourTypeDepthAndLayout) {
     }
   }
   EXPECT_EQ(decoded, static_cast<int>(png_kinds().size()) * 3);  // every one of them decodes
+}
+
+// decode_png's own reader (png_fast_decode.cpp) takes 8- and 16-bit grey, grey + alpha, RGB and
+// RGBA without tRNS, not interlaced, with a 32 KB zlib window (files over 32 KB of rows: libpng
+// writes smaller windows below), under each of PNG's filters and in several IDAT chunks; it gives
+// imgcodecs' pixels, and leaves every other kind and every broken file to libpng.
+TEST(Codecs, PngFastReaderReadsTheCommonKindsAsImgcodecsAndLeavesTheRest) {
+  Rng rng(6);
+  int read = 0;
+  for (const int colour : {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA}) {
+    for (const int depth : {8, 16}) {
+      for (const int filters : {PNG_FILTER_NONE, PNG_FILTER_SUB, PNG_FILTER_UP, PNG_FILTER_AVG, PNG_FILTER_PAETH,
+                                PNG_ALL_FILTERS}) {
+        const PngKind k{"colour " + std::to_string(colour) + " depth " + std::to_string(depth) + " filters " +
+                            std::to_string(filters), colour, depth, false, false, filters};
+        const Bytes bytes = make_png(k, 190, 181, rng);
+        cv::Mat mine;
+        EXPECT_TRUE(codecs::decode_png_fast(bytes, mine)) << k.name;
+        expect_same_decode(bytes, mine, k.name);
+        read += !mine.empty();
+      }
+    }
+  }
+  EXPECT_EQ(read, 4 * 2 * 6);
+  for (const PngKind& k : png_kinds()) {  // what it leaves: low depths, palettes, tRNS, interlacing
+    const bool common = k.bit_depth >= 8 && k.colour_type != PNG_COLOR_TYPE_PALETTE && !k.transparency && !k.interlaced;
+    if (common) continue;
+    cv::Mat mine;
+    EXPECT_FALSE(codecs::decode_png_fast(make_png(k, 190, 181, rng), mine)) << k.name;
+  }
+  // Broken files: a bad IDAT CRC, damaged data, too few rows, too many.
+  const Bytes good = make_png({"RGB 8", PNG_COLOR_TYPE_RGB, 8}, 190, 181, rng);
+  Bytes crc = good, damaged = good;
+  crc[good.size() - 20] ^= 1;
+  for (std::size_t i = good.size() / 2; i < good.size() / 2 + 64; ++i) damaged[i] ^= 0x5a;
+  Bytes short_rows = make_png({"RGB 8", PNG_COLOR_TYPE_RGB, 8}, 190, 181, rng), long_rows = short_rows;
+  short_rows[20 + 3] = 182;  // IHDR says a row more than the data holds (its CRC redone)
+  long_rows[20 + 3] = 180;   // a row fewer
+  for (Bytes* b : {&short_rows, &long_rows}) {
+    const std::uint32_t c = static_cast<std::uint32_t>(crc32(0, b->data() + 12, 17));
+    for (int i = 0; i < 4; ++i) (*b)[29 + i] = static_cast<unsigned char>(c >> (24 - 8 * i));
+  }
+  for (const auto& [name, bytes] : {std::pair<const char*, const Bytes*>{"bad CRC", &crc}, {"damaged", &damaged},
+                                    {"too few rows", &short_rows}, {"too many rows", &long_rows}}) {
+    cv::Mat mine;
+    EXPECT_FALSE(codecs::decode_png_fast(*bytes, mine)) << name;
+    expect_same_decode(*bytes, codecs::decode_png(*bytes), name);  // libpng's verdict, as imgcodecs'
+  }
 }
 
 // ---- JPEG files ----
