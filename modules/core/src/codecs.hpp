@@ -27,19 +27,19 @@ bool decode_png_fast(const std::vector<unsigned char>& bytes, cv::Mat& out);
 // whose alpha is dropped). Throw std::runtime_error when the library fails.
 //
 // PNG, in one of two ways:
-//  * kPngFast (what write_image writes): zlib level 2, 8-bit images unfiltered, 16-bit ones with
-//    the Up filter. Synthesised images are copies of the drawing's pixels, whose repeats deflate
-//    finds only unfiltered (smaller and faster than libpng's adaptive filters); 16-bit maps
-//    (normals, sources) are smooth and shrink most with Up. Written by png_fast.cpp, which
-//    deflates an image over 256 KB in 2 or 4 parts on as many threads (one zlib stream).
+//  * kPngFast (what write_image writes): libdeflate's level 1, 8-bit images unfiltered, 16-bit ones
+//    with the Up filter. Synthesised images are copies of the drawing's pixels, whose repeats
+//    deflate finds only unfiltered (smaller and faster than libpng's adaptive filters); 16-bit maps
+//    (normals, sources) are smooth and shrink most with Up. Written by png_fast.cpp, as one zlib
+//    stream.
 //  * kPngImgcodecs: what cv::imencode(".png", bgr, {IMWRITE_PNG_COMPRESSION, 6}) writes, byte for
 //    byte (level 6, zlib's default strategy, libpng's adaptive filters).
 // The same pixels either way; the sizes and times behind the choice: the core README.
 struct PngSettings {
-  int level;       // zlib's compression level
+  int level;       // the compression level: libdeflate's for kPngFast, zlib's for kPngImgcodecs
   bool imgcodecs;  // OpenCV's settings (adaptive filters, zlib's default strategy)
 };
-inline constexpr PngSettings kPngFast{2, false}, kPngImgcodecs{6, true};
+inline constexpr PngSettings kPngFast{1, false}, kPngImgcodecs{6, true};
 std::vector<unsigned char> encode_png(const cv::Mat& rgb, PngSettings settings = kPngFast);
 std::vector<unsigned char> encode_png_fast(const cv::Mat& rgb, int level);  // kPngFast's writer, at `level`
 // JPEG as OpenCV's encoder writes it (jpeg_set_defaults, baseline tables at `quality`, no

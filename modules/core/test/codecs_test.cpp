@@ -360,14 +360,13 @@ TEST(Codecs, PngEncoderRoundTripsEveryType) {
   }
 }
 
-// Images over 256 KB are deflated in 2 or 4 parts joined into one stream (png_fast.cpp): each part
-// count, in 8 and 16 bits, reads back as written through libpng (ours) and imgcodecs, and a part
-// primed with the one before finds its repeats: rows of one noise strip cost about one strip, where
-// parts deflated alone would write it once each.
-TEST(Codecs, PngEncoderJoinsItsPartsIntoOneStream) {
+// kPngFast deflates the rows as one stream (png_fast.cpp): large images in 8 and 16 bits read back
+// as written through ours and imgcodecs, and the stream finds repeats across the whole image: rows
+// of one noise strip repeated cost about one strip.
+TEST(Codecs, PngEncoderFindsRepeatsAcrossTheImage) {
   Rng rng(11);
   for (const int depth : {CV_8U, CV_16U}) {
-    for (const cv::Size size : {cv::Size(160, 100), cv::Size(400, 300), cv::Size(700, 520)}) {
+    for (const cv::Size size : {cv::Size(160, 100), cv::Size(700, 520)}) {
       cv::Mat rgb(size, CV_MAKETYPE(depth, 3));
       for (int y = 0; y < rgb.rows; ++y) {
         for (int x = 0; x < rgb.cols * 3; ++x) {
@@ -382,18 +381,17 @@ TEST(Codecs, PngEncoderJoinsItsPartsIntoOneStream) {
       const cv::Mat back = codecs::decode_png(bytes);
       ASSERT_EQ(back.type(), expect.type()) << depth << " " << size;
       EXPECT_EQ(cv::norm(back, expect, cv::NORM_INF), 0) << depth << " " << size;
-      expect_same_decode(bytes, back, "our parted PNG");
+      expect_same_decode(bytes, back, "our PNG");
     }
   }
-  // Rows of one noise strip repeated: the parts after the first match it through their dictionary.
   cv::Mat strip(20, 500, CV_8UC3), tall;
   for (int y = 0; y < strip.rows; ++y) {
     for (int x = 0; x < strip.cols * 3; ++x) strip.ptr<std::uint8_t>(y)[x] = static_cast<std::uint8_t>(rng.below(256));
   }
-  cv::repeat(strip, 30, 1, tall);  // 600 x 500 RGB: 2 parts
-  const Bytes parted = codecs::encode_png(tall, codecs::kPngFast);
-  EXPECT_LT(parted.size(), strip.total() * 3 * 3 / 2) << "the second part found the strip";
-  EXPECT_EQ(cv::norm(codecs::decode_png(parted), [&] { cv::Mat b; cv::cvtColor(tall, b, cv::COLOR_RGB2BGR); return b; }(),
+  cv::repeat(strip, 30, 1, tall);  // 600 x 500 RGB
+  const Bytes bytes = codecs::encode_png(tall, codecs::kPngFast);
+  EXPECT_LT(bytes.size(), strip.total() * 3 * 3 / 2) << "the repeats were found";
+  EXPECT_EQ(cv::norm(codecs::decode_png(bytes), [&] { cv::Mat b; cv::cvtColor(tall, b, cv::COLOR_RGB2BGR); return b; }(),
                      cv::NORM_INF), 0);
 }
 
