@@ -95,7 +95,18 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   const auto wait_for_write = [&writing] {
     if (writing.valid()) writing.get();  // rethrows the writer's error
   };
-  cv::Mat sheet;  // the background's sheet, made once: the paper texture is most of composing's time
+  // The background's sheet, made once (the paper texture is most of composing's time), on a thread
+  // of its own from the start, at the first frame's size: every frame's, unless it says otherwise.
+  const bool with_sheet = a.background.kind != ss::synth::Background::Kind::Transparent;
+  const ss::render::CameraOptions first = source.frames->camera_options(0);
+  const cv::Size sheet_size(first.width, first.height);
+  std::future<cv::Mat> sheet_ahead;
+  if (with_sheet && n > 0) {
+    sheet_ahead = std::async(std::launch::async, [&atlas, &a, sheet_size] {
+      return ss::synth::background_sheet(atlas, a.background, sheet_size);
+    });
+  }
+  cv::Mat sheet;
   const auto t_start = Clock::now();
   ss::sequence::Options sequence_options;
   sequence_options.motion_to_previous = sequence_options.motion_from_previous = dumps.has_value();
@@ -115,8 +126,9 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
       }
     }
     // Its own pixels (compose() writes a new image): the result's are reused by the next frame.
-    if (sheet.empty() && a.background.kind != ss::synth::Background::Kind::Transparent) {
-      sheet = ss::synth::background_sheet(atlas, a.background, f.result.rgb.size());  // every frame's size
+    if (sheet.empty() && with_sheet) {
+      sheet = sheet_ahead.get();
+      if (sheet.size() != f.result.rgb.size()) sheet = ss::synth::background_sheet(atlas, a.background, f.result.rgb.size());
     }
     cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, a.background, sheet);
     const std::string path = pattern.path(static_cast<long long>(f.index));

@@ -1,6 +1,7 @@
 #include "ss/sequence/sequence.hpp"
 
 #include <chrono>
+#include <future>
 #include <string>
 
 #include "ss/core/cancel.hpp"
@@ -36,39 +37,61 @@ Sequencer::Sequencer(render::Renderer& renderer, const StyleAtlas& atlas, const 
 }
 
 Frame Sequencer::draw(const mesh::Mesh& mesh, const render::Camera& camera, const render::CameraOptions& options) {
+  render(mesh, camera, options);
+  return synthesize();
+}
+
+void Sequencer::render(const mesh::Mesh& mesh, const render::Camera& camera, const render::CameraOptions& options) {
+  throw_if_cancelled();
+  const auto t_frame = Clock::now();
+  const std::size_t i = rendered_;
+  Slot& here = slots_[i % 2];
+  const Slot& before = slots_[(i + 1) % 2];
+  FrameTimings& t = here.timings;
+  t = {};
+  here.camera = options;
+  const auto t_render = Clock::now();
+  here.gb = GBuffer{};  // dropped first, so that the renderer reuses its buffers
+  here.gb = renderer_.render(mesh, camera, synthesis_.band, here.surface);
+  t.render = ms_since(t_render);
+  here.has_previous = i > 0 && same_triangles(mesh, *previous_mesh_);
+  const auto t_motion = Clock::now();
+  if (here.has_previous && to_previous_) {
+    render::compute_motion(here.surface, mesh, before.surface, *previous_mesh_, here.backward);
+  }
+  if (here.has_previous && options_.motion_from_previous) {
+    render::compute_motion(before.surface, *previous_mesh_, here.surface, mesh, here.forward);
+  }
+  t.motion = ms_since(t_motion);
+  t.total = ms_since(t_frame);
+  previous_mesh_ = &mesh;
+  ++rendered_;
+}
+
+Frame Sequencer::synthesize() {
   throw_if_cancelled();
   const auto t_frame = Clock::now();
   const std::size_t i = drawn_;
-  FrameTimings t;
+  check_arg(i < rendered_.load(), "sequence", "synthesize() before render()", "render() of each frame first");
+  Slot& here = slots_[i % 2];
+  FrameTimings t = here.timings;
+  if (i > 0 && !here.has_previous) ++triangle_changes_;
   if (i > 0 && history_used_) {  // the previous frame's picture, shared: no copy
     history_.rgb = result_.rgb;
     history_.source = result_.source;
     history_.position = result_.position;
     history_.anchor = result_.anchor;
   }
-  render::SurfaceMap& here = surfaces_[i % 2];
-  const render::SurfaceMap& before = surfaces_[(i + 1) % 2];
-  const auto t_render = Clock::now();
-  gb_ = GBuffer{};  // dropped first, so that the renderer reuses its buffers
-  gb_ = renderer_.render(mesh, camera, synthesis_.band, here);
-  t.render = ms_since(t_render);
-  const bool has_previous = i > 0 && same_triangles(mesh, *previous_mesh_);
-  if (i > 0 && !has_previous) ++triangle_changes_;
-  const auto t_motion = Clock::now();
-  if (has_previous && to_previous_) render::compute_motion(here, mesh, before, *previous_mesh_, backward_);
-  if (has_previous && options_.motion_from_previous) render::compute_motion(before, *previous_mesh_, here, mesh, forward_);
-  t.motion = ms_since(t_motion);
   const auto t_synthesis = Clock::now();
-  const bool with_history = has_previous && history_used_;
-  if (with_history) history_.motion = backward_;  // shares the buffers: no copy
-  result_ = synth::synthesize_frame(atlas_, gb_, synthesis_, with_history ? &history_ : nullptr);
-  history_.motion = {};  // unshared again: the next frame's motion reuses its buffers
+  const bool with_history = here.has_previous && history_used_;
+  if (with_history) history_.motion = here.backward;  // shares the buffers: no copy
+  result_ = synth::synthesize_frame(atlas_, here.gb, synthesis_, with_history ? &history_ : nullptr);
+  history_.motion = {};  // unshared again: the motion's next computation reuses its buffers
   t.synthesis = ms_since(t_synthesis);
-  t.total = ms_since(t_frame);
-  previous_mesh_ = &mesh;
+  t.total += ms_since(t_frame);
   ++drawn_;
-  return Frame{i, options, gb_, result_, has_previous && to_previous_ ? &backward_ : nullptr,
-               has_previous && options_.motion_from_previous ? &forward_ : nullptr, t, with_history};
+  return Frame{i, here.camera, here.gb, result_, here.has_previous && to_previous_ ? &here.backward : nullptr,
+               here.has_previous && options_.motion_from_previous ? &here.forward : nullptr, t, with_history};
 }
 
 void render_sequence(render::Renderer& renderer, FrameSource& frames, const StyleAtlas& atlas,
@@ -76,14 +99,26 @@ void render_sequence(render::Renderer& renderer, FrameSource& frames, const Styl
                      const std::function<void(const Frame&)>& sink) {
   Sequencer sequencer(renderer, atlas, synthesis, options);
   const std::size_t n = frames.frame_count();
-  for (std::size_t i = 0; i < n; ++i) {
+  // The frame source's and the renderer's part of frame i: its mesh, camera, G-buffer and motion.
+  const auto render_frame = [&](std::size_t i) {
     throw_if_cancelled();
     const auto t_frame = Clock::now();
     const mesh::Mesh& mesh = frames.mesh(i);
     const render::Camera camera = frames.camera(i);
-    Frame frame = sequencer.draw(mesh, camera, frames.camera_options(i));
-    frame.timings.total = ms_since(t_frame);  // with the source's work for the frame
+    sequencer.render(mesh, camera, frames.camera_options(i));
+    return ms_since(t_frame);
+  };
+  double rendered_ms = n > 0 ? render_frame(0) : 0.0;  // frame i's part, with the source's work for it
+  for (std::size_t i = 0; i < n; ++i) {
+    // Frame i + 1 is rendered on a thread of its own while frame i is drawn and handed over; joined
+    // before the next frame is drawn (and on the way out when the drawing or the sink throws).
+    std::future<double> next;
+    if (i + 1 < n) next = std::async(std::launch::async, render_frame, i + 1);
+    const auto t_frame = Clock::now();
+    Frame frame = sequencer.synthesize();
+    frame.timings.total = rendered_ms + ms_since(t_frame);  // its two parts, which ran beside others
     sink(frame);
+    if (next.valid()) rendered_ms = next.get();  // rethrows the renderer's error
   }
 }
 

@@ -12,6 +12,7 @@
 //   });
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 
@@ -54,7 +55,7 @@ struct FrameTimings {
   double render = 0;     // the G-buffer and surface map
   double motion = 0;     // the exact motion to (and from) the previous frame
   double synthesis = 0;  // the whole synthesis call (its stages are in Result)
-  double total = 0;      // the three, with the frame's setup
+  double total = 0;      // the three, with the frame's setup (render_sequence: with the source's work; its parts ran beside other frames')
 };
 
 // What render_sequence hands over for each frame; valid during the call only.
@@ -89,30 +90,51 @@ class Sequencer {
   // Frame's views are valid until then too. `options` is only handed back in Frame::camera.
   Frame draw(const mesh::Mesh& mesh, const render::Camera& camera, const render::CameraOptions& options = {});
 
+  // draw() in its two halves, for render_sequence's pipeline: render() makes the next frame's
+  // G-buffer, surface map and motions (the renderer's work), synthesize() draws the frame render()
+  // made last (the synthesis). render() of frame t + 1 may run on another thread while
+  // synthesize() draws frame t, and while the Frame of t is in use: each frame has its own slot
+  // (G-buffer, surface map, motions), two in turn. Between two synthesize() calls at most one
+  // render(); the same bytes as draw().
+  void render(const mesh::Mesh& mesh, const render::Camera& camera, const render::CameraOptions& options = {});
+  Frame synthesize();
+
   std::size_t frames_drawn() const { return drawn_; }
   // Frames whose triangles differ from the previous frame's (drawn without history).
   std::size_t triangle_changes() const { return triangle_changes_; }
 
  private:
+  // What render() leaves for synthesize(): one frame's G-buffer and surface map, its motions to
+  // and from the frame before, and its timings so far.
+  struct Slot {
+    render::SurfaceMap surface;
+    GBuffer gb;
+    motion::MotionField backward, forward;
+    render::CameraOptions camera;
+    FrameTimings timings;
+    bool has_previous = false;
+  };
+
   render::Renderer& renderer_;
   const StyleAtlas& atlas_;
   synth::Options synthesis_;
   Options options_;
   bool history_used_, to_previous_;
-  // Two surface maps, the current frame's and the previous one's, swapped each frame (the renderer
-  // reuses a map's buffers); one G-buffer, one result and one history.
-  render::SurfaceMap surfaces_[2];
-  motion::MotionField backward_, forward_;
+  // Two slots, the frame being drawn's and the next's (or the previous one's), in turn (the renderer
+  // reuses a map's buffers); one result and one history.
+  Slot slots_[2];
   synth::FrameHistory history_;
-  GBuffer gb_;
   synth::Result result_;
-  const mesh::Mesh* previous_mesh_ = nullptr;
+  const mesh::Mesh* previous_mesh_ = nullptr;  // the mesh of the frame render() made last
+  std::atomic<std::size_t> rendered_{0};  // render() of frame t + 1 runs beside synthesize() of frame t
   std::size_t drawn_ = 0, triangle_changes_ = 0;
 };
 
 // Renders `frames`' frames in order with `renderer` and draws each from `atlas` with
 // synth::synthesize_frame (a Sequencer), the previous frame's history given when the synthesis uses it; calls
-// `sink` after each frame. Throws what the renderer and the synthesis throw (ss::Cancelled on a
+// `sink` after each frame. Pipelined: frame t + 1's mesh, camera, G-buffer and motion are made on a
+// thread of their own while frame t is drawn and handed to `sink` (the same bytes as a Sequencer
+// driven frame by frame); `frames` is only called from that thread, one call at a time. Throws what the renderer and the synthesis throw (ss::Cancelled on a
 // cancel request, between and inside frames) and std::invalid_argument for bad options (a full-*
 // search: a sequence is drawn by the coherent, targeted or envmap search); `sink`'s exceptions
 // pass through.
