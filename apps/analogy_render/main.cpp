@@ -211,6 +211,10 @@ int run(int argc, char** argv) {
   const ss::StyleAtlas atlas = load_style(a, style_how);
   const double style_ms = ms(t_load0, Clock::now());
   ss::throw_if_cancelled();
+  // What the synthesis reads of the atlas alone, made on a thread while the G-buffer loads (its
+  // errors are the synthesis's own: it throws them itself).
+  std::future<void> prepared;
+  if (!a.full) prepared = std::async(std::launch::async, [&atlas, &o] { ss::synth::prepare(atlas, o); });
 #if SS_HAVE_SEQUENCE && SS_RUNS_MESHES
   if (a.sequence.on) {
     ss::apps::run_sequence(a, atlas, style_how, style_ms);

@@ -55,11 +55,15 @@ void GBuffer::check() const {
     check_arg(nearest.size() == mask.size() && nearest.type() == CV_32SC2, "gbuffer.nearest", nearest.size(), "CV_32SC2 of the mask's size");
     check_arg(band_distance.size() == mask.size() && band_distance.type() == CV_32FC1, "gbuffer.band_distance", band_distance.size(), "CV_32FC1 of the mask's size");
   }
+  constexpr double kLow = 1.0 - 1e-3 * (1.0 - 1e-9), kHigh = 1.0 + 1e-3 * (1.0 - 1e-9);  // safely inside
   for (int y = 0; y < mask.rows; ++y) {
     const auto* m = mask.ptr<std::uint8_t>(y);
     const auto* n = normals.ptr<cv::Vec3f>(y);
     for (int x = 0; x < mask.cols; ++x) {
       if (!m[x]) continue;
+      // |len - 1| <= 1e-3 as squares (no square root per pixel); the length only for the message.
+      const double l2 = double(n[x][0]) * n[x][0] + double(n[x][1]) * n[x][1] + double(n[x][2]) * n[x][2];
+      if (l2 >= kLow * kLow && l2 <= kHigh * kHigh) continue;  // false for NaN
       const double len = cv::norm(cv::Vec3d(n[x]));
       if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-3) {
         fail_arg("gbuffer.normals at " + pixel_name(x, y), std::to_string(len) + " long", "a finite unit normal inside the mask");

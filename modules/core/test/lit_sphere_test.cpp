@@ -1,5 +1,7 @@
 #include "ss/core/lit_sphere.hpp"
 
+#include "ss/core/bilinear.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,6 +41,33 @@ TEST(LitSphere, SphereTargetReproducesTheAtlasAtIntegerPositions) {
     EXPECT_EQ(cv::norm(lit_sphere(atlas, gb, 0.83, cv::Vec3b(9, 9, 9), threads), between, cv::NORM_INF), 0) << threads;
   }
   EXPECT_THROW(lit_sphere(atlas, gb, 0.0, {}), std::invalid_argument);
+}
+
+// lit_sphere writes sample_bilinear's arithmetic out: the same bytes as it, pixel by pixel, over
+// normals that read between atlas pixels, at its edges and beyond them (clamped), at several insets.
+TEST(LitSphere, GivesSampleBilinearsBytesAtEveryNormal) {
+  cv::Mat img(37, 45, CV_8UC3);
+  cv::randu(img, 0, 256);
+  const StyleAtlas atlas = StyleAtlas::from_image(img, 22.3, 18.6, 17.5, 0, cv::Vec3b(1, 2, 3));
+  cv::Mat normals(90, 110, CV_32FC3), mask(90, 110, CV_8UC1, cv::Scalar(255));
+  cv::randu(normals, -1.3, 1.3);  // beyond the unit disc too: the taps clamp to the image
+  GBuffer gb;
+  gb.normals = normals;
+  gb.mask = mask;
+  for (int y = 0; y < 90; y += 3) mask.row(y).setTo(0);
+  for (const double inset : {1.0, 0.97, 0.61}) {
+    const cv::Mat lit = lit_sphere(atlas, gb, inset, cv::Vec3b(9, 8, 7));
+    int mismatches = 0;
+    for (int y = 0; y < lit.rows; ++y) {
+      for (int x = 0; x < lit.cols; ++x) {
+        const cv::Vec3b expect = mask.at<uchar>(y, x)
+                                     ? sample_bilinear(atlas.rgb, atlas.normal_to_pixel(cv::Vec3d(normals.at<cv::Vec3f>(y, x)), inset))
+                                     : cv::Vec3b(9, 8, 7);
+        mismatches += lit.at<cv::Vec3b>(y, x) != expect;
+      }
+    }
+    EXPECT_EQ(mismatches, 0) << inset;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <mutex>
+#include <utility>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -33,7 +37,7 @@ cv::Mat tone_guide(const StyleAtlas& atlas, double sigma) {
   return g;
 }
 
-AtlasTables::AtlasTables(const StyleAtlas& atlas, const Options& o, bool band_guide)
+AtlasTables::AtlasTables(const StyleAtlas& atlas, const Options& o, bool band_guide, Make)
     : luminance(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, ss::luminance(atlas.background)),
       tone(tone_guide(atlas, o.tone_sigma)),
       feedback_tone(o.tone_feedback > 0 && o.feedback_sigma != o.tone_sigma ? tone_guide(atlas, o.feedback_sigma) : tone),
@@ -51,6 +55,70 @@ AtlasTables::AtlasTables(const StyleAtlas& atlas, const Options& o, bool band_gu
     band_distance = distance_outside_disc(atlas, o.band + static_cast<int>(std::ceil(std::sqrt(2.0) * (o.window / 2))) + 3);
   }
 }
+
+namespace {
+
+// What the tables are made from: the atlas (its pixels compared whole, so that another atlas at
+// the same address is not taken for it) and the options they read.
+struct TablesKey {
+  cv::Mat rgb;
+  cv::Point2d center;
+  double radius;
+  cv::Vec3b background;
+  int patch, band, window;
+  double tone_sigma, feedback_sigma;
+  bool band_guide;
+
+  TablesKey(const StyleAtlas& atlas, const Options& o, bool guide)
+      : rgb(atlas.rgb), center(atlas.center), radius(atlas.radius), background(atlas.background), patch(o.patch),
+        band(guide ? o.band : 0), window(guide ? o.window : 0), tone_sigma(o.tone_sigma),
+        feedback_sigma(o.tone_feedback > 0 ? o.feedback_sigma : o.tone_sigma), band_guide(guide) {}
+
+  bool operator==(const TablesKey& k) const {
+    if (center != k.center || radius != k.radius || background != k.background || patch != k.patch ||
+        band != k.band || window != k.window || tone_sigma != k.tone_sigma || feedback_sigma != k.feedback_sigma ||
+        band_guide != k.band_guide || rgb.size() != k.rgb.size() || rgb.type() != k.rgb.type()) {
+      return false;
+    }
+    if (rgb.data == k.rgb.data) return true;  // the same pixels: the key holds its own, which nobody writes
+    for (int y = 0; y < rgb.rows; ++y) {
+      if (std::memcmp(rgb.ptr(y), k.rgb.ptr(y), rgb.cols * rgb.elemSize()) != 0) return false;
+    }
+    return true;
+  }
+};
+
+// The tables of the atlases drawn last (a sequence's frames, a batch's renders, the one the app
+// prepared while the G-buffer loaded), a few at most.
+struct TablesCache {
+  std::mutex mutex;
+  std::vector<std::pair<TablesKey, std::shared_ptr<const AtlasTables>>> entries;
+  static constexpr std::size_t kEntries = 2;
+};
+
+TablesCache& tables_cache() {
+  static TablesCache cache;
+  return cache;
+}
+
+}  // namespace
+
+std::shared_ptr<const AtlasTables> atlas_tables(const StyleAtlas& atlas, const Options& o, bool band_guide) {
+  TablesKey key(atlas, o, band_guide);
+  TablesCache& cache = tables_cache();
+  const std::lock_guard<std::mutex> lock(cache.mutex);  // held while making: a second caller waits for the first
+  for (const auto& [k, tables] : cache.entries) {
+    if (k == key) return tables;
+  }
+  auto tables = std::make_shared<const AtlasTables>(atlas, o, band_guide, AtlasTables::Make{});
+  key.rgb = atlas.rgb.clone();  // its own pixels: the caller's may change after this call
+  if (cache.entries.size() == TablesCache::kEntries) cache.entries.erase(cache.entries.begin());
+  cache.entries.emplace_back(std::move(key), tables);
+  return tables;
+}
+
+AtlasTables::AtlasTables(const StyleAtlas& atlas, const Options& o, bool band_guide)
+    : AtlasTables(*atlas_tables(atlas, o, band_guide)) {}
 
 CandidateStamps::CandidateStamps(const StyleAtlas& atlas, const Plane& luminance)
     : stamps_(luminance.data.size(), kOutside) {

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -22,8 +23,11 @@ namespace ss::synth::detail {
 cv::Mat tone_guide(const StyleAtlas& atlas, double sigma);
 
 struct AtlasTables {
-  // `band_guide`: the silhouette pass runs with the band guide, so B_a is needed.
+  // `band_guide`: the silhouette pass runs with the band guide, so B_a is needed. A copy of
+  // atlas_tables(): made once for an atlas and the options they read.
   AtlasTables(const StyleAtlas& atlas, const Options& o, bool band_guide);
+  struct Make {};
+  AtlasTables(const StyleAtlas& atlas, const Options& o, bool band_guide, Make);  // made here, not looked up
 
   Plane luminance;                        // Y_a, the paper's luminance beyond the atlas
   cv::Mat tone;                           // G_a (tone_sigma)
@@ -33,6 +37,13 @@ struct AtlasTables {
   std::ptrdiff_t stride;                  // Y_a's row stride
   std::ptrdiff_t origin;                  // Y_a index of atlas pixel (0, 0)
 };
+
+// The tables of `atlas` for these options: made on the first call, then kept (for the last few
+// atlases and options, their pixels compared whole) and shared by the next calls, from any thread;
+// a call while another makes the same tables waits for them. A sequence's frames and a batch's
+// renders make them once, and a program can make them ahead (ss::synth::prepare) while it loads the
+// G-buffer.
+std::shared_ptr<const AtlasTables> atlas_tables(const StyleAtlas& atlas, const Options& o, bool band_guide);
 
 // Which atlas pixels the current object pixel has taken as candidates, in Y_a's padded layout: the
 // tick of the pixel that last took each, or kOutside beyond radius - 0.5 of the disc centre

@@ -121,9 +121,10 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
       io.band = o.inner_band;
       const InnerBand inner = compute_inner_band(gb, io);
       std::vector<cv::Point> pts;
-      for (int y = 0; y < gb.mask.rows; ++y) {
+      for (int y = 0; y < gb.mask.rows && !inner.nearest.empty(); ++y) {
+        const auto* near = inner.nearest.ptr<cv::Vec2i>(y);
         for (int x = 0; x < gb.mask.cols; ++x) {
-          if (inner.in_band(x, y)) pts.emplace_back(x, y);
+          if (near[x][0] >= 0) pts.emplace_back(x, y);  // inner.in_band(x, y)
         }
       }
       std::stable_sort(pts.begin(), pts.end(), [&](const cv::Point& a, const cv::Point& b) {

@@ -7,6 +7,7 @@
 
 #include "ss/core/check.hpp"
 #include "coherent.hpp"
+#include "coherent_atlas.hpp"
 #include "targeted.hpp"
 
 namespace ss::synth {
@@ -28,6 +29,12 @@ void check_call(const StyleAtlas& atlas, const GBuffer& gb, const Options& o) {
 }
 
 }  // namespace
+
+void prepare(const StyleAtlas& atlas, const Options& o) {
+  o.check();
+  // The tables as a call with a silhouette band asks for them (coherent.cpp's SweepState).
+  if (o.search == Search::Coherent) detail::atlas_tables(atlas, o, o.silhouette && o.band_guide > 0);
+}
 
 Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& o) {
   check_call(atlas, gb, o);

@@ -46,6 +46,12 @@ namespace ss::synth {
 // window larger than the atlas; ss::Cancelled when cancellation is requested.
 Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& options);
 
+// Makes ahead what a call with this atlas and these options reads of the atlas alone (the coherent
+// search's tables of the atlas, kept for the next calls), so that the call finds it made: a program
+// can run this on a thread while it loads the G-buffer. The calls give the same bytes either way.
+// Throws std::invalid_argument for bad options.
+void prepare(const StyleAtlas& atlas, const Options& options);
+
 // What frame t of a sequence leaves for frame t + 1: its output and atlas points (Result::rgb and
 // Result::position of synthesize_frame) and the exact motion of each pixel of frame t + 1 back to
 // frame t, with the disocclusion mask (ss::render::compute_motion from frame t + 1's surface map to
