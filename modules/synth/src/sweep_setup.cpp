@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <future>
 #include <numbers>
 
 #include "ss/core/bilinear.hpp"
@@ -150,8 +151,17 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   }
   s.starts.insert(s.starts.begin(), outer.begin(), outer.end());
   s.turns.insert(s.turns.begin(), outer_turns.begin(), outer_turns.end());
-  if (init == Init::Envmap) {
+  // The coherent search reads no object pixel of the initial image (it draws each before any read):
+  // there the object's lit sphere is drawn on a thread of its own beside the sweep, into the
+  // initial image's own buffer, and the output starts as the paper on the object.
+  const bool lit_beside = init == Init::Envmap && o.search == Search::Coherent;
+  if (lit_beside) {
+    const cv::Vec3b bg = atlas.background;
+    res.initial = cv::Mat(gb.size(), CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
+  } else if (init == Init::Envmap) {
     res.initial = lit_sphere(atlas, gb, o.inset, atlas.background, resolve_threads(o.threads));
+  }
+  if (init == Init::Envmap) {
     for (std::size_t i = 0; i < s.band.size(); ++i) {
       res.initial.at<cv::Vec3b>(s.band[i]) = sample_bilinear(atlas.rgb, s.starts[i]);
     }
@@ -162,6 +172,15 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   for (const cv::Point& q : s.band) res.coverage.at<std::uint8_t>(q) = 255;
   res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
   res.rgb = res.initial.clone();
+  if (lit_beside) {  // the maps' and the image's headers by value: the setup (and its recomputed band) moves
+    s.lit_sphere = std::async(std::launch::async, [&atlas, initial = res.initial, normals = gb.normals,
+                                                   mask = gb.mask, inset = o.inset]() mutable {
+      GBuffer target;
+      target.normals = normals;
+      target.mask = mask;
+      lit_sphere(atlas, target, inset, atlas.background).copyTo(initial, mask);  // the object's pixels, in place
+    });
+  }
   return s;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <thread>
 #include <vector>
 
@@ -61,6 +62,9 @@ struct SweepSetup {
   std::vector<double> turns;         // the angle each start was turned by, radians (0 at clean angles)
   std::vector<float> distances;      // b_q: px outside the object, or from the occluding edge
   std::size_t inner_begin = 0;       // band[inner_begin...] is the inner band
+  // The coherent search's lit sphere, drawn into Result::initial beside the sweep; the setup's
+  // destruction waits for it, so the result is whole when the search returns it.
+  std::future<void> lit_sphere;
   const GBuffer& gb() const { return recomputed.mask.empty() ? *input : recomputed; }
 };
 
@@ -79,6 +83,9 @@ cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const 
 // (noise), on the band the atlas at each band pixel's silhouette start (envmap) or random pixels,
 // the paper colour elsewhere (the inner band's pixels take the same as the band's). Writes
 // res.object_pixels, initial, coverage (object and band), source (none) and rgb (the initial image).
+// For the coherent search (which reads no object pixel before drawing it) the object's lit sphere
+// is drawn into `initial` on a thread of its own (SweepSetup::lit_sphere, waited for when the setup
+// is destroyed) and `rgb` holds the paper colour there: the search must not read `initial`.
 SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, bool draw_band, Init init,
                         Result& res);
 
