@@ -90,25 +90,31 @@ void compute_silhouette_band(GBuffer& gb, int band) {
     gb.band_distance.setTo(0.f, gb.mask);
     return;
   }
-  cv::Mat background = gb.mask == 0, object_distance;
+  // Only the object's bounding box grown by the band (and a pixel) holds band pixels, and the
+  // nearest object pixel of each of its pixels lies inside it: the distance transform of that box
+  // is the whole image's there.
+  const cv::Rect box = (cv::boundingRect(gb.mask) + cv::Size(2 * band + 2, 2 * band + 2) - cv::Point(band + 1, band + 1)) &
+                       cv::Rect(0, 0, W, H);
+  cv::Mat background = gb.mask(box) == 0, object_distance;
   cv::distanceTransform(background, object_distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
   const std::vector<Offset> off = offsets_by_distance(band);
   const float slack = 0.5f;  // far more than the float rounding of either distance
   const std::uint8_t* mask = gb.mask.data;
   const std::size_t step = gb.mask.step[0];
-  for (int y = 0; y < H; ++y) {
+  for (int y = box.y; y < box.y + box.height; ++y) {
     const auto* m = gb.mask.ptr<std::uint8_t>(y);
-    const float* od = object_distance.ptr<float>(y);
+    const float* od = object_distance.ptr<float>(y - box.y);  // from column box.x
     auto* near = gb.nearest.ptr<cv::Vec2i>(y);
     auto* dist = gb.band_distance.ptr<float>(y);
-    for (int x = 0; x < W; ++x) {
+    for (int x = box.x; x < box.x + box.width; ++x) {
       if (m[x]) {
         dist[x] = 0.f;
         continue;
       }
-      if (od[x] > band + slack) continue;
-      const float from = od[x] - slack;
-      auto o = std::lower_bound(off.begin(), off.end(), from, [](const Offset& a, float d) { return a.dist < d; });
+      const float d = od[x - box.x];
+      if (d > band + slack) continue;
+      const float from = d - slack;
+      auto o = std::lower_bound(off.begin(), off.end(), from, [](const Offset& a, float v) { return a.dist < v; });
       for (; o != off.end(); ++o) {
         const int sx = x + o->dx, sy = y + o->dy;
         if (sx < 0 || sy < 0 || sx >= W || sy >= H) continue;
