@@ -65,7 +65,8 @@ std::uint32_t le32(const unsigned char* p) {
          (std::uint32_t(p[3]) << 24);
 }
 
-ImageInfo probe_png(const std::vector<unsigned char>& b, const std::string& path) {
+// `whole`: b is the whole file, whose completeness is checked too; else its first bytes only.
+ImageInfo probe_png(const std::vector<unsigned char>& b, const std::string& path, bool whole) {
   if (b.size() < 33 || std::memcmp(b.data() + 12, "IHDR", 4) != 0) {
     fail_input("image", path, "truncated PNG (no complete IHDR header)");
   }
@@ -83,6 +84,7 @@ ImageInfo probe_png(const std::vector<unsigned char>& b, const std::string& path
     case 6: info.channels = 4; break;
     default: fail_input("image", path, "corrupted PNG header (unknown colour type)");
   }
+  if (!whole) return info;
   // A complete PNG ends with an IEND chunk; without it the decoder would return part of an image.
   static const unsigned char iend[] = {'I', 'E', 'N', 'D'};
   bool complete = false;
@@ -93,7 +95,7 @@ ImageInfo probe_png(const std::vector<unsigned char>& b, const std::string& path
   return info;
 }
 
-ImageInfo probe_jpeg(const std::vector<unsigned char>& b, const std::string& path) {
+ImageInfo probe_jpeg(const std::vector<unsigned char>& b, const std::string& path, bool whole) {
   ImageInfo info{ImageFormat::Jpeg};
   std::size_t i = 2;
   bool have_frame = false;
@@ -118,6 +120,7 @@ ImageInfo probe_jpeg(const std::vector<unsigned char>& b, const std::string& pat
     i += 2 + len;
   }
   if (!have_frame) fail_input("image", path, "truncated or corrupted JPEG (no frame header)");
+  if (!whole) return info;
   if (scan_start == 0) fail_input("image", path, "truncated JPEG (no image data)");
   // The image must end with an end-of-image marker after its scan; libjpeg would otherwise fill
   // the missing part with grey and only warn.
@@ -145,7 +148,7 @@ ImageInfo probe_bmp(const std::vector<unsigned char>& b, const std::string& path
 }
 
 // OpenEXR: magic, version, then attributes "name\0type\0<int32 size><value>" up to an empty name.
-ImageInfo probe_exr(const std::vector<unsigned char>& b, const std::string& path) {
+ImageInfo probe_exr(const std::vector<unsigned char>& b, const std::string& path, bool whole) {
   ImageInfo info{ImageFormat::Exr};
   info.bit_depth = 32;
   std::size_t i = 8;
@@ -193,6 +196,8 @@ ImageInfo probe_exr(const std::vector<unsigned char>& b, const std::string& path
     i += size;
   }
   if (!have_window) fail_input("image", path, "corrupted EXR header (no data window)");
+  info.channels = nchannels > 0 ? nchannels : 3;
+  if (!whole) return info;
   // Every chunk (a block of scanlines, or a tile) needs an 8-byte entry in the offset table after
   // the header and at least 8 bytes of its own: a file too short for the chunks its size implies
   // is truncated. Refused here, before the decoder allocates the declared size (fuzz finding: a
@@ -223,7 +228,6 @@ ImageInfo probe_exr(const std::vector<unsigned char>& b, const std::string& path
                      " chunks of a " + std::to_string(info.width) + "x" + std::to_string(info.height) + " image)");
     }
   }
-  info.channels = nchannels > 0 ? nchannels : 3;
   return info;
 }
 
@@ -302,18 +306,21 @@ int stderr_fd_for_signal_handler() {
   return fd >= 0 ? fd : 2;
 }
 
-ImageInfo probe_image(const std::vector<unsigned char>& b, const std::string& path) {
+namespace {
+
+// probe_image, of the whole file (`whole`) or of its first bytes (image_size).
+ImageInfo probe(const std::vector<unsigned char>& b, const std::string& path, bool whole) {
   static const unsigned char png_sig[] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
   ImageInfo info{};
   if (b.empty()) fail_input("image", path, "file is empty (0 bytes)");
   if (b.size() >= 8 && std::memcmp(b.data(), png_sig, 8) == 0) {
-    info = probe_png(b, path);
+    info = probe_png(b, path, whole);
   } else if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) {
-    info = probe_jpeg(b, path);
+    info = probe_jpeg(b, path, whole);
   } else if (b.size() >= 2 && b[0] == 'B' && b[1] == 'M') {
     info = probe_bmp(b, path);
   } else if (b.size() >= 8 && b[0] == 0x76 && b[1] == 0x2F && b[2] == 0x31 && b[3] == 0x01) {
-    info = probe_exr(b, path);
+    info = probe_exr(b, path, whole);
   } else {
     fail_input("image", path, "not a PNG, JPEG, BMP or EXR file");
   }
@@ -332,14 +339,19 @@ ImageInfo probe_image(const std::vector<unsigned char>& b, const std::string& pa
   return info;
 }
 
+}  // namespace
+
+ImageInfo probe_image(const std::vector<unsigned char>& b, const std::string& path) { return probe(b, path, true); }
+
 std::optional<cv::Size> image_size(const std::string& path) {
   std::vector<unsigned char> head(64 * 1024);
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return std::nullopt;
+  const std::size_t capacity = head.size();
   head.resize(std::fread(head.data(), 1, head.size(), f));
   std::fclose(f);
   try {
-    const ImageInfo info = probe_image(head, path);
+    const ImageInfo info = probe(head, path, head.size() < capacity);  // the header only, unless it is the whole file
     return cv::Size(info.width, info.height);
   } catch (const InputError&) {  // a header beyond the first 64 KB, or a bad file: the load says which
     return std::nullopt;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "ss/core/check.hpp"
@@ -64,6 +66,17 @@ TEST(ImageIo, ImageSizeIsTheHeaders) {
     const std::optional<cv::Size> size = image_size(dir.file(name));
     ASSERT_TRUE(size.has_value()) << name;
     EXPECT_EQ(*size, load_rgb8(dir.file(name)).size()) << name;
+  }
+  // Files larger than the 64 KB read: their ends (PNG's IEND, JPEG's end of image) lie beyond it.
+  cv::Mat noise(300, 400, CV_8UC3);
+  cv::randu(noise, 0, 256);
+  write_image(dir.file("big.png"), noise);
+  write_image(dir.file("big.jpg"), noise);
+  for (const char* name : {"big.png", "big.jpg"}) {
+    ASSERT_GT(std::filesystem::file_size(dir.file(name)), 64u << 10) << name;
+    const std::optional<cv::Size> size = image_size(dir.file(name));
+    ASSERT_TRUE(size.has_value()) << name;
+    EXPECT_EQ(*size, cv::Size(400, 300)) << name;
   }
   EXPECT_FALSE(image_size("/nonexistent/x.png").has_value());
   EXPECT_FALSE(image_size(dir.write("e.png", "")).has_value());
