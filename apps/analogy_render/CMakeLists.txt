@@ -40,6 +40,10 @@ add_executable(analogy_render main.cpp)
 target_compile_definitions(analogy_render PRIVATE SS_HANDS_OVER=1 SS_FULL_PROGRAM="${ss_full_program}")
 target_link_libraries(analogy_render PRIVATE analogy_render_cli ss::synth nlohmann_json::nlohmann_json)
 target_link_options(analogy_render PRIVATE LINKER:--as-needed)
+# Every library it loads is the system's: the build's RUNPATH (hdf5's folder from FLANN's pkg-config
+# file, and an empty entry, the working folder) only sent the loader to look for each of them in
+# about seven places first.
+set_target_properties(analogy_render PROPERTIES SKIP_BUILD_RPATH TRUE)
 add_dependencies(analogy_render analogy_render_full)  # whoever runs analogy_render may need it
 foreach(target analogy_render_cli analogy_render analogy_render_full)
   ss_warnings(${target})
