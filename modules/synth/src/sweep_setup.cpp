@@ -10,6 +10,7 @@
 #include "ss/core/inner_band.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
+#include "ss/core/thread_priority.hpp"
 #include "ss/synth/synth.hpp"
 
 namespace ss::synth {
@@ -175,6 +176,7 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   if (lit_beside) {  // the maps' and the image's headers by value: the setup (and its recomputed band) moves
     s.lit_sphere = std::async(std::launch::async, [&atlas, initial = res.initial, normals = gb.normals,
                                                    mask = gb.mask, inset = o.inset]() mutable {
+      lower_this_thread_priority();  // only handed back: the sweep comes first
       GBuffer target;
       target.normals = normals;
       target.mask = mask;
