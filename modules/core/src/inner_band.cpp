@@ -85,6 +85,7 @@ InnerBand compute_inner_band(const GBuffer& gb, const InnerBandOptions& o) {
   check_image(gb.mask, "gbuffer.mask", CV_8UC1);
   check_image(gb.normals, "gbuffer.normals", CV_32FC3);
   InnerBand out;
+  out.options = o;
   const bool depth = !gb.depth.empty();
   if (!depth && o.crease_deg <= 0) return out;
   if (depth) check_arg(gb.depth.size() == gb.mask.size() && gb.depth.type() == CV_32FC1, "gbuffer.depth", gb.depth.size(), "CV_32FC1 of the mask's size");

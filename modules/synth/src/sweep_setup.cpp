@@ -47,6 +47,14 @@ std::vector<cv::Point> band_order(const GBuffer& gb) {
 
 namespace detail {
 
+InnerBandOptions inner_band_options(const Options& o) {
+  InnerBandOptions io;
+  io.depth_px = o.inner_depth;
+  io.crease_deg = o.inner_crease_deg;
+  io.band = o.inner_band;
+  return io;
+}
+
 double patch_weight(const Options& o, int dx, int dy) {
   return o.weighting == Weighting::Uniform ? 1.0 : std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma));
 }
@@ -117,11 +125,8 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
     for (const cv::Point& q : s.band) s.distances.push_back(gb.band_distance.at<float>(q));
     s.inner_begin = s.band.size();
     if (o.inner_contours) {
-      InnerBandOptions io;
-      io.depth_px = o.inner_depth;
-      io.crease_deg = o.inner_crease_deg;
-      io.band = o.inner_band;
-      const InnerBand inner = compute_inner_band(gb, io);
+      const InnerBandOptions io = inner_band_options(o);
+      const InnerBand inner = gb.inner && gb.inner->options == io ? *gb.inner : compute_inner_band(gb, io);
       std::vector<cv::Point> pts;
       for (int y = 0; y < gb.mask.rows && !inner.nearest.empty(); ++y) {
         const auto* near = inner.nearest.ptr<cv::Vec2i>(y);

@@ -13,6 +13,7 @@
 
 #include "ss/core/atlas.hpp"
 #include "ss/core/gbuffer.hpp"
+#include "ss/core/inner_band.hpp"
 #include "ss/core/round.hpp"
 #include "ss/synth/options.hpp"
 #include "clean_angles.hpp"
@@ -44,6 +45,9 @@ inline int resolve_threads(int threads) {
   const unsigned cores = std::thread::hardware_concurrency();
   return cores == 0 ? 1 : static_cast<int>(cores);
 }
+
+// The inner band's options as the synthesis's fields give them.
+InnerBandOptions inner_band_options(const Options& o);
 
 // The weight w(o) of patch offset (dx, dy): exp(-|o|^2 / (2 sigma^2)) (gaussian) or 1 (uniform),
 // in double.

@@ -6,8 +6,10 @@
 #include <string>
 
 #include "ss/core/check.hpp"
+#include "ss/core/inner_band.hpp"
 #include "coherent.hpp"
 #include "coherent_atlas.hpp"
+#include "sweep_setup.hpp"
 #include "targeted.hpp"
 
 namespace ss::synth {
@@ -34,6 +36,12 @@ void prepare(const StyleAtlas& atlas, const Options& o) {
   o.check();
   // The tables as a call with a silhouette band asks for them (coherent.cpp's SweepState).
   if (o.search == Search::Coherent) detail::atlas_tables(atlas, o, o.silhouette && o.band_guide > 0);
+}
+
+void prepare(GBuffer& gb, const Options& o) {
+  o.check();
+  if (!o.silhouette || !o.inner_contours || (o.search != Search::Coherent && o.search != Search::Targeted)) return;
+  gb.inner = std::make_shared<const InnerBand>(compute_inner_band(gb, detail::inner_band_options(o)));
 }
 
 Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& o) {

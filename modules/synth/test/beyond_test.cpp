@@ -143,3 +143,36 @@ TEST(Beyond, TheDefaultIsTheCoherentModeAndThePaperAPreset) {
 }
 
 }  // namespace
+
+namespace {
+
+// ss::synth::prepare makes ahead what a call reads of the atlas alone (its tables, kept for the
+// next calls) and of the G-buffer alone (its inner band): the same bytes as a call that makes them
+// itself, on a tilted torus that hides part of itself (an inner band to draw), in both searches.
+TEST(Beyond, PreparedAtlasAndGBufferGiveTheSameBytes) {
+  sp::StyleOptions so = sp::default_options(sp::StyleKind::Outlined);
+  so.seed = 2;
+  const ss::StyleAtlas atlas = sp::make_atlas(so, 128, 8);
+  const ss::GBuffer plain = sp::analytic_target(small_torus());
+  for (const char* preset : {"coherent", "paper"}) {
+    const Options o = ss::synth::preset(preset);
+    const ss::synth::Result made = ss::synth::synthesize(atlas, plain, o);
+    ss::GBuffer prepared = plain;
+    ss::synth::prepare(prepared, o);
+    ASSERT_TRUE(prepared.inner != nullptr) << preset;
+    ss::synth::prepare(atlas, o);
+    const ss::synth::Result read = ss::synth::synthesize(atlas, prepared, o);
+    EXPECT_EQ(cv::norm(made.rgb, read.rgb, cv::NORM_INF), 0) << preset;
+    EXPECT_EQ(cv::norm(made.initial, read.initial, cv::NORM_INF), 0) << preset;
+    EXPECT_EQ(made.band_pixels, read.band_pixels) << preset;
+  }
+  // An inner band made with other options is not read: the call makes its own.
+  Options other = ss::synth::preset("coherent");
+  ss::GBuffer stale = plain;
+  ss::synth::prepare(stale, other);
+  other.inner_band = 2;
+  EXPECT_EQ(cv::norm(ss::synth::synthesize(atlas, stale, other).rgb, ss::synth::synthesize(atlas, plain, other).rgb,
+                     cv::NORM_INF), 0);
+}
+
+}  // namespace

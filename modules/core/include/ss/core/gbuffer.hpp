@@ -6,11 +6,14 @@
 // always a silhouette pixel) and the distance to it.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include <opencv2/core.hpp>
 
 namespace ss {
+
+struct InnerBand;  // inner_band.hpp
 
 inline constexpr int kDefaultBand = 10;  // the paper's silhouette band, px outside the object
 
@@ -21,6 +24,10 @@ struct GBuffer {
   cv::Mat band_distance;  // CV_32FC1: 0 inside, Euclidean px to the nearest object pixel within the band, +inf beyond
   cv::Mat nearest;        // CV_32SC2: (x, y) of that nearest object pixel; (-1, -1) inside and beyond the band
   int band = 0;
+  // The inner band of these maps, made ahead (ss::synth::prepare on a renderer's thread); the
+  // synthesis reads it when it was made with its options, else makes its own. Null when not made;
+  // whoever changes the normals, the depth or the mask in place must reset it.
+  std::shared_ptr<const InnerBand> inner;
 
   cv::Size size() const { return mask.size(); }
   bool in_band(int x, int y) const { return nearest.at<cv::Vec2i>(y, x)[0] >= 0; }

@@ -40,6 +40,7 @@ struct InnerBandOptions {
 
   // Throws std::invalid_argument naming the field, its value and what was expected.
   void check() const;
+  bool operator==(const InnerBandOptions&) const = default;
 };
 
 struct InnerBand {
@@ -47,6 +48,7 @@ struct InnerBand {
   cv::Mat distance;  // CV_32FC1: px to it; +inf elsewhere
   cv::Mat edges;     // CV_8UC1: 255 on the edge pixels (the nearer side of each occlusion or crease)
   double depth_scale = 0;  // s, depth units per px (0 without depth)
+  InnerBandOptions options;  // what it was made with
 
   bool empty() const { return nearest.empty(); }
   bool in_band(int x, int y) const { return !nearest.empty() && nearest.at<cv::Vec2i>(y, x)[0] >= 0; }

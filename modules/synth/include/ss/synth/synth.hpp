@@ -51,6 +51,9 @@ Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& opt
 // can run this on a thread while it loads the G-buffer. The calls give the same bytes either way.
 // Throws std::invalid_argument for bad options.
 void prepare(const StyleAtlas& atlas, const Options& options);
+// The same for what the call reads of the G-buffer alone: its inner band (GBuffer::inner), when the
+// silhouette pass draws inner contours. A sequence makes it on the renderer's thread.
+void prepare(GBuffer& gb, const Options& options);
 
 // What frame t of a sequence leaves for frame t + 1: its output and atlas points (Result::rgb and
 // Result::position of synthesize_frame) and the exact motion of each pixel of frame t + 1 back to
