@@ -42,7 +42,6 @@
 #include "stats.hpp"
 #include "ss/core/core.hpp"
 #include "ss/core/exit_codes.hpp"
-#include "ss/core/thread_priority.hpp"
 #include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 
@@ -216,10 +215,7 @@ int run(int argc, char** argv) {
   // errors are the synthesis's own: it throws them itself).
   std::future<void> prepared;
   if (!a.full) {
-    prepared = std::async(std::launch::async, [&atlas, &o] {
-      ss::lower_this_thread_priority();
-      ss::synth::prepare(atlas, o);
-    });
+    prepared = std::async(std::launch::async, [&atlas, &o] { ss::synth::prepare(atlas, o); });
   }
 #if SS_HAVE_SEQUENCE && SS_RUNS_MESHES
   if (a.sequence.on) {
@@ -255,7 +251,6 @@ int run(int argc, char** argv) {
       if (sheet.valid() && size == sheet_size) return;
       sheet_size = size;
       sheet = std::async(std::launch::async, [&atlas, &a, size] {
-                ss::lower_this_thread_priority();
                 return ss::synth::background_sheet(atlas, a.background, size);
               }).share();
     };

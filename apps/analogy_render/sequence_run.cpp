@@ -12,7 +12,6 @@
 #include "ss/core/fields_json.hpp"
 #include "ss/core/frame_pattern.hpp"
 #include "ss/core/progress_bar.hpp"
-#include "ss/core/thread_priority.hpp"
 #include "ss/mesh/sequence.hpp"
 #include "ss/render/camera_fields.hpp"
 #include "ss/render/camera_path.hpp"
@@ -104,7 +103,6 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   std::future<cv::Mat> sheet_ahead;
   if (with_sheet && n > 0) {
     sheet_ahead = std::async(std::launch::async, [&atlas, &a, sheet_size] {
-      ss::lower_this_thread_priority();
       return ss::synth::background_sheet(atlas, a.background, sheet_size);
     });
   }

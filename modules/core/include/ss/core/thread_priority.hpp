@@ -1,7 +1,9 @@
-// Work on a thread of its own beside the work a result waits for (the paper sheet, tables made
-// ahead, an image only handed back): run at a lower priority (nice 10), so that on a shared or
-// busy machine it takes the time the waited-for threads leave instead of their cores. On an idle
-// machine it still has a core to itself. What it computes does not change.
+// Work on a thread of its own beside the work a result waits for, and waited for itself only much
+// later (the coherent search's lit sphere, handed back after the sweep): run at a lower priority
+// (nice 10), so that on a shared or busy machine it takes the time the waited-for threads leave
+// instead of their cores. On an idle machine it still has a core to itself. What it computes does
+// not change. Not for work waited for soon (the paper sheet at the write): other programs' threads
+// would starve it and the wait would grow.
 #pragma once
 
 #if defined(__linux__)
