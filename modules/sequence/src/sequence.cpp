@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <future>
+#include <stdexcept>
 #include <string>
 
 #include "ss/core/cancel.hpp"
@@ -45,6 +46,7 @@ void Sequencer::render(const mesh::Mesh& mesh, const render::Camera& camera, con
   throw_if_cancelled();
   const auto t_frame = Clock::now();
   const std::size_t i = rendered_;
+  if (i > drawn_ + 1) throw std::logic_error("Sequencer::render: two frames ahead of synthesize()");
   Slot& here = slots_[i % 2];
   const Slot& before = slots_[(i + 1) % 2];
   FrameTimings& t = here.timings;

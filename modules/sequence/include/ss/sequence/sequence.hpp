@@ -94,8 +94,8 @@ class Sequencer {
   // G-buffer, surface map and motions (the renderer's work), synthesize() draws the frame render()
   // made last (the synthesis). render() of frame t + 1 may run on another thread while
   // synthesize() draws frame t, and while the Frame of t is in use: each frame has its own slot
-  // (G-buffer, surface map, motions), two in turn. Between two synthesize() calls at most one
-  // render(); the same bytes as draw().
+  // (G-buffer, surface map, motions), two in turn. render() throws std::logic_error when a frame
+  // it made is still to be drawn and a second would take its slot; the same bytes as draw().
   void render(const mesh::Mesh& mesh, const render::Camera& camera, const render::CameraOptions& options = {});
   Frame synthesize();
 
@@ -126,8 +126,9 @@ class Sequencer {
   synth::FrameHistory history_;
   synth::Result result_;
   const mesh::Mesh* previous_mesh_ = nullptr;  // the mesh of the frame render() made last
-  std::atomic<std::size_t> rendered_{0};  // render() of frame t + 1 runs beside synthesize() of frame t
-  std::size_t drawn_ = 0, triangle_changes_ = 0;
+  // render() of frame t + 1 runs beside synthesize() of frame t: both read the two counts.
+  std::atomic<std::size_t> rendered_{0}, drawn_{0};
+  std::size_t triangle_changes_ = 0;
 };
 
 // Renders `frames`' frames in order with `renderer` and draws each from `atlas` with
