@@ -70,7 +70,7 @@ foreach(module ${ss_modules_reversed})
 endforeach()
 string(STRIP "${SS_PC_LIBS}" SS_PC_LIBS)
 set(SS_PC_DEPENDENCY_LIBS
-  "-lceres -lglog -lOpenMeshCore -lassimp -llz4 -lOSMesa -lopencv_videoio -lopencv_imgproc -lopencv_core -lpng16 -ljpeg -lz -ldl -pthread${SS_PC_DEPENDENCY_OPTIONS}")
+  "-lceres -lglog -lOpenMeshCore -lassimp -llz4 -lOSMesa -lopencv_videoio -lopencv_imgproc -lopencv_core -lpng16 -ljpeg -lz -ldeflate -ldl -pthread${SS_PC_DEPENDENCY_OPTIONS}")
 file(RELATIVE_PATH SS_PC_PREFIX_FROM_PCDIR /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 string(REGEX REPLACE "/$" "" SS_PC_PREFIX_FROM_PCDIR "${SS_PC_PREFIX_FROM_PCDIR}")
 configure_file(${CMAKE_CURRENT_LIST_DIR}/stylespheres.pc.in ${PROJECT_BINARY_DIR}/stylespheres.pc @ONLY)
