@@ -55,11 +55,15 @@ void GBuffer::check() const {
     check_arg(nearest.size() == mask.size() && nearest.type() == CV_32SC2, "gbuffer.nearest", nearest.size(), "CV_32SC2 of the mask's size");
     check_arg(band_distance.size() == mask.size() && band_distance.type() == CV_32FC1, "gbuffer.band_distance", band_distance.size(), "CV_32FC1 of the mask's size");
   }
+  constexpr double kLow = 1.0 - 1e-3 * (1.0 - 1e-9), kHigh = 1.0 + 1e-3 * (1.0 - 1e-9);  // safely inside
   for (int y = 0; y < mask.rows; ++y) {
     const auto* m = mask.ptr<std::uint8_t>(y);
     const auto* n = normals.ptr<cv::Vec3f>(y);
     for (int x = 0; x < mask.cols; ++x) {
       if (!m[x]) continue;
+      // |len - 1| <= 1e-3 as squares (no square root per pixel); the length only for the message.
+      const double l2 = double(n[x][0]) * n[x][0] + double(n[x][1]) * n[x][1] + double(n[x][2]) * n[x][2];
+      if (l2 >= kLow * kLow && l2 <= kHigh * kHigh) continue;  // false for NaN
       const double len = cv::norm(cv::Vec3d(n[x]));
       if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-3) {
         fail_arg("gbuffer.normals at " + pixel_name(x, y), std::to_string(len) + " long", "a finite unit normal inside the mask");
@@ -86,25 +90,31 @@ void compute_silhouette_band(GBuffer& gb, int band) {
     gb.band_distance.setTo(0.f, gb.mask);
     return;
   }
-  cv::Mat background = gb.mask == 0, object_distance;
+  // Only the object's bounding box grown by the band (and a pixel) holds band pixels, and the
+  // nearest object pixel of each of its pixels lies inside it: the distance transform of that box
+  // is the whole image's there.
+  const cv::Rect box = (cv::boundingRect(gb.mask) + cv::Size(2 * band + 2, 2 * band + 2) - cv::Point(band + 1, band + 1)) &
+                       cv::Rect(0, 0, W, H);
+  cv::Mat background = gb.mask(box) == 0, object_distance;
   cv::distanceTransform(background, object_distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
   const std::vector<Offset> off = offsets_by_distance(band);
   const float slack = 0.5f;  // far more than the float rounding of either distance
   const std::uint8_t* mask = gb.mask.data;
   const std::size_t step = gb.mask.step[0];
-  for (int y = 0; y < H; ++y) {
+  for (int y = box.y; y < box.y + box.height; ++y) {
     const auto* m = gb.mask.ptr<std::uint8_t>(y);
-    const float* od = object_distance.ptr<float>(y);
+    const float* od = object_distance.ptr<float>(y - box.y);  // from column box.x
     auto* near = gb.nearest.ptr<cv::Vec2i>(y);
     auto* dist = gb.band_distance.ptr<float>(y);
-    for (int x = 0; x < W; ++x) {
+    for (int x = box.x; x < box.x + box.width; ++x) {
       if (m[x]) {
         dist[x] = 0.f;
         continue;
       }
-      if (od[x] > band + slack) continue;
-      const float from = od[x] - slack;
-      auto o = std::lower_bound(off.begin(), off.end(), from, [](const Offset& a, float d) { return a.dist < d; });
+      const float d = od[x - box.x];
+      if (d > band + slack) continue;
+      const float from = d - slack;
+      auto o = std::lower_bound(off.begin(), off.end(), from, [](const Offset& a, float v) { return a.dist < v; });
       for (; o != off.end(); ++o) {
         const int sx = x + o->dx, sy = y + o->dy;
         if (sx < 0 || sy < 0 || sx >= W || sy >= H) continue;

@@ -14,6 +14,7 @@
 
 #include <jpeglib.h>
 #include <png.h>
+#include <zlib.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -30,6 +31,7 @@ struct PngKind {
   std::string name;
   int colour_type, bit_depth;
   bool interlaced = false, transparency = false;  // a tRNS chunk
+  int filters = -1;  // png_set_filter's mask (PNG_FILTER_NONE ... PNG_ALL_FILTERS); -1: libpng's choice
 };
 
 void png_append(png_structp png, png_bytep data, png_size_t n) {
@@ -51,6 +53,7 @@ Bytes make_png(const PngKind& k, int w, int h, Rng& rng) {
   png_set_write_fn(png, &out, png_append, png_no_flush);
   png_set_IHDR(png, info, w, h, k.bit_depth, k.colour_type, k.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (k.filters >= 0) png_set_filter(png, PNG_FILTER_TYPE_BASE, k.filters);
   const int levels = 1 << std::min(k.bit_depth, 8);
   std::vector<png_color> palette;
   std::vector<png_byte> alphas;
@@ -131,6 +134,54 @@ TEST(Codecs, PngDecodesAsImgcodecsInEveryColourTypeDepthAndLayout) {
     }
   }
   EXPECT_EQ(decoded, static_cast<int>(png_kinds().size()) * 3);  // every one of them decodes
+}
+
+// decode_png's own reader (png_fast_decode.cpp) takes 8- and 16-bit grey, grey + alpha, RGB and
+// RGBA without tRNS, not interlaced, with a 32 KB zlib window (files over 32 KB of rows: libpng
+// writes smaller windows below), under each of PNG's filters and in several IDAT chunks; it gives
+// imgcodecs' pixels, and leaves every other kind and every broken file to libpng.
+TEST(Codecs, PngFastReaderReadsTheCommonKindsAsImgcodecsAndLeavesTheRest) {
+  Rng rng(6);
+  int read = 0;
+  for (const int colour : {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA}) {
+    for (const int depth : {8, 16}) {
+      for (const int filters : {PNG_FILTER_NONE, PNG_FILTER_SUB, PNG_FILTER_UP, PNG_FILTER_AVG, PNG_FILTER_PAETH,
+                                PNG_ALL_FILTERS}) {
+        const PngKind k{"colour " + std::to_string(colour) + " depth " + std::to_string(depth) + " filters " +
+                            std::to_string(filters), colour, depth, false, false, filters};
+        const Bytes bytes = make_png(k, 190, 181, rng);
+        cv::Mat mine;
+        EXPECT_TRUE(codecs::decode_png_fast(bytes, mine)) << k.name;
+        expect_same_decode(bytes, mine, k.name);
+        read += !mine.empty();
+      }
+    }
+  }
+  EXPECT_EQ(read, 4 * 2 * 6);
+  for (const PngKind& k : png_kinds()) {  // what it leaves: low depths, palettes, tRNS, interlacing
+    const bool common = k.bit_depth >= 8 && k.colour_type != PNG_COLOR_TYPE_PALETTE && !k.transparency && !k.interlaced;
+    if (common) continue;
+    cv::Mat mine;
+    EXPECT_FALSE(codecs::decode_png_fast(make_png(k, 190, 181, rng), mine)) << k.name;
+  }
+  // Broken files: a bad IDAT CRC, damaged data, too few rows, too many.
+  const Bytes good = make_png({"RGB 8", PNG_COLOR_TYPE_RGB, 8}, 190, 181, rng);
+  Bytes crc = good, damaged = good;
+  crc[good.size() - 20] ^= 1;
+  for (std::size_t i = good.size() / 2; i < good.size() / 2 + 64; ++i) damaged[i] ^= 0x5a;
+  Bytes short_rows = make_png({"RGB 8", PNG_COLOR_TYPE_RGB, 8}, 190, 181, rng), long_rows = short_rows;
+  short_rows[20 + 3] = 182;  // IHDR says a row more than the data holds (its CRC redone)
+  long_rows[20 + 3] = 180;   // a row fewer
+  for (Bytes* b : {&short_rows, &long_rows}) {
+    const std::uint32_t c = static_cast<std::uint32_t>(crc32(0, b->data() + 12, 17));
+    for (int i = 0; i < 4; ++i) (*b)[29 + i] = static_cast<unsigned char>(c >> (24 - 8 * i));
+  }
+  for (const auto& [name, bytes] : {std::pair<const char*, const Bytes*>{"bad CRC", &crc}, {"damaged", &damaged},
+                                    {"too few rows", &short_rows}, {"too many rows", &long_rows}}) {
+    cv::Mat mine;
+    EXPECT_FALSE(codecs::decode_png_fast(*bytes, mine)) << name;
+    expect_same_decode(*bytes, codecs::decode_png(*bytes), name);  // libpng's verdict, as imgcodecs'
+  }
 }
 
 // ---- JPEG files ----
@@ -309,14 +360,13 @@ TEST(Codecs, PngEncoderRoundTripsEveryType) {
   }
 }
 
-// Images over 256 KB are deflated in 2 or 4 parts joined into one stream (png_fast.cpp): each part
-// count, in 8 and 16 bits, reads back as written through libpng (ours) and imgcodecs, and a part
-// primed with the one before finds its repeats: rows of one noise strip cost about one strip, where
-// parts deflated alone would write it once each.
-TEST(Codecs, PngEncoderJoinsItsPartsIntoOneStream) {
+// kPngFast deflates the rows as one stream (png_fast.cpp): large images in 8 and 16 bits read back
+// as written through ours and imgcodecs, and the stream finds repeats across the whole image: rows
+// of one noise strip repeated cost about one strip.
+TEST(Codecs, PngEncoderFindsRepeatsAcrossTheImage) {
   Rng rng(11);
   for (const int depth : {CV_8U, CV_16U}) {
-    for (const cv::Size size : {cv::Size(160, 100), cv::Size(400, 300), cv::Size(700, 520)}) {
+    for (const cv::Size size : {cv::Size(160, 100), cv::Size(700, 520)}) {
       cv::Mat rgb(size, CV_MAKETYPE(depth, 3));
       for (int y = 0; y < rgb.rows; ++y) {
         for (int x = 0; x < rgb.cols * 3; ++x) {
@@ -331,18 +381,17 @@ TEST(Codecs, PngEncoderJoinsItsPartsIntoOneStream) {
       const cv::Mat back = codecs::decode_png(bytes);
       ASSERT_EQ(back.type(), expect.type()) << depth << " " << size;
       EXPECT_EQ(cv::norm(back, expect, cv::NORM_INF), 0) << depth << " " << size;
-      expect_same_decode(bytes, back, "our parted PNG");
+      expect_same_decode(bytes, back, "our PNG");
     }
   }
-  // Rows of one noise strip repeated: the parts after the first match it through their dictionary.
   cv::Mat strip(20, 500, CV_8UC3), tall;
   for (int y = 0; y < strip.rows; ++y) {
     for (int x = 0; x < strip.cols * 3; ++x) strip.ptr<std::uint8_t>(y)[x] = static_cast<std::uint8_t>(rng.below(256));
   }
-  cv::repeat(strip, 30, 1, tall);  // 600 x 500 RGB: 2 parts
-  const Bytes parted = codecs::encode_png(tall, codecs::kPngFast);
-  EXPECT_LT(parted.size(), strip.total() * 3 * 3 / 2) << "the second part found the strip";
-  EXPECT_EQ(cv::norm(codecs::decode_png(parted), [&] { cv::Mat b; cv::cvtColor(tall, b, cv::COLOR_RGB2BGR); return b; }(),
+  cv::repeat(strip, 30, 1, tall);  // 600 x 500 RGB
+  const Bytes bytes = codecs::encode_png(tall, codecs::kPngFast);
+  EXPECT_LT(bytes.size(), strip.total() * 3 * 3 / 2) << "the repeats were found";
+  EXPECT_EQ(cv::norm(codecs::decode_png(bytes), [&] { cv::Mat b; cv::cvtColor(tall, b, cv::COLOR_RGB2BGR); return b; }(),
                      cv::NORM_INF), 0);
 }
 

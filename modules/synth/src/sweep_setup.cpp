@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <future>
 #include <numbers>
 
 #include "ss/core/bilinear.hpp"
 #include "ss/core/inner_band.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
+#include "ss/core/thread_priority.hpp"
 #include "ss/synth/synth.hpp"
 
 namespace ss::synth {
@@ -44,6 +46,14 @@ std::vector<cv::Point> band_order(const GBuffer& gb) {
 }
 
 namespace detail {
+
+InnerBandOptions inner_band_options(const Options& o) {
+  InnerBandOptions io;
+  io.depth_px = o.inner_depth;
+  io.crease_deg = o.inner_crease_deg;
+  io.band = o.inner_band;
+  return io;
+}
 
 double patch_weight(const Options& o, int dx, int dy) {
   return o.weighting == Weighting::Uniform ? 1.0 : std::exp(-(dx * dx + dy * dy) / (2.0 * o.sigma * o.sigma));
@@ -115,15 +125,13 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
     for (const cv::Point& q : s.band) s.distances.push_back(gb.band_distance.at<float>(q));
     s.inner_begin = s.band.size();
     if (o.inner_contours) {
-      InnerBandOptions io;
-      io.depth_px = o.inner_depth;
-      io.crease_deg = o.inner_crease_deg;
-      io.band = o.inner_band;
-      const InnerBand inner = compute_inner_band(gb, io);
+      const InnerBandOptions io = inner_band_options(o);
+      const InnerBand inner = gb.inner && gb.inner->options == io ? *gb.inner : compute_inner_band(gb, io);
       std::vector<cv::Point> pts;
-      for (int y = 0; y < gb.mask.rows; ++y) {
+      for (int y = 0; y < gb.mask.rows && !inner.nearest.empty(); ++y) {
+        const auto* near = inner.nearest.ptr<cv::Vec2i>(y);
         for (int x = 0; x < gb.mask.cols; ++x) {
-          if (inner.in_band(x, y)) pts.emplace_back(x, y);
+          if (near[x][0] >= 0) pts.emplace_back(x, y);  // inner.in_band(x, y)
         }
       }
       std::stable_sort(pts.begin(), pts.end(), [&](const cv::Point& a, const cv::Point& b) {
@@ -149,8 +157,17 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   }
   s.starts.insert(s.starts.begin(), outer.begin(), outer.end());
   s.turns.insert(s.turns.begin(), outer_turns.begin(), outer_turns.end());
-  if (init == Init::Envmap) {
+  // The coherent search reads no object pixel of the initial image (it draws each before any read):
+  // there the object's lit sphere is drawn on a thread of its own beside the sweep, into the
+  // initial image's own buffer, and the output starts as the paper on the object.
+  const bool lit_beside = init == Init::Envmap && o.search == Search::Coherent;
+  if (lit_beside) {
+    const cv::Vec3b bg = atlas.background;
+    res.initial = cv::Mat(gb.size(), CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
+  } else if (init == Init::Envmap) {
     res.initial = lit_sphere(atlas, gb, o.inset, atlas.background, resolve_threads(o.threads));
+  }
+  if (init == Init::Envmap) {
     for (std::size_t i = 0; i < s.band.size(); ++i) {
       res.initial.at<cv::Vec3b>(s.band[i]) = sample_bilinear(atlas.rgb, s.starts[i]);
     }
@@ -161,6 +178,16 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   for (const cv::Point& q : s.band) res.coverage.at<std::uint8_t>(q) = 255;
   res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
   res.rgb = res.initial.clone();
+  if (lit_beside) {  // the maps' and the image's headers by value: the setup (and its recomputed band) moves
+    s.lit_sphere = std::async(std::launch::async, [&atlas, initial = res.initial, normals = gb.normals,
+                                                   mask = gb.mask, inset = o.inset]() mutable {
+      lower_this_thread_priority();  // only handed back: the sweep comes first
+      GBuffer target;
+      target.normals = normals;
+      target.mask = mask;
+      lit_sphere(atlas, target, inset, atlas.background).copyTo(initial, mask);  // the object's pixels, in place
+    });
+  }
   return s;
 }
 

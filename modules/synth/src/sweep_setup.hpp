@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <thread>
 #include <vector>
 
@@ -12,6 +13,7 @@
 
 #include "ss/core/atlas.hpp"
 #include "ss/core/gbuffer.hpp"
+#include "ss/core/inner_band.hpp"
 #include "ss/core/round.hpp"
 #include "ss/synth/options.hpp"
 #include "clean_angles.hpp"
@@ -44,6 +46,9 @@ inline int resolve_threads(int threads) {
   return cores == 0 ? 1 : static_cast<int>(cores);
 }
 
+// The inner band's options as the synthesis's fields give them.
+InnerBandOptions inner_band_options(const Options& o);
+
 // The weight w(o) of patch offset (dx, dy): exp(-|o|^2 / (2 sigma^2)) (gaussian) or 1 (uniform),
 // in double.
 double patch_weight(const Options& o, int dx, int dy);
@@ -61,6 +66,9 @@ struct SweepSetup {
   std::vector<double> turns;         // the angle each start was turned by, radians (0 at clean angles)
   std::vector<float> distances;      // b_q: px outside the object, or from the occluding edge
   std::size_t inner_begin = 0;       // band[inner_begin...] is the inner band
+  // The coherent search's lit sphere, drawn into Result::initial beside the sweep; the setup's
+  // destruction waits for it, so the result is whole when the search returns it.
+  std::future<void> lit_sphere;
   const GBuffer& gb() const { return recomputed.mask.empty() ? *input : recomputed; }
 };
 
@@ -79,6 +87,9 @@ cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const 
 // (noise), on the band the atlas at each band pixel's silhouette start (envmap) or random pixels,
 // the paper colour elsewhere (the inner band's pixels take the same as the band's). Writes
 // res.object_pixels, initial, coverage (object and band), source (none) and rgb (the initial image).
+// For the coherent search (which reads no object pixel before drawing it) the object's lit sphere
+// is drawn into `initial` on a thread of its own (SweepSetup::lit_sphere, waited for when the setup
+// is destroyed) and `rgb` holds the paper colour there: the search must not read `initial`.
 SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, bool draw_band, Init init,
                         Result& res);
 
