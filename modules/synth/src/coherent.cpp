@@ -205,13 +205,6 @@ class Coherent {
     balance_ = pass == 0 && o_.tone_balance > 0;
     box_.reset();
     if (feedback_ || balance_) box_.emplace(width_, o_.feedback_radius, balance_);
-    // 1 / (count + 1) for every count a box can hold (R rows of 2R + 1 and R of its own row): a
-    // load per pixel in place of a division.
-    feedback_scales_.clear();
-    if (feedback_) {
-      const int R = o_.feedback_radius;
-      for (int n = 0; n <= R * (2 * R + 1) + R; ++n) feedback_scales_.push_back(static_cast<float>(1.0 / (n + 1.0)));
-    }
     // Pass 0 with a patch up to 5 and no carried candidates: the repeats among the coherence
     // candidates are left out in lanes (each would fail its stamp test).
     coherence_firsts_ = nullptr;
@@ -409,14 +402,13 @@ class Coherent {
                                               float shift_fraction) const {
     ToneTerms t{guide_tone, shift_fraction, static_cast<float>(o_.tone_weight), 0.f, 0.f, 0.f};
     if (!box_) return t;
-    const int boxed = box_->count(x);
-    const double count = boxed;  // counts: exact in int
+    const double count = box_->count(x);  // counts: exact in int
     if (feedback_) {
       const double sum = box_->luminance_sum(x);
       t.feedback_weight = static_cast<float>(o_.tone_feedback);
       const auto feedback_tone = static_cast<double>(tone_taps.read_float(tables_.feedback_tone));  // G_f(c'_q)
       t.feedback_offset = static_cast<float>(sum - feedback_tone * (count + 1.0));
-      t.feedback_scale = feedback_scales_[static_cast<std::size_t>(boxed)];  // 1 / (count + 1)
+      t.feedback_scale = static_cast<float>(1.0 / (count + 1.0));
     }
     if (balance_ && count > 0) {
       const auto errors = static_cast<double>(box_->error_sum(x));
@@ -613,7 +605,6 @@ class Coherent {
   CoherenceTaps coherence_taps_{};
   bool feedback_ = false, balance_ = false;
   std::optional<ToneBox> box_;
-  std::vector<float> feedback_scales_;  // 1 / (count + 1) by the box's count
   std::vector<ToneBox::Row> box_above_;
   // One pixel's candidates: the band's atlas pixels; the Y_a index of k (band: of (k.x - P, k.y - P));
   // (G_a, Y_a) pairs, shift, T(k) and score.

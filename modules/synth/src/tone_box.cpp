@@ -8,19 +8,16 @@ ToneBox::ToneBox(int width, int radius, bool errors)
     : width_(width), radius_(radius), errors_on_(errors), above_drawn_(static_cast<std::size_t>(radius)),
       above_luminance_(static_cast<std::size_t>(radius)), above_errors_(static_cast<std::size_t>(radius)),
       nothing_drawn_(static_cast<std::size_t>(width), 0), zero_luminance_(static_cast<std::size_t>(width), 0.f),
-      zero_errors_(static_cast<std::size_t>(width), 0), pad_(radius + 1),
-      column_count_(static_cast<std::size_t>(width + 2 * pad_), 0),
-      column_sum_(static_cast<std::size_t>(width + 2 * pad_), 0.0),
-      column_error_(static_cast<std::size_t>(width + 2 * pad_), 0), columns_count_(column_count_.data() + pad_),
-      columns_sum_(column_sum_.data() + pad_), columns_error_(column_error_.data() + pad_) {}
+      zero_errors_(static_cast<std::size_t>(width), 0), column_count_(static_cast<std::size_t>(width)),
+      column_sum_(static_cast<std::size_t>(width)), column_error_(static_cast<std::size_t>(width)) {}
 
 void ToneBox::read_columns(int end) {
   // Row by row over the columns (so that the loops run in vectors); each column's sums still take
   // the rows in order.
   const int from = read_;
-  int* const count = column_count_.data() + pad_;
-  double* const sum = column_sum_.data() + pad_;
-  std::int64_t* const error = column_error_.data() + pad_;
+  int* const count = column_count_.data();
+  double* const sum = column_sum_.data();
+  std::int64_t* const error = column_error_.data();
   for (int i = 0; i < std::max(radius_, 1); ++i) {
     // Row 0 sets the sums (0 + v = v: the luminances are >= +0); no rows: zeros.
     const bool first = i == 0, none = radius_ == 0;
@@ -55,7 +52,6 @@ void ToneBox::begin_row(RowSpan columns, const Row* above, const Row& row, std::
   }
   row_ = row;
   errors_ = errors_on_ ? errors : nullptr;
-  row_errors_ = errors_on_ ? errors : zero_errors_.data();
   at_ = columns.first;
   read_ = std::max(0, at_ - radius_);
   count_ = 0;
@@ -63,9 +59,9 @@ void ToneBox::begin_row(RowSpan columns, const Row* above, const Row& row, std::
   error_ = 0;
   read_above(at_);
   for (int c = std::max(0, at_ - radius_); c < read_; ++c) {
-    count_ += column_count_[static_cast<std::size_t>(c + pad_)];
-    sum_ += column_sum_[static_cast<std::size_t>(c + pad_)];
-    error_ += column_error_[static_cast<std::size_t>(c + pad_)];
+    count_ += column_count_[static_cast<std::size_t>(c)];
+    sum_ += column_sum_[static_cast<std::size_t>(c)];
+    error_ += column_error_[static_cast<std::size_t>(c)];
   }
   // Nothing of the row is drawn left of its first object column.
 }

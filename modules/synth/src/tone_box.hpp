@@ -36,11 +36,6 @@ class ToneBox {
 
   // `errors`: keep the tone errors too (the tone balance); without them error_sum() is 0.
   ToneBox(int width, int radius, bool errors);
-  // It points into its own columns: a move keeps their storage, a copy would not.
-  ToneBox(ToneBox&&) = default;
-  ToneBox& operator=(ToneBox&&) = default;
-  ToneBox(const ToneBox&) = delete;
-  ToneBox& operator=(const ToneBox&) = delete;
 
   // Before row y, whose object columns are `columns` (not empty): `above` holds rows y - R .. y - 1
   // (R of them), `row` is row y as it is drawn, and `errors` receives its tone errors (with them).
@@ -63,13 +58,38 @@ class ToneBox {
   // at comes in and at - R leaves.
   void move_to(int x) {
     if (at_ >= x) return;
+    // Locals: the sums' stores would otherwise reload every pointer (they might alias).
+    const int* const column_count = column_count_.data();
+    const double* const column_sum = column_sum_.data();
+    const std::int64_t* const column_error = column_error_.data();
+    const std::uint8_t* const drawn = row_.drawn;
+    const float* const luminance = row_.luminance;
+    const std::int32_t* const errors = errors_on_ ? errors_ : zero_errors_.data();
     int count = count_;
     double sum = sum_;
     std::int64_t error = error_;
-    if (x == at_ + 1) {  // the usual step, without a loop's set-up
-      step(at_, count, sum, error);
-    } else {
-      for (int at = at_; at < x; ++at) step(at, count, sum, error);
+    for (int at = at_; at < x; ++at) {
+      const int in = at + 1 + radius_, out = at - radius_;
+      if (in < width_) {
+        count += column_count[in];
+        sum += column_sum[in];
+        error += column_error[in];
+      }
+      if (out >= 0) {
+        count -= column_count[out];
+        sum -= column_sum[out];
+        error -= column_error[out];
+        if (drawn[out]) {
+          count -= 1;
+          sum -= static_cast<double>(luminance[out]);
+          error -= errors[out];
+        }
+      }
+      if (drawn[at]) {
+        count += 1;
+        sum += static_cast<double>(luminance[at]);
+        error += errors[at];
+      }
     }
     at_ = x;
     count_ = count;
@@ -83,28 +103,6 @@ class ToneBox {
   std::int64_t error_sum([[maybe_unused]] int x) const { return error_; }
 
  private:
-  // One step of move_to, from pixel at to at + 1, on the sums in registers (no stores: the
-  // pointers stay in registers too). The columns' sums are padded with zero columns, so that
-  // columns past either edge add nothing without a test; the row's own pixels add their values or
-  // zeros by selects.
-  [[gnu::always_inline]] void step(int at, int& count, double& sum, std::int64_t& error) const {
-    const int in = at + 1 + radius_, out = at - radius_;
-    count += columns_count_[in] - columns_count_[out];
-    sum += columns_sum_[in];
-    sum -= columns_sum_[out];
-    error += columns_error_[in] - columns_error_[out];
-    if (out >= 0) {
-      const bool d = row_.drawn[out] != 0;
-      count -= d ? 1 : 0;
-      sum -= d ? static_cast<double>(row_.luminance[out]) : 0.0;
-      error -= d ? row_errors_[out] : 0;
-    }
-    const bool d = row_.drawn[at] != 0;
-    count += d ? 1 : 0;
-    sum += d ? static_cast<double>(row_.luminance[at]) : 0.0;
-    error += d ? row_errors_[at] : 0;
-  }
-
   void read_columns(int end);  // the columns read_ .. end - 1 of the rows above
   int width_, radius_;
   bool errors_on_;
@@ -117,16 +115,10 @@ class ToneBox {
   std::vector<float> zero_luminance_;
   std::vector<std::int32_t> zero_errors_;
   Row row_;  // row y
-  // Per column, its sums over the rows above, read up to column read_ (exclusive); column c at
-  // c + pad_, with pad_ zero columns on either side (the box's reach past the image's edges).
-  int pad_;
+  // Per column, its sums over the rows above, read up to column read_ (exclusive).
   std::vector<int> column_count_;
   std::vector<double> column_sum_;
   std::vector<std::int64_t> column_error_;
-  const int* columns_count_;  // column 0 of each (column_count_ + pad_, ...)
-  const double* columns_sum_;
-  const std::int64_t* columns_error_;
-  const std::int32_t* row_errors_ = nullptr;  // row y's errors, or zeros
   int read_ = 0;
   std::int32_t* errors_ = nullptr;
   int at_ = 0;  // the pixel whose box the sums hold
