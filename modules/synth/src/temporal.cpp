@@ -1,5 +1,6 @@
 #include "temporal.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -69,14 +70,31 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
     follow_point_.assign(n, cv::Vec2f(-1.f, -1.f));
     follow_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
   }
-  // W_q: the previous output's luminance warped back along the motion (bilinear, as the warping error).
-  cv::Mat luma(history.rgb.size(), CV_32F);
-  for (int y = 0; y < luma.rows; ++y)
-    for (int x = 0; x < luma.cols; ++x) luma.at<float>(y, x) = luminance(history.rgb.at<cv::Vec3b>(y, x));
-  const ss::motion::Warped warped = ss::motion::warp(luma, history.motion, ss::motion::Interpolation::Linear);
+  // W_q: the previous output's luminance warped back along the motion, bilinear, the same sums as
+  // ss::motion::warp's (the warping error's), written straight into previous_.
   const cv::Size before = history.rgb.size();
+  std::vector<float> luma(static_cast<std::size_t>(before.width) * before.height);
+  for (int y = 0; y < before.height; ++y) {
+    const auto* rgb = history.rgb.ptr<cv::Vec3b>(y);
+    float* row = luma.data() + static_cast<std::size_t>(y) * before.width;
+    for (int x = 0; x < before.width; ++x) row[x] = luminance(rgb[x]);
+  }
+  const double x_max = before.width - 1, y_max = before.height - 1;
   const cv::Mat& mask = gb.mask;
   const cv::Mat& nearest = gb.nearest;
+  // The atlas point of frame t's pixel (ix, iy) moved by (dx, dy), the landing point's offset from
+  // that pixel's centre, carried to pixel q.
+  const auto take = [&](int ix, int iy, double dx, double dy, std::size_t q, std::vector<std::ptrdiff_t>& index,
+                        std::vector<cv::Vec2f>& point, std::vector<cv::Vec2f>& anchor) {
+    const cv::Vec2f a = history.position.ptr<cv::Vec2f>(iy)[ix];
+    if (a[0] < 0) return;
+    const cv::Vec2f carried(static_cast<float>(a[0] + dx), static_cast<float>(a[1] + dy));
+    const float kx = std::floor(carried[0] + 0.5f), ky = std::floor(carried[1] + 0.5f);  // the nearest atlas pixel
+    if (kx < 0 || ky < 0 || kx >= atlas_cols_ || ky >= atlas_rows_) return;
+    point[q] = carried;
+    anchor[q] = history.anchor.ptr<cv::Vec2f>(iy)[ix];
+    index[q] = origin + static_cast<std::ptrdiff_t>(ky) * stride + static_cast<std::ptrdiff_t>(kx);
+  };
   // The pixel of frame t whose area holds the landing point of (x, y) moved by `move`, and its
   // atlas point moved by the landing point's offset from that pixel's centre.
   const auto carry = [&](int x, int y, cv::Vec2f move, std::size_t q, std::vector<std::ptrdiff_t>& index,
@@ -84,26 +102,41 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
     const double px = x + static_cast<double>(move[0]), py = y + static_cast<double>(move[1]);
     const double nx = std::floor(px + 0.5), ny = std::floor(py + 0.5);
     if (!(nx >= 0 && ny >= 0 && nx < before.width && ny < before.height)) return;
-    const cv::Vec2f a = history.position.at<cv::Vec2f>(static_cast<int>(ny), static_cast<int>(nx));
-    if (a[0] < 0) return;
-    const cv::Vec2f carried(static_cast<float>(a[0] + (px - nx)), static_cast<float>(a[1] + (py - ny)));
-    const float kx = std::floor(carried[0] + 0.5f), ky = std::floor(carried[1] + 0.5f);  // the nearest atlas pixel
-    if (kx < 0 || ky < 0 || kx >= atlas.rgb.cols || ky >= atlas.rgb.rows) return;
-    point[q] = carried;
-    anchor[q] = history.anchor.at<cv::Vec2f>(static_cast<int>(ny), static_cast<int>(nx));
-    index[q] = origin + static_cast<std::ptrdiff_t>(ky) * stride + static_cast<std::ptrdiff_t>(kx);
+    take(static_cast<int>(nx), static_cast<int>(ny), px - nx, py - ny, q, index, point, anchor);
   };
   for (int y = 0; y < size.height; ++y) {
     const auto* m = history.motion.motion.ptr<cv::Vec2f>(y);
     const auto* dis = history.motion.disocclusion.ptr<std::uint8_t>(y);
+    const auto* inside = mask.ptr<std::uint8_t>(y);
+    const auto* near = band_pass ? nearest.ptr<cv::Vec2i>(y) : nullptr;
     for (int x = 0; x < size.width; ++x) {
       const std::size_t q = static_cast<std::size_t>(y) * size.width + x;
-      if (warped.valid.at<std::uint8_t>(y, x)) previous_[q] = warped.image.at<float>(y, x);
-      if (!dis[x]) carry(x, y, m[x], q, index_, point_, carried_anchor_);
+      if (!dis[x] && m[x][0] == 0.f && m[x][1] == 0.f) {
+        // Still (the backdrop): the bilinear sample is the pixel's own luminance, the landing point
+        // its own centre; the sums below with a zero fraction give the same values.
+        if (x < before.width && y < before.height) {
+          previous_[q] = luma[static_cast<std::size_t>(y) * before.width + x];
+          take(x, y, 0.0, 0.0, q, index_, point_, carried_anchor_);
+        }
+      } else if (!dis[x]) {
+        const double qx = x + double(m[x][0]), qy = y + double(m[x][1]);
+        if (qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5) {
+          const double cx = std::clamp(qx, 0.0, x_max), cy = std::clamp(qy, 0.0, y_max);
+          const int x0 = int(std::floor(cx)), y0 = int(std::floor(cy));
+          const int x1 = std::min(x0 + 1, before.width - 1), y1 = std::min(y0 + 1, before.height - 1);
+          const double fx = cx - x0, fy = cy - y0;
+          const float* r0 = luma.data() + static_cast<std::size_t>(y0) * before.width;
+          const float* r1 = luma.data() + static_cast<std::size_t>(y1) * before.width;
+          const double top = (1 - fx) * double(r0[x0]) + fx * double(r0[x1]);
+          const double bottom = (1 - fx) * double(r1[x0]) + fx * double(r1[x1]);
+          previous_[q] = static_cast<float>((1 - fy) * top + fy * bottom);
+        }
+        carry(x, y, m[x], q, index_, point_, carried_anchor_);
+      }
       // A band pixel (off the object, beside it) also carries the point of frame t's pixel that lay
       // as far out beside the surface point of its nearest silhouette pixel.
       cv::Vec2f move;
-      const bool band = band_pass && !mask.at<std::uint8_t>(y, x) && nearest.at<cv::Vec2i>(y, x)[0] >= 0;
+      const bool band = band_pass && !inside[x] && near[x][0] >= 0;
       if (band && silhouette_motion(history.motion, gb, x, y, move)) {
         carry(x, y, move, q, follow_index_, follow_point_, follow_anchor_);
       }
@@ -113,17 +146,25 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
 
 void Temporal::write(Result& res) const {
   const cv::Mat& source = res.source;
-  res.position = cv::Mat(source.size(), CV_32FC2, cv::Scalar(-1, -1));
-  res.anchor = cv::Mat(source.size(), CV_32FC2, cv::Scalar(-1, -1));
+  res.position = cv::Mat(source.size(), CV_32FC2);  // every pixel written below
+  res.anchor = cv::Mat(source.size(), CV_32FC2);
   res.kept_pixels = 0;
+  const cv::Vec2f none(-1.f, -1.f);
   for (int y = 0; y < source.rows; ++y) {
+    const auto* s = source.ptr<cv::Vec2i>(y);
+    auto* position = res.position.ptr<cv::Vec2f>(y);
+    auto* anchor = res.anchor.ptr<cv::Vec2f>(y);
+    const std::size_t row = static_cast<std::size_t>(y) * width_;
     for (int x = 0; x < source.cols; ++x) {
-      const cv::Vec2i s = source.at<cv::Vec2i>(y, x);
-      if (s[0] < 0) continue;
-      const std::size_t q = static_cast<std::size_t>(y) * width_ + x;
+      if (s[x][0] < 0) {
+        position[x] = none;
+        anchor[x] = none;
+        continue;
+      }
+      const std::size_t q = row + x;
       const cv::Vec2f o = offsets_[q];
-      res.position.at<cv::Vec2f>(y, x) = {static_cast<float>(s[0]) + o[0], static_cast<float>(s[1]) + o[1]};
-      res.anchor.at<cv::Vec2f>(y, x) = anchors_[q];
+      position[x] = {static_cast<float>(s[x][0]) + o[0], static_cast<float>(s[x][1]) + o[1]};
+      anchor[x] = anchors_[q];
       res.kept_pixels += kept_[q];
     }
   }
