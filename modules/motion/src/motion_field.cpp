@@ -1,6 +1,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -10,13 +11,33 @@
 
 namespace ss::motion {
 
+namespace {
+
+// Whether every float v of `m` (CV_32F, any channels) has -FLT_MAX <= v < FLT_MAX: finite, and
+// refused at FLT_MAX as cv::checkRange's default range does, a row at a time in a loop the
+// compiler vectorises.
+bool all_finite(const cv::Mat& m) {
+  const int count = m.cols * m.channels();
+  constexpr float most = std::numeric_limits<float>::max();
+  bool good = true;
+  for (int y = 0; y < m.rows; ++y) {
+    const auto* row = m.ptr<float>(y);
+    int row_bad = 0;
+    for (int i = 0; i < count; ++i) row_bad |= !(row[i] >= -most && row[i] < most);
+    good = good && row_bad == 0;
+  }
+  return good;
+}
+
+}  // namespace
+
 void MotionField::check() const {
   check_arg(!motion.empty() && motion.type() == CV_32FC2, "motion", motion.empty() ? "empty" : "of another type",
             "a CV_32FC2 field");
   check_arg(!disocclusion.empty() && disocclusion.type() == CV_8UC1, "disocclusion",
             disocclusion.empty() ? "empty" : "of another type", "a CV_8UC1 mask");
   check_arg(disocclusion.size() == motion.size(), "disocclusion", "of another size", "the motion's size");
-  check_arg(cv::checkRange(motion), "motion", "not finite", "finite px");
+  check_arg(all_finite(motion), "motion", "not finite", "finite px");
 }
 
 MotionField still_field(cv::Size size) {

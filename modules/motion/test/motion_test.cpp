@@ -93,6 +93,30 @@ TEST(Warp, RefusesWhatItCannotInterpolate) {
   EXPECT_THROW(bad.check(), std::invalid_argument);
 }
 
+TEST(MotionField, CheckRefusesEveryNonFiniteValueAndTakesEveryFiniteOne) {
+  // Against cv::checkRange, the definition: each of NaN, +inf, -inf at each place of a field whose
+  // rows are not contiguous (a view into a wider one), and the extreme finite values.
+  const float values[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                          -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::max(),
+                          -std::numeric_limits<float>::max(), std::numeric_limits<float>::denorm_min(), -0.f};
+  const cv::Mat wide(5, 9, CV_32FC2, cv::Scalar::all(0));
+  for (const float v : values) {
+    for (int y = 0; y < 5; ++y) {
+      for (int x = 0; x < 7; ++x) {
+        for (int c = 0; c < 2; ++c) {
+          MotionField f{wide.clone()(cv::Rect(1, 0, 7, 5)), cv::Mat(5, 7, CV_8UC1, cv::Scalar(0))};
+          f.motion.at<cv::Vec2f>(y, x)[c] = v;
+          if (cv::checkRange(f.motion)) {
+            EXPECT_NO_THROW(f.check());
+          } else {
+            EXPECT_THROW(f.check(), std::invalid_argument) << v << " at " << x << ", " << y << ", " << c;
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(MotionFile, RoundTripsThroughExrAndRefusesOtherFiles) {
   ss::testing::TempDir dir;
   MotionField f = still_field({17, 9});
