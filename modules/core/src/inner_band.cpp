@@ -49,27 +49,54 @@ double depth_per_pixel(const GBuffer& gb) {
   std::vector<double> ratios;
   float lo = kInf, hi = -kInf;
   int x0 = W, x1 = -1, y0 = H, y1 = -1;
+  // n_x / n_z and n_y / n_z of the object pixels with n_z >= 0.5 (NaN elsewhere), a row at a time:
+  // each pixel's quotients are shared by the pairs it is in.
+  std::vector<float> rows(4 * static_cast<std::size_t>(W));
+  float* slope_x = rows.data();
+  float* slope_y = slope_x + W;
+  float* next_x = slope_y + W;
+  float* next_y = next_x + W;
+  const auto slopes = [&](int y, float* sx, float* sy) {
+    const auto* m = gb.mask.ptr<std::uint8_t>(y);
+    const auto* n = gb.normals.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < W; ++x) {
+      const bool usable = m[x] && n[x][2] >= 0.5f;
+      sx[x] = usable ? n[x][0] / n[x][2] : std::numeric_limits<float>::quiet_NaN();
+      sy[x] = usable ? n[x][1] / n[x][2] : std::numeric_limits<float>::quiet_NaN();
+    }
+  };
+  if (H > 0) slopes(0, slope_x, slope_y);
   for (int y = 0; y < H; ++y) {
     const auto* m = gb.mask.ptr<std::uint8_t>(y);
     const auto* d = gb.depth.ptr<float>(y);
-    const auto* n = gb.normals.ptr<cv::Vec3f>(y);
+    const bool below = y + 1 < H;
+    const auto* m_below = below ? gb.mask.ptr<std::uint8_t>(y + 1) : nullptr;
+    const auto* d_below = below ? gb.depth.ptr<float>(y + 1) : nullptr;
+    if (below) slopes(y + 1, next_x, next_y);
     for (int x = 0; x < W; ++x) {
       if (!m[x]) continue;
       lo = std::min(lo, d[x]);
       hi = std::max(hi, d[x]);
       x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-      for (int axis = 0; axis < 2; ++axis) {
-        const int qx = x + (axis == 0), qy = y + (axis == 1);
-        if (qx >= W || qy >= H || !gb.mask.at<std::uint8_t>(qy, qx)) continue;
-        const cv::Vec3f a = n[x], b = gb.normals.at<cv::Vec3f>(qy, qx);
-        if (a[2] < 0.5f || b[2] < 0.5f) continue;
-        // Depth grows away from the viewer: along +x by n_x / n_z per unit, along +y (down) by -n_y / n_z.
-        const double p = axis == 0 ? 0.5 * (a[0] / a[2] + b[0] / b[2]) : -0.5 * (a[1] / a[2] + b[1] / b[2]);
-        if (std::abs(p) < 0.2) continue;
-        const double r = (double(gb.depth.at<float>(qy, qx)) - d[x]) / p;
-        if (r > 0 && std::isfinite(r)) ratios.push_back(r);
+      if (std::isnan(slope_x[x])) continue;  // n_z < 0.5
+      // Depth grows away from the viewer: along +x by n_x / n_z per unit, along +y (down) by -n_y / n_z.
+      if (x + 1 < W && m[x + 1] && !std::isnan(slope_x[x + 1])) {
+        const double p = 0.5 * (slope_x[x] + slope_x[x + 1]);
+        if (std::abs(p) >= 0.2) {
+          const double r = (double(d[x + 1]) - d[x]) / p;
+          if (r > 0 && std::isfinite(r)) ratios.push_back(r);
+        }
+      }
+      if (below && m_below[x] && !std::isnan(next_y[x])) {
+        const double p = -0.5 * (slope_y[x] + next_y[x]);
+        if (std::abs(p) >= 0.2) {
+          const double r = (double(d_below[x]) - d[x]) / p;
+          if (r > 0 && std::isfinite(r)) ratios.push_back(r);
+        }
       }
     }
+    std::swap(slope_x, next_x);
+    std::swap(slope_y, next_y);
   }
   if (ratios.size() >= 16) {
     const auto mid = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
@@ -101,8 +128,9 @@ InnerBand compute_inner_band(const GBuffer& gb, const InnerBandOptions& o) {
   std::vector<std::uint8_t> kind(static_cast<std::size_t>(W) * H, 0);  // 1 occlusion edge, 2 crease edge
   // Find the edges between each pixel and its right and lower neighbours.
   for (int y = 0; y < H; ++y) {
+    const auto* row = gb.mask.ptr<std::uint8_t>(y);
     for (int x = 0; x < W; ++x) {
-      if (!object(x, y)) continue;
+      if (!row[x]) continue;
       for (int axis = 0; axis < 2; ++axis) {
         const int dx = axis == 0, dy = axis == 1;
         const int ax = x, ay = y, bx = x + dx, by = y + dy;
@@ -135,8 +163,9 @@ InnerBand compute_inner_band(const GBuffer& gb, const InnerBandOptions& o) {
     }
   }
   for (int y = 0; y < H; ++y) {
+    const std::uint8_t* row = kind.data() + static_cast<std::size_t>(y) * W;
     for (int x = 0; x < W; ++x) {
-      const std::uint8_t k = kind[static_cast<std::size_t>(y) * W + x];
+      const std::uint8_t k = row[x];
       if (!k) continue;
       out.edges.at<std::uint8_t>(y, x) = 255;
       edges.push_back({{x, y}, depth ? gb.depth.at<float>(y, x) : 0.f, k == 2, gb.normals.at<cv::Vec3f>(y, x)[2]});
@@ -145,14 +174,19 @@ InnerBand compute_inner_band(const GBuffer& gb, const InnerBandOptions& o) {
   out.nearest = cv::Mat(H, W, CV_32SC2, cv::Scalar(-1, -1));
   out.distance = cv::Mat(H, W, CV_32FC1, cv::Scalar(kInf));
   const std::vector<cv::Point> offsets = disc_offsets(o.band);
+  std::vector<float> lengths(offsets.size());
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    lengths[i] = static_cast<float>(std::sqrt(static_cast<double>(offsets[i].dot(offsets[i]))));
+  }
   for (const Edge& e : edges) {
-    for (const cv::Point& off : offsets) {
+    for (std::size_t i = 0; i < offsets.size(); ++i) {
+      const cv::Point& off = offsets[i];
       const cv::Point q = e.at + off;
       if (!object(q.x, q.y) || kind[static_cast<std::size_t>(q.y) * W + q.x] != 0) continue;
       const bool behind = e.crease ? gb.normals.at<cv::Vec3f>(q)[2] <= e.facing
                                    : double(gb.depth.at<float>(q)) > e.depth + 0.5 * step;
       if (!behind) continue;
-      const auto d = static_cast<float>(std::sqrt(static_cast<double>(off.dot(off))));
+      const float d = lengths[i];
       float& best = out.distance.at<float>(q);
       if (d < best) {
         best = d;
