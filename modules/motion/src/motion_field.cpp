@@ -23,7 +23,7 @@ bool all_finite(const cv::Mat& m) {
   for (int y = 0; y < m.rows; ++y) {
     const auto* row = m.ptr<float>(y);
     int row_bad = 0;
-    for (int i = 0; i < count; ++i) row_bad |= !(row[i] >= -most && row[i] < most);
+    for (int i = 0; i < count; ++i) row_bad |= static_cast<int>(!(row[i] >= -most)) | static_cast<int>(!(row[i] < most));
     good = good && row_bad == 0;
   }
   return good;
