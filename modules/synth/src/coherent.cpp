@@ -123,7 +123,7 @@ struct SweepState {
       : tables(atlas, o, o.silhouette && o.band_guide > 0 && !band.empty()),
         output(gb.mask.cols, gb.mask.rows, o.patch / 2, luminance(atlas.background)), stamps(atlas, tables.luminance),
         drawn(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0),
-        sources(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows, 0), rows(object_rows(gb.mask)),
+        sources(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0), rows(object_rows(gb.mask)),
         error_rows(o.feedback_radius + threads), width(gb.mask.cols) {
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
@@ -150,7 +150,9 @@ struct SweepState {
   Plane output;                        // Y_o
   CandidateStamps stamps;              // each thread's start
   std::vector<std::uint8_t> drawn;     // width x height, 1 once drawn, and kLanes bytes of slack
-  std::vector<std::uint32_t> sources;  // width x height: Y_a index of source(q), for the object pixels drawn
+  // width x height: Y_a index of source(q), for the object pixels drawn; kLanes more, which the
+  // AVX2 coherence listing reads past the last pixel (8 from the row's leftmost tap) and never uses
+  std::vector<std::uint32_t> sources;
   std::vector<RowSpan> rows;           // each row's object columns
   std::vector<float> shift;            // t_q per output pixel, empty when it is tone_shift everywhere
   std::optional<ObjectEdgeDistance> rim_edges;  // e_q (rim_anchor >= 1), each thread's start
