@@ -8,12 +8,18 @@
 // (GDAL's among them) at the start of every program, which took longer than most renders.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 namespace ss::codecs {
+
+// A big-endian 32-bit field, as PNG stores its lengths, sizes and CRCs.
+inline std::uint32_t be32(const unsigned char* p) {
+  return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) | p[3];
+}
 
 // Decoders: an empty Mat when the data cannot be decoded (as cv::imdecode). They print nothing.
 cv::Mat decode_png(const std::vector<unsigned char>& bytes);

@@ -17,10 +17,6 @@
 namespace ss::codecs {
 namespace {
 
-std::uint32_t be32(const unsigned char* p) {
-  return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) | p[3];
-}
-
 // A chunk's CRC (over its type and data) as stored after it.
 bool crc_holds(const unsigned char* type, std::uint32_t length) {
   return libdeflate_crc32(0, type, std::size_t(length) + 4) == be32(type + 4 + length);
