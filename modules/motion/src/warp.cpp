@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "ss/core/bilinear.hpp"
 #include "ss/core/check.hpp"
 #include "ss/motion/motion.hpp"
 
@@ -9,20 +10,15 @@ namespace ss::motion {
 
 namespace {
 
-// Bilinear at (qx, qy), already clamped to the pixel centres' range, for one element of T.
+// Bilinear at (qx, qy), already clamped to the pixel centres' range, for one element of T: core's
+// reader, rounded as OpenCV rounds to T.
 template <class T>
 void sample_linear(const cv::Mat& image, double qx, double qy, T* out) {
   const int cn = image.channels();
-  const int x0 = int(std::floor(qx)), y0 = int(std::floor(qy));
-  const int x1 = std::min(x0 + 1, image.cols - 1), y1 = std::min(y0 + 1, image.rows - 1);
-  const double fx = qx - x0, fy = qy - y0;
-  const T* r0 = image.ptr<T>(y0);
-  const T* r1 = image.ptr<T>(y1);
-  for (int c = 0; c < cn; ++c) {
-    const double top = (1 - fx) * double(r0[x0 * cn + c]) + fx * double(r0[x1 * cn + c]);
-    const double bottom = (1 - fx) * double(r1[x0 * cn + c]) + fx * double(r1[x1 * cn + c]);
-    out[c] = cv::saturate_cast<T>((1 - fy) * top + fy * bottom);
-  }
+  const Bilinear taps(image.cols, image.rows, {qx, qy});
+  const T* r0 = image.ptr<T>(taps.row0());
+  const T* r1 = image.ptr<T>(taps.row1());
+  for (int c = 0; c < cn; ++c) out[c] = cv::saturate_cast<T>(taps.mix_rows(r0, r1, cn, c));
 }
 
 }  // namespace

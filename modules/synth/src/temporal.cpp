@@ -4,6 +4,7 @@
 #include <limits>
 #include <string>
 
+#include "ss/core/bilinear.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/round.hpp"
@@ -70,8 +71,8 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
     follow_point_.assign(n, cv::Vec2f(-1.f, -1.f));
     follow_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
   }
-  // W_q: the previous output's luminance warped back along the motion, bilinear, the same sums as
-  // ss::motion::warp's (the warping error's), written straight into previous_.
+  // W_q: the previous output's luminance warped back along the motion, bilinear, as
+  // ss::motion::warp reads it (the warping error's reader), written straight into previous_.
   const cv::Size before = history.rgb.size();
   std::vector<float> luma(static_cast<std::size_t>(before.width) * before.height);
   for (int y = 0; y < before.height; ++y) {
@@ -121,15 +122,10 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
       } else if (!dis[x]) {
         const double qx = x + double(m[x][0]), qy = y + double(m[x][1]);
         if (qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5) {
-          const double cx = std::clamp(qx, 0.0, x_max), cy = std::clamp(qy, 0.0, y_max);
-          const int x0 = int(std::floor(cx)), y0 = int(std::floor(cy));
-          const int x1 = std::min(x0 + 1, before.width - 1), y1 = std::min(y0 + 1, before.height - 1);
-          const double fx = cx - x0, fy = cy - y0;
-          const float* r0 = luma.data() + static_cast<std::size_t>(y0) * before.width;
-          const float* r1 = luma.data() + static_cast<std::size_t>(y1) * before.width;
-          const double top = (1 - fx) * double(r0[x0]) + fx * double(r0[x1]);
-          const double bottom = (1 - fx) * double(r1[x0]) + fx * double(r1[x1]);
-          previous_[q] = static_cast<float>((1 - fy) * top + fy * bottom);
+          const Bilinear taps(before, {qx, qy});
+          const float* r0 = luma.data() + static_cast<std::size_t>(taps.row0()) * before.width;
+          const float* r1 = luma.data() + static_cast<std::size_t>(taps.row1()) * before.width;
+          previous_[q] = static_cast<float>(taps.mix_rows(r0, r1));
         }
         carry(x, y, m[x], q, index_, point_, carried_anchor_);
       }

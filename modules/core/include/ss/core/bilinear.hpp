@@ -6,7 +6,8 @@
 // value is (1 - fy) ((1 - fx) a + fx b) + fy ((1 - fx) c + fx d) in double, a b the row-y0 taps and
 // c d the row-y1 taps, evaluated in that order (every caller's bytes depend on it). Reads as float
 // round that value once to float; reads as 8-bit round it half away from zero after clamping it to
-// 0..255; reads as double keep it.
+// 0..255; reads as double keep it. Every bilinear read in the project (the lit sphere, the warp,
+// the temporal unit's W_q, calibration) goes through this class, so they share one definition.
 #pragma once
 
 #include <algorithm>
@@ -31,19 +32,29 @@ class Bilinear {
   }
   Bilinear(cv::Size size, cv::Point2d p) : Bilinear(size.width, size.height, p) {}
 
+  // The rows the taps lie on.
+  int row0() const { return y0_; }
+  int row1() const { return y1_; }
+
+  // Channel c of an image of T with cn channels a pixel, unrounded, given its rows row0() and
+  // row1(): for loops that keep an image's data and step in locals (a byte store may alias a
+  // cv::Mat's fields, so reading them through the Mat reloads them every pixel).
+  template <class T>
+  double mix_rows(const T* r0, const T* r1, int cn = 1, int c = 0) const {
+    return mix(r0[x0_ * cn + c], r0[x1_ * cn + c], r1[x0_ * cn + c], r1[x1_ * cn + c]);
+  }
+
   // A CV_32FC1 image of the taps' size.
   float read_float(const cv::Mat& f32) const {
-    const float* r0 = f32.ptr<float>(y0_);
-    const float* r1 = f32.ptr<float>(y1_);
-    return static_cast<float>(mix(r0[x0_], r0[x1_], r1[x0_], r1[x1_]));
+    return static_cast<float>(mix_rows(f32.ptr<float>(y0_), f32.ptr<float>(y1_)));
   }
 
   // A CV_8UC3 image of the taps' size, unrounded.
   cv::Vec3d read_vec3d(const cv::Mat& rgb8) const {
-    const cv::Vec3b* r0 = rgb8.ptr<cv::Vec3b>(y0_);
-    const cv::Vec3b* r1 = rgb8.ptr<cv::Vec3b>(y1_);
+    const std::uint8_t* r0 = rgb8.ptr<std::uint8_t>(y0_);
+    const std::uint8_t* r1 = rgb8.ptr<std::uint8_t>(y1_);
     cv::Vec3d out;
-    for (int k = 0; k < 3; ++k) out[k] = mix(r0[x0_][k], r0[x1_][k], r1[x0_][k], r1[x1_][k]);
+    for (int k = 0; k < 3; ++k) out[k] = mix_rows(r0, r1, 3, k);
     return out;
   }
 
@@ -51,8 +62,16 @@ class Bilinear {
   cv::Vec3b read_vec3b(const cv::Mat& rgb8) const {
     const cv::Vec3d v = read_vec3d(rgb8);
     cv::Vec3b out;
-    for (int k = 0; k < 3; ++k) out[k] = static_cast<std::uint8_t>(round_half_away(std::clamp(v[k], 0.0, 255.0)));
+    for (int k = 0; k < 3; ++k) out[k] = round_to_byte(v[k]);
     return out;
+  }
+
+  // The 8-bit reads' rounding: clamped to 0..255, then half away from zero (round_half_away on
+  // that range, without its large-value test).
+  static std::uint8_t round_to_byte(double v) {
+    v = std::clamp(v, 0.0, 255.0);
+    const int i = static_cast<int>(v);
+    return static_cast<std::uint8_t>(i + (v - i >= 0.5));
   }
 
  private:
