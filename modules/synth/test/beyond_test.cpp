@@ -3,7 +3,9 @@
 // between the lit-sphere image and the floor (the style drawn again with another seed) that the
 // mode closes, its tone error against the lit sphere's, and its seams against the paper preset's.
 // A smaller scene than beyond_eval's 800x800 (same magnification, 2.25x) keeps the test quick.
+#include <cstdint>
 #include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -153,15 +155,23 @@ TEST(Beyond, PreparedAtlasAndGBufferGiveTheSameBytes) {
   sp::StyleOptions so = sp::default_options(sp::StyleKind::Outlined);
   so.seed = 2;
   const ss::StyleAtlas atlas = sp::make_atlas(so, 128, 8);
+  // Two other atlases, prepared after the first, push its tables out of the kept ones (two are
+  // kept), so that the unprepared call below makes its own instead of reading the prepared ones.
+  std::vector<ss::StyleAtlas> others;
+  for (std::uint64_t seed : {3u, 4u}) {
+    so.seed = seed;
+    others.push_back(sp::make_atlas(so, 128, 8));
+  }
   const ss::GBuffer plain = sp::analytic_target(small_torus());
   for (const char* preset : {"coherent", "paper"}) {
     const Options o = ss::synth::preset(preset);
-    const ss::synth::Result made = ss::synth::synthesize(atlas, plain, o);
     ss::GBuffer prepared = plain;
     ss::synth::prepare(prepared, o);
     ASSERT_TRUE(prepared.inner != nullptr) << preset;
     ss::synth::prepare(atlas, o);
     const ss::synth::Result read = ss::synth::synthesize(atlas, prepared, o);
+    for (const ss::StyleAtlas& other : others) ss::synth::prepare(other, o);
+    const ss::synth::Result made = ss::synth::synthesize(atlas, plain, o);
     EXPECT_EQ(cv::norm(made.rgb, read.rgb, cv::NORM_INF), 0) << preset;
     EXPECT_EQ(cv::norm(made.initial, read.initial, cv::NORM_INF), 0) << preset;
     EXPECT_EQ(made.band_pixels, read.band_pixels) << preset;
