@@ -13,4 +13,6 @@ ss_add_test(sequence
   DEPS ss::sequence)
 # The temporal mode's warping error must be below this share of independent frames' (a little above
 # what it reaches on the test's turntable).
-target_compile_definitions(sequence_test PRIVATE SS_TEMPORAL_SHARE=0.35)
+if(TARGET sequence_test)
+  target_compile_definitions(sequence_test PRIVATE SS_TEMPORAL_SHARE=0.35)
+endif()

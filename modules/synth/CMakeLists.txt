@@ -18,10 +18,12 @@ endif()
 ss_add_test(synth
   SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp test/speed_test.cpp test/coherent_test.cpp
           test/coherent_band_test.cpp test/coherent_threads_test.cpp test/edge_distance_test.cpp test/tone_box_test.cpp
-          test/surroundings_test.cpp test/compose_test.cpp
+          test/surroundings_test.cpp test/compose_test.cpp test/atlas_tables_test.cpp
   DEPS ss::synth ss::metrics)  # metrics: the quality test's tone error and patch distance
 # The reference sweeps in the tests are compared byte for byte with the library: the same rule.
-target_compile_options(synth_test PRIVATE -ffp-contract=off)
+if(TARGET synth_test)
+  target_compile_options(synth_test PRIVATE -ffp-contract=off)
+endif()
 
 if(TARGET ss_procedural AND TARGET ss_metrics)
   ss_add_test(synth NAME synth_beyond_test SOURCES test/beyond_test.cpp DEPS ss::synth ss::procedural ss::metrics)
