@@ -47,8 +47,10 @@ namespace ss::synth {
 Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& options);
 
 // Makes ahead what a call with this atlas and these options reads of the atlas alone (the coherent
-// search's tables of the atlas, kept for the next calls), so that the call finds it made: a program
-// can run this on a thread while it loads the G-buffer. The calls give the same bytes either way.
+// search's tables of the atlas), so that the call finds it made: a program can run this on a thread
+// while it loads the G-buffer. The calls give the same bytes either way. Every coherent call keeps
+// the tables of the last two atlases and options for the process's next calls, from any thread
+// (about 28 bytes an atlas pixel each: 2 MB for a 256 px atlas, 30 MB for 1024 px).
 // Throws std::invalid_argument for bad options.
 void prepare(const StyleAtlas& atlas, const Options& options);
 // The same for what the call reads of the G-buffer alone: its inner band (GBuffer::inner), when the
