@@ -2,7 +2,7 @@
 # scripts/fuzz.sh builds them and runs each for a bounded time. What they find is fixed and kept in
 # fuzz/regressions/<target>/, which the regression test below replays in every normal build.
 
-set(SS_FUZZ_TARGETS image_loader atlas_reader)
+set(SS_FUZZ_TARGETS image_loader atlas_reader png_decoder)
 if(TARGET ss_mesh)
   list(APPEND SS_FUZZ_TARGETS mesh_loader)
 endif()
@@ -31,6 +31,8 @@ foreach(t ${SS_FUZZ_TARGETS})
   set(deps ss::core)
   if(t STREQUAL "mesh_loader")
     set(deps ss::mesh)
+  elseif(t STREQUAL "png_decoder")
+    set(deps ss::core PkgConfig::DEFLATE)  # it builds its PNGs with libdeflate
   elseif(t MATCHES "^(.*)_args$")
     set(deps ${CMAKE_MATCH_1}_cli)
   endif()

@@ -28,6 +28,8 @@ cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes);
 // interlaced, no tRNS): true and `out` set when it read the file, false for anything else or
 // anything wrong in it (decode_png then asks libpng). png_fast_decode.cpp.
 bool decode_png_fast(const std::vector<unsigned char>& bytes, cv::Mat& out);
+// decode_png's libpng path alone (the fuzz target png_decoder holds the two readers to each other).
+cv::Mat decode_png_libpng(const std::vector<unsigned char>& bytes);
 
 // Encoders of images in our RGB order (CV_8UC1/3/4, CV_16UC1/3/4 for PNG; CV_8UC1/3/4 for JPEG,
 // whose alpha is dropped). Throw std::runtime_error when the library fails.

@@ -132,6 +132,10 @@ bool write(Writer& w, const cv::Mat& img, PngSettings settings, std::vector<unsi
 
 cv::Mat decode_png(const std::vector<unsigned char>& bytes) {
   if (cv::Mat fast; decode_png_fast(bytes, fast)) return fast;
+  return decode_png_libpng(bytes);
+}
+
+cv::Mat decode_png_libpng(const std::vector<unsigned char>& bytes) {
   Reader r;
   r.input = {bytes.data(), bytes.size(), 0};
   r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, on_error, on_warning);
