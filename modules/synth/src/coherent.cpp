@@ -81,8 +81,9 @@
 //    came out 0.2 px wider, with gaps), and the guide holds each copy to its own distance.
 //
 // The parts: the atlas's tables (coherent_atlas), the compared neighbourhood
-// (coherent_neighbourhood), the kernels (coherent_kernels), the edge distances (edge_distance),
-// the tone box (tone_box) and t_q (shift_speed); this file is the sweeps. On several threads the
+// (coherent_neighbourhood), a pixel's candidate list (coherent_candidates), the kernels
+// (coherent_kernels), the edge distances (edge_distance), the tone box (tone_box) and t_q
+// (shift_speed); this file is the sweeps. On several threads the
 // object sweep's rows run as a wavefront (wavefront.hpp): every read of a pixel lies in the rows
 // above up to Coherent::reach columns right of it, or left of it in its own row, so each thread
 // sees what the sweep on one thread sees, and the output is the same bytes at any thread count.
@@ -92,7 +93,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <optional>
 #include <vector>
 
@@ -101,6 +101,7 @@
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
 #include "coherent_atlas.hpp"
+#include "coherent_candidates.hpp"
 #include "coherent_kernels.hpp"
 #include "coherent_neighbourhood.hpp"
 #include "edge_distance.hpp"
@@ -168,22 +169,20 @@ class Coherent {
   Coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, Result& res, SweepState& state)
       : atlas_(atlas), gb_(gb), o_(o), res_(res), width_(gb.mask.cols), height_(gb.mask.rows),
         patch_half_(o.patch / 2), window_half_(o.window / 2), chunks_((o.patch + kLanes - 1) / kLanes),
-        state_(state), tables_(state.tables), output_(state.output), stamps_(state.stamps), drawn_(state.drawn),
+        state_(state), tables_(state.tables), output_(state.output), drawn_(state.drawn),
         sources_(state.sources), rows_(state.rows), shift_(state.shift),
         normal_scale_(o.inset * atlas.radius), tone_scale_(o.tone_inset * atlas.radius),
         rim_edges_(state.rim_edges), rim_max_squared_(static_cast<int>(std::floor(o.rim_anchor * o.rim_anchor))),
-        rim_reach_((1 - o.inset) * atlas.radius + 2.0) {
-    // Room for every candidate tried (coherence and window), rounded up to whole lane chunks.
-    const std::size_t most =
-        static_cast<std::size_t>(o.patch) * o.patch + static_cast<std::size_t>(o.window) * o.window + kLanes;
-    band_candidates_.resize(most);
-    candidate_offsets_.resize(most, state.tables.origin);  // the kernels read whole chunks: valid indices past count
-    candidate_pairs_.resize(2 * most, 0.f);
-    for (auto* v : {&candidate_shifts_, &candidate_costs_, &candidate_scores_}) v->resize(most);
-    if (state.temporal) {
-      temporal_ = &*state.temporal;
-      candidate_froms_.resize(most, 0);
-    }
+        rim_reach_((1 - o.inset) * atlas.radius + 2.0),
+        list_(state.tables, state.stamps, o.window, most_candidates(o), state.temporal.has_value()) {
+    band_candidates_.resize(most_candidates(o));
+    if (state.temporal) temporal_ = &*state.temporal;
+  }
+
+  // Room for every candidate a pixel tries (coherence and window, or the band's window), rounded up
+  // to whole lane chunks.
+  static std::size_t most_candidates(const Options& o) {
+    return static_cast<std::size_t>(o.patch) * o.patch + static_cast<std::size_t>(o.window) * o.window + kLanes;
   }
 
   // How far ahead of a pixel (x, y) the row above must be finished in a sweep: the lane chunks read
@@ -199,29 +198,15 @@ class Coherent {
     neighbourhood_.emplace(o_, pass, width_, height_, tables_.stride);
     kernels_ = pick_kernels(neighbourhood_->rows(), chunks_, true);
     kernels_unshifted_ = pick_kernels(neighbourhood_->rows(), chunks_, false);  // for the pixels whose t_q is 0
-    candidates_ = {tables_.luminance.data.data(), tables_.stride, tables_.origin, candidate_offsets_.data(),
-                   candidate_shifts_.data(), candidate_costs_.data(), 0, 0, 0, 1.f,
-                   static_cast<float>(o_.coherence_factor), candidate_scores_.data()};
+    candidates_ = {tables_.luminance.data.data(), tables_.stride, tables_.origin, list_.offsets.data(),
+                   list_.shifts.data(), list_.costs.data(), 0, 0, 0, 1.f,
+                   static_cast<float>(o_.coherence_factor), list_.scores.data()};
     lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_};
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     balance_ = pass == 0 && o_.tone_balance > 0;
     box_.reset();
     if (feedback_ || balance_) box_.emplace(width_, o_.feedback_radius, balance_);
-    // Pass 0 with a patch up to 5 and no carried candidates: the repeats among the coherence
-    // candidates are left out in lanes (each would fail its stamp test).
-    coherence_firsts_ = nullptr;
-    const int T = neighbourhood_->tap_count(), P = patch_half_;
-    if (pass == 0 && o_.coherence && !temporal_ && T > 0 && T <= CoherenceTaps::kMost && P <= 2) {
-      coherence_firsts_ = pick_coherence_kernel();
-      coherence_taps_ = {};
-      coherence_taps_.count = T;
-      for (int r = 0; r < 3; ++r) coherence_taps_.rows[r] = static_cast<std::ptrdiff_t>(std::min(r, P) - P) * width_ - P;
-      for (int j = 0; j < T; ++j) {
-        const Neighbourhood::Tap& t = neighbourhood_->tap(j);
-        coherence_taps_.index[j] = kLanes * (t.dy + P) + t.dx + P;
-        coherence_taps_.steps[j] = static_cast<std::int32_t>(neighbourhood_->source_steps()[j]);
-      }
-    }
+    list_.begin_sweep(*neighbourhood_, pass, o_.coherence, temporal_ != nullptr, width_, patch_half_);
   }
 
   // One sweep on this thread alone.
@@ -271,31 +256,31 @@ class Coherent {
       const int carried_count = temporal_ ? temporal_->band_candidates(qi, starts[i], carried) : 0;
       const int count = band_window(clamp_centre(starts[i], window_half_, atlas_.rgb.size()), carried, carried_count);
       const Lanes lanes{output_.at(q.x - P, q.y - P), output_stride, weights.data(), o_.patch, chunks_};
-      sums(tables_.luminance.data.data(), tables_.stride, candidate_offsets_.data(), candidate_shifts_.data(), count,
-           lanes, candidate_scores_.data());
+      sums(tables_.luminance.data.data(), tables_.stride, list_.offsets.data(), list_.shifts.data(), count,
+           lanes, list_.scores.data());
       if (!tables_.band_distance.empty()) {  // the band guide
         const float bq = distances[i], guide = static_cast<float>(o_.band_guide);
         for (int j = 0; j < count; ++j) {
           const float e = tables_.band_distance.at<float>(band_candidates_[j].y, band_candidates_[j].x) - bq;
-          candidate_scores_[j] += guide * (e * e);
+          list_.scores[j] += guide * (e * e);
         }
       }
       if (temporal_) {
         for (int j = 0; j < count; ++j) {
           const cv::Point k = band_candidates_[j];
-          candidate_scores_[j] += temporal_->guide(qi, *tables_.luminance.at(k.x, k.y));
+          list_.scores[j] += temporal_->guide(qi, *tables_.luminance.at(k.x, k.y));
         }
       }
       // The first is the first best; candidate j of factor f replaces it when its score is below
       // best / f, and best = score * f (f = temporal_factor for the carried, 1 for the window).
       const float carried_factor = carried_count ? temporal_->factor() : 1.f;
       int best = 0;
-      float best_score = candidate_scores_[0] * carried_factor;
+      float best_score = list_.scores[0] * carried_factor;
       for (int j = 1; j < count; ++j) {
         const float f = j < carried_count ? carried_factor : 1.f;
-        if (candidate_scores_[j] < best_score / f) {
+        if (list_.scores[j] < best_score / f) {
           best = j;
-          best_score = candidate_scores_[j] * f;
+          best_score = list_.scores[j] * f;
         }
       }
       put(q.x, q.y, band_candidates_[best]);
@@ -324,8 +309,8 @@ class Coherent {
     }
     const auto corner = static_cast<std::ptrdiff_t>(tables_.luminance.index(-patch_half_, -patch_half_));
     for (int j = 0; j < count; ++j) {
-      candidate_offsets_[j] = corner + band_candidates_[j].y * tables_.stride + band_candidates_[j].x;
-      candidate_shifts_[j] = 0.f;
+      list_.offsets[j] = corner + band_candidates_[j].y * tables_.stride + band_candidates_[j].x;
+      list_.shifts[j] = 0.f;
     }
     return count;
   }
@@ -376,23 +361,24 @@ class Coherent {
     const Neighbourhood::Compared compared = neighbourhood_->compared_at(x, y, drawn_.data() + q);
     const ToneTerms terms = tone_terms(x, tone_taps, guide_tone, shift_fraction);
     const cv::Point window = clamp_centre(centre, window_half_, atlas_.rgb.size());
-    int temporal_count = 0, coherence_count = 0;
-    const int count = gather_candidates(q, compared, window, centre, temporal_count, coherence_count);
     const Kernels& kernels = shift_fraction != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
-    score_tones(kernels, terms, count, centre);
-    if (temporal_) temporal_->add_guide(q, candidate_pairs_.data(), candidate_shifts_.data(), count, candidate_costs_.data());
     // The kernels' arguments: what is the sweep's set once (begin_sweep), the pixel's here.
+    lanes_.output = output_.at(x - patch_half_, y - patch_half_);
+    lanes_.weights = compared.weights;
+    if (temporal_) candidates_.temporal_factor = temporal_->factor();
+    int temporal_count = 0, coherence_count = 0;
+    const int count = list_.list(q, *neighbourhood_, compared, drawn_.data(), sources_.data(), width_, o_.coherence,
+                                 temporal_, centre, window, temporal_count, coherence_count);
+    score_tones(kernels, terms, count, centre);
+    if (temporal_) temporal_->add_guide(q, list_.pairs.data(), list_.shifts.data(), count, list_.costs.data());
     candidates_.count = count;
     candidates_.temporal_count = temporal_count;
     candidates_.coherence_count = coherence_count;
-    if (temporal_) candidates_.temporal_factor = temporal_->factor();
-    lanes_.output = output_.at(x - patch_half_, y - patch_half_);
-    lanes_.weights = compared.weights;
     const int best = kernels.pick(candidates_, lanes_);
     draw_winner(x, y, best, window, guide_tone, shift_fraction);
     if (temporal_) {
-      if (best >= 0 && best < temporal_count) temporal_->kept(q, source_pixel(candidate_offsets_[best]));
-      else if (best >= 0 && best < coherence_count) temporal_->continued(q, candidate_froms_[best], centre);
+      if (best >= 0 && best < temporal_count) temporal_->kept(q, source_pixel(list_.offsets[best]));
+      else if (best >= 0 && best < coherence_count) temporal_->continued(q, list_.froms[best], centre);
       else temporal_->fresh(q, centre);
     }
   }
@@ -420,91 +406,17 @@ class Coherent {
     return t;
   }
 
-  // The candidates in order, first occurrences inside the disc, as Y_a indices with their (G_a, Y_a)
-  // pairs: in a frame with a history, the carried candidate (drift measured from `centre`); with
-  // coherence, source(q + o) - o for the compared taps; then the window around `window`, row-major.
-  // Returns their count and, in `temporal_count` and `coherence_count`, where the first two kinds end.
-  [[gnu::always_inline]] int gather_candidates(std::size_t q, const Neighbourhood::Compared& compared, cv::Point window,
-                                               cv::Point2d centre, int& temporal_count, int& coherence_count) {
-    // Locals for what the loops read and write (stores through the members would make the
-    // compiler reload them after each one).
-    std::uint32_t* stamps = stamps_.data();
-    const std::uint32_t tick = stamps_.next();
-    std::ptrdiff_t* offsets = candidate_offsets_.data();
-    const float* pairs = tables_.tone_and_luminance.data();
-    float* candidate_pairs = candidate_pairs_.data();
-    int count = 0;
-    auto add = [&](std::ptrdiff_t k) {  // k within P px of the atlas
-      // Kept unless outside the disc (kOutside) or taken already; without a branch (unpredictable).
-      const std::uint32_t stamp = stamps[k];
-      stamps[k] = std::max(stamp, tick);
-      offsets[count] = k;
-      std::memcpy(candidate_pairs + 2 * count, pairs + 2 * k, 2 * sizeof(float));  // one 64-bit move
-      count += stamp < tick ? 1 : 0;
-    };
-    if (temporal_) {
-      std::ptrdiff_t carried[Temporal::kMostCandidates];
-      // The sources drawn left of and above q, in this sweep or the last (the coherence reads them too).
-      const int x = static_cast<int>(q % static_cast<std::size_t>(width_));
-      const std::ptrdiff_t left = x > 0 && drawn_[q - 1] ? static_cast<std::ptrdiff_t>(sources_[q - 1]) : -1;
-      const std::size_t w = static_cast<std::size_t>(width_);
-      const std::ptrdiff_t up = q >= w && drawn_[q - w] ? static_cast<std::ptrdiff_t>(sources_[q - w]) : -1;
-      const int n = temporal_->candidates(q, centre, carried, left, up);
-      for (int i = 0; i < n; ++i) add(carried[i]);
-    }
-    temporal_count = count;
-    if (o_.coherence) {
-      const std::uint32_t* sources = sources_.data() + q;
-      const std::ptrdiff_t *drawn_steps = neighbourhood_->drawn_steps(), *source_steps = neighbourhood_->source_steps();
-      const int T = neighbourhood_->tap_count();
-      if (temporal_) {  // with the pixel each continues, for its sub-pixel offset
-        std::size_t* froms = candidate_froms_.data();
-        for (int i = 0; i < compared.count; ++i) {
-          const int j = compared.count == T ? i : compared.taps[i];
-          froms[count] = q + static_cast<std::size_t>(drawn_steps[j]);
-          add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
-        }
-      } else if (compared.count == T && coherence_firsts_) {  // every tap, the repeats left out
-        std::uint32_t firsts[CoherenceTaps::kMost];
-        const int n = coherence_firsts_(coherence_taps_, sources, firsts);
-        for (int i = 0; i < n; ++i) add(static_cast<std::ptrdiff_t>(firsts[i]));
-      } else if (compared.count == T) {  // every tap
-        for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
-      } else {
-        for (int i = 0; i < compared.count; ++i) {
-          const int j = compared.taps[i];
-          add(static_cast<std::ptrdiff_t>(sources[drawn_steps[j]]) - source_steps[j]);
-        }
-      }
-    }
-    coherence_count = count;
-    const std::ptrdiff_t stride = tables_.stride, wh = window_half_;
-    const std::ptrdiff_t corner = (window.y - wh) * stride + (window.x - wh) + tables_.origin;
-    if (wh == 1) {  // the default's 3 x 3, unrolled
-      for (const std::ptrdiff_t row : {corner, corner + stride, corner + 2 * stride}) {
-        add(row);
-        add(row + 1);
-        add(row + 2);
-      }
-    } else {
-      for (int dy = 0; dy <= 2 * wh; ++dy) {
-        for (int dx = 0; dx <= 2 * wh; ++dx) add(corner + dy * stride + dx);
-      }
-    }
-    return count;
-  }
-
   // T(k) and the shift of each candidate: in the kernel when position_weight is 0, here with the
   // position term |k - c_q|^2.
   [[gnu::always_inline]] void score_tones(const Kernels& kernels, const ToneTerms& t, int count, cv::Point2d centre) {
-    const float* pairs = candidate_pairs_.data();  // (G_a(k), Y_a(k)) of candidate i at 2i
-    float *costs = candidate_costs_.data(), *shifts = candidate_shifts_.data();
+    const float* pairs = list_.pairs.data();  // (G_a(k), Y_a(k)) of candidate i at 2i
+    float *costs = list_.costs.data(), *shifts = list_.shifts.data();
     const float position_weight = static_cast<float>(o_.position_weight);
     if (position_weight == 0.f) {
       kernels.tone(t, pairs, count, costs, shifts);
       return;
     }
-    const std::ptrdiff_t stride = tables_.stride, P = patch_half_, *offsets = candidate_offsets_.data();
+    const std::ptrdiff_t stride = tables_.stride, P = patch_half_, *offsets = list_.offsets.data();
     const float cx = static_cast<float>(centre.x), cy = static_cast<float>(centre.y);
     for (int i = 0; i < count; ++i) {
       const std::ptrdiff_t k = offsets[i];
@@ -525,8 +437,8 @@ class Coherent {
                                           float shift_fraction) {
     const std::size_t q = static_cast<std::size_t>(y) * width_ + x;
     const std::ptrdiff_t stride = tables_.stride, P = patch_half_;
-    const std::ptrdiff_t k = best < 0 ? window.y * stride + window.x + tables_.origin : candidate_offsets_[best];
-    const float shift = best < 0 ? 0.f : candidate_shifts_[best];
+    const std::ptrdiff_t k = best < 0 ? window.y * stride + window.x + tables_.origin : list_.offsets[best];
+    const float shift = best < 0 ? 0.f : list_.shifts[best];
     sources_[q] = static_cast<std::uint32_t>(k);
     // As put(), through the row's pointers; without a shift Y_a(k) is the atlas pixel's luminance.
     const int kx = static_cast<int>(k % stride - P), ky = static_cast<int>(k / stride - P);
@@ -540,7 +452,7 @@ class Coherent {
     source_row_[x] = {kx, ky};
     output_row_[x] = drawn_luminance;
     if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
-      const float r = best < 0 ? 0.f : (1.f - shift_fraction) * (candidate_pairs_[2 * best] - guide_tone);
+      const float r = best < 0 ? 0.f : (1.f - shift_fraction) * (list_.pairs[2 * best] - guide_tone);
       box_->errors()[x] = error_units(r);
     }
     drawn_[q] = 1;
@@ -576,11 +488,10 @@ class Coherent {
   Result& res_;
   const int width_, height_, patch_half_, window_half_;
   const int chunks_;  // lane chunks per patch row
-  // What the threads share, and this thread's copy of the candidate stamps.
+  // What the threads share.
   SweepState& state_;
   const AtlasTables& tables_;
   Plane& output_;
-  CandidateStamps stamps_;
   std::vector<std::uint8_t>& drawn_;
   std::vector<std::uint32_t>& sources_;
   const std::vector<RowSpan>& rows_;
@@ -597,25 +508,21 @@ class Coherent {
   float* output_row_ = nullptr;
   const int rim_max_squared_;
   const double rim_reach_;
+  // One object pixel's candidates (this thread's stamps with them); the band's: its atlas pixels,
+  // with their Y_a indices (of (k.x - P, k.y - P)), shifts and scores in the list's.
+  CandidateList list_;
+  std::vector<cv::Point> band_candidates_;
   // This sweep: its neighbourhood, kernels (with and without shifts) and terms, and the tone box
   // (either term on) with the rows above it reads.
   std::optional<Neighbourhood> neighbourhood_;
   Kernels kernels_{}, kernels_unshifted_{};
   Candidates candidates_{};
   Lanes lanes_{};
-  CoherenceFn coherence_firsts_ = nullptr;  // with its taps' layout
-  CoherenceTaps coherence_taps_{};
   bool feedback_ = false, balance_ = false;
   std::optional<ToneBox> box_;
   std::vector<ToneBox::Row> box_above_;
-  // One pixel's candidates: the band's atlas pixels; the Y_a index of k (band: of (k.x - P, k.y - P));
-  // (G_a, Y_a) pairs, shift, T(k) and score.
-  std::vector<cv::Point> band_candidates_;
-  std::vector<std::ptrdiff_t> candidate_offsets_;
-  std::vector<float> candidate_pairs_, candidate_shifts_, candidate_costs_, candidate_scores_;
-  // A frame of a sequence: the temporal unit, and per coherence candidate the pixel it continues.
+  // A frame of a sequence: the temporal unit.
   Temporal* temporal_ = nullptr;
-  std::vector<std::size_t> candidate_froms_;
 };
 
 }  // namespace
