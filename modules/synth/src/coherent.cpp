@@ -27,13 +27,8 @@
 //    outside the object are not compared.
 //  * Candidates, in this order: with `coherence`, for each compared neighbour q + o (offsets in
 //    decreasing weight, then row-major) the pixel source(q + o) - o (Ashikhmin); then the
-//    window's half of pixel q = (x, y): of the `window` x `window` atlas pixels (dx, dy) around the
-//    atlas pixel nearest c_q (moved inward to stay inside the atlas, as in the targeted search),
-//    those with dx + dy even where x + y is even, those with dx + dy odd and the centre where it is
-//    odd, row-major (3 x 3: the centre and the four corners, then the centre and its four edge
-//    neighbours). c_q moves less than 1 atlas px per px, so two neighbouring pixels try the whole
-//    window between them, and what one finds the other continues through its coherence candidates;
-//    5 candidates of 9 measured as good as all 9 (docs/results.md). A candidate is kept once (first
+//    `window` x `window` atlas pixels around the atlas pixel nearest c_q (moved inward to stay
+//    inside the atlas, as in the targeted search), row-major. A candidate is kept once (first
 //    occurrence), and only if it lies inside the atlas image and within radius - 0.5 of the disc
 //    centre (object pixels never copy an outline drawn outside the rim).
 //  * Score E(k) = [T(k) + N(k)] * f in float, f = coherence_factor for coherence candidates and 1
@@ -373,7 +368,7 @@ class Coherent {
     if (temporal_) candidates_.temporal_factor = temporal_->factor();
     int temporal_count = 0, coherence_count = 0;
     const int count = list_.list(q, *neighbourhood_, compared, drawn_.data(), sources_.data(), width_, o_.coherence,
-                                 temporal_, centre, window, (x + y) & 1, temporal_count, coherence_count);
+                                 temporal_, centre, window, temporal_count, coherence_count);
     score_tones(kernels, terms, count, centre);
     if (temporal_) temporal_->add_guide(q, list_.pairs.data(), list_.shifts.data(), count, list_.costs.data());
     candidates_.count = count;

@@ -1,8 +1,8 @@
 // One pixel's candidate list in the coherent sweep (internal to ss_synth; the definitions are at
-// the top of coherent.cpp): the carried candidates of a frame, the coherence candidates, then half
-// of the window (alternating between pixels), first occurrences inside the disc, as Y_a indices
-// with their (G_a, Y_a) pairs, and room for what the kernels write per candidate (T(k), shift,
-// score). Each sweep thread has its own list and candidate stamps.
+// the top of coherent.cpp): the carried candidates of a frame, the coherence candidates, then the
+// window, first occurrences inside the disc, as Y_a indices with their (G_a, Y_a)
+// pairs, and room for what the kernels write per candidate (T(k), shift, score). Each sweep thread
+// has its own list and candidate stamps.
 #pragma once
 
 #include <algorithm>
@@ -29,15 +29,9 @@ class CandidateList {
   CandidateList(const AtlasTables& tables, const CandidateStamps& stamps, int window, std::size_t most, bool temporal)
       : offsets(most, tables.origin), pairs(2 * most, 0.f), shifts(most), costs(most), scores(most),
         froms(temporal ? most : 0, 0), tables_(tables), stamps_(stamps), half_(window / 2) {
-    // The window's pixels (dx, dy) from its corner, row-major: parity 0 takes those with dx + dy
-    // even (3 x 3: the centre and the four corners), parity 1 those with dx + dy odd and the centre
-    // (the centre and its four edge neighbours), (window^2 + 1) / 2 each.
+    // The window's pixels (dx, dy) from its corner, row-major.
     for (int dy = -half_; dy <= half_; ++dy) {
-      for (int dx = -half_; dx <= half_; ++dx) {
-        const std::ptrdiff_t step = (dy + half_) * tables.stride + (dx + half_);
-        window_steps_[(dx + dy) & 1].push_back(step);
-        if (dx == 0 && dy == 0) window_steps_[1].push_back(step);
-      }
+      for (int dx = -half_; dx <= half_; ++dx) window_steps_.push_back((dy + half_) * tables.stride + (dx + half_));
     }
   }
 
@@ -61,20 +55,19 @@ class CandidateList {
 
   // Pixel q's candidates in order, from index 0: in a frame with a history, the carried ones (drift
   // measured from `centre`; `drawn` and `sources` are the maps at index 0); with `coherence`,
-  // source(q + o) - o for the compared taps; then the window's half of `parity` (x + y of q mod 2)
-  // around atlas pixel `window`. Returns their count and, in `temporal_count` and
-  // `coherence_count`, where the first two kinds end.
+  // source(q + o) - o for the compared taps; then the window around atlas pixel `window`. Returns
+  // their count and, in `temporal_count` and `coherence_count`, where the first two kinds end.
   [[gnu::always_inline]] int list(std::size_t q, const Neighbourhood& nb, const Neighbourhood::Compared& compared,
                                   const std::uint8_t* drawn, const std::uint32_t* sources, int width, bool coherence,
-                                  Temporal* temporal, cv::Point2d centre, cv::Point window, int parity,
-                                  int& temporal_count, int& coherence_count) {
+                                  Temporal* temporal, cv::Point2d centre, cv::Point window, int& temporal_count,
+                                  int& coherence_count) {
     int count = 0;
     const Adder add{stamps_.data(), stamps_.next(), offsets.data(), tables_.tone_and_luminance.data(), pairs.data(),
                     count};
     temporal_count = coherence_count = 0;
     continuing(add, q, nb, compared, drawn, sources, width, coherence, temporal, centre, temporal_count);
     coherence_count = count;
-    list_window(add, window, parity);
+    list_window(add, window);
     return count;
   }
 
@@ -143,10 +136,19 @@ class CandidateList {
     }
   }
 
-  // The window's half of `parity` around atlas pixel `window`, row-major.
-  [[gnu::always_inline]] void list_window(const Adder& add, cv::Point window, int parity) const {
+  // The window's atlas pixels around atlas pixel `window`, row-major.
+  [[gnu::always_inline]] void list_window(const Adder& add, cv::Point window) const {
     const std::ptrdiff_t corner = (window.y - half_) * tables_.stride + (window.x - half_) + tables_.origin;
-    for (const std::ptrdiff_t step : window_steps_[parity]) add(corner + step);
+    if (half_ == 1) {  // the default's 3 x 3, unrolled
+      const std::ptrdiff_t stride = tables_.stride;
+      for (const std::ptrdiff_t row : {corner, corner + stride, corner + 2 * stride}) {
+        add(row);
+        add(row + 1);
+        add(row + 2);
+      }
+    } else {
+      for (const std::ptrdiff_t step : window_steps_) add(corner + step);
+    }
   }
 
   const AtlasTables& tables_;
@@ -154,7 +156,7 @@ class CandidateList {
   CoherenceFn firsts_ = nullptr;  // the lanes' listing, with its taps' layout
   CoherenceTaps taps_{};
   int half_;                                   // the window's half size
-  std::vector<std::ptrdiff_t> window_steps_[2];  // Y_a steps from the window's corner, by parity
+  std::vector<std::ptrdiff_t> window_steps_;  // Y_a steps from the window's corner
 };
 
 }  // namespace ss::synth::detail

@@ -172,8 +172,7 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
           }
           if (balance && N > 0) tq = static_cast<float>(gq - o.tone_balance * (static_cast<double>(Sr) / (4096.0 * N)));
         }
-        // Candidates: coherence (neighbours by decreasing weight, then row-major), then the window's
-        // half of q, row-major.
+        // Candidates: coherence (neighbours by decreasing weight, then row-major), then the window.
         std::vector<std::pair<cv::Point, float>> cands;
         if (o.coherence) {
           for (const Nb& nb : by_weight) {
@@ -184,10 +183,7 @@ Sweep reference(const StyleAtlas& A, const GBuffer& gb, const Options& o) {
         const cv::Point c(std::clamp<int>(int(std::lround(cq.x)), wh, A.rgb.cols - 1 - wh),
                           std::clamp<int>(int(std::lround(cq.y)), wh, A.rgb.rows - 1 - wh));
         for (int dy = -wh; dy <= wh; ++dy)
-          for (int dx = -wh; dx <= wh; ++dx) {
-            // the window's half of q: dx + dy of the parity of x + y, and the centre
-            if (((dx + dy) & 1) == ((x + y) & 1) || (dx == 0 && dy == 0)) cands.push_back({c + cv::Point(dx, dy), 1.f});
-          }
+          for (int dx = -wh; dx <= wh; ++dx) cands.push_back({c + cv::Point(dx, dy), 1.f});
         float best = std::numeric_limits<float>::infinity(), bshift = 0, bg = 0;
         cv::Point b(-1, -1);
         std::vector<cv::Point> seen;
