@@ -3,10 +3,11 @@
 // "Beyond the paper"). Prints one table row per style and method, then the means.
 //
 //   beyond_eval [--shape sphere|ellipsoid|torus|capsule|blob | --mesh PATH] [--size 800] [--styles grain,hatching,...]
-//               [--full] [--tone_weight W] [--tone_sigma S] [--position_weight W] [--patch P]
-//               [--window N] [--passes N] [--no-coherence] [--tone_feedback W] [--feedback_sigma S]
-//               [--feedback_radius R] [--tone_shift F] [--shift_speed V]
-//               [--shift_speed_span V] [--tone_inset S] [--tone_balance B] [--rim_anchor D] [--band_guide W] [--repeat N] [--dump DIR] [--bands]
+//               [--full] [--repeat N] [--dump DIR] [--bands] [--FIELD VALUE ...]
+//
+// --FIELD VALUE sets any field of the coherent run's options by its registry name (ss/synth/
+// options.hpp: --tone_weight 0.3, --coherence off, --inner_contours off, ...), parsed as
+// analogy_render parses it.
 //
 // Columns: tex = texture-statistics distance (band-pass energy, metrics texture_distance) to the
 // truth in the object; gap = (tex_lit - tex) / (tex_lit - tex_floor), the floor being the style
@@ -117,6 +118,15 @@ void save_crops(const std::string& dir, const std::string& name, const std::vect
   save(dir, name, row);
 }
 
+// The options field named by a flag "--name", or null.
+const ss::fields::Field<sy::Options>* coherent_field(const std::string& flag) {
+  if (flag.rfind("--", 0) != 0) return nullptr;
+  for (const ss::fields::Field<sy::Options>& f : sy::option_fields()) {
+    if (flag.compare(2, std::string::npos, f.name) == 0) return &f;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -157,46 +167,19 @@ int main(int argc, char** argv) {
       full = true;
     } else if (a == "--bands") {
       bands_out = true;
-    } else if (a == "--tone_weight") {
-      co.tone_weight = std::stod(next());
-    } else if (a == "--tone_sigma") {
-      co.tone_sigma = std::stod(next());
-    } else if (a == "--position_weight") {
-      co.position_weight = std::stod(next());
-    } else if (a == "--patch") {
-      co.patch = std::stoi(next());
-    } else if (a == "--window") {
-      co.window = std::stoi(next());
-    } else if (a == "--passes") {
-      co.passes = std::stoi(next());
-    } else if (a == "--coherence_factor") {
-      co.coherence_factor = std::stod(next());
-    } else if (a == "--tone_feedback") {
-      co.tone_feedback = std::stod(next());
-    } else if (a == "--tone_shift") {
-      co.tone_shift = std::stod(next());
-    } else if (a == "--shift_speed") {
-      co.shift_speed = std::stod(next());
-    } else if (a == "--tone_inset") {
-      co.tone_inset = std::stod(next());
-    } else if (a == "--tone_balance") {
-      co.tone_balance = std::stod(next());
-    } else if (a == "--rim_anchor") {
-      co.rim_anchor = std::stod(next());
-    } else if (a == "--band_guide") {
-      co.band_guide = std::stod(next());
-    } else if (a == "--shift_speed_span") {
-      co.shift_speed_span = std::stod(next());
-    } else if (a == "--feedback_sigma") {
-      co.feedback_sigma = std::stod(next());
-    } else if (a == "--feedback_radius") {
-      co.feedback_radius = std::stoi(next());
-    } else if (a == "--no-coherence") {
-      co.coherence = false;
     } else if (a == "--mesh") {
       mesh_path = next();
     } else if (a == "--dump") {
       dump = next();
+    } else if (const ss::fields::Field<sy::Options>* f = coherent_field(a)) {
+      // Any field of the coherent run's options, by its name (ss/synth/options.hpp's registry).
+      const std::string text = next();
+      try {
+        f->set(co, ss::fields::parse(f->kind, f->choices, text, a));
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+      }
     } else {
       std::fprintf(stderr, "unknown flag %s\n", a.c_str());
       return 2;
