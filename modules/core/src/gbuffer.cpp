@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -130,11 +133,45 @@ void compute_silhouette_band(GBuffer& gb, int band) {
 
 namespace {
 
+// The object of a mask image: 255 where it is not 0, else 0.
+cv::Mat object_of(const cv::Mat& mask) {
+  cv::Mat object(mask.size(), CV_8UC1);
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* m = mask.ptr<std::uint8_t>(y);
+    auto* out = object.ptr<std::uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x) out[x] = m[x] ? 255 : 0;
+  }
+  return object;
+}
+
+// A mask file's object and its silhouette band (compute_silhouette_band, whose error, if any, is
+// kept to be thrown where gbuffer_in_place would throw it): what load_gbuffer makes beside the
+// normal map's decoding, as it reads the mask alone.
+struct BandedMask {
+  cv::Mat mask;  // as the file holds it
+  GBuffer band;  // mask (the object), band, band_distance, nearest
+  std::exception_ptr error;
+};
+
+BandedMask banded_mask(const std::string& mask_path, int band) {
+  BandedMask b;
+  b.mask = load_gray8(mask_path);
+  b.band.mask = object_of(b.mask);
+  try {
+    compute_silhouette_band(b.band, band);
+  } catch (const std::invalid_argument&) {
+    b.error = std::current_exception();
+  }
+  return b;
+}
+
 // The G-buffer of `normals` (CV_32FC3, this function's to overwrite) inside `mask`: each object
 // pixel's normal (with `from_unit_range`, first n = 2 v - 1 per channel, as a PNG stores n * 0.5 +
 // 0.5) checked and divided by its length, in place, 0 outside. One pass over the image: a normal
-// map is the largest thing a render reads.
-GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_range, int band) {
+// map is the largest thing a render reads. The silhouette band is `banded`'s when given (made from
+// the same mask), else computed here.
+GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_range, int band,
+                         BandedMask* banded = nullptr) {
   GBuffer gb;
   gb.mask = cv::Mat(mask.size(), CV_8UC1);
   for (int y = 0; y < mask.rows; ++y) {
@@ -160,7 +197,14 @@ GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_ra
   }
   gb.normals = std::move(normals);
   check_arg(cv::countNonZero(gb.mask) > 0, "mask", "empty", "at least one object pixel");
-  compute_silhouette_band(gb, band);
+  if (!banded) {
+    compute_silhouette_band(gb, band);
+    return gb;
+  }
+  if (banded->error) std::rethrow_exception(banded->error);
+  gb.band = banded->band.band;
+  gb.band_distance = std::move(banded->band.band_distance);
+  gb.nearest = std::move(banded->band.nearest);
   return gb;
 }
 
@@ -174,6 +218,11 @@ GBuffer gbuffer_from_normals(const cv::Mat& normals, const cv::Mat& mask, int ba
 }
 
 GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path, int band) {
+  // A mask file and its silhouette band are made on a thread of their own while the normal map
+  // decodes (a third of the work, on the other core); the errors are thrown in the same order as
+  // one thread would meet them, the normal map's first (the thread is waited for either way).
+  std::future<BandedMask> banding;
+  if (!mask_path.empty()) banding = std::async(std::launch::async, banded_mask, mask_path, band);
   cv::Mat alpha;
   cv::Mat stored = load_rgb32f(normals_path, &alpha);  // [0,1] for PNG, raw for EXR
   const bool is_float_file = [&] {
@@ -181,8 +230,10 @@ GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_pa
     return ext == "exr" || ext == "EXR";
   }();
   cv::Mat mask;
+  std::optional<BandedMask> banded;
   if (!mask_path.empty()) {
-    mask = load_gray8(mask_path);
+    banded.emplace(banding.get());
+    mask = banded->mask;
     if (mask.size() != stored.size()) {
       fail_input("mask", mask_path, "is " + to_display(mask.size()) + " but the normal map is " + to_display(stored.size()));
     }
@@ -198,7 +249,8 @@ GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_pa
     }
   }
   try {
-    return gbuffer_in_place(std::move(stored), mask, !is_float_file, band);  // stored: CV_32FC3, ours
+    // stored: CV_32FC3, ours
+    return gbuffer_in_place(std::move(stored), mask, !is_float_file, band, banded ? &*banded : nullptr);
   } catch (const std::invalid_argument& e) {
     fail_input("normal map", normals_path,
                std::string(e.what()) + (mask_path.empty() ? std::string() : " (with mask '" + mask_path + "')"));
