@@ -18,10 +18,13 @@
 // their formats): it runs the renders from normal maps with atlas styles and plain images with
 // --disc itself, and hands the command line, unchanged, to analogy_render_full (exec) for meshes,
 // calibrated styles and full-image analogies.
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <future>
@@ -31,6 +34,7 @@
 
 #include <malloc.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -205,11 +209,19 @@ int run(int argc, char** argv) {
 #endif
   ss::throw_if_cancelled();  // a signal during start-up and parsing
 
-  // The style once, for every render.
+  // The normal map (when a render reads one: it is the same for all) loads on a thread of its own
+  // while the style loads, once, for every render. A style's error comes first, as it would on one
+  // thread: the map's load is waited for on the way out, and its error dropped.
   const auto t_load0 = Clock::now();
+  std::future<ss::GBuffer> gbuffer_ahead;
+  const bool reads_normals =
+      !a.sequence.on && std::any_of(a.jobs.begin(), a.jobs.end(), [](const ss::apps::Job& j) { return j.mesh.empty(); });
+  if (reads_normals) {
+    gbuffer_ahead = std::async(std::launch::async, [&a, &o] { return ss::load_gbuffer(a.normals, a.mask, o.band); });
+  }
   std::string style_how;
   const ss::StyleAtlas atlas = load_style(a, style_how);
-  const double style_ms = ms(t_load0, Clock::now());
+  [[maybe_unused]] const double style_ms = ms(t_load0, Clock::now());  // a sequence's load
   ss::throw_if_cancelled();
   // What the synthesis reads of the atlas alone, made on a thread while the G-buffer loads (its
   // errors are the synthesis's own: it throws them itself).
@@ -257,7 +269,7 @@ int run(int argc, char** argv) {
     if (job.mesh.empty() && gb.normals.empty()) {
       // The normal map's size from its header: the sheet is made while the map decodes.
       if (const std::optional<cv::Size> size = ss::image_size(a.normals)) make_sheet(*size);
-      gb = ss::load_gbuffer(a.normals, a.mask, o.band);
+      gb = gbuffer_ahead.get();
     }
 #if SS_RUNS_MESHES
     if (!job.mesh.empty() && job.mesh != mesh_path) {
@@ -266,7 +278,7 @@ int run(int argc, char** argv) {
       mesh_path = job.mesh;
     }
 #endif
-    t.load = ms(t_load, Clock::now()) + (job.index == 0 ? style_ms : 0.0);
+    t.load = job.index == 0 ? ms(t_load0, Clock::now()) : ms(t_load, Clock::now());  // the first: with the style
     ss::throw_if_cancelled();
 #if SS_RUNS_MESHES
     if (!job.mesh.empty()) {
@@ -337,6 +349,28 @@ int run(int argc, char** argv) {
   return 0;
 }
 
+// The heap in 2 MB pages where the kernel gives them on request (transparent huge pages in its
+// "madvise" mode, Debian's default): an 800 px render touches about 56 MB of fresh pages, 14 k
+// faults of 4 KB, each zeroed on the way, about a seventh of the process's CPU time; 2 MB pages take
+// a few dozen. The heap grows at once by kHeapReserve (address space only: a page is backed when first
+// touched), so that the range advised holds what a render allocates; one arena, so that the
+// threads' buffers come from it too. Where the kernel has no such pages, nothing changes.
+void heap_in_large_pages() {
+  constexpr std::size_t kHeapReserve = std::size_t{128} << 20, kLargePage = std::size_t{2} << 20;
+  mallopt(M_ARENA_MAX, 1);
+  mallopt(M_TOP_PAD, static_cast<int>(kHeapReserve));
+  const auto end = [] { return reinterpret_cast<std::uintptr_t>(sbrk(0)); };
+  const std::uintptr_t before = end();
+  void* first = std::malloc(kLargePage);  // below the mmap threshold: from the heap, which grows
+  const std::uintptr_t after = end();
+  // Only a range the heap grew by here (another allocator, a sanitizer's, leaves it alone).
+  const std::uintptr_t from = (before + kLargePage - 1) & ~(kLargePage - 1), to = after & ~(kLargePage - 1);
+  if (first && after - before >= kHeapReserve && to > from) {
+    madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
+  }
+  std::free(first);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -347,6 +381,7 @@ int main(int argc, char** argv) {
   // pages: about a quarter of an 800 px render's page faults.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  heap_in_large_pages();
   std::signal(SIGINT, on_signal);  // first thing: a signal at any later moment is handled
   std::signal(SIGTERM, on_signal);
   const sigset_t caught = caught_signals();  // blocked when analogy_render handed over to this program
