@@ -1,6 +1,7 @@
 #include "temporal.hpp"
 
 #include <algorithm>
+#include <future>
 #include <limits>
 #include <string>
 
@@ -74,11 +75,13 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
   // ss::motion::warp's (the warping error's), written straight into previous_.
   const cv::Size before = history.rgb.size();
   std::vector<float> luma(static_cast<std::size_t>(before.width) * before.height);
-  for (int y = 0; y < before.height; ++y) {
-    const auto* rgb = history.rgb.ptr<cv::Vec3b>(y);
-    float* row = luma.data() + static_cast<std::size_t>(y) * before.width;
-    for (int x = 0; x < before.width; ++x) row[x] = luminance(rgb[x]);
-  }
+  const auto luma_rows = [&](int first, int end) {
+    for (int y = first; y < end; ++y) {
+      const auto* rgb = history.rgb.ptr<cv::Vec3b>(y);
+      float* row = luma.data() + static_cast<std::size_t>(y) * before.width;
+      for (int x = 0; x < before.width; ++x) row[x] = luminance(rgb[x]);
+    }
+  };
   const double x_max = before.width - 1, y_max = before.height - 1;
   const cv::Mat& mask = gb.mask;
   const cv::Mat& nearest = gb.nearest;
@@ -104,44 +107,58 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
     if (!(nx >= 0 && ny >= 0 && nx < before.width && ny < before.height)) return;
     take(static_cast<int>(nx), static_cast<int>(ny), px - nx, py - ny, q, index, point, anchor);
   };
-  for (int y = 0; y < size.height; ++y) {
-    const auto* m = history.motion.motion.ptr<cv::Vec2f>(y);
-    const auto* dis = history.motion.disocclusion.ptr<std::uint8_t>(y);
-    const auto* inside = mask.ptr<std::uint8_t>(y);
-    const auto* near = band_pass ? nearest.ptr<cv::Vec2i>(y) : nullptr;
-    for (int x = 0; x < size.width; ++x) {
-      const std::size_t q = static_cast<std::size_t>(y) * size.width + x;
-      if (!dis[x] && m[x][0] == 0.f && m[x][1] == 0.f) {
-        // Still (the backdrop): the bilinear sample is the pixel's own luminance, the landing point
-        // its own centre; the sums below with a zero fraction give the same values.
-        if (x < before.width && y < before.height) {
-          previous_[q] = luma[static_cast<std::size_t>(y) * before.width + x];
-          take(x, y, 0.0, 0.0, q, index_, point_, carried_anchor_);
+  // Rows first to end - 1 of this frame: each pixel writes only its own entries.
+  const auto carry_rows = [&](int first, int end) {
+    for (int y = first; y < end; ++y) {
+      const auto* m = history.motion.motion.ptr<cv::Vec2f>(y);
+      const auto* dis = history.motion.disocclusion.ptr<std::uint8_t>(y);
+      const auto* inside = mask.ptr<std::uint8_t>(y);
+      const auto* near = band_pass ? nearest.ptr<cv::Vec2i>(y) : nullptr;
+      for (int x = 0; x < size.width; ++x) {
+        const std::size_t q = static_cast<std::size_t>(y) * size.width + x;
+        if (!dis[x] && m[x][0] == 0.f && m[x][1] == 0.f) {
+          // Still (the backdrop): the bilinear sample is the pixel's own luminance, the landing point
+          // its own centre; the sums below with a zero fraction give the same values.
+          if (x < before.width && y < before.height) {
+            previous_[q] = luma[static_cast<std::size_t>(y) * before.width + x];
+            take(x, y, 0.0, 0.0, q, index_, point_, carried_anchor_);
+          }
+        } else if (!dis[x]) {
+          const double qx = x + double(m[x][0]), qy = y + double(m[x][1]);
+          if (qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5) {
+            const double cx = std::clamp(qx, 0.0, x_max), cy = std::clamp(qy, 0.0, y_max);
+            const int x0 = int(std::floor(cx)), y0 = int(std::floor(cy));
+            const int x1 = std::min(x0 + 1, before.width - 1), y1 = std::min(y0 + 1, before.height - 1);
+            const double fx = cx - x0, fy = cy - y0;
+            const float* r0 = luma.data() + static_cast<std::size_t>(y0) * before.width;
+            const float* r1 = luma.data() + static_cast<std::size_t>(y1) * before.width;
+            const double top = (1 - fx) * double(r0[x0]) + fx * double(r0[x1]);
+            const double bottom = (1 - fx) * double(r1[x0]) + fx * double(r1[x1]);
+            previous_[q] = static_cast<float>((1 - fy) * top + fy * bottom);
+          }
+          carry(x, y, m[x], q, index_, point_, carried_anchor_);
         }
-      } else if (!dis[x]) {
-        const double qx = x + double(m[x][0]), qy = y + double(m[x][1]);
-        if (qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5) {
-          const double cx = std::clamp(qx, 0.0, x_max), cy = std::clamp(qy, 0.0, y_max);
-          const int x0 = int(std::floor(cx)), y0 = int(std::floor(cy));
-          const int x1 = std::min(x0 + 1, before.width - 1), y1 = std::min(y0 + 1, before.height - 1);
-          const double fx = cx - x0, fy = cy - y0;
-          const float* r0 = luma.data() + static_cast<std::size_t>(y0) * before.width;
-          const float* r1 = luma.data() + static_cast<std::size_t>(y1) * before.width;
-          const double top = (1 - fx) * double(r0[x0]) + fx * double(r0[x1]);
-          const double bottom = (1 - fx) * double(r1[x0]) + fx * double(r1[x1]);
-          previous_[q] = static_cast<float>((1 - fy) * top + fy * bottom);
+        // A band pixel (off the object, beside it) also carries the point of frame t's pixel that lay
+        // as far out beside the surface point of its nearest silhouette pixel.
+        cv::Vec2f move;
+        const bool band = band_pass && !inside[x] && near[x][0] >= 0;
+        if (band && silhouette_motion(history.motion, gb, x, y, move)) {
+          carry(x, y, move, q, follow_index_, follow_point_, follow_anchor_);
         }
-        carry(x, y, m[x], q, index_, point_, carried_anchor_);
-      }
-      // A band pixel (off the object, beside it) also carries the point of frame t's pixel that lay
-      // as far out beside the surface point of its nearest silhouette pixel.
-      cv::Vec2f move;
-      const bool band = band_pass && !inside[x] && near[x][0] >= 0;
-      if (band && silhouette_motion(history.motion, gb, x, y, move)) {
-        carry(x, y, move, q, follow_index_, follow_point_, follow_anchor_);
       }
     }
-  }
+  };
+  // Two halves of the rows at once, the upper on a thread of its own, as the sweep's set-up makes
+  // the lit sphere on one: a sequence's synthesis thread is its pipeline's longest, and this set-up
+  // about a quarter of its instructions in a frame (callgrind). Each half writes its own pixels'
+  // entries from frame t's whole luminance, so the values are a single thread's.
+  const int luma_half = before.height / 2, half = size.height / 2;
+  std::future<void> upper = std::async(std::launch::async, [&] { luma_rows(0, luma_half); });
+  luma_rows(luma_half, before.height);
+  upper.get();
+  upper = std::async(std::launch::async, [&] { carry_rows(0, half); });
+  carry_rows(half, size.height);
+  upper.get();
 }
 
 void Temporal::write(Result& res) const {
