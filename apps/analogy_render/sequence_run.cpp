@@ -88,13 +88,6 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   nlohmann::json frames = nlohmann::json::array();
   std::vector<double> write_ms(n, 0.0);  // each frame's write, on the writer thread
   std::vector<std::string> files;
-  // Frame t is written (its image, then its video frame) on a thread of its own while frame t + 1
-  // is drawn; frame t + 1's write waits for it, so the files and the video stay in order. Declared
-  // after the video: on an exception the write under way finishes before the video is given up.
-  std::future<void> writing;
-  const auto wait_for_write = [&writing] {
-    if (writing.valid()) writing.get();  // rethrows the writer's error
-  };
   // The background's sheet, made once (the paper texture is most of composing's time), on a thread
   // of its own from the start, at the first frame's size: every frame's, unless it says otherwise.
   const bool with_sheet = a.background.kind != ss::synth::Background::Kind::Transparent;
@@ -107,6 +100,13 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
     });
   }
   cv::Mat sheet;
+  // Frame t is written (its image, then its video frame) on a thread of its own while frame t + 1
+  // is drawn; frame t + 1's write waits for it, so the files and the video stay in order. Declared
+  // after the video and the sheet: on an exception the write under way finishes before they go.
+  std::future<void> writing;
+  const auto wait_for_write = [&writing] {
+    if (writing.valid()) writing.get();  // rethrows the writer's error
+  };
   const auto t_start = Clock::now();
   ss::sequence::Options sequence_options;
   sequence_options.motion_to_previous = sequence_options.motion_from_previous = dumps.has_value();
@@ -125,17 +125,22 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
         write_motion(dumps->path(static_cast<long long>(f.index) - 1) + "/" + kMotionNextFile, f.motion_from_previous);
       }
     }
-    // Its own pixels (compose() writes a new image): the result's are reused by the next frame.
-    if (sheet.empty() && with_sheet) {
-      sheet = sheet_ahead.get();
-      if (sheet.size() != f.result.rgb.size()) sheet = ss::synth::background_sheet(atlas, a.background, f.result.rgb.size());
-    }
-    cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, a.background, sheet);
     const std::string path = pattern.path(static_cast<long long>(f.index));
     wait_for_write();
     files.push_back(path);
-    writing = std::async(std::launch::async, [&video, &write_ms, image = std::move(image), path, i = f.index] {
+    // Composed on the writer's thread too, off the synthesis's (the pipeline's longest): it holds
+    // the frame's picture, coverage and mask (shared, not copied: the next frame's synthesis and
+    // render make their own), and waits for the sheet at the first frame. compose() makes a new image.
+    ss::synth::Result drawn;
+    drawn.rgb = f.result.rgb;
+    drawn.coverage = f.result.coverage;
+    writing = std::async(std::launch::async, [&, drawn = std::move(drawn), mask = f.gb.mask, path, i = f.index] {
       const auto t_write = Clock::now();
+      if (sheet.empty() && with_sheet) {
+        sheet = sheet_ahead.get();
+        if (sheet.size() != drawn.rgb.size()) sheet = ss::synth::background_sheet(atlas, a.background, drawn.rgb.size());
+      }
+      const cv::Mat image = ss::synth::compose(drawn, mask, atlas, a.background, sheet);
       ss::write_image(path, image);
       if (video) video->write(image);
       write_ms[i] = ms_since(t_write);
