@@ -351,13 +351,15 @@ int run(int argc, char** argv) {
 
 // The heap in 2 MB pages where the kernel gives them on request (transparent huge pages in its
 // "madvise" mode, Debian's default): an 800 px render touches about 56 MB of fresh pages, 14 k
-// faults of 4 KB, each zeroed on the way, about a seventh of the process's CPU time; 2 MB pages take
-// a few dozen. The heap grows at once by kHeapReserve (address space only: a page is backed when first
-// touched), so that the range advised holds what a render allocates; one arena, so that the
-// threads' buffers come from it too. Where the kernel has no such pages, nothing changes.
+// faults of 4 KB, each zeroed on the way, about a fifth of the process's CPU time; 2 MB pages take
+// a few dozen. The heap grows at once by kHeapReserve (address space only: a page is backed when
+// first touched), so that the range advised holds what a render allocates. Without meshes, one
+// arena, so that the threads' buffers (the G-buffer's, the sheet's) come from it too; the renderer's
+// JIT compiler allocates from several threads at once and slows down on one arena, so a program
+// that draws meshes keeps an arena a thread. Where the kernel has no such pages, nothing changes.
 void heap_in_large_pages() {
   constexpr std::size_t kHeapReserve = std::size_t{128} << 20, kLargePage = std::size_t{2} << 20;
-  mallopt(M_ARENA_MAX, 1);
+  if (!SS_RUNS_MESHES) mallopt(M_ARENA_MAX, 1);
   mallopt(M_TOP_PAD, static_cast<int>(kHeapReserve));
   const auto end = [] { return reinterpret_cast<std::uintptr_t>(sbrk(0)); };
   const std::uintptr_t before = end();
