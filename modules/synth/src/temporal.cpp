@@ -55,33 +55,43 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
       weight_(static_cast<float>(o.temporal_weight)), drift_squared_(o.temporal_drift * o.temporal_drift) {
   const cv::Size size = gb.size();
   const std::size_t n = static_cast<std::size_t>(size.width) * size.height;
-  index_.assign(n, -1);
-  point_.assign(n, cv::Vec2f(-1.f, -1.f));
-  carried_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
-  previous_.assign(n, std::numeric_limits<float>::quiet_NaN());
-  offsets_.assign(n, cv::Vec2f(0.f, 0.f));
-  anchors_.assign(n, cv::Vec2f(-1.f, -1.f));
-  kept_.assign(n, 0);
-  if (!given) return;
-  const FrameHistory& history = *given;
-  check_history(history, size);
-  const bool band_pass = o.silhouette && !gb.nearest.empty();
-  if (band_pass) {
-    follow_index_.assign(n, -1);
-    follow_point_.assign(n, cv::Vec2f(-1.f, -1.f));
-    follow_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
-  }
+  if (given) check_history(*given, size);
+  const bool band_pass = given && o.silhouette && !gb.nearest.empty();
   // W_q: the previous output's luminance warped back along the motion, bilinear, the same sums as
   // ss::motion::warp's (the warping error's), written straight into previous_.
-  const cv::Size before = history.rgb.size();
+  const cv::Size before = given ? given->rgb.size() : cv::Size();
   std::vector<float> luma(static_cast<std::size_t>(before.width) * before.height);
   const auto luma_rows = [&](int first, int end) {
     for (int y = first; y < end; ++y) {
-      const auto* rgb = history.rgb.ptr<cv::Vec3b>(y);
+      const auto* rgb = given->rgb.ptr<cv::Vec3b>(y);
       float* row = luma.data() + static_cast<std::size_t>(y) * before.width;
       for (int x = 0; x < before.width; ++x) row[x] = luminance(rgb[x]);
     }
   };
+  // The set-up is split in two halves at once, the other on a thread of its own, as the sweep's
+  // set-up makes the lit sphere on one: a sequence's synthesis thread is its pipeline's longest,
+  // and this set-up about a quarter of its instructions in a frame (callgrind). First the entries'
+  // starting values (the sweep's records of this frame and the band's carried entries there, the
+  // carried ones here) and each half of frame t's luminance; then each half of the rows below.
+  std::future<void> other = std::async(std::launch::async, [&] {
+    offsets_.assign(n, cv::Vec2f(0.f, 0.f));
+    anchors_.assign(n, cv::Vec2f(-1.f, -1.f));
+    kept_.assign(n, 0);
+    if (band_pass) {
+      follow_index_.assign(n, -1);
+      follow_point_.assign(n, cv::Vec2f(-1.f, -1.f));
+      follow_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
+    }
+    luma_rows(0, before.height / 2);
+  });
+  index_.assign(n, -1);
+  point_.assign(n, cv::Vec2f(-1.f, -1.f));
+  carried_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
+  previous_.assign(n, std::numeric_limits<float>::quiet_NaN());
+  luma_rows(before.height / 2, before.height);
+  other.get();
+  if (!given) return;
+  const FrameHistory& history = *given;
   const double x_max = before.width - 1, y_max = before.height - 1;
   const cv::Mat& mask = gb.mask;
   const cv::Mat& nearest = gb.nearest;
@@ -148,17 +158,12 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
       }
     }
   };
-  // Two halves of the rows at once, the upper on a thread of its own, as the sweep's set-up makes
-  // the lit sphere on one: a sequence's synthesis thread is its pipeline's longest, and this set-up
-  // about a quarter of its instructions in a frame (callgrind). Each half writes its own pixels'
-  // entries from frame t's whole luminance, so the values are a single thread's.
-  const int luma_half = before.height / 2, half = size.height / 2;
-  std::future<void> upper = std::async(std::launch::async, [&] { luma_rows(0, luma_half); });
-  luma_rows(luma_half, before.height);
-  upper.get();
-  upper = std::async(std::launch::async, [&] { carry_rows(0, half); });
+  // Each half of the rows writes its own pixels' entries from frame t's whole luminance, so the
+  // values are a single thread's.
+  const int half = size.height / 2;
+  other = std::async(std::launch::async, [&] { carry_rows(0, half); });
   carry_rows(half, size.height);
-  upper.get();
+  other.get();
 }
 
 void Temporal::write(Result& res) const {
