@@ -350,16 +350,18 @@ int run(int argc, char** argv) {
 }
 
 // The heap in 2 MB pages where the kernel gives them on request (transparent huge pages in its
-// "madvise" mode, Debian's default): an 800 px render touches about 56 MB of fresh pages, 14 k
-// faults of 4 KB, each zeroed on the way, about a fifth of the process's CPU time; 2 MB pages take
-// a few dozen. The heap grows at once by kHeapReserve (address space only: a page is backed when
-// first touched), so that the range advised holds what a render allocates. Without meshes, one
-// arena, so that the threads' buffers (the G-buffer's, the sheet's) come from it too; the renderer's
-// JIT compiler allocates from several threads at once and slows down on one arena, so a program
-// that draws meshes keeps an arena a thread. Where the kernel has no such pages, nothing changes.
+// "madvise" mode, Debian's default), and one arena, so that the threads' buffers (the G-buffer's,
+// the sheet's) come from it too: an 800 px render from normal maps touches about 56 MB of fresh
+// pages, 14-17 k faults of 4 KB, each zeroed on the way, the threads' faults contending for the
+// process's memory map; 2 MB pages take a few dozen, and the process's CPU time falls by about a
+// fifth. The heap grows at once by kHeapReserve (address space only: a page is backed when first
+// touched), so that the range advised holds what a render allocates. Not in a program that draws
+// meshes: the renderer's JIT compiler allocates from several threads at once and took twice as long
+// on one arena, and with the large pages alone a turntable's CPU time varied by a third from run to
+// run. Where the kernel has no such pages, nothing changes.
 void heap_in_large_pages() {
   constexpr std::size_t kHeapReserve = std::size_t{128} << 20, kLargePage = std::size_t{2} << 20;
-  if (!SS_RUNS_MESHES) mallopt(M_ARENA_MAX, 1);
+  mallopt(M_ARENA_MAX, 1);
   mallopt(M_TOP_PAD, static_cast<int>(kHeapReserve));
   const auto end = [] { return reinterpret_cast<std::uintptr_t>(sbrk(0)); };
   const std::uintptr_t before = end();
@@ -383,7 +385,7 @@ int main(int argc, char** argv) {
   // pages: about a quarter of an 800 px render's page faults.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  heap_in_large_pages();
+  if (!SS_RUNS_MESHES) heap_in_large_pages();
   std::signal(SIGINT, on_signal);  // first thing: a signal at any later moment is handled
   std::signal(SIGTERM, on_signal);
   const sigset_t caught = caught_signals();  // blocked when analogy_render handed over to this program
