@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cctype>
 #include <cstdio>
+#include <future>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -73,19 +74,20 @@ double grain_floor(const cv::Mat& sample, const cv::Vec3d& paper) {
   return std::clamp(*at, 0.01, 0.5);
 }
 
-// compose()'s pixels into `out` (T: 8 or 16-bit samples; 3 channels over `sheet`, 4 with alpha
-// over the paper colour when `sheet` is empty). The object and the pixels without ink are copies of
-// whole levels (times 257 in 16 bits), so they skip the band's arithmetic and give its bytes.
+// compose()'s pixels into rows first to end - 1 of `out` (T: 8 or 16-bit samples; 3 channels over
+// `sheet`, 4 with alpha over the paper colour when `sheet` is empty). The object and the pixels
+// without ink are copies of whole levels (times 257 in 16 bits), so they skip the band's arithmetic
+// and give its bytes.
 template <class T>
 void compose_rows(const Result& res, const cv::Mat& object, const cv::Vec3d& paper, double floor, const cv::Mat& sheet,
-                  cv::Mat& out) {
+                  cv::Mat& out, int first, int end) {
   const bool transparent = sheet.empty();
   const int channels = transparent ? 4 : 3;
   constexpr int kScale = sizeof(T) == 2 ? 257 : 1;  // 65535 / 255
   constexpr int kOpaque = 255 * kScale;
   const cv::Vec3b paper_levels(static_cast<std::uint8_t>(paper[0]), static_cast<std::uint8_t>(paper[1]),
                                static_cast<std::uint8_t>(paper[2]));
-  for (int y = 0; y < out.rows; ++y) {
+  for (int y = first; y < end; ++y) {
     const auto* c = res.rgb.ptr<cv::Vec3b>(y);
     const auto* drawn = res.coverage.ptr<std::uint8_t>(y);
     const auto* in = object.ptr<std::uint8_t>(y);
@@ -327,11 +329,20 @@ cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atla
               "background_sheet() of the result's size");
   }
   cv::Mat out(res.rgb.size(), CV_MAKETYPE(bg.bit_depth == 16 ? CV_16U : CV_8U, transparent ? 4 : 3));
-  if (bg.bit_depth == 16) {
-    compose_rows<std::uint16_t>(res, object, paper, floor, transparent ? cv::Mat() : sheet, out);
-  } else {
-    compose_rows<std::uint8_t>(res, object, paper, floor, transparent ? cv::Mat() : sheet, out);
-  }
+  const cv::Mat under = transparent ? cv::Mat() : sheet;
+  const auto rows = [&](int first, int end) {
+    if (bg.bit_depth == 16) {
+      compose_rows<std::uint16_t>(res, object, paper, floor, under, out, first, end);
+    } else {
+      compose_rows<std::uint8_t>(res, object, paper, floor, under, out, first, end);
+    }
+  };
+  // Two halves of the rows at once, the upper on a thread of its own (the write stage waits for
+  // this): each pixel is its own, so the bytes are one thread's.
+  const int half = out.rows / 2;
+  std::future<void> upper = std::async(std::launch::async, rows, 0, half);
+  rows(half, out.rows);
+  upper.get();
   return out;
 }
 
