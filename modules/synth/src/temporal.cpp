@@ -170,26 +170,35 @@ void Temporal::write(Result& res) const {
   const cv::Mat& source = res.source;
   res.position = cv::Mat(source.size(), CV_32FC2);  // every pixel written below
   res.anchor = cv::Mat(source.size(), CV_32FC2);
-  res.kept_pixels = 0;
   const cv::Vec2f none(-1.f, -1.f);
-  for (int y = 0; y < source.rows; ++y) {
-    const auto* s = source.ptr<cv::Vec2i>(y);
-    auto* position = res.position.ptr<cv::Vec2f>(y);
-    auto* anchor = res.anchor.ptr<cv::Vec2f>(y);
-    const std::size_t row = static_cast<std::size_t>(y) * width_;
-    for (int x = 0; x < source.cols; ++x) {
-      if (s[x][0] < 0) {
-        position[x] = none;
-        anchor[x] = none;
-        continue;
+  // Rows first to end - 1; returns how many of their pixels kept the carried candidate.
+  const auto rows = [&](int first, int end) {
+    std::int64_t kept = 0;
+    for (int y = first; y < end; ++y) {
+      const auto* s = source.ptr<cv::Vec2i>(y);
+      auto* position = res.position.ptr<cv::Vec2f>(y);
+      auto* anchor = res.anchor.ptr<cv::Vec2f>(y);
+      const std::size_t row = static_cast<std::size_t>(y) * width_;
+      for (int x = 0; x < source.cols; ++x) {
+        if (s[x][0] < 0) {
+          position[x] = none;
+          anchor[x] = none;
+          continue;
+        }
+        const std::size_t q = row + x;
+        const cv::Vec2f o = offsets_[q];
+        position[x] = {static_cast<float>(s[x][0]) + o[0], static_cast<float>(s[x][1]) + o[1]};
+        anchor[x] = anchors_[q];
+        kept += kept_[q];
       }
-      const std::size_t q = row + x;
-      const cv::Vec2f o = offsets_[q];
-      position[x] = {static_cast<float>(s[x][0]) + o[0], static_cast<float>(s[x][1]) + o[1]};
-      anchor[x] = anchors_[q];
-      res.kept_pixels += kept_[q];
     }
-  }
+    return kept;
+  };
+  // Two halves at once, as the set-up: the synthesis thread waits for this at the frame's end.
+  const int half = source.rows / 2;
+  std::future<std::int64_t> upper = std::async(std::launch::async, rows, 0, half);
+  const std::int64_t lower = rows(half, source.rows);
+  res.kept_pixels = upper.get() + lower;
 }
 
 }  // namespace ss::synth::detail
