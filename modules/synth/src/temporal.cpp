@@ -1,7 +1,6 @@
 #include "temporal.hpp"
 
 #include <algorithm>
-#include <future>
 #include <limits>
 #include <string>
 
@@ -55,43 +54,31 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
       weight_(static_cast<float>(o.temporal_weight)), drift_squared_(o.temporal_drift * o.temporal_drift) {
   const cv::Size size = gb.size();
   const std::size_t n = static_cast<std::size_t>(size.width) * size.height;
-  if (given) check_history(*given, size);
-  const bool band_pass = given && o.silhouette && !gb.nearest.empty();
-  // W_q: the previous output's luminance warped back along the motion, bilinear, the same sums as
-  // ss::motion::warp's (the warping error's), written straight into previous_.
-  const cv::Size before = given ? given->rgb.size() : cv::Size();
-  std::vector<float> luma(static_cast<std::size_t>(before.width) * before.height);
-  const auto luma_rows = [&](int first, int end) {
-    for (int y = first; y < end; ++y) {
-      const auto* rgb = given->rgb.ptr<cv::Vec3b>(y);
-      float* row = luma.data() + static_cast<std::size_t>(y) * before.width;
-      for (int x = 0; x < before.width; ++x) row[x] = luminance(rgb[x]);
-    }
-  };
-  // The set-up is split in two halves at once, the other on a thread of its own, as the sweep's
-  // set-up makes the lit sphere on one: a sequence's synthesis thread is its pipeline's longest,
-  // and this set-up about a quarter of its instructions in a frame (callgrind). First the entries'
-  // starting values (the sweep's records of this frame and the band's carried entries there, the
-  // carried ones here) and each half of frame t's luminance; then each half of the rows below.
-  std::future<void> other = std::async(std::launch::async, [&] {
-    offsets_.assign(n, cv::Vec2f(0.f, 0.f));
-    anchors_.assign(n, cv::Vec2f(-1.f, -1.f));
-    kept_.assign(n, 0);
-    if (band_pass) {
-      follow_index_.assign(n, -1);
-      follow_point_.assign(n, cv::Vec2f(-1.f, -1.f));
-      follow_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
-    }
-    luma_rows(0, before.height / 2);
-  });
   index_.assign(n, -1);
   point_.assign(n, cv::Vec2f(-1.f, -1.f));
   carried_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
   previous_.assign(n, std::numeric_limits<float>::quiet_NaN());
-  luma_rows(before.height / 2, before.height);
-  other.get();
+  offsets_.assign(n, cv::Vec2f(0.f, 0.f));
+  anchors_.assign(n, cv::Vec2f(-1.f, -1.f));
+  kept_.assign(n, 0);
   if (!given) return;
   const FrameHistory& history = *given;
+  check_history(history, size);
+  const bool band_pass = o.silhouette && !gb.nearest.empty();
+  if (band_pass) {
+    follow_index_.assign(n, -1);
+    follow_point_.assign(n, cv::Vec2f(-1.f, -1.f));
+    follow_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
+  }
+  // W_q: the previous output's luminance warped back along the motion, bilinear, the same sums as
+  // ss::motion::warp's (the warping error's), written straight into previous_.
+  const cv::Size before = history.rgb.size();
+  std::vector<float> luma(static_cast<std::size_t>(before.width) * before.height);
+  for (int y = 0; y < before.height; ++y) {
+    const auto* rgb = history.rgb.ptr<cv::Vec3b>(y);
+    float* row = luma.data() + static_cast<std::size_t>(y) * before.width;
+    for (int x = 0; x < before.width; ++x) row[x] = luminance(rgb[x]);
+  }
   const double x_max = before.width - 1, y_max = before.height - 1;
   const cv::Mat& mask = gb.mask;
   const cv::Mat& nearest = gb.nearest;
@@ -117,88 +104,70 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
     if (!(nx >= 0 && ny >= 0 && nx < before.width && ny < before.height)) return;
     take(static_cast<int>(nx), static_cast<int>(ny), px - nx, py - ny, q, index, point, anchor);
   };
-  // Rows first to end - 1 of this frame: each pixel writes only its own entries.
-  const auto carry_rows = [&](int first, int end) {
-    for (int y = first; y < end; ++y) {
-      const auto* m = history.motion.motion.ptr<cv::Vec2f>(y);
-      const auto* dis = history.motion.disocclusion.ptr<std::uint8_t>(y);
-      const auto* inside = mask.ptr<std::uint8_t>(y);
-      const auto* near = band_pass ? nearest.ptr<cv::Vec2i>(y) : nullptr;
-      for (int x = 0; x < size.width; ++x) {
-        const std::size_t q = static_cast<std::size_t>(y) * size.width + x;
-        if (!dis[x] && m[x][0] == 0.f && m[x][1] == 0.f) {
-          // Still (the backdrop): the bilinear sample is the pixel's own luminance, the landing point
-          // its own centre; the sums below with a zero fraction give the same values.
-          if (x < before.width && y < before.height) {
-            previous_[q] = luma[static_cast<std::size_t>(y) * before.width + x];
-            take(x, y, 0.0, 0.0, q, index_, point_, carried_anchor_);
-          }
-        } else if (!dis[x]) {
-          const double qx = x + double(m[x][0]), qy = y + double(m[x][1]);
-          if (qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5) {
-            const double cx = std::clamp(qx, 0.0, x_max), cy = std::clamp(qy, 0.0, y_max);
-            const int x0 = int(std::floor(cx)), y0 = int(std::floor(cy));
-            const int x1 = std::min(x0 + 1, before.width - 1), y1 = std::min(y0 + 1, before.height - 1);
-            const double fx = cx - x0, fy = cy - y0;
-            const float* r0 = luma.data() + static_cast<std::size_t>(y0) * before.width;
-            const float* r1 = luma.data() + static_cast<std::size_t>(y1) * before.width;
-            const double top = (1 - fx) * double(r0[x0]) + fx * double(r0[x1]);
-            const double bottom = (1 - fx) * double(r1[x0]) + fx * double(r1[x1]);
-            previous_[q] = static_cast<float>((1 - fy) * top + fy * bottom);
-          }
-          carry(x, y, m[x], q, index_, point_, carried_anchor_);
+  for (int y = 0; y < size.height; ++y) {
+    const auto* m = history.motion.motion.ptr<cv::Vec2f>(y);
+    const auto* dis = history.motion.disocclusion.ptr<std::uint8_t>(y);
+    const auto* inside = mask.ptr<std::uint8_t>(y);
+    const auto* near = band_pass ? nearest.ptr<cv::Vec2i>(y) : nullptr;
+    for (int x = 0; x < size.width; ++x) {
+      const std::size_t q = static_cast<std::size_t>(y) * size.width + x;
+      if (!dis[x] && m[x][0] == 0.f && m[x][1] == 0.f) {
+        // Still (the backdrop): the bilinear sample is the pixel's own luminance, the landing point
+        // its own centre; the sums below with a zero fraction give the same values.
+        if (x < before.width && y < before.height) {
+          previous_[q] = luma[static_cast<std::size_t>(y) * before.width + x];
+          take(x, y, 0.0, 0.0, q, index_, point_, carried_anchor_);
         }
-        // A band pixel (off the object, beside it) also carries the point of frame t's pixel that lay
-        // as far out beside the surface point of its nearest silhouette pixel.
-        cv::Vec2f move;
-        const bool band = band_pass && !inside[x] && near[x][0] >= 0;
-        if (band && silhouette_motion(history.motion, gb, x, y, move)) {
-          carry(x, y, move, q, follow_index_, follow_point_, follow_anchor_);
+      } else if (!dis[x]) {
+        const double qx = x + double(m[x][0]), qy = y + double(m[x][1]);
+        if (qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5) {
+          const double cx = std::clamp(qx, 0.0, x_max), cy = std::clamp(qy, 0.0, y_max);
+          const int x0 = int(std::floor(cx)), y0 = int(std::floor(cy));
+          const int x1 = std::min(x0 + 1, before.width - 1), y1 = std::min(y0 + 1, before.height - 1);
+          const double fx = cx - x0, fy = cy - y0;
+          const float* r0 = luma.data() + static_cast<std::size_t>(y0) * before.width;
+          const float* r1 = luma.data() + static_cast<std::size_t>(y1) * before.width;
+          const double top = (1 - fx) * double(r0[x0]) + fx * double(r0[x1]);
+          const double bottom = (1 - fx) * double(r1[x0]) + fx * double(r1[x1]);
+          previous_[q] = static_cast<float>((1 - fy) * top + fy * bottom);
         }
+        carry(x, y, m[x], q, index_, point_, carried_anchor_);
+      }
+      // A band pixel (off the object, beside it) also carries the point of frame t's pixel that lay
+      // as far out beside the surface point of its nearest silhouette pixel.
+      cv::Vec2f move;
+      const bool band = band_pass && !inside[x] && near[x][0] >= 0;
+      if (band && silhouette_motion(history.motion, gb, x, y, move)) {
+        carry(x, y, move, q, follow_index_, follow_point_, follow_anchor_);
       }
     }
-  };
-  // Each half of the rows writes its own pixels' entries from frame t's whole luminance, so the
-  // values are a single thread's.
-  const int half = size.height / 2;
-  other = std::async(std::launch::async, [&] { carry_rows(0, half); });
-  carry_rows(half, size.height);
-  other.get();
+  }
 }
 
 void Temporal::write(Result& res) const {
   const cv::Mat& source = res.source;
   res.position = cv::Mat(source.size(), CV_32FC2);  // every pixel written below
   res.anchor = cv::Mat(source.size(), CV_32FC2);
+  res.kept_pixels = 0;
   const cv::Vec2f none(-1.f, -1.f);
-  // Rows first to end - 1; returns how many of their pixels kept the carried candidate.
-  const auto rows = [&](int first, int end) {
-    std::int64_t kept = 0;
-    for (int y = first; y < end; ++y) {
-      const auto* s = source.ptr<cv::Vec2i>(y);
-      auto* position = res.position.ptr<cv::Vec2f>(y);
-      auto* anchor = res.anchor.ptr<cv::Vec2f>(y);
-      const std::size_t row = static_cast<std::size_t>(y) * width_;
-      for (int x = 0; x < source.cols; ++x) {
-        if (s[x][0] < 0) {
-          position[x] = none;
-          anchor[x] = none;
-          continue;
-        }
-        const std::size_t q = row + x;
-        const cv::Vec2f o = offsets_[q];
-        position[x] = {static_cast<float>(s[x][0]) + o[0], static_cast<float>(s[x][1]) + o[1]};
-        anchor[x] = anchors_[q];
-        kept += kept_[q];
+  for (int y = 0; y < source.rows; ++y) {
+    const auto* s = source.ptr<cv::Vec2i>(y);
+    auto* position = res.position.ptr<cv::Vec2f>(y);
+    auto* anchor = res.anchor.ptr<cv::Vec2f>(y);
+    const std::size_t row = static_cast<std::size_t>(y) * width_;
+    for (int x = 0; x < source.cols; ++x) {
+      if (s[x][0] < 0) {
+        position[x] = none;
+        anchor[x] = none;
+        continue;
       }
+      const std::size_t q = row + x;
+      const cv::Vec2f o = offsets_[q];
+      position[x] = {static_cast<float>(s[x][0]) + o[0], static_cast<float>(s[x][1]) + o[1]};
+      anchor[x] = anchors_[q];
+      res.kept_pixels += kept_[q];
     }
-    return kept;
-  };
-  // Two halves at once, as the set-up: the synthesis thread waits for this at the frame's end.
-  const int half = source.rows / 2;
-  std::future<std::int64_t> upper = std::async(std::launch::async, rows, 0, half);
-  const std::int64_t lower = rows(half, source.rows);
-  res.kept_pixels = upper.get() + lower;
+  }
 }
 
 }  // namespace ss::synth::detail
