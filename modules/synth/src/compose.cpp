@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cctype>
 #include <cstdio>
-#include <future>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/rng.hpp"
+#include "ss/core/row_bands.hpp"
 
 namespace ss::synth {
 
@@ -337,12 +337,9 @@ cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atla
       compose_rows<std::uint8_t>(res, object, paper, floor, under, out, first, end);
     }
   };
-  // Two halves of the rows at once, the upper on a thread of its own (the write stage waits for
-  // this): each pixel is its own, so the bytes are one thread's.
-  const int half = out.rows / 2;
-  std::future<void> upper = std::async(std::launch::async, rows, 0, half);
-  rows(half, out.rows);
-  upper.get();
+  // Two bands of rows at once (the write stage waits for this): each pixel is its own, so the
+  // bytes are one thread's, and compose_rows throws nothing.
+  for_row_bands(out.rows, 2, [&](int, int first, int end) { rows(first, end); });
   return out;
 }
 
