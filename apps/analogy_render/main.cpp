@@ -46,6 +46,7 @@
 #include "stats.hpp"
 #include "ss/core/core.hpp"
 #include "ss/core/exit_codes.hpp"
+#include "ss/core/row_bands.hpp"
 #include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 
@@ -209,6 +210,10 @@ int run(int argc, char** argv) {
 #endif
   ss::throw_if_cancelled();  // a signal during start-up and parsing
 
+  // With more than one thread (--threads), what a render waits for is made beside what comes
+  // before it: the normal map beside the style, the atlas tables beside the normal map, the sheet
+  // beside the synthesis. With one, each is made on this thread when it is needed, in that order.
+  const std::launch ahead = ss::thread_count(o.threads) > 1 ? std::launch::async : std::launch::deferred;
   // The normal map (when a render reads one: it is the same for all) loads on a thread of its own
   // while the style loads, once, for every render. A style's error comes first, as it would on one
   // thread: the map's load is waited for on the way out, and its error dropped.
@@ -217,16 +222,16 @@ int run(int argc, char** argv) {
   const bool reads_normals =
       !a.sequence.on && std::any_of(a.jobs.begin(), a.jobs.end(), [](const ss::apps::Job& j) { return j.mesh.empty(); });
   if (reads_normals) {
-    gbuffer_ahead = std::async(std::launch::async, [&a, &o] { return ss::load_gbuffer(a.normals, a.mask, o.band); });
+    gbuffer_ahead = std::async(ahead, [&a, &o] { return ss::load_gbuffer(a.normals, a.mask, o.band, o.threads); });
   }
   std::string style_how;
   const ss::StyleAtlas atlas = load_style(a, style_how);
   [[maybe_unused]] const double style_ms = ms(t_load0, Clock::now());  // a sequence's load
   ss::throw_if_cancelled();
   // What the synthesis reads of the atlas alone, made on a thread while the G-buffer loads (its
-  // errors are the synthesis's own: it throws them itself).
+  // errors are the synthesis's own: it throws them itself). On one thread the synthesis makes it.
   std::future<void> prepared;
-  if (!a.full) {
+  if (!a.full && ahead == std::launch::async) {
     prepared = std::async(std::launch::async, [&atlas, &o] { ss::synth::prepare(atlas, o); });
   }
 #if SS_HAVE_SEQUENCE && SS_RUNS_MESHES
@@ -248,7 +253,8 @@ int run(int argc, char** argv) {
 #endif
   // The background's sheet depends only on the style, the background and the size: it is made on
   // a thread of its own while the normal map loads and the synthesis runs (the paper texture is
-  // most of what composing costs), and kept for the next render of that size.
+  // most of what composing costs; on one thread, at the write), and kept for the next render of
+  // that size.
   cv::Size sheet_size;
   std::shared_future<cv::Mat> sheet;
   std::vector<ss::apps::Job> done;
@@ -262,7 +268,7 @@ int run(int argc, char** argv) {
     const auto make_sheet = [&](cv::Size size) {
       if (sheet.valid() && size == sheet_size) return;
       sheet_size = size;
-      sheet = std::async(std::launch::async, [&atlas, &a, size] {
+      sheet = std::async(ahead, [&atlas, &a, size] {
                 return ss::synth::background_sheet(atlas, a.background, size);
               }).share();
     };
@@ -313,7 +319,7 @@ int run(int argc, char** argv) {
 
     // write
     const auto t_write0 = Clock::now();
-    ss::write_image(job.out, ss::synth::compose(res, gb.mask, atlas, a.background, sheet.get()));
+    ss::write_image(job.out, ss::synth::compose(res, gb.mask, atlas, a.background, sheet.get(), o.threads));
     files.push_back(job.out);
     if (!job.dump.empty()) {
       for (std::string& f : ss::apps::write_dump(job.dump, gb, res)) files.push_back(std::move(f));

@@ -179,7 +179,7 @@ void bind_animation(py::module_& m) {
               if (sheet.empty() && bg.kind != ss::synth::Background::Kind::Transparent) {
                 sheet = ss::synth::background_sheet(atlas, bg, f.result.rgb.size());  // made once
               }
-              const cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, bg, sheet);
+              const cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, bg, sheet, o.threads);
               if (pattern) {
                 s.path = pattern->path(static_cast<long long>(f.index));
                 write_image(s.path, image);

@@ -185,11 +185,13 @@ void bind_core(py::module_& m) {
           "bool/uint8 mask; computes the silhouette band.")
       .def_static(
           "load",
-          [](const std::string& normals_path, const std::string& mask_path, int band) {
+          [](const std::string& normals_path, const std::string& mask_path, int band, int threads) {
             return read_file_or_raise({normals_path, mask_path},
-                                      [&] { return load_gbuffer(normals_path, mask_path, band); });
+                                      [&] { return load_gbuffer(normals_path, mask_path, band, threads); });
           },
-          py::arg("normals_path"), py::arg("mask_path") = "", py::arg("band") = kDefaultBand)
+          py::arg("normals_path"), py::arg("mask_path") = "", py::arg("band") = kDefaultBand, py::arg("threads") = 1,
+          "`threads`: 1 reads everything on the calling thread; another count (0 = all cores) reads a mask "
+          "file and makes its band on a second thread while the normal map decodes (the same G-buffer).")
       .def("check", &GBuffer::check)
       .def_property_readonly("normals", [](const GBuffer& g) { return to_array(g.normals); }, "HxWx3 float32 (a view)")
       .def_property_readonly("mask", [](const GBuffer& g) { return mask_to_bool(g.mask); }, "HxW bool (a copy)")

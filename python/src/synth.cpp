@@ -91,7 +91,7 @@ void bind_synth(py::module_& m) {
   m.def(
       "compose",
       [checked_background](const Result& r, const GBuffer& gb, const StyleAtlas& atlas, const std::string& background,
-                      std::uint64_t seed, int bit_depth, const py::object& sheet_in) {
+                      std::uint64_t seed, int bit_depth, const py::object& sheet_in, int threads) {
         const ss::synth::Background b = checked_background(background, seed, bit_depth);
         py::object keep;
         const bool given = !sheet_in.is_none();
@@ -99,16 +99,18 @@ void bind_synth(py::module_& m) {
         cv::Mat out;
         {
           py::gil_scoped_release release;
-          out = given ? ss::synth::compose(r, gb.mask, atlas, b, sheet) : ss::synth::compose(r, gb.mask, atlas, b);
+          out = given ? ss::synth::compose(r, gb.mask, atlas, b, sheet, threads)
+                      : ss::synth::compose(r, gb.mask, atlas, b, threads);
         }
         return to_array(out);
       },
       py::arg("result"), py::arg("gb"), py::arg("atlas"), py::arg("background") = "paper", py::arg("seed") = 0,
-      py::arg("bit_depth") = 8, py::arg("sheet") = py::none(),
+      py::arg("bit_depth") = 8, py::arg("sheet") = py::none(), py::arg("threads") = 1,
       "The output image as analogy_render writes it: the result on `background` ('paper', 'paper-flat', "
       "'transparent', 'color:#rrggbb'), the band laid on it by its ink opacity; HxWx3, or HxWx4 for transparent; "
       "uint8, or uint16 with bit_depth=16. `sheet`: background_sheet() of the same atlas, background, seed and "
-      "the result's shape, made once for many images (the same bytes as without it).");
+      "the result's shape, made once for many images (the same bytes as without it). `threads`: the rows in bands "
+      "on that many threads (1: the calling thread alone, 0: all cores; the same bytes at any count).");
   m.def(
       "paper_texture",
       [](const py::object& sample, std::tuple<int, int> shape, std::uint64_t seed) {

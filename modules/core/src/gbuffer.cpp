@@ -13,6 +13,7 @@
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/image_io.hpp"
+#include "ss/core/row_bands.hpp"
 
 namespace ss {
 
@@ -217,12 +218,15 @@ GBuffer gbuffer_from_normals(const cv::Mat& normals, const cv::Mat& mask, int ba
   return gbuffer_in_place(normals.clone(), mask, false, band);
 }
 
-GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path, int band) {
+GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path, int band, int threads) {
+  check_arg(threads >= 0, "threads", threads, "0 (all cores) or more");
   // A mask file and its silhouette band are made on a thread of their own while the normal map
-  // decodes (a third of the work, on the other core); the errors are thrown in the same order as
-  // one thread would meet them, the normal map's first (the thread is waited for either way).
+  // decodes (a third of the work, on the other core) when the caller gives more than one thread;
+  // the errors are thrown in the same order as one thread would meet them, the normal map's first
+  // (the thread is waited for either way).
   std::future<BandedMask> banding;
-  if (!mask_path.empty()) banding = std::async(std::launch::async, banded_mask, mask_path, band);
+  const bool beside = !mask_path.empty() && thread_count(threads) > 1;
+  if (beside) banding = std::async(std::launch::async, banded_mask, mask_path, band);
   cv::Mat alpha;
   cv::Mat stored = load_rgb32f(normals_path, &alpha);  // [0,1] for PNG, raw for EXR
   const bool is_float_file = [&] {
@@ -232,7 +236,7 @@ GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_pa
   cv::Mat mask;
   std::optional<BandedMask> banded;
   if (!mask_path.empty()) {
-    banded.emplace(banding.get());
+    banded.emplace(beside ? banding.get() : banded_mask(mask_path, band));
     mask = banded->mask;
     if (mask.size() != stored.size()) {
       fail_input("mask", mask_path, "is " + to_display(mask.size()) + " but the normal map is " + to_display(stored.size()));

@@ -309,13 +309,14 @@ cv::Mat background_sheet(const StyleAtlas& atlas, const Background& bg, cv::Size
   return cv::Mat(size, CV_8UC3, cv::Scalar(c[0], c[1], c[2]));
 }
 
-cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& bg) {
-  return compose(res, object, atlas, bg, background_sheet(atlas, bg, res.rgb.size()));
+cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& bg, int threads) {
+  return compose(res, object, atlas, bg, background_sheet(atlas, bg, res.rgb.size()), threads);
 }
 
 cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& bg,
-                const cv::Mat& sheet) {
+                const cv::Mat& sheet, int threads) {
   bg.check();
+  check_arg(threads >= 0, "threads", threads, "0 (all cores) or more");
   check_image(res.rgb, "result.rgb", CV_8UC3);
   check_image(object, "object", CV_8UC1);
   check_arg(res.coverage.size() == res.rgb.size() && object.size() == res.rgb.size(), "object size", object.size(),
@@ -337,9 +338,9 @@ cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atla
       compose_rows<std::uint8_t>(res, object, paper, floor, under, out, first, end);
     }
   };
-  // Two bands of rows at once (the write stage waits for this): each pixel is its own, so the
-  // bytes are one thread's, and compose_rows throws nothing.
-  for_row_bands(out.rows, 2, [&](int, int first, int end) { rows(first, end); });
+  // Bands of rows at once on the caller's threads (the write stage waits for this): each pixel is
+  // its own, so the bytes are one thread's, and compose_rows throws nothing.
+  for_row_bands(out.rows, threads, [&](int, int first, int end) { rows(first, end); });
   return out;
 }
 

@@ -57,7 +57,7 @@ constexpr std::array kFields{
     field<&Options::seed>({.name = "seed", .group = S, .help = "seed of the noise init and the random order",
                            .expected = "a whole number, 0 or more"}),
     field<&Options::threads>({.name = "threads", .group = S,
-                              .help = "threads, 0 = all cores (the same output at any count; the coherent search adds one low-priority thread for its lit sphere)",
+                              .help = "threads, 0 = all cores: every part runs on at most this many at once (1: the calling thread alone); the same output at any count",
                               .expected = "0 (all cores) to 1024", .range = {.min = 0, .max = 1024}}),
     field<&Options::inner_contours>({.name = "inner_contours", .group = S,
                                      .help = "draw the far side of an occlusion inside the object like the silhouette "

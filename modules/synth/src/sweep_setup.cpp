@@ -3,14 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <future>
 #include <numbers>
 
 #include "ss/core/bilinear.hpp"
 #include "ss/core/inner_band.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
-#include "ss/core/thread_priority.hpp"
 #include "ss/synth/synth.hpp"
 
 namespace ss::synth {
@@ -158,8 +156,8 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   s.starts.insert(s.starts.begin(), outer.begin(), outer.end());
   s.turns.insert(s.turns.begin(), outer_turns.begin(), outer_turns.end());
   // The coherent search reads no object pixel of the initial image (it draws each before any read):
-  // there the object's lit sphere is drawn on a thread of its own beside the sweep, into the
-  // initial image's own buffer, and the output starts as the paper on the object.
+  // the output starts as the paper on the object, and the object's lit sphere goes into the initial
+  // image alone, on the call's threads.
   const bool lit_beside = init == Init::Envmap && o.search == Search::Coherent;
   if (lit_beside) {
     const cv::Vec3b bg = atlas.background;
@@ -178,15 +176,8 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   for (const cv::Point& q : s.band) res.coverage.at<std::uint8_t>(q) = 255;
   res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
   res.rgb = res.initial.clone();
-  if (lit_beside) {  // the maps' and the image's headers by value: the setup (and its recomputed band) moves
-    s.lit_sphere = std::async(std::launch::async, [&atlas, initial = res.initial, normals = gb.normals,
-                                                   mask = gb.mask, inset = o.inset]() mutable {
-      lower_this_thread_priority();  // only handed back: the sweep comes first
-      GBuffer target;
-      target.normals = normals;
-      target.mask = mask;
-      lit_sphere(atlas, target, inset, atlas.background).copyTo(initial, mask);  // the object's pixels, in place
-    });
+  if (lit_beside) {
+    lit_sphere(atlas, gb, o.inset, atlas.background, resolve_threads(o.threads)).copyTo(res.initial, gb.mask);
   }
   return s;
 }

@@ -15,6 +15,7 @@
 #include "ss/core/gbuffer.hpp"
 #include "ss/core/inner_band.hpp"
 #include "ss/core/round.hpp"
+#include "ss/core/row_bands.hpp"
 #include "ss/synth/options.hpp"
 #include "clean_angles.hpp"
 
@@ -40,11 +41,7 @@ inline cv::Point clamp_centre(cv::Point2d p, int half_window, cv::Size atlas) {
 }
 
 // Options::threads as a count: 0 = the machine's cores.
-inline int resolve_threads(int threads) {
-  if (threads > 0) return threads;
-  const unsigned cores = std::thread::hardware_concurrency();
-  return cores == 0 ? 1 : static_cast<int>(cores);
-}
+inline int resolve_threads(int threads) { return thread_count(threads); }
 
 // The inner band's options as the synthesis's fields give them.
 InnerBandOptions inner_band_options(const Options& o);
@@ -66,9 +63,6 @@ struct SweepSetup {
   std::vector<double> turns;         // the angle each start was turned by, radians (0 at clean angles)
   std::vector<float> distances;      // b_q: px outside the object, or from the occluding edge
   std::size_t inner_begin = 0;       // band[inner_begin...] is the inner band
-  // The coherent search's lit sphere, drawn into Result::initial beside the sweep; the setup's
-  // destruction waits for it, so the result is whole when the search returns it.
-  std::future<void> lit_sphere;
   const GBuffer& gb() const { return recomputed.mask.empty() ? *input : recomputed; }
 };
 
@@ -87,9 +81,9 @@ cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const 
 // (noise), on the band the atlas at each band pixel's silhouette start (envmap) or random pixels,
 // the paper colour elsewhere (the inner band's pixels take the same as the band's). Writes
 // res.object_pixels, initial, coverage (object and band), source (none) and rgb (the initial image).
-// For the coherent search (which reads no object pixel before drawing it) the object's lit sphere
-// is drawn into `initial` on a thread of its own (SweepSetup::lit_sphere, waited for when the setup
-// is destroyed) and `rgb` holds the paper colour there: the search must not read `initial`.
+// For the coherent search (which reads no object pixel before drawing it) `rgb` holds the paper
+// colour on the object, and the object's lit sphere is in `initial` alone: the search must not read
+// `initial`. Every part runs on options.threads threads at most.
 SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, bool draw_band, Init init,
                         Result& res);
 

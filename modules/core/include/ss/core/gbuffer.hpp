@@ -58,9 +58,12 @@ GBuffer gbuffer_from_normals(const cv::Mat& normals, const cv::Mat& mask, int ba
 
 // A G-buffer from files: a normal map (PNG 8/16-bit RGB = n * 0.5 + 0.5, or EXR float n) and an
 // optional mask image (non-zero = inside); without a mask, the normal map's alpha channel, else the
-// pixels whose stored value is not all zero.
+// pixels whose stored value is not all zero. With a mask file and `threads` other than 1 (0 = all
+// cores), the mask is read and its silhouette band made on a second thread while the normal map
+// decodes; with 1, everything runs on the calling thread. The same G-buffer either way, and the
+// same error first (the normal map's, then the mask's).
 GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path = "",
-                     int band = kDefaultBand);
+                     int band = kDefaultBand, int threads = 1);
 
 // Normals encoded as RGB = n * 0.5 + 0.5 in CV_8UC3 or CV_16UC3 (depth = CV_8U / CV_16U), zero
 // outside the mask, the encoding load_gbuffer reads.

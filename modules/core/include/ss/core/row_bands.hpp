@@ -1,5 +1,7 @@
 // Work over an image's rows split into contiguous bands, one per thread: for per-row work whose
-// rows are independent, so that the result is the same bytes at any thread count.
+// rows are independent, so that the result is the same bytes at any thread count. Every function
+// of the library that works on threads takes the caller's count (an options struct's `threads`):
+// 1 runs it on the calling thread alone, n on at most n threads at once, the caller one of them.
 #pragma once
 
 #include <algorithm>
@@ -8,12 +10,20 @@
 
 namespace ss {
 
-// Calls f(band, first_row, end_row) for bands 0 .. n - 1 of [0, rows), n = `threads` (fewer when
-// rows are fewer), band 0 on the calling thread, and returns when all are done. An exception in a band other than
+// A `threads` field or argument as a count: 0 = the machine's cores (1 when it cannot tell).
+inline int thread_count(int threads) {
+  if (threads > 0) return threads;
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores == 0 ? 1 : static_cast<int>(cores);
+}
+
+// Calls f(band, first_row, end_row) for bands 0 .. n - 1 of [0, rows), n = thread_count(threads)
+// (fewer when rows are fewer), band 0 on the calling thread (n = 1: f runs there alone, no thread is
+// started), and returns when all are done. An exception in a band other than
 // the first ends the program (std::thread): f must not throw there.
 template <class F>
 void for_row_bands(int rows, int threads, F&& f) {
-  const int n = std::clamp(threads, 1, std::max(1, rows));
+  const int n = std::clamp(thread_count(threads), 1, std::max(1, rows));
   std::vector<std::thread> others;
   others.reserve(static_cast<std::size_t>(n - 1));
   for (int t = 1; t < n; ++t) {

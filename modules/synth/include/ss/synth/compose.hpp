@@ -66,8 +66,10 @@ Background background_of(const OutputOptions& o, std::uint64_t seed);
 
 // The output of `res` (Result of synthesize) on the background: CV_8UC3 or CV_16UC3, CV_8UC4 or
 // CV_16UC4 for transparent. res.coverage says which pixels were drawn; object pixels are those of
-// `object` (CV_8UC1, the G-buffer's mask).
-cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& background);
+// `object` (CV_8UC1, the G-buffer's mask). The rows in bands on `threads` threads, the calling one
+// among them (0 = all cores, 1 = the calling thread alone; the same bytes at any count).
+cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& background,
+                int threads = 1);
 
 // The sheet compose() lays an image of `size` on (CV_8UC3; empty for transparent): the paper
 // texture, or a flat colour. It depends only on the atlas, the background and the size, so a
@@ -75,7 +77,7 @@ cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atla
 // overload below (the paper texture is most of compose()'s time).
 cv::Mat background_sheet(const StyleAtlas& atlas, const Background& background, cv::Size size);
 cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& background,
-                const cv::Mat& sheet);
+                const cv::Mat& sheet, int threads = 1);
 
 // A stationary texture of `size` with the sample's colour statistics (CV_8UC3 RGB): the sample's
 // mean plus its deviation, windowed at its border, convolved with one seeded field of white noise

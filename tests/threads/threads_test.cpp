@@ -1,0 +1,161 @@
+// `threads` means what it says: at 1 the library runs on the calling thread alone (no thread is
+// started: this program stands in for pthread_create and counts the calls), at 2 it starts some,
+// and the bytes are the same at any count.
+#include <dlfcn.h>
+#include <pthread.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "ss/core/core.hpp"
+#include "ss/core/lit_sphere.hpp"
+#include "ss/core/row_bands.hpp"
+#include "ss/synth/compose.hpp"
+#include "ss/synth/synth.hpp"
+#include "ss_testing/temp_dir.hpp"
+
+namespace {
+
+std::atomic<int> threads_started{0};
+
+}  // namespace
+
+// Every std::thread and std::async(launch::async) of the process comes through here.
+extern "C" int pthread_create(pthread_t* thread, const pthread_attr_t* attr, void* (*start)(void*), void* arg) {
+  using Create = int (*)(pthread_t*, const pthread_attr_t*, void* (*)(void*), void*);
+  static const Create next = reinterpret_cast<Create>(dlsym(RTLD_NEXT, "pthread_create"));
+  threads_started.fetch_add(1);
+  return next(thread, attr, start, arg);
+}
+
+namespace {
+
+// The threads `f` started.
+template <class F>
+int threads_of(F&& f) {
+  const int before = threads_started.load();
+  f();
+  return threads_started.load() - before;
+}
+
+// A sphere's normal map and its mask, as files.
+struct Files {
+  ss::testing::TempDir dir;
+  std::string normals = dir.file("n.png"), mask = dir.file("m.png");
+  Files() {
+    const int S = 120;
+    const double c = 59.5, r = 50;
+    cv::Mat n(S, S, CV_32FC3, cv::Scalar(0, 0, 0)), m(S, S, CV_8UC1, cv::Scalar(0));
+    for (int y = 0; y < S; ++y) {
+      for (int x = 0; x < S; ++x) {
+        const double X = (x - c) / r, Y = -(y - c) / r, rr = X * X + Y * Y;
+        if (rr >= 1) continue;
+        n.at<cv::Vec3f>(y, x) = cv::Vec3f(float(X), float(Y), float(std::sqrt(1 - rr)));
+        m.at<std::uint8_t>(y, x) = 255;
+      }
+    }
+    const ss::GBuffer gb = ss::gbuffer_from_normals(n, m);
+    ss::write_image(normals, ss::encode_normals(gb));
+    ss::write_image(mask, m);
+  }
+};
+
+ss::StyleAtlas pencil() { return ss::load_atlas(std::string(SS_SOURCE_DIR) + "/data/styles/pencil_hatching.json"); }
+
+bool same(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && (a.empty() || cv::norm(a, b, cv::NORM_INF) == 0);
+}
+
+TEST(Threads, RowBandsOnOneThreadRunOnTheCaller) {
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<int> covered(37, 0);
+  std::set<std::thread::id> ids;
+  std::mutex m;
+  for (const int threads : {1, 2, 3, 0}) {
+    std::fill(covered.begin(), covered.end(), 0);
+    ids.clear();
+    ss::for_row_bands(37, threads, [&](int, int y0, int y1) {
+      const std::lock_guard<std::mutex> lock(m);
+      ids.insert(std::this_thread::get_id());
+      for (int y = y0; y < y1; ++y) ++covered[static_cast<std::size_t>(y)];
+    });
+    EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), 37) << threads;  // every row once
+    EXPECT_EQ(ids.count(caller), 1u) << threads;                                // band 0 on the caller
+    EXPECT_EQ(static_cast<int>(ids.size()), ss::thread_count(threads)) << threads;
+  }
+}
+
+// load_gbuffer with a mask, the default synthesis, compose on the paper and the lit sphere: none
+// starts a thread at 1, and 2 gives the same bytes.
+TEST(Threads, OneThreadStartsNoneAndTwoGiveTheSameBytes) {
+  const Files files;
+  const ss::StyleAtlas atlas = pencil();
+  ss::synth::Options one;
+  one.threads = 1;
+  ss::synth::Options two = one;
+  two.threads = 2;
+  const ss::synth::Background paper;  // the drawing's paper texture
+
+  ss::GBuffer gb1, gb2;
+  ss::synth::Result r1, r2;
+  cv::Mat out1, out2, lit1, lit2;
+  EXPECT_EQ(threads_of([&] {
+              gb1 = ss::load_gbuffer(files.normals, files.mask, one.band, 1);
+              r1 = ss::synth::synthesize(atlas, gb1, one);
+              out1 = ss::synth::compose(r1, gb1.mask, atlas, paper, 1);
+              lit1 = ss::lit_sphere(atlas, gb1, one.inset, atlas.background, 1);
+            }),
+            0);
+  EXPECT_GT(threads_of([&] {
+              gb2 = ss::load_gbuffer(files.normals, files.mask, two.band, 2);
+              r2 = ss::synth::synthesize(atlas, gb2, two);
+              out2 = ss::synth::compose(r2, gb2.mask, atlas, paper, 2);
+              lit2 = ss::lit_sphere(atlas, gb2, two.inset, atlas.background, 2);
+            }),
+            0);
+  EXPECT_GT(threads_of([&] { ss::load_gbuffer(files.normals, files.mask, one.band, 2); }), 0);
+  EXPECT_GT(threads_of([&] { ss::synth::compose(r1, gb1.mask, atlas, paper, 2); }), 0);
+  EXPECT_TRUE(same(gb1.normals, gb2.normals) && same(gb1.mask, gb2.mask) && same(gb1.nearest, gb2.nearest) &&
+              same(gb1.band_distance, gb2.band_distance));
+  for (const auto& [a, b] : {std::pair{&r1.rgb, &r2.rgb}, {&r1.initial, &r2.initial}, {&r1.source, &r2.source},
+                             {&r1.coverage, &r2.coverage}}) {
+    EXPECT_TRUE(same(*a, *b));
+  }
+  EXPECT_TRUE(same(out1, out2));
+  EXPECT_TRUE(same(lit1, lit2));
+  // The coherent search's initial image holds the lit sphere on the object.
+  cv::Mat lit_on_object(r1.initial.size(), CV_8UC3, cv::Scalar(0, 0, 0)), initial_on_object = lit_on_object.clone();
+  lit1.copyTo(lit_on_object, gb1.mask);
+  r1.initial.copyTo(initial_on_object, gb1.mask);
+  EXPECT_TRUE(same(lit_on_object, initial_on_object));
+}
+
+// A mask the normal map does not fit is refused the same way on one thread and on two.
+TEST(Threads, LoadGbufferRefusesTheSameOnOneAndTwo) {
+  const Files files;
+  const ss::testing::TempDir dir;
+  const std::string small = dir.file("small.png");
+  ss::write_image(small, cv::Mat(10, 10, CV_8UC1, cv::Scalar(255)));
+  std::string what[2];
+  for (const int threads : {1, 2}) {
+    try {
+      ss::load_gbuffer(files.normals, small, 10, threads);
+    } catch (const ss::InputError& e) {
+      what[threads - 1] = e.what();
+    }
+  }
+  EXPECT_FALSE(what[0].empty());
+  EXPECT_EQ(what[0], what[1]);
+}
+
+}  // namespace
