@@ -166,22 +166,18 @@ BandedMask banded_mask(const std::string& mask_path, int band) {
   return b;
 }
 
-// The G-buffer of `normals` (CV_32FC3, this function's to overwrite) inside `mask`: each object
-// pixel's normal (with `from_unit_range`, first n = 2 v - 1 per channel, as a PNG stores n * 0.5 +
-// 0.5) checked and divided by its length, in place, 0 outside. One pass over the image: a normal
-// map is the largest thing a render reads. The silhouette band is `banded`'s when given (made from
-// the same mask), else computed here.
-GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_range, int band,
-                         BandedMask* banded = nullptr) {
-  GBuffer gb;
-  gb.mask = cv::Mat(mask.size(), CV_8UC1);
+// Each object pixel's normal of `normals` inside `mask` checked and divided by its length, in
+// place, 0 outside (with `from_unit_range`, first n = 2 v - 1 per channel, as a PNG stores n * 0.5 +
+// 0.5); with kWriteObject, the object (255 inside, 0 outside) written to `object` in the same pass.
+template <bool kWriteObject>
+void normalise_inside(cv::Mat& normals, const cv::Mat& mask, bool from_unit_range, cv::Mat& object) {
   for (int y = 0; y < mask.rows; ++y) {
     const auto* m = mask.ptr<std::uint8_t>(y);
-    auto* out = gb.mask.ptr<std::uint8_t>(y);
+    [[maybe_unused]] std::uint8_t* out = kWriteObject ? object.ptr<std::uint8_t>(y) : nullptr;
     auto* row = normals.ptr<cv::Vec3f>(y);
     for (int x = 0; x < mask.cols; ++x) {
       const bool in = m[x] != 0;
-      out[x] = in ? 255 : 0;
+      if constexpr (kWriteObject) out[x] = in ? 255 : 0;
       if (!in) {
         row[x] = cv::Vec3f(0.f, 0.f, 0.f);
         continue;
@@ -195,6 +191,21 @@ GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_ra
       }
       row[x] = n / len;
     }
+  }
+}
+
+// The G-buffer of `normals` (CV_32FC3, this function's to overwrite) inside `mask`: one pass over
+// the image (a normal map is the largest thing a render reads). The object mask and the silhouette
+// band are `banded`'s when given (made from the same mask beside the decode), else made here.
+GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_range, int band,
+                         BandedMask* banded = nullptr) {
+  GBuffer gb;
+  if (banded) {
+    gb.mask = banded->band.mask;  // object_of(mask)
+    normalise_inside<false>(normals, mask, from_unit_range, gb.mask);
+  } else {
+    gb.mask = cv::Mat(mask.size(), CV_8UC1);
+    normalise_inside<true>(normals, mask, from_unit_range, gb.mask);
   }
   gb.normals = std::move(normals);
   check_arg(cv::countNonZero(gb.mask) > 0, "mask", "empty", "at least one object pixel");
