@@ -38,6 +38,7 @@
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/core/utils/logger.hpp>
 
 #include "cli.hpp"
@@ -209,11 +210,15 @@ int run(int argc, char** argv) {
   if (needs_full_program(a)) hand_over(argv);
 #endif
   ss::throw_if_cancelled();  // a signal during start-up and parsing
+  // OpenCV's own loops (colour conversions, the distance transform) hand rows to a pool of its
+  // own, process-wide: held to --threads too (0 runs them on the calling thread).
+  const int threads = ss::thread_count(o.threads);
+  cv::setNumThreads(threads == 1 ? 0 : threads);
 
   // With more than one thread (--threads), what a render waits for is made beside what comes
   // before it: the normal map beside the style, the atlas tables beside the normal map, the sheet
   // beside the synthesis. With one, each is made on this thread when it is needed, in that order.
-  const std::launch ahead = ss::thread_count(o.threads) > 1 ? std::launch::async : std::launch::deferred;
+  const std::launch ahead = threads > 1 ? std::launch::async : std::launch::deferred;
   // The normal map (when a render reads one: it is the same for all) loads on a thread of its own
   // while the style loads, once, for every render. A style's error comes first, as it would on one
   // thread: the map's load is waited for on the way out, and its error dropped.

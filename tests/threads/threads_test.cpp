@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "ss/core/core.hpp"
 #include "ss/core/lit_sphere.hpp"
@@ -48,13 +49,14 @@ int threads_of(F&& f) {
   return threads_started.load() - before;
 }
 
-// A sphere's normal map and its mask, as files.
+// A sphere's normal map and its mask, as files: 400 px, large enough for OpenCV's loops to split
+// (at 64 k pixels).
 struct Files {
   ss::testing::TempDir dir;
   std::string normals = dir.file("n.png"), mask = dir.file("m.png");
   Files() {
-    const int S = 120;
-    const double c = 59.5, r = 50;
+    const int S = 400;
+    const double c = 199.5, r = 170;
     cv::Mat n(S, S, CV_32FC3, cv::Scalar(0, 0, 0)), m(S, S, CV_8UC1, cv::Scalar(0));
     for (int y = 0; y < S; ++y) {
       for (int x = 0; x < S; ++x) {
@@ -99,7 +101,7 @@ TEST(Threads, RowBandsOnOneThreadRunOnTheCaller) {
 // starts a thread at 1, and 2 gives the same bytes.
 TEST(Threads, OneThreadStartsNoneAndTwoGiveTheSameBytes) {
   const Files files;
-  const ss::StyleAtlas atlas = pencil();
+  ss::StyleAtlas atlas;
   ss::synth::Options one;
   one.threads = 1;
   ss::synth::Options two = one;
@@ -109,13 +111,19 @@ TEST(Threads, OneThreadStartsNoneAndTwoGiveTheSameBytes) {
   ss::GBuffer gb1, gb2;
   ss::synth::Result r1, r2;
   cv::Mat out1, out2, lit1, lit2;
+  // OpenCV's own loops follow cv::setNumThreads, process-wide (0: on the calling thread), which
+  // analogy_render sets from --threads; the library's threads follow the calls' counts alone.
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(0);
   EXPECT_EQ(threads_of([&] {
+              atlas = pencil();
               gb1 = ss::load_gbuffer(files.normals, files.mask, one.band, 1);
               r1 = ss::synth::synthesize(atlas, gb1, one);
               out1 = ss::synth::compose(r1, gb1.mask, atlas, paper, 1);
               lit1 = ss::lit_sphere(atlas, gb1, one.inset, atlas.background, 1);
             }),
             0);
+  cv::setNumThreads(opencv_threads);
   EXPECT_GT(threads_of([&] {
               gb2 = ss::load_gbuffer(files.normals, files.mask, two.band, 2);
               r2 = ss::synth::synthesize(atlas, gb2, two);
