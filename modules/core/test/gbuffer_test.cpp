@@ -113,6 +113,28 @@ TEST(GBuffer, BandIsIdenticalToThePlainSearchOnShapesAndEdges) {
   EXPECT_EQ(cv::countNonZero(empty.nearest.reshape(1) >= 0), 0);
 }
 
+TEST(GBuffer, BandIsIdenticalToThePlainSearchOnScatteredPixels) {
+  // Few object pixels far apart: the distance transform's parabolas cross everywhere, and columns
+  // without an object pixel lie between them.
+  for (const std::uint64_t seed : {1, 2, 3, 4}) {
+    Rng rng(seed);
+    cv::Mat mask(61, 73, CV_8UC1, cv::Scalar(0));
+    const int points = 1 + static_cast<int>(rng.below(12));
+    for (int i = 0; i < points; ++i) mask.at<uchar>(int(rng.below(61)), int(rng.below(73))) = 255;
+    for (int band : {3, 40}) {
+      GBuffer gb;
+      gb.mask = mask;
+      compute_silhouette_band(gb, band);
+      cv::Mat want_nearest, want_distance, diff;
+      reference_band(mask, band, want_nearest, want_distance);
+      cv::compare(gb.nearest.reshape(1), want_nearest.reshape(1), diff, cv::CMP_NE);
+      EXPECT_EQ(cv::countNonZero(diff), 0) << "seed " << seed << " band " << band;
+      cv::compare(gb.band_distance, want_distance, diff, cv::CMP_NE);
+      EXPECT_EQ(cv::countNonZero(diff), 0) << "seed " << seed << " band " << band;
+    }
+  }
+}
+
 TEST(GBuffer, FromNormalsRenormalisesAndRefuses) {
   cv::Mat n, m;
   analytic_sphere(32, 12, n, m);
