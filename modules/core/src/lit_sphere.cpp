@@ -16,18 +16,19 @@ cv::Mat lit_sphere(const StyleAtlas& atlas, const GBuffer& gb, double inset, cv:
   check_image(gb.normals, "gbuffer.normals", CV_32FC3);
   check_arg(std::isfinite(inset) && inset > 0.0 && inset <= 1.0, "inset", inset, "a factor in (0, 1]");
   cv::Mat out(gb.mask.size(), CV_8UC3, cv::Scalar(background[0], background[1], background[2]));
-  // sample_bilinear(atlas.rgb, atlas.normal_to_pixel(n, inset)) with the atlas's data and step
-  // held in locals (the core tests compare the two, pixel by pixel): a quarter of the instructions.
-  const double s = inset * atlas.radius, cx = atlas.center.x, cy = atlas.center.y;
-  const int cols = atlas.rgb.cols, rows = atlas.rgb.rows;
-  const std::uint8_t* const rgb = atlas.rgb.data;
-  const std::size_t step = atlas.rgb.step[0];
+  // sample_bilinear(atlas.rgb, atlas.normal_to_pixel(n, inset)) written out (the core tests compare
+  // the two, pixel by pixel). What every pixel reads is held in the band's locals: the byte stores
+  // may alias anything reached through a reference, which would be reloaded at every pixel.
   for_row_bands(out.rows, threads, [&](int, int y0, int y1) {
+    const double s = inset * atlas.radius, cx = atlas.center.x, cy = atlas.center.y;
+    const int cols = atlas.rgb.cols, rows = atlas.rgb.rows, width = out.cols;
+    const std::uint8_t* const rgb = atlas.rgb.data;
+    const std::size_t step = atlas.rgb.step[0];
     for (int y = y0; y < y1; ++y) {
       const auto* m = gb.mask.ptr<std::uint8_t>(y);
       const auto* n = gb.normals.ptr<cv::Vec3f>(y);
       auto* o = out.ptr<cv::Vec3b>(y);
-      for (int x = 0; x < out.cols; ++x) {
+      for (int x = 0; x < width; ++x) {
         if (!m[x]) continue;
         const Bilinear taps(cols, rows, {cx + s * static_cast<double>(n[x][0]), cy - s * static_cast<double>(n[x][1])});
         const std::uint8_t* r0 = rgb + step * static_cast<std::size_t>(taps.row0());

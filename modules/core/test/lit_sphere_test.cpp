@@ -70,5 +70,29 @@ TEST(LitSphere, GivesSampleBilinearsBytesAtEveryNormal) {
   }
 }
 
+// Normals that land on halves and quarters of atlas pixels: the mix lands exactly on .5 for a
+// quarter of random taps (their sum 2 mod 4), where the rounding goes up; and beyond the image.
+TEST(LitSphere, GivesSampleBilinearsBytesOnTiesToo) {
+  cv::Mat img(45, 45, CV_8UC3);
+  cv::randu(img, 0, 256);
+  const StyleAtlas atlas = StyleAtlas::from_image(img, 22, 22, 16, 0, cv::Vec3b(1, 2, 3));
+  cv::Mat normals(84, 84, CV_32FC3), mask(84, 84, CV_8UC1, cv::Scalar(255));
+  for (int y = 0; y < 84; ++y) {
+    for (int x = 0; x < 84; ++x) normals.at<cv::Vec3f>(y, x) = cv::Vec3f((x - 42) / 32.f, (y - 42) / 32.f, 0.5f);
+  }
+  GBuffer gb;
+  gb.normals = normals;
+  gb.mask = mask;
+  const cv::Mat lit = lit_sphere(atlas, gb, 1.0, cv::Vec3b(9, 8, 7));
+  int mismatches = 0;
+  for (int y = 0; y < lit.rows; ++y) {
+    for (int x = 0; x < lit.cols; ++x) {
+      mismatches += lit.at<cv::Vec3b>(y, x) !=
+                    sample_bilinear(atlas.rgb, atlas.normal_to_pixel(cv::Vec3d(normals.at<cv::Vec3f>(y, x)), 1.0));
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
 }  // namespace
 }  // namespace ss
