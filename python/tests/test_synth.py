@@ -169,6 +169,21 @@ def test_same_pixels_as_analogy_render(tmp_path, atlas, gbuffer, search):
     np.testing.assert_array_equal(ss.compose(r, gb, loaded, seed=3), app_rgb)
 
 
+def test_threads_give_the_app_s_bytes_at_one_and_two(tmp_path, atlas, gbuffer):
+    app_rgb, _, loaded = _run_app(tmp_path, atlas, gbuffer, ["--band", "6", "--threads", "2"])
+    n, m = str(tmp_path / "n.exr"), str(tmp_path / "m.png")
+    loads = [ss.GBuffer.load(n, m, band=6, threads=t) for t in (1, 2)]
+    for field in ("normals", "mask", "band_distance", "nearest"):
+        np.testing.assert_array_equal(getattr(loads[0], field), getattr(loads[1], field))
+    for t, gb in zip((1, 2), loads):
+        r = ss.synthesize(loaded, gb, ss.SynthOptions(band=6, threads=t))
+        np.testing.assert_array_equal(ss.compose(r, gb, loaded, threads=t), app_rgb)
+    with pytest.raises(ValueError, match="threads"):
+        ss.compose(r, loads[0], loaded, threads=-1)
+    with pytest.raises(ValueError, match="threads"):
+        ss.GBuffer.load(n, m, threads=-1)
+
+
 def test_compose_backgrounds_and_the_paper_texture(atlas, gbuffer):
     res = ss.synthesize(atlas, gbuffer, ss.SynthOptions(band=6))
     flat = ss.compose(res, gbuffer, atlas, "paper-flat")

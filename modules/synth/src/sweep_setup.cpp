@@ -158,8 +158,8 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   // The coherent search reads no object pixel of the initial image (it draws each before any read):
   // the output starts as the paper on the object, and the object's lit sphere goes into the initial
   // image alone, on the call's threads.
-  const bool lit_beside = init == Init::Envmap && o.search == Search::Coherent;
-  if (lit_beside) {
+  const bool lit_after_copy = init == Init::Envmap && o.search == Search::Coherent;
+  if (lit_after_copy) {
     const cv::Vec3b bg = atlas.background;
     res.initial = cv::Mat(gb.size(), CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
   } else if (init == Init::Envmap) {
@@ -176,7 +176,7 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   for (const cv::Point& q : s.band) res.coverage.at<std::uint8_t>(q) = 255;
   res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
   res.rgb = res.initial.clone();
-  if (lit_beside) {
+  if (lit_after_copy) {
     lit_sphere(atlas, gb, o.inset, atlas.background, resolve_threads(o.threads)).copyTo(res.initial, gb.mask);
   }
   return s;
