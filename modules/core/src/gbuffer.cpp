@@ -13,6 +13,7 @@
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/image_io.hpp"
+#include "ss/core/row_bands.hpp"
 
 namespace ss {
 
@@ -165,22 +166,18 @@ BandedMask banded_mask(const std::string& mask_path, int band) {
   return b;
 }
 
-// The G-buffer of `normals` (CV_32FC3, this function's to overwrite) inside `mask`: each object
-// pixel's normal (with `from_unit_range`, first n = 2 v - 1 per channel, as a PNG stores n * 0.5 +
-// 0.5) checked and divided by its length, in place, 0 outside. One pass over the image: a normal
-// map is the largest thing a render reads. The silhouette band is `banded`'s when given (made from
-// the same mask), else computed here.
-GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_range, int band,
-                         BandedMask* banded = nullptr) {
-  GBuffer gb;
-  gb.mask = cv::Mat(mask.size(), CV_8UC1);
+// Each object pixel's normal of `normals` inside `mask` checked and divided by its length, in
+// place, 0 outside (with `from_unit_range`, first n = 2 v - 1 per channel, as a PNG stores n * 0.5 +
+// 0.5); with kWriteObject, the object (255 inside, 0 outside) written to `object` in the same pass.
+template <bool kWriteObject>
+void normalise_inside(cv::Mat& normals, const cv::Mat& mask, bool from_unit_range, cv::Mat& object) {
   for (int y = 0; y < mask.rows; ++y) {
     const auto* m = mask.ptr<std::uint8_t>(y);
-    auto* out = gb.mask.ptr<std::uint8_t>(y);
+    [[maybe_unused]] std::uint8_t* out = kWriteObject ? object.ptr<std::uint8_t>(y) : nullptr;
     auto* row = normals.ptr<cv::Vec3f>(y);
     for (int x = 0; x < mask.cols; ++x) {
       const bool in = m[x] != 0;
-      out[x] = in ? 255 : 0;
+      if constexpr (kWriteObject) out[x] = in ? 255 : 0;
       if (!in) {
         row[x] = cv::Vec3f(0.f, 0.f, 0.f);
         continue;
@@ -194,6 +191,21 @@ GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_ra
       }
       row[x] = n / len;
     }
+  }
+}
+
+// The G-buffer of `normals` (CV_32FC3, this function's to overwrite) inside `mask`: one pass over
+// the image (a normal map is the largest thing a render reads). The object mask and the silhouette
+// band are `banded`'s when given (made from the same mask beside the decode), else made here.
+GBuffer gbuffer_in_place(cv::Mat normals, const cv::Mat& mask, bool from_unit_range, int band,
+                         BandedMask* banded = nullptr) {
+  GBuffer gb;
+  if (banded) {
+    gb.mask = banded->band.mask;  // object_of(mask)
+    normalise_inside<false>(normals, mask, from_unit_range, gb.mask);
+  } else {
+    gb.mask = cv::Mat(mask.size(), CV_8UC1);
+    normalise_inside<true>(normals, mask, from_unit_range, gb.mask);
   }
   gb.normals = std::move(normals);
   check_arg(cv::countNonZero(gb.mask) > 0, "mask", "empty", "at least one object pixel");
@@ -217,12 +229,15 @@ GBuffer gbuffer_from_normals(const cv::Mat& normals, const cv::Mat& mask, int ba
   return gbuffer_in_place(normals.clone(), mask, false, band);
 }
 
-GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path, int band) {
+GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path, int band, int threads) {
+  check_arg(threads >= 0, "threads", threads, "0 (all cores) or more");
   // A mask file and its silhouette band are made on a thread of their own while the normal map
-  // decodes (a third of the work, on the other core); the errors are thrown in the same order as
-  // one thread would meet them, the normal map's first (the thread is waited for either way).
+  // decodes (a third of the work, on the other core) when the caller gives more than one thread;
+  // the errors are thrown in the same order as one thread would meet them, the normal map's first
+  // (the thread is waited for either way).
   std::future<BandedMask> banding;
-  if (!mask_path.empty()) banding = std::async(std::launch::async, banded_mask, mask_path, band);
+  const bool beside = !mask_path.empty() && thread_count(threads) > 1;
+  if (beside) banding = std::async(std::launch::async, banded_mask, mask_path, band);
   cv::Mat alpha;
   cv::Mat stored = load_rgb32f(normals_path, &alpha);  // [0,1] for PNG, raw for EXR
   const bool is_float_file = [&] {
@@ -232,7 +247,7 @@ GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_pa
   cv::Mat mask;
   std::optional<BandedMask> banded;
   if (!mask_path.empty()) {
-    banded.emplace(banding.get());
+    banded.emplace(beside ? banding.get() : banded_mask(mask_path, band));
     mask = banded->mask;
     if (mask.size() != stored.size()) {
       fail_input("mask", mask_path, "is " + to_display(mask.size()) + " but the normal map is " + to_display(stored.size()));
