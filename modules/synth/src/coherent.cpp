@@ -253,7 +253,7 @@ class Coherent {
       const std::size_t qi = static_cast<std::size_t>(q.y) * width_ + q.x;
       // A frame of a sequence offers the carried candidates first, their scores times temporal_factor.
       std::ptrdiff_t carried[Temporal::kMostCandidates];
-      const int carried_count = temporal_ ? temporal_->band_candidates(qi, starts[i], carried) : 0;
+      const int carried_count = temporal_ ? temporal_->band_candidates(qi, carried) : 0;
       const int count = band_window(clamp_centre(starts[i], window_half_, atlas_.rgb.size()), carried, carried_count);
       const Lanes lanes{output_.at(q.x - P, q.y - P), output_stride, weights.data(), o_.patch, chunks_};
       sums(tables_.luminance.data.data(), tables_.stride, list_.offsets.data(), list_.shifts.data(), count,

@@ -49,20 +49,21 @@ class Temporal {
     out[0] = k;
     return 1;
   }
-  // A silhouette-band pixel's carried candidates, each under the same drift rule: the one of the
-  // same screen pixel (the backdrop holds still), then the one carried with its nearest silhouette
-  // pixel: the motion of that pixel's surface point (or of the first pixel inward, up to 3 px on,
-  // that frame t saw), so that an outline keeps its ink beside the same part of the surface when
-  // the silhouette moves across the backdrop. The band guide and the neighbourhood pick between them.
-  int band_candidates(std::size_t q, cv::Point2d centre, std::ptrdiff_t* out) const {
-    int n = candidates(q, centre, out);
+  // A silhouette-band pixel's carried candidates: the one of the same screen pixel (the backdrop
+  // holds still), then the one carried with its nearest silhouette pixel: the motion of that
+  // pixel's surface point (or of the first pixel inward, up to 3 px on, that frame t saw), so that
+  // an outline keeps its ink beside the same part of the surface when the silhouette moves across
+  // the backdrop. The band guide and the neighbourhood pick between them. No drift rule here: a
+  // band pixel's window centre is its silhouette start, at the angle of its nearest silhouette
+  // pixel's normal, which jumps by tens of atlas px along the rim between two frames where the
+  // silhouette curves, however slowly the model turns; and a band copy is a mark of the screen
+  // beside the object (an outline, the paper), not of a surface that turns away.
+  int band_candidates(std::size_t q, std::ptrdiff_t* out) const {
+    int n = 0;
+    if (index_[q] >= 0) out[n++] = index_[q];
     if (follow_index_.empty()) return n;  // a first frame, or no band pass
     const std::ptrdiff_t k = follow_index_[q];
-    if (k < 0 || (n == 1 && out[0] == k)) return n;
-    const double dx = static_cast<double>(follow_anchor_[q][0]) - centre.x;
-    const double dy = static_cast<double>(follow_anchor_[q][1]) - centre.y;
-    if (dx * dx + dy * dy > drift_squared_) return n;
-    out[n++] = k;
+    if (k >= 0 && !(n == 1 && out[0] == k)) out[n++] = k;
     return n;
   }
   // Which of a band pixel's carried candidates won (see band_candidates): its point and anchor.
