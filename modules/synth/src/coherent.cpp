@@ -122,7 +122,7 @@ struct SweepState {
   SweepState(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, const Result& res,
              const std::vector<cv::Point>& band, int threads, bool frame, const FrameHistory* history)
       : tables(atlas, o, o.silhouette && o.band_guide > 0 && !band.empty()),
-        output(gb.mask.cols, gb.mask.rows, o.patch / 2, luminance(atlas.background)), stamps(atlas, tables.luminance),
+        output(gb.mask.cols, gb.mask.rows, o.patch / 2, luminance(atlas.background)), stamps(atlas, tables.luminance, o.window),
         drawn(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0),
         sources(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0), rows(object_rows(gb.mask)),
         error_rows(o.feedback_radius + threads), width(gb.mask.cols) {

@@ -120,13 +120,22 @@ std::shared_ptr<const AtlasTables> atlas_tables(const StyleAtlas& atlas, const O
 AtlasTables::AtlasTables(const StyleAtlas& atlas, const Options& o, bool band_guide)
     : AtlasTables(*atlas_tables(atlas, o, band_guide)) {}
 
-CandidateStamps::CandidateStamps(const StyleAtlas& atlas, const Plane& luminance)
-    : stamps_(luminance.data.size(), kOutside) {
+CandidateStamps::CandidateStamps(const StyleAtlas& atlas, const Plane& luminance, int window)
+    : stamps_(luminance.data.size(), kOutside), window_inside_(luminance.data.size(), 0) {
   const double rr = atlas.radius - 0.5, max_r2 = rr * rr;
   for (int y = 0; y < atlas.rgb.rows; ++y) {
     for (int x = 0; x < atlas.rgb.cols; ++x) {
       const double dx = x - atlas.center.x, dy = y - atlas.center.y;
       if (dx * dx + dy * dy <= max_r2) stamps_[luminance.index(x, y)] = 0;
+    }
+  }
+  // The test above is monotonic in |dx| and in |dy| (each rounding is), so a row's pixels inside
+  // form one run and so do a column's: a window lies inside when its four corners do.
+  const int last = window - 1;
+  auto in = [&](int x, int y) { return stamps_[luminance.index(x, y)] != kOutside; };
+  for (int y = 0; y + last < atlas.rgb.rows; ++y) {
+    for (int x = 0; x + last < atlas.rgb.cols; ++x) {
+      window_inside_[luminance.index(x, y)] = in(x, y) && in(x + last, y) && in(x, y + last) && in(x + last, y + last);
     }
   }
 }

@@ -48,23 +48,27 @@ std::shared_ptr<const AtlasTables> atlas_tables(const StyleAtlas& atlas, const O
 // Which atlas pixels the current object pixel has taken as candidates, in Y_a's padded layout: the
 // tick of the pixel that last took each, or kOutside beyond radius - 0.5 of the disc centre
 // (coherence candidates lie up to the patch half size outside the atlas), which no tick reaches,
-// so that one test rejects both.
+// so that one test rejects both. With them, for a `window` x `window` window, whether every one of
+// its pixels lies inside (by the Y_a index of its top-left pixel).
 class CandidateStamps {
  public:
   static constexpr std::uint32_t kOutside = 0xffffffffu;
 
-  CandidateStamps(const StyleAtlas& atlas, const Plane& luminance);
+  CandidateStamps(const StyleAtlas& atlas, const Plane& luminance, int window);
   // The next pixel's tick. After 2^32 - 2 pixels (100 MP x 43 passes) the stamps start again.
   std::uint32_t next() {
     if (++tick_ == kOutside) restart();
     return tick_;
   }
   std::uint32_t* data() { return stamps_.data(); }
+  // 1 where the window whose top-left pixel has Y_a index i lies inside the disc, 0 elsewhere.
+  const std::uint8_t* window_inside() const { return window_inside_.data(); }
 
  private:
   void restart();
 
   std::vector<std::uint32_t> stamps_;
+  std::vector<std::uint8_t> window_inside_;
   std::uint32_t tick_ = 0;
 };
 

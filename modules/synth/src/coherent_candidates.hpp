@@ -136,9 +136,37 @@ class CandidateList {
     }
   }
 
-  // The window's atlas pixels around atlas pixel `window`, row-major.
+  // The window's atlas pixels around atlas pixel `window`, row-major. Where the whole window lies
+  // inside the disc its pixels are listed without their stamp tests: a window pixel that repeats a
+  // carried or coherence candidate k is then scored again, to the same E(k), and cannot win. At
+  // k's turn either k became the best, best = E(k) f <= E(k) (f <= 1), or E(k) >= best / f >= best;
+  // the best only falls after that; and a window candidate needs E(k) < best. So the winner is
+  // the one of the list without repeats.
   [[gnu::always_inline]] void list_window(const Adder& add, cv::Point window) const {
     const std::ptrdiff_t corner = (window.y - half_) * tables_.stride + (window.x - half_) + tables_.origin;
+    if (stamps_.window_inside()[corner]) {
+      std::ptrdiff_t* offsets_at = add.offsets + add.count;
+      float* pairs_at = add.pairs + 2 * add.count;
+      const float* table_pairs = add.table_pairs;
+      auto put = [&](int i, std::ptrdiff_t k) {
+        offsets_at[i] = k;
+        std::memcpy(pairs_at + 2 * i, table_pairs + 2 * k, 2 * sizeof(float));
+      };
+      if (half_ == 1) {  // the default's 3 x 3, unrolled
+        const std::ptrdiff_t stride = tables_.stride;
+        for (int r = 0; r < 3; ++r) {
+          const std::ptrdiff_t row = corner + r * stride;
+          put(3 * r, row);
+          put(3 * r + 1, row + 1);
+          put(3 * r + 2, row + 2);
+        }
+      } else {
+        const int n = static_cast<int>(window_steps_.size());
+        for (int i = 0; i < n; ++i) put(i, corner + window_steps_[static_cast<std::size_t>(i)]);
+      }
+      add.count += static_cast<int>(window_steps_.size());
+      return;
+    }
     if (half_ == 1) {  // the default's 3 x 3, unrolled
       const std::ptrdiff_t stride = tables_.stride;
       for (const std::ptrdiff_t row : {corner, corner + stride, corner + 2 * stride}) {
