@@ -123,9 +123,10 @@ class CandidateList {
         add(static_cast<std::ptrdiff_t>(at_q[drawn_steps[j]]) - source_steps[j]);
       }
     } else if (compared.count == T && firsts_) {  // every tap, the repeats left out
-      std::uint32_t firsts[CoherenceTaps::kMost];
-      const int n = firsts_(taps_, at_q, firsts);
-      for (int i = 0; i < n; ++i) add(static_cast<std::ptrdiff_t>(firsts[i]));
+      alignas(64) std::uint32_t candidates[CoherenceTaps::kMost];
+      for (unsigned keep = firsts_(taps_, at_q, candidates); keep; keep &= keep - 1) {
+        add(static_cast<std::ptrdiff_t>(candidates[__builtin_ctz(keep)]));
+      }
     } else if (compared.count == T) {  // every tap
       for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(at_q[drawn_steps[j]]) - source_steps[j]);
     } else {

@@ -74,10 +74,12 @@ struct CoherenceTaps {
   std::ptrdiff_t rows[3];                  // from q, row dy = -P .. 0 (the last repeated for P < 2)
   int count;
 };
-// Writes the taps' candidates (Y_a indices, in tap order) less repeats to `firsts` (room for kMost)
-// and returns how many; `sources_at_q` is the source map at q. AVX-512 leaves out every repeat,
-// AVX2 those of the first tap's candidate (the others then fail their stamp test): the same list.
-using CoherenceFn = int (*)(const CoherenceTaps& taps, const std::uint32_t* sources_at_q, std::uint32_t* firsts);
+// Writes the taps' candidates (Y_a indices, in tap order) to `candidates` (room for kMost) and
+// returns the mask of those to try, bit j for tap j: the repeats left out; `sources_at_q` is the
+// source map at q. AVX-512 leaves out every repeat, AVX2 those of the first tap's candidate (the
+// others then fail their stamp test): the same list.
+using CoherenceFn = unsigned (*)(const CoherenceTaps& taps, const std::uint32_t* sources_at_q,
+                                 std::uint32_t* candidates);
 // AVX-512 (with conflict detection), AVX2, or nullptr (portable): the sweep then tries every tap.
 CoherenceFn pick_coherence_kernel();
 

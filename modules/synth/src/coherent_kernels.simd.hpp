@@ -249,9 +249,9 @@ __attribute__((target("avx2"))) int pick_avx2(const Candidates& p, const Lanes& 
 
 // ---- The coherence candidates, repeats left out ----
 #ifdef SS_COHERENT_X86
-__attribute__((target("avx512f,avx512cd"))) inline int coherence_firsts_avx512(const CoherenceTaps& t,
-                                                                               const std::uint32_t* s,
-                                                                               std::uint32_t* firsts) {
+__attribute__((target("avx512f,avx512cd"))) inline unsigned coherence_firsts_avx512(const CoherenceTaps& t,
+                                                                                    const std::uint32_t* s,
+                                                                                    std::uint32_t* candidates) {
   // Rows 0 and 1 in lanes 0-7 and 8-15, row 2 in 16-23 (masked loads: the lanes left out are not read).
   __m512i lo = _mm512_maskz_loadu_epi32(0x00ff, s + t.rows[0]);
   lo = _mm512_mask_loadu_epi32(lo, 0xff00, s + t.rows[1] - 8);
@@ -263,20 +263,20 @@ __attribute__((target("avx512f,avx512cd"))) inline int coherence_firsts_avx512(c
   const __mmask16 taps = static_cast<__mmask16>((1u << t.count) - 1u);
   const __m512i earlier = _mm512_conflict_epi32(c);
   const __mmask16 first = _mm512_mask_testn_epi32_mask(taps, earlier, earlier);
-  _mm512_storeu_si512(firsts, _mm512_maskz_compress_epi32(first, c));
-  return __builtin_popcount(static_cast<unsigned>(first));
+  _mm512_storeu_si512(candidates, c);
+  return first;
 }
 
 // AVX2 has no conflict detection: the lanes equal to the first tap's candidate are left out (in a
 // chunk most taps continue the same one), the others go on in tap order; their repeats fail the
 // stamp test.
-__attribute__((target("avx2"))) inline int coherence_firsts_avx2(const CoherenceTaps& t, const std::uint32_t* s,
-                                                                 std::uint32_t* firsts) {
+__attribute__((target("avx2"))) inline unsigned coherence_firsts_avx2(const CoherenceTaps& t, const std::uint32_t* s,
+                                                                      std::uint32_t* candidates) {
   auto row = [&](int r) __attribute__((target("avx2"))) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + t.rows[r]));
   };
   const __m256i r0 = row(0), r1 = row(1), r2 = row(2), seven = _mm256_set1_epi32(7);
-  alignas(32) std::uint32_t c[CoherenceTaps::kMost];
+  std::uint32_t* c = candidates;
   for (int h = 0; h < 2; ++h) {  // taps 0-7, then 8-15
     const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.index + 8 * h));
     const __m256i lane = _mm256_and_si256(index, seven), which = _mm256_srli_epi32(index, 3);
@@ -284,17 +284,14 @@ __attribute__((target("avx2"))) inline int coherence_firsts_avx2(const Coherence
     v = _mm256_blendv_epi8(v, _mm256_permutevar8x32_epi32(r1, lane), _mm256_cmpeq_epi32(which, _mm256_set1_epi32(1)));
     v = _mm256_blendv_epi8(v, _mm256_permutevar8x32_epi32(r2, lane), _mm256_cmpeq_epi32(which, _mm256_set1_epi32(2)));
     v = _mm256_sub_epi32(v, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.steps + 8 * h)));
-    _mm256_store_si256(reinterpret_cast<__m256i*>(c + 8 * h), v);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(c + 8 * h), v);
   }
   const __m256i first = _mm256_set1_epi32(static_cast<int>(c[0]));
   auto same = [&](int h) __attribute__((target("avx2"))) {
-    const __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(c + 8 * h));
+    const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + 8 * h));
     return static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(v, first))));
   };
-  unsigned keep = ((~(same(0) | same(1) << 8)) & ((1u << t.count) - 1u)) | 1u;
-  int n = 0;
-  for (; keep; keep &= keep - 1) firsts[n++] = c[__builtin_ctz(keep)];
-  return n;
+  return ((~(same(0) | same(1) << 8)) & ((1u << t.count) - 1u)) | 1u;
 }
 #endif
 
