@@ -174,6 +174,20 @@ class Coherent {
         normal_scale_(o.inset * atlas.radius), tone_scale_(o.tone_inset * atlas.radius),
         rim_edges_(state.rim_edges), rim_max_squared_(static_cast<int>(std::floor(o.rim_anchor * o.rim_anchor))),
         rim_reach_((1 - o.inset) * atlas.radius + 2.0),
+        pixel_{atlas.center.x,
+               atlas.center.y,
+               atlas.rgb.size(),
+               state.tables.tone.size(),
+               atlas.rgb.data,
+               atlas.rgb.step[0],
+               state.tables.tone.ptr<float>(),
+               state.tables.feedback_tone.ptr<float>(),
+               state.tables.tone.step[0] / sizeof(float),
+               state.tables.feedback_tone.step[0] / sizeof(float),
+               static_cast<float>(o.tone_shift),
+               static_cast<float>(o.tone_weight),
+               static_cast<float>(o.tone_feedback),
+               o.tone_balance},
         list_(state.tables, state.stamps, o.window, most_candidates(o), state.temporal.has_value()) {
     band_candidates_.resize(most_candidates(o));
     if (state.temporal) temporal_ = &*state.temporal;
@@ -326,6 +340,7 @@ class Coherent {
   void begin_row(int y) {
     rim_row_ = rim_edges_ ? rim_edges_->row(y) : nullptr;
     rgb_row_ = res_.rgb.ptr<cv::Vec3b>(y);
+    normal_row_ = gb_.normals.ptr<cv::Vec3f>(y);
     source_row_ = res_.source.ptr<cv::Vec2i>(y);
     output_row_ = output_.at(0, y);
     if (!box_) return;
@@ -337,7 +352,7 @@ class Coherent {
 
   // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
   cv::Point2d window_centre(int x, const cv::Vec3f& nq) const {  // x in the sweep's row
-    const cv::Point2d c(atlas_.center.x + normal_scale_ * nq[0], atlas_.center.y - normal_scale_ * nq[1]);
+    const cv::Point2d c(pixel_.centre_x + normal_scale_ * nq[0], pixel_.centre_y - normal_scale_ * nq[1]);
     if (!rim_row_ || rim_row_[x] > rim_max_squared_) return c;
     const double d = std::sqrt(static_cast<double>(rim_row_[x]));
     const double s = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
@@ -345,22 +360,24 @@ class Coherent {
     if (s <= 0 || g <= 0 || g > rim_reach_) return c;
     const double f = std::min(1.0, (rim_reach_ - g) / 2.0) * std::min(1.0, o_.rim_anchor - d);
     const double r = f >= 1.0 ? ra : rn + g * f;
-    return {atlas_.center.x + r * (nq[0] / s), atlas_.center.y - r * (nq[1] / s)};
+    return {pixel_.centre_x + r * (nq[0] / s), pixel_.centre_y - r * (nq[1] / s)};
   }
 
   // One object pixel: its window centre and tone, its candidates, their scores, the winner.
-  void draw_object(int x, int y) {
-    const cv::Vec3f normal = gb_.normals.at<cv::Vec3f>(y, x);
+  [[gnu::always_inline]] void draw_object(int x, int y) {
+    const cv::Vec3f normal = normal_row_[x];
     const cv::Point2d centre = window_centre(x, normal);
     // The tone is read where the normal lies on the drawn sphere (tone_inset), not inset as the window.
-    const cv::Point2d tone_at(atlas_.center.x + tone_scale_ * normal[0], atlas_.center.y - tone_scale_ * normal[1]);
-    const Bilinear tone_taps(tables_.tone.cols, tables_.tone.rows, tone_at);
-    const float guide_tone = tone_taps.read_float(tables_.tone);
+    const cv::Point2d tone_at(pixel_.centre_x + tone_scale_ * normal[0], pixel_.centre_y - tone_scale_ * normal[1]);
+    const Bilinear tone_taps(pixel_.tone_size.width, pixel_.tone_size.height, tone_at);
+    const float* g = pixel_.tone;  // G_a(c'_q), as read_float
+    const auto guide_tone = static_cast<float>(
+        tone_taps.mix_rows(g + tone_taps.row0() * pixel_.tone_step, g + tone_taps.row1() * pixel_.tone_step));
     const std::size_t q = static_cast<std::size_t>(y) * width_ + x;
-    const float shift_fraction = shift_.empty() ? static_cast<float>(o_.tone_shift) : shift_[q];
+    const float shift_fraction = shift_.empty() ? pixel_.tone_shift : shift_[q];
     const Neighbourhood::Compared compared = neighbourhood_->compared_at(x, y, drawn_.data() + q);
     const ToneTerms terms = tone_terms(x, tone_taps, guide_tone, shift_fraction);
-    const cv::Point window = clamp_centre(centre, window_half_, atlas_.rgb.size());
+    const cv::Point window = clamp_centre(centre, window_half_, pixel_.atlas_size);
     const Kernels& kernels = shift_fraction != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
     // The kernels' arguments: what is the sweep's set once (begin_sweep), the pixel's here.
     lanes_.output = output_.at(x - patch_half_, y - patch_half_);
@@ -388,20 +405,22 @@ class Coherent {
   // mean tone error with the tone balance.
   [[gnu::always_inline]] ToneTerms tone_terms(int x, const Bilinear& tone_taps, float guide_tone,
                                               float shift_fraction) const {
-    ToneTerms t{guide_tone, shift_fraction, static_cast<float>(o_.tone_weight), 0.f, 0.f, 0.f};
+    ToneTerms t{guide_tone, shift_fraction, pixel_.tone_weight, 0.f, 0.f, 0.f};
     if (!box_) return t;
     const double count = box_->count(x);  // counts: exact in int
     if (feedback_) {
       const double sum = box_->luminance_sum(x);
-      t.feedback_weight = static_cast<float>(o_.tone_feedback);
-      const auto feedback_tone = static_cast<double>(tone_taps.read_float(tables_.feedback_tone));  // G_f(c'_q)
+      t.feedback_weight = pixel_.tone_feedback;
+      const float* f = pixel_.feedback_tone;  // G_f(c'_q), as read_float
+      const auto feedback_tone = static_cast<double>(static_cast<float>(tone_taps.mix_rows(
+          f + tone_taps.row0() * pixel_.feedback_step, f + tone_taps.row1() * pixel_.feedback_step)));
       t.feedback_offset = static_cast<float>(sum - feedback_tone * (count + 1.0));
       t.feedback_scale = static_cast<float>(1.0 / (count + 1.0));
     }
     if (balance_ && count > 0) {
       const auto errors = static_cast<double>(box_->error_sum(x));
       const double mean_error = errors / (ToneBox::kErrorUnit * count);
-      t.target_tone = static_cast<float>(static_cast<double>(guide_tone) - o_.tone_balance * mean_error);
+      t.target_tone = static_cast<float>(static_cast<double>(guide_tone) - pixel_.tone_balance * mean_error);
     }
     return t;
   }
@@ -442,7 +461,7 @@ class Coherent {
     sources_[q] = static_cast<std::uint32_t>(k);
     // As put(), through the row's pointers; without a shift Y_a(k) is the atlas pixel's luminance.
     const int kx = static_cast<int>(k % stride - P), ky = static_cast<int>(k / stride - P);
-    cv::Vec3b p = atlas_.rgb.ptr<cv::Vec3b>(ky)[kx];
+    cv::Vec3b p = reinterpret_cast<const cv::Vec3b*>(pixel_.rgb + static_cast<std::size_t>(ky) * pixel_.rgb_step)[kx];
     float drawn_luminance = tables_.luminance.data[k];
     if (shift != 0.f) {
       for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<std::uint8_t>(p[c] + shift);
@@ -502,12 +521,27 @@ class Coherent {
   // how far out it moves c_q at most.
   std::optional<ObjectEdgeDistance> rim_edges_;
   const int* rim_row_ = nullptr;
-  // The sweep's row of the output, its source map and Y_o.
+  // The sweep's row of the normals, the output, its source map and Y_o.
+  const cv::Vec3f* normal_row_ = nullptr;
   cv::Vec3b* rgb_row_ = nullptr;
   cv::Vec2i* source_row_ = nullptr;
   float* output_row_ = nullptr;
   const int rim_max_squared_;
   const double rim_reach_;
+  // What a pixel's set-up reads, in place (the Mats' fields would be reloaded after every store):
+  // the atlas's centre, size and pixels, the tone guides G_a and G_f (rows tone_step floats apart),
+  // and the options' terms as the sweep uses them.
+  struct PixelConstants {
+    double centre_x, centre_y;
+    cv::Size atlas_size, tone_size;  // the atlas's; G_a's, which is G_f's too
+    const std::uint8_t* rgb;
+    std::size_t rgb_step;
+    const float *tone, *feedback_tone;
+    std::size_t tone_step, feedback_step;
+    float tone_shift, tone_weight, tone_feedback;
+    double tone_balance;
+  };
+  const PixelConstants pixel_;
   // One object pixel's candidates (this thread's stamps with them); the band's: its atlas pixels,
   // with their Y_a indices (of (k.x - P, k.y - P)), shifts and scores in the list's.
   CandidateList list_;

@@ -162,10 +162,9 @@ class CandidateList {
           put(3 * r + 2, row + 2);
         }
       } else {
-        const int n = static_cast<int>(window_steps_.size());
-        for (int i = 0; i < n; ++i) put(i, corner + window_steps_[static_cast<std::size_t>(i)]);
+        for (int i = 0; i < window_count_; ++i) put(i, corner + window_steps_[static_cast<std::size_t>(i)]);
       }
-      add.count += static_cast<int>(window_steps_.size());
+      add.count += window_count_;
       return;
     }
     if (half_ == 1) {  // the default's 3 x 3, unrolled
@@ -185,6 +184,7 @@ class CandidateList {
   CoherenceFn firsts_ = nullptr;  // the lanes' listing, with its taps' layout
   CoherenceTaps taps_{};
   int half_;                                   // the window's half size
+  int window_count_ = (2 * half_ + 1) * (2 * half_ + 1);
   std::vector<std::ptrdiff_t> window_steps_;  // Y_a steps from the window's corner
 };
 
