@@ -122,7 +122,8 @@ struct SweepState {
   SweepState(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, const Result& res,
              const std::vector<cv::Point>& band, int threads, bool frame, const FrameHistory* history)
       : tables(atlas, o, o.silhouette && o.band_guide > 0 && !band.empty()),
-        output(gb.mask.cols, gb.mask.rows, o.patch / 2, luminance(atlas.background)), stamps(atlas, tables.luminance, o.window),
+        output(gb.mask.cols, gb.mask.rows, o.patch / 2, luminance(atlas.background)),
+        stamps(atlas, tables.luminance, o.window),
         drawn(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0),
         sources(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0), rows(object_rows(gb.mask)),
         error_rows(o.feedback_radius + threads), width(gb.mask.cols) {
@@ -243,7 +244,7 @@ class Coherent {
     for (int x = first; x <= last; ++x) {
       if (!mask[x]) continue;
       if (box_) box_->move_to(x);
-      draw_object(x, y);  // writes r_q to box_->errors() with the balance
+      draw_object(x, y);  // and to the tone box, with its r_q
     }
   }
 
@@ -347,7 +348,7 @@ class Coherent {
     const int R = o_.feedback_radius;
     box_above_.resize(static_cast<std::size_t>(R));
     for (int i = 0; i < R; ++i) box_above_[static_cast<std::size_t>(i)] = box_row(y - R + i);
-    box_->begin_row(rows_[y], box_above_.data(), box_row(y), balance_ ? state_.error_row(y) : nullptr);
+    box_->begin_row(rows_[y], box_above_.data(), balance_ ? state_.error_row(y) : nullptr);
   }
 
   // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
@@ -470,9 +471,9 @@ class Coherent {
     rgb_row_[x] = p;
     source_row_[x] = {kx, ky};
     output_row_[x] = drawn_luminance;
-    if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
+    if (box_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
       const float r = best < 0 ? 0.f : (1.f - shift_fraction) * (list_.pairs[2 * best] - guide_tone);
-      box_->errors()[x] = error_units(r);
+      box_->draw(x, drawn_luminance, balance_ ? error_units(r) : 0);
     }
     drawn_[q] = 1;
   }

@@ -9,11 +9,13 @@
 // along the row, each column of the rows above entering at x + R and leaving after x - R.
 //
 // A row reads only what is finished before it: the rows above up to column x + R, its own pixels
-// left of x. So rows can be drawn at once on several threads as a wavefront (each thread a box of
+// left of x, which the box takes in as they are drawn (each joins the sums at once, and its
+// column's sums, which leave the box with it). So rows can be drawn at once on several threads as a wavefront (each thread a box of
 // its own), once the row above is past x + R.
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -38,11 +40,24 @@ class ToneBox {
   ToneBox(int width, int radius, bool errors);
 
   // Before row y, whose object columns are `columns` (not empty): `above` holds rows y - R .. y - 1
-  // (R of them), `row` is row y as it is drawn, and `errors` receives its tone errors (with them).
-  void begin_row(RowSpan columns, const Row* above, const Row& row, std::int32_t* errors);
+  // (R of them), and `errors` receives row y's tone errors (with them).
+  void begin_row(RowSpan columns, const Row* above, std::int32_t* errors);
 
-  // Row y's tone errors (with `errors`): write pixel x's when it is drawn.
-  std::int32_t* errors() { return errors_; }
+  // Pixel x of the row, the box's pixel, is drawn with this luminance and tone error (the error
+  // is left out without the errors): it joins the sums of the boxes after it, and goes to the row's
+  // errors.
+  void draw(int x, float luminance, std::int32_t error) {
+    const std::size_t c = static_cast<std::size_t>(x + radius_);
+    count_ += 1;
+    sum_ += static_cast<double>(luminance);
+    column_count_[c] += 1;
+    column_sum_[c] += static_cast<double>(luminance);
+    if (errors_on_) {
+      error_ += error;
+      column_error_[c] += error;
+      errors_[x] = error;
+    }
+  }
 
   // Reads the rows above up to column `last` + R (they must be finished there): the columns the
   // boxes of the row's pixels up to `last` take in. In batches, so that the loop over the rows
@@ -53,43 +68,24 @@ class ToneBox {
   }
 
   // Moves the box to pixel x of the row (x from the row's first object column on, never back,
-  // and read_above(x) or further before): the row itself must be drawn left of x. Each step,
-  // column at + 1 + R of the rows above comes in and column at - R leaves, and the row's own pixel
-  // at comes in and at - R leaves.
+  // and read_above(x) or further before): the row's pixels left of x drawn, through draw(). Each
+  // step, column at + 1 + R comes in and column at - R leaves, with the row's pixel in it (the
+  // columns beyond the image hold zeros).
   void move_to(int x) {
     if (at_ >= x) return;
     // Locals: the sums' stores would otherwise reload every pointer (they might alias).
-    const int* const column_count = column_count_.data();
-    const double* const column_sum = column_sum_.data();
-    const std::int64_t* const column_error = column_error_.data();
-    const std::uint8_t* const drawn = row_.drawn;
-    const float* const luminance = row_.luminance;
-    const std::int32_t* const errors = errors_on_ ? errors_ : zero_errors_.data();
+    const int* const column_count = column_count_.data() + radius_;
+    const double* const column_sum = column_sum_.data() + radius_;
+    const std::int64_t* const column_error = column_error_.data() + radius_;
     int count = count_;
     double sum = sum_;
     std::int64_t error = error_;
     for (int at = at_; at < x; ++at) {
       const int in = at + 1 + radius_, out = at - radius_;
-      if (in < width_) {
-        count += column_count[in];
-        sum += column_sum[in];
-        error += column_error[in];
-      }
-      if (out >= 0) {
-        count -= column_count[out];
-        sum -= column_sum[out];
-        error -= column_error[out];
-        if (drawn[out]) {
-          count -= 1;
-          sum -= static_cast<double>(luminance[out]);
-          error -= errors[out];
-        }
-      }
-      if (drawn[at]) {
-        count += 1;
-        sum += static_cast<double>(luminance[at]);
-        error += errors[at];
-      }
+      count += column_count[in] - column_count[out];
+      sum += column_sum[in];
+      sum -= column_sum[out];
+      error += column_error[in] - column_error[out];
     }
     at_ = x;
     count_ = count;
@@ -114,8 +110,8 @@ class ToneBox {
   std::vector<std::uint8_t> nothing_drawn_;
   std::vector<float> zero_luminance_;
   std::vector<std::int32_t> zero_errors_;
-  Row row_;  // row y
-  // Per column, its sums over the rows above, read up to column read_ (exclusive).
+  // Per column from -R to width + R, its sums over the rows above and the row's pixel once drawn,
+  // read up to column read_ (exclusive); 0 beyond the image.
   std::vector<int> column_count_;
   std::vector<double> column_sum_;
   std::vector<std::int64_t> column_error_;

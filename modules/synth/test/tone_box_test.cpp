@@ -61,7 +61,7 @@ int sweep_and_compare(const cv::Mat& mask, int radius, bool errors, Rng& rng, co
     const detail::RowSpan span = rows[static_cast<std::size_t>(y)];
     if (span.empty()) continue;
     for (int i = 0; i < radius; ++i) above[static_cast<std::size_t>(i)] = row(y - radius + i);
-    box.begin_row(span, above.data(), row(y), errors ? error.data() + at(0, y) : nullptr);
+    box.begin_row(span, above.data(), errors ? error.data() + at(0, y) : nullptr);
     for (int x = span.first; x <= span.last; ++x) {
       if (!mask.at<uchar>(y, x)) continue;
       box.read_above(x + static_cast<int>(rng.below(3)));  // in batches of 1 to 3 columns, or none
@@ -76,7 +76,7 @@ int sweep_and_compare(const cv::Mat& mask, int radius, bool errors, Rng& rng, co
         drawn[at(x, y)] = 1;
         luminance[at(x, y)] = ss::luminance(c);
         error[at(x, y)] = static_cast<std::int32_t>(rng.below(200001)) - 100000;
-        if (errors) box.errors()[x] = error[at(x, y)];
+        box.draw(x, luminance[at(x, y)], error[at(x, y)]);
       }
     }
   }
