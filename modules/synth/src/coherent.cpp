@@ -130,6 +130,10 @@ struct SweepState {
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
     for (const cv::Point& q : band) *output.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
+    for (int y = 0; y < gb.mask.rows; ++y) {
+      const std::uint8_t* m = gb.mask.ptr<std::uint8_t>(y);
+      for (int x = 0; x < width; ++x) drawn[static_cast<std::size_t>(y) * width + x] = m[x] != 0 ? 1 : 0;
+    }
     shift = shift_fractions(gb, o, o.inset * atlas.radius, rows, threads);
     // The rim anchor's e_q: no object pixel is nearer than 1 to an outside one.
     if (o.rim_anchor >= 1) {
@@ -151,7 +155,11 @@ struct SweepState {
   AtlasTables tables;                  // Y_a, G_a, G_f, the (G_a, Y_a) pairs, B_a
   Plane output;                        // Y_o
   CandidateStamps stamps;              // each thread's start
-  std::vector<std::uint8_t> drawn;     // width x height, 1 once drawn, and kLanes bytes of slack
+  // width x height, 1 on the object, and kLanes bytes of slack: a sweep reads it only where the
+  // pixels are drawn already if they are object pixels (the rows above up to its reach, the row's
+  // left; in later passes all of them), so it is the map of the drawn pixels there, made before the
+  // sweep and never stored to in it (a store there would stall the next pixel's wider reads).
+  std::vector<std::uint8_t> drawn;
   // width x height: Y_a index of source(q), for the object pixels drawn; kLanes more, which the
   // AVX2 coherence listing reads past the last pixel (8 from the row's leftmost tap) and never uses
   std::vector<std::uint32_t> sources;
@@ -475,7 +483,6 @@ class Coherent {
       const float r = best < 0 ? 0.f : (1.f - shift_fraction) * (list_.pairs[2 * best] - guide_tone);
       box_->draw(x, drawn_luminance, balance_ ? error_units(r) : 0);
     }
-    drawn_[q] = 1;
   }
 
   // r in 1/kErrorUnit levels, rounded half away from zero (as round_half_away). r is a float, so
