@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Hashes analogy_render's outputs (the image and the source map) over a spread of the coherent
-# mode's options, paths and thread counts, one line a run, so that two binaries' tables can be
-# diffed: an exact speed-up leaves every line as it is.
+# mode's options, paths and thread counts (and the paper preset's, which shares the window's
+# set-up), one line a run, so that two binaries' tables can be diffed: an exact speed-up leaves
+# every line as it is.
 #
 #   bench/exact_hashes.sh build/apps/analogy_render/analogy_render > after.txt
 #   diff before.txt after.txt
@@ -86,6 +87,8 @@ runs=(
   "best|--style $root/data/styles/toon_grain_outlined.json $knot --frames 3 --orbit 20"
   "avx2|$pencil $bunny --frames 3 --orbit 12 --threads 2"
   "scalar|$pencil $bunny --frames 3 --orbit 12 --patch 3"
+  "best|$pencil $bunny --preset paper"
+  "scalar|$pencil $bunny --preset paper --threads 2"
 )
 
 hash_files() { cat "$@" | sha1sum | cut -c1-16; }

@@ -33,10 +33,16 @@ class Stopwatch {
 // The window centre for a point p of the atlas: the pixel nearest p (rounded half away from zero,
 // as std::lround), moved inward just enough that a window of half size `half_window` lies inside
 // the atlas image.
+// Each coordinate is round_half_away(v) clamped to [lo, hi]; for lo <= v < hi (lo >= 0) that is the
+// truncation plus one where the fraction (exact) is at least 0.5, without round_half_away's test.
+inline int clamp_rounded(double v, int lo, int hi) {
+  if (!(v >= lo && v < hi)) return static_cast<int>(std::clamp<long>(round_half_away(v), lo, hi));
+  const int i = static_cast<int>(v);
+  return i + (v - i >= 0.5 ? 1 : 0);
+}
 inline cv::Point clamp_centre(cv::Point2d p, int half_window, cv::Size atlas) {
-  const long x = round_half_away(p.x), y = round_half_away(p.y);
-  return {static_cast<int>(std::clamp<long>(x, half_window, atlas.width - 1 - half_window)),
-          static_cast<int>(std::clamp<long>(y, half_window, atlas.height - 1 - half_window))};
+  return {clamp_rounded(p.x, half_window, atlas.width - 1 - half_window),
+          clamp_rounded(p.y, half_window, atlas.height - 1 - half_window)};
 }
 
 // Options::threads as a count: 0 = the machine's cores.
