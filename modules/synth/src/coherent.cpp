@@ -224,7 +224,8 @@ class Coherent {
     candidates_ = {tables_.luminance.data.data(), tables_.stride, tables_.origin, list_.offsets.data(),
                    list_.shifts.data(), list_.costs.data(), 0, 0, 0, 1.f,
                    static_cast<float>(o_.coherence_factor), list_.scores.data()};
-    lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_};
+    lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_,
+              pass == 0 ? patch_half_ : 0};
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     balance_ = pass == 0 && o_.tone_balance > 0;
     box_.reset();

@@ -45,6 +45,7 @@ class CandidateList {
     firsts_ = pick_coherence_kernel();
     taps_ = {};
     taps_.count = T;
+    taps_.last_taps = P;
     for (int r = 0; r < 3; ++r) taps_.rows[r] = static_cast<std::ptrdiff_t>(std::min(r, P) - P) * width - P;
     for (int j = 0; j < T; ++j) {
       const Neighbourhood::Tap& t = nb.tap(j);

@@ -16,12 +16,16 @@ constexpr int kLanes = 8;
 // The output's neighbourhood Y_o(q - P .. q + P) read in place: `output` its top-left, rows
 // `output_stride` apart, each row's chunks left to right (the lanes past the patch and those not
 // compared carry weight 0, so any finite value there adds exactly +0); `weights` the weights in
-// `rows` x `chunks` chunks.
+// `rows` x `chunks` chunks. `last_taps` > 0 (pass 0: q's row, of which only the P lanes left of q
+// are compared): the AVX2 pick reads those lanes of the last row one by one and takes 0 for the
+// others, so that the read of the pixel just drawn left of q is forwarded from its store (a wider
+// load waits until the store is written).
 struct Lanes {
   const float* output;
   std::ptrdiff_t output_stride;
   const float* weights;
   int rows, chunks;
+  int last_taps = 0;
 };
 
 // N(k) for `count` candidates: candidate i's Y_a window (Y_a at (k.x - P, k.y - P)) starts at
@@ -73,6 +77,7 @@ struct CoherenceTaps {
   alignas(64) std::int32_t steps[kMost];  // dy * atlas stride + dx
   std::ptrdiff_t rows[3];                  // from q, row dy = -P .. 0 (the last repeated for P < 2)
   int count;
+  int last_taps;  // P: q's row is read one source at a time (forwarded from the store left of q)
 };
 // Writes the taps' candidates (Y_a indices, in tap order) to `candidates` (room for kMost) and
 // returns the mask of those to try, bit j for tap j: the repeats left out; `sources_at_q` is the

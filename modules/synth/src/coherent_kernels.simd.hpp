@@ -69,6 +69,32 @@ __attribute__((target("avx2"), always_inline)) inline float lane_sum_avx2(const 
 // A last block of this many candidates or fewer is summed one by one (cheaper than eight lanes).
 constexpr int kTailOneByOne = 4;
 
+// Lanes 0 .. n - 1 (n from 1 to 3) of p read one by one, the others 0.
+__attribute__((target("avx2"), always_inline)) inline __m256 left_lanes(const float* p, int n) {
+  __m128 v = _mm_load_ss(p);
+  if (n > 1) v = _mm_insert_ps(v, _mm_load_ss(p + 1), 0x10);
+  if (n > 2) v = _mm_insert_ps(v, _mm_load_ss(p + 2), 0x20);
+  return _mm256_insertf128_ps(_mm256_setzero_ps(), v, 0);
+}
+
+// N(k) of one candidate against the output's rows t (ROWS > 0: one chunk per row), as lane_sum_avx2.
+template <int ROWS, bool SHIFT>
+__attribute__((target("avx2"), always_inline)) inline float lane_sum_rows_avx2(const float* ai, std::ptrdiff_t stride,
+                                                                                float sh, const __m256* t,
+                                                                                const float* w) {
+  __m256 acc = _mm256_setzero_ps();
+  const __m256 shv = _mm256_set1_ps(sh);
+  for (int r = 0; r < ROWS; ++r) {
+    const __m256 ar = _mm256_loadu_ps(ai + r * stride);
+    const __m256 d = _mm256_sub_ps(SHIFT ? _mm256_add_ps(ar, shv) : ar, t[r]);
+    const __m256 v = _mm256_mul_ps(_mm256_loadu_ps(w + r * kLanes), _mm256_mul_ps(d, d));
+    acc = r == 0 ? v : _mm256_add_ps(acc, v);
+  }
+  const __m128 s = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
+  const __m128 u = _mm_add_ps(s, _mm_movehl_ps(s, s));
+  return _mm_cvtss_f32(_mm_add_ss(u, _mm_shuffle_ps(u, u, 1)));
+}
+
 // acc_l + acc_(l+4) of two candidates' lanes x and y: [x.lo, y.lo] + [x.hi, y.hi].
 __attribute__((target("avx2"), always_inline)) inline __m256 add_halves(__m256 x, __m256 y) {
   return _mm256_add_ps(_mm256_permute2f128_ps(x, y, 0x20), _mm256_permute2f128_ps(x, y, 0x31));
@@ -182,14 +208,18 @@ __attribute__((target("avx2"))) int pick_avx2(const Candidates& p, const Lanes& 
   float* en = p.scores;
   if constexpr (ROWS > 0) {  // eight at a time: the tone costs, offsets and shifts have room past n
     __m256 t[ROWS];
-    for (int r = 0; r < ROWS; ++r) t[r] = _mm256_loadu_ps(lanes.output + r * lanes.output_stride);
+    for (int r = 0; r < ROWS - 1; ++r) t[r] = _mm256_loadu_ps(lanes.output + r * lanes.output_stride);
+    const float* last = lanes.output + (ROWS - 1) * lanes.output_stride;
+    t[ROWS - 1] = lanes.last_taps > 0 ? left_lanes(last, lanes.last_taps) : _mm256_loadu_ps(last);
     const float* base = a - pad;
     int i = 0;
     for (; n - i > kTailOneByOne; i += kLanes) {
       const __m256 sums = lane_sums8_avx2<ROWS, SHIFT>(base, stride, off + i, sh + i, t, lanes.weights);
       _mm256_storeu_ps(en + i, _mm256_add_ps(_mm256_loadu_ps(ce + i), sums));
     }
-    for (; i < n; ++i) en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(base + off[i], stride, SHIFT ? sh[i] : 0.f, lanes);
+    for (; i < n; ++i) {
+      en[i] = ce[i] + lane_sum_rows_avx2<ROWS, SHIFT>(base + off[i], stride, SHIFT ? sh[i] : 0.f, t, lanes.weights);
+    }
   } else {
     for (int i = 0; i < n; ++i) {
       en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
@@ -249,13 +279,23 @@ __attribute__((target("avx2"))) int pick_avx2(const Candidates& p, const Lanes& 
 
 // ---- The coherence candidates, repeats left out ----
 #ifdef SS_COHERENT_X86
+// The sources left of q in its row, lanes 0 .. n - 1 (n = P, 1 or 2), read one by one so that the one
+// just stored left of q is forwarded (a wider load waits until the store is written); the other
+// lanes 0 (no tap reads them).
+__attribute__((target("avx2"), always_inline)) inline __m256i last_row(const std::uint32_t* s, int n) {
+  __m128i v = _mm_cvtsi32_si128(static_cast<int>(s[0]));
+  if (n > 1) v = _mm_insert_epi32(v, static_cast<int>(s[1]), 1);
+  return _mm256_zextsi128_si256(v);
+}
+
 __attribute__((target("avx512f,avx512cd"))) inline unsigned coherence_firsts_avx512(const CoherenceTaps& t,
                                                                                     const std::uint32_t* s,
                                                                                     std::uint32_t* candidates) {
-  // Rows 0 and 1 in lanes 0-7 and 8-15, row 2 in 16-23 (masked loads: the lanes left out are not read).
+  // Rows 0 and 1 in lanes 0-7 and 8-15, row 2 in 16-23 (masked loads: the lanes left out are not
+  // read; q's row one source at a time, see last_row).
   __m512i lo = _mm512_maskz_loadu_epi32(0x00ff, s + t.rows[0]);
   lo = _mm512_mask_loadu_epi32(lo, 0xff00, s + t.rows[1] - 8);
-  const __m512i hi = _mm512_maskz_loadu_epi32(0x00ff, s + t.rows[2]);
+  const __m512i hi = _mm512_maskz_mov_epi32(0x00ff, _mm512_castsi256_si512(last_row(s + t.rows[2], t.last_taps)));
   const __m512i index = _mm512_load_si512(t.index), steps = _mm512_load_si512(t.steps);
   const __m512i c = _mm512_sub_epi32(_mm512_permutex2var_epi32(lo, index, hi), steps);
   // A lane is a first occurrence when no earlier lane holds its value; the lanes past the taps
@@ -275,7 +315,7 @@ __attribute__((target("avx2"))) inline unsigned coherence_firsts_avx2(const Cohe
   auto row = [&](int r) __attribute__((target("avx2"))) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + t.rows[r]));
   };
-  const __m256i r0 = row(0), r1 = row(1), r2 = row(2), seven = _mm256_set1_epi32(7);
+  const __m256i r0 = row(0), r1 = row(1), r2 = last_row(s + t.rows[2], t.last_taps), seven = _mm256_set1_epi32(7);
   std::uint32_t* c = candidates;
   for (int h = 0; h < 2; ++h) {  // taps 0-7, then 8-15
     const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.index + 8 * h));
