@@ -353,6 +353,7 @@ class Coherent {
     normal_row_ = gb_.normals.ptr<cv::Vec3f>(y);
     source_row_ = res_.source.ptr<cv::Vec2i>(y);
     output_row_ = output_.at(0, y);
+    neighbourhood_->begin_row(y, drawn_.data() + static_cast<std::size_t>(y) * width_);
     if (!box_) return;
     const int R = o_.feedback_radius;
     box_above_.resize(static_cast<std::size_t>(R));

@@ -44,18 +44,30 @@ Neighbourhood::Neighbourhood(const Options& o, int pass, int width, int height, 
   for (int dy = -P; dy <= (pass == 0 ? 0 : P); ++dy) {
     const int length = pass == 0 && dy == 0 ? P : o.patch;
     if (length == 0) continue;
-    Span s{static_cast<std::ptrdiff_t>(dy) * width - P, length, 0};
-    if (length <= 8) {
-      std::uint8_t ones[8] = {};
-      std::fill_n(ones, length, std::uint8_t{1});
-      std::memcpy(&s.ones, ones, 8);
+    spans_.push_back({static_cast<std::ptrdiff_t>(dy) * width - P, length});
+  }
+  every_tap_.assign(static_cast<std::size_t>(std::max(0, width)), 0);
+}
+
+void Neighbourhood::begin_row(int y, const std::uint8_t* drawn_row) {
+  // Inside: half <= x < width - half, and the same for y; there the and of the spans' bytes, in
+  // loops over the row (which run in vectors).
+  std::uint8_t* every = every_tap_.data();
+  std::fill(every_tap_.begin(), every_tap_.end(), std::uint8_t{0});
+  if (static_cast<unsigned>(y - half_) >= inner_height_ || inner_width_ == 0) return;
+  const int x0 = half_, x1 = width_ - half_;
+  std::fill(every + x0, every + x1, std::uint8_t{1});
+  for (const Span& span : spans_) {
+    for (int i = 0; i < span.length; ++i) {
+      const std::uint8_t* d = drawn_row + span.offset + i;
+      for (int x = x0; x < x1; ++x) every[x] &= d[x];
     }
-    spans_.push_back(s);
-    short_spans_ = short_spans_ && length <= 8;
   }
 }
 
-Neighbourhood::Compared Neighbourhood::compare_each(int x, int y, bool interior, const std::uint8_t* drawn_at_q) {
+Neighbourhood::Compared Neighbourhood::compare_each(int x, int y, const std::uint8_t* drawn_at_q) {
+  const bool interior = static_cast<unsigned>(x - half_) < inner_width_ &&
+                        static_cast<unsigned>(y - half_) < inner_height_;
   const int T = tap_count();
   int n = 0;
   for (int j = 0; j < T; ++j) {

@@ -6,7 +6,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
 #include "ss/synth/options.hpp"
@@ -42,15 +41,16 @@ class Neighbourhood {
   int rows() const { return rows_; }      // lane rows: pass 0 has none below q
   int chunks() const { return chunks_; }  // lane chunks per row
 
-  // The taps of pixel (x, y) whose pixel lies in the image and is drawn; `drawn_at_q` is the drawn
-  // map at q (1 where drawn, 8 bytes of slack at its end). Inside the image, where every tap's
-  // pixel is drawn, all of them without a test per tap.
+  // Before row y's pixels: `drawn_row` is the drawn map at (0, y) (1 where drawn, 0 elsewhere),
+  // as the row's pixels will read it (the sweep's map holds what is drawn before any read).
+  void begin_row(int y, const std::uint8_t* drawn_row);
+
+  // The taps of pixel (x, y) of the row whose pixel lies in the image and is drawn; `drawn_at_q` is
+  // the drawn map at q. Inside the image, where every tap's pixel is drawn (found for the whole row
+  // by begin_row), all of them without a test per tap.
   Compared compared_at(int x, int y, const std::uint8_t* drawn_at_q) {
-    // half <= x < width - half and the same for y, as unsigned compares.
-    const bool interior = static_cast<unsigned>(x - half_) < inner_width_ &&
-                          static_cast<unsigned>(y - half_) < inner_height_;
-    if (interior && all_drawn(drawn_at_q)) return {all_taps_.data(), tap_count(), all_weights_.data()};
-    return compare_each(x, y, interior, drawn_at_q);
+    if (every_tap_[static_cast<std::size_t>(x)]) return {all_taps_.data(), tap_count(), all_weights_.data()};
+    return compare_each(x, y, drawn_at_q);
   }
 
  private:
@@ -58,42 +58,16 @@ class Neighbourhood {
   struct Span {
     std::ptrdiff_t offset;  // from q
     int length;
-    std::uint64_t ones;  // length <= 8: bytes 1 over the span, as read from memory
   };
 
-  // Every span drawn at q (interior q only: the spans stay inside the image).
-  bool all_drawn(const std::uint8_t* drawn_at_q) const {
-    if (short_spans_) {  // every span within 8 bytes: the bytes not drawn, or-ed over the spans
-      std::uint64_t missing = 0;
-      for (const Span& s : spans_) {
-        std::uint64_t v;
-        std::memcpy(&v, drawn_at_q + s.offset, 8);
-        missing |= ~v & s.ones;
-      }
-      return missing == 0;
-    }
-    for (const Span& s : spans_) {
-      const std::uint8_t* p = drawn_at_q + s.offset;
-      if (s.length <= 8) {  // the map holds 0 or 1, with slack at its end
-        std::uint64_t v;
-        std::memcpy(&v, p, 8);
-        if ((v & s.ones) != s.ones) return false;
-      } else {
-        for (int i = 0; i < s.length; ++i) {
-          if (!p[i]) return false;
-        }
-      }
-    }
-    return true;
-  }
-  Compared compare_each(int x, int y, bool interior, const std::uint8_t* drawn_at_q);
+  Compared compare_each(int x, int y, const std::uint8_t* drawn_at_q);
 
   int width_, height_, half_, rows_, chunks_;
   unsigned inner_width_, inner_height_;  // max(0, width - 2 half), the same for the height
   std::vector<Tap> taps_;
   std::vector<std::ptrdiff_t> drawn_steps_, source_steps_;
   std::vector<Span> spans_;
-  bool short_spans_ = true;  // every span 8 bytes or shorter
+  std::vector<std::uint8_t> every_tap_;  // the row's: 1 where x is inside and every span drawn
   std::vector<int> all_taps_;       // 0, 1, ...: every tap compared
   std::vector<float> all_weights_;  // w' when every tap is compared
   std::vector<int> some_taps_;      // the current pixel's, when some are not
