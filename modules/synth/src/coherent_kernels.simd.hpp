@@ -308,30 +308,37 @@ __attribute__((target("avx512f,avx512cd"))) inline unsigned coherence_firsts_avx
 }
 
 // AVX2 has no conflict detection: the lanes equal to the first tap's candidate are left out (in a
-// chunk most taps continue the same one), the others go on in tap order; their repeats fail the
-// stamp test.
+// chunk most taps continue the same one), then those equal to the next one kept (a chunk's edge
+// continues two), the others go on in tap order; their repeats fail the stamp test.
 __attribute__((target("avx2"))) inline unsigned coherence_firsts_avx2(const CoherenceTaps& t, const std::uint32_t* s,
                                                                       std::uint32_t* candidates) {
   auto row = [&](int r) __attribute__((target("avx2"))) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + t.rows[r]));
   };
   const __m256i r0 = row(0), r1 = row(1), r2 = last_row(s + t.rows[2], t.last_taps), seven = _mm256_set1_epi32(7);
-  std::uint32_t* c = candidates;
+  __m256i c[2];
   for (int h = 0; h < 2; ++h) {  // taps 0-7, then 8-15
     const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.index + 8 * h));
     const __m256i lane = _mm256_and_si256(index, seven), which = _mm256_srli_epi32(index, 3);
     __m256i v = _mm256_permutevar8x32_epi32(r0, lane);
     v = _mm256_blendv_epi8(v, _mm256_permutevar8x32_epi32(r1, lane), _mm256_cmpeq_epi32(which, _mm256_set1_epi32(1)));
     v = _mm256_blendv_epi8(v, _mm256_permutevar8x32_epi32(r2, lane), _mm256_cmpeq_epi32(which, _mm256_set1_epi32(2)));
-    v = _mm256_sub_epi32(v, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.steps + 8 * h)));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(c + 8 * h), v);
+    c[h] = _mm256_sub_epi32(v, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.steps + 8 * h)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(candidates + 8 * h), c[h]);
   }
-  const __m256i first = _mm256_set1_epi32(static_cast<int>(c[0]));
-  auto same = [&](int h) __attribute__((target("avx2"))) {
-    const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + 8 * h));
-    return static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(v, first))));
+  // The lanes (bit j for tap j) that hold value x.
+  auto same = [&](__m256i x) __attribute__((target("avx2"))) {
+    const auto lo = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(c[0], x))));
+    const auto hi = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(c[1], x))));
+    return lo | hi << 8;
   };
-  return ((~(same(0) | same(1) << 8)) & ((1u << t.count) - 1u)) | 1u;
+  const unsigned taps = (1u << t.count) - 1u;
+  const unsigned keep = ((~same(_mm256_broadcastd_epi32(_mm256_castsi256_si128(c[0])))) & taps) | 1u;
+  // The next one kept, j (without one, j = 15: only repeats of tap 0 or lanes past the taps hold
+  // its value, and tap 0 stays).
+  const int j = __builtin_ctz((keep & ~1u) | 0x8000u);
+  const unsigned second = same(_mm256_set1_epi32(static_cast<int>(candidates[j])));
+  return (((keep & ~second) | (1u << j)) & taps) | 1u;
 }
 #endif
 
