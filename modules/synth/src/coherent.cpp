@@ -130,9 +130,11 @@ struct SweepState {
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
     for (const cv::Point& q : band) *output.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
+    const int w = gb.mask.cols;  // locals: the byte stores could alias the members (no vectors)
     for (int y = 0; y < gb.mask.rows; ++y) {
       const std::uint8_t* m = gb.mask.ptr<std::uint8_t>(y);
-      for (int x = 0; x < width; ++x) drawn[static_cast<std::size_t>(y) * width + x] = m[x] != 0 ? 1 : 0;
+      std::uint8_t* d = drawn.data() + static_cast<std::size_t>(y) * w;
+      for (int x = 0; x < w; ++x) d[x] = m[x] != 0 ? 1 : 0;
     }
     shift = shift_fractions(gb, o, o.inset * atlas.radius, rows, threads);
     // The rim anchor's e_q: no object pixel is nearer than 1 to an outside one.
