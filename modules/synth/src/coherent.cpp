@@ -122,13 +122,20 @@ struct SweepState {
   SweepState(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, const Result& res,
              const std::vector<cv::Point>& band, int threads, bool frame, const FrameHistory* history)
       : tables(atlas, o, o.silhouette && o.band_guide > 0 && !band.empty()),
-        output(gb.mask.cols, gb.mask.rows, o.patch / 2, luminance(atlas.background)), stamps(atlas, tables.luminance),
+        output(gb.mask.cols, gb.mask.rows, o.patch / 2, luminance(atlas.background)),
+        stamps(atlas, tables.luminance, o.window),
         drawn(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0),
         sources(static_cast<std::size_t>(gb.mask.cols) * gb.mask.rows + kLanes, 0), rows(object_rows(gb.mask)),
         error_rows(o.feedback_radius + threads), width(gb.mask.cols) {
     // Y_o starts as the paper's luminance (the initial image outside the object and the band) and
     // the band's initial colours; object pixels are only read once drawn, which sets them.
     for (const cv::Point& q : band) *output.at(q.x, q.y) = luminance(res.rgb.at<cv::Vec3b>(q));
+    const int w = gb.mask.cols;  // locals: the byte stores could alias the members (no vectors)
+    for (int y = 0; y < gb.mask.rows; ++y) {
+      const std::uint8_t* m = gb.mask.ptr<std::uint8_t>(y);
+      std::uint8_t* d = drawn.data() + static_cast<std::size_t>(y) * w;
+      for (int x = 0; x < w; ++x) d[x] = m[x] != 0 ? 1 : 0;
+    }
     shift = shift_fractions(gb, o, o.inset * atlas.radius, rows, threads);
     // The rim anchor's e_q: no object pixel is nearer than 1 to an outside one.
     if (o.rim_anchor >= 1) {
@@ -150,7 +157,11 @@ struct SweepState {
   AtlasTables tables;                  // Y_a, G_a, G_f, the (G_a, Y_a) pairs, B_a
   Plane output;                        // Y_o
   CandidateStamps stamps;              // each thread's start
-  std::vector<std::uint8_t> drawn;     // width x height, 1 once drawn, and kLanes bytes of slack
+  // width x height, 1 on the object, and kLanes bytes of slack: a sweep reads it only where the
+  // pixels are drawn already if they are object pixels (the rows above up to its reach, the row's
+  // left; in later passes all of them), so it is the map of the drawn pixels there, made before the
+  // sweep and never stored to in it (a store there would stall the next pixel's wider reads).
+  std::vector<std::uint8_t> drawn;
   // width x height: Y_a index of source(q), for the object pixels drawn; kLanes more, which the
   // AVX2 coherence listing reads past the last pixel (8 from the row's leftmost tap) and never uses
   std::vector<std::uint32_t> sources;
@@ -174,6 +185,20 @@ class Coherent {
         normal_scale_(o.inset * atlas.radius), tone_scale_(o.tone_inset * atlas.radius),
         rim_edges_(state.rim_edges), rim_max_squared_(static_cast<int>(std::floor(o.rim_anchor * o.rim_anchor))),
         rim_reach_((1 - o.inset) * atlas.radius + 2.0),
+        pixel_{atlas.center.x,
+               atlas.center.y,
+               atlas.rgb.size(),
+               state.tables.tone.size(),
+               atlas.rgb.data,
+               atlas.rgb.step[0],
+               state.tables.tone.ptr<float>(),
+               state.tables.feedback_tone.ptr<float>(),
+               state.tables.tone.step[0] / sizeof(float),
+               state.tables.feedback_tone.step[0] / sizeof(float),
+               static_cast<float>(o.tone_shift),
+               static_cast<float>(o.tone_weight),
+               static_cast<float>(o.tone_feedback),
+               o.tone_balance},
         list_(state.tables, state.stamps, o.window, most_candidates(o), state.temporal.has_value()) {
     band_candidates_.resize(most_candidates(o));
     if (state.temporal) temporal_ = &*state.temporal;
@@ -201,7 +226,8 @@ class Coherent {
     candidates_ = {tables_.luminance.data.data(), tables_.stride, tables_.origin, list_.offsets.data(),
                    list_.shifts.data(), list_.costs.data(), 0, 0, 0, 1.f,
                    static_cast<float>(o_.coherence_factor), list_.scores.data()};
-    lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_};
+    lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_,
+              pass == 0 ? patch_half_ : 0};
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     balance_ = pass == 0 && o_.tone_balance > 0;
     box_.reset();
@@ -229,7 +255,7 @@ class Coherent {
     for (int x = first; x <= last; ++x) {
       if (!mask[x]) continue;
       if (box_) box_->move_to(x);
-      draw_object(x, y);  // writes r_q to box_->errors() with the balance
+      draw_object(x, y);  // and to the tone box, with its r_q
     }
   }
 
@@ -326,18 +352,20 @@ class Coherent {
   void begin_row(int y) {
     rim_row_ = rim_edges_ ? rim_edges_->row(y) : nullptr;
     rgb_row_ = res_.rgb.ptr<cv::Vec3b>(y);
+    normal_row_ = gb_.normals.ptr<cv::Vec3f>(y);
     source_row_ = res_.source.ptr<cv::Vec2i>(y);
     output_row_ = output_.at(0, y);
+    neighbourhood_->begin_row(y, drawn_.data() + static_cast<std::size_t>(y) * width_);
     if (!box_) return;
     const int R = o_.feedback_radius;
     box_above_.resize(static_cast<std::size_t>(R));
     for (int i = 0; i < R; ++i) box_above_[static_cast<std::size_t>(i)] = box_row(y - R + i);
-    box_->begin_row(rows_[y], box_above_.data(), box_row(y), balance_ ? state_.error_row(y) : nullptr);
+    box_->begin_row(rows_[y], box_above_.data(), balance_ ? state_.error_row(y) : nullptr);
   }
 
   // c_q: normal_to_pixel(n_q, inset), moved out to the atlas rim by the rim anchor (see the top).
   cv::Point2d window_centre(int x, const cv::Vec3f& nq) const {  // x in the sweep's row
-    const cv::Point2d c(atlas_.center.x + normal_scale_ * nq[0], atlas_.center.y - normal_scale_ * nq[1]);
+    const cv::Point2d c(pixel_.centre_x + normal_scale_ * nq[0], pixel_.centre_y - normal_scale_ * nq[1]);
     if (!rim_row_ || rim_row_[x] > rim_max_squared_) return c;
     const double d = std::sqrt(static_cast<double>(rim_row_[x]));
     const double s = std::hypot(static_cast<double>(nq[0]), static_cast<double>(nq[1]));
@@ -345,22 +373,24 @@ class Coherent {
     if (s <= 0 || g <= 0 || g > rim_reach_) return c;
     const double f = std::min(1.0, (rim_reach_ - g) / 2.0) * std::min(1.0, o_.rim_anchor - d);
     const double r = f >= 1.0 ? ra : rn + g * f;
-    return {atlas_.center.x + r * (nq[0] / s), atlas_.center.y - r * (nq[1] / s)};
+    return {pixel_.centre_x + r * (nq[0] / s), pixel_.centre_y - r * (nq[1] / s)};
   }
 
   // One object pixel: its window centre and tone, its candidates, their scores, the winner.
-  void draw_object(int x, int y) {
-    const cv::Vec3f normal = gb_.normals.at<cv::Vec3f>(y, x);
+  [[gnu::always_inline]] void draw_object(int x, int y) {
+    const cv::Vec3f normal = normal_row_[x];
     const cv::Point2d centre = window_centre(x, normal);
     // The tone is read where the normal lies on the drawn sphere (tone_inset), not inset as the window.
-    const cv::Point2d tone_at(atlas_.center.x + tone_scale_ * normal[0], atlas_.center.y - tone_scale_ * normal[1]);
-    const Bilinear tone_taps(tables_.tone.cols, tables_.tone.rows, tone_at);
-    const float guide_tone = tone_taps.read_float(tables_.tone);
+    const cv::Point2d tone_at(pixel_.centre_x + tone_scale_ * normal[0], pixel_.centre_y - tone_scale_ * normal[1]);
+    const Bilinear tone_taps(pixel_.tone_size.width, pixel_.tone_size.height, tone_at);
+    const float* g = pixel_.tone;  // G_a(c'_q), as read_float
+    const auto guide_tone = static_cast<float>(
+        tone_taps.mix_rows(g + tone_taps.row0() * pixel_.tone_step, g + tone_taps.row1() * pixel_.tone_step));
     const std::size_t q = static_cast<std::size_t>(y) * width_ + x;
-    const float shift_fraction = shift_.empty() ? static_cast<float>(o_.tone_shift) : shift_[q];
+    const float shift_fraction = shift_.empty() ? pixel_.tone_shift : shift_[q];
     const Neighbourhood::Compared compared = neighbourhood_->compared_at(x, y, drawn_.data() + q);
     const ToneTerms terms = tone_terms(x, tone_taps, guide_tone, shift_fraction);
-    const cv::Point window = clamp_centre(centre, window_half_, atlas_.rgb.size());
+    const cv::Point window = clamp_centre(centre, window_half_, pixel_.atlas_size);
     const Kernels& kernels = shift_fraction != 0.f ? kernels_ : kernels_unshifted_;  // t_q = 0: every shift is +-0
     // The kernels' arguments: what is the sweep's set once (begin_sweep), the pixel's here.
     lanes_.output = output_.at(x - patch_half_, y - patch_half_);
@@ -388,20 +418,22 @@ class Coherent {
   // mean tone error with the tone balance.
   [[gnu::always_inline]] ToneTerms tone_terms(int x, const Bilinear& tone_taps, float guide_tone,
                                               float shift_fraction) const {
-    ToneTerms t{guide_tone, shift_fraction, static_cast<float>(o_.tone_weight), 0.f, 0.f, 0.f};
+    ToneTerms t{guide_tone, shift_fraction, pixel_.tone_weight, 0.f, 0.f, 0.f};
     if (!box_) return t;
     const double count = box_->count(x);  // counts: exact in int
     if (feedback_) {
       const double sum = box_->luminance_sum(x);
-      t.feedback_weight = static_cast<float>(o_.tone_feedback);
-      const auto feedback_tone = static_cast<double>(tone_taps.read_float(tables_.feedback_tone));  // G_f(c'_q)
+      t.feedback_weight = pixel_.tone_feedback;
+      const float* f = pixel_.feedback_tone;  // G_f(c'_q), as read_float
+      const auto feedback_tone = static_cast<double>(static_cast<float>(tone_taps.mix_rows(
+          f + tone_taps.row0() * pixel_.feedback_step, f + tone_taps.row1() * pixel_.feedback_step)));
       t.feedback_offset = static_cast<float>(sum - feedback_tone * (count + 1.0));
       t.feedback_scale = static_cast<float>(1.0 / (count + 1.0));
     }
     if (balance_ && count > 0) {
       const auto errors = static_cast<double>(box_->error_sum(x));
       const double mean_error = errors / (ToneBox::kErrorUnit * count);
-      t.target_tone = static_cast<float>(static_cast<double>(guide_tone) - o_.tone_balance * mean_error);
+      t.target_tone = static_cast<float>(static_cast<double>(guide_tone) - pixel_.tone_balance * mean_error);
     }
     return t;
   }
@@ -442,7 +474,7 @@ class Coherent {
     sources_[q] = static_cast<std::uint32_t>(k);
     // As put(), through the row's pointers; without a shift Y_a(k) is the atlas pixel's luminance.
     const int kx = static_cast<int>(k % stride - P), ky = static_cast<int>(k / stride - P);
-    cv::Vec3b p = atlas_.rgb.ptr<cv::Vec3b>(ky)[kx];
+    cv::Vec3b p = reinterpret_cast<const cv::Vec3b*>(pixel_.rgb + static_cast<std::size_t>(ky) * pixel_.rgb_step)[kx];
     float drawn_luminance = tables_.luminance.data[k];
     if (shift != 0.f) {
       for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<std::uint8_t>(p[c] + shift);
@@ -451,11 +483,10 @@ class Coherent {
     rgb_row_[x] = p;
     source_row_[x] = {kx, ky};
     output_row_[x] = drawn_luminance;
-    if (balance_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
+    if (box_) {  // r_q = (1 - t_q) (G_a(k) - G_a(ct)), in 1/kErrorUnit levels; 0 without a candidate
       const float r = best < 0 ? 0.f : (1.f - shift_fraction) * (list_.pairs[2 * best] - guide_tone);
-      box_->errors()[x] = error_units(r);
+      box_->draw(x, drawn_luminance, balance_ ? error_units(r) : 0);
     }
-    drawn_[q] = 1;
   }
 
   // r in 1/kErrorUnit levels, rounded half away from zero (as round_half_away). r is a float, so
@@ -502,12 +533,27 @@ class Coherent {
   // how far out it moves c_q at most.
   std::optional<ObjectEdgeDistance> rim_edges_;
   const int* rim_row_ = nullptr;
-  // The sweep's row of the output, its source map and Y_o.
+  // The sweep's row of the normals, the output, its source map and Y_o.
+  const cv::Vec3f* normal_row_ = nullptr;
   cv::Vec3b* rgb_row_ = nullptr;
   cv::Vec2i* source_row_ = nullptr;
   float* output_row_ = nullptr;
   const int rim_max_squared_;
   const double rim_reach_;
+  // What a pixel's set-up reads, in place (the Mats' fields would be reloaded after every store):
+  // the atlas's centre, size and pixels, the tone guides G_a and G_f (rows tone_step floats apart),
+  // and the options' terms as the sweep uses them.
+  struct PixelConstants {
+    double centre_x, centre_y;
+    cv::Size atlas_size, tone_size;  // the atlas's; G_a's, which is G_f's too
+    const std::uint8_t* rgb;
+    std::size_t rgb_step;
+    const float *tone, *feedback_tone;
+    std::size_t tone_step, feedback_step;
+    float tone_shift, tone_weight, tone_feedback;
+    double tone_balance;
+  };
+  const PixelConstants pixel_;
   // One object pixel's candidates (this thread's stamps with them); the band's: its atlas pixels,
   // with their Y_a indices (of (k.x - P, k.y - P)), shifts and scores in the list's.
   CandidateList list_;

@@ -45,6 +45,7 @@ class CandidateList {
     firsts_ = pick_coherence_kernel();
     taps_ = {};
     taps_.count = T;
+    taps_.last_taps = P;
     for (int r = 0; r < 3; ++r) taps_.rows[r] = static_cast<std::ptrdiff_t>(std::min(r, P) - P) * width - P;
     for (int j = 0; j < T; ++j) {
       const Neighbourhood::Tap& t = nb.tap(j);
@@ -123,9 +124,10 @@ class CandidateList {
         add(static_cast<std::ptrdiff_t>(at_q[drawn_steps[j]]) - source_steps[j]);
       }
     } else if (compared.count == T && firsts_) {  // every tap, the repeats left out
-      std::uint32_t firsts[CoherenceTaps::kMost];
-      const int n = firsts_(taps_, at_q, firsts);
-      for (int i = 0; i < n; ++i) add(static_cast<std::ptrdiff_t>(firsts[i]));
+      alignas(64) std::uint32_t candidates[CoherenceTaps::kMost];
+      for (unsigned keep = firsts_(taps_, at_q, candidates); keep; keep &= keep - 1) {
+        add(static_cast<std::ptrdiff_t>(candidates[__builtin_ctz(keep)]));
+      }
     } else if (compared.count == T) {  // every tap
       for (int j = 0; j < T; ++j) add(static_cast<std::ptrdiff_t>(at_q[drawn_steps[j]]) - source_steps[j]);
     } else {
@@ -136,9 +138,36 @@ class CandidateList {
     }
   }
 
-  // The window's atlas pixels around atlas pixel `window`, row-major.
+  // The window's atlas pixels around atlas pixel `window`, row-major. Where the whole window lies
+  // inside the disc its pixels are listed without their stamp tests: a window pixel that repeats a
+  // carried or coherence candidate k is then scored again, to the same E(k), and cannot win. At
+  // k's turn either k became the best, best = E(k) f <= E(k) (f <= 1), or E(k) >= best / f >= best;
+  // the best only falls after that; and a window candidate needs E(k) < best. So the winner is
+  // the one of the list without repeats.
   [[gnu::always_inline]] void list_window(const Adder& add, cv::Point window) const {
     const std::ptrdiff_t corner = (window.y - half_) * tables_.stride + (window.x - half_) + tables_.origin;
+    if (stamps_.window_inside()[corner]) {
+      std::ptrdiff_t* offsets_at = add.offsets + add.count;
+      float* pairs_at = add.pairs + 2 * add.count;
+      const float* table_pairs = add.table_pairs;
+      auto put = [&](int i, std::ptrdiff_t k) {
+        offsets_at[i] = k;
+        std::memcpy(pairs_at + 2 * i, table_pairs + 2 * k, 2 * sizeof(float));
+      };
+      if (half_ == 1) {  // the default's 3 x 3, unrolled
+        const std::ptrdiff_t stride = tables_.stride;
+        for (int r = 0; r < 3; ++r) {
+          const std::ptrdiff_t row = corner + r * stride;
+          put(3 * r, row);
+          put(3 * r + 1, row + 1);
+          put(3 * r + 2, row + 2);
+        }
+      } else {
+        for (int i = 0; i < window_count_; ++i) put(i, corner + window_steps_[static_cast<std::size_t>(i)]);
+      }
+      add.count += window_count_;
+      return;
+    }
     if (half_ == 1) {  // the default's 3 x 3, unrolled
       const std::ptrdiff_t stride = tables_.stride;
       for (const std::ptrdiff_t row : {corner, corner + stride, corner + 2 * stride}) {
@@ -156,6 +185,7 @@ class CandidateList {
   CoherenceFn firsts_ = nullptr;  // the lanes' listing, with its taps' layout
   CoherenceTaps taps_{};
   int half_;                                   // the window's half size
+  int window_count_ = (2 * half_ + 1) * (2 * half_ + 1);
   std::vector<std::ptrdiff_t> window_steps_;  // Y_a steps from the window's corner
 };
 
