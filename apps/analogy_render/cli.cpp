@@ -119,6 +119,9 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   AnalogyRenderArgs a;
   CommandLine cli(app_info());
   ss::synth::Options& o = a.synth;
+  // The program uses every core unless told otherwise; the library's calls start no thread unless
+  // asked (Options::threads = 1), so that a batch of one process a core stays on its cores.
+  o.threads = 0;
   std::string disc, preset_flag;
 
   cli.group("Input");
@@ -147,7 +150,9 @@ ss::ParsedArgs<AnalogyRenderArgs> parse_analogy_render_args(int argc, const char
   cli.step([&] {
     if (!cli.given("--preset")) return;
     try {
+      const int threads = o.threads;  // a preset is the search's settings; the threads are the program's
       o = ss::synth::preset(preset_flag);
+      o.threads = threads;
     } catch (const std::invalid_argument& e) {
       throw ss::UsageError(std::string("--") + e.what());
     }

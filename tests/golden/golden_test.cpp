@@ -120,13 +120,13 @@ std::vector<RenderRun> render_runs(const std::string& normals, const std::string
   const std::string stipple = "--style " + kData + "styles/ink_stipple.json";
   const std::string wash = "--style " + kData + "styles/watercolor_wash.json";
   return {
-      {"default_bunny", pencil + " " + bunny},
+      {"default_bunny", pencil + " " + bunny + " --threads 1"},
       {"default_bunny_threads2", pencil + " " + bunny + " --threads 2"},
-      {"paper_bunny", pencil + " " + bunny + " --preset paper"},
+      {"paper_bunny", pencil + " " + bunny + " --preset paper --threads 1"},
       {"paper_bunny_threads2", pencil + " " + bunny + " --preset paper --threads 2"},
       {"default_knot_ortho", outlined + " " + knot + " --ortho --azimuth 30 --elevation 20"},
       {"paper_knot_fov", outlined + " " + knot + " --preset paper --fov 40 --azimuth -50"},
-      {"default_normals", stipple + " " + nm},
+      {"default_normals", stipple + " " + nm + " --threads 1"},
       {"default_normals_threads2", stipple + " " + nm + " --threads 2"},
       {"paper_normals", stipple + " " + nm + " --preset paper"},
       {"coherent_terms_off", wash + " " + nm +
