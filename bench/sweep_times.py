@@ -6,7 +6,7 @@ before and an after share the machine's load), each round runs --filter with --r
 repetitions and keeps every repetition's counters (not google-benchmark's aggregates). The table
 gives, per program and benchmark, the median and the minimum of `synth+sil_ms` (the synthesis and
 silhouette stages' wall time), of `synthesis_ms` and of the call's process CPU time (every thread
-of the process: the sweep, the lit sphere's thread, the set-up), over rounds x repetitions. The load average
+of the process: the sweep's, and the set-up's row bands), over rounds x repetitions. The load average
 is printed before and after: the machine is shared.
 
   /usr/bin/python3 bench/sweep_times.py --bench before=/tmp/synth_bench_main \\
