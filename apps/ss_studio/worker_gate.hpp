@@ -6,7 +6,8 @@
 #include <algorithm>
 #include <condition_variable>
 #include <mutex>
-#include <thread>
+
+#include "ss/core/row_bands.hpp"
 
 namespace ss::studio {
 
@@ -46,7 +47,7 @@ class GatePass {
 
 struct WorkerGates {
   explicit WorkerGates(int workers)
-      : count(workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))),
+      : count(thread_count(workers)),
         any(count), full_search(std::max(1, count - 1)) {}
   int count;
   Gate any;          // every synthesis

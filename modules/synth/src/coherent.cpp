@@ -100,6 +100,7 @@
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
+#include "ss/core/row_bands.hpp"
 #include "coherent_atlas.hpp"
 #include "coherent_candidates.hpp"
 #include "coherent_kernels.hpp"
@@ -585,7 +586,7 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
   // pixels): the lit sphere on the object, the atlas at the silhouette start on the band.
   const SweepSetup setup = set_up_sweep(atlas, gb_in, o, o.silhouette, Init::Envmap, res);
   const GBuffer& gb = setup.gb();
-  const int threads = std::min(resolve_threads(o.threads), std::max(1, gb.mask.rows));
+  const int threads = std::min(thread_count(o.threads), std::max(1, gb.mask.rows));
   SweepState state(atlas, gb, o, res, setup.band, threads, frame, history);
   std::vector<Coherent> runs;
   runs.reserve(static_cast<std::size_t>(threads));

@@ -163,7 +163,7 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
     const cv::Vec3b bg = atlas.background;
     res.initial = cv::Mat(gb.size(), CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
   } else if (init == Init::Envmap) {
-    res.initial = lit_sphere(atlas, gb, o.inset, atlas.background, resolve_threads(o.threads));
+    res.initial = lit_sphere(atlas, gb, o.inset, atlas.background, o.threads);
   }
   if (init == Init::Envmap) {
     for (std::size_t i = 0; i < s.band.size(); ++i) {
@@ -177,7 +177,7 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
   res.rgb = res.initial.clone();
   if (lit_after_copy) {
-    lit_sphere(atlas, gb, o.inset, atlas.background, resolve_threads(o.threads)).copyTo(res.initial, gb.mask);
+    lit_sphere(atlas, gb, o.inset, atlas.background, o.threads).copyTo(res.initial, gb.mask);
   }
   return s;
 }

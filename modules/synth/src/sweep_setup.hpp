@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <future>
-#include <thread>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -15,7 +13,6 @@
 #include "ss/core/gbuffer.hpp"
 #include "ss/core/inner_band.hpp"
 #include "ss/core/round.hpp"
-#include "ss/core/row_bands.hpp"
 #include "ss/synth/options.hpp"
 #include "clean_angles.hpp"
 
@@ -45,9 +42,6 @@ inline cv::Point clamp_centre(cv::Point2d p, int half_window, cv::Size atlas) {
   return {clamp_rounded(p.x, half_window, atlas.width - 1 - half_window),
           clamp_rounded(p.y, half_window, atlas.height - 1 - half_window)};
 }
-
-// Options::threads as a count: 0 = the machine's cores.
-inline int resolve_threads(int threads) { return thread_count(threads); }
 
 // The inner band's options as the synthesis's fields give them.
 InnerBandOptions inner_band_options(const Options& o);

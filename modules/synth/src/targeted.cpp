@@ -9,6 +9,7 @@
 #include "ss/core/cancel.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/rng.hpp"
+#include "ss/core/row_bands.hpp"
 #include "matcher.hpp"
 #include "plane.hpp"
 #include "sweep_setup.hpp"
@@ -163,7 +164,7 @@ void run_synthesis(const StyleAtlas& atlas, const GBuffer& gb, const Options& o,
   const Stopwatch planes;  // the planes and the kernels' atlas layout count as init
   Run<C> run(atlas, gb, o, paper, res);
   res.init_ms += planes.ms();
-  const int threads = resolve_threads(o.threads);
+  const int threads = thread_count(o.threads);
   for (int pass = 0; pass < o.passes; ++pass) {
     const Stopwatch sweep;
     run.sweep(pass, threads);
