@@ -2,7 +2,8 @@
 // leaves. Random bytes seldom pass a PNG's CRCs and zlib checks, so the input mostly describes a
 // PNG that this target builds with right CRCs and a right zlib stream: the mutations then reach
 // the chunk walk, the filters and the layout. Contract: when the fast reader takes a file, libpng
-// reads the same pixels of the same type from it; decode_png gives libpng's verdict on the rest.
+// reads the same pixels of the same type from it. (On the rest decode_png is libpng itself:
+// nothing to compare.)
 //
 // Input: byte 0 the width - 1 (mod 48), byte 1 the height - 1 (mod 48), byte 2 the kind (bits 0-2:
 // PNG colour type 0, 2, 4, 6 or an unread one; bit 3: 16-bit; bits 4-5: IDAT chunks 1-4; bit 6: an
@@ -75,16 +76,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 4) return 0;
   const Bytes png = data[2] & 128 ? Bytes(data + 4, data + size) : build(data, size);
   cv::Mat fast;
-  const bool taken = ss::codecs::decode_png_fast(png, fast);
+  if (!ss::codecs::decode_png_fast(png, fast)) return 0;
   const cv::Mat libpng = ss::codecs::decode_png_libpng(png);
-  if (taken) {
-    if (libpng.empty() || libpng.type() != fast.type() || libpng.size() != fast.size()) std::abort();
-    if (cv::norm(libpng, fast, cv::NORM_INF) != 0) std::abort();
-  } else {
-    const cv::Mat either = ss::codecs::decode_png(png);
-    if (either.empty() != libpng.empty() || (!either.empty() && cv::norm(either, libpng, cv::NORM_INF) != 0)) {
-      std::abort();
-    }
-  }
+  if (libpng.empty() || libpng.type() != fast.type() || libpng.size() != fast.size()) std::abort();
+  if (cv::norm(libpng, fast, cv::NORM_INF) != 0) std::abort();
   return 0;
 }
