@@ -77,5 +77,20 @@ TEST(Bilinear, RandomPointsMatchTheFourWeights) {
   }
 }
 
+// The 8-bit reads' rounding against its definition: clamped to 0..255, then round half away from
+// zero (std::lround), over every quarter from -2 to 258 (the halves are the ties) and random values.
+TEST(Bilinear, RoundsToABytesAsClampedRoundHalfAway) {
+  const auto want = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 255.0))); };
+  for (int k = -8; k <= 4 * 258; ++k) {
+    const double v = k / 4.0;
+    EXPECT_EQ(Bilinear::round_to_byte(v), want(v)) << v;
+  }
+  Rng rng(11);
+  for (int i = 0; i < 10000; ++i) {
+    const double v = rng.uniform(-10.0, 270.0);
+    ASSERT_EQ(Bilinear::round_to_byte(v), want(v)) << v;
+  }
+}
+
 }  // namespace
 }  // namespace ss
