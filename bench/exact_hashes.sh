@@ -101,11 +101,13 @@ for run in "${runs[@]}"; do
   [[ $path != best ]] && env_simd=(SS_SYNTH_SIMD="$path")
   # shellcheck disable=SC2086
   if [[ $flags == *--frames* ]]; then
-    env "${env_simd[@]}" "$app" $flags --out "$work/f_%02d.png" --dump "$work/d_%02d" > /dev/null 2>&1
+    env "${env_simd[@]}" "$app" $flags --out "$work/f_%02d.png" --dump "$work/d_%02d" > /dev/null 2>&1 \
+      || { echo "exact_hashes: this run failed: $path $flags" >&2; exit 1; }
     images=$(hash_files "$work"/f_*.png)
     sources=$(hash_files "$work"/d_*/source.png)
   else
-    env "${env_simd[@]}" "$app" $flags --out "$work/out.png" --dump "$work/d" > /dev/null 2>&1
+    env "${env_simd[@]}" "$app" $flags --out "$work/out.png" --dump "$work/d" > /dev/null 2>&1 \
+      || { echo "exact_hashes: this run failed: $path $flags" >&2; exit 1; }
     images=$(hash_files "$work/out.png")
     sources=$(hash_files "$work/d/source.png")
   fi

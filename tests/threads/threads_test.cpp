@@ -93,7 +93,7 @@ TEST(Threads, RowBandsOnOneThreadRunOnTheCaller) {
     });
     EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), 37) << threads;  // every row once
     EXPECT_EQ(ids.count(caller), 1u) << threads;                                // band 0 on the caller
-    EXPECT_EQ(static_cast<int>(ids.size()), ss::thread_count(threads)) << threads;
+    EXPECT_EQ(static_cast<int>(ids.size()), std::min(ss::thread_count(threads), 37)) << threads;  // a band a row at most
   }
 }
 

@@ -225,7 +225,7 @@ class Coherent {
     kernels_ = pick_kernels(neighbourhood_->rows(), chunks_, true);
     kernels_unshifted_ = pick_kernels(neighbourhood_->rows(), chunks_, false);  // for the pixels whose t_q is 0
     candidates_ = {tables_.luminance.data.data(), tables_.stride, tables_.origin, list_.offsets.data(),
-                   list_.shifts.data(), list_.costs.data(), 0, 0, 0, 1.f,
+                   list_.shifts.data(), list_.costs.data(), 0, 0, 0, temporal_ ? temporal_->factor() : 1.f,
                    static_cast<float>(o_.coherence_factor), list_.scores.data()};
     lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_,
               pass == 0 ? patch_half_ : 0};
@@ -396,7 +396,6 @@ class Coherent {
     // The kernels' arguments: what is the sweep's set once (begin_sweep), the pixel's here.
     lanes_.output = output_.at(x - patch_half_, y - patch_half_);
     lanes_.weights = compared.weights;
-    if (temporal_) candidates_.temporal_factor = temporal_->factor();
     int temporal_count = 0, coherence_count = 0;
     const int count = list_.list(q, *neighbourhood_, compared, drawn_.data(), sources_.data(), width_, o_.coherence,
                                  temporal_, centre, window, temporal_count, coherence_count);

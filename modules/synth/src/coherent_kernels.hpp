@@ -77,12 +77,13 @@ struct CoherenceTaps {
   alignas(64) std::int32_t steps[kMost];  // dy * atlas stride + dx
   std::ptrdiff_t rows[3];                  // from q, row dy = -P .. 0 (the last repeated for P < 2)
   int count;
-  int last_taps;  // P: q's row is read one source at a time (forwarded from the store left of q)
+  int last_taps;  // P: at patch 5, q's row is read one source at a time (forwarded from the store left
+                  // of q); at patch 3 rows[1] is q's row too, read whole
 };
 // Writes the taps' candidates (Y_a indices, in tap order) to `candidates` (room for kMost) and
 // returns the mask of those to try, bit j for tap j: the repeats left out; `sources_at_q` is the
-// source map at q. AVX-512 leaves out every repeat, AVX2 those of the first tap's candidate (the
-// others then fail their stamp test): the same list.
+// source map at q. AVX-512 leaves out every repeat, AVX2 those of the first tap's candidate and of
+// the next one kept (the others then fail their stamp test): the same list.
 using CoherenceFn = unsigned (*)(const CoherenceTaps& taps, const std::uint32_t* sources_at_q,
                                  std::uint32_t* candidates);
 // AVX-512 (with conflict detection), AVX2, or nullptr (portable): the sweep then tries every tap.

@@ -1,7 +1,9 @@
 // Work over an image's rows split into contiguous bands, one per thread: for per-row work whose
 // rows are independent, so that the result is the same bytes at any thread count. Every function
-// of the library that works on threads takes the caller's count (an options struct's `threads`):
-// 1 runs it on the calling thread alone, n on at most n threads at once, the caller one of them.
+// of the library that works on an image's threads takes the caller's count (an options struct's
+// `threads`): 1 runs it on the calling thread alone, n on at most n threads at once, the caller one
+// of them. (A sequence's pipeline is the exception: it renders the next frame on a thread of its
+// own at any count.)
 #pragma once
 
 #include <algorithm>
