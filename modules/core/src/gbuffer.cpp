@@ -230,13 +230,13 @@ GBuffer gbuffer_from_normals(const cv::Mat& normals, const cv::Mat& mask, int ba
 }
 
 GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path, int band, int threads) {
-  check_arg(threads >= 0, "threads", threads, "0 (all cores) or more");
+  const int thread_total = thread_count(threads);  // refuses a negative count first
   // A mask file and its silhouette band are made on a thread of their own while the normal map
   // decodes (a third of the work, on the other core) when the caller gives more than one thread;
   // the errors are thrown in the same order as one thread would meet them, the normal map's first
   // (the thread is waited for either way).
   std::future<BandedMask> banding;
-  const bool beside = !mask_path.empty() && thread_count(threads) > 1;
+  const bool beside = !mask_path.empty() && thread_total > 1;
   if (beside) banding = std::async(std::launch::async, banded_mask, mask_path, band);
   cv::Mat alpha;
   cv::Mat stored = load_rgb32f(normals_path, &alpha);  // [0,1] for PNG, raw for EXR

@@ -316,7 +316,7 @@ cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atla
 cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atlas, const Background& bg,
                 const cv::Mat& sheet, int threads) {
   bg.check();
-  check_arg(threads >= 0, "threads", threads, "0 (all cores) or more");
+  thread_count(threads);  // refuses a negative count before any work
   check_image(res.rgb, "result.rgb", CV_8UC3);
   check_image(object, "object", CV_8UC1);
   check_arg(res.coverage.size() == res.rgb.size() && object.size() == res.rgb.size(), "object size", object.size(),

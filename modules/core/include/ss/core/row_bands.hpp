@@ -1,6 +1,6 @@
 // Work over an image's rows split into contiguous bands, one per thread: for per-row work whose
 // rows are independent, so that the result is the same bytes at any thread count. Every function
-// of the library that works on an image's threads takes the caller's count (an options struct's
+// of the library that runs on several threads takes the caller's count (an options struct's
 // `threads`): 1 runs it on the calling thread alone, n on at most n threads at once, the caller one
 // of them. (A sequence's pipeline is the exception: it renders the next frame on a thread of its
 // own at any count.)
@@ -10,10 +10,14 @@
 #include <thread>
 #include <vector>
 
+#include "ss/core/check.hpp"
+
 namespace ss {
 
 // A `threads` field or argument as a count: 0 = the machine's cores (1 when it cannot tell).
+// Throws std::invalid_argument for a negative count.
 inline int thread_count(int threads) {
+  check_arg(threads >= 0, "threads", threads, "0 (all cores) or more");
   if (threads > 0) return threads;
   const unsigned cores = std::thread::hardware_concurrency();
   return cores == 0 ? 1 : static_cast<int>(cores);
