@@ -185,6 +185,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  try {
+    co.check();  // each field's range, and what the coherent search refuses
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
   ss::GBuffer gb;
   std::string target_name;
   if (mesh_path.empty()) {
