@@ -2,14 +2,16 @@
 // warping error along the exact motion), the same bytes twice, the first frame a still's bytes,
 // carried sources not copied twice where the surface stretches, a Sequencer driven frame by frame
 // against render_sequence, a change of triangles drawn without history, an outline moving with
-// the silhouette, and the refusals of the frame sources.
+// the silhouette, the band held only to the ink at its distance, and the refusals of the frame sources.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "ss/core/image.hpp"
 #include "ss/core/image_io.hpp"
 #include "ss/mesh/mesh.hpp"
 #include "ss/render/renderer.hpp"
@@ -125,7 +127,7 @@ TEST(Sequence, CarriedSourcesAreNotCopiedTwiceWhereTheSurfaceStretches) {
 
 // An outline moves with the silhouette: the bunny moved 2 px right between two frames, the band
 // pixels of the second whose place 2 px left was band in the first (off the object in both) take
-// the first frame's source from there, the ink beside the same part of the surface (0.97 of them;
+// the first frame's source from there, the ink beside the same part of the surface (0.93 of them;
 // 0.82 offered only the source the same screen pixel drew).
 TEST(Sequence, AnOutlineMovesWithTheSilhouette) {
   const ss::StyleAtlas& atlas = pencil();
@@ -159,6 +161,54 @@ TEST(Sequence, AnOutlineMovesWithTheSilhouette) {
   std::printf("band pixels that kept the source 2 px back: %d of %d (%.3f)\n", followed, band, share);
   EXPECT_GT(band, 500);
   EXPECT_GT(share, 0.9);
+}
+
+// The band guide (temporal_band_weight): a band pixel is held to the previous frame's luminance
+// only where that frame copied the band at the pixel's distance. On a turntable of 8 frames at 1
+// degree it lowers the warping error (123.4 -> 117.0), and the outline keeps its ink: over the
+// band pixels within 1.5 px of the silhouette the last frame's mean luminance is that without the
+// guide (74.6, the still 72.8). Held to the previous luminance wherever it lay, the outline fades
+// toward the paper where the silhouette moves over it (77.6 here; gone in places by frame 29 at 4
+// degrees a frame).
+TEST(Sequence, TheBandIsHeldOnlyToTheInkAtItsDistance) {
+  const ss::StyleAtlas& atlas = pencil();
+  const ss::mesh::Mesh& mesh = bunny();
+  ss::render::Renderer renderer;
+  const int frames = 8;
+  double error[2] = {0, 0}, ink[2] = {0, 0}, still_ink = 0;
+  for (int guided = 0; guided < 2; ++guided) {
+    ss::synth::Options o;
+    o.temporal_band_weight = guided ? 1.0 : 0.0;
+    ss::sequence::Orbit orbit(mesh, small_camera(), 1.0 * frames, static_cast<std::size_t>(frames));
+    ss::sequence::Options so;
+    so.motion_from_previous = true;
+    cv::Mat previous;
+    ss::sequence::render_sequence(renderer, orbit, atlas, o, so, [&](const ss::sequence::Frame& f) {
+      if (f.motion_from_previous) {
+        error[guided] += ss::sequence::warping_error(previous, f.result.rgb, *f.motion_from_previous).mean_squared / (frames - 1);
+      }
+      previous = f.result.rgb.clone();
+      if (f.index + 1 != static_cast<std::size_t>(frames)) return;
+      const cv::Mat still = ss::synth::synthesize(atlas, f.gb, o).rgb;
+      double sum = 0, sum_still = 0;
+      int count = 0;
+      for (int y = 0; y < f.gb.mask.rows; ++y) {
+        for (int x = 0; x < f.gb.mask.cols; ++x) {
+          if (f.gb.mask.at<std::uint8_t>(y, x) || !(f.gb.band_distance.at<float>(y, x) <= 1.5f)) continue;
+          sum += ss::luminance(f.result.rgb.at<cv::Vec3b>(y, x));
+          sum_still += ss::luminance(still.at<cv::Vec3b>(y, x));
+          ++count;
+        }
+      }
+      ASSERT_GT(count, 100);
+      ink[guided] = sum / count;
+      still_ink = sum_still / count;
+    });
+  }
+  std::printf("warping error at 1 degree: band guide off %.1f, on %.1f; outline luminance: off %.1f, on %.1f, still %.1f\n",
+              error[0], error[1], ink[0], ink[1], still_ink);
+  EXPECT_LT(error[1], 0.97 * error[0]);
+  EXPECT_LT(std::abs(ink[1] - ink[0]), 1.5);
 }
 
 TEST(Sequence, TheSameSequenceTwiceGivesTheSameBytes) {

@@ -293,9 +293,10 @@ class Coherent {
         }
       }
       if (temporal_) {
+        const float target = temporal_->band_target(qi, distances[i]);
         for (int j = 0; j < count; ++j) {
           const cv::Point k = band_candidates_[j];
-          list_.scores[j] += temporal_->guide(qi, *tables_.luminance.at(k.x, k.y));
+          list_.scores[j] += temporal_->band_guide(target, *tables_.luminance.at(k.x, k.y));
         }
       }
       // The first is the first best; candidate j of factor f replaces it when its score is below

@@ -51,8 +51,9 @@ bool silhouette_motion(const ss::motion::MotionField& mf, const GBuffer& gb, int
 Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtlas& atlas, const Options& o,
                    std::ptrdiff_t stride, std::ptrdiff_t origin)
     : width_(gb.mask.cols), atlas_cols_(atlas.rgb.cols), atlas_rows_(atlas.rgb.rows), stride_(stride),
-      origin_(origin), factor_(static_cast<float>(o.temporal_factor)),
-      weight_(static_cast<float>(o.temporal_weight)), drift_squared_(o.temporal_drift * o.temporal_drift) {
+      origin_(origin), atlas_center_(atlas.center), atlas_radius_(atlas.radius), factor_(static_cast<float>(o.temporal_factor)),
+      weight_(static_cast<float>(o.temporal_weight)),
+      band_weight_(static_cast<float>(o.temporal_band_weight)), drift_squared_(o.temporal_drift * o.temporal_drift) {
   const cv::Size size = gb.size();
   const std::size_t n = static_cast<std::size_t>(size.width) * size.height;
   index_.assign(n, -1);
@@ -65,11 +66,15 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
   if (!given) return;
   const FrameHistory& history = *given;
   check_history(history, size);
+  history_ = given;
   const bool band_pass = o.silhouette && !gb.nearest.empty();
   if (band_pass) {
     follow_index_.assign(n, -1);
     follow_point_.assign(n, cv::Vec2f(-1.f, -1.f));
     follow_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
+    constexpr float none = std::numeric_limits<float>::quiet_NaN();
+    follow_previous_.assign(n, none);
+    follow_distance_.assign(n, none);
   }
   // W_q: the previous output's luminance warped back along the motion, bilinear, as
   // ss::motion::warp reads it (the warping error's reader), written straight into previous_.
@@ -81,6 +86,14 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
     for (int x = 0; x < before.width; ++x) row[x] = luminance(rgb[x]);
   }
   const double x_max = before.width - 1, y_max = before.height - 1;
+  // Frame t's luminance at (qx, qy), bilinear; NaN off the image.
+  const auto sample = [&](double qx, double qy) {
+    if (!(qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5)) return std::numeric_limits<float>::quiet_NaN();
+    const Bilinear taps(before, {qx, qy});
+    const float* r0 = luma.data() + static_cast<std::size_t>(taps.row0()) * before.width;
+    const float* r1 = luma.data() + static_cast<std::size_t>(taps.row1()) * before.width;
+    return static_cast<float>(taps.mix_rows(r0, r1));
+  };
   const cv::Mat& mask = gb.mask;
   const cv::Mat& nearest = gb.nearest;
   // The atlas point of frame t's pixel (ix, iy) moved by (dx, dy), the landing point's offset from
@@ -120,24 +133,47 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
           take(x, y, 0.0, 0.0, q, index_, point_, carried_anchor_);
         }
       } else if (!dis[x]) {
-        const double qx = x + double(m[x][0]), qy = y + double(m[x][1]);
-        if (qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5) {
-          const Bilinear taps(before, {qx, qy});
-          const float* r0 = luma.data() + static_cast<std::size_t>(taps.row0()) * before.width;
-          const float* r1 = luma.data() + static_cast<std::size_t>(taps.row1()) * before.width;
-          previous_[q] = static_cast<float>(taps.mix_rows(r0, r1));
-        }
+        previous_[q] = sample(x + double(m[x][0]), y + double(m[x][1]));
         carry(x, y, m[x], q, index_, point_, carried_anchor_);
       }
+      if (!band_pass) continue;
       // A band pixel (off the object, beside it) also carries the point of frame t's pixel that lay
-      // as far out beside the surface point of its nearest silhouette pixel.
+      // as far out beside the surface point of its nearest silhouette pixel, and its luminance.
+      const bool band = !inside[x] && near[x][0] >= 0;
       cv::Vec2f move;
-      const bool band = band_pass && !inside[x] && near[x][0] >= 0;
       if (band && silhouette_motion(history.motion, gb, x, y, move)) {
         carry(x, y, move, q, follow_index_, follow_point_, follow_anchor_);
+        if (band_weight_ != 0.f) {  // the band guide's (band_target)
+          const double qx = x + double(move[0]), qy = y + double(move[1]);
+          follow_previous_[q] = sample(qx, qy);
+          if (!std::isnan(follow_previous_[q])) follow_distance_[q] = copied_distance(qx, qy);
+        }
       }
     }
   }
+}
+
+float Temporal::copied_distance(double px, double py) const {
+  constexpr float none = std::numeric_limits<float>::quiet_NaN();
+  const cv::Mat& source = history_->source;
+  const double nx = std::floor(px + 0.5), ny = std::floor(py + 0.5);
+  if (!(nx >= 0 && ny >= 0 && nx < source.cols && ny < source.rows)) return none;
+  const cv::Vec2i k = source.at<cv::Vec2i>(static_cast<int>(ny), static_cast<int>(nx));
+  if (k[0] < 0) return none;
+  const double d = std::hypot(k[0] - atlas_center_.x, k[1] - atlas_center_.y) - atlas_radius_;
+  return d > 0 ? static_cast<float>(d) : none;
+}
+
+float Temporal::band_target(std::size_t q, float b) const {
+  constexpr float none = std::numeric_limits<float>::quiet_NaN();
+  if (band_weight_ == 0.f || follow_previous_.empty()) return none;
+  if (!std::isnan(previous_[q])) {
+    const int x = static_cast<int>(q % static_cast<std::size_t>(width_)), y = static_cast<int>(q / static_cast<std::size_t>(width_));
+    const cv::Vec2f m = history_->motion.motion.at<cv::Vec2f>(y, x);
+    if (std::abs(copied_distance(x + double(m[0]), y + double(m[1])) - b) <= kSameDistance) return previous_[q];
+  }
+  if (std::abs(follow_distance_[q] - b) <= kSameDistance) return follow_previous_[q];
+  return none;
 }
 
 void Temporal::write(Result& res) const {

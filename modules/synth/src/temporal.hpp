@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -88,12 +89,18 @@ class Temporal {
       costs[i] = costs[i] + weight_ * (d * d);
     }
   }
-  // The same for a band candidate of luminance `y` (no shift).
-  float guide(std::size_t q, float y) const {
-    const float w = previous_[q];
-    if (weight_ == 0.f || std::isnan(w)) return 0.f;
-    const float d = y - w;
-    return weight_ * (d * d);
+  // What a band pixel q at band distance `b` is held to (NaN: nothing): W_q where the pixel of
+  // frame t it reads copied an atlas pixel at that band distance (outside the disc, within
+  // kSameDistance), else the luminance carried with its nearest silhouette pixel where that one
+  // did. Held only to a copy of the band at its own distance, an outline keeps its ink where the
+  // silhouette moves over the backdrop (held to W_q alone, the paper there, it fades), and a pixel
+  // that joins or leaves the band is not held to the other side's colour.
+  float band_target(std::size_t q, float b) const;
+  // The band guide temporal_band_weight (y - target)^2 of a band candidate of luminance `y`.
+  float band_guide(float target, float y) const {
+    if (std::isnan(target)) return 0.f;
+    const float d = y - target;
+    return band_weight_ * (d * d);
   }
 
   // Pixel q's winner: a carried candidate, atlas pixel `winner` (the copy still stands for A_q, and
@@ -136,7 +143,10 @@ class Temporal {
 
   int width_, atlas_cols_, atlas_rows_;
   std::ptrdiff_t stride_, origin_;
-  float factor_, weight_;
+  const FrameHistory* history_ = nullptr;
+  cv::Point2d atlas_center_;
+  double atlas_radius_;
+  float factor_, weight_, band_weight_;
   double drift_squared_;
   std::vector<std::ptrdiff_t> index_;  // per pixel: Y_a index of the atlas pixel nearest A_q, or -1 when none
   std::vector<cv::Vec2f> point_;       // per pixel: the carried atlas point A_q
@@ -149,6 +159,13 @@ class Temporal {
   // (band_candidates), as index_, point_ and carried_anchor_.
   std::vector<std::ptrdiff_t> follow_index_;
   std::vector<cv::Vec2f> follow_point_, follow_anchor_;
+  // The band distance of the atlas pixel that frame t's pixel nearest (px, py) copied (its distance
+  // outside the disc's rim); NaN where it copied none or one inside the disc.
+  float copied_distance(double px, double py) const;
+  // Per band pixel off the object: the luminance carried with its nearest silhouette pixel (bilinear,
+  // NaN where none) and the copied_distance of its landing point (band_target).
+  std::vector<float> follow_previous_, follow_distance_;
+  static constexpr float kSameDistance = 0.75f;  // px: a copy at the band pixel's distance
 };
 
 }  // namespace ss::synth::detail

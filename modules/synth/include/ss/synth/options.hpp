@@ -86,7 +86,9 @@ struct Options {
   bool temporal = true;          // keep the sources carried from the previous frame (off: independent frames)
   double temporal_factor = 0.25; // multiplies the carried candidate's score (< 1 favours keeping it)
   double temporal_weight = 0.0;  // weight of the squared difference between a candidate's luminance and
-                                 // the previous frame's output warped to the pixel
+                                 // the previous frame's output warped to the pixel (object pixels)
+  double temporal_band_weight = 1.0; // the same for a silhouette-band pixel, held to the previous frame's
+                                 // luminance only where that copied the band at its distance (synth README)
   double temporal_drift = 12.0;  // atlas px: a carried source further than this from the window centre
                                  // is not offered (the normal has turned too far under it)
 
