@@ -12,7 +12,7 @@ ss_add_test(sequence
   SOURCES test/sequence_test.cpp
   DEPS ss::sequence)
 # The temporal mode's warping error must be below this share of independent frames' (a little above
-# what it reaches on the test's turntable, 0.27).
+# what it reaches on the test's turntable, 0.26).
 if(TARGET sequence_test)
-  target_compile_definitions(sequence_test PRIVATE SS_TEMPORAL_SHARE=0.31)
+  target_compile_definitions(sequence_test PRIVATE SS_TEMPORAL_SHARE=0.29)
 endif()
