@@ -121,10 +121,7 @@ void save_crops(const std::string& dir, const std::string& name, const std::vect
 // The options field named by a flag "--name", or null.
 const ss::fields::Field<sy::Options>* coherent_field(const std::string& flag) {
   if (flag.rfind("--", 0) != 0) return nullptr;
-  for (const ss::fields::Field<sy::Options>& f : sy::option_fields()) {
-    if (flag.compare(2, std::string::npos, f.name) == 0) return &f;
-  }
-  return nullptr;
+  return ss::fields::find(sy::option_fields(), std::string_view(flag).substr(2));
 }
 
 }  // namespace

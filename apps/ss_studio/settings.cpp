@@ -27,10 +27,7 @@ void read_section(std::span<const fields::Field<S>> registry, const nlohmann::js
   if (!j.is_object()) throw std::invalid_argument(section + ": expected an object of fields");
   for (const auto& [name, value] : j.items()) {
     const std::string label = section + "." + name;
-    const fields::Field<S>* field = nullptr;
-    for (const fields::Field<S>& f : registry) {
-      if (f.name == name) field = &f;
-    }
+    const fields::Field<S>* field = fields::find(registry, name);
     if (!field) throw std::invalid_argument(label + ": no such field");
     const fields::Value v = fields::parse(field->kind, field->choices, as_text(value, label), label);
     if (field->kind != fields::Kind::Bool && field->kind != fields::Kind::Choice && !fields::in_range(*field, field->kind, v)) {

@@ -77,6 +77,14 @@ TEST(Fields, GetAndSetReachTheirMemberOnly) {
   EXPECT_EQ(p.colour, Colour::Green);
 }
 
+TEST(Fields, FindTakesTheRegistryNameNotTheFlag) {
+  ASSERT_NE(find(kFields, "weight"), nullptr);
+  EXPECT_EQ(find(kFields, "weight"), &kProbe[3]);
+  EXPECT_EQ(find(kFields, "colour"), &kProbe[4]);
+  EXPECT_EQ(find(kFields, "the-weight"), nullptr);
+  EXPECT_EQ(find(kFields, ""), nullptr);
+}
+
 TEST(Fields, ParseSaysWhatTypeWasExpected) {
   const std::span<const std::string_view> none;
   EXPECT_EQ(std::get<std::int64_t>(parse(Kind::Int, none, "-12", "--size")), -12);

@@ -19,19 +19,15 @@ using ss::fields::Value;
 
 constexpr std::size_t kFieldCount = kCameraFields.size();
 
-// The registry index of a field a keyframe may set, or kFieldCount.
-std::size_t animated_index(std::string_view name) {
-  for (std::size_t i = 0; i < kFieldCount; ++i) {
-    if (kCameraFields[i].name == name && name != "width" && name != "height") return i;
-  }
-  return kFieldCount;
+// The registry index of a field, or kFieldCount.
+std::size_t index_of(std::string_view name) {
+  const auto* f = ss::fields::find(camera_fields(), name);
+  return f ? static_cast<std::size_t>(f - kCameraFields.data()) : kFieldCount;
 }
 
-std::size_t index_of(std::string_view name) {
-  for (std::size_t i = 0; i < kFieldCount; ++i) {
-    if (kCameraFields[i].name == name) return i;
-  }
-  return kFieldCount;
+// The registry index of a field a keyframe may set (the image size is the base camera's), or kFieldCount.
+std::size_t animated_index(std::string_view name) {
+  return name == "width" || name == "height" ? kFieldCount : index_of(name);
 }
 
 const std::size_t kOrtho = index_of("ortho");

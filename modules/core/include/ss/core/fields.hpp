@@ -140,6 +140,15 @@ bool in_range(const Spec& spec, Kind kind, const Value& v);
 // when `quote` (as check()'s messages show it).
 std::string display(const Value& v, std::span<const std::string_view> bool_words = {}, bool quote = true);
 
+// The field of `fields` named `name` (its registry name, not its flag), or nullptr.
+template <class S>
+const Field<S>* find(std::span<const Field<S>> fields, std::string_view name) {
+  for (const Field<S>& f : fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
 // "weld_tolerance" -> "weld-tolerance".
 std::string kebab(std::string_view name);
 
