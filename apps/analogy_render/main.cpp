@@ -214,11 +214,14 @@ int run(int argc, char** argv) {
   // own, process-wide: held to --threads too (0 runs them on the calling thread).
   const int threads = ss::thread_count(o.threads);
   cv::setNumThreads(threads == 1 ? 0 : threads);
+#if SS_RUNS_MESHES
+  ss::render::limit_renderer_threads(threads);  // OSMesa's own too, before the first renderer
+#endif
 
   // With more than one thread (--threads), what a render waits for is made beside what comes
   // before it: the normal map beside the style, the atlas tables beside the normal map, the sheet
   // beside the synthesis. With one, each is made on this thread when it is needed, in that order.
-  const std::launch ahead = threads > 1 ? std::launch::async : std::launch::deferred;
+  const std::launch ahead = ss::launch_policy(threads);
   // The normal map (when a render reads one: it is the same for all) loads on a thread of its own
   // while the style loads, once, for every render. A style's error comes first, as it would on one
   // thread: the map's load is waited for on the way out, and its error dropped.

@@ -12,6 +12,7 @@
 #include "ss/core/fields_json.hpp"
 #include "ss/core/frame_pattern.hpp"
 #include "ss/core/progress_bar.hpp"
+#include "ss/core/row_bands.hpp"
 #include "ss/mesh/sequence.hpp"
 #include "ss/render/camera_fields.hpp"
 #include "ss/render/camera_path.hpp"
@@ -88,21 +89,25 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   nlohmann::json frames = nlohmann::json::array();
   std::vector<double> write_ms(n, 0.0);  // each frame's write, on the writer thread
   std::vector<std::string> files;
-  // The background's sheet, made once (the paper texture is most of composing's time), on a thread
-  // of its own from the start, at the first frame's size: every frame's, unless it says otherwise.
+  // Above one thread (--threads), the sheet and each frame's write run beside the frames' drawing;
+  // at 1 each runs on this thread when it is waited for, which is then the process's only one.
+  const std::launch beside = ss::launch_policy(a.synth.threads);
+  // The background's sheet, made once (the paper texture is most of composing's time), from the
+  // start, at the first frame's size: every frame's, unless it says otherwise.
   const bool with_sheet = a.background.kind != ss::synth::Background::Kind::Transparent;
   const ss::render::CameraOptions first = source.frames->camera_options(0);
   const cv::Size sheet_size(first.width, first.height);
   std::future<cv::Mat> sheet_ahead;
   if (with_sheet && n > 0) {
-    sheet_ahead = std::async(std::launch::async, [&atlas, &a, sheet_size] {
+    sheet_ahead = std::async(beside, [&atlas, &a, sheet_size] {
       return ss::synth::background_sheet(atlas, a.background, sheet_size);
     });
   }
   cv::Mat sheet;
-  // Frame t is written (its image, then its video frame) on a thread of its own while frame t + 1
-  // is drawn; frame t + 1's write waits for it, so the files and the video stay in order. Declared
-  // after the video and the sheet: on an exception the write under way finishes before they go.
+  // Frame t is written (its image, then its video frame) while frame t + 1 is drawn (at one thread:
+  // when frame t + 1 is handed over); frame t + 1's write waits for it, so the files and the video
+  // stay in order. Declared after the video and the sheet: on an exception the write under way
+  // finishes before they go.
   std::future<void> writing;
   const auto wait_for_write = [&writing] {
     if (writing.valid()) writing.get();  // rethrows the writer's error
@@ -134,13 +139,13 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
     ss::synth::Result drawn;
     drawn.rgb = f.result.rgb;
     drawn.coverage = f.result.coverage;
-    writing = std::async(std::launch::async, [&, drawn = std::move(drawn), mask = f.gb.mask, path, i = f.index] {
+    writing = std::async(beside, [&, drawn = std::move(drawn), mask = f.gb.mask, path, i = f.index] {
       const auto t_write = Clock::now();
       if (sheet.empty() && with_sheet) {
         sheet = sheet_ahead.get();
         if (sheet.size() != drawn.rgb.size()) sheet = ss::synth::background_sheet(atlas, a.background, drawn.rgb.size());
       }
-      const cv::Mat image = ss::synth::compose(drawn, mask, atlas, a.background, sheet);
+      const cv::Mat image = ss::synth::compose(drawn, mask, atlas, a.background, sheet, a.synth.threads);
       ss::write_image(path, image);
       if (video) video->write(image);
       write_ms[i] = ms_since(t_write);

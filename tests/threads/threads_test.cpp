@@ -1,6 +1,7 @@
 // `threads` means what it says: at 1 the library runs on the calling thread alone (no thread is
 // started: this program stands in for pthread_create and counts the calls), at 2 it starts some,
-// and the bytes are the same at any count.
+// and the bytes are the same at any count. A sequence's pipeline and OSMesa's own threads too
+// (ss::render::limit_renderer_threads), where the build has them.
 #include <dlfcn.h>
 #include <pthread.h>
 
@@ -24,6 +25,12 @@
 #include "ss/synth/compose.hpp"
 #include "ss/synth/synth.hpp"
 #include "ss_testing/temp_dir.hpp"
+#if SS_TEST_SEQUENCE
+#include "ss/mesh/mesh.hpp"
+#include "ss/render/renderer.hpp"
+#include "ss/sequence/frame_sources.hpp"
+#include "ss/sequence/sequence.hpp"
+#endif
 
 namespace {
 
@@ -165,5 +172,38 @@ TEST(Threads, LoadGbufferRefusesTheSameOnOneAndTwo) {
   EXPECT_FALSE(what[0].empty());
   EXPECT_EQ(what[0], what[1]);
 }
+
+#if SS_TEST_SEQUENCE
+// A turntable at 1 thread starts none: its pipeline runs its stages in turn, OSMesa draws on the
+// calling thread and keeps no shader cache (each test runs in a process of its own, whose first
+// context reads the setting); the frames are those of the pipeline at 2.
+TEST(Threads, SequenceOnOneThreadStartsNoneAndGivesThePipelinesBytes) {
+  ss::render::limit_renderer_threads(1);
+  const ss::StyleAtlas atlas = pencil();
+  const ss::mesh::Mesh mesh = ss::mesh::load(std::string(SS_SOURCE_DIR) + "/data/meshes/bunny.obj");
+  ss::render::CameraOptions camera;
+  camera.width = camera.height = 96;
+  const auto frames = [&](int threads) {
+    ss::synth::Options o;
+    o.threads = threads;
+    ss::render::Renderer renderer;
+    ss::sequence::Orbit orbit(mesh, camera, 12.0, 3);
+    std::vector<cv::Mat> out;
+    ss::sequence::render_sequence(renderer, orbit, atlas, o, {}, [&](const ss::sequence::Frame& f) {
+      out.push_back(f.result.rgb.clone());
+    });
+    return out;
+  };
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(0);
+  std::vector<cv::Mat> one, two;
+  EXPECT_EQ(threads_of([&] { one = frames(1); }), 0);
+  cv::setNumThreads(opencv_threads);
+  EXPECT_GT(threads_of([&] { two = frames(2); }), 0);
+  ASSERT_EQ(one.size(), 3u);
+  ASSERT_EQ(two.size(), 3u);
+  for (std::size_t i = 0; i < one.size(); ++i) EXPECT_TRUE(same(one[i], two[i])) << i;
+}
+#endif
 
 }  // namespace

@@ -230,14 +230,13 @@ GBuffer gbuffer_from_normals(const cv::Mat& normals, const cv::Mat& mask, int ba
 }
 
 GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_path, int band, int threads) {
-  const int thread_total = thread_count(threads);  // refuses a negative count first
+  const std::launch policy = launch_policy(threads);  // refuses a negative count first
   // A mask file and its silhouette band are made on a thread of their own while the normal map
-  // decodes (a third of the work, on the other core) when the caller gives more than one thread;
-  // the errors are thrown in the same order as one thread would meet them, the normal map's first
-  // (the thread is waited for either way).
+  // decodes (a third of the work, on the other core) when the caller gives more than one thread,
+  // else after it on this one; the errors are thrown in the same order either way, the normal
+  // map's first (the thread is waited for either way).
   std::future<BandedMask> banding;
-  const bool beside = !mask_path.empty() && thread_total > 1;
-  if (beside) banding = std::async(std::launch::async, banded_mask, mask_path, band);
+  if (!mask_path.empty()) banding = std::async(policy, banded_mask, mask_path, band);
   cv::Mat alpha;
   cv::Mat stored = load_rgb32f(normals_path, &alpha);  // [0,1] for PNG, raw for EXR
   const bool is_float_file = [&] {
@@ -247,7 +246,7 @@ GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_pa
   cv::Mat mask;
   std::optional<BandedMask> banded;
   if (!mask_path.empty()) {
-    banded.emplace(beside ? banding.get() : banded_mask(mask_path, band));
+    banded.emplace(banding.get());
     mask = banded->mask;
     if (mask.size() != stored.size()) {
       fail_input("mask", mask_path, "is " + to_display(mask.size()) + " but the normal map is " + to_display(stored.size()));

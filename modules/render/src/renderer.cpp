@@ -1,8 +1,10 @@
 #include "ss/render/renderer.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #define GL_GLEXT_PROTOTYPES 1  // prototypes only for decltype below; every call goes through the table
@@ -10,6 +12,7 @@
 #include <GL/glext.h>
 
 #include "ss/core/check.hpp"
+#include "ss/core/row_bands.hpp"
 #include "surface_fill.hpp"
 
 namespace ss::render {
@@ -295,6 +298,12 @@ struct Renderer::Impl {
     check_gl("render");
   }
 };
+
+void limit_renderer_threads(int threads) {
+  const int n = thread_count(threads);
+  ::setenv("LP_NUM_THREADS", std::to_string(n == 1 ? 0 : n).c_str(), 0);  // 0: an existing value stays
+  if (n == 1) ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
+}
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;

@@ -7,6 +7,7 @@
 
 #include "ss/core/cancel.hpp"
 #include "ss/core/check.hpp"
+#include "ss/core/row_bands.hpp"
 #include "ss/render/motion.hpp"
 
 namespace ss::sequence {
@@ -112,11 +113,13 @@ void render_sequence(render::Renderer& renderer, FrameSource& frames, const Styl
     return ms_since(t_frame);
   };
   double rendered_ms = n > 0 ? render_frame(0) : 0.0;  // frame i's part, with the source's work for it
+  // With more than one thread, frame i + 1 is rendered on a thread of its own while frame i is
+  // drawn and handed over, and joined before the next frame is drawn (and on the way out when the
+  // drawing or the sink throws); with one, it is rendered after the hand-over, on this thread.
+  const std::launch beside = launch_policy(synthesis.threads);
   for (std::size_t i = 0; i < n; ++i) {
-    // Frame i + 1 is rendered on a thread of its own while frame i is drawn and handed over; joined
-    // before the next frame is drawn (and on the way out when the drawing or the sink throws).
     std::future<double> next;
-    if (i + 1 < n) next = std::async(std::launch::async, render_frame, i + 1);
+    if (i + 1 < n) next = std::async(beside, render_frame, i + 1);
     const auto t_frame = Clock::now();
     Frame frame = sequencer.synthesize();
     frame.timings.total = rendered_ms + ms_since(t_frame);  // its two parts, which ran beside others

@@ -2,11 +2,12 @@
 // rows are independent, so that the result is the same bytes at any thread count. Every function
 // of the library that runs on several threads takes the caller's count (an options struct's
 // `threads`): 1 runs it on the calling thread alone, n on at most n threads at once, the caller one
-// of them. (A sequence's pipeline is the exception: it renders the next frame on a thread of its
-// own at any count.)
+// of them. Work that could run beside the caller's (a load ahead of its use, a pipeline's next
+// stage) is started by launch_policy: on a thread of its own only when the count is above 1.
 #pragma once
 
 #include <algorithm>
+#include <future>
 #include <thread>
 #include <vector>
 
@@ -21,6 +22,14 @@ inline int thread_count(int threads) {
   if (threads > 0) return threads;
   const unsigned cores = std::thread::hardware_concurrency();
   return cores == 0 ? 1 : static_cast<int>(cores);
+}
+
+// How work that could run beside the caller's is started with std::async under `threads`: on a
+// thread of its own (async) when thread_count(threads) > 1, else on the calling thread when its
+// result is asked for (deferred), so that 1 starts no thread. Either way the work and its results
+// are the same; only when it runs differs. Throws std::invalid_argument for a negative count.
+inline std::launch launch_policy(int threads) {
+  return thread_count(threads) > 1 ? std::launch::async : std::launch::deferred;
 }
 
 // Calls f(band, first_row, end_row) for bands 0 .. n - 1 of [0, rows), n = thread_count(threads)

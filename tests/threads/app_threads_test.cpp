@@ -1,0 +1,56 @@
+// analogy_render --threads 1 runs on one thread: a turntable of the bunny (its pipeline, OSMesa's
+// own threads) and a still from a mesh start none (thread_counter.c, preloaded, counts them), and
+// give the bytes of --threads 2, which starts some.
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "ss_testing/temp_dir.hpp"
+
+namespace {
+
+const std::string kData = std::string(SS_SOURCE_DIR) + "/data";
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The threads analogy_render started with `args` (-1 when it failed or the count is missing).
+int threads_started(const ss::testing::TempDir& dir, const std::string& args) {
+  const std::string count = dir.file("count.txt");
+  std::remove(count.c_str());
+  const std::string cmd = "LD_PRELOAD=" + std::string(THREAD_COUNTER) + " SS_THREADS_STARTED_FILE=" + count + " " +
+                          ANALOGY_RENDER + " " + args + " --quiet 2>" + dir.file("stderr.txt") + " >/dev/null";
+  if (std::system(cmd.c_str()) != 0) return -1;
+  const std::string text = slurp(count);
+  return text.empty() ? -1 : std::stoi(text);
+}
+
+// A still (1 file) or a turntable of 3 frames, at --threads 1 and 2: the files of both.
+TEST(AppThreads, OneThreadStartsNoneAndGivesTheBytesOfTwo) {
+  const ss::testing::TempDir dir;
+  const std::string mesh = "--style " + kData + "/styles/pencil_hatching.json --mesh " + kData +
+                           "/meshes/bunny.obj --width 96 --height 96";
+  for (const int frames : {1, 3}) {
+    const std::string flags = frames == 1 ? "" : " --frames 3 --orbit 12";
+    const auto out = [&](const std::string& name, int i) {
+      return dir.file(frames == 1 ? name + ".png" : name + "_0" + std::to_string(i) + ".png");
+    };
+    const std::string pattern = frames == 1 ? "" : "_%02d";
+    EXPECT_EQ(threads_started(dir, mesh + flags + " --threads 1 --out " + dir.file("one" + pattern + ".png")), 0)
+        << frames << ": " << slurp(dir.file("stderr.txt"));
+    EXPECT_GT(threads_started(dir, mesh + flags + " --threads 2 --out " + dir.file("two" + pattern + ".png")), 0)
+        << frames << ": " << slurp(dir.file("stderr.txt"));
+    for (int i = 0; i < frames; ++i) {
+      const std::string a = slurp(out("one", i)), b = slurp(out("two", i));
+      EXPECT_FALSE(a.empty()) << out("one", i);
+      EXPECT_EQ(a, b) << out("one", i);
+    }
+  }
+}
+
+}  // namespace
