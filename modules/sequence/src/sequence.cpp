@@ -1,5 +1,6 @@
 #include "ss/sequence/sequence.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <future>
 #include <stdexcept>
@@ -101,7 +102,13 @@ Frame Sequencer::synthesize() {
 void render_sequence(render::Renderer& renderer, FrameSource& frames, const StyleAtlas& atlas,
                      const synth::Options& synthesis, const Options& options,
                      const std::function<void(const Frame&)>& sink) {
-  Sequencer sequencer(renderer, atlas, synthesis, options);
+  // Pipelined (above one thread), the render of the next frame takes one of the threads and the
+  // synthesis the others: on 2 cores, a synthesis on both stalled wherever the render or the
+  // writer took a core from one of its halves (the wavefront waits for the row above).
+  const int threads = thread_count(synthesis.threads);
+  synth::Options drawing = synthesis;
+  drawing.threads = std::max(1, threads - 1);
+  Sequencer sequencer(renderer, atlas, drawing, options);
   const std::size_t n = frames.frame_count();
   // The frame source's and the renderer's part of frame i: its mesh, camera, G-buffer and motion.
   const auto render_frame = [&](std::size_t i) {
@@ -116,7 +123,7 @@ void render_sequence(render::Renderer& renderer, FrameSource& frames, const Styl
   // With more than one thread, frame i + 1 is rendered on a thread of its own while frame i is
   // drawn and handed over, and joined before the next frame is drawn (and on the way out when the
   // drawing or the sink throws); with one, it is rendered after the hand-over, on this thread.
-  const std::launch beside = launch_policy(synthesis.threads);
+  const std::launch beside = launch_policy(threads);
   for (std::size_t i = 0; i < n; ++i) {
     std::future<double> next;
     if (i + 1 < n) next = std::async(beside, render_frame, i + 1);
