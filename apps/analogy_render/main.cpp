@@ -215,7 +215,10 @@ int run(int argc, char** argv) {
   const int threads = ss::thread_count(o.threads);
   cv::setNumThreads(threads == 1 ? 0 : threads);
 #if SS_RUNS_MESHES
-  ss::render::limit_renderer_threads(threads);  // OSMesa's own too, before the first renderer
+  // OSMesa's own threads too, before the first renderer: a still's drawing may take every thread
+  // (the caller waits for it); a sequence's render is a stage of its pipeline, on a thread of its
+  // own beside the synthesis, and draws there. At 1 no shader cache either (its writer is a thread).
+  ss::render::limit_renderer_threads(threads == 1 || a.sequence.on ? 0 : threads, threads > 1);
 #endif
 
   // With more than one thread (--threads), what a render waits for is made beside what comes

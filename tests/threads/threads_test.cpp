@@ -178,7 +178,7 @@ TEST(Threads, LoadGbufferRefusesTheSameOnOneAndTwo) {
 // calling thread and keeps no shader cache (each test runs in a process of its own, whose first
 // context reads the setting); the frames are those of the pipeline at 2.
 TEST(Threads, SequenceOnOneThreadStartsNoneAndGivesThePipelinesBytes) {
-  ss::render::limit_renderer_threads(1);
+  ss::render::limit_renderer_threads(0, false);
   const ss::StyleAtlas atlas = pencil();
   const ss::mesh::Mesh mesh = ss::mesh::load(std::string(SS_SOURCE_DIR) + "/data/meshes/bunny.obj");
   ss::render::CameraOptions camera;

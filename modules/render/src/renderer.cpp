@@ -12,7 +12,6 @@
 #include <GL/glext.h>
 
 #include "ss/core/check.hpp"
-#include "ss/core/row_bands.hpp"
 #include "surface_fill.hpp"
 
 namespace ss::render {
@@ -299,10 +298,10 @@ struct Renderer::Impl {
   }
 };
 
-void limit_renderer_threads(int threads) {
-  const int n = thread_count(threads);
-  ::setenv("LP_NUM_THREADS", std::to_string(n == 1 ? 0 : n).c_str(), 0);  // 0: an existing value stays
-  if (n == 1) ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
+void limit_renderer_threads(int rasterisers, bool shader_cache) {
+  check_arg(rasterisers >= 0, "rasterisers", rasterisers, "0 (the calling thread draws) or more");
+  ::setenv("LP_NUM_THREADS", std::to_string(rasterisers).c_str(), 0);  // 0: an existing value stays
+  if (!shader_cache) ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
 }
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}

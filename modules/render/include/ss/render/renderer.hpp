@@ -19,13 +19,12 @@ namespace ss::render {
 // OSMesa starts threads of its own, read from the environment once per process, at its first
 // context: llvmpipe's rasterisers (LP_NUM_THREADS, by default every core), which draw while the
 // calling thread waits for the pixels, and the shader cache's writer (a thread that stores newly
-// compiled shaders on disk). Sets them from a `threads` count (ss::thread_count): at 1 no
-// rasteriser (the drawing runs on the calling thread) and no cache (each process compiles its
-// shaders again, about 30 ms of CPU at its first frame), so that the process's work stays on one
-// thread; above 1, that many rasterisers and the cache. A setting the environment already has is
-// kept. Call it before the process's first Renderer, while no other thread reads the environment.
-// Throws std::invalid_argument for a negative count.
-void limit_renderer_threads(int threads);
+// compiled shaders on disk). Sets `rasterisers` of them (0: the calling thread draws) and, when
+// `shader_cache` is false, no cache (each process compiles its shaders again, about 30 ms of CPU
+// at its first frame). A setting the environment already has is kept. Call it before the
+// process's first Renderer, while no other thread reads the environment. Throws
+// std::invalid_argument for a negative count.
+void limit_renderer_threads(int rasterisers, bool shader_cache);
 
 class Renderer {
  public:

@@ -135,9 +135,10 @@ class Sequencer {
 // synth::synthesize_frame (a Sequencer), the previous frame's history given when the synthesis uses it; calls
 // `sink` after each frame. Pipelined when synthesis.threads allows more than one thread
 // (ss::launch_policy): frame t + 1's mesh, camera, G-buffer and motion are made on a thread of
-// their own while frame t is drawn and handed to `sink`; at 1 they are made after the hand-over, on
-// the calling thread, which is then the only one (the same bytes either way, and as a Sequencer
-// driven frame by frame); `frames` is called one call at a time. Throws what the renderer and the synthesis throw (ss::Cancelled on a
+// their own while frame t is drawn (on the other threads - 1, at least one) and handed to `sink`;
+// at 1 they are made after the hand-over, on the calling thread, which is then the only one (the
+// same bytes either way, and as a Sequencer driven frame by frame); `frames` is called one call at
+// a time. Throws what the renderer and the synthesis throw (ss::Cancelled on a
 // cancel request, between and inside frames) and std::invalid_argument for bad options (a full-*
 // search: a sequence is drawn by the coherent, targeted or envmap search); `sink`'s exceptions
 // pass through.
