@@ -10,7 +10,8 @@ and an after share the machine's load), each case runs --runs times:
             --threads T for each T in --threads
   turntable with --turntable N: a turntable of the bundled bunny, N frames over 30 degrees at the
             same size (--frames N --orbit 30, the sequence pipeline: G-buffer, synthesis and
-            write, frame t written while t + 1 is drawn); its column is the stats' per_frame
+            write, frame t written while t + 1 is drawn); its columns are the stats' per_frame
+            and per_frame_after_first (each frame after the first: the pipeline's rate)
 The table gives the median wall time of the process, its CPU (user + system) and, for the
 renders, the medians of --stats's stages (load, init, synthesis, silhouette, write, total) and of
 start = wall - total: what the process spends outside main's clock (the dynamic loader, static
@@ -43,6 +44,7 @@ TARGETS = [
     ("synthesis + silhouette, 1 thread", "render-1", "synth+sil", 27),
     ("synthesis + silhouette, 2 threads", "render-2", "synth+sil", 20),
     ("turntable frame", "turntable", "per_frame", 60),
+    ("turntable frame after the first", "turntable", "after_first", 60),
 ]
 
 
@@ -129,11 +131,14 @@ def main():
                         row["synth+sil"] = t["synthesis"] + t["silhouette"]
                     elif case == "turntable":
                         with open(stats) as f:
-                            row["per_frame"] = json.load(f)["timings_ms"]["per_frame"]
+                            t = json.load(f)["timings_ms"]
+                        row["per_frame"] = t["per_frame"]
+                        if "per_frame_after_first" in t:  # not in older programs' stats
+                            row["after_first"] = t["per_frame_after_first"]
                     got[(name, case)].append(row)
     print("load average after: %.1f %.1f %.1f" % os.getloadavg())
 
-    head = ["program", "case", "wall", "cpu", "start"] + STAGES + ["synth+sil", "per_frame"]
+    head = ["program", "case", "wall", "cpu", "start"] + STAGES + ["synth+sil", "per_frame", "after_first"]
     rows = []
     for case, _ in cases:
         for name, _ in apps:
@@ -150,6 +155,8 @@ def main():
             continue
         cells = []
         for name, _ in apps:
+            if column not in got[(name, case)][0]:
+                continue  # an older program's stats
             v = statistics.median(r[column] for r in got[(name, case)])
             cells.append("%s %.1f %s" % (name, v, "met" if v <= limit else "not met"))
         print("  %-34s <= %3d ms: %s" % (what, limit, "; ".join(cells)))

@@ -73,7 +73,14 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
                   double style_ms) {
   namespace sf = ss::fields;
   const SequenceArgs& q = a.sequence;
+  // Above one thread (--threads), the sheet and each frame's write run beside the frames' drawing,
+  // and the renderer (its context and shaders, some 30 ms) is made beside the mesh's load; at 1
+  // each runs on this thread when it is waited for, which is then the process's only one.
+  const std::launch beside = ss::launch_policy(a.synth.threads);
   const auto t_load = Clock::now();
+  // One context and one set of buffers for every frame. A mesh's error comes first, as on one
+  // thread: the renderer is waited for on the way out, and its error dropped.
+  std::future<ss::render::Renderer> renderer_ahead = std::async(beside, [] { return ss::render::Renderer(); });
   Source source = open_source(a);
   const double load_ms = ms_since(t_load) + style_ms;
   ss::throw_if_cancelled();
@@ -85,13 +92,10 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   std::optional<ss::video::VideoWriter> video;
   if (!q.video.empty()) video.emplace(q.video, q.video_options);
   ss::FrameProgressBar bar(static_cast<int>(n), a.quiet);
-  ss::render::Renderer renderer;  // one context and one set of buffers for every frame
+  ss::render::Renderer renderer = renderer_ahead.get();
   nlohmann::json frames = nlohmann::json::array();
   std::vector<double> write_ms(n, 0.0);  // each frame's write, on the writer thread
   std::vector<std::string> files;
-  // Above one thread (--threads), the sheet and each frame's write run beside the frames' drawing;
-  // at 1 each runs on this thread when it is waited for, which is then the process's only one.
-  const std::launch beside = ss::launch_policy(a.synth.threads);
   // The background's sheet, made once (the paper texture is most of composing's time), from the
   // start, at the first frame's size: every frame's, unless it says otherwise.
   const bool with_sheet = a.background.kind != ss::synth::Background::Kind::Transparent;
@@ -115,8 +119,10 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   const auto t_start = Clock::now();
   ss::sequence::Options sequence_options;
   sequence_options.motion_to_previous = sequence_options.motion_from_previous = dumps.has_value();
+  double first_ms = 0;  // the first frame's hand-over, from the start: the pipeline's own start
   ss::sequence::render_sequence(renderer, *source.frames, atlas, a.synth, sequence_options, [&](const ss::sequence::Frame& f) {
     const auto t_wait = Clock::now();
+    if (f.index == 0) first_ms = ms_since(t_start);
     if (dumps) {  // this frame's maps and its motion to the previous frame; the previous frame's to this one
       const std::string folder = dumps->path(static_cast<long long>(f.index));
       for (std::string& file : write_dump(folder, f.gb, f.result)) files.push_back(std::move(file));
@@ -179,7 +185,9 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
     const nlohmann::json j = {{"parameters", p},
                               {"frames", frames},
                               {"timings_ms", {{"load", load_ms}, {"frames", frames_ms},
-                                              {"per_frame", n ? frames_ms / static_cast<double>(n) : 0.0}}}};
+                                              {"per_frame", n ? frames_ms / static_cast<double>(n) : 0.0},
+                                              {"per_frame_after_first",
+                                               n > 1 ? (frames_ms - first_ms) / static_cast<double>(n - 1) : frames_ms}}}};
     ss::write_file_atomic(a.stats, j.dump(2) + "\n");
     files.push_back(a.stats);
   }

@@ -120,10 +120,27 @@ struct Renderer::Impl {
       gl.glGenRenderbuffers(1, &depth);
       gl.glGenRenderbuffers(1, &triangles);
       check_gl("context setup");
+      warm_up();
     } catch (...) {
       OSMesaDestroyContext(ctx);
       throw;
     }
+  }
+
+  // llvmpipe compiles a shader's machine code (LLVM) at its first draw with a given state, about
+  // 28 ms of CPU: compiled here, with the context, by drawing one small triangle as a surface
+  // map's render draws (the triangle index written too), so that a sequence's first frame does not
+  // wait for it and a program can make its renderer beside its loading. Every render clears what it
+  // draws into, so this draw leaves nothing behind but the buffers' sizes, which render() sets.
+  void warm_up() {
+    mesh::Mesh one;
+    one.positions = {{-1.f, -1.f, 0.f}, {1.f, -1.f, 0.f}, {0.f, 1.f, 0.f}};
+    one.normals.assign(3, Eigen::Vector3f(0.f, 0.f, 1.f));
+    one.triangles = {{0, 1, 2}};
+    one.report.closed = true;
+    CameraOptions small;
+    small.width = small.height = 4;
+    draw(one, frame(one.bounding_sphere(), small), true);
   }
 
   ~Impl() {
