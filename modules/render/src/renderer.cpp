@@ -1,8 +1,10 @@
 #include "ss/render/renderer.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #define GL_GLEXT_PROTOTYPES 1  // prototypes only for decltype below; every call goes through the table
@@ -118,10 +120,27 @@ struct Renderer::Impl {
       gl.glGenRenderbuffers(1, &depth);
       gl.glGenRenderbuffers(1, &triangles);
       check_gl("context setup");
+      warm_up();
     } catch (...) {
       OSMesaDestroyContext(ctx);
       throw;
     }
+  }
+
+  // llvmpipe compiles a shader's machine code (LLVM) at its first draw with a given state, about
+  // 28 ms of CPU: compiled here, with the context, by drawing one small triangle as a surface
+  // map's render draws (the triangle index written too), so that a sequence's first frame does not
+  // wait for it and a program can make its renderer beside its loading. Every render clears what it
+  // draws into, so this draw leaves nothing behind but the buffers' sizes, which render() sets.
+  void warm_up() {
+    mesh::Mesh one;
+    one.positions = {{-1.f, -1.f, 0.f}, {1.f, -1.f, 0.f}, {0.f, 1.f, 0.f}};
+    one.normals.assign(3, Eigen::Vector3f(0.f, 0.f, 1.f));
+    one.triangles = {{0, 1, 2}};
+    one.report.closed = true;
+    CameraOptions small;
+    small.width = small.height = 4;
+    draw(one, frame(one.bounding_sphere(), small), true);
   }
 
   ~Impl() {
@@ -295,6 +314,12 @@ struct Renderer::Impl {
     check_gl("render");
   }
 };
+
+void limit_renderer_threads(int rasterisers, bool shader_cache) {
+  check_arg(rasterisers >= 0, "rasterisers", rasterisers, "0 (the calling thread draws) or more");
+  ::setenv("LP_NUM_THREADS", std::to_string(rasterisers).c_str(), 0);  // 0: an existing value stays
+  if (!shader_cache) ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
+}
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;
