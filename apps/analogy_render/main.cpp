@@ -319,7 +319,8 @@ int run(int argc, char** argv) {
       res = ss::analogy::synthesize(atlas, gb, o, a.analogy, bar.callback());
 #endif
     } else {
-      res = ss::synth::synthesize(atlas, gb, o);
+      // The initial image only for --dump (envmap.png): without it the default mode skips the lit sphere.
+      res = ss::synth::synthesize(atlas, gb, o, {.initial = !job.dump.empty()});
     }
 
     // write

@@ -52,12 +52,12 @@ ss::GBuffer make_target(int size) {
 // Time column: wall; CPU column: the whole process (all threads). Counters: the stages' wall times
 // of the last run as in --stats, and items/s = drawn pixels (object + band) per second of wall
 // time: constant over sizes when the time is linear in the output pixels.
-void run_synthesize(benchmark::State& state, const ss::synth::Options& o) {
+void run_synthesize(benchmark::State& state, const ss::synth::Options& o, ss::synth::ResultImages images = {}) {
   const ss::StyleAtlas atlas = make_atlas();
   const ss::GBuffer gb = make_target(static_cast<int>(state.range(0)));
   ss::synth::Result r;
   for (auto _ : state) {
-    r = ss::synth::synthesize(atlas, gb, o);
+    r = ss::synth::synthesize(atlas, gb, o, images);
     benchmark::DoNotOptimize(r.rgb.data);
   }
   state.SetItemsProcessed(state.iterations() * (r.object_pixels + r.band_pixels));
@@ -84,12 +84,13 @@ BENCHMARK(BM_Synthesize)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-// The default mode (preset "coherent", synth README "Beyond the paper") on the same inputs: the
-// issue's budget is three times BM_Synthesize's synthesis time at the same size and threads.
+// The default mode (preset "coherent", synth README "Beyond the paper") on the same inputs, without
+// the initial image (as analogy_render without --dump): the budget is three times
+// BM_Synthesize's synthesis time at the same size and threads.
 void BM_Coherent(benchmark::State& state) {
   ss::synth::Options o = ss::synth::preset("coherent");
   o.threads = static_cast<int>(state.range(1));
-  run_synthesize(state, o);
+  run_synthesize(state, o, {.initial = false});
 }
 BENCHMARK(BM_Coherent)
     ->ArgNames({"size", "threads"})

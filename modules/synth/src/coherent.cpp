@@ -573,8 +573,8 @@ class Coherent {
 
 }  // namespace
 
-Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o, bool frame,
-                           const FrameHistory* history) {
+Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o, ResultImages images,
+                           bool frame, const FrameHistory* history) {
   const Stopwatch init;
   // The sweep keeps sources as Y_a indices in 32 bits: refuse before anything is allocated.
   const std::size_t padded = Plane::floats(atlas.rgb.cols, atlas.rgb.rows, o.patch / 2, 1);  // Y_a's size
@@ -583,7 +583,7 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
   Result res;
   // The initial image only feeds the band's neighbourhoods (the object's own search reads finished
   // pixels): the lit sphere on the object, the atlas at the silhouette start on the band.
-  const SweepSetup setup = set_up_sweep(atlas, gb_in, o, o.silhouette, Init::Envmap, res);
+  const SweepSetup setup = set_up_sweep(atlas, gb_in, o, o.silhouette, Init::Envmap, images.initial, res);
   const GBuffer& gb = setup.gb();
   const int threads = std::min(thread_count(o.threads), std::max(1, gb.mask.rows));
   SweepState state(atlas, gb, o, res, setup.band, threads, frame, history);

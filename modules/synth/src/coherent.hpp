@@ -12,7 +12,7 @@ namespace ss::synth::detail {
 // Options, atlas and G-buffer already checked by synthesize(). `frame`: a frame of a sequence
 // (synthesize_frame: Result::position and anchor are written), with the previous frame's
 // `history` or, for the first, null.
-Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, bool frame = false,
-                           const FrameHistory* history = nullptr);
+Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, ResultImages images,
+                           bool frame = false, const FrameHistory* history = nullptr);
 
 }  // namespace ss::synth::detail

@@ -108,7 +108,7 @@ cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const 
 }
 
 SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o, bool draw_band, Init init,
-                        Result& res) {
+                        bool keep_initial, Result& res) {
   SweepSetup s;
   s.input = &gb_in;
   if (draw_band && (gb_in.nearest.empty() || gb_in.band != o.band)) {
@@ -157,28 +157,32 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   s.turns.insert(s.turns.begin(), outer_turns.begin(), outer_turns.end());
   // The coherent search reads no object pixel of the initial image (it draws each before any read):
   // the output starts as the paper on the object, and the object's lit sphere goes into the initial
-  // image alone, on the call's threads.
+  // image alone, on the call's threads, when the caller keeps it.
   const bool lit_after_copy = init == Init::Envmap && o.search == Search::Coherent;
+  cv::Mat start;  // the initial image as the search reads it
   if (lit_after_copy) {
     const cv::Vec3b bg = atlas.background;
-    res.initial = cv::Mat(gb.size(), CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
+    start = cv::Mat(gb.size(), CV_8UC3, cv::Scalar(bg[0], bg[1], bg[2]));
   } else if (init == Init::Envmap) {
-    res.initial = lit_sphere(atlas, gb, o.inset, atlas.background, o.threads);
+    start = lit_sphere(atlas, gb, o.inset, atlas.background, o.threads);
   }
   if (init == Init::Envmap) {
     for (std::size_t i = 0; i < s.band.size(); ++i) {
-      res.initial.at<cv::Vec3b>(s.band[i]) = sample_bilinear(atlas.rgb, s.starts[i]);
+      start.at<cv::Vec3b>(s.band[i]) = sample_bilinear(atlas.rgb, s.starts[i]);
     }
   } else {
-    res.initial = noise_image(atlas, gb, s.band, o.seed);
+    start = noise_image(atlas, gb, s.band, o.seed);
   }
   res.coverage = gb.mask.clone();
   for (const cv::Point& q : s.band) res.coverage.at<std::uint8_t>(q) = 255;
   res.source = cv::Mat(gb.size(), CV_32SC2, cv::Scalar(-1, -1));
-  res.rgb = res.initial.clone();
-  if (lit_after_copy) {
-    lit_sphere(atlas, gb, o.inset, atlas.background, o.threads).copyTo(res.initial, gb.mask);
+  if (!keep_initial) {
+    res.rgb = start;
+    return s;
   }
+  res.rgb = start.clone();
+  if (lit_after_copy) lit_sphere(atlas, gb, o.inset, atlas.background, o.threads).copyTo(start, gb.mask);
+  res.initial = start;
   return s;
 }
 

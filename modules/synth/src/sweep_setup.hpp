@@ -80,11 +80,13 @@ cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const 
 // initial image, on the object the lit sphere (envmap) or random atlas pixels from options.seed
 // (noise), on the band the atlas at each band pixel's silhouette start (envmap) or random pixels,
 // the paper colour elsewhere (the inner band's pixels take the same as the band's). Writes
-// res.object_pixels, initial, coverage (object and band), source (none) and rgb (the initial image).
+// res.object_pixels, coverage (object and band), source (none), rgb (the initial image) and, with
+// `keep_initial`, initial (otherwise left empty).
 // For the coherent search (which reads no object pixel before drawing it) `rgb` holds the paper
-// colour on the object, and the object's lit sphere is in `initial` alone: the search must not read
-// `initial`. Every part runs on options.threads threads at most.
+// colour on the object, and the object's lit sphere is drawn into `initial` alone (not at all
+// without `keep_initial`): the search must not read `initial`. Every part runs on options.threads
+// threads at most.
 SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, bool draw_band, Init init,
-                        Result& res);
+                        bool keep_initial, Result& res);
 
 }  // namespace ss::synth::detail

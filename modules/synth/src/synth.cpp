@@ -44,19 +44,21 @@ void prepare(GBuffer& gb, const Options& o) {
   gb.inner = std::make_shared<const InnerBand>(compute_inner_band(gb, detail::inner_band_options(o)));
 }
 
-Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& o) {
+Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, ResultImages images) {
   check_call(atlas, gb, o);
-  if (o.search == Search::Coherent) return detail::synthesize_coherent(atlas, gb, o);
-  return detail::synthesize_targeted(atlas, gb, o);
+  if (o.search == Search::Coherent) return detail::synthesize_coherent(atlas, gb, o, images);
+  return detail::synthesize_targeted(atlas, gb, o, images);
 }
 
-Result synthesize_frame(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, const FrameHistory* history) {
+Result synthesize_frame(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, const FrameHistory* history,
+                        ResultImages images) {
   check_call(atlas, gb, o);
   if (o.search == Search::Coherent && o.temporal) {
-    return detail::synthesize_coherent(atlas, gb, o, true, history);
+    return detail::synthesize_coherent(atlas, gb, o, images, true, history);
   }
   // Drawn on its own, with nothing to carry: every copy stands for its atlas pixel's centre.
-  Result res = o.search == Search::Coherent ? detail::synthesize_coherent(atlas, gb, o) : detail::synthesize_targeted(atlas, gb, o);
+  Result res = o.search == Search::Coherent ? detail::synthesize_coherent(atlas, gb, o, images)
+                                            : detail::synthesize_targeted(atlas, gb, o, images);
   res.source.convertTo(res.position, CV_32FC2);
   res.anchor = cv::Mat(res.source.size(), CV_32FC2, cv::Scalar(-1, -1));
   return res;

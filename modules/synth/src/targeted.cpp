@@ -180,11 +180,11 @@ void run_synthesis(const StyleAtlas& atlas, const GBuffer& gb, const Options& o,
 
 }  // namespace
 
-Result synthesize_targeted(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o) {
+Result synthesize_targeted(const StyleAtlas& atlas, const GBuffer& gb_in, const Options& o, ResultImages images) {
   const Stopwatch init;
   Result res;
   const bool draw_band = o.silhouette && o.search == Search::Targeted;
-  const SweepSetup setup = set_up_sweep(atlas, gb_in, o, draw_band, o.init, res);
+  const SweepSetup setup = set_up_sweep(atlas, gb_in, o, draw_band, o.init, images.initial, res);
   const GBuffer& gb = setup.gb();
   res.init_ms = init.ms();
   if (o.search == Search::Envmap) {

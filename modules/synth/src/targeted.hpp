@@ -5,10 +5,11 @@
 #include "ss/core/atlas.hpp"
 #include "ss/core/gbuffer.hpp"
 #include "ss/synth/options.hpp"
+#include "ss/synth/synth.hpp"
 
 namespace ss::synth::detail {
 
 // Options, atlas and G-buffer already checked by synthesize().
-Result synthesize_targeted(const StyleAtlas& atlas, const GBuffer& gb, const Options& o);
+Result synthesize_targeted(const StyleAtlas& atlas, const GBuffer& gb, const Options& o, ResultImages images);
 
 }  // namespace ss::synth::detail

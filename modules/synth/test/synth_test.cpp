@@ -194,6 +194,52 @@ TEST(Synth, EnvmapSearchIsTheLitSphereImage) {
   EXPECT_EQ(res.band_pixels, 0);
 }
 
+// Without Result::initial the output is the same bytes and the field is empty; with it (the
+// default) the initial image is the lit sphere on the object, the atlas at each band pixel's
+// silhouette start on the band and the paper elsewhere, in the coherent search (which draws the lit
+// sphere after the output's start) as in the targeted one.
+TEST(Synth, InitialImageOnlyWhenAsked) {
+  const StyleAtlas A = random_atlas(19, 30, 12, 256);
+  const GBuffer gb = random_shape(20, 90, 70);
+  std::vector<std::pair<const char*, Options>> cases;
+  for (int threads : {1, 2}) {
+    Options coherent;
+    coherent.threads = threads;
+    cases.emplace_back("coherent", coherent);
+  }
+  Options paper = preset("paper");
+  cases.emplace_back("paper", paper);
+  paper.search = Search::Envmap;
+  cases.emplace_back("envmap search", paper);
+  paper = preset("paper");
+  paper.init = Init::Noise;
+  paper.seed = 5;
+  cases.emplace_back("noise init", paper);
+  const cv::Mat lit = lit_sphere(A, gb, Options{}.inset, A.background);
+  for (auto& [name, o] : cases) {
+    o.band = gb.band;  // the G-buffer's band, as the reference reads it
+    const Result kept = synthesize(A, gb, o), without = synthesize(A, gb, o, {.initial = false});
+    EXPECT_TRUE(without.initial.empty()) << name;
+    EXPECT_EQ(cv::norm(kept.rgb, without.rgb, cv::NORM_INF), 0) << name;
+    EXPECT_EQ(cv::norm(kept.source, without.source, cv::NORM_INF), 0) << name;
+    EXPECT_EQ(cv::norm(kept.coverage, without.coverage, cv::NORM_INF), 0) << name;
+    ASSERT_EQ(kept.initial.size(), gb.size()) << name;
+    if (o.init == Init::Noise) continue;
+    int wrong = 0;
+    for (int y = 0; y < gb.mask.rows; ++y) {
+      for (int x = 0; x < gb.mask.cols; ++x) {
+        const bool object = gb.mask.at<std::uint8_t>(y, x) != 0;
+        const bool band = !object && o.search != Search::Envmap && kept.coverage.at<std::uint8_t>(y, x) != 0;
+        const cv::Vec3b want = object ? lit.at<cv::Vec3b>(y, x)
+                               : band ? sample_bilinear(A.rgb, silhouette_start(A, gb, x, y))
+                                      : A.background;
+        wrong += kept.initial.at<cv::Vec3b>(y, x) != want;
+      }
+    }
+    EXPECT_EQ(wrong, 0) << name;
+  }
+}
+
 TEST(Synth, RefusesWhatItCannotDo) {
   const StyleAtlas A = random_atlas(17, 6, 1, 256);  // 15 x 15 atlas
   const GBuffer gb = random_shape(18, 30, 30);

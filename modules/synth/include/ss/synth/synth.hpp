@@ -39,12 +39,20 @@
 
 namespace ss::synth {
 
+// Which of Result's images a call fills beside the output (rgb, source, coverage: always).
+struct ResultImages {
+  // Result::initial, the whole initial image. Without it the field is left empty and the output
+  // is the same bytes; the coherent search, which reads no object pixel of the initial image, then
+  // skips drawing the lit sphere there.
+  bool initial = true;
+};
+
 // Runs Style Spheres. Search::Envmap returns the initial image of the object unchanged (no
 // synthesis, no band). Search::FullFlann / FullExact are refused here (std::invalid_argument):
 // they live in ss::analogy::synthesize. The G-buffer's band is recomputed when it differs from
 // options.band. Throws std::invalid_argument for bad options, an unusable atlas or G-buffer, or a
 // window larger than the atlas; ss::Cancelled when cancellation is requested.
-Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& options);
+Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& options, ResultImages images = {});
 
 // Makes ahead what a call with this atlas and these options reads of the atlas alone (the coherent
 // search's tables of the atlas), so that the call finds it made: a program can run this on a thread
@@ -76,7 +84,7 @@ struct FrameHistory {
 // offset (see src/temporal.hpp for the exact terms). Throws as synthesize() does, and
 // std::invalid_argument naming the history's field when its images do not fit the G-buffer.
 Result synthesize_frame(const StyleAtlas& atlas, const GBuffer& gb, const Options& options,
-                        const FrameHistory* history);
+                        const FrameHistory* history, ResultImages images = {});
 
 // Sub-pixel atlas point where the silhouette pass starts for band pixel (x, y) (see above), with
 // every angle clean.
