@@ -18,7 +18,7 @@ endif()
 ss_add_test(synth
   SOURCES test/options_test.cpp test/synth_test.cpp test/quality_test.cpp test/speed_test.cpp test/coherent_test.cpp
           test/coherent_band_test.cpp test/coherent_threads_test.cpp test/edge_distance_test.cpp test/tone_box_test.cpp
-          test/surroundings_test.cpp test/compose_test.cpp test/atlas_tables_test.cpp
+          test/surroundings_test.cpp test/compose_test.cpp test/atlas_tables_test.cpp test/window_centre_test.cpp
   DEPS ss::synth ss::metrics)  # metrics: the quality test's tone error and patch distance
 # The reference sweeps in the tests are compared byte for byte with the library: the same rule.
 if(TARGET synth_test)
