@@ -229,7 +229,7 @@ class Coherent {
                    static_cast<float>(o_.coherence_factor), list_.scores.data()};
     lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_,
               pass == 0 ? patch_half_ : 0};
-    // The window's bound (pick_avx2): the two heaviest taps' lanes, for a window row in one chunk.
+    // The window's bound (pick_bounded_avx2): the two heaviest taps' lanes, a window row in one chunk.
     bounded_window_ = neighbourhood_->tap_count() >= 2 && chunks_ == 1 && o_.window <= kLanes && !temporal_;
     for (int j = 0; j < 2 && bounded_window_; ++j) {
       const int lane = neighbourhood_->tap(j).lane, row = lane / kLanes, column = lane % kLanes;
