@@ -222,21 +222,13 @@ class Coherent {
   // Before a sweep over the object in scan-line order.
   void begin_sweep(int pass) {
     neighbourhood_.emplace(o_, pass, width_, height_, tables_.stride);
-    kernels_ = pick_kernels(neighbourhood_->rows(), chunks_, true, o_.window);
-    kernels_unshifted_ = pick_kernels(neighbourhood_->rows(), chunks_, false, o_.window);  // for the pixels whose t_q is 0
+    kernels_ = pick_kernels(neighbourhood_->rows(), chunks_, true);
+    kernels_unshifted_ = pick_kernels(neighbourhood_->rows(), chunks_, false);  // for the pixels whose t_q is 0
     candidates_ = {tables_.luminance.data.data(), tables_.stride, tables_.origin, list_.offsets.data(),
                    list_.shifts.data(), list_.costs.data(), 0, 0, 0, temporal_ ? temporal_->factor() : 1.f,
                    static_cast<float>(o_.coherence_factor), list_.scores.data()};
     lanes_ = {nullptr, static_cast<std::ptrdiff_t>(output_.row), nullptr, neighbourhood_->rows(), chunks_,
               pass == 0 ? patch_half_ : 0};
-    // The window's bound (pick_bounded_avx2): the two heaviest taps' lanes, a window row in one chunk.
-    bounded_window_ = neighbourhood_->tap_count() >= 2 && chunks_ == 1 && o_.window <= kLanes && !temporal_;
-    for (int j = 0; j < 2 && bounded_window_; ++j) {
-      const int lane = neighbourhood_->tap(j).lane, row = lane / kLanes, column = lane % kLanes;
-      candidates_.bound_lanes[j] = lane;
-      candidates_.bound_atlas[j] = row * tables_.stride + column;
-      candidates_.bound_output[j] = row * static_cast<std::ptrdiff_t>(output_.row) + column;
-    }
     feedback_ = pass == 0 && o_.tone_feedback > 0;
     balance_ = pass == 0 && o_.tone_balance > 0;
     box_.reset();
@@ -412,9 +404,7 @@ class Coherent {
     candidates_.count = count;
     candidates_.temporal_count = temporal_count;
     candidates_.coherence_count = coherence_count;
-    candidates_.window_width = bounded_window_ && list_.whole_window() ? o_.window : 0;
-    const bool bounded = candidates_.window_width > 0 && coherence_count > 0 && kernels.bounded;
-    const int best = (bounded ? kernels.bounded : kernels.pick)(candidates_, lanes_);
+    const int best = kernels.pick(candidates_, lanes_);
     draw_winner(x, y, best, window, guide_tone, shift_fraction);
     if (temporal_) {
       if (best >= 0 && best < temporal_count) temporal_->kept(q, source_pixel(list_.offsets[best]));
@@ -573,7 +563,6 @@ class Coherent {
   std::optional<Neighbourhood> neighbourhood_;
   Kernels kernels_{}, kernels_unshifted_{};
   Candidates candidates_{};
-  bool bounded_window_ = false;  // the window's candidates may be ruled out by a bound (pick_bounded_avx2)
   Lanes lanes_{};
   bool feedback_ = false, balance_ = false;
   std::optional<ToneBox> box_;

@@ -72,9 +72,6 @@ class CandidateList {
     return count;
   }
 
-  // Whether the last list() listed the whole window after the continuing candidates, row-major.
-  bool whole_window() const { return whole_window_; }
-
   // Per candidate: its Y_a index; its (G_a, Y_a) pair at 2i; its shift, T(k) and score (the
   // kernels'); in a frame, the pixel a coherence candidate continues.
   std::vector<std::ptrdiff_t> offsets;
@@ -147,10 +144,9 @@ class CandidateList {
   // k's turn either k became the best, best = E(k) f <= E(k) (f <= 1), or E(k) >= best / f >= best;
   // the best only falls after that; and a window candidate needs E(k) < best. So the winner is
   // the one of the list without repeats.
-  [[gnu::always_inline]] void list_window(const Adder& add, cv::Point window) {
+  [[gnu::always_inline]] void list_window(const Adder& add, cv::Point window) const {
     const std::ptrdiff_t corner = (window.y - half_) * tables_.stride + (window.x - half_) + tables_.origin;
-    whole_window_ = stamps_.window_inside()[corner] != 0;
-    if (whole_window_) {
+    if (stamps_.window_inside()[corner]) {
       std::ptrdiff_t* offsets_at = add.offsets + add.count;
       float* pairs_at = add.pairs + 2 * add.count;
       const float* table_pairs = add.table_pairs;
@@ -190,7 +186,6 @@ class CandidateList {
   CoherenceTaps taps_{};
   int half_;                                   // the window's half size
   int window_count_ = (2 * half_ + 1) * (2 * half_ + 1);
-  bool whole_window_ = false;
   std::vector<std::ptrdiff_t> window_steps_;  // Y_a steps from the window's corner
 };
 

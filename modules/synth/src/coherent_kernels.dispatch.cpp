@@ -8,27 +8,19 @@
 namespace ss::synth::detail {
 namespace {
 
-#ifdef SS_COHERENT_X86
-template <int ROWS, bool SHIFT>
-Kernels fixed_rows(int window) {
-  return {&lane_sums_avx2<ROWS>, &pick_avx2<ROWS, SHIFT>, &tone_avx2,
-          window == 3 ? &pick_bounded_avx2<ROWS, SHIFT, 3> : &pick_bounded_avx2<ROWS, SHIFT, 0>};
-}
-#endif
-
 template <bool SHIFT>
-Kernels pick_kernels_for(int rows, int chunks, int window) {
+Kernels pick_kernels_for(int rows, int chunks) {
 #ifdef SS_COHERENT_X86
   if (pick_simd() != Simd::Scalar) {
     if (chunks == 1) {
       switch (rows) {
-        case 1: return fixed_rows<1, SHIFT>(window);
-        case 2: return fixed_rows<2, SHIFT>(window);
-        case 3: return fixed_rows<3, SHIFT>(window);
-        case 4: return fixed_rows<4, SHIFT>(window);
-        case 5: return fixed_rows<5, SHIFT>(window);
-        case 6: return fixed_rows<6, SHIFT>(window);
-        case 7: return fixed_rows<7, SHIFT>(window);
+        case 1: return {&lane_sums_avx2<1>, &pick_avx2<1, SHIFT>, &tone_avx2};
+        case 2: return {&lane_sums_avx2<2>, &pick_avx2<2, SHIFT>, &tone_avx2};
+        case 3: return {&lane_sums_avx2<3>, &pick_avx2<3, SHIFT>, &tone_avx2};
+        case 4: return {&lane_sums_avx2<4>, &pick_avx2<4, SHIFT>, &tone_avx2};
+        case 5: return {&lane_sums_avx2<5>, &pick_avx2<5, SHIFT>, &tone_avx2};
+        case 6: return {&lane_sums_avx2<6>, &pick_avx2<6, SHIFT>, &tone_avx2};
+        case 7: return {&lane_sums_avx2<7>, &pick_avx2<7, SHIFT>, &tone_avx2};
         default: break;
       }
     }
@@ -37,7 +29,6 @@ Kernels pick_kernels_for(int rows, int chunks, int window) {
 #endif
   (void)rows;
   (void)chunks;
-  (void)window;
   return {&lane_sums_scalar, &pick_scalar<SHIFT>, &tone_scalar};
 }
 
@@ -52,8 +43,8 @@ CoherenceFn pick_coherence_kernel() {
   return nullptr;
 }
 
-Kernels pick_kernels(int rows, int chunks, bool shift, int window) {
-  return shift ? pick_kernels_for<true>(rows, chunks, window) : pick_kernels_for<false>(rows, chunks, window);
+Kernels pick_kernels(int rows, int chunks, bool shift) {
+  return shift ? pick_kernels_for<true>(rows, chunks) : pick_kernels_for<false>(rows, chunks);
 }
 
 }  // namespace ss::synth::detail

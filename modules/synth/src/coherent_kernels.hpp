@@ -36,14 +36,7 @@ using LaneSumsFn = void (*)(const float* atlas, std::ptrdiff_t stride, const std
 // The object candidates of one pixel, in order: candidate i has T(k) = tone_costs[i], its Y_a index
 // offsets[i] (its window starts `origin` before it), shift shifts[i], and the factor
 // temporal_factor for i < temporal_count (0 or 1: a frame's carried candidate), coherence_factor
-// for i < coherence_count, 1 after (the window). `scores` has room for `count` (the AVX2 pick
-// leaves a window candidate's unwritten when its bound rules it out).
-// `window_width` > 0: the candidates after the coherence ones are the whole window, its
-// window_width rows of window_width pixels row-major (at most kLanes a row); two lanes of the
-// neighbourhood (one chunk a row) whose terms of N(k) bound it from below (pick_bounded_avx2) are
-// then at `bound_lanes` in the weights (row * kLanes + column), `bound_atlas` from a candidate's
-// Y_a window (row * stride + column) and `bound_output` from the output's (row * output stride +
-// column).
+// for i < coherence_count, 1 after (the window). `scores` has room for `count`.
 struct Candidates {
   const float* atlas;
   std::ptrdiff_t stride, origin;
@@ -52,9 +45,6 @@ struct Candidates {
   int count, temporal_count, coherence_count;
   float temporal_factor, coherence_factor;
   float* scores;
-  int window_width = 0;
-  int bound_lanes[2] = {0, 0};
-  std::ptrdiff_t bound_atlas[2] = {0, 0}, bound_output[2] = {0, 0};
 };
 // The winner's index as the definition picks it, or -1 when there is no candidate.
 using PickFn = int (*)(const Candidates& candidates, const Lanes& lanes);
@@ -70,13 +60,10 @@ struct ToneTerms {
 using ToneFn = void (*)(const ToneTerms& terms, const float* tone_and_luminance, int count, float* tone_costs,
                         float* shifts);
 
-// `bounded`: pick's winner with the window's bound (Candidates::window_width > 0, no carried
-// candidates, some coherence candidate), or nullptr where only pick is.
 struct Kernels {
   LaneSumsFn sums;
   PickFn pick;
   ToneFn tone;
-  PickFn bounded = nullptr;
 };
 
 // The coherence candidates source(q + o) - o of a pixel in pass 0 whose taps are all compared, as
@@ -103,8 +90,7 @@ using CoherenceFn = unsigned (*)(const CoherenceTaps& taps, const std::uint32_t*
 CoherenceFn pick_coherence_kernel();
 
 // The kernels for `rows` x `chunks` lanes (rows of one chunk, up to 7, get unrolled ones); `shift`:
-// some candidate's shift may be other than +-0 (otherwise the add is skipped); `window`: the
-// window's width (3 gets an unrolled bound).
-Kernels pick_kernels(int rows, int chunks, bool shift, int window = 0);
+// some candidate's shift may be other than +-0 (otherwise the add is skipped).
+Kernels pick_kernels(int rows, int chunks, bool shift);
 
 }  // namespace ss::synth::detail

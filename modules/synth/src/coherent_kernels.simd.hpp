@@ -194,92 +194,6 @@ int pick_scalar(const Candidates& p, const Lanes& l) {
 }
 
 #ifdef SS_COHERENT_X86
-// The output's rows as the sums read them (ROWS > 0: one chunk per row; pass 0's last row with only
-// its lanes left of q, see Lanes).
-template <int ROWS>
-__attribute__((target("avx2"), always_inline)) inline void output_rows(const Lanes& lanes, __m256* t) {
-  for (int r = 0; r < ROWS - 1; ++r) t[r] = _mm256_loadu_ps(lanes.output + r * lanes.output_stride);
-  const float* last = lanes.output + (ROWS - 1) * lanes.output_stride;
-  t[ROWS - 1] = lanes.last_taps > 0 ? left_lanes(last, lanes.last_taps) : _mm256_loadu_ps(last);
-}
-
-// E(k) of candidates i .. end - 1 into the scores, eight at a time (the tone costs, offsets and
-// shifts have room past the count), a last block of up to kTailOneByOne one by one.
-template <int ROWS, bool SHIFT>
-__attribute__((target("avx2"), always_inline)) inline void scores_avx2(const Candidates& p, const __m256* t,
-                                                                        const float* weights, int i, int end) {
-  const float* base = p.atlas - p.origin;
-  for (; end - i > kTailOneByOne; i += kLanes) {
-    const __m256 sums = lane_sums8_avx2<ROWS, SHIFT>(base, p.stride, p.offsets + i, p.shifts + i, t, weights);
-    _mm256_storeu_ps(p.scores + i, _mm256_add_ps(_mm256_loadu_ps(p.tone_costs + i), sums));
-  }
-  for (; i < end; ++i) {
-    p.scores[i] = p.tone_costs[i] + lane_sum_rows_avx2<ROWS, SHIFT>(base + p.offsets[i], p.stride,
-                                                                    SHIFT ? p.shifts[i] : 0.f, t, weights);
-  }
-}
-
-// pick_avx2's winner with the window's sums only where a bound leaves the candidate a chance (a
-// still, ROWS > 0, the whole window listed, some coherence candidate; W = the window's width when
-// fixed, 0 for any). N(k) is a tree
-// of the lanes' sums of terms w' (d d) >= +0 and float addition is monotonic, so N(k) >= the
-// float sum of any two of its terms (the tree with the others +0, which add exactly; two terms sum
-// the same in either order), and E(k) = T(k) + N(k) >= T(k) + that sum. A window candidate whose
-// bound is at least best (the coherence winner's E times coherence_factor) cannot win; the others
-// are summed in order, and the first of the smallest below best wins, which is pick_avx2's window
-// rule (its minimum, when below best, is among them). The two heaviest terms are taken (a lane not
-// compared at this pixel weighs 0 and reads a finite value: its term is +0).
-template <int ROWS, bool SHIFT, int W>
-__attribute__((target("avx2"))) int pick_bounded_avx2(const Candidates& p, const Lanes& lanes) {
-  const int nc = p.coherence_count, w = W > 0 ? W : p.window_width;
-  __m256 t[ROWS];
-  output_rows<ROWS>(lanes, t);
-  scores_avx2<ROWS, SHIFT>(p, t, lanes.weights, 0, nc);
-  // The coherence candidates' choice, as pick_avx2's.
-  const float* en = p.scores;
-  const __m128 cf = _mm_set_ss(p.coherence_factor);
-  __m128 limc = _mm_set_ss(std::numeric_limits<float>::infinity()), lim1 = limc;
-  int b = -1;
-  for (int i = 0; i < nc; ++i) {
-    const __m128 e = _mm_load_ss(en + i);
-    const __m128 r = _mm_cmplt_ss(e, limc);
-    limc = _mm_blendv_ps(limc, _mm_div_ss(_mm_mul_ss(e, cf), cf), r);
-    b = _mm_movemask_ps(r) & 1 ? i : b;
-  }
-  if (b >= 0) lim1 = _mm_mul_ss(_mm_load_ss(en + b), cf);
-  // The bound of every window pixel, a window row in lanes (past its width: read, never kept).
-  const __m256 o0 = _mm256_set1_ps(lanes.output[p.bound_output[0]]), o1 = _mm256_set1_ps(lanes.output[p.bound_output[1]]);
-  const __m256 w0 = _mm256_set1_ps(lanes.weights[p.bound_lanes[0]]), w1 = _mm256_set1_ps(lanes.weights[p.bound_lanes[1]]);
-  const __m256 best = _mm256_broadcastss_ps(lim1);
-  const float* corner = p.atlas - p.origin + p.offsets[nc];
-  const std::ptrdiff_t step0 = p.bound_atlas[0], step1 = p.bound_atlas[1];
-  const unsigned row_lanes = (1u << w) - 1u;
-  unsigned open = 0;  // bit j: window pixel j may win
-  for (int r = 0; r < w; ++r) {
-    const float* at = corner + r * p.stride;
-    __m256 a0 = _mm256_loadu_ps(at + step0), a1 = _mm256_loadu_ps(at + step1);
-    if constexpr (SHIFT) {
-      const __m256 s = _mm256_loadu_ps(p.shifts + nc + r * w);
-      a0 = _mm256_add_ps(a0, s);
-      a1 = _mm256_add_ps(a1, s);
-    }
-    const __m256 d0 = _mm256_sub_ps(o0, a0), d1 = _mm256_sub_ps(o1, a1);
-    const __m256 terms = _mm256_add_ps(_mm256_mul_ps(w0, _mm256_mul_ps(d0, d0)), _mm256_mul_ps(w1, _mm256_mul_ps(d1, d1)));
-    const __m256 bound = _mm256_add_ps(_mm256_loadu_ps(p.tone_costs + nc + r * w), terms);
-    open |= (static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(bound, best, _CMP_LT_OQ))) & row_lanes) << (r * w);
-  }
-  float limit = _mm_cvtss_f32(lim1);
-  for (; open; open &= open - 1) {
-    const int i = nc + __builtin_ctz(open);
-    scores_avx2<ROWS, SHIFT>(p, t, lanes.weights, i, i + 1);
-    if (en[i] < limit) {
-      limit = en[i];
-      b = i;
-    }
-  }
-  return b;
-}
-
 // pick_scalar's choice with the AVX2 lane sums. Here every candidate's E(k) is summed first
 // (independent sums, no branch on the limits) and the choice runs without branches on the float
 // compares (the replacements are unpredictable); the same compares and values as pick_scalar, so
@@ -292,10 +206,20 @@ __attribute__((target("avx2"))) int pick_avx2(const Candidates& p, const Lanes& 
   const int n = p.count, nc = p.coherence_count;
   const Lanes lanes = l;
   float* en = p.scores;
-  if constexpr (ROWS > 0) {
+  if constexpr (ROWS > 0) {  // eight at a time: the tone costs, offsets and shifts have room past n
     __m256 t[ROWS];
-    output_rows<ROWS>(lanes, t);
-    scores_avx2<ROWS, SHIFT>(p, t, lanes.weights, 0, n);
+    for (int r = 0; r < ROWS - 1; ++r) t[r] = _mm256_loadu_ps(lanes.output + r * lanes.output_stride);
+    const float* last = lanes.output + (ROWS - 1) * lanes.output_stride;
+    t[ROWS - 1] = lanes.last_taps > 0 ? left_lanes(last, lanes.last_taps) : _mm256_loadu_ps(last);
+    const float* base = a - pad;
+    int i = 0;
+    for (; n - i > kTailOneByOne; i += kLanes) {
+      const __m256 sums = lane_sums8_avx2<ROWS, SHIFT>(base, stride, off + i, sh + i, t, lanes.weights);
+      _mm256_storeu_ps(en + i, _mm256_add_ps(_mm256_loadu_ps(ce + i), sums));
+    }
+    for (; i < n; ++i) {
+      en[i] = ce[i] + lane_sum_rows_avx2<ROWS, SHIFT>(base + off[i], stride, SHIFT ? sh[i] : 0.f, t, lanes.weights);
+    }
   } else {
     for (int i = 0; i < n; ++i) {
       en[i] = ce[i] + lane_sum_avx2<ROWS, SHIFT>(a + (off[i] - pad), stride, SHIFT ? sh[i] : 0.f, lanes);
