@@ -119,6 +119,7 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
   const auto t_start = Clock::now();
   ss::sequence::Options sequence_options;
   sequence_options.motion_to_previous = sequence_options.motion_from_previous = dumps.has_value();
+  sequence_options.images.initial = dumps.has_value();  // envmap.png, the dump's alone
   double first_ms = 0;  // the first frame's hand-over, from the start: the pipeline's own start
   ss::sequence::render_sequence(renderer, *source.frames, atlas, a.synth, sequence_options, [&](const ss::sequence::Frame& f) {
     const auto t_wait = Clock::now();

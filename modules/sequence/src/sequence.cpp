@@ -90,7 +90,7 @@ Frame Sequencer::synthesize() {
   const auto t_synthesis = Clock::now();
   const bool with_history = here.has_previous && history_used_;
   if (with_history) history_.motion = here.backward;  // shares the buffers: no copy
-  result_ = synth::synthesize_frame(atlas_, here.gb, synthesis_, with_history ? &history_ : nullptr);
+  result_ = synth::synthesize_frame(atlas_, here.gb, synthesis_, with_history ? &history_ : nullptr, options_.images);
   history_.motion = {};  // unshared again: the motion's next computation reuses its buffers
   t.synthesis = ms_since(t_synthesis);
   t.total += ms_since(t_frame);

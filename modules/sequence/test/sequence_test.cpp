@@ -44,10 +44,11 @@ ss::render::CameraOptions small_camera() {
 struct Turntable {
   std::vector<cv::Mat> frames;
   double warping_error = 0;  // the mean over the frame pairs
+  std::size_t with_initial = 0;  // frames whose Result kept its initial image
 };
 
 // A turntable of the bunny in the pencil style: `frames` frames, `degrees` a frame, 120 px.
-Turntable turntable(const ss::synth::Options& o, int frames, double degrees) {
+Turntable turntable(const ss::synth::Options& o, int frames, double degrees, ss::synth::ResultImages images = {}) {
   const ss::StyleAtlas& atlas = pencil();
   const ss::mesh::Mesh& mesh = bunny();
   ss::render::CameraOptions c = small_camera();
@@ -55,6 +56,7 @@ Turntable turntable(const ss::synth::Options& o, int frames, double degrees) {
   ss::sequence::Orbit orbit(mesh, c, degrees * frames, static_cast<std::size_t>(frames));
   ss::sequence::Options so;
   so.motion_from_previous = true;
+  so.images = images;
   Turntable run;
   double sum = 0;
   ss::sequence::render_sequence(renderer, orbit, atlas, o, so, [&](const ss::sequence::Frame& f) {
@@ -62,6 +64,7 @@ Turntable turntable(const ss::synth::Options& o, int frames, double degrees) {
       sum += ss::sequence::warping_error(run.frames.back(), f.result.rgb, *f.motion_from_previous).mean_squared;
     }
     run.frames.push_back(f.result.rgb.clone());
+    if (!f.result.initial.empty()) ++run.with_initial;
   });
   run.warping_error = sum / (frames - 1);
   return run;
@@ -211,12 +214,17 @@ TEST(Sequence, TheBandIsHeldOnlyToTheInkAtItsDistance) {
   EXPECT_LT(std::abs(ink[1] - ink[0]), 1.5);
 }
 
+// The second run without the initial images (as analogy_render draws a sequence without --dump):
+// the same frames, and no initial image kept.
 TEST(Sequence, TheSameSequenceTwiceGivesTheSameBytes) {
   const ss::synth::Options o;
-  const Turntable a = turntable(o, 4, 2.0), b = turntable(o, 4, 2.0);
+  const Turntable a = turntable(o, 4, 2.0), b = turntable(o, 4, 2.0, {.initial = false});
   ASSERT_EQ(a.frames.size(), 4u);
+  ASSERT_EQ(b.frames.size(), 4u);
   for (std::size_t k = 0; k < a.frames.size(); ++k) EXPECT_TRUE(same_bytes(a.frames[k], b.frames[k])) << "frame " << k;
   EXPECT_FALSE(same_bytes(a.frames[1], a.frames[2]));  // the object turns
+  EXPECT_EQ(a.with_initial, 4u);
+  EXPECT_EQ(b.with_initial, 0u);
 }
 
 TEST(Sequence, ASequencerDrivenFrameByFrameGivesRenderSequencesBytes) {

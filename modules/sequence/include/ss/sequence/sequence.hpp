@@ -48,6 +48,9 @@ struct Options {
   // synthesis uses it (search coherent, temporal on) or when `motion_to_previous` asks for it.
   bool motion_from_previous = false;
   bool motion_to_previous = false;
+  // What each frame's synth::Result keeps besides its output (the default: the initial image too;
+  // without it the coherent search skips the lit sphere, which nothing else reads).
+  synth::ResultImages images;
 };
 
 // Wall time of one frame's stages, ms.
