@@ -152,11 +152,15 @@ void run_sequence(const AnalogyRenderArgs& a, const ss::StyleAtlas& atlas, const
         sheet = sheet_ahead.get();
         if (sheet.size() != drawn.rgb.size()) sheet = ss::synth::background_sheet(atlas, a.background, drawn.rgb.size());
       }
-      const cv::Mat image = ss::synth::compose(drawn, mask, atlas, a.background, sheet, a.synth.threads);
+      // On the writer's own thread (one): the render and the synthesis have the others.
+      const cv::Mat image = ss::synth::compose(drawn, mask, atlas, a.background, sheet, 1);
       ss::write_image(path, image);
       if (video) video->write(image);
       write_ms[i] = ms_since(t_write);
     });
+    // On one thread the write runs now, so that a frame handed over is on disk before the next one
+    // is drawn (a Ctrl-C or an error in the next frame would otherwise drop it unwritten).
+    if (beside == std::launch::deferred) wait_for_write();
     const double waited_ms = ms_since(t_wait);
     frames.push_back({{"index", f.index},
                       {"out", path},
