@@ -1,6 +1,6 @@
 // analogy_render --threads 1 runs on one thread: a turntable of the bunny (its pipeline, OSMesa's
 // own threads) and a still from a mesh start none (thread_counter.c, preloaded, counts them), and
-// give the bytes of --threads 2, which starts some.
+// give the bytes of --threads 2, which starts some; and the control that the count sees OSMesa's threads.
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -19,12 +19,14 @@ std::string slurp(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// The threads analogy_render started with `args` (-1 when it failed or the count is missing).
-int threads_started(const ss::testing::TempDir& dir, const std::string& args) {
+// The threads analogy_render started with `args` (-1 when it failed or the count is missing), with
+// OSMesa's settings unset (analogy_render keeps a value the environment gives them) or as `env` sets.
+int threads_started(const ss::testing::TempDir& dir, const std::string& args, const std::string& env = "") {
   const std::string count = dir.file("count.txt");
   std::remove(count.c_str());
-  const std::string cmd = "LD_PRELOAD=" + std::string(THREAD_COUNTER) + " SS_THREADS_STARTED_FILE=" + count + " " +
-                          ANALOGY_RENDER + " " + args + " --quiet 2>" + dir.file("stderr.txt") + " >/dev/null";
+  const std::string cmd = "env -u LP_NUM_THREADS -u MESA_SHADER_CACHE_DISABLE " + env + " LD_PRELOAD=" +
+                          std::string(THREAD_COUNTER) + " SS_THREADS_STARTED_FILE=" + count + " " + ANALOGY_RENDER +
+                          " " + args + " --quiet 2>" + dir.file("stderr.txt") + " >/dev/null";
   if (std::system(cmd.c_str()) != 0) return -1;
   const std::string text = slurp(count);
   return text.empty() ? -1 : std::stoi(text);
@@ -51,6 +53,15 @@ TEST(AppThreads, OneThreadStartsNoneAndGivesTheBytesOfTwo) {
       EXPECT_EQ(a, b) << out("one", i);
     }
   }
+}
+
+// The control: llvmpipe's rasterisers, asked for by its own setting at --threads 1, are counted, so
+// the count above sees OSMesa's threads.
+TEST(AppThreads, TheCounterSeesOsmesasThreads) {
+  const ss::testing::TempDir dir;
+  const std::string args = "--style " + kData + "/styles/pencil_hatching.json --mesh " + kData +
+                           "/meshes/bunny.obj --width 96 --height 96 --threads 1 --out " + dir.file("o.png");
+  EXPECT_GE(threads_started(dir, args, "LP_NUM_THREADS=2"), 2) << slurp(dir.file("stderr.txt"));
 }
 
 }  // namespace
