@@ -130,8 +130,9 @@ TEST(Sequence, CarriedSourcesAreNotCopiedTwiceWhereTheSurfaceStretches) {
 
 // An outline moves with the silhouette: the bunny moved 2 px right between two frames, the band
 // pixels of the second whose place 2 px left was band in the first (off the object in both) take
-// the first frame's source from there, the ink beside the same part of the surface (0.93 of them;
-// 0.82 offered only the source the same screen pixel drew).
+// the first frame's source from there, the ink beside the same part of the surface (0.94 of them;
+// 0.82 offered only the source the same screen pixel drew). The band guide is off: this is the
+// carried candidate's test (the guide's is below).
 TEST(Sequence, AnOutlineMovesWithTheSilhouette) {
   const ss::StyleAtlas& atlas = pencil();
   const ss::mesh::Mesh& mesh = bunny();
@@ -139,7 +140,8 @@ TEST(Sequence, AnOutlineMovesWithTheSilhouette) {
   ss::mesh::Mesh moved = mesh;
   for (Eigen::Vector3f& p : moved.positions) p += (camera.right * (2.0 / camera.focal)).cast<float>();
   ss::render::Renderer renderer;
-  const ss::synth::Options o;
+  ss::synth::Options o;
+  o.temporal_band_weight = 0;
   ss::sequence::Sequencer sequencer(renderer, atlas, o);
   cv::Mat source, mask, nearest;
   {
