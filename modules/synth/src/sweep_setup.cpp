@@ -25,7 +25,7 @@ cv::Point2d silhouette_start(const StyleAtlas& atlas, const GBuffer& gb, int x, 
   }
   dx /= len;
   dy /= len;
-  const double rr = atlas.radius - 0.5;
+  const double rr = detail::band_rim_radius(atlas);
   return {atlas.center.x + rr * dx + (x - s[0]), atlas.center.y + rr * dy + (y - s[1])};
 }
 
@@ -103,7 +103,7 @@ cv::Point2d band_start(const StyleAtlas& atlas, const CleanAngles& clean, const 
     const double px = c * ox + sn * oy, py = -sn * ox + c * oy;
     dx = rx, dy = ry, ox = px, oy = py;
   }
-  const double rr = atlas.radius - 0.5;
+  const double rr = detail::band_rim_radius(atlas);
   return {atlas.center.x + rr * dx + ox, atlas.center.y + rr * dy + oy};
 }
 

@@ -66,6 +66,10 @@ struct SweepSetup {
   const GBuffer& gb() const { return recomputed.mask.empty() ? *input : recomputed; }
 };
 
+// The radius the band's copies start from (band_start): the centre of the disc's outermost ring of
+// pixels, so that a band pixel b px outside the silhouette copies the atlas about b px outside it.
+inline double band_rim_radius(const StyleAtlas& atlas) { return atlas.radius - 0.5; }
+
 // The silhouette start of pixel q drawn from edge pixel s (the nearest object pixel of a band
 // pixel, or the occluding edge pixel of an inner band pixel): d = unit(n_s.x, -n_s.y), or unit(q -
 // s) where n_s has no screen part or points away from q (an inner band pixel only); when the angle

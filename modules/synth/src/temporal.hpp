@@ -160,7 +160,10 @@ class Temporal {
   std::vector<std::ptrdiff_t> follow_index_;
   std::vector<cv::Vec2f> follow_point_, follow_anchor_;
   // The band distance of the atlas pixel that frame t's pixel nearest (px, py) copied (its distance
-  // outside the disc's rim); NaN where it copied none or one inside the disc.
+  // outside the disc's radius); NaN where it copied none or one inside the disc. A band pixel b px
+  // out copies about b - 0.5 px out (band_rim_radius), so kSameDistance about b takes copies from
+  // 0.25 px nearer to 1.25 px further than its own place (a window centred on it, measured:
+  // docs/results.md). Read for inner-band pixels too, where they land on frame t's band.
   float copied_distance(double px, double py) const;
   // Per band pixel off the object: the luminance carried with its nearest silhouette pixel (bilinear,
   // NaN where none) and the copied_distance of its landing point (band_target).
