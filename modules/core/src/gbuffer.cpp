@@ -234,7 +234,7 @@ GBuffer load_gbuffer(const std::string& normals_path, const std::string& mask_pa
   // A mask file and its silhouette band are made on a thread of their own while the normal map
   // decodes (a third of the work, on the other core) when the caller gives more than one thread,
   // else after it on this one; the errors are thrown in the same order either way, the normal
-  // map's first (the thread is waited for either way).
+  // map's first (the mask's work is waited for, or run, either way).
   std::future<BandedMask> banding;
   if (!mask_path.empty()) banding = std::async(policy, banded_mask, mask_path, band);
   cv::Mat alpha;

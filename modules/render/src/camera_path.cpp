@@ -22,7 +22,7 @@ constexpr std::size_t kFieldCount = kCameraFields.size();
 // The registry index of a field, or kFieldCount.
 std::size_t index_of(std::string_view name) {
   const auto* f = ss::fields::find(camera_fields(), name);
-  return f ? static_cast<std::size_t>(f - kCameraFields.data()) : kFieldCount;
+  return f ? static_cast<std::size_t>(f - camera_fields().data()) : kFieldCount;
 }
 
 // The registry index of a field a keyframe may set (the image size is the base camera's), or kFieldCount.

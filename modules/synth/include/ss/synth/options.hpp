@@ -107,7 +107,8 @@ std::span<const ss::fields::Field<Options>> option_fields();
 // What a run produced, for the output file, --dump and --stats.
 struct Result {
   cv::Mat rgb;       // CV_8UC3 output; background pixels hold the atlas's paper colour
-  cv::Mat initial;   // CV_8UC3 the initial image the search started from
+  cv::Mat initial;   // CV_8UC3 the initial image the search started from; empty unless asked for
+                     // (ss/synth/synth.hpp ResultImages, asked for by default)
   cv::Mat source;    // CV_32SC2 atlas pixel (x, y) each output pixel was copied from; (-1, -1) where none
   cv::Mat coverage;  // CV_8UC1 255 where the output was drawn (object and, with silhouette on, band)
   cv::Mat position;  // CV_32FC2 synthesize_frame only: the sub-pixel atlas point each copy stands for
