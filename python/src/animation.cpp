@@ -3,6 +3,7 @@
 // call, the same bytes); SequenceRenderer, the same step one frame at a time for a host program
 // that makes each frame's mesh and camera itself (the Blender add-on); warping_error, Lai et al.'s
 // measure along an exact motion.
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include "ss/core/check.hpp"
 #include "ss/core/frame_pattern.hpp"
 #include "ss/core/image_io.hpp"
+#include "ss/core/row_bands.hpp"
 #include "ss/mesh/mesh.hpp"
 #include "ss/mesh/sequence.hpp"
 #include "ss/render/camera_path.hpp"
@@ -172,6 +174,7 @@ void bind_animation(py::module_& m) {
           ss::sequence::Options so;
           so.motion_from_previous = motion;
           so.motion_to_previous = motion;
+          so.images.initial = kept;  // a frame not kept is only composed: no lit sphere for it
           cv::Mat sheet;  // the background's sheet, made at the first frame
           ss::sequence::render_sequence(renderer, *source, atlas, o, so, [&](const ss::sequence::Frame& f) {
             SequenceFrame s = kept_frame(f, kept);
@@ -179,7 +182,9 @@ void bind_animation(py::module_& m) {
               if (sheet.empty() && bg.kind != ss::synth::Background::Kind::Transparent) {
                 sheet = ss::synth::background_sheet(atlas, bg, f.result.rgb.size());  // made once
               }
-              const cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, bg, sheet, o.threads);
+              // Beside the next frame's render (one thread, when pipelined): the rest of the count.
+              const int compose_threads = std::max(1, ss::thread_count(o.threads) - 1);
+              const cv::Mat image = ss::synth::compose(f.result, f.gb.mask, atlas, bg, sheet, compose_threads);
               if (pattern) {
                 s.path = pattern->path(static_cast<long long>(f.index));
                 write_image(s.path, image);
