@@ -12,5 +12,6 @@
 #include "ss/core/image_io.hpp"
 #include "ss/core/inner_band.hpp"
 #include "ss/core/lit_sphere.hpp"
+#include "ss/core/rim_ink.hpp"
 #include "ss/core/rng.hpp"
 #include "ss/core/surroundings.hpp"
