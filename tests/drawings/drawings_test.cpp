@@ -121,8 +121,8 @@ InnerLine inner_line(const GBuffer& gb) {
   sp::StyleOptions style = sp::default_options(sp::StyleKind::Outlined);
   style.seed = 1;
   const StyleAtlas atlas = sp::make_atlas(style, 160, 16);
-  synth::Options on, off;
-  off.inner_contours = false;
+  synth::Options on, off;  // on: the default, auto, which draws them for an outlined style
+  off.inner_contours = ss::synth::InnerContours::Off;
   const synth::Result a = synth::synthesize(atlas, gb, on), b = synth::synthesize(atlas, gb, off);
   InnerBandOptions io;
   io.depth_px = on.inner_depth;
@@ -181,6 +181,36 @@ TEST(Drawings, InnerContoursWhereOnePartHidesAnotherAndNoneOnSmoothSurfaces) {
                                  {"torus", sp::analytic_target(torus)}, {"icosphere", ico}}) {
     SCOPED_TRACE(name);
     EXPECT_EQ(cv::countNonZero(compute_inner_band(gb).edges), 0);
+  }
+}
+
+// Auto inner contours: drawn where the style's rim carries ink (every kind with its outline), not
+// where the rim meets bare paper (every kind without), whether the atlas's surroundings are known
+// (a procedural sphere with a cast shadow classifies its sectors) or read from the atlas itself.
+TEST(Drawings, AutoInnerContoursWhereTheRimCarriesInkAndNotOnBarePaper) {
+  synth::Options o, on, off;
+  on.inner_contours = synth::InnerContours::On;
+  off.inner_contours = synth::InnerContours::Off;
+  sp::SurroundOptions around;
+  around.shadow = 0.8;
+  for (const auto kind : {sp::StyleKind::Grain, sp::StyleKind::Hatching, sp::StyleKind::Stipple,
+                          sp::StyleKind::Watercolor, sp::StyleKind::Outlined}) {
+    for (const bool outline : {false, true}) {
+      sp::StyleOptions style = sp::default_options(kind);
+      style.seed = 1;
+      style.outline = outline;
+      for (const bool known : {false, true}) {
+        SCOPED_TRACE(std::string(sp::to_string(kind)) + (outline ? " outlined" : "") + (known ? ", surroundings" : ""));
+        const StyleAtlas atlas = known ? sp::make_atlas(style, around, 160, 16) : sp::make_atlas(style, 160, 16);
+        ASSERT_EQ(atlas.surroundings.known(), known);
+        const RimInk ink = rim_ink(atlas, 3.5);
+        std::printf("%s%s%s: contrast %.1f, outline share %.2f\n", std::string(sp::to_string(kind)).c_str(),
+                    outline ? " outlined" : "", known ? ", surroundings" : "", ink.contrast, ink.outline_share);
+        EXPECT_EQ(synth::draws_inner_contours(atlas, o), style.has_outline());
+        EXPECT_TRUE(synth::draws_inner_contours(atlas, on));
+        EXPECT_FALSE(synth::draws_inner_contours(atlas, off));
+      }
+    }
   }
 }
 

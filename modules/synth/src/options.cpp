@@ -18,6 +18,7 @@ constexpr std::array<std::string_view, 2> kWeighting{"gaussian", "uniform"};
 constexpr std::array<std::string_view, 2> kFeature{"luminance", "rgb"};
 constexpr std::array<std::string_view, 3> kOrder{"scanline", "random", "interval"};
 constexpr std::array<std::string_view, 2> kOnOff{"off", "on"};
+constexpr std::array<std::string_view, 3> kInnerContours{"off", "on", "auto"};
 
 constexpr std::string_view S = kSearchGroup, C = kCoherentGroup, T = kTemporalGroup;
 
@@ -61,8 +62,9 @@ constexpr std::array kFields{
                               .expected = "0 (all cores) to 1024", .range = {.min = 0, .max = 1024}}),
     field<&Options::inner_contours>({.name = "inner_contours", .group = S,
                                      .help = "draw the far side of an occlusion inside the object like the silhouette "
-                                             "band (meshes and analytic targets: needs depth)",
-                                     .choices = kOnOff}),
+                                             "band (meshes and analytic targets: needs depth); auto: where the "
+                                             "style's rim carries ink, not where it meets bare paper",
+                                     .choices = kInnerContours}),
     field<&Options::inner_depth>({.name = "inner_depth", .group = S,
                                   .help = "depth step, px, beyond both sides' extrapolations that makes an occlusion",
                                   .expected = "a step in (0, 1e6] px", .range = {.min = 0, .max = 1e6, .min_open = true}}),

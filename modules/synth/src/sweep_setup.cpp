@@ -122,7 +122,7 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
     s.band = band_order(gb);
     for (const cv::Point& q : s.band) s.distances.push_back(gb.band_distance.at<float>(q));
     s.inner_begin = s.band.size();
-    if (o.inner_contours) {
+    if (draws_inner_contours(atlas, o)) {
       const InnerBandOptions io = inner_band_options(o);
       const InnerBand inner = gb.inner && gb.inner->options == io ? *gb.inner : compute_inner_band(gb, io);
       std::vector<cv::Point> pts;

@@ -56,7 +56,7 @@ struct SweepSetup {
   const GBuffer* input = nullptr;
   GBuffer recomputed;                // empty unless the band was recomputed
   // The pixels the silhouette pass draws, in its order: the band outside the object, then the
-  // inner band (options.inner_contours), each nearest its edge first, ties in scan-line order.
+  // inner band (draws_inner_contours), each nearest its edge first, ties in scan-line order.
   // None without the pass, and none when the atlas's surroundings have no clean angle.
   std::vector<cv::Point> band;
   std::vector<cv::Point2d> starts;   // their silhouette starts, at clean angles (band_start)

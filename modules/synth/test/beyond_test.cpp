@@ -49,7 +49,7 @@ Outcome run(sp::StyleKind kind, const sp::TargetOptions& t = large_sphere(), int
   const sm::Scores lit = sm::compare(ss::synth::synthesize(atlas, gb, lo).rgb, truth, gb);
   // The truth has no inner contours (where the torus hides itself): these figures are the sweep's.
   Options paper = ss::synth::preset("paper"), mode = coherent;
-  paper.inner_contours = mode.inner_contours = false;
+  paper.inner_contours = mode.inner_contours = ss::synth::InnerContours::Off;
   const ss::synth::Result pr = ss::synth::synthesize(atlas, gb, paper);
   const ss::synth::Result cr = ss::synth::synthesize(atlas, gb, mode);  // by default the default mode
   const sm::Scores ps = sm::compare(pr.rgb, truth, gb, pr.source, domain);

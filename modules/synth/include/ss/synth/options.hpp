@@ -32,6 +32,10 @@ enum class Feature { Luminance, Rgb };
 // scanline: row by row; random: a seeded permutation; interval: every `interval`-th pixel of
 // every `interval`-th row, then the next offsets, until all are visited.
 enum class Order { Scanline, Random, Interval };
+// Inner contours (ss/core/inner_band.hpp): off, on, or auto, drawn where the atlas's rim carries
+// ink (an outline or a dark band just outside it, ss/core/rim_ink.hpp) and not where it meets bare
+// paper, whose copy would cut a light gap into the farther part (synth README, "Inner contours").
+enum class InnerContours { Off, On, Auto };
 
 struct Options {
   Init init = Init::Envmap;
@@ -50,8 +54,9 @@ struct Options {
   std::uint64_t seed = 0;   // for noise init and random order
   int threads = 1;          // 0 = all cores; the output is the same at any count
   // Inner contours (ss/core/inner_band.hpp): the far side of an occlusion inside the object is
-  // drawn in the silhouette pass like the band outside it (needs the G-buffer's depth).
-  bool inner_contours = true;
+  // drawn in the silhouette pass like the band outside it (needs the G-buffer's depth); auto: where
+  // the atlas's rim carries ink (draws_inner_contours, ss/synth/synth.hpp).
+  InnerContours inner_contours = InnerContours::Auto;
   double inner_depth = 3.0;     // px: a step in depth beyond both sides' extrapolations that is an occlusion
   int inner_band = 4;           // px on the far side drawn from the rim
   double inner_crease_deg = 0.0;  // also creases, where neighbouring normals turn by more than this; 0 = off

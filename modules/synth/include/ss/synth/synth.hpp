@@ -62,7 +62,8 @@ Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& opt
 // Throws std::invalid_argument for bad options.
 void prepare(const StyleAtlas& atlas, const Options& options);
 // The same for what the call reads of the G-buffer alone: its inner band (GBuffer::inner), when the
-// silhouette pass draws inner contours. A sequence makes it on the renderer's thread.
+// silhouette pass may draw inner contours (on, or auto: the atlas decides, draws_inner_contours).
+// A sequence makes it on the renderer's thread.
 void prepare(GBuffer& gb, const Options& options);
 
 // What frame t of a sequence leaves for frame t + 1: its output and atlas points (Result::rgb and
@@ -85,6 +86,13 @@ struct FrameHistory {
 // std::invalid_argument naming the history's field when its images do not fit the G-buffer.
 Result synthesize_frame(const StyleAtlas& atlas, const GBuffer& gb, const Options& options,
                         const FrameHistory* history, ResultImages images = {});
+
+// Whether the silhouette pass draws inner contours with this atlas: options.inner_contours on or
+// off as given; auto, where the atlas's rim carries ink as far out as the inner band's copies reach
+// (ss::rim_ink, ss/core/rim_ink.hpp, out to band_rim_radius - radius + inner_band px). Without the
+// silhouette pass or outside the coherent and targeted searches, never. Throws
+// std::invalid_argument for bad options or an unusable atlas.
+bool draws_inner_contours(const StyleAtlas& atlas, const Options& options);
 
 // Sub-pixel atlas point where the silhouette pass starts for band pixel (x, y) (see above), with
 // every angle clean.
