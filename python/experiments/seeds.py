@@ -26,12 +26,17 @@ STYLES = ["grain", "hatching", "stipple", "watercolor", "outlined"]
 
 def parse_variant(text):
     """'window=5,tone_weight=0.5,coherence=off' -> {'window': 5, 'tone_weight': 0.5, 'coherence':
-    False}: SynthOptions fields; ints, floats, on/off/true/false, else the text (names)."""
+    False}: SynthOptions fields; ints, floats, on/off/true/false, else the text (names). A field
+    whose value is a name (inner_contours: off, on, auto) keeps the text as it is."""
     fields = {}
+    defaults = ss.SynthOptions()
     for item in filter(None, (t.strip() for t in text.split(","))):
         name, sep, value = item.partition("=")
         if not sep:
             raise SystemExit(f"--variant {text!r}: {item!r} is not field=value")
+        if isinstance(getattr(defaults, name, None), str):
+            fields[name] = value
+            continue
         flag = {"on": True, "true": True, "off": False, "false": False}.get(value.lower())
         if flag is not None:
             fields[name] = flag

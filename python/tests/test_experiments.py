@@ -135,5 +135,6 @@ def test_seeds_averages_the_per_seed_gaps(capsys):
         seeds.main(["--seeds", "1", "--variant", "bogus=1"])
     assert seeds.parse_variant("coherence=off,window=5,tone_weight=0.5,search=targeted") == dict(
         coherence=False, window=5, tone_weight=0.5, search="targeted")
+    assert seeds.parse_variant("inner_contours=on") == dict(inner_contours="on")  # a name, not a flag
     with pytest.raises(SystemExit, match="--seeds 0"):
         seeds.main(["--seeds", "0"])
