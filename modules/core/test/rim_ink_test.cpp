@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 namespace ss {
 namespace {
@@ -69,6 +71,19 @@ TEST(RimInk, KnownSurroundingsDecideByTheirShareOfOutlineAmongTheCleanSectors) {
   EXPECT_FALSE(sectors(30, 42, 0).inked);
   EXPECT_TRUE(sectors(30, 20, 22).inked);  // a shadow is no clean sector: 30 of 50
   EXPECT_FALSE(sectors(0, 0, 72).inked);   // no clean sector at all
+}
+
+// The bundled styles, out to the default inner band's reach (3.5 px): the two outlined ones carry
+// ink, the wash and the stipple meet bare paper.
+TEST(RimInk, TheBundledOutlinedStylesCarryInkAndTheOthersDoNot) {
+  for (const auto& [name, inked] : {std::pair<std::string, bool>{"pencil_hatching", true}, {"toon_grain_outlined", true},
+                                    {"watercolor_wash", false}, {"ink_stipple", false}}) {
+    SCOPED_TRACE(name);
+    const RimInk ink = rim_ink(load_atlas(std::string(SS_SOURCE_DIR) + "/data/styles/" + name + ".json"), 3.5);
+    std::printf("%s: contrast %.1f\n", name.c_str(), ink.contrast);
+    EXPECT_EQ(ink.inked, inked);
+    EXPECT_GT(std::abs(ink.contrast - kRimInkContrast), 30);  // far from the line either way
+  }
 }
 
 TEST(RimInk, RefusesAReachOutsideTheMargin) {

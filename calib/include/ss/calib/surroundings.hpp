@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "ss/calib/ellipse.hpp"
+#include "ss/core/rim_ink.hpp"
 #include "ss/core/surroundings.hpp"
 
 namespace ss::calib {
@@ -23,7 +24,7 @@ struct SurroundingsOptions {
   double mode_tolerance = 12;   // Lab distance within which two sectors' colours beyond the rim are one paper
   double min_colour_tolerance = 10;   // a clean sector's colour lies within max(this, 3 x the paper sectors' median) of the paper
   double min_texture_tolerance = 12;  // ... and its luminance spread within max(this, 3 x the sectors' median spread)
-  double min_ink_contrast = 40; // an ink ring is at least this many levels (0..255) darker than the paper
+  double min_ink_contrast = kRimInkContrast; // an ink ring is at least this many levels (0..255) darker than the paper
   int paper_px = 96;            // side of the paper sample, atlas px (smaller when no clean square that big fits)
 
   // Throws std::invalid_argument naming the field, its value and what was expected.

@@ -22,10 +22,11 @@
 
 namespace ss {
 
-// Levels darker than the paper that make ink: the calibration's least ink ring (calib's
-// SurroundingsOptions::min_ink_contrast), so that both readings draw the line in one place. The
-// bundled styles' profiles (1 to 3.5 px out) lie far on either side: outlined 166, hatching 168,
-// watercolour 6, stipple 0.
+// Levels darker than the paper that make ink, here and in the calibration's reading of an ink ring
+// (the default of calib's SurroundingsOptions::min_ink_contrast), so that both draw the line in one
+// place. The
+// bundled styles' profiles (1 to 3.5 px out) lie far on either side: toon outlined 161, pencil
+// hatching 169, watercolour 0.2, stipple 0.
 inline constexpr double kRimInkContrast = 40;
 
 struct RimInk {
