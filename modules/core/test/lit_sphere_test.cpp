@@ -70,8 +70,8 @@ TEST(LitSphere, GivesSampleBilinearsBytesAtEveryNormal) {
   }
 }
 
-// Normals that land on halves and quarters of atlas pixels: the mix lands exactly on .5 for a
-// quarter of random taps (their sum 2 mod 4), where the rounding goes up; and beyond the image.
+// Normals that land on halves of atlas pixels: the mix lands exactly on .5 where the taps' sum is
+// odd (two taps) or 2 mod 4 (four), where the rounding goes up; and beyond the image (clamped).
 TEST(LitSphere, GivesSampleBilinearsBytesOnTiesToo) {
   cv::Mat img(45, 45, CV_8UC3);
   cv::randu(img, 0, 256);
@@ -84,14 +84,21 @@ TEST(LitSphere, GivesSampleBilinearsBytesOnTiesToo) {
   gb.normals = normals;
   gb.mask = mask;
   const cv::Mat lit = lit_sphere(atlas, gb, 1.0, cv::Vec3b(9, 8, 7));
-  int mismatches = 0;
+  int mismatches = 0, ties = 0, outside = 0;
   for (int y = 0; y < lit.rows; ++y) {
     for (int x = 0; x < lit.cols; ++x) {
-      mismatches += lit.at<cv::Vec3b>(y, x) !=
-                    sample_bilinear(atlas.rgb, atlas.normal_to_pixel(cv::Vec3d(normals.at<cv::Vec3f>(y, x)), 1.0));
+      const cv::Point2d p = atlas.normal_to_pixel(cv::Vec3d(normals.at<cv::Vec3f>(y, x)), 1.0);
+      mismatches += lit.at<cv::Vec3b>(y, x) != sample_bilinear(atlas.rgb, p);
+      const cv::Vec3d v = Bilinear(atlas.rgb.size(), p).read_vec3d(atlas.rgb);
+      for (int k = 0; k < 3; ++k) ties += v[k] - std::floor(v[k]) == 0.5;
+      outside += p.x < 0 || p.y < 0 || p.x > atlas.rgb.cols - 1 || p.y > atlas.rgb.rows - 1;
     }
   }
   EXPECT_EQ(mismatches, 0);
+  // The cases the test is for are there (5862 of 21168 channel reads are ties, 2831 of 7056 points
+  // lie beyond the image): a change to the normals that lost them would fail here.
+  EXPECT_GE(ties, 3 * lit.rows * lit.cols / 5);
+  EXPECT_GE(outside, lit.rows * lit.cols / 5);
 }
 
 }  // namespace
