@@ -87,7 +87,9 @@
 // object sweep's rows run as a wavefront (wavefront.hpp): every read of a pixel lies in the rows
 // above up to Coherent::reach columns right of it, or left of it in its own row, so each thread
 // sees what the sweep on one thread sees, and the output is the same bytes at any thread count.
-// The silhouette pass (band pixels in distance order) runs on one thread.
+// The silhouette pass draws band pixels in distance order, each reading the output as drawn so far;
+// on several threads each takes a band of columns and waits where their reads meet
+// (band_schedule.hpp), so that every read sees what it sees on one thread.
 #include "coherent.hpp"
 
 #include <algorithm>
@@ -101,6 +103,7 @@
 #include "ss/core/check.hpp"
 #include "ss/core/image.hpp"
 #include "ss/core/row_bands.hpp"
+#include "band_schedule.hpp"
 #include "coherent_atlas.hpp"
 #include "coherent_candidates.hpp"
 #include "coherent_kernels.hpp"
@@ -260,62 +263,71 @@ class Coherent {
     }
   }
 
-  // The targeted search's silhouette pass: the window around each band pixel's start, the centre
-  // first and replaced only by a strictly smaller score; the sums with the weights not normalised,
-  // plus the band guide (see the top).
-  [[gnu::noinline]] void silhouette(const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts,
-                                    const std::vector<float>& distances) {
+  // How far a band pixel's reads reach from it: the lane chunks from x - P to x - P + 8 chunks - 1,
+  // rows y - P to y + P (BandSchedule's reach_x and reach_y).
+  static int band_reach_x(const Options& o) {
+    const int P = o.patch / 2, chunks = (o.patch + kLanes - 1) / kLanes;
+    return std::max(kLanes * chunks - P - 1, P);
+  }
+
+  // Before the silhouette pass: the patch weights in the lanes, not normalised.
+  void begin_band() {
     const int P = patch_half_, lanes_per_row = chunks_ * kLanes;
-    const LaneSumsFn sums = pick_kernels(o_.patch, chunks_, false).sums;
-    std::vector<float> weights(static_cast<std::size_t>(o_.patch) * lanes_per_row, 0.f);
+    band_sums_ = pick_kernels(o_.patch, chunks_, false).sums;
+    band_weights_.assign(static_cast<std::size_t>(o_.patch) * lanes_per_row, 0.f);
     for (int dy = -P; dy <= P; ++dy) {
       for (int dx = -P; dx <= P; ++dx) {
-        weights[(dy + P) * lanes_per_row + dx + P] = static_cast<float>(patch_weight(o_, dx, dy));
+        band_weights_[(dy + P) * lanes_per_row + dx + P] = static_cast<float>(patch_weight(o_, dx, dy));
       }
     }
+  }
+
+  // The targeted search's silhouette pass at band pixel i: the window around its start, the centre
+  // first and replaced only by a strictly smaller score; the sums with the weights not normalised,
+  // plus the band guide (see the top). It reads the output within band_reach_x columns and P rows.
+  void draw_band(std::size_t i, const std::vector<cv::Point>& band, const std::vector<cv::Point2d>& starts,
+                 const std::vector<float>& distances) {
+    const int P = patch_half_;
     const auto output_stride = static_cast<std::ptrdiff_t>(output_.row);
-    for (std::size_t i = 0; i < band.size(); ++i) {
-      if (i % 4096 == 0) throw_if_cancelled();
-      const cv::Point q = band[i];
-      const std::size_t qi = static_cast<std::size_t>(q.y) * width_ + q.x;
-      // A frame of a sequence offers the carried candidates first, their scores times temporal_factor.
-      std::ptrdiff_t carried[Temporal::kMostCandidates];
-      const int carried_count = temporal_ ? temporal_->band_candidates(qi, carried) : 0;
-      const int count = band_window(clamp_centre(starts[i], window_half_, atlas_.rgb.size()), carried, carried_count);
-      const Lanes lanes{output_.at(q.x - P, q.y - P), output_stride, weights.data(), o_.patch, chunks_};
-      sums(tables_.luminance.data.data(), tables_.stride, list_.offsets.data(), list_.shifts.data(), count,
-           lanes, list_.scores.data());
-      if (!tables_.band_distance.empty()) {  // the band guide
-        const float bq = distances[i], guide = static_cast<float>(o_.band_guide);
-        for (int j = 0; j < count; ++j) {
-          const float e = tables_.band_distance.at<float>(band_candidates_[j].y, band_candidates_[j].x) - bq;
-          list_.scores[j] += guide * (e * e);
-        }
+    const cv::Point q = band[i];
+    const std::size_t qi = static_cast<std::size_t>(q.y) * width_ + q.x;
+    // A frame of a sequence offers the carried candidates first, their scores times temporal_factor.
+    std::ptrdiff_t carried[Temporal::kMostCandidates];
+    const int carried_count = temporal_ ? temporal_->band_candidates(qi, carried) : 0;
+    const int count = band_window(clamp_centre(starts[i], window_half_, atlas_.rgb.size()), carried, carried_count);
+    const Lanes lanes{output_.at(q.x - P, q.y - P), output_stride, band_weights_.data(), o_.patch, chunks_};
+    band_sums_(tables_.luminance.data.data(), tables_.stride, list_.offsets.data(), list_.shifts.data(), count, lanes,
+               list_.scores.data());
+    if (!tables_.band_distance.empty()) {  // the band guide
+      const float bq = distances[i], guide = static_cast<float>(o_.band_guide);
+      for (int j = 0; j < count; ++j) {
+        const float e = tables_.band_distance.at<float>(band_candidates_[j].y, band_candidates_[j].x) - bq;
+        list_.scores[j] += guide * (e * e);
       }
-      if (temporal_) {
-        const float target = temporal_->band_target(qi, distances[i]);
-        for (int j = 0; j < count; ++j) {
-          const cv::Point k = band_candidates_[j];
-          list_.scores[j] += temporal_->band_guide(target, *tables_.luminance.at(k.x, k.y));
-        }
+    }
+    if (temporal_) {
+      const float target = temporal_->band_target(qi, distances[i]);
+      for (int j = 0; j < count; ++j) {
+        const cv::Point k = band_candidates_[j];
+        list_.scores[j] += temporal_->band_guide(target, *tables_.luminance.at(k.x, k.y));
       }
-      // The first is the first best; candidate j of factor f replaces it when its score is below
-      // best / f, and best = score * f (f = temporal_factor for the carried, 1 for the window).
-      const float carried_factor = carried_count ? temporal_->factor() : 1.f;
-      int best = 0;
-      float best_score = list_.scores[0] * carried_factor;
-      for (int j = 1; j < count; ++j) {
-        const float f = j < carried_count ? carried_factor : 1.f;
-        if (list_.scores[j] < best_score / f) {
-          best = j;
-          best_score = list_.scores[j] * f;
-        }
+    }
+    // The first is the first best; candidate j of factor f replaces it when its score is below
+    // best / f, and best = score * f (f = temporal_factor for the carried, 1 for the window).
+    const float carried_factor = carried_count ? temporal_->factor() : 1.f;
+    int best = 0;
+    float best_score = list_.scores[0] * carried_factor;
+    for (int j = 1; j < count; ++j) {
+      const float f = j < carried_count ? carried_factor : 1.f;
+      if (list_.scores[j] < best_score / f) {
+        best = j;
+        best_score = list_.scores[j] * f;
       }
-      put(q.x, q.y, band_candidates_[best]);
-      if (temporal_) {
-        if (best < carried_count) temporal_->kept_band(qi, band_candidates_[best]);
-        else temporal_->fresh(qi, starts[i]);
-      }
+    }
+    put(q.x, q.y, band_candidates_[best]);
+    if (temporal_) {
+      if (best < carried_count) temporal_->kept_band(qi, band_candidates_[best]);
+      else temporal_->fresh(qi, starts[i]);
     }
   }
 
@@ -559,6 +571,9 @@ class Coherent {
   // with their Y_a indices (of (k.x - P, k.y - P)), shifts and scores in the list's.
   CandidateList list_;
   std::vector<cv::Point> band_candidates_;
+  // The silhouette pass's lane sums and patch weights (begin_band).
+  LaneSumsFn band_sums_ = nullptr;
+  std::vector<float> band_weights_;
   // This sweep: its neighbourhood, kernels (with and without shifts) and terms, and the tone box
   // (either term on) with the rows above it reads.
   std::optional<Neighbourhood> neighbourhood_;
@@ -591,6 +606,8 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
   std::vector<Coherent> runs;
   runs.reserve(static_cast<std::size_t>(threads));
   for (int t = 0; t < threads; ++t) runs.emplace_back(atlas, gb, o, res, state);
+  // The silhouette pass's threads: each a band of columns, waiting where their reads meet.
+  const BandSchedule band_schedule(setup.band, Coherent::band_reach_x(o), o.patch / 2, o.silhouette ? threads : 1);
   res.init_ms = init.ms();
   for (int pass = 0; pass < o.passes; ++pass) {
     const Stopwatch sweep;
@@ -605,7 +622,10 @@ Result synthesize_coherent(const StyleAtlas& atlas, const GBuffer& gb_in, const 
     res.synthesis_ms += sweep.ms();
     if (o.silhouette) {
       const Stopwatch band;
-      runs[0].silhouette(setup.band, setup.starts, setup.distances);
+      for (Coherent& run : runs) run.begin_band();
+      band_schedule.run([&](int t, std::size_t i) {
+        runs[static_cast<std::size_t>(t)].draw_band(i, setup.band, setup.starts, setup.distances);
+      });
       res.band_pixels = static_cast<std::int64_t>(setup.band.size());
       res.silhouette_ms += band.ms();
     }

@@ -97,12 +97,12 @@ void lockstep(int W, int H, int reach, int T, const std::function<void(int threa
   }
 }
 
+}  // namespace
+
 bool lockstep_asked() {
   const char* v = std::getenv("SS_SYNTH_WAVEFRONT");
   return v && std::string_view(v) == "lockstep";
 }
-
-}  // namespace
 
 void scanline_wavefront(int W, int H, int reach, int T,
                         const std::function<void(int thread, int y, int x0, int x1)>& draw) {

@@ -19,4 +19,7 @@ namespace ss::synth::detail {
 void scanline_wavefront(int width, int height, int reach, int threads,
                         const std::function<void(int thread, int y, int x0, int x1)>& draw);
 
+// Whether SS_SYNTH_WAVEFRONT=lockstep is set (the silhouette pass's schedule reads it too).
+bool lockstep_asked();
+
 }  // namespace ss::synth::detail

@@ -2,7 +2,8 @@
 // output must be the same bytes as on one thread, whose sweep coherent_test holds to the definition:
 // on real threads, and in the wavefront's lockstep order (SS_SYNTH_WAVEFRONT=lockstep, wavefront.hpp),
 // where any read beyond the reach the sweep claims sees an unfinished row above or a row below
-// already redrawn, every time.
+// already redrawn, every time; the silhouette pass's threads then draw in the most disordered order
+// their waits allow (band_schedule.hpp).
 // Fixtures that reach every dependency between rows: random objects with holes, slits and specks,
 // objects cut by the image's border, two passes (rows below read back), the tone box wider than the
 // patch, patches of two lane chunks, shifted copies, the silhouette pass, and more threads than rows.
