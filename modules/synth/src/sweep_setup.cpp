@@ -1,6 +1,7 @@
 #include "sweep_setup.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -29,6 +30,27 @@ cv::Point2d silhouette_start(const StyleAtlas& atlas, const GBuffer& gb, int x, 
   return {atlas.center.x + rr * dx + (x - s[0]), atlas.center.y + rr * dy + (y - s[1])};
 }
 
+namespace {
+
+// `points` nearest first by `distance` (CV_32FC1), ties in the given order: std::stable_sort by the
+// distance, as one sort of integers (each the distance's bits, ordered as the floats are, above
+// the point's place), several times faster than the comparisons through the image.
+std::vector<cv::Point> nearest_first(const std::vector<cv::Point>& points, const cv::Mat& distance) {
+  std::vector<std::uint64_t> keys(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const float d = distance.at<float>(points[i]);
+    std::uint32_t bits = std::bit_cast<std::uint32_t>(d == 0.f ? 0.f : d);  // -0 ties with +0
+    bits = (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;               // negatives reversed, below
+    keys[i] = static_cast<std::uint64_t>(bits) << 32 | i;
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<cv::Point> sorted(points.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) sorted[i] = points[keys[i] & 0xffffffffu];
+  return sorted;
+}
+
+}  // namespace
+
 std::vector<cv::Point> band_order(const GBuffer& gb) {
   std::vector<cv::Point> pts;
   for (int y = 0; y < gb.mask.rows; ++y) {
@@ -37,10 +59,7 @@ std::vector<cv::Point> band_order(const GBuffer& gb) {
       if (near[x][0] >= 0) pts.emplace_back(x, y);
     }
   }
-  std::stable_sort(pts.begin(), pts.end(), [&](const cv::Point& a, const cv::Point& b) {
-    return gb.band_distance.at<float>(a.y, a.x) < gb.band_distance.at<float>(b.y, b.x);
-  });
-  return pts;
+  return nearest_first(pts, gb.band_distance);
 }
 
 namespace detail {
@@ -132,10 +151,7 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
           if (near[x][0] >= 0) pts.emplace_back(x, y);  // inner.in_band(x, y)
         }
       }
-      std::stable_sort(pts.begin(), pts.end(), [&](const cv::Point& a, const cv::Point& b) {
-        return inner.distance.at<float>(a) < inner.distance.at<float>(b);
-      });
-      for (const cv::Point& q : pts) {
+      for (const cv::Point& q : nearest_first(pts, inner.distance)) {
         const cv::Vec2i e = inner.nearest.at<cv::Vec2i>(q);
         s.band.push_back(q);
         s.distances.push_back(inner.distance.at<float>(q));

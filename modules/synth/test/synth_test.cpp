@@ -276,11 +276,24 @@ TEST(Synth, StopsWhenCancelled) {
 }
 
 TEST(Synth, SilhouettePassRunsNearestTheEdgeFirst) {
-  const GBuffer gb = random_shape(19, 40, 40);
-  const auto order = band_order(gb);
-  ASSERT_FALSE(order.empty());
-  for (std::size_t i = 1; i < order.size(); ++i) {
-    EXPECT_LE(gb.band_distance.at<float>(order[i - 1]), gb.band_distance.at<float>(order[i]));
+  for (std::uint64_t seed : {19u, 20u, 21u}) {
+    const GBuffer gb = random_shape(seed, 40 + static_cast<int>(seed), 40);
+    const auto order = band_order(gb);
+    ASSERT_FALSE(order.empty());
+    // Ties in scan-line order: the stable sort of the band's pixels by their distance.
+    std::vector<cv::Point> sorted;
+    for (int y = 0; y < gb.mask.rows; ++y) {
+      for (int x = 0; x < gb.mask.cols; ++x) {
+        if (gb.nearest.at<cv::Vec2i>(y, x)[0] >= 0) sorted.emplace_back(x, y);
+      }
+    }
+    std::stable_sort(sorted.begin(), sorted.end(), [&](const cv::Point& a, const cv::Point& b) {
+      return gb.band_distance.at<float>(a) < gb.band_distance.at<float>(b);
+    });
+    EXPECT_EQ(order, sorted) << seed;
+    for (std::size_t i = 1; i < order.size(); ++i) {
+      EXPECT_LE(gb.band_distance.at<float>(order[i - 1]), gb.band_distance.at<float>(order[i]));
+    }
   }
 }
 
