@@ -10,6 +10,7 @@
 #include "ss/core/inner_band.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
+#include "ss/core/row_bands.hpp"
 #include "ss/synth/synth.hpp"
 
 namespace ss::synth {
@@ -161,14 +162,18 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
       }
     }
   }
-  // The starts of the band outside the object (computed once for every pass), before the inner band's.
+  // The starts of the band outside the object (computed once for every pass), before the inner band's;
+  // each its own, so on the call's threads in bands of the order.
   std::vector<cv::Point2d> outer(s.inner_begin);
   std::vector<double> outer_turns(s.inner_begin);
-  for (std::size_t i = 0; i < s.inner_begin; ++i) {
-    const cv::Point q = s.band[i];
-    const cv::Vec2i n = gb.nearest.at<cv::Vec2i>(q);
-    outer[i] = band_start(atlas, clean, gb.normals.at<cv::Vec3f>(n[1], n[0]), {n[0], n[1]}, q, false, &outer_turns[i]);
-  }
+  for_row_bands(static_cast<int>(s.inner_begin), o.threads, [&](int, int first, int end) {
+    for (int i = first; i < end; ++i) {
+      const cv::Point q = s.band[static_cast<std::size_t>(i)];
+      const cv::Vec2i n = gb.nearest.at<cv::Vec2i>(q);
+      outer[static_cast<std::size_t>(i)] = band_start(atlas, clean, gb.normals.at<cv::Vec3f>(n[1], n[0]), {n[0], n[1]},
+                                                      q, false, &outer_turns[static_cast<std::size_t>(i)]);
+    }
+  });
   s.starts.insert(s.starts.begin(), outer.begin(), outer.end());
   s.turns.insert(s.turns.begin(), outer_turns.begin(), outer_turns.end());
   // The coherent search reads no object pixel of the initial image (it draws each before any read):
