@@ -59,9 +59,16 @@ const int* ObjectEdgeDistance::row(int y) {
 cv::Mat distance_outside_disc(const StyleAtlas& atlas, int reach) {
   const int W = atlas.rgb.cols, H = atlas.rgb.rows;
   std::vector<std::uint8_t> disc(static_cast<std::size_t>(W) * H);
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x)
-      disc[static_cast<std::size_t>(y) * W + x] = std::hypot(x - atlas.center.x, y - atlas.center.y) <= atlas.radius;
+  // The disc is hypot(dx, dy) <= radius. hypot (200 instructions) is asked only where dx^2 + dy^2
+  // lies within a relative 1e-9 of radius^2: elsewhere the squares decide it the same way, as
+  // hypot is within an ulp of the true distance.
+  const double r = atlas.radius, inside = r > 0 ? r * r * (1 - 1e-9) : -1, outside = r > 0 ? r * r * (1 + 1e-9) : -1;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const double dx = x - atlas.center.x, dy = y - atlas.center.y, d2 = dx * dx + dy * dy;
+      disc[static_cast<std::size_t>(y) * W + x] = d2 < inside || (!(d2 > outside) && std::hypot(dx, dy) <= r);
+    }
+  }
   auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && disc[static_cast<std::size_t>(y) * W + x]; };
   const EdgeList edge(H, in, [&](int) { return std::pair{0, W - 1}; });
   cv::Mat b(H, W, CV_32F);

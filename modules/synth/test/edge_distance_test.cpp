@@ -97,7 +97,7 @@ TEST(EdgeDistance, DiscDistancesMatchASearch) {
     int reach;
   };
   for (const Case& c : {Case{41, 41, 20, 20, 16, 6}, Case{40, 37, 19.5, 18.25, 15.3, 4}, Case{30, 30, 3, 26, 10, 5},
-                        Case{33, 25, 0, 0, 12.5, 30}, Case{20, 20, 9.5, 9.5, 0.4, 3}}) {
+                        Case{33, 25, 0, 0, 12.5, 30}, Case{20, 20, 9.5, 9.5, 0.4, 3}, Case{30, 30, 14, 14, 5, 4}}) {
     StyleAtlas a;
     a.rgb = cv::Mat(c.H, c.W, CV_8UC3, cv::Scalar(0, 0, 0));
     a.center = {c.cx, c.cy};
