@@ -10,12 +10,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "fixtures.hpp"
+#include "ss/core/cancel.hpp"
 
 namespace ss::synth {
 namespace {
@@ -88,6 +90,22 @@ TEST(BandSchedule, GivesTheOneThreadPassAtAnyThreadCount) {
         schedule.run([&](int, std::size_t i) { draw(many, band, i, rx, ry); });
         EXPECT_EQ(cv::norm(one, many, cv::NORM_INF), 0.0) << what << ", on threads";
       }
+    }
+  }
+}
+
+TEST(BandSchedule, StopsWhenCancelled) {
+  const std::vector<cv::Point> band = ring_band(60, 50);
+  for (const char* schedule : {"threads", "lockstep"}) {
+    const ScopedEnv env("SS_SYNTH_WAVEFRONT", schedule);
+    for (int threads : {1, 2, 3}) {
+      const BandSchedule s(band, 5, 2, threads);
+      ss::request_cancel();
+      EXPECT_THROW(s.run([](int, std::size_t) {}), ss::Cancelled) << schedule << ", " << threads;
+      ss::cancel_flag().store(false);
+      std::atomic<std::size_t> drawn{0};
+      s.run([&](int, std::size_t) { ++drawn; });
+      EXPECT_EQ(drawn.load(), band.size()) << schedule << ", " << threads;
     }
   }
 }
