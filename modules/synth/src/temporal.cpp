@@ -59,7 +59,6 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
   index_.assign(n, -1);
   point_.assign(n, cv::Vec2f(-1.f, -1.f));
   carried_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
-  previous_.assign(n, std::numeric_limits<float>::quiet_NaN());
   offsets_.assign(n, cv::Vec2f(0.f, 0.f));
   anchors_.assign(n, cv::Vec2f(-1.f, -1.f));
   kept_.assign(n, 0);
@@ -76,24 +75,7 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
     follow_previous_.assign(n, none);
     follow_distance_.assign(n, none);
   }
-  // W_q: the previous output's luminance warped back along the motion, bilinear, as
-  // ss::motion::warp reads it (the warping error's reader), written straight into previous_.
   const cv::Size before = history.rgb.size();
-  std::vector<float> luma(static_cast<std::size_t>(before.width) * before.height);
-  for (int y = 0; y < before.height; ++y) {
-    const auto* rgb = history.rgb.ptr<cv::Vec3b>(y);
-    float* row = luma.data() + static_cast<std::size_t>(y) * before.width;
-    for (int x = 0; x < before.width; ++x) row[x] = luminance(rgb[x]);
-  }
-  const double x_max = before.width - 1, y_max = before.height - 1;
-  // Frame t's luminance at (qx, qy), bilinear; NaN off the image.
-  const auto sample = [&](double qx, double qy) {
-    if (!(qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5)) return std::numeric_limits<float>::quiet_NaN();
-    const Bilinear taps(before, {qx, qy});
-    const float* r0 = luma.data() + static_cast<std::size_t>(taps.row0()) * before.width;
-    const float* r1 = luma.data() + static_cast<std::size_t>(taps.row1()) * before.width;
-    return static_cast<float>(taps.mix_rows(r0, r1));
-  };
   const cv::Mat& mask = gb.mask;
   const cv::Mat& nearest = gb.nearest;
   // The atlas point of frame t's pixel (ix, iy) moved by (dx, dy), the landing point's offset from
@@ -118,28 +100,27 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
     if (!(nx >= 0 && ny >= 0 && nx < before.width && ny < before.height)) return;
     take(static_cast<int>(nx), static_cast<int>(ny), px - nx, py - ny, q, index, point, anchor);
   };
+  // Only the pixels frame t + 1 draws read what is carried: the object's (the sweep, and the
+  // neighbours left of and above a pixel that step_on reads are drawn object pixels) and the band's
+  // (gb.nearest set outside the object; the inner band lies on the object). The backdrop beyond the
+  // band, most of the image, keeps the defaults above.
   for (int y = 0; y < size.height; ++y) {
     const auto* m = history.motion.motion.ptr<cv::Vec2f>(y);
     const auto* dis = history.motion.disocclusion.ptr<std::uint8_t>(y);
     const auto* inside = mask.ptr<std::uint8_t>(y);
     const auto* near = band_pass ? nearest.ptr<cv::Vec2i>(y) : nullptr;
     for (int x = 0; x < size.width; ++x) {
+      const bool band = band_pass && !inside[x] && near[x][0] >= 0;
+      if (!inside[x] && !band) continue;
       const std::size_t q = static_cast<std::size_t>(y) * size.width + x;
       if (!dis[x] && m[x][0] == 0.f && m[x][1] == 0.f) {
-        // Still (the backdrop): the bilinear sample is the pixel's own luminance, the landing point
-        // its own centre; the sums below with a zero fraction give the same values.
-        if (x < before.width && y < before.height) {
-          previous_[q] = luma[static_cast<std::size_t>(y) * before.width + x];
-          take(x, y, 0.0, 0.0, q, index_, point_, carried_anchor_);
-        }
+        // Still: the landing point is the pixel's own centre (carry's sums with a zero fraction).
+        if (x < before.width && y < before.height) take(x, y, 0.0, 0.0, q, index_, point_, carried_anchor_);
       } else if (!dis[x]) {
-        previous_[q] = sample(x + double(m[x][0]), y + double(m[x][1]));
         carry(x, y, m[x], q, index_, point_, carried_anchor_);
       }
-      if (!band_pass) continue;
       // A band pixel (off the object, beside it) also carries the point of frame t's pixel that lay
       // as far out beside the surface point of its nearest silhouette pixel, and its luminance.
-      const bool band = !inside[x] && near[x][0] >= 0;
       cv::Vec2f move;
       if (band && silhouette_motion(history.motion, gb, x, y, move)) {
         carry(x, y, move, q, follow_index_, follow_point_, follow_anchor_);
@@ -151,6 +132,27 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
       }
     }
   }
+}
+
+float Temporal::sample(double qx, double qy) const {
+  // Frame t's luminance at its four taps, mixed as Bilinear::mix_rows mixes a luminance image's.
+  const cv::Mat& rgb = history_->rgb;
+  const double x_max = rgb.cols - 1, y_max = rgb.rows - 1;
+  if (!(qx >= -0.5 && qx < x_max + 0.5 && qy >= -0.5 && qy < y_max + 0.5)) return std::numeric_limits<float>::quiet_NaN();
+  const Bilinear taps(rgb.size(), {qx, qy});
+  const auto* r0 = rgb.ptr<cv::Vec3b>(taps.row0());
+  const auto* r1 = rgb.ptr<cv::Vec3b>(taps.row1());
+  return static_cast<float>(taps.mix(luminance(r0[taps.col0()]), luminance(r0[taps.col1()]),
+                                     luminance(r1[taps.col0()]), luminance(r1[taps.col1()])));
+}
+
+float Temporal::previous(std::size_t q) const {
+  constexpr float none = std::numeric_limits<float>::quiet_NaN();
+  if (!history_) return none;
+  const int x = static_cast<int>(q % static_cast<std::size_t>(width_)), y = static_cast<int>(q / static_cast<std::size_t>(width_));
+  if (history_->motion.disocclusion.at<std::uint8_t>(y, x)) return none;
+  const cv::Vec2f m = history_->motion.motion.at<cv::Vec2f>(y, x);
+  return sample(x + double(m[0]), y + double(m[1]));
 }
 
 float Temporal::copied_distance(double px, double py) const {
@@ -167,10 +169,11 @@ float Temporal::copied_distance(double px, double py) const {
 float Temporal::band_target(std::size_t q, float b) const {
   constexpr float none = std::numeric_limits<float>::quiet_NaN();
   if (band_weight_ == 0.f || follow_previous_.empty()) return none;
-  if (!std::isnan(previous_[q])) {
+  const float w = previous(q);
+  if (!std::isnan(w)) {
     const int x = static_cast<int>(q % static_cast<std::size_t>(width_)), y = static_cast<int>(q / static_cast<std::size_t>(width_));
     const cv::Vec2f m = history_->motion.motion.at<cv::Vec2f>(y, x);
-    if (std::abs(copied_distance(x + double(m[0]), y + double(m[1])) - b) <= kSameDistance) return previous_[q];
+    if (std::abs(copied_distance(x + double(m[0]), y + double(m[1])) - b) <= kSameDistance) return w;
   }
   if (std::abs(follow_distance_[q] - b) <= kSameDistance) return follow_previous_[q];
   return none;

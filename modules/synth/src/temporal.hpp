@@ -82,8 +82,9 @@ class Temporal {
   // Adds the temporal guide temporal_weight (Y_a(k) + s - W_q)^2 to the costs of pixel q's `count`
   // candidates, from their (G_a, Y_a) pairs and shifts; nothing where W_q is not defined.
   void add_guide(std::size_t q, const float* pairs, const float* shifts, int count, float* costs) const {
-    const float w = previous_[q];
-    if (weight_ == 0.f || std::isnan(w)) return;
+    if (weight_ == 0.f) return;
+    const float w = previous(q);
+    if (std::isnan(w)) return;
     for (int i = 0; i < count; ++i) {
       const float d = (pairs[2 * i + 1] + shifts[i]) - w;
       costs[i] = costs[i] + weight_ * (d * d);
@@ -141,6 +142,14 @@ class Temporal {
     return origin_ + ny * stride_ + nx;
   }
 
+  // W_q: frame t's luminance (ss::luminance of its pixels) warped back along the motion, bilinear
+  // as ss::motion::warp reads it (the warping error's reader); NaN where disoccluded or off frame
+  // t. Made where it is read (the band's pixels, and the object's with a temporal_weight), from
+  // the four taps' pixels: a whole luminance image of frame t would be mostly the backdrop's.
+  float previous(std::size_t q) const;
+  // Frame t's luminance at (qx, qy), bilinear; NaN off the image.
+  float sample(double qx, double qy) const;
+
   int width_, atlas_cols_, atlas_rows_;
   std::ptrdiff_t stride_, origin_;
   const FrameHistory* history_ = nullptr;
@@ -151,7 +160,6 @@ class Temporal {
   std::vector<std::ptrdiff_t> index_;  // per pixel: Y_a index of the atlas pixel nearest A_q, or -1 when none
   std::vector<cv::Vec2f> point_;       // per pixel: the carried atlas point A_q
   std::vector<cv::Vec2f> carried_anchor_;  // per pixel: the carried copy's anchor
-  std::vector<float> previous_;        // per pixel: W_q, NaN where not defined
   std::vector<cv::Vec2f> offsets_;     // per pixel of this frame: position - source
   std::vector<cv::Vec2f> anchors_;     // per pixel of this frame: its copy's anchor
   std::vector<std::uint8_t> kept_;     // per pixel of this frame: 1 where the carried candidate won

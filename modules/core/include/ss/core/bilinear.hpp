@@ -32,9 +32,17 @@ class Bilinear {
   }
   Bilinear(cv::Size size, cv::Point2d p) : Bilinear(size.width, size.height, p) {}
 
-  // The rows the taps lie on.
+  // The rows and the columns the taps lie on.
   int row0() const { return y0_; }
   int row1() const { return y1_; }
+  int col0() const { return x0_; }
+  int col1() const { return x1_; }
+
+  // The mix of the taps' values, a b on row0() (col0(), col1()) and c d on row1(): for values made
+  // at the taps alone (a function of a pixel read where it is needed, not an image made whole).
+  double mix(double a, double b, double c, double d) const {
+    return (1 - fy_) * ((1 - fx_) * a + fx_ * b) + fy_ * ((1 - fx_) * c + fx_ * d);
+  }
 
   // Channel c of an image of T with cn channels a pixel, unrounded, given its rows row0() and
   // row1(): for loops that keep an image's data and step in locals (a byte store may alias a
@@ -75,10 +83,6 @@ class Bilinear {
   }
 
  private:
-  double mix(double a, double b, double c, double d) const {
-    return (1 - fy_) * ((1 - fx_) * a + fx_ * b) + fy_ * ((1 - fx_) * c + fx_ * d);
-  }
-
   int x0_, y0_, x1_, y1_;
   double fx_, fy_;
 };
