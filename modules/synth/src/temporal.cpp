@@ -67,38 +67,34 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
   check_history(history, size);
   history_ = given;
   const bool band_pass = o.silhouette && !gb.nearest.empty();
-  if (band_pass) {
-    follow_index_.assign(n, -1);
-    follow_point_.assign(n, cv::Vec2f(-1.f, -1.f));
-    follow_anchor_.assign(n, cv::Vec2f(-1.f, -1.f));
-    constexpr float none = std::numeric_limits<float>::quiet_NaN();
-    follow_previous_.assign(n, none);
-    follow_distance_.assign(n, none);
+  if (band_pass) {  // follow_slot_ numbers the band's pixels in 32 bits
+    check_arg(n <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()), "frame size",
+              static_cast<double>(n), "at most 2^31 - 1 pixels in a sequence's frame with a silhouette band");
+    follow_slot_.assign(n, -1);
   }
   const cv::Size before = history.rgb.size();
   const cv::Mat& mask = gb.mask;
   const cv::Mat& nearest = gb.nearest;
   // The atlas point of frame t's pixel (ix, iy) moved by (dx, dy), the landing point's offset from
   // that pixel's centre, carried to pixel q.
-  const auto take = [&](int ix, int iy, double dx, double dy, std::size_t q, std::vector<std::ptrdiff_t>& index,
-                        std::vector<cv::Vec2f>& point, std::vector<cv::Vec2f>& anchor) {
+  const auto take = [&](int ix, int iy, double dx, double dy, std::ptrdiff_t& index, cv::Vec2f& point,
+                        cv::Vec2f& anchor) {
     const cv::Vec2f a = history.position.ptr<cv::Vec2f>(iy)[ix];
     if (a[0] < 0) return;
     const cv::Vec2f carried(static_cast<float>(a[0] + dx), static_cast<float>(a[1] + dy));
     const float kx = std::floor(carried[0] + 0.5f), ky = std::floor(carried[1] + 0.5f);  // the nearest atlas pixel
     if (kx < 0 || ky < 0 || kx >= atlas_cols_ || ky >= atlas_rows_) return;
-    point[q] = carried;
-    anchor[q] = history.anchor.ptr<cv::Vec2f>(iy)[ix];
-    index[q] = origin + static_cast<std::ptrdiff_t>(ky) * stride + static_cast<std::ptrdiff_t>(kx);
+    point = carried;
+    anchor = history.anchor.ptr<cv::Vec2f>(iy)[ix];
+    index = origin + static_cast<std::ptrdiff_t>(ky) * stride + static_cast<std::ptrdiff_t>(kx);
   };
   // The pixel of frame t whose area holds the landing point of (x, y) moved by `move`, and its
   // atlas point moved by the landing point's offset from that pixel's centre.
-  const auto carry = [&](int x, int y, cv::Vec2f move, std::size_t q, std::vector<std::ptrdiff_t>& index,
-                         std::vector<cv::Vec2f>& point, std::vector<cv::Vec2f>& anchor) {
+  const auto carry = [&](int x, int y, cv::Vec2f move, std::ptrdiff_t& index, cv::Vec2f& point, cv::Vec2f& anchor) {
     const double px = x + static_cast<double>(move[0]), py = y + static_cast<double>(move[1]);
     const double nx = std::floor(px + 0.5), ny = std::floor(py + 0.5);
     if (!(nx >= 0 && ny >= 0 && nx < before.width && ny < before.height)) return;
-    take(static_cast<int>(nx), static_cast<int>(ny), px - nx, py - ny, q, index, point, anchor);
+    take(static_cast<int>(nx), static_cast<int>(ny), px - nx, py - ny, index, point, anchor);
   };
   // Only the pixels frame t + 1 draws read what is carried: the object's (the sweep, and the
   // neighbours left of and above a pixel that step_on reads are drawn object pixels) and the band's
@@ -115,19 +111,21 @@ Temporal::Temporal(const FrameHistory* given, const GBuffer& gb, const StyleAtla
       const std::size_t q = static_cast<std::size_t>(y) * size.width + x;
       if (!dis[x] && m[x][0] == 0.f && m[x][1] == 0.f) {
         // Still: the landing point is the pixel's own centre (carry's sums with a zero fraction).
-        if (x < before.width && y < before.height) take(x, y, 0.0, 0.0, q, index_, point_, carried_anchor_);
+        if (x < before.width && y < before.height) take(x, y, 0.0, 0.0, index_[q], point_[q], carried_anchor_[q]);
       } else if (!dis[x]) {
-        carry(x, y, m[x], q, index_, point_, carried_anchor_);
+        carry(x, y, m[x], index_[q], point_[q], carried_anchor_[q]);
       }
       // A band pixel (off the object, beside it) also carries the point of frame t's pixel that lay
       // as far out beside the surface point of its nearest silhouette pixel, and its luminance.
       cv::Vec2f move;
       if (band && silhouette_motion(history.motion, gb, x, y, move)) {
-        carry(x, y, move, q, follow_index_, follow_point_, follow_anchor_);
+        follow_slot_[q] = static_cast<std::int32_t>(follows_.size());
+        Follow& f = follows_.emplace_back();
+        carry(x, y, move, f.index, f.point, f.anchor);
         if (band_weight_ != 0.f) {  // the band guide's (band_target)
           const double qx = x + double(move[0]), qy = y + double(move[1]);
-          follow_previous_[q] = sample(qx, qy);
-          if (!std::isnan(follow_previous_[q])) follow_distance_[q] = copied_distance(qx, qy);
+          f.previous = sample(qx, qy);
+          if (!std::isnan(f.previous)) f.distance = copied_distance(qx, qy);
         }
       }
     }
@@ -168,14 +166,15 @@ float Temporal::copied_distance(double px, double py) const {
 
 float Temporal::band_target(std::size_t q, float b) const {
   constexpr float none = std::numeric_limits<float>::quiet_NaN();
-  if (band_weight_ == 0.f || follow_previous_.empty()) return none;
+  if (band_weight_ == 0.f || follow_slot_.empty()) return none;
   const float w = previous(q);
   if (!std::isnan(w)) {
     const int x = static_cast<int>(q % static_cast<std::size_t>(width_)), y = static_cast<int>(q / static_cast<std::size_t>(width_));
     const cv::Vec2f m = history_->motion.motion.at<cv::Vec2f>(y, x);
     if (std::abs(copied_distance(x + double(m[0]), y + double(m[1])) - b) <= kSameDistance) return w;
   }
-  if (std::abs(follow_distance_[q] - b) <= kSameDistance) return follow_previous_[q];
+  const Follow* f = follow(q);
+  if (f && std::abs(f->distance - b) <= kSameDistance) return f->previous;
   return none;
 }
 

@@ -62,18 +62,20 @@ class Temporal {
   int band_candidates(std::size_t q, std::ptrdiff_t* out) const {
     int n = 0;
     if (index_[q] >= 0) out[n++] = index_[q];
-    if (follow_index_.empty()) return n;  // a first frame, or no band pass
-    const std::ptrdiff_t k = follow_index_[q];
+    const Follow* f = follow(q);
+    if (!f) return n;  // a first frame, no band pass, or nothing carried with the silhouette
+    const std::ptrdiff_t k = f->index;
     if (k >= 0 && !(n == 1 && out[0] == k)) out[n++] = k;
     return n;
   }
   // Which of a band pixel's carried candidates won (see band_candidates): its point and anchor.
   void kept_band(std::size_t q, cv::Point winner) {
     const std::ptrdiff_t k = origin_ + winner.y * stride_ + winner.x;
-    const bool follow = !follow_index_.empty() && follow_index_[q] == k && index_[q] != k;
-    const cv::Vec2f p = follow ? follow_point_[q] : point_[q];
+    const Follow* f = follow(q);
+    const bool followed = f && f->index == k && index_[q] != k;
+    const cv::Vec2f p = followed ? f->point : point_[q];
     offsets_[q] = {p[0] - static_cast<float>(winner.x), p[1] - static_cast<float>(winner.y)};
-    anchors_[q] = follow ? follow_anchor_[q] : carried_anchor_[q];
+    anchors_[q] = followed ? f->anchor : carried_anchor_[q];
     kept_[q] = 1;
   }
   static constexpr int kMostCandidates = 2;  // a band pixel's two
@@ -163,19 +165,29 @@ class Temporal {
   std::vector<cv::Vec2f> offsets_;     // per pixel of this frame: position - source
   std::vector<cv::Vec2f> anchors_;     // per pixel of this frame: its copy's anchor
   std::vector<std::uint8_t> kept_;     // per pixel of this frame: 1 where the carried candidate won
-  // Per band pixel: the candidate, atlas point and anchor carried with its nearest silhouette point
-  // (band_candidates), as index_, point_ and carried_anchor_.
-  std::vector<std::ptrdiff_t> follow_index_;
-  std::vector<cv::Vec2f> follow_point_, follow_anchor_;
+  // What a band pixel off the object carries with its nearest silhouette pixel (band_candidates,
+  // kept_band, band_target): the candidate, atlas point and anchor, as index_, point_ and
+  // carried_anchor_; the luminance carried (bilinear, NaN where none) and the copied_distance of
+  // its landing point. One for each band pixel whose silhouette's motion is known: a few percent of
+  // the pixels, so not tables of the image's size, whose fills were a fifth of the carry's time.
+  struct Follow {
+    std::ptrdiff_t index = -1;
+    cv::Vec2f point{-1.f, -1.f}, anchor{-1.f, -1.f};
+    float previous = std::numeric_limits<float>::quiet_NaN(), distance = std::numeric_limits<float>::quiet_NaN();
+  };
+  std::vector<std::int32_t> follow_slot_;  // per pixel (with a band pass): its Follow in follows_, -1 for none
+  std::vector<Follow> follows_;
+  const Follow* follow(std::size_t q) const {
+    if (follow_slot_.empty()) return nullptr;
+    const std::int32_t slot = follow_slot_[q];
+    return slot < 0 ? nullptr : &follows_[static_cast<std::size_t>(slot)];
+  }
   // The band distance of the atlas pixel that frame t's pixel nearest (px, py) copied (its distance
   // outside the disc's radius); NaN where it copied none or one inside the disc. A band pixel b px
   // out copies about b - 0.5 px out (band_rim_radius), so kSameDistance about b takes copies from
   // 0.25 px nearer to 1.25 px further than its own place (a window centred on it, measured:
   // docs/results.md). Read for inner-band pixels too, where they land on frame t's band.
   float copied_distance(double px, double py) const;
-  // Per band pixel off the object: the luminance carried with its nearest silhouette pixel (bilinear,
-  // NaN where none) and the copied_distance of its landing point (band_target).
-  std::vector<float> follow_previous_, follow_distance_;
   static constexpr float kSameDistance = 0.75f;  // px: a copy at the band pixel's distance
 };
 
