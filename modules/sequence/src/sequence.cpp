@@ -57,7 +57,7 @@ void Sequencer::render(const mesh::Mesh& mesh, const render::Camera& camera, con
   const auto t_render = Clock::now();
   here.gb = GBuffer{};  // dropped first, so that the renderer reuses its buffers
   here.gb = renderer_.render(mesh, camera, synthesis_.band, here.surface);
-  synth::prepare(here.gb, synthesis_);  // the inner band, here on the renderer's side of the pipeline
+  synth::prepare(here.gb, atlas_, synthesis_);  // the inner band, here on the renderer's side of the pipeline
   t.render = ms_since(t_render);
   here.has_previous = i > 0 && same_triangles(mesh, *previous_mesh_);
   const auto t_motion = Clock::now();

@@ -31,12 +31,6 @@ void check_call(const StyleAtlas& atlas, const GBuffer& gb, const Options& o) {
             "at most the atlas's smaller side, " + std::to_string(amin) + " px");
 }
 
-// Whether the silhouette pass runs the inner band at all, before the atlas is asked.
-bool may_draw_inner(const Options& o) {
-  return o.silhouette && o.inner_contours != InnerContours::Off &&
-         (o.search == Search::Coherent || o.search == Search::Targeted);
-}
-
 }  // namespace
 
 void prepare(const StyleAtlas& atlas, const Options& o) {
@@ -47,16 +41,16 @@ void prepare(const StyleAtlas& atlas, const Options& o) {
 
 bool draws_inner_contours(const StyleAtlas& atlas, const Options& o) {
   o.check();
-  if (!may_draw_inner(o)) return false;
+  const bool pass = o.silhouette && (o.search == Search::Coherent || o.search == Search::Targeted);
+  if (!pass || o.inner_contours == InnerContours::Off) return false;
   if (o.inner_contours == InnerContours::On) return true;
   // The inner band's copies start at the band's rim radius and reach inner_band px from there.
   const double reach = detail::band_rim_radius(atlas) - atlas.radius + o.inner_band;
   return rim_ink(atlas, std::clamp(reach, 0.0, static_cast<double>(atlas.margin))).inked;
 }
 
-void prepare(GBuffer& gb, const Options& o) {
-  o.check();
-  if (!may_draw_inner(o)) return;
+void prepare(GBuffer& gb, const StyleAtlas& atlas, const Options& o) {
+  if (!draws_inner_contours(atlas, o)) return;  // checks o
   gb.inner = std::make_shared<const InnerBand>(compute_inner_band(gb, detail::inner_band_options(o)));
 }
 

@@ -166,8 +166,8 @@ TEST(Beyond, PreparedAtlasAndGBufferGiveTheSameBytes) {
   for (const char* preset : {"coherent", "paper"}) {
     const Options o = ss::synth::preset(preset);
     ss::GBuffer prepared = plain;
-    ss::synth::prepare(prepared, o);
-    ASSERT_TRUE(prepared.inner != nullptr) << preset;
+    ss::synth::prepare(prepared, atlas, o);
+    ASSERT_TRUE(prepared.inner != nullptr) << preset;  // an outlined style: its rim carries ink
     ss::synth::prepare(atlas, o);
     const ss::synth::Result read = ss::synth::synthesize(atlas, prepared, o);
     for (const ss::StyleAtlas& other : others) ss::synth::prepare(other, o);
@@ -176,10 +176,29 @@ TEST(Beyond, PreparedAtlasAndGBufferGiveTheSameBytes) {
     EXPECT_EQ(cv::norm(made.initial, read.initial, cv::NORM_INF), 0) << preset;
     EXPECT_EQ(made.band_pixels, read.band_pixels) << preset;
   }
+  // Under auto a style whose rim meets bare paper draws no inner contours (nothing is made for it,
+  // and the bytes are off's), an outlined one draws them (on's bytes).
+  sp::StyleOptions bare_style = sp::default_options(sp::StyleKind::Watercolor);
+  bare_style.seed = 2;
+  const ss::StyleAtlas bare = sp::make_atlas(bare_style, 128, 8);
+  ss::GBuffer unprepared = plain;
+  Options automatic = ss::synth::preset("coherent");
+  ss::synth::prepare(unprepared, bare, automatic);
+  EXPECT_EQ(unprepared.inner, nullptr);
+  const auto drawn = [&](const ss::StyleAtlas& a, ss::synth::InnerContours inner) {
+    Options o = automatic;
+    o.inner_contours = inner;
+    return ss::synth::synthesize(a, plain, o).rgb;
+  };
+  using ss::synth::InnerContours;
+  EXPECT_EQ(cv::norm(drawn(bare, InnerContours::Auto), drawn(bare, InnerContours::Off), cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(drawn(bare, InnerContours::On), drawn(bare, InnerContours::Off), cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(drawn(atlas, InnerContours::Auto), drawn(atlas, InnerContours::On), cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(drawn(atlas, InnerContours::Off), drawn(atlas, InnerContours::On), cv::NORM_INF), 0);
   // An inner band made with other options is not read: the call makes its own.
   Options other = ss::synth::preset("coherent");
   ss::GBuffer stale = plain;
-  ss::synth::prepare(stale, other);
+  ss::synth::prepare(stale, atlas, other);
   other.inner_band = 2;
   EXPECT_EQ(cv::norm(ss::synth::synthesize(atlas, stale, other).rgb, ss::synth::synthesize(atlas, plain, other).rgb,
                      cv::NORM_INF), 0);

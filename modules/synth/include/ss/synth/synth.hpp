@@ -61,10 +61,10 @@ Result synthesize(const StyleAtlas& atlas, const GBuffer& gb, const Options& opt
 // (about 28 bytes an atlas pixel each: 2 MB for a 256 px atlas, 30 MB for 1024 px).
 // Throws std::invalid_argument for bad options.
 void prepare(const StyleAtlas& atlas, const Options& options);
-// The same for what the call reads of the G-buffer alone: its inner band (GBuffer::inner), when the
-// silhouette pass may draw inner contours (on, or auto: the atlas decides, draws_inner_contours).
+// The same for what the call reads of the G-buffer: its inner band (GBuffer::inner), when the
+// silhouette pass draws inner contours with this atlas (draws_inner_contours); nothing otherwise.
 // A sequence makes it on the renderer's thread.
-void prepare(GBuffer& gb, const Options& options);
+void prepare(GBuffer& gb, const StyleAtlas& atlas, const Options& options);
 
 // What frame t of a sequence leaves for frame t + 1: its output and atlas points (Result::rgb and
 // Result::position of synthesize_frame) and the exact motion of each pixel of frame t + 1 back to
