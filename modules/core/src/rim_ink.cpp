@@ -9,6 +9,7 @@
 
 #include "ss/core/bilinear.hpp"
 #include "ss/core/check.hpp"
+#include "ss/core/image.hpp"
 
 namespace ss {
 
@@ -16,8 +17,6 @@ namespace {
 
 constexpr int kRays = 360;
 constexpr double kStep = 0.5;  // px between the profile's distances
-
-double luminance(const cv::Vec3d& rgb) { return 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2]; }
 
 // The median over the rays of the luminance d px beyond the rim.
 double profile_at(const StyleAtlas& atlas, double d) {
@@ -51,14 +50,18 @@ RimInk rim_ink(const StyleAtlas& atlas, double reach_px) {
     out.inked = out.outline_share >= 0.5;
     return out;
   }
+  out.outline_share = nan;
+  if (reach_px < 1) {  // nothing beyond the sphere's own edge to read
+    out.contrast = nan;
+    return out;
+  }
   double darkest = std::numeric_limits<double>::infinity();
-  for (double d = std::min(1.0, reach_px);; d = std::min(reach_px, d + kStep)) {
+  for (double d = 1;; d = std::min(reach_px, d + kStep)) {
     darkest = std::min(darkest, profile_at(atlas, d));
     if (d >= reach_px) break;
   }
   const cv::Vec3b bg = atlas.background;
   out.contrast = luminance(cv::Vec3d(bg[0], bg[1], bg[2])) - darkest;
-  out.outline_share = nan;
   out.inked = out.contrast >= kRimInkContrast;
   return out;
 }

@@ -91,8 +91,14 @@ TEST(RimInk, RefusesAReachOutsideTheMargin) {
   for (const double bad : {-1.0, 16.5, std::numeric_limits<double>::quiet_NaN()}) {
     EXPECT_THROW(rim_ink(a, bad), std::invalid_argument) << bad;
   }
-  EXPECT_NO_THROW(rim_ink(a, 0));
   EXPECT_NO_THROW(rim_ink(a, 16));
+  // A reach under 1 px would read only the sphere's own smoothed edge (about 60 levels below this
+  // paper at the rim): nothing is read, and nothing is ink.
+  for (const double short_reach : {0.0, 0.5, 0.99}) {
+    const RimInk none = rim_ink(a, short_reach);
+    EXPECT_FALSE(none.inked) << short_reach;
+    EXPECT_TRUE(std::isnan(none.contrast)) << short_reach;
+  }
 }
 
 }  // namespace

@@ -22,6 +22,9 @@ inline float luminance(const cv::Vec3b& rgb) {
 inline float luminance(const cv::Vec3f& rgb) {
   return kLumaR * rgb[0] + kLumaG * rgb[1] + kLumaB * rgb[2];
 }
+inline double luminance(const cv::Vec3d& rgb) {
+  return kLumaR * rgb[0] + kLumaG * rgb[1] + kLumaB * rgb[2];
+}
 
 // Luminance plane of an RGB image (CV_8UC3 or CV_32FC3) as CV_32FC1.
 cv::Mat luminance(const cv::Mat& rgb);

@@ -8,14 +8,15 @@
 //    having read each angle's band with the calibration's own ink rule. outline_share = the
 //    outline sectors over the clean ones (0 without a clean one); inked when it is at least 0.5.
 //    contrast is not measured (NaN).
-//  * Surroundings not known (every angle clean): the profile p(d), for d from min(1, reach_px) to
-//    reach_px beyond the rim in steps of 0.5 px (the last step may be shorter, so that reach_px is
+//  * Surroundings not known (every angle clean): the profile p(d), for d from 1 px to reach_px
+//    beyond the rim in steps of 0.5 px (the last step may be shorter, so that reach_px is
 //    read), is the median over 360 rays (angle (k + 0.5) degrees, k = 0..359) of the atlas's
 //    luminance read bilinearly (ss/core/bilinear.hpp) at center + (radius + d) (cos a, -sin a).
 //    contrast = the paper's luminance (atlas.background) less the smallest p(d); inked when
 //    contrast >= kRimInkContrast. outline_share is NaN. The first px is left out: the sphere's own
 //    edge, smoothed across the rim, lies there (the bundled watercolour's is 63 levels dark on the
-//    rim, 6 half a px out, 0 from 1 px out), and the calibration's ink ring must reach 1 px out too.
+//    rim, 6 half a px out, 0 from 1 px out), and the calibration's ink ring must reach 1 px out too. A reach under
+//    1 px reads nothing beyond that edge: not inked, contrast NaN.
 #pragma once
 
 #include "ss/core/atlas.hpp"
