@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "ss/core/bilinear.hpp"
+#include "ss/core/check.hpp"
 #include "ss/core/inner_band.hpp"
 #include "ss/core/lit_sphere.hpp"
 #include "ss/core/rng.hpp"
@@ -37,6 +38,8 @@ namespace {
 // distance, as one sort of integers (each the distance's bits, ordered as the floats are, above
 // the point's place), several times faster than the comparisons through the image.
 std::vector<cv::Point> nearest_first(const std::vector<cv::Point>& points, const cv::Mat& distance) {
+  check_arg(points.size() <= (std::uint64_t{1} << 32), "band pixels", static_cast<double>(points.size()),
+            "at most 2^32 (a key keeps a point's place in 32 bits)");
   std::vector<std::uint64_t> keys(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const float d = distance.at<float>(points[i]);
