@@ -1,8 +1,9 @@
 // ss::sequence: the temporal synthesis against independent frames on a small turntable (the
 // warping error along the exact motion), the same bytes twice, the first frame a still's bytes,
-// carried sources not copied twice where the surface stretches, a Sequencer driven frame by frame
-// against render_sequence, a change of triangles drawn without history, an outline moving with
-// the silhouette, the band held only to the ink at its distance, and the refusals of the frame sources.
+// carried sources not copied twice where the surface stretches, frames drawn on several threads, a
+// Sequencer driven frame by frame against render_sequence, a change of triangles drawn without
+// history, an outline moving with the silhouette, the band held only to the ink at its distance,
+// and the refusals of the frame sources.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -227,6 +228,22 @@ TEST(Sequence, TheSameSequenceTwiceGivesTheSameBytes) {
   EXPECT_FALSE(same_bytes(a.frames[1], a.frames[2]));  // the object turns
   EXPECT_EQ(a.with_initial, 4u);
   EXPECT_EQ(b.with_initial, 0u);
+}
+
+// Pipelined at 3 and 4 threads, each frame is drawn on 2 and 3: the object's wavefront and the
+// silhouette pass's schedule with the temporal unit's carried candidates, kept and fresh copies.
+TEST(Sequence, FramesDrawnOnSeveralThreadsGiveTheOneThreadBytes) {
+  ss::synth::Options o;
+  o.threads = 1;
+  const Turntable one = turntable(o, 3, 2.0, {.initial = false});
+  for (const int threads : {3, 4}) {
+    o.threads = threads;
+    const Turntable many = turntable(o, 3, 2.0, {.initial = false});
+    ASSERT_EQ(many.frames.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_TRUE(same_bytes(one.frames[k], many.frames[k])) << threads << " threads, frame " << k;
+    }
+  }
 }
 
 TEST(Sequence, ASequencerDrivenFrameByFrameGivesRenderSequencesBytes) {
