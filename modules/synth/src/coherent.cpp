@@ -214,13 +214,16 @@ class Coherent {
     return static_cast<std::size_t>(o.patch) * o.patch + static_cast<std::size_t>(o.window) * o.window + kLanes;
   }
 
+  // How far right of a pixel the lane chunks of its neighbourhood read: up to x - P + 8 chunks - 1.
+  static int lane_reach(const Options& o) {
+    const int P = o.patch / 2, chunks = (o.patch + kLanes - 1) / kLanes;
+    return kLanes * chunks - P - 1;
+  }
+
   // How far ahead of a pixel (x, y) the row above must be finished in a sweep: the lane chunks read
   // up to x - P + 8 chunks - 1, the taps and (pass 0) the tone box up to x + P and x + R; and in
   // later passes the row below, still drawing, must stay left of x - P.
-  static int reach(const Options& o) {
-    const int P = o.patch / 2, chunks = (o.patch + kLanes - 1) / kLanes;
-    return std::max({kLanes * chunks - P - 1, P + 1, o.feedback_radius});
-  }
+  static int reach(const Options& o) { return std::max({lane_reach(o), o.patch / 2 + 1, o.feedback_radius}); }
 
   // Before a sweep over the object in scan-line order.
   void begin_sweep(int pass) {
@@ -265,10 +268,7 @@ class Coherent {
 
   // How far a band pixel's reads reach from it: the lane chunks from x - P to x - P + 8 chunks - 1,
   // rows y - P to y + P (BandSchedule's reach_x and reach_y).
-  static int band_reach_x(const Options& o) {
-    const int P = o.patch / 2, chunks = (o.patch + kLanes - 1) / kLanes;
-    return std::max(kLanes * chunks - P - 1, P);
-  }
+  static int band_reach_x(const Options& o) { return std::max(lane_reach(o), o.patch / 2); }
 
   // Before the silhouette pass: the patch weights in the lanes, not normalised.
   void begin_band() {
