@@ -110,6 +110,26 @@ TEST(BandSchedule, StopsWhenCancelled) {
   }
 }
 
+// Cancelled while drawing (a quarter of the band drawn): the threads stop where they check, the
+// ones waiting on a stopped thread are released, and the run throws; nothing hangs.
+TEST(BandSchedule, StopsWhenCancelledWhileDrawing) {
+  const std::vector<cv::Point> band = ring_band(600, 500);
+  for (const char* schedule : {"threads", "lockstep"}) {
+    const ScopedEnv env("SS_SYNTH_WAVEFRONT", schedule);
+    for (int threads : {2, 3}) {
+      const BandSchedule s(band, 5, 2, threads);
+      std::atomic<std::size_t> drawn{0};
+      EXPECT_THROW(s.run([&](int, std::size_t) {
+        if (++drawn == band.size() / 4) ss::request_cancel();
+      }),
+                   ss::Cancelled)
+          << schedule << ", " << threads;
+      ss::cancel_flag().store(false);
+      EXPECT_LT(drawn.load(), band.size()) << schedule << ", " << threads;
+    }
+  }
+}
+
 TEST(BandSchedule, OneThreadWhenTheBandIsNarrowerThanTheThreads) {
   const std::vector<cv::Point> column = {{0, 0}, {0, 1}, {0, 2}};
   EXPECT_EQ(BandSchedule(column, 5, 2, 4).threads(), 1);
