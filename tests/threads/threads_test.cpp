@@ -10,6 +10,7 @@
 #include <cmath>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <utility>
@@ -101,6 +102,31 @@ TEST(Threads, RowBandsOnOneThreadRunOnTheCaller) {
     EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), 37) << threads;  // every row once
     EXPECT_EQ(ids.count(caller), 1u) << threads;                                // band 0 on the caller
     EXPECT_EQ(static_cast<int>(ids.size()), std::min(ss::thread_count(threads), 37)) << threads;  // a band a row at most
+  }
+}
+
+// A band that throws (the caller's or another thread's): the exception reaches the caller once
+// every band has finished, and the other bands' rows are all done.
+TEST(Threads, RowBandsCarryABandsExceptionToTheCaller) {
+  for (const int threads : {1, 2, 3}) {
+    for (int thrower = 0; thrower < threads; ++thrower) {
+      std::vector<std::atomic<int>> covered(37);
+      const auto run = [&] {
+        ss::for_row_bands(37, threads, [&](int band, int y0, int y1) {
+          if (band == thrower) throw std::runtime_error("band " + std::to_string(band));
+          for (int y = y0; y < y1; ++y) ++covered[static_cast<std::size_t>(y)];
+        });
+      };
+      try {
+        run();
+        ADD_FAILURE() << threads << " threads, band " << thrower << ": nothing thrown";
+      } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()), "band " + std::to_string(thrower)) << threads;
+      }
+      int done = 0;
+      for (const std::atomic<int>& c : covered) done += c.load();
+      EXPECT_EQ(done, 37 - (37 * (thrower + 1) / threads - 37 * thrower / threads)) << threads << ", band " << thrower;
+    }
   }
 }
 

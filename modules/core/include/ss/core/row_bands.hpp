@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <exception>
 #include <future>
 #include <thread>
 #include <vector>
@@ -34,20 +35,27 @@ inline std::launch launch_policy(int threads) {
 
 // Calls f(band, first_row, end_row) for bands 0 .. n - 1 of [0, rows), n = thread_count(threads)
 // (fewer when rows are fewer), band 0 on the calling thread (n = 1: f runs there alone, no thread is
-// started), and returns when all are done. An exception in a band other than
-// the first ends the program (std::thread): f must not throw there.
+// started), and returns when all are done. An exception in any band is rethrown here once every
+// band has finished (the lowest band's, when several throw); the other bands run to their end.
 template <class F>
 void for_row_bands(int rows, int threads, F&& f) {
   const int n = std::clamp(thread_count(threads), 1, std::max(1, rows));
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
+  const auto band = [&f, &errors, rows, n](int t) {
+    try {
+      f(t, static_cast<int>(static_cast<long>(rows) * t / n), static_cast<int>(static_cast<long>(rows) * (t + 1) / n));
+    } catch (...) {
+      errors[static_cast<std::size_t>(t)] = std::current_exception();
+    }
+  };
   std::vector<std::thread> others;
   others.reserve(static_cast<std::size_t>(n - 1));
-  for (int t = 1; t < n; ++t) {
-    others.emplace_back([&f, rows, n, t] {
-      f(t, static_cast<int>(static_cast<long>(rows) * t / n), static_cast<int>(static_cast<long>(rows) * (t + 1) / n));
-    });
-  }
-  f(0, 0, static_cast<int>(static_cast<long>(rows) / n));
+  for (int t = 1; t < n; ++t) others.emplace_back(band, t);
+  band(0);
   for (std::thread& th : others) th.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
 }
 
 }  // namespace ss
