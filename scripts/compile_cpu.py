@@ -19,7 +19,11 @@ def run(args):
     start = time.time()
     pid = os.fork()
     if pid == 0:
-        os.execvp(args[0], args)
+        try:
+            os.execvp(args[0], args)
+        except OSError as error:
+            print(f"compile_cpu.py: cannot run {args[0]}: {error.strerror}", file=sys.stderr)
+        os._exit(127)
     _, status, usage = os.wait4(pid, 0)
     output = args[args.index("-o") + 1] if "-o" in args[:-1] else "?"
     with open(os.environ.get("SS_CPU_LOG", "compile_cpu.log"), "a") as log:
@@ -39,7 +43,7 @@ def summary(path, top=25):
         kind = "compile" if output.endswith((".o", ".gch")) else "link/archive"
         by_kind[kind] += cpu
         by_folder[output.split("/CMakeFiles/")[0] if "/CMakeFiles/" in output else "."] += cpu
-    total = sum(cpu for cpu, _ in rows)
+    total = sum(cpu for cpu, _ in rows) or 1.0
     print(f"{len(rows)} commands, {total:.0f} s CPU")
     for name, counter in (("kind", by_kind), ("folder", by_folder)):
         for key, cpu in counter.most_common():
