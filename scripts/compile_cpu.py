@@ -43,11 +43,11 @@ def summary(path, top=25):
         kind = "compile" if output.endswith((".o", ".gch")) else "link/archive"
         by_kind[kind] += cpu
         by_folder[output.split("/CMakeFiles/")[0] if "/CMakeFiles/" in output else "."] += cpu
-    total = sum(cpu for cpu, _ in rows) or 1.0
+    total = sum(cpu for cpu, _ in rows)
     print(f"{len(rows)} commands, {total:.0f} s CPU")
     for name, counter in (("kind", by_kind), ("folder", by_folder)):
         for key, cpu in counter.most_common():
-            print(f"  {name:6} {key:40} {cpu:8.1f} s  {100 * cpu / total:5.1f} %")
+            print(f"  {name:6} {key:40} {cpu:8.1f} s  {100 * cpu / (total or 1):5.1f} %")
     for cpu, output in sorted(rows, reverse=True)[:top]:
         print(f"  {cpu:7.2f} s  {output}")
 
