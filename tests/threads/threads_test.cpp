@@ -86,7 +86,7 @@ bool same(const cv::Mat& a, const cv::Mat& b) {
   return a.size() == b.size() && a.type() == b.type() && (a.empty() || cv::norm(a, b, cv::NORM_INF) == 0);
 }
 
-TEST(Threads, RowBandsOnOneThreadRunOnTheCaller) {
+TEST(Threads, IndexBandsOnOneThreadRunOnTheCaller) {
   const std::thread::id caller = std::this_thread::get_id();
   std::vector<int> covered(37, 0);
   std::set<std::thread::id> ids;
@@ -94,7 +94,7 @@ TEST(Threads, RowBandsOnOneThreadRunOnTheCaller) {
   for (const int threads : {1, 2, 3, 0}) {
     std::fill(covered.begin(), covered.end(), 0);
     ids.clear();
-    ss::for_row_bands(37, threads, [&](int, int y0, int y1) {
+    ss::for_index_bands(37, threads, [&](int, int y0, int y1) {
       const std::lock_guard<std::mutex> lock(m);
       ids.insert(std::this_thread::get_id());
       for (int y = y0; y < y1; ++y) ++covered[static_cast<std::size_t>(y)];
@@ -107,12 +107,12 @@ TEST(Threads, RowBandsOnOneThreadRunOnTheCaller) {
 
 // A band that throws (the caller's or another thread's): the exception reaches the caller once
 // every band has finished, and the other bands' rows are all done.
-TEST(Threads, RowBandsCarryABandsExceptionToTheCaller) {
+TEST(Threads, IndexBandsCarryABandsExceptionToTheCaller) {
   for (const int threads : {1, 2, 3}) {
     for (int thrower = 0; thrower < threads; ++thrower) {
       std::vector<std::atomic<int>> covered(37);
       const auto run = [&] {
-        ss::for_row_bands(37, threads, [&](int band, int y0, int y1) {
+        ss::for_index_bands(37, threads, [&](int band, int y0, int y1) {
           if (band == thrower) throw std::runtime_error("band " + std::to_string(band));
           for (int y = y0; y < y1; ++y) ++covered[static_cast<std::size_t>(y)];
         });

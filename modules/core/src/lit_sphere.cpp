@@ -19,7 +19,7 @@ cv::Mat lit_sphere(const StyleAtlas& atlas, const GBuffer& gb, double inset, cv:
   // sample_bilinear(atlas.rgb, atlas.normal_to_pixel(n, inset)) written out (the core tests compare
   // the two, pixel by pixel). What every pixel reads is held in the band's locals: the byte stores
   // may alias anything reached through a reference, which would be reloaded at every pixel.
-  for_row_bands(out.rows, threads, [&](int, int y0, int y1) {
+  for_index_bands(out.rows, threads, [&](int, int y0, int y1) {
     const double s = inset * atlas.radius, cx = atlas.center.x, cy = atlas.center.y;
     const int cols = atlas.rgb.cols, rows = atlas.rgb.rows, width = out.cols;
     const std::uint8_t* const rgb = atlas.rgb.data;

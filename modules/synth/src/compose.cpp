@@ -340,7 +340,7 @@ cv::Mat compose(const Result& res, const cv::Mat& object, const StyleAtlas& atla
   };
   // Bands of rows at once on the caller's threads (the write stage waits for this): each pixel is
   // its own, so the bytes are one thread's, and compose_rows throws nothing.
-  for_row_bands(out.rows, threads, [&](int, int first, int end) { rows(first, end); });
+  for_index_bands(out.rows, threads, [&](int, int first, int end) { rows(first, end); });
   return out;
 }
 

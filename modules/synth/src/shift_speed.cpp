@@ -41,7 +41,7 @@ std::vector<float> shift_fractions(const GBuffer& gb, const Options& o, double n
   // Rows in bands on the threads, into the whole map; kept only when some pixel is faster.
   shift.assign(static_cast<std::size_t>(W) * H, static_cast<float>(t0));
   std::vector<char> faster(static_cast<std::size_t>(std::max(1, threads)), 0);
-  for_row_bands(H, threads, [&](int band, int y0, int y1) {
+  for_index_bands(H, threads, [&](int band, int y0, int y1) {
     float* const out = shift.data();
     bool any = false;  // a local, not the char in `faster`, which may alias everything the loop reads
     for (int y = y0; y < y1; ++y) {

@@ -169,7 +169,7 @@ SweepSetup set_up_sweep(const StyleAtlas& atlas, const GBuffer& gb_in, const Opt
   // each its own, so on the call's threads in bands of the order.
   std::vector<cv::Point2d> outer(s.inner_begin);
   std::vector<double> outer_turns(s.inner_begin);
-  for_row_bands(static_cast<int>(s.inner_begin), o.threads, [&](int, int first, int end) {
+  for_index_bands(static_cast<int>(s.inner_begin), o.threads, [&](int, int first, int end) {
     for (int i = first; i < end; ++i) {
       const cv::Point q = s.band[static_cast<std::size_t>(i)];
       const cv::Vec2i n = gb.nearest.at<cv::Vec2i>(q);

@@ -1,5 +1,6 @@
-// Work over an image's rows split into contiguous bands, one per thread: for per-row work whose
-// rows are independent, so that the result is the same bytes at any thread count. Every function
+// Work over a range of indices (an image's rows, a list's items) split into contiguous bands, one
+// per thread: for work whose indices are independent, so that the result is the same bytes at any
+// thread count; and threads started together, the caller one of them. Every function
 // of the library that runs on several threads takes the caller's count (an options struct's
 // `threads`): 1 runs it on the calling thread alone, n on at most n threads at once, the caller one
 // of them. Work that could run beside the caller's (a load ahead of its use, a pipeline's next
@@ -33,29 +34,42 @@ inline std::launch launch_policy(int threads) {
   return thread_count(threads) > 1 ? std::launch::async : std::launch::deferred;
 }
 
-// Calls f(band, first_row, end_row) for bands 0 .. n - 1 of [0, rows), n = thread_count(threads)
-// (fewer when rows are fewer), band 0 on the calling thread (n = 1: f runs there alone, no thread is
-// started), and returns when all are done. An exception in any band is rethrown here once every
-// band has finished (the lowest band's, when several throw); the other bands run to their end.
+// Calls f(t) for t = 0 .. n - 1, each on a thread of its own, t = 0 on the calling thread (n = 1:
+// f runs there alone, no thread is started), and returns when all have returned. An exception from
+// any is rethrown here once every one has returned (the lowest t's, when several throw); the
+// others run to their end, so work whose threads wait on each other must release the waiters of
+// one that throws (the synthesis's wavefront and band schedule do).
 template <class F>
-void for_row_bands(int rows, int threads, F&& f) {
-  const int n = std::clamp(thread_count(threads), 1, std::max(1, rows));
+void on_threads(int n, F&& f) {
+  n = std::max(1, n);
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
-  const auto band = [&f, &errors, rows, n](int t) {
+  const auto run = [&f, &errors](int t) {
     try {
-      f(t, static_cast<int>(static_cast<long>(rows) * t / n), static_cast<int>(static_cast<long>(rows) * (t + 1) / n));
+      f(t);
     } catch (...) {
       errors[static_cast<std::size_t>(t)] = std::current_exception();
     }
   };
   std::vector<std::thread> others;
   others.reserve(static_cast<std::size_t>(n - 1));
-  for (int t = 1; t < n; ++t) others.emplace_back(band, t);
-  band(0);
+  for (int t = 1; t < n; ++t) others.emplace_back(run, t);
+  run(0);
   for (std::thread& th : others) th.join();
   for (const std::exception_ptr& e : errors) {
     if (e) std::rethrow_exception(e);
   }
+}
+
+// Calls f(band, first, end) for bands 0 .. n - 1 of the indices [0, count) (an image's rows, a
+// list's items), n = thread_count(threads) (fewer when the indices are fewer), on on_threads: band 0
+// on the calling thread, and returns when all are done; an exception in any band is rethrown here
+// once every band has finished (the lowest band's, when several throw).
+template <class F>
+void for_index_bands(int count, int threads, F&& f) {
+  const int n = std::clamp(thread_count(threads), 1, std::max(1, count));
+  on_threads(n, [&f, count, n](int t) {
+    f(t, static_cast<int>(static_cast<long>(count) * t / n), static_cast<int>(static_cast<long>(count) * (t + 1) / n));
+  });
 }
 
 }  // namespace ss
