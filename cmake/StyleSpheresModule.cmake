@@ -2,9 +2,10 @@
 #   A library target ss_<name>, alias ss::<name>, with public headers in include/ss/<name>/.
 #   It is installed as stylespheres::<name> (cmake/StyleSpheresInstall.cmake), the name a project
 #   that adds this tree as a subfolder can use too.
-# ss_add_test(<module> SOURCES <src...> [DEPS <targets...>] [LABELS <labels...>])
+# ss_add_test(<module> SOURCES <src...> [DEPS <targets...>] [LABELS <labels...>] [TIMEOUT <seconds>])
 #   A GoogleTest program whose tests CTest lists as <module>.<Suite>.<Test> (ctest -R <module>),
-#   each with the CTest labels given (no_sanitizer: not run again in the sanitizer stage).
+#   each with the CTest labels given (no_sanitizer: not run again in the sanitizer stage) and the
+#   time limit given (for tests whose failure can be a hang).
 # ss_add_benchmark(<module> <name> SOURCES <src...> [DEPS <targets...>])
 # ss_compile_bound(<target>)
 #   For code whose run time is negligible and whose compile time is not: test programs and the
@@ -64,7 +65,7 @@ function(ss_add_test module)
   if(NOT SS_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT T_NAME)
     set(T_NAME ${module}_test)
   endif()
@@ -74,12 +75,18 @@ function(ss_add_test module)
     SS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   ss_warnings(${T_NAME})
   ss_compile_bound(${T_NAME})
-  set(labels "")
+  set(properties "")
   if(T_LABELS)
-    set(labels PROPERTIES LABELS "${T_LABELS}")
+    list(APPEND properties LABELS "${T_LABELS}")
+  endif()
+  if(T_TIMEOUT)
+    list(APPEND properties TIMEOUT ${T_TIMEOUT})
+  endif()
+  if(properties)
+    set(properties PROPERTIES ${properties})
   endif()
   gtest_discover_tests(${T_NAME} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60
-    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} ${labels})
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} ${properties})
 endfunction()
 
 function(ss_add_benchmark module name)

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <thread>
 
+#include "progress.hpp"
 #include "ss/core/cancel.hpp"
+#include "ss/core/row_bands.hpp"
 #include "wavefront.hpp"
 
 namespace ss::synth::detail {
@@ -66,16 +67,6 @@ BandSchedule::BandSchedule(const std::vector<cv::Point>& order, int reach_x, int
   }
 }
 
-namespace {
-
-// Each thread's progress, a cache line of its own: the pass index of its next pixel (the pass's
-// size once it has drawn them all, or stopped).
-struct alignas(64) Progress {
-  std::atomic<std::size_t> next{0};
-};
-
-}  // namespace
-
 void BandSchedule::run(const std::function<void(int thread, std::size_t i)>& draw) const {
   const int T = threads();
   if (T == 1) {
@@ -86,37 +77,39 @@ void BandSchedule::run(const std::function<void(int thread, std::size_t i)>& dra
     return;
   }
   if (lockstep_asked()) return lockstep(draw);
+  // Each thread's progress: the pass index of its next pixel (the pass's size once it has drawn
+  // them all, or stopped).
   std::vector<Progress> progress(static_cast<std::size_t>(T));
   for (int t = 0; t < T; ++t) {
     const auto& mine = pixels_[static_cast<std::size_t>(t)];
-    progress[static_cast<std::size_t>(t)].next.store(mine.empty() ? size_ : mine.front());
+    progress[static_cast<std::size_t>(t)].publish(mine.empty() ? size_ : mine.front());
   }
+  // Set when cancellation is asked or a draw throws: every thread then stops before its next pixel,
+  // and a thread that stops releases the threads waiting on it.
   std::atomic<bool> stop{false};
-  auto worker = [&](int t) {
+  on_threads(T, [&](int t) {
     const std::vector<std::size_t>& mine = pixels_[static_cast<std::size_t>(t)];
     const std::vector<Wait>& waits = waits_[static_cast<std::size_t>(t)];
-    std::atomic<std::size_t>& next = progress[static_cast<std::size_t>(t)].next;
-    std::size_t w = 0;
-    for (std::size_t k = 0; k < mine.size(); ++k) {
-      if (k % 1024 == 0 && cancelled()) stop.store(true);
-      for (; w < waits.size() && waits[w].before == k; ++w) {
-        // Waits are short (the other thread draws the few pixels before it nearby): spin, and give
-        // the core away when it is descheduled.
-        const std::atomic<std::size_t>& other = progress[static_cast<std::size_t>(waits[w].thread)].next;
-        for (int spins = 0; other.load(std::memory_order_acquire) <= waits[w].index; ++spins) {
-          if (spins > 64) std::this_thread::yield();
+    Progress& next = progress[static_cast<std::size_t>(t)];
+    try {
+      std::size_t w = 0;
+      for (std::size_t k = 0; k < mine.size(); ++k) {
+        if (k % 1024 == 0 && cancelled()) stop.store(true);
+        for (; w < waits.size() && waits[w].before == k; ++w) {
+          const std::size_t drawn = waits[w].index + 1;  // the other thread's next pixel past it
+          progress[static_cast<std::size_t>(waits[w].thread)].wait_for(drawn, drawn);
         }
+        if (stop.load(std::memory_order_relaxed)) break;
+        draw(t, mine[k]);
+        next.publish(k + 1 < mine.size() ? mine[k + 1] : size_);
       }
-      if (stop.load(std::memory_order_relaxed)) break;
-      draw(t, mine[k]);
-      next.store(k + 1 < mine.size() ? mine[k + 1] : size_, std::memory_order_release);
+    } catch (...) {
+      stop.store(true);
+      next.publish(size_);
+      throw;  // on_threads carries it to the caller once every thread has stopped
     }
-    next.store(size_, std::memory_order_release);  // stopped: release the waiters (their work is discarded)
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < T; ++t) pool.emplace_back(worker, t);
-  worker(0);
-  for (auto& th : pool) th.join();
+    next.publish(size_);  // stopped or done: release the waiters (a stopped run's work is discarded)
+  });
   if (stop.load()) throw Cancelled();
 }
 

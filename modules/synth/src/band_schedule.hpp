@@ -24,8 +24,11 @@ class BandSchedule {
 
   int threads() const { return static_cast<int>(pixels_.size()); }
 
-  // draw(t, i) draws pixel order[i] on thread t (0 .. threads-1; 0 is the caller's). Throws
-  // ss::Cancelled once every thread has stopped when cancellation was requested.
+  // draw(t, i) draws pixel order[i] on thread t (0 .. threads-1; 0 is the caller's); a waiting
+  // thread waits on the other's Progress (progress.hpp). When cancellation is requested, or a draw
+  // throws, every thread stops before its next pixel (a thread that stops releases the threads
+  // waiting on it) and, once all have stopped, the draw's exception (the lowest thread's, when
+  // several throw) or ss::Cancelled is thrown here.
   //
   // SS_SYNTH_WAVEFRONT=lockstep (as for the wavefront, wavefront.hpp) draws on the calling thread
   // in the most disordered order the waits allow: at every step, of the threads whose next pixel

@@ -9,8 +9,11 @@ namespace ss::synth::detail {
 // Row y may draw column x once row y-1 has finished column x + reach (the patch half size), so
 // every pixel sees the rows above finished and the rows below untouched over its whole
 // neighbourhood, as in the sequential sweep. Rows go to the `threads` threads in turn; draw(t, y,
-// x0, x1) draws row y's columns [x0, x1) on thread t (0 .. threads-1; 0 is the caller's). Throws
-// ss::Cancelled once every thread has stopped when cancellation was requested.
+// x0, x1) draws row y's columns [x0, x1) on thread t (0 .. threads-1; 0 is the caller's). A waiting
+// row waits on a Progress (progress.hpp). When cancellation is requested, or a draw throws, every
+// thread stops at its next row (a thread that stops releases the row below it) and, once all have
+// stopped, the draw's exception (the lowest thread's, when several throw) or ss::Cancelled is
+// thrown here.
 //
 // SS_SYNTH_WAVEFRONT=lockstep in the environment (read at every call; for tests) runs the same
 // draws on the calling thread, one column at a time, each as soon as the dependency allows: row y

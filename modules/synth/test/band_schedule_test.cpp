@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -126,6 +127,43 @@ TEST(BandSchedule, StopsWhenCancelledWhileDrawing) {
           << schedule << ", " << threads;
       ss::cancel_flag().store(false);
       EXPECT_LT(drawn.load(), band.size()) << schedule << ", " << threads;
+    }
+  }
+}
+
+// A draw that throws (each thread in turn, halfway through its pixels, where the others wait on
+// it): the exception reaches the caller once every thread has stopped, the threads waiting on the
+// thrower are released, and nothing hangs (the test has a time limit: modules/synth/CMakeLists.txt).
+TEST(BandSchedule, CarriesADrawsExceptionToTheCaller) {
+  const std::vector<cv::Point> band = ring_band(600, 500);
+  for (const char* schedule : {"threads", "lockstep"}) {
+    const ScopedEnv env("SS_SYNTH_WAVEFRONT", schedule);
+    for (int threads : {1, 2, 3}) {
+      const BandSchedule s(band, 5, 2, threads);
+      ASSERT_EQ(s.threads(), threads);
+      for (int thrower = 0; thrower < threads; ++thrower) {
+        const std::string what = std::string(schedule) + ", " + std::to_string(threads) + " threads, thread " +
+                                 std::to_string(thrower) + " throws";
+        std::vector<std::size_t> mine(static_cast<std::size_t>(threads), 0);  // each thread's pixels drawn
+        std::atomic<std::size_t> drawn{0};
+        std::size_t thrown = band.size();
+        try {
+          s.run([&](int t, std::size_t i) {
+            if (t == thrower && ++mine[static_cast<std::size_t>(t)] == band.size() / threads / 2) {
+              thrown = i;
+              throw std::runtime_error("pixel " + std::to_string(i) + " on thread " + std::to_string(t));
+            }
+            ++drawn;
+          });
+          ADD_FAILURE() << what << ": nothing thrown";
+        } catch (const std::runtime_error& e) {
+          EXPECT_EQ(std::string(e.what()), "pixel " + std::to_string(thrown) + " on thread " + std::to_string(thrower)) << what;
+        }
+        EXPECT_LT(drawn.load(), band.size()) << what;
+        drawn = 0;  // the next run draws the whole band
+        s.run([&](int, std::size_t) { ++drawn; });
+        EXPECT_EQ(drawn.load(), band.size()) << what;
+      }
     }
   }
 }
