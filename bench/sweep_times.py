@@ -5,7 +5,7 @@ For each program given (--bench NAME=PATH; several are run in turn, round by rou
 before and an after share the machine's load), each round runs --filter with --repetitions
 repetitions and keeps every repetition's counters (not google-benchmark's aggregates). The table
 gives, per program and benchmark, the median and the minimum of `synth+sil_ms` (the synthesis and
-silhouette stages' wall time), of `synthesis_ms` and of the call's process CPU time (every thread
+silhouette stages' wall time), of `synthesis_ms`, of `silhouette_ms` and of the call's process CPU time (every thread
 of the process: the sweep's, and the set-up's row bands), over rounds x repetitions. The load average
 is printed before and after: the machine is shared.
 
@@ -28,7 +28,7 @@ def run(path, flt, repetitions):
     for b in json.loads(out)["benchmarks"]:
         if b.get("run_type") != "iteration":
             continue
-        rows.append((b["run_name"], b["synth+sil_ms"], b["synthesis_ms"], b["cpu_time"]))
+        rows.append((b["run_name"], b["synth+sil_ms"], b["synthesis_ms"], b["silhouette_ms"], b["cpu_time"]))
     return rows
 
 
@@ -44,22 +44,19 @@ def main():
         if not os.access(path, os.X_OK):
             sys.exit(f"sweep_times: --bench {name}: '{path}' is not an executable")
     print(f"load before: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
-    times = {}  # (program, benchmark) -> ([synth+sil], [synthesis], [process CPU])
+    times = {}  # (program, benchmark) -> ([synth+sil], [synthesis], [silhouette], [process CPU])
     for _ in range(a.rounds):
         for name, path in benches:
-            for bench, stages, synthesis, cpu in run(path, a.filter, a.repetitions):
-                t = times.setdefault((name, bench), ([], [], []))
-                t[0].append(stages)
-                t[1].append(synthesis)
-                t[2].append(cpu)
+            for bench, *values in run(path, a.filter, a.repetitions):
+                for column, v in zip(times.setdefault((name, bench), ([], [], [], [])), values):
+                    column.append(v)
     print(f"load after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     rows = []
-    for (name, bench), (stages, synthesis, cpu) in sorted(times.items(), key=lambda kv: (kv[0][1], kv[0][0])):
-        rows.append([bench.replace("/process_time/real_time", ""), name, f"{statistics.median(stages):.1f}",
-                     f"{min(stages):.1f}", f"{statistics.median(synthesis):.1f}", f"{min(synthesis):.1f}",
-                     f"{statistics.median(cpu):.1f}", f"{min(cpu):.1f}", str(len(stages))])
+    for (name, bench), columns in sorted(times.items(), key=lambda kv: (kv[0][1], kv[0][0])):
+        cells = [f"{f(c):.{2 if c is columns[2] else 1}f}" for c in columns for f in (statistics.median, min)]
+        rows.append([bench.replace("/process_time/real_time", ""), name, *cells, str(len(columns[0]))])
     print_table(["benchmark", "program", "synth+sil median ms", "min", "synthesis median ms", "min",
-                 "process CPU median ms", "min", "runs"], rows)
+                 "silhouette median ms", "min", "process CPU median ms", "min", "runs"], rows)
 
 
 if __name__ == "__main__":

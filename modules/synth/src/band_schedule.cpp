@@ -20,6 +20,7 @@ BandSchedule::BandSchedule(const std::vector<cv::Point>& order, int reach_x, int
   const int T = std::clamp(threads, 1, width);
   pixels_.resize(static_cast<std::size_t>(T));
   waits_.resize(static_cast<std::size_t>(T));
+  announced_.resize(static_cast<std::size_t>(T));
   // Thread t takes the columns from the (t / T)-th quantile of the pixels' columns on.
   std::vector<std::size_t> per_column(static_cast<std::size_t>(width), 0);
   for (const cv::Point& p : order) ++per_column[static_cast<std::size_t>(p.x)];
@@ -65,6 +66,17 @@ BandSchedule::BandSchedule(const std::vector<cv::Point>& order, int reach_x, int
     }
     last[static_cast<std::size_t>(p.y) * slots + s] = static_cast<std::ptrdiff_t>(i);
   }
+  for (const std::vector<Wait>& waits : waits_) {
+    for (const Wait& w : waits) {
+      const std::vector<std::size_t>& theirs = pixels_[static_cast<std::size_t>(w.thread)];
+      const auto k = std::lower_bound(theirs.begin(), theirs.end(), w.index) - theirs.begin();
+      announced_[static_cast<std::size_t>(w.thread)].push_back(static_cast<std::size_t>(k));
+    }
+  }
+  for (std::vector<std::size_t>& a : announced_) {
+    std::sort(a.begin(), a.end());
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+  }
 }
 
 void BandSchedule::run(const std::function<void(int thread, std::size_t i)>& draw) const {
@@ -77,38 +89,38 @@ void BandSchedule::run(const std::function<void(int thread, std::size_t i)>& dra
     return;
   }
   if (lockstep_asked()) return lockstep(draw);
-  // Each thread's progress: the pass index of its next pixel (the pass's size once it has drawn
-  // them all, or stopped).
+  // Each thread's progress: a pass index before which it has drawn all its pixels, published after
+  // each pixel another thread waits for (the pass's size once it has drawn them all, or stopped).
   std::vector<Progress> progress(static_cast<std::size_t>(T));
-  for (int t = 0; t < T; ++t) {
-    const auto& mine = pixels_[static_cast<std::size_t>(t)];
-    progress[static_cast<std::size_t>(t)].publish(mine.empty() ? size_ : mine.front());
-  }
   // Set when cancellation is asked or a draw throws: every thread then stops before its next pixel,
   // and a thread that stops releases the threads waiting on it.
   std::atomic<bool> stop{false};
   on_threads(T, [&](int t) {
     const std::vector<std::size_t>& mine = pixels_[static_cast<std::size_t>(t)];
     const std::vector<Wait>& waits = waits_[static_cast<std::size_t>(t)];
-    Progress& next = progress[static_cast<std::size_t>(t)];
+    const std::vector<std::size_t>& announced = announced_[static_cast<std::size_t>(t)];
+    Progress& drawn = progress[static_cast<std::size_t>(t)];
     try {
-      std::size_t w = 0;
+      std::size_t w = 0, a = 0;
       for (std::size_t k = 0; k < mine.size(); ++k) {
         if (k % 1024 == 0 && cancelled()) stop.store(true);
         for (; w < waits.size() && waits[w].before == k; ++w) {
-          const std::size_t drawn = waits[w].index + 1;  // the other thread's next pixel past it
-          progress[static_cast<std::size_t>(waits[w].thread)].wait_for(drawn, drawn);
+          const std::size_t past = waits[w].index + 1;
+          progress[static_cast<std::size_t>(waits[w].thread)].wait_for(past, past);
         }
         if (stop.load(std::memory_order_relaxed)) break;
         draw(t, mine[k]);
-        next.publish(k + 1 < mine.size() ? mine[k + 1] : size_);
+        if (a < announced.size() && announced[a] == k) {
+          ++a;
+          drawn.publish(mine[k] + 1);
+        }
       }
     } catch (...) {
       stop.store(true);
-      next.publish(size_);
+      drawn.publish(size_);
       throw;  // on_threads carries it to the caller once every thread has stopped
     }
-    next.publish(size_);  // stopped or done: release the waiters (a stopped run's work is discarded)
+    drawn.publish(size_);  // stopped or done: release the waiters (a stopped run's work is discarded)
   });
   if (stop.load()) throw Cancelled();
 }

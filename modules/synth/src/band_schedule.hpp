@@ -49,6 +49,7 @@ class BandSchedule {
   std::size_t size_ = 0;                          // pixels in the pass
   std::vector<std::vector<std::size_t>> pixels_;  // each thread's pass indices, increasing
   std::vector<std::vector<Wait>> waits_;          // each thread's waits, by `before`
+  std::vector<std::vector<std::size_t>> announced_;  // each thread's pixels others wait for (places in its list)
 };
 
 }  // namespace ss::synth::detail
