@@ -28,8 +28,6 @@ class alignas(64) Progress {
     const std::size_t v = done_.load(std::memory_order_acquire);
     return v >= need ? v : wait_slowly(need, later);
   }
-  // The count as published so far.
-  std::size_t done() const { return done_.load(std::memory_order_acquire); }
 
  private:
   static constexpr std::size_t kNobody = std::numeric_limits<std::size_t>::max();

@@ -67,7 +67,8 @@ void scanline_wavefront(int W, int H, int reach, int T,
           // Columns x0 .. x1-1 need the row above finished up to x1 - 1 + reach; ask for kLag more.
           const int need = std::min(W, x1 + reach + kLag);
           if (above < need) {
-            above = static_cast<int>(done[static_cast<std::size_t>(y - 1)].wait_for(columns(need), columns(std::min(W, need + kWakeAhead))));
+            Progress& row_above = done[static_cast<std::size_t>(y - 1)];
+            above = static_cast<int>(row_above.wait_for(columns(need), columns(std::min(W, need + kWakeAhead))));
           }
           draw(t, y, x0, x1);
           mine.publish(columns(x1));
