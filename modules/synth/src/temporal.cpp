@@ -145,11 +145,13 @@ float Temporal::sample(double qx, double qy) const {
 }
 
 float Temporal::previous(std::size_t q) const {
-  constexpr float none = std::numeric_limits<float>::quiet_NaN();
-  if (!history_) return none;
+  if (!history_) return std::numeric_limits<float>::quiet_NaN();
   const int x = static_cast<int>(q % static_cast<std::size_t>(width_)), y = static_cast<int>(q / static_cast<std::size_t>(width_));
-  if (history_->motion.disocclusion.at<std::uint8_t>(y, x)) return none;
-  const cv::Vec2f m = history_->motion.motion.at<cv::Vec2f>(y, x);
+  return previous(x, y, history_->motion.motion.at<cv::Vec2f>(y, x));
+}
+
+float Temporal::previous(int x, int y, cv::Vec2f m) const {
+  if (history_->motion.disocclusion.at<std::uint8_t>(y, x)) return std::numeric_limits<float>::quiet_NaN();
   return sample(x + double(m[0]), y + double(m[1]));
 }
 
@@ -167,12 +169,10 @@ float Temporal::copied_distance(double px, double py) const {
 float Temporal::band_target(std::size_t q, float b) const {
   constexpr float none = std::numeric_limits<float>::quiet_NaN();
   if (band_weight_ == 0.f || follow_slot_.empty()) return none;
-  const float w = previous(q);
-  if (!std::isnan(w)) {
-    const int x = static_cast<int>(q % static_cast<std::size_t>(width_)), y = static_cast<int>(q / static_cast<std::size_t>(width_));
-    const cv::Vec2f m = history_->motion.motion.at<cv::Vec2f>(y, x);
-    if (std::abs(copied_distance(x + double(m[0]), y + double(m[1])) - b) <= kSameDistance) return w;
-  }
+  const int x = static_cast<int>(q % static_cast<std::size_t>(width_)), y = static_cast<int>(q / static_cast<std::size_t>(width_));
+  const cv::Vec2f m = history_->motion.motion.at<cv::Vec2f>(y, x);
+  const float w = previous(x, y, m);
+  if (!std::isnan(w) && std::abs(copied_distance(x + double(m[0]), y + double(m[1])) - b) <= kSameDistance) return w;
   const Follow* f = follow(q);
   if (f && std::abs(f->distance - b) <= kSameDistance) return f->previous;
   return none;
