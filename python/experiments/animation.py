@@ -12,8 +12,10 @@ Each case (mesh, style, degrees a frame, mode) is one task on a local Dask clust
 python/experiments/run.py), rendered by ss.render_sequence. Orthographic, fill 0.9. Prints two
 markdown tables: the mean warping error per frame pair (and its ratio to the lit sphere's: on the
 whole frame, the object alone, the object RIM_PX inside its silhouette, the whole frame with the
-band moving with the silhouette, and the outline floor), and the texture gap closed per frame,
-temporal against the still of the same view.
+band moving with the silhouette, the outline floor, and the object's share of the whole frame's
+error plus the floor: the least an outline drawn from the distance to the silhouette alone leaves
+with this object error), and the texture gap closed per frame, temporal against the still of the
+same view.
 """
 import argparse
 import os
@@ -148,6 +150,10 @@ def warping_case(mesh, style, step, mode, size, frames):
         motion, mask = band_motion(a.gbuffer, m["motion"], m["disocclusion"], b.gbuffer.mask)
         parts.append(ss.warping_error(a.result.rgb, b.result.rgb, motion, mask)["mean_squared"])
         parts.append(outline_floor(a, b, m["disocclusion"]))
+        # The object's share of the whole-frame error: its error over its own pixels, over every
+        # measured pixel's count (what the whole frame sums to beside the pixels off the object).
+        object_pixels = int((~left_out & on_object).sum())
+        parts.append(parts[1] * object_pixels / max(1, int((~left_out).sum())))
         errors.append(tuple(parts))
     return (mesh, style, step, mode), errors
 
@@ -180,7 +186,7 @@ def gap_case(mesh, style, step, size, frames):
 def mean_error(table, mesh, style, step, mode, part=0):
     """The mean over frame pairs of the warping error over every pixel (part 0), the object's (1),
     the object's away from the silhouette (2), or every pixel with the band moving with the
-    silhouette (3), or the outline floor (4, outline_floor)."""
+    silhouette (3), or the outline floor (4, outline_floor), or the object's share of part 0 (5)."""
     return float(np.mean([e[part] for e in table[(mesh, style, step, mode)]]))
 
 
@@ -248,8 +254,9 @@ def main(argv=None):
           f"(0-255) per frame pair; ({time.perf_counter() - t0:.0f} s)")
     print("| mesh | style | deg/frame | " + " | ".join(MODES) + " | temporal / lit | independent / lit | paper / lit "
           f"| temporal / lit, object only | temporal / lit, {RIM_PX} px inside "
-          "| temporal / lit, band moving with the silhouette | outline floor / lit |")
-    print("|---|---|---|" + "---|" * (len(MODES) + 7))
+          "| temporal / lit, band moving with the silhouette | outline floor / lit "
+          "| (temporal object share + outline floor) / lit |")
+    print("|---|---|---|" + "---|" * (len(MODES) + 8))
     for m in meshes:
         for s in styles:
             for st in steps:
@@ -258,9 +265,10 @@ def main(argv=None):
                 part = [mean_error(table, m, s, st, "temporal", k) / mean_error(table, m, s, st, "lit sphere", k)
                         for k in (1, 2, 3)]
                 floor = mean_error(table, m, s, st, "temporal", 4) / lit
+                reach = floor + mean_error(table, m, s, st, "temporal", 5) / lit
                 print(f"| {m} | {s} | {st:g} | " + " | ".join(f"{e[mode]:.1f}" for mode in MODES) +
                       f" | {e['temporal'] / lit:.2f} | {e['independent'] / lit:.2f} | {e['paper'] / lit:.2f} "
-                      f"| {part[0]:.2f} | {part[1]:.2f} | {part[2]:.2f} | {floor:.2f} |")
+                      f"| {part[0]:.2f} | {part[1]:.2f} | {part[2]:.2f} | {floor:.2f} | {reach:.2f} |")
     print()
     print(f"texture gap closed per frame at {a.gap_step:g} degrees a frame: temporal frame, still of the same view")
     print("| mesh | style | temporal (mean, min) | still (mean) | largest still - temporal |")
