@@ -48,15 +48,17 @@ void scanline_wavefront(int W, int H, int reach, int T,
   if (lockstep_asked()) return lockstep(W, H, reach, T, draw);
   std::vector<Progress> done(static_cast<std::size_t>(H));
   const auto columns = [](int x) { return static_cast<std::size_t>(x); };
-  // Set when cancellation is asked or a draw throws: every thread then stops at its next row. A
-  // thread stops only at a row it publishes as finished, so the row below it never waits on a row
-  // that nobody draws (the rows after a stopped one are waited on only by rows that see the stop).
+  // Set when cancellation is asked or a draw throws: every thread then stops at its next row, or
+  // at its next wait. A thread stops only at a row it publishes as finished, so the row below it
+  // never waits on a row that nobody draws (the rows after a stopped one are waited on only by rows
+  // that see the stop). A stopped row is not finished: the row below, released, stops at once, or
+  // it would read rows above the stopped one that their thread may still be writing.
   std::atomic<bool> stop{false};
   on_threads(T, [&](int t) {
     for (int y = t; y < H; y += T) {
       Progress& mine = done[static_cast<std::size_t>(y)];
       if (cancelled()) stop.store(true);
-      if (stop.load(std::memory_order_relaxed)) {
+      if (stop.load(std::memory_order_acquire)) {
         mine.publish(columns(W));  // release the row below (its work is discarded)
         return;
       }
@@ -69,10 +71,12 @@ void scanline_wavefront(int W, int H, int reach, int T,
           if (above < need) {
             Progress& row_above = done[static_cast<std::size_t>(y - 1)];
             above = static_cast<int>(row_above.wait_for(columns(need), columns(std::min(W, need + kWakeAhead))));
+            if (stop.load(std::memory_order_acquire)) break;  // the row above may have stopped
           }
           draw(t, y, x0, x1);
           mine.publish(columns(x1));
         }
+        if (stop.load(std::memory_order_acquire)) mine.publish(columns(W));  // stopped in the row
       } catch (...) {
         stop.store(true);
         mine.publish(columns(W));

@@ -27,21 +27,31 @@ TEST(Wavefront, CarriesADrawsExceptionToTheCaller) {
         const std::string what = std::string(schedule) + ", " + std::to_string(threads) + " threads, thread " +
                                  std::to_string(thrower) + " throws";
         const int row = thrower + threads;  // the thrower's second row
-        std::atomic<int> drawn{0};
+        std::vector<std::atomic<int>> columns(H);
         try {
           detail::scanline_wavefront(W, H, reach, threads, [&](int t, int y, int x0, int x1) {
             if (t == thrower && y == row && x0 <= W / 2 && W / 2 < x1) {
               throw std::runtime_error("row " + std::to_string(y) + " on thread " + std::to_string(t));
             }
-            drawn += x1 - x0;
+            columns[static_cast<std::size_t>(y)] += x1 - x0;
           });
           ADD_FAILURE() << what << ": nothing thrown";
         } catch (const std::runtime_error& e) {
           EXPECT_EQ(std::string(e.what()), "row " + std::to_string(row) + " on thread " + std::to_string(thrower)) << what;
         }
-        EXPECT_LT(drawn.load(), W * H) << what;
+        // The thrower's row and the rows below it that were under way stop short (each needs the
+        // row above whole: released by the stop, it must not go on reading rows still being drawn);
+        // the rows past them are not started.
+        for (int y = row; y < H; ++y) {
+          const int n = columns[static_cast<std::size_t>(y)].load();
+          if (y < row + threads) {
+            EXPECT_LT(n, W) << what << ", row " << y;
+          } else {
+            EXPECT_EQ(n, 0) << what << ", row " << y;
+          }
+        }
         // The next call runs whole.
-        drawn = 0;
+        std::atomic<int> drawn{0};
         detail::scanline_wavefront(W, H, reach, threads, [&](int, int, int x0, int x1) { drawn += x1 - x0; });
         EXPECT_EQ(drawn.load(), W * H) << what;
       }
