@@ -150,7 +150,7 @@ class Temporal {
   // the four taps' pixels: a whole luminance image of frame t would be mostly the backdrop's.
   float previous(std::size_t q) const;
   // The same at pixel (x, y) of motion `m` (the motion's reading at that pixel), for a caller that
-  // has read them.
+  // has read them; only with a history (band_target: its band follows only with one).
   float previous(int x, int y, cv::Vec2f m) const;
   // Frame t's luminance at (qx, qy), bilinear; NaN off the image.
   float sample(double qx, double qy) const;
