@@ -13,9 +13,9 @@ python/experiments/run.py), rendered by ss.render_sequence. Orthographic, fill 0
 markdown tables: the mean warping error per frame pair (and its ratio to the lit sphere's: on the
 whole frame, the object alone, the object RIM_PX inside its silhouette, the whole frame with the
 band moving with the silhouette, the outline floor, and the object's share of the whole frame's
-error plus the floor: the least an outline drawn from the distance to the silhouette alone leaves
-with this object error), and the texture gap closed per frame, temporal against the still of the
-same view.
+error plus the floor: the whole frame's score with this object error and the style's outline, as
+frame t draws it by distance, moving exactly with the silhouette), and the texture gap closed per
+frame, temporal against the still of the same view.
 """
 import argparse
 import os
