@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <mutex>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -36,6 +38,9 @@
 namespace {
 
 std::atomic<int> threads_started{0};
+// When 0 or more: how many more threads may start before pthread_create fails with EAGAIN (as it
+// does when the process runs out of threads or memory).
+std::atomic<int> starts_left{-1};
 
 }  // namespace
 
@@ -43,6 +48,9 @@ std::atomic<int> threads_started{0};
 extern "C" int pthread_create(pthread_t* thread, const pthread_attr_t* attr, void* (*start)(void*), void* arg) {
   using Create = int (*)(pthread_t*, const pthread_attr_t*, void* (*)(void*), void*);
   static const Create next = reinterpret_cast<Create>(dlsym(RTLD_NEXT, "pthread_create"));
+  const int left = starts_left.load();
+  if (left == 0) return EAGAIN;
+  if (left > 0) starts_left.fetch_sub(1);
   threads_started.fetch_add(1);
   return next(thread, attr, start, arg);
 }
@@ -128,6 +136,29 @@ TEST(Threads, IndexBandsCarryABandsExceptionToTheCaller) {
       EXPECT_EQ(done, 37 - (37 * (thrower + 1) / threads - 37 * thrower / threads)) << threads << ", band " << thrower;
     }
   }
+}
+
+// A thread that cannot be started: on_threads throws that error once the started ones have
+// returned, and no f has run (here each waits on all the others: one could not have returned).
+TEST(Threads, OnThreadsThrowsWhenAThreadCannotStart) {
+  for (const int allowed : {0, 1, 2}) {
+    std::atomic<int> ran{0};
+    starts_left = allowed;
+    try {
+      ss::on_threads(4, [&](int) {
+        ++ran;
+        while (ran.load() < 4) std::this_thread::yield();
+      });
+      ADD_FAILURE() << allowed << " started: nothing thrown";
+    } catch (const std::system_error& e) {
+      EXPECT_EQ(e.code(), std::errc::resource_unavailable_try_again) << allowed;
+    }
+    starts_left = -1;
+    EXPECT_EQ(ran.load(), 0) << allowed << " started";
+  }
+  std::atomic<int> ran{0};
+  ss::on_threads(4, [&](int) { ++ran; });
+  EXPECT_EQ(ran.load(), 4);
 }
 
 // load_gbuffer with a mask, the default synthesis, compose on the paper and the lit sphere: none

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <exception>
 #include <future>
 #include <thread>
@@ -38,12 +39,18 @@ inline std::launch launch_policy(int threads) {
 // f runs there alone, no thread is started), and returns when all have returned. An exception from
 // any is rethrown here once every one has returned (the lowest t's, when several throw); the
 // others run to their end, so work whose threads wait on each other must release the waiters of
-// one that throws (the synthesis's wavefront and band schedule do).
+// one that throws (the synthesis's wavefront and band schedule do). When a thread cannot be
+// started (std::system_error), no f runs and that error is thrown here once the started ones have
+// returned: they wait until every thread has started, since an f could wait on one that never ran.
 template <class F>
 void on_threads(int n, F&& f) {
   n = std::max(1, n);
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
-  const auto run = [&f, &errors](int t) {
+  enum Gate : int { kClosed, kGo, kGiveUp };
+  std::atomic<int> gate{n > 1 ? kClosed : kGo};
+  const auto run = [&f, &errors, &gate](int t) {
+    gate.wait(kClosed);
+    if (gate.load() == kGiveUp) return;
     try {
       f(t);
     } catch (...) {
@@ -52,7 +59,18 @@ void on_threads(int n, F&& f) {
   };
   std::vector<std::thread> others;
   others.reserve(static_cast<std::size_t>(n - 1));
-  for (int t = 1; t < n; ++t) others.emplace_back(run, t);
+  const auto open = [&gate](int to) {
+    gate.store(to);
+    gate.notify_all();
+  };
+  try {
+    for (int t = 1; t < n; ++t) others.emplace_back(run, t);
+  } catch (...) {
+    open(kGiveUp);
+    for (std::thread& th : others) th.join();
+    throw;
+  }
+  open(kGo);
   run(0);
   for (std::thread& th : others) th.join();
   for (const std::exception_ptr& e : errors) {
